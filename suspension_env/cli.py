@@ -216,9 +216,11 @@ def build_parser() -> argparse.ArgumentParser:
     _add_run_flags(p)
     p.add_argument("--csv", required=True, metavar="FILE", help="CSV file for the time series (SI units)")
     p.set_defaults(func=cmd_simulate)
+    from .app.cli import add_app_parser
     from .evaluation.cli import add_evaluate_parser
     from .reproduction.cli import add_reproduce_parser
 
+    add_app_parser(sub)
     add_evaluate_parser(sub)
     add_reproduce_parser(sub)
     try:

@@ -1,0 +1,45 @@
+"""The ``suspension-env app`` subcommand: serve the interactive analysis page on localhost."""
+
+from __future__ import annotations
+
+import argparse
+from typing import Any
+
+
+def _port(text: str) -> int:
+    try:
+        n = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"must be a TCP port number 1-65535, got {text!r}") from None
+    if not 1 <= n <= 65535:
+        raise argparse.ArgumentTypeError(f"must be a TCP port number 1-65535, got {text!r}")
+    return n
+
+
+def add_app_parser(subparsers: Any) -> None:
+    """Add the ``app`` subcommand to ``subparsers`` (from ``ArgumentParser.add_subparsers``)."""
+    p = subparsers.add_parser(
+        "app",
+        help="serve the interactive suspension analysis page (quarter and half car) on localhost",
+        description="Serve the interactive analysis page: presets and vehicle inputs (kg, N/mm, N s/mm), road "
+                    "profile (bump, pothole, step, sine, ISO 8608 class), speed in km/h; the bump animation, the "
+                    "response over time, the transmissibility, the results panel, and skyhook, LQR and pretrained "
+                    "policies against passive on the same road. Every number is computed by the package. Needs the "
+                    "'app' extra (pip install 'suspension-env[app]').",
+    )
+    p.add_argument("--host", default="127.0.0.1",
+                   help="address to listen on (default: %(default)s, this machine only)")
+    p.add_argument("--port", type=_port, default=8050, help="TCP port (default: %(default)s)")
+    p.add_argument("--debug", action="store_true", help="Dash debug mode (reloader, error pop-ups in the page)")
+    p.set_defaults(func=cmd_app)
+
+
+def cmd_app(args: argparse.Namespace) -> int:
+    try:
+        from .server import serve  # noqa: PLC0415
+    except ImportError as exc:
+        raise ValueError(f"the app needs Dash and Plotly ({exc}); install them with "
+                         "pip install 'suspension-env[app]'") from None
+    print(f"suspension-env app: serving on http://{args.host}:{args.port}/ (Ctrl+C to stop)", flush=True)
+    serve(args.host, args.port, args.debug)
+    return 0

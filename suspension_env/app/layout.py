@@ -1,0 +1,133 @@
+"""The page's layout: one tab per model (quarter car, half car), inputs on the left, results on the right.
+
+Every element of a tab has the id ``"<model>-<name>"``: the inputs ``<model>-<field key>`` (e.g.
+``quarter-cs``, the damping coefficient), the results panel cells ``<model>-value-<row key>`` (e.g.
+``quarter-value-damping_ratio``), the error message ``<model>-error``.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+from dash import dcc, html
+
+from ..roads import ROAD_CLASSES
+from .inputs import (
+    CONTROLLERS,
+    DURATION,
+    HEIGHT,
+    LENGTH,
+    MAX_FORCE,
+    PRESETS,
+    PRETRAINED,
+    ROAD_TYPES,
+    SEAT,
+    SEED,
+    SPEED,
+    VEHICLE_FIELDS,
+    Field,
+    preset_values,
+)
+from .results import COMPARISON_COLUMNS, PANEL_ROWS
+
+TITLES = {"quarter": "Quarter car (2-DOF)", "half": "Half car (4-DOF pitch plane)"}
+DEFAULT_ROAD: dict[str, dict[str, Any]] = {
+    "quarter": {"road_type": "bump", "height": 50.0, "length": 2.5, "speed": 36.0, "duration": 3.0},
+    "half": {"road_type": "bump", "height": 150.0, "length": 1.2, "speed": 20.0, "duration": 4.0},
+}
+DEFAULT_CONTROLLERS = ["skyhook", "lqr", "pretrained"]
+
+_LABEL = {"display": "block", "fontSize": "0.85em", "marginTop": "6px"}
+_INPUT = {"width": "100%", "boxSizing": "border-box"}
+
+
+def _field(model: str, f: Field, value: Any) -> html.Div:
+    label = f"{f.label} ({f.unit})" if f.unit else f.label
+    return html.Div([
+        html.Label(label, htmlFor=f"{model}-{f.key}", style=_LABEL),
+        dcc.Input(id=f"{model}-{f.key}", type="text", value=str(value), debounce=True, style=_INPUT),
+    ], id=f"{model}-row-{f.key}")
+
+
+def _controller_options(model: str) -> list[dict[str, str]]:
+    names = {"skyhook": "skyhook", "groundhook": "groundhook", "hybrid": "hybrid sky/groundhook", "lqr": "LQR",
+             "pretrained": f"pretrained PPO ({PRETRAINED[model]})"}
+    return [{"label": names[c], "value": c} for c in CONTROLLERS]
+
+
+def inputs_column(model: str) -> html.Div:
+    preset = PRESETS[model][0]
+    values = preset_values(model, preset)
+    road = DEFAULT_ROAD[model]
+    children: list[Any] = [
+        html.Label("Preset", htmlFor=f"{model}-preset", style=_LABEL),
+        dcc.Dropdown(id=f"{model}-preset", options=list(PRESETS[model]), value=preset, clearable=False),
+        html.H4("Vehicle", style={"marginBottom": "0"}),
+        *[_field(model, f, values[f.key]) for f in VEHICLE_FIELDS[model]],
+    ]
+    if model == "half":
+        children.append(_field(model, SEAT, 0.0))
+    children += [
+        html.H4("Road and speed", style={"marginBottom": "0"}),
+        html.Label("Road profile", htmlFor=f"{model}-road_type", style=_LABEL),
+        dcc.Dropdown(id=f"{model}-road_type", options=[{"label": v, "value": k} for k, v in ROAD_TYPES.items()],
+                     value=road["road_type"], clearable=False),
+        _field(model, HEIGHT, road["height"]),
+        _field(model, LENGTH, road["length"]),
+        html.Div([
+            html.Label("ISO 8608 class", htmlFor=f"{model}-road_class", style=_LABEL),
+            dcc.Dropdown(id=f"{model}-road_class", options=list(ROAD_CLASSES), value="C", clearable=False),
+        ], id=f"{model}-row-road_class"),
+        _field(model, SEED, 0),
+        _field(model, SPEED, road["speed"]),
+        _field(model, DURATION, road["duration"]),
+        html.H4("Controllers against passive", style={"marginBottom": "0"}),
+        dcc.Checklist(id=f"{model}-controllers", options=_controller_options(model), value=DEFAULT_CONTROLLERS,
+                      labelStyle={"display": "block"}),
+        _field(model, MAX_FORCE, 2500.0),
+    ]
+    return html.Div(children, style={"flex": "0 0 270px", "paddingRight": "16px"})
+
+
+def panel_table(model: str) -> html.Table:
+    rows = [html.Tr([html.Th(label, style={"textAlign": "left", "fontWeight": "normal"}),
+                     html.Td("…", id=f"{model}-value-{key}", style={"fontWeight": "bold"})])
+            for key, label in PANEL_ROWS]
+    return html.Table(rows, id=f"{model}-panel")
+
+
+def results_column(model: str) -> html.Div:
+    headers = ["policy"] + [f"{h} ({u})" if u else h for _, h, u, _, _ in COMPARISON_COLUMNS]
+    return html.Div([
+        html.Div(id=f"{model}-error", role="alert",
+                 style={"color": "#a00", "fontWeight": "bold", "minHeight": "1.2em", "whiteSpace": "pre-wrap"}),
+        html.Div([
+            html.Div([html.H3("Results panel (passive)"), panel_table(model),
+                      html.H4("Vibration modes"), html.Table(id=f"{model}-modes")],
+                     style={"flex": "0 0 420px"}),
+            html.Div([dcc.Graph(id=f"{model}-animation", config={"displayModeBar": False})], style={"flex": "1"}),
+        ], style={"display": "flex", "gap": "16px", "flexWrap": "wrap"}),
+        dcc.Graph(id=f"{model}-response"),
+        dcc.Graph(id=f"{model}-transmissibility"),
+        html.H3("Controllers against passive"),
+        html.Table([html.Thead(html.Tr([html.Th(h) for h in headers])), html.Tbody(id=f"{model}-comparison-table")],
+                   style={"borderSpacing": "12px 2px"}),
+        html.Ul(id=f"{model}-notes", style={"fontSize": "0.85em", "color": "#555"}),
+        dcc.Graph(id=f"{model}-comparison"),
+    ], style={"flex": "1", "minWidth": "0"})
+
+
+def model_tab(model: str) -> dcc.Tab:
+    return dcc.Tab(label=TITLES[model], value=model, children=[
+        html.Div([inputs_column(model), results_column(model)], style={"display": "flex", "padding": "12px"}),
+    ])
+
+
+def page() -> html.Div:
+    return html.Div([
+        html.H2("suspension-env: suspension analysis"),
+        html.P("Every number on this page is computed by the suspension_env package (exact discretization of the "
+               "linear car, one-sided tire contact, ISO 2631-1 Wk weighting). Change an input and press Enter or "
+               "leave the field to update.", style={"color": "#555"}),
+        dcc.Tabs(id="model", value="quarter", children=[model_tab(m) for m in ("quarter", "half")]),
+    ], style={"fontFamily": "sans-serif", "margin": "0 16px"})

@@ -1,0 +1,117 @@
+"""The Dash application: the layout of :mod:`.layout`, and callbacks that call :func:`.compute.analyze`.
+
+An input the package cannot use shows its message above the results and leaves the last valid results
+in place; nothing on the page is computed in the browser.
+"""
+
+from __future__ import annotations
+
+import logging
+import traceback
+from typing import Any
+
+import dash
+from dash import Input, Output, State, html, no_update
+
+from .compute import analyze
+from .figures import animation_figure, comparison_figure, response_figure, transmissibility_figure
+from .inputs import (
+    DURATION,
+    HEIGHT,
+    LENGTH,
+    MAX_FORCE,
+    MODELS,
+    SEAT,
+    SEED,
+    SPEED,
+    VEHICLE_FIELDS,
+    InputError,
+    parse_scenario,
+    preset_values,
+)
+from .layout import page
+from .results import PANEL_ROWS, comparison_rows, mode_rows, panel_rows
+
+log = logging.getLogger(__name__)
+
+_HIDDEN, _SHOWN = {"display": "none"}, {"display": "block"}
+
+
+def _keys(model: str) -> list[str]:
+    keys = [f.key for f in VEHICLE_FIELDS[model]] + ([SEAT.key] if model == "half" else [])
+    return keys + [HEIGHT.key, LENGTH.key, SEED.key, SPEED.key, DURATION.key, MAX_FORCE.key]
+
+
+def update(model: str, preset: str, road_type: str, road_class: str, controllers: list[str] | None,
+           values: dict[str, Any]) -> tuple[Any, ...]:
+    """Everything a tab shows for one set of inputs: (error, panel cells..., modes, figures, table, notes)."""
+    n_out = 1 + len(PANEL_ROWS) + 7  # error, panel cells, modes, 4 figures, table, notes
+    form = {"model": model, "preset": preset, "road_type": road_type, "road_class": road_class,
+            "controllers": controllers or [], **values}
+    try:
+        a = analyze(parse_scenario(form))
+    except InputError as exc:
+        return (str(exc),) + (no_update,) * (n_out - 1)
+    except ValueError as exc:  # the package's own checks (they name the parameter)
+        return (f"Cannot compute this case: {exc}",) + (no_update,) * (n_out - 1)
+    except Exception as exc:  # noqa: BLE001 - the page must show a message, never a blank plot
+        log.error("analysis failed:\n%s", traceback.format_exc())
+        return (f"Internal error ({type(exc).__name__}: {exc}); the results shown are for the last valid inputs",) \
+            + (no_update,) * (n_out - 1)
+    cells = [text for _, _, text in panel_rows(a.panel.values)]
+    modes = [html.Tr([html.Th(h) for h in ("mode", "fn", "fd", "ζ")])] + \
+            [html.Tr([html.Td(c) for c in row]) for row in mode_rows(a.panel.values)]
+    table = [html.Tr([html.Td(c) for c in row]) for row in comparison_rows(a.comparison.get("rows", []))]
+    notes = [html.Li(n) for n in a.notes]
+    return ("", *cells, modes, animation_figure(a), response_figure(a), transmissibility_figure(a),
+            comparison_figure(a), table, notes)
+
+
+def _register(app: dash.Dash, model: str) -> None:
+    keys = _keys(model)
+    fields = [f.key for f in VEHICLE_FIELDS[model]]
+
+    @app.callback([Output(f"{model}-{k}", "value") for k in fields], Input(f"{model}-preset", "value"),
+                  prevent_initial_call=True)
+    def _preset(preset: str) -> list[Any]:
+        try:
+            values = preset_values(model, preset)
+        except InputError:
+            return [no_update] * len(fields)
+        return [str(values[k]) for k in fields]
+
+    @app.callback(
+        [Output(f"{model}-row-{k}", "style") for k in (HEIGHT.key, LENGTH.key, "road_class", SEED.key)],
+        Input(f"{model}-road_type", "value"),
+    )
+    def _visible(road_type: str) -> list[dict[str, str]]:
+        iso = road_type == "iso8608"
+        return [_HIDDEN if iso else _SHOWN, _HIDDEN if iso or road_type == "step" else _SHOWN,
+                _SHOWN if iso else _HIDDEN, _SHOWN if iso else _HIDDEN]
+
+    outputs = [Output(f"{model}-error", "children")]
+    outputs += [Output(f"{model}-value-{key}", "children") for key, _ in PANEL_ROWS]
+    outputs += [Output(f"{model}-modes", "children"), Output(f"{model}-animation", "figure"),
+                Output(f"{model}-response", "figure"), Output(f"{model}-transmissibility", "figure"),
+                Output(f"{model}-comparison", "figure"), Output(f"{model}-comparison-table", "children"),
+                Output(f"{model}-notes", "children")]
+    inputs = [Input(f"{model}-{k}", "value") for k in ("road_type", "road_class", "controllers", *keys)]
+
+    @app.callback(outputs, inputs, State(f"{model}-preset", "value"))
+    def _update(road_type: str, road_class: str, controllers: list[str], *rest: Any) -> tuple[Any, ...]:
+        *vals, preset = rest
+        return update(model, preset, road_type, road_class, controllers, dict(zip(keys, vals, strict=True)))
+
+
+def create_app() -> dash.Dash:
+    """The Dash app (not started): ``create_app().run(host=..., port=...)``."""
+    app = dash.Dash(__name__, title="suspension-env analysis")
+    app.layout = page()
+    for model in MODELS:
+        _register(app, model)
+    return app
+
+
+def serve(host: str = "127.0.0.1", port: int = 8050, debug: bool = False) -> None:
+    """Serve the page on ``http://host:port/`` until interrupted."""
+    create_app().run(host=host, port=port, debug=debug)

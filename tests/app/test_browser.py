@@ -1,0 +1,155 @@
+"""End to end, as a person uses it: ``suspension-env app`` in headless Chromium (Debian's package).
+
+The test starts the app on a free localhost port, opens the page, changes the damping coefficient,
+and checks that the results panel shows what the package computes for the new damping (and what a
+hand-written 2-DOF eigenvalue calculation gives), that a negative mass shows a message and leaves
+the plots in place, and saves a screenshot. Without Chromium it skips, saying why; under CI
+(``CI`` set) a missing browser is a failure, because ``make test`` installs it there.
+"""
+
+from __future__ import annotations
+
+import os
+import shutil
+import socket
+import subprocess
+import sys
+import time
+import urllib.request
+from collections.abc import Iterator
+from pathlib import Path
+
+import pytest
+
+from suspension_env.analysis.panel import results_panel
+from suspension_env.models import QuarterCarParams
+from suspension_env.roads import HalfSineBump
+
+from .test_compute import body_mode_damping
+
+CHROMIUM_ARGS = ["--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run", "--disable-background-networking",
+                 "--disable-component-update", "--disable-sync"]
+
+
+def _missing(reason: str) -> None:
+    if os.environ.get("CI"):
+        pytest.fail(f"{reason}; under CI `make test` installs it, so this is a set-up failure")
+    pytest.skip(reason)
+
+
+def _chromium() -> str:
+    path = os.environ.get("CHROMIUM") or shutil.which("chromium") or shutil.which("chromium-browser")
+    if not path:
+        _missing("Chromium not found (Debian: apt-get install chromium; `make test` as root installs it)")
+    return str(path)
+
+
+def _free_port() -> int:
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return int(s.getsockname()[1])
+
+
+@pytest.fixture(scope="module")
+def app_url() -> Iterator[str]:
+    pytest.importorskip("dash", reason="the app extra (dash, plotly) is not installed")
+    port = _free_port()
+    proc = subprocess.Popen([sys.executable, "-m", "suspension_env.cli", "app", "--port", str(port)],
+                            stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    url = f"http://127.0.0.1:{port}/"
+    try:
+        deadline = time.monotonic() + 60
+        while True:
+            try:
+                with urllib.request.urlopen(url, timeout=2) as r:
+                    if r.status == 200:
+                        break
+            except OSError:
+                if proc.poll() is not None:
+                    raise RuntimeError(f"the app exited: {proc.stdout.read() if proc.stdout else ''}") from None
+                if time.monotonic() > deadline:
+                    raise RuntimeError("the app did not answer within 60 s") from None
+                time.sleep(0.3)
+        yield url
+    finally:
+        proc.terminate()
+        try:
+            proc.wait(timeout=10)
+        except subprocess.TimeoutExpired:
+            proc.kill()
+
+
+@pytest.fixture(scope="module")
+def page(app_url: str) -> Iterator[object]:
+    try:
+        from playwright.sync_api import sync_playwright
+    except ImportError:
+        _missing("Playwright for Python is not installed (pip install playwright; it drives the system Chromium)")
+    exe = _chromium()
+    with sync_playwright() as p:
+        browser = p.chromium.launch(executable_path=exe, args=CHROMIUM_ARGS)
+        pg = browser.new_page(viewport={"width": 1400, "height": 1000})
+        pg.goto(app_url)
+        yield pg
+        browser.close()
+
+
+def _text_when(pg: object, element_id: str, predicate: str, timeout_ms: float = 90_000) -> str:
+    """The text of ``#element_id`` once the JavaScript ``predicate`` of its text ``t`` holds."""
+    pg.wait_for_function(  # type: ignore[attr-defined]
+        f"(e => e !== null && (t => {predicate})(e.textContent))(document.getElementById('{element_id}'))",
+        timeout=timeout_ms)
+    return str(pg.inner_text(f"#{element_id}"))  # type: ignore[attr-defined]
+
+
+def test_changing_the_damping_updates_the_panel(page: object, tmp_path: Path) -> None:
+    pg = page
+    first = _text_when(pg, "quarter-value-damping_ratio", "t !== '…'")
+    # the page opens on the sedan (zeta 0.35 by the 1-DOF formula; its body mode has 0.303)
+    assert first == f"{body_mode_damping(350, 50, 20_000, 180_000, 2 * 0.35 * (20_000 * 350) ** 0.5)[1]:.3f}"
+
+    pg.fill("#quarter-cs", "3.2")  # type: ignore[attr-defined]
+    pg.press("#quarter-cs", "Enter")  # type: ignore[attr-defined]
+    params = QuarterCarParams(ms=350.0, mu=50.0, ks=20_000.0, kt=180_000.0, cs=3200.0)
+    _, zeta = body_mode_damping(350, 50, 20_000, 180_000, 3200)
+    shown = _text_when(pg, "quarter-value-damping_ratio", f"t === '{zeta:.3f}'")
+    assert shown == f"{zeta:.3f}"
+    # the weighted acceleration of the default road (50 mm half-sine bump, 2.5 m long, 2 m ahead, 36 km/h, 3 s)
+    expected = results_panel(params, HalfSineBump(0.05, 2.5, start=2.0), 10.0, 3.0).values
+    aw = _text_when(pg, "quarter-value-weighted_rms_m_s2", f"t.startsWith('{expected['weighted_rms_m_s2']:.3f}')")
+    assert aw.startswith(f"{expected['weighted_rms_m_s2']:.3f} m/s²")
+    stroke = pg.inner_text("#quarter-value-max_stroke_mm")  # type: ignore[attr-defined]
+    assert stroke == f"{expected['max_stroke_mm']:.1f} mm"
+
+    shot = tmp_path / "app.png"
+    pg.screenshot(path=str(shot), full_page=True)  # type: ignore[attr-defined]
+    assert shot.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and shot.stat().st_size > 50_000
+    out = os.environ.get("SUSPENSION_ENV_SCREENSHOT")
+    if out:
+        shutil.copy(shot, out)
+
+
+def test_negative_mass_shows_a_message_and_keeps_the_plots(page: object) -> None:
+    pg = page
+    _text_when(pg, "quarter-value-damping_ratio", "t !== '…'")
+    pg.fill("#quarter-ms", "-350")  # type: ignore[attr-defined]
+    pg.press("#quarter-ms", "Enter")  # type: ignore[attr-defined]
+    msg = _text_when(pg, "quarter-error", "t.length > 0", 30_000)
+    assert msg == "Sprung mass ms (kg): must be > 0, got -350"
+    # the last valid plots stay: the response figure still has its curves
+    assert pg.locator("#quarter-response .scatterlayer .trace").count() > 0  # type: ignore[attr-defined]
+    pg.fill("#quarter-ms", "")  # type: ignore[attr-defined]
+    pg.press("#quarter-ms", "Enter")  # type: ignore[attr-defined]
+    assert _text_when(pg, "quarter-error", "t.includes('enter a number')", 30_000) == "Sprung mass ms (kg): enter a number"
+    pg.fill("#quarter-ms", "350")  # type: ignore[attr-defined]
+    pg.press("#quarter-ms", "Enter")  # type: ignore[attr-defined]
+    assert _text_when(pg, "quarter-error", "t.length === 0", 60_000) == ""
+
+
+def test_half_car_tab(page: object) -> None:
+    pg = page
+    pg.click("text=Half car (4-DOF pitch plane)")  # type: ignore[attr-defined]
+    # the student report's vehicle: bounce 1.124 Hz (shown by the package; cf. the reproduction report)
+    hz = _text_when(pg, "half-value-body_frequency_hz", "t !== '…'")
+    assert hz.endswith(" Hz") and 0.9 < float(hz.split()[0]) < 1.4
+    assert pg.locator("#half-comparison-table tr").count() == 4  # type: ignore[attr-defined]

@@ -1,0 +1,78 @@
+"""The page's inputs: typed units to SI, presets, and messages that name the field (no clipping)."""
+
+from __future__ import annotations
+
+import pytest
+
+from suspension_env.app.inputs import (
+    EVENT_START,
+    InputError,
+    parse_scenario,
+    preset_values,
+)
+
+
+def quarter_form(**changes: object) -> dict[str, object]:
+    form: dict[str, object] = {
+        "model": "quarter", "preset": "sedan_quarter", "road_type": "bump", "height": "50", "length": "2.5",
+        "speed": "36", "duration": "3", "ms": "350", "mu": "50", "ks": "20", "kt": "180", "cs": "1.5",
+        "controllers": [],
+    }
+    form.update(changes)
+    return form
+
+
+def test_typed_engineering_units_become_si() -> None:
+    s = parse_scenario(quarter_form())
+    p = s.params
+    # typed kg, N/mm, N*s/mm, km/h, mm (hand conversions)
+    assert (p.ms, p.mu, p.ks, p.kt, p.cs) == (350.0, 50.0, 20_000.0, 180_000.0, 1500.0)
+    assert s.speed == pytest.approx(10.0)
+    assert s.events == ({"type": "half_sine_bump", "height": 0.05, "length": 2.5, "start": EVENT_START},)
+
+
+def test_presets_fill_the_form_in_typed_units() -> None:
+    # configs/vehicles/sedan_quarter.yaml: ms 350 kg, ks 20000 N/m, zeta 0.35 -> cs = 2*0.35*sqrt(20000*350)
+    v = preset_values("quarter", "sedan_quarter")
+    assert v["ms"] == 350.0 and v["ks"] == 20.0 and v["kt"] == 180.0
+    assert v["cs"] == pytest.approx(2 * 0.35 * (20_000 * 350) ** 0.5 / 1e3, rel=1e-5)
+    h = preset_values("half", "service_vehicle_half")
+    assert h["iy"] == pytest.approx(515.45 * 1.55**2, rel=1e-5) and h["kf"] == 12.394
+
+
+@pytest.mark.parametrize(
+    ("key", "value", "needle"),
+    [
+        ("ms", "-350", "Sprung mass ms (kg): must be > 0, got -350"),
+        ("ms", "", "Sprung mass ms (kg): enter a number"),
+        ("ks", "abc", "Spring stiffness ks (N/mm): 'abc' is not a number"),
+        ("cs", "-1", "Damping coefficient c (N·s/mm): must be >= 0"),
+        ("kt", "nan", "Tire stiffness kt (N/mm): must be a finite number"),
+        ("speed", "0", "Vehicle speed V (km/h): must be > 0"),
+        ("speed", "400", "Vehicle speed V (km/h): must be <= 300"),
+        ("height", None, "Height, depth or amplitude (mm): enter a number"),
+    ],
+)
+def test_bad_input_names_the_field_and_what_is_allowed(key: str, value: object, needle: str) -> None:
+    with pytest.raises(InputError) as err:
+        parse_scenario(quarter_form(**{key: value}))
+    assert err.value.key == key
+    assert needle in str(err.value)
+
+
+def test_iso_road_needs_a_class_and_a_whole_seed() -> None:
+    s = parse_scenario(quarter_form(road_type="iso8608", road_class="d", seed="7"))
+    assert (s.road_class, s.seed, s.events) == ("D", 7, ())
+    with pytest.raises(InputError, match="ISO 8608 class: must be one of A, B, C, D, E, F, G, H"):
+        parse_scenario(quarter_form(road_type="iso8608", road_class="Z", seed="0"))
+    with pytest.raises(InputError, match="Road seed: must be a whole number"):
+        parse_scenario(quarter_form(road_type="iso8608", road_class="C", seed="1.5"))
+
+
+def test_unknown_choices_are_refused() -> None:
+    with pytest.raises(InputError, match="road type must be one of"):
+        parse_scenario(quarter_form(road_type="cobbles"))
+    with pytest.raises(InputError, match="preset must be one of"):
+        parse_scenario(quarter_form(preset="service_vehicle_half"))
+    with pytest.raises(InputError, match="controllers must be among"):
+        parse_scenario(quarter_form(controllers=["pid"]))
