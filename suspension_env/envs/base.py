@@ -56,6 +56,8 @@ class SuspensionEnv(ObservationLayout, gym.Env[np.ndarray, np.ndarray]):
         self.render_mode = render_mode
         self.config = env_config(config, defaults={"vehicle": self.default_vehicle, **self.default_config}, **kwargs)
         self.core = SuspensionCore(self.config, 1)
+        # one rendered frame per control step plays in real time
+        self.metadata = {**type(self).metadata, "render_fps": 1.0 / self.config.control_period}
         if (self.vehicle_kind == "half_car") != self.core.half:
             raise ValueError(f"{type(self).__name__} needs a {self.vehicle_kind.replace('_', ' ')} vehicle, "
                              f"got {type(self.core.base_params).__name__}")

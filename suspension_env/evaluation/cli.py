@@ -11,6 +11,8 @@ import sys
 from typing import Any
 
 from ..cli_types import int_at_least, positive_float
+from .video import DEFAULT_SECONDS as DEFAULT_VIDEO_SECONDS
+from .video import check_seconds, check_video_dir, record_videos, require_moviepy
 
 DEFAULT_POLICIES = "passive,skyhook,lqr"
 
@@ -18,6 +20,7 @@ DEFAULT_POLICIES = "passive,skyhook,lqr"
 _episodes = int_at_least(1)
 _seed = int_at_least(0)
 _speed = positive_float("km/h")
+_seconds = positive_float("s")
 
 
 def _road(text: str) -> str:
@@ -60,13 +63,28 @@ def add_evaluate_parser(subparsers: Any) -> None:
                    help="output folder for evaluation.csv, evaluation.json and the plots (default: %(default)s)")
     p.add_argument("--no-plots", action="store_true", help="do not write the plots")
     p.add_argument("--no-progress", action="store_true", help="do not show the progress bar")
+    p.add_argument("--video", default=None, metavar="DIR",
+                   help="also record one episode per policy (episode 0: seed SEED, the same --road and --speed) as "
+                        "MP4 in DIR with Gymnasium's RecordVideo; needs the video extra "
+                        "(pip install \"suspension-env[video]\")")
+    p.add_argument("--video-seconds", type=_seconds, default=None, metavar="S",
+                   help=f"seconds of driving per video, at most the episode (default: {DEFAULT_VIDEO_SECONDS:g}; "
+                        "drawing a frame takes some 20 ms)")
     p.set_defaults(func=cmd_evaluate)
 
 
 def cmd_evaluate(args: argparse.Namespace) -> int:
-    from .evaluate import evaluate  # noqa: PLC0415
+    from .evaluate import REFERENCE, evaluate  # noqa: PLC0415
 
     policies = [s for s in (x.strip() for x in args.policy.split(",")) if s]
+    video = getattr(args, "video", None)
+    video_seconds = getattr(args, "video_seconds", None)
+    if video is not None:  # fail before the evaluation, not after it
+        require_moviepy()
+        check_video_dir(video)
+        check_seconds(video_seconds)
+    elif video_seconds is not None:
+        raise ValueError("--video-seconds applies to the videos: give --video DIR too")
     ev = evaluate(
         args.env, policies, args.episodes, args.seed, road_class=args.road,
         speed=None if args.speed is None else args.speed / 3.6, num_envs=args.num_envs, out_dir=args.out,
@@ -76,4 +94,10 @@ def cmd_evaluate(args: argparse.Namespace) -> int:
     print(f"{ev.env_id}, {ev.episodes} episodes from seed {ev.seed}" + (f", {opts}" if opts else ""))
     print(ev.table())
     print("written: " + ", ".join(str(p) for p in ev.files.values()))
+    if video is not None:
+        seconds = DEFAULT_VIDEO_SECONDS if video_seconds is None else video_seconds
+        specs = policies if REFERENCE in policies else [REFERENCE, *policies]
+        print(f"recording {len(specs)} video(s) of up to {seconds:g} s (episode 0, seed {ev.seed}) ...", flush=True)
+        paths = record_videos(args.env, specs, video, ev.seed, ev.options or None, seconds)
+        print("videos: " + ", ".join(str(p) for p in paths.values()))
     return 0

@@ -41,3 +41,10 @@ def test_airborne_tire_is_drawn_red():
 def test_check_env_with_rendering():
     env = gym.make("suspension_env/HalfCar-v0", render_mode="rgb_array", episode_duration=0.5, warmup=0.0)
     check_env(env.unwrapped)
+
+
+def test_render_fps_is_one_frame_per_control_step() -> None:
+    # a frame per control step plays in real time: 1 / 0.02 s = 50 frames per second
+    env = gym.make("suspension_env/QuarterCar-v0", render_mode="rgb_array", control_period=0.02)
+    assert env.metadata["render_fps"] == 50
+    env.close()
