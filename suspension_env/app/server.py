@@ -13,7 +13,7 @@ from typing import Any
 import dash
 from dash import Input, Output, State, html, no_update
 
-from .compute import analyze
+from .compute import ANIMATION_FPS, analyze
 from .figures import animation_figure, comparison_figure, response_figure, transmissibility_figure
 from .inputs import (
     DURATION,
@@ -96,6 +96,23 @@ def _register(app: dash.Dash, model: str) -> None:
                 Output(f"{model}-comparison", "figure"), Output(f"{model}-comparison-table", "children"),
                 Output(f"{model}-notes", "children")]
     inputs = [Input(f"{model}-{k}", "value") for k in ("road_type", "road_class", "controllers", *keys)]
+
+    # play the bump animation once whenever it is redrawn (playback of the frames computed above)
+    app.clientside_callback(
+        """function(fig, id) {
+            setTimeout(function() {
+                var gd = document.querySelector('#' + id + ' .js-plotly-plot');
+                if (gd && window.Plotly) {
+                    window.Plotly.animate(gd, null, {frame: {duration: %d, redraw: true}, fromcurrent: false,
+                                                     transition: {duration: 0}, mode: 'immediate'});
+                }
+            }, 300);
+            return window.dash_clientside.no_update;
+        }""" % round(1000 / ANIMATION_FPS),
+        Output(f"{model}-animation-played", "data"),
+        Input(f"{model}-animation", "figure"), State(f"{model}-animation", "id"),
+        prevent_initial_call=True,
+    )
 
     @app.callback(outputs, inputs, State(f"{model}-preset", "value"))
     def _update(road_type: str, road_class: str, controllers: list[str], *rest: Any) -> tuple[Any, ...]:

@@ -121,6 +121,10 @@ def test_changing_the_damping_updates_the_panel(page: object, tmp_path: Path) ->
     stroke = pg.inner_text("#quarter-value-max_stroke_mm")  # type: ignore[attr-defined]
     assert stroke == f"{expected['max_stroke_mm']:.1f} mm"
 
+    # the bump animation plays by itself after a redraw: its slider leaves t = 0
+    pg.wait_for_function(  # type: ignore[attr-defined]
+        "(e => e !== null && e.textContent.startsWith('t = ') && e.textContent !== 't = 0.00 s')"
+        "(document.querySelector('#quarter-animation g.slider-container text'))", timeout=30_000)
     shot = tmp_path / "app.png"
     pg.screenshot(path=str(shot), full_page=True)  # type: ignore[attr-defined]
     assert shot.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and shot.stat().st_size > 50_000
