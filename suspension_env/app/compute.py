@@ -30,6 +30,7 @@ from .inputs import PRETRAINED, Scenario
 FREQUENCIES_HZ = np.logspace(math.log10(0.1), math.log10(40.0), 300)
 ANIMATION_FPS = 25.0
 ISO_FADE_IN = 10.0  # m, the ISO road's raised-cosine fade-in (the car starts on it at rest)
+ISO_AHEAD = 5.0  # m of ISO road synthesized beyond the leading wheel's last position (drawn ahead of the car)
 
 
 @dataclass
@@ -48,7 +49,7 @@ def passive_road(scenario: Scenario) -> Road:
     if scenario.road_class is None:
         return events_road(scenario.events)
     behind = -min(float(np.min(wheel_offsets(scenario.params))), 0.0)
-    length = scenario.speed * scenario.duration + behind + 2.0 + ISO_FADE_IN
+    length = scenario.speed * scenario.duration + behind + ISO_FADE_IN + ISO_AHEAD
     return ISO8608(scenario.road_class, length=length, seed=scenario.seed, start=-(behind + 1.0), fade_in=ISO_FADE_IN)
 
 
@@ -99,16 +100,25 @@ def compare(scenario: Scenario) -> tuple[dict[str, Any], list[str]]:
             specs.append(c)
     cfg = _env_config(scenario)
     steps = int(round(scenario.duration / cfg.control_period))
+
+    def run(policies: list[str]) -> Any:
+        return evaluate(cfg, policies, episodes=1, seed=scenario.seed, num_envs=1, plots=False, progress=False)
+
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")  # the "pickled code" warning of the shipped, trusted policies
         try:
-            ev = evaluate(cfg, specs, episodes=1, seed=scenario.seed, num_envs=1, plots=False, progress=False)
-        except ValueError as exc:
-            if not any(s.startswith("pretrained:") for s in specs):
-                raise
-            notes.append(f"pretrained policy not shown: {exc}")
-            ev = evaluate(cfg, [s for s in specs if not s.startswith("pretrained:")], episodes=1, seed=scenario.seed,
-                          num_envs=1, plots=False, progress=False)
+            ev = run(specs)
+        except ValueError:
+            # find the policies that cannot drive this car (each says why), show the others
+            keep = ["passive"]
+            for spec in specs[1:]:
+                try:
+                    run(["passive", spec])
+                except ValueError as exc:
+                    notes.append(f"{spec} not shown: {exc}")
+                else:
+                    keep.append(spec)
+            ev = run(keep)
     t = (np.arange(steps) + 1) * ev.control_period
     series = {}
     for name, res in ev.results.items():

@@ -48,6 +48,17 @@ def _spring(x: float, z0: float, z1: float, turns: int = 6, width: float = 0.07)
     return xs.tolist(), zs.tolist()
 
 
+def _road_heights(road: Any, x: np.ndarray) -> np.ndarray:
+    """Road heights at ``x``; NaN (a gap in the drawing) outside a synthesized profile's extent."""
+    grid = getattr(road, "x_grid", None)
+    if grid is None:
+        return np.asarray(road.height(x), dtype=float)
+    inside = (x >= grid[0]) & (x <= road.x_end)
+    z = np.full(x.shape, np.nan)
+    z[inside] = road.height(x[inside])
+    return z
+
+
 def _frame_traces(a: Analysis, k: int, xs_road: np.ndarray) -> list[go.Scatter]:
     """The side view at sample ``k`` of the passive run: road, tires, springs, dampers, body."""
     res = a.panel.result
@@ -55,7 +66,7 @@ def _frame_traces(a: Analysis, k: int, xs_road: np.ndarray) -> list[go.Scatter]:
     offs = np.asarray(wheel_offsets(p), dtype=float)  # m, each wheel relative to the leading wheel (<= 0)
     half = isinstance(p, HalfCarParams)
     x_lead = a.scenario.speed * res.t[k]
-    road_z = a.panel.result.road.height(x_lead + xs_road)
+    road_z = _road_heights(res.road, x_lead + xs_road)
     traces = [go.Scatter(x=xs_road.tolist(), y=road_z.tolist(), mode="lines", line={"color": "#555", "width": 3},
                          fill="tozeroy", fillcolor="rgba(120,120,120,0.25)", name="road", hoverinfo="skip")]
     zs, theta = float(res.x[k, 0]), float(res.x[k, 1]) if half else 0.0
@@ -96,7 +107,7 @@ def animation_figure(a: Analysis) -> go.Figure:
     frames = [go.Frame(data=_frame_traces(a, k, xs_road), name=f"{res.t[k]:.2f}") for k in ks]
     fig = go.Figure(data=frames[0].data, frames=frames)
     ms = int(round(1000 / ANIMATION_FPS))
-    z_all = np.concatenate([res.zr.ravel(), res.body_displacement])
+    z_all = np.concatenate([res.zr.ravel(), res.body_displacement, res.wheel_displacement.ravel()])
     top = BODY_BOTTOM + BODY_HEIGHT + float(np.max(np.abs(z_all))) + 0.3
     bottom = min(0.0, float(res.zr.min())) - 0.15
     fig.update_layout(

@@ -11,6 +11,8 @@ import math
 from dataclasses import dataclass
 from typing import Any
 
+from ..envs.config import EnvConfig
+from ..envs.registration import MAX_EPISODE_STEPS
 from ..models import HalfCarParams, QuarterCarParams, VehicleParams, load_vehicle
 from ..roads import ROAD_CLASSES
 
@@ -105,7 +107,7 @@ ROAD_TYPES: dict[str, str] = {
 HEIGHT = Field("height", "Height, depth or amplitude", "mm", 1e-3, 0.0, maximum=500.0)
 LENGTH = Field("length", "Bump or pothole length, sine wavelength", "m", 1.0, 0.0, maximum=1000.0)
 SPEED = Field("speed", "Vehicle speed V", "km/h", 1 / 3.6, 0.0, maximum=300.0)
-DURATION = Field("duration", "Duration", "s", 1.0, 0.0, maximum=30.0)
+DURATION = Field("duration", "Duration", "s", 1.0, 0.0, maximum=MAX_EPISODE_STEPS * EnvConfig.control_period)  # env time limit
 SEED = Field("seed", "Road seed", "", 1.0, 0.0, inclusive=True, maximum=2**31 - 1)
 SEAT = Field("point", "Seat position ahead of the CG", "m", 1.0, -50.0, maximum=50.0)
 MAX_FORCE = Field("max_force", "Actuator force limit", "N", 1.0, 0.0, maximum=1e6)
@@ -203,6 +205,9 @@ def parse_scenario(form: dict[str, Any]) -> Scenario:
         length = LENGTH.parse(form.get("length")) if road_type != "step" else 0.0
         events = road_events(road_type, height, length)
     point = SEAT.parse(form.get("point", 0.0)) if model == "half" else 0.0
+    if isinstance(params, HalfCarParams) and not -params.lr <= point <= params.lf:
+        raise InputError(SEAT.key, f"{SEAT.label} ({SEAT.unit}): must lie between the axles, -lr..lf = "
+                                   f"[{-params.lr:g}, {params.lf:g}] m, got {point:g}")
     controllers = tuple(form.get("controllers") or ())
     bad = [c for c in controllers if c not in CONTROLLERS]
     if bad:

@@ -25,6 +25,12 @@ PANEL_ROWS: tuple[tuple[str, str], ...] = (
 )
 
 
+def _fixed(x: float, digits: int) -> str:
+    """``x`` with ``digits`` decimals, never "-0.000" for a value that rounds to zero."""
+    text = f"{x:.{digits}f}"
+    return text[1:] if text.startswith("-") and float(text) == 0 else text
+
+
 def _corners(values: list[float], fmt: str, scale: float = 1.0) -> str:
     if len(values) == 1:
         return fmt.format(values[0] * scale)
@@ -37,7 +43,7 @@ def panel_rows(values: dict[str, Any]) -> list[tuple[str, str, str]]:
     text = {
         "body_frequency_hz": f"{v['body_frequency_hz']:.3f} Hz",
         "wheel_hop_frequency_hz": f"{v['wheel_hop_frequency_hz']:.3f} Hz",
-        "damping_ratio": f"{v['damping_ratio']:.3f}",
+        "damping_ratio": _fixed(v["damping_ratio"], 3),
         "response_type": str(v["response_type"]),
         "overshoot_pct": f"{v['overshoot_pct']:.1f} %",
         "settling_time_s": f"{v['settling_time_s']:.2f} s",

@@ -50,6 +50,7 @@ def update(model: str, preset: str, road_type: str, road_class: str, controllers
             "controllers": controllers or [], **values}
     try:
         a = analyze(parse_scenario(form))
+        figures = (animation_figure(a), response_figure(a), transmissibility_figure(a), comparison_figure(a))
     except InputError as exc:
         return (str(exc),) + (no_update,) * (n_out - 1)
     except ValueError as exc:  # the package's own checks (they name the parameter)
@@ -63,8 +64,7 @@ def update(model: str, preset: str, road_type: str, road_class: str, controllers
             [html.Tr([html.Td(c) for c in row]) for row in mode_rows(a.panel.values)]
     table = [html.Tr([html.Td(c) for c in row]) for row in comparison_rows(a.comparison.get("rows", []))]
     notes = [html.Li(n) for n in a.notes]
-    return ("", *cells, modes, animation_figure(a), response_figure(a), transmissibility_figure(a),
-            comparison_figure(a), table, notes)
+    return ("", *cells, modes, *figures, table, notes)
 
 
 def _register(app: dash.Dash, model: str) -> None:

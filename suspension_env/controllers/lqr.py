@@ -295,7 +295,13 @@ def lqr_design(
     F = np.zeros((n + nz, n + nz))
     F[:n, :n] = A
     F[:n, n:] = Bz
-    phi, Qz = van_loan(F, Cz.T @ W @ Cz, T)
+    with np.errstate(over="ignore", invalid="ignore"):  # an overflow is reported below, by name
+        phi, Qz = van_loan(F, Cz.T @ W @ Cz, T)
+    if not (np.all(np.isfinite(phi)) and np.all(np.isfinite(Qz))):
+        fastest = float(np.max(np.abs(np.linalg.eigvals(A)))) / (2 * np.pi)
+        raise ValueError(f"LQR design: the env's cost integrated over one control period ({T:g} s) overflows for "
+                         f"this vehicle (fastest mode {fastest:.3g} Hz); its masses and rates are outside what the "
+                         "LQR can be designed for at this period")
     Ad, Bd = phi[:n, :n], phi[:n, n : n + nc]
     Qxx, Qxf, Qff = Qz[:n, :n], Qz[:n, n : n + nc], Qz[n : n + nc, n : n + nc]
     if not preview_steps:

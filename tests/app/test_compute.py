@@ -71,3 +71,10 @@ def test_half_car_iso_road() -> None:
     assert len(names) == 4 and "pitch" in names
     assert len(a.transmissibility["wheels"]) == 2
     assert np.all(np.isfinite(a.comparison["series"]["lqr"]["weighted_acceleration"]))
+
+
+def test_a_controller_that_cannot_drive_the_car_is_left_out_with_its_reason() -> None:
+    # a 1 g body: the LQR cannot be designed at 10 ms (see the controllers' tests); skyhook still runs
+    a = analyze(parse_scenario(quarter_form(ms="0.001", controllers=["skyhook", "lqr"])))
+    assert [r["policy"] for r in a.comparison["rows"]] == ["passive", "skyhook"]
+    assert any(n.startswith("lqr not shown: LQR design:") for n in a.notes)

@@ -76,3 +76,14 @@ def test_unknown_choices_are_refused() -> None:
         parse_scenario(quarter_form(preset="service_vehicle_half"))
     with pytest.raises(InputError, match="controllers must be among"):
         parse_scenario(quarter_form(controllers=["pid"]))
+
+
+def test_half_car_seat_must_lie_between_the_axles() -> None:
+    form = {"model": "half", "preset": "service_vehicle_half", "road_type": "step", "height": "20", "speed": "20",
+            "duration": "2", "point": "1.3", "ms": "515.45", "iy": "1238.37", "muf": "23.61", "mur": "28",
+            "kf": "12.394", "kr": "14.662", "cf": "0.6927", "cr": "0.8176", "ktf": "181.8", "ktr": "181.8",
+            "lf": "1.25", "lr": "1.25"}
+    with pytest.raises(InputError, match=r"Seat position ahead of the CG \(m\): must lie between the axles, "
+                                         r"-lr..lf = \[-1.25, 1.25\] m, got 1.3"):
+        parse_scenario(form)
+    assert parse_scenario({**form, "point": "-1.25"}).point == -1.25

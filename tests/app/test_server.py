@@ -40,7 +40,7 @@ def test_update_shows_the_panel_of_the_typed_vehicle() -> None:
 @pytest.mark.parametrize(("key", "value", "message"), [
     ("ms", "-350", "Sprung mass ms (kg): must be > 0, got -350"),
     ("cs", "", "Damping coefficient c (N·s/mm): enter a number"),
-    ("duration", "100", "Duration (s): must be <= 30, got 100"),
+    ("duration", "100", "Duration (s): must be <= 10, got 100"),
 ])
 def test_bad_input_gives_a_message_and_keeps_the_last_results(key: str, value: str, message: str) -> None:
     out = update("quarter", "sedan_quarter", "bump", "C", [], {**VALUES, key: value})

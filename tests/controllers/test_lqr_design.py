@@ -63,6 +63,14 @@ def test_continuous_design_needs_an_effort_weight():
         lqr_design(load_vehicle("sedan_quarter"), RewardConfig(effort=0.0), discrete=False)
 
 
+def test_a_design_that_overflows_says_so():
+    # a 1 g sprung mass on a 20 N/mm spring: body mode sqrt(2e7)/(2 pi) = 712 Hz, 7 periods per 10 ms step;
+    # the cost integrated over the period overflows and the design says why instead of a solver's NaN error
+    tiny = load_vehicle(load_vehicle("sedan_quarter"), {"ms": 1e-3})
+    with pytest.raises(ValueError, match=r"LQR design: .* overflows for this vehicle \(fastest mode"):
+        lqr_design(tiny, RewardConfig(), period=0.01)
+
+
 def test_the_road_height_gain_moves_the_car_rigidly():
     # a raised road with the car raised with it (static equilibrium) needs no force
     d = lqr_design(load_vehicle("service_vehicle_half"))
