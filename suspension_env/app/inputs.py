@@ -107,7 +107,8 @@ ROAD_TYPES: dict[str, str] = {
 HEIGHT = Field("height", "Height, depth or amplitude", "mm", 1e-3, 0.0, maximum=500.0)
 LENGTH = Field("length", "Bump or pothole length, sine wavelength", "m", 1.0, 0.0, maximum=1000.0)
 SPEED = Field("speed", "Vehicle speed V", "km/h", 1 / 3.6, 0.0, maximum=300.0)
-DURATION = Field("duration", "Duration", "s", 1.0, 0.0, maximum=MAX_EPISODE_STEPS * EnvConfig.control_period)  # env time limit
+# at most the envs' time limit, so that the controllers drive the whole run
+DURATION = Field("duration", "Duration", "s", 1.0, 0.0, maximum=MAX_EPISODE_STEPS * EnvConfig.control_period)
 SEED = Field("seed", "Road seed", "", 1.0, 0.0, inclusive=True, maximum=2**31 - 1)
 SEAT = Field("point", "Seat position ahead of the CG", "m", 1.0, -50.0, maximum=50.0)
 MAX_FORCE = Field("max_force", "Actuator force limit", "N", 1.0, 0.0, maximum=1e6)

@@ -98,17 +98,18 @@ def _register(app: dash.Dash, model: str) -> None:
     inputs = [Input(f"{model}-{k}", "value") for k in ("road_type", "road_class", "controllers", *keys)]
 
     # play the bump animation once whenever it is redrawn (playback of the frames computed above)
+    frame_ms = round(1000 / ANIMATION_FPS)
     app.clientside_callback(
         """function(fig, id) {
             setTimeout(function() {
                 var gd = document.querySelector('#' + id + ' .js-plotly-plot');
                 if (gd && window.Plotly) {
-                    window.Plotly.animate(gd, null, {frame: {duration: %d, redraw: true}, fromcurrent: false,
+                    window.Plotly.animate(gd, null, {frame: {duration: FRAME_MS, redraw: true}, fromcurrent: false,
                                                      transition: {duration: 0}, mode: 'immediate'});
                 }
             }, 300);
             return window.dash_clientside.no_update;
-        }""" % round(1000 / ANIMATION_FPS),
+        }""".replace("FRAME_MS", str(frame_ms)),
         Output(f"{model}-animation-played", "data"),
         Input(f"{model}-animation", "figure"), State(f"{model}-animation", "id"),
         prevent_initial_call=True,
