@@ -7,16 +7,17 @@ import math
 from collections.abc import Callable
 
 
-def int_at_least(minimum: int) -> Callable[[str], int]:
-    """An ``argparse`` type accepting integers >= ``minimum``."""
+def int_at_least(minimum: int, maximum: int | None = None, what: str = "an integer") -> Callable[[str], int]:
+    """An ``argparse`` type accepting integers >= ``minimum`` (and <= ``maximum`` when given)."""
+    allowed = f"{what} >= {minimum}" if maximum is None else f"{what} {minimum}-{maximum}"
 
     def parse(text: str) -> int:
         try:
             n = int(text)
         except ValueError:
-            raise argparse.ArgumentTypeError(f"must be an integer >= {minimum}, got {text!r}") from None
-        if n < minimum:
-            raise argparse.ArgumentTypeError(f"must be an integer >= {minimum}, got {text!r}")
+            raise argparse.ArgumentTypeError(f"must be {allowed}, got {text!r}") from None
+        if n < minimum or (maximum is not None and n > maximum):
+            raise argparse.ArgumentTypeError(f"must be {allowed}, got {text!r}")
         return n
 
     return parse

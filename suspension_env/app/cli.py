@@ -5,15 +5,9 @@ from __future__ import annotations
 import argparse
 from typing import Any
 
+from ..cli_types import int_at_least
 
-def _port(text: str) -> int:
-    try:
-        n = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"must be a TCP port number 1-65535, got {text!r}") from None
-    if not 1 <= n <= 65535:
-        raise argparse.ArgumentTypeError(f"must be a TCP port number 1-65535, got {text!r}")
-    return n
+_port = int_at_least(1, 65535, "a TCP port number")
 
 
 def add_app_parser(subparsers: Any) -> None:
