@@ -1,7 +1,6 @@
 """The ``suspension-env evaluate`` subcommand.
 
-Wire it into a parser with :func:`add_evaluate_parser`; ``python -m suspension_env.evaluation.cli``
-runs it on its own.
+Wire it into a parser with :func:`add_evaluate_parser` (``suspension_env.cli`` does).
 """
 
 from __future__ import annotations

@@ -124,6 +124,11 @@ def evaluate(
     dup = sorted({s for s in specs if specs.count(s) > 1})
     if dup:
         raise ValueError(f"--policy: listed more than once: {dup}")
+    names = [Path(s).stem if s.endswith(".zip") else s for s in specs]
+    same = sorted({n for n in names if names.count(n) > 1})
+    if same:
+        raise ValueError(f"--policy: model files with the same name {same} would share one row of the table; "
+                         "rename one of them")
     if REFERENCE not in specs:
         specs.insert(0, REFERENCE)
     env_id, kwargs = resolve_env(env, env_kwargs)

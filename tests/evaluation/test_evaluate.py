@@ -148,3 +148,13 @@ def test_sb3_model_zip_is_evaluated_like_a_baseline(tmp_path):
         ev = evaluate(QC, [str(path)], episodes=2, env_kwargs=SHORT, progress=False)
     assert [r["policy"] for r in ev.rows] == ["passive", "ppo"]
     assert math.isfinite(ev.row("ppo")["weighted_rms_mean"])
+
+
+def test_two_models_with_one_name_are_refused(tmp_path, capsys):
+    for d in ("a", "b"):
+        (tmp_path / d).mkdir()
+        (tmp_path / d / "m.zip").write_bytes(b"")
+    argv = ["evaluate", "--policy", f"{tmp_path / 'a' / 'm.zip'},{tmp_path / 'b' / 'm.zip'}", "--no-progress",
+            "--out", str(tmp_path / "out")]
+    assert main(argv) == 2
+    assert "model files with the same name ['m'] would share one row" in capsys.readouterr().err
