@@ -37,6 +37,9 @@ class SideView:
         dpi = 80
         self.fig = plt.figure(figsize=(size[0] / dpi, size[1] / dpi), dpi=dpi)
         self.ax = self.fig.add_axes((0, 0, 1, 1))
+        self.ax.set_ylim(-0.5, 2.0)
+        self.ax.set_aspect("equal")
+        self.ax.axis("off")
 
     def close(self) -> None:
         self.plt.close(self.fig)
@@ -54,7 +57,9 @@ class SideView:
         from matplotlib.patches import Circle, FancyArrow, Polygon
 
         c, ax = self.core, self.ax
-        ax.clear()
+        # remove the previous frame's artists (cheaper than ax.clear(), which rebuilds the hidden axis)
+        for artist in [*ax.lines, *ax.patches, *ax.collections, *ax.texts]:
+            artist.remove()
         phys = c.phys[0]
         car = phys.model.car
         nb = len(car.body_dofs)
@@ -114,7 +119,4 @@ class SideView:
         ax.text(0.02, 0.95, f"t = {t - c.n_warm * c.dt:6.2f} s   {3.6 * c.speed[0]:5.1f} km/h   a_w = {aw:+6.2f} m/s^2",
                 transform=ax.transAxes, fontsize=11, family="monospace", va="top")
         ax.set_xlim(span[0], span[1])
-        ax.set_ylim(-0.5, 2.0)
-        ax.set_aspect("equal")
-        ax.axis("off")
 

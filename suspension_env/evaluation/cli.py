@@ -68,7 +68,7 @@ def add_evaluate_parser(subparsers: Any) -> None:
                         "(pip install \"suspension-env[video]\")")
     p.add_argument("--video-seconds", type=_seconds, default=None, metavar="S",
                    help=f"seconds of driving per video, at most the episode (default: {DEFAULT_VIDEO_SECONDS:g}; "
-                        "drawing a frame takes some 20 ms)")
+                        "drawing a frame takes some 10-13 ms)")
     p.set_defaults(func=cmd_evaluate)
 
 

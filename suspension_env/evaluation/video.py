@@ -10,7 +10,7 @@ observation as a batch of one, so the recorded episode is evaluation's episode 0
 ``RecordVideo`` captures one frame at the reset and one after every control step, so a video of
 ``n`` control steps has ``n + 1`` frames, played at ``1 / control_period`` frames per second (real
 time). It keeps every frame in memory until the episode ends (640 x 360 x 3 bytes, 0.7 MB, each) and
-drawing one takes some 20 ms with matplotlib, so the command line records the first
+drawing one takes some 10-13 ms with matplotlib, so the command line records the first
 :data:`DEFAULT_SECONDS` of driving unless told otherwise. Writing the MP4 needs moviepy (the
 ``video`` extra).
 """
