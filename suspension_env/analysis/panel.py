@@ -78,10 +78,15 @@ def results_panel(
     x_start: float = 0.0,
     point: float = 0.0,
     weighting: str = "Wk",
+    settle: float = 0.0,
 ) -> Panel:
-    """Modes, step-response figures and the run metrics of ``params`` over ``road`` at ``speed`` (m/s)."""
+    """Modes, step-response figures and the run metrics of ``params`` over ``road`` at ``speed`` (m/s).
+
+    The run starts at rest with the leading wheel at ``x_start`` (m); its metrics are measured from
+    ``settle`` (s) on (a warm-up that lets the car and the weighting filter reach steady state).
+    """
     result = simulate(params, road, speed, duration, dt=dt, contact=contact, x_start=x_start, point=point)
-    m = result.metrics(weighting=weighting)
+    m = result.metrics(weighting=weighting, settle=settle)
     ms = modes(params)
     body = next(x for x in ms if x.name in ("body bounce", "bounce"))
     hops = [x for x in ms if "hop" in x.name]
@@ -89,6 +94,7 @@ def results_panel(
     values: dict[str, Any] = {
         "vehicle": type(params).__name__,
         "speed_m_s": speed,
+        "settle_s": settle,
         "modes": [
             {
                 "name": x.name,

@@ -114,41 +114,47 @@ class SimulationResult:
         return ((self.pattern[:, None] >> np.arange(self.zr.shape[1])) & 1).astype(bool)
 
     def metrics(self, weighting: str = "Wk", settle: float = 0.0) -> dict[str, Any]:
-        """Summary of the run (SI units).
+        """Summary of the run (SI units), measured from ``settle`` (s) on.
 
-        ``settle`` (s) discards the start of the run for the comfort metrics (weighted RMS, MTVV, VDV).
-        Step-response entries (overshoot, settling time, response type) describe the vehicle's body
-        response to a road step under every wheel, computed with :func:`step_response`.
+        ``settle`` discards the start of the run (a warm-up, a transient) for every run metric: the
+        comfort values (weighted RMS, MTVV, VDV, the weighting filter runs over the whole run so that
+        its state has settled), peaks, travel, tire forces and time airborne. Step-response entries
+        (overshoot, settling time, response type) describe the vehicle's body response to a road step
+        under every wheel, computed with :func:`step_response`.
         """
+        if isinstance(settle, bool) or not isinstance(settle, (int, float)) or not math.isfinite(settle) \
+                or not 0 <= settle < self.t[-1]:
+            raise ValueError(f"settle must be a time in s within the run [0, {self.t[-1]:g}), got {settle!r}")
         fs = 1.0 / self.dt
-        a = self.body_acceleration
         keep = self.t >= settle
+        a = self.body_acceleration
         aw_series = iso2631.weight(a, fs, weighting)[keep]
         aw = float(np.sqrt(np.mean(aw_series**2)))
         static = self.static_loads
         step = step_response(self.params)
+        a, travel, force, contact = a[keep], self.travel[keep], self.tire_force[keep], self.contact_flags[keep]
         out: dict[str, Any] = {
             "peak_body_acceleration": float(np.max(np.abs(a))),
-            "rms_body_acceleration": float(np.sqrt(np.mean(a[keep] ** 2))),
+            "rms_body_acceleration": float(np.sqrt(np.mean(a**2))),
             "weighted_rms": aw,
             "weighting": weighting,
             "comfort": list(iso2631.comfort_reactions(aw)),
             "mtvv": float(iso2631.mtvv(aw_series, fs, weighting=None)),
             "vdv": float(iso2631.vdv(aw_series, fs, weighting=None)),
-            "max_compression": (-self.travel.min(axis=0)).clip(min=0).tolist(),
-            "max_extension": self.travel.max(axis=0).clip(min=0).tolist(),
-            "max_stroke": float(np.max(np.abs(self.travel))),
-            "min_tire_force": self.tire_force.min(axis=0).tolist(),
-            "max_tire_force": self.tire_force.max(axis=0).tolist(),
-            "peak_dynamic_tire_force": np.max(np.abs(self.tire_force - static), axis=0).tolist(),
-            "time_airborne": ((~self.contact_flags).sum(axis=0) * self.dt).tolist(),
+            "max_compression": (-travel.min(axis=0)).clip(min=0).tolist(),
+            "max_extension": travel.max(axis=0).clip(min=0).tolist(),
+            "max_stroke": float(np.max(np.abs(travel))),
+            "min_tire_force": force.min(axis=0).tolist(),
+            "max_tire_force": force.max(axis=0).tolist(),
+            "peak_dynamic_tire_force": np.max(np.abs(force - static), axis=0).tolist(),
+            "time_airborne": ((~contact).sum(axis=0) * self.dt).tolist(),
             "overshoot": step.overshoot,
             "settling_time": step.settling_time,
             "response_type": step.response_type,
         }
         if self.n_body == 2:
-            out["peak_pitch_acceleration"] = float(np.max(np.abs(self.pitch_acceleration)))
-            out["max_pitch"] = float(np.max(np.abs(self.pitch)))
+            out["peak_pitch_acceleration"] = float(np.max(np.abs(self.pitch_acceleration[keep])))
+            out["max_pitch"] = float(np.max(np.abs(self.pitch[keep])))
         return out
 
     @cached_property

@@ -16,41 +16,64 @@ import warnings
 from dataclasses import dataclass, field
 from typing import Any
 
+import gymnasium as gym
 import numpy as np
 
 from ..analysis import frequency_response
 from ..analysis.panel import Panel, results_panel
-from ..envs.config import RoadConfig, env_config
+from ..envs.config import EnvConfig, RoadConfig, env_config
 from ..envs.half_car import HALF_CAR_DEFAULTS
-from ..envs.scenario import events_road
-from ..models import HalfCarParams, wheel_offsets
-from ..roads import ISO8608, Road
+from ..envs.scenario import ISO_START_MARGIN, events_road
+from ..models import HalfCarParams
+from ..roads import FADE_IN_DEFAULT, Road
 from .inputs import PRETRAINED, Scenario
 
 FREQUENCIES_HZ = np.logspace(math.log10(0.1), math.log10(40.0), 300)
 ANIMATION_FPS = 25.0
-ISO_FADE_IN = 10.0  # m, the ISO road's raised-cosine fade-in (the car starts on it at rest)
-ISO_AHEAD = 5.0  # m of ISO road synthesized beyond the leading wheel's last position (drawn ahead of the car)
+#: stroke beyond which the linear model (no bump stops) is far outside any real suspension's travel, m
+STROKE_WARNING = 0.15
+AIRBORNE_WARNING = 0.2  # share of the run with a tire off the road
 
 
 @dataclass
 class Analysis:
-    """What one request produced: the passive panel and series, the transmissibility, the comparison."""
+    """What one request produced: the passive panel and series, the transmissibility, the comparison.
+
+    The passive run starts at rest with the leading wheel at ``x_start`` (m) and is measured from
+    ``settle`` (s) on: 0 for road events (the car meets them from rest), a warm-up on ISO 8608 roads.
+    """
 
     scenario: Scenario
     panel: Panel
     transmissibility: dict[str, Any]
+    x_start: float = 0.0  # m
+    settle: float = 0.0  # s
     comparison: dict[str, Any] = field(default_factory=dict)
     notes: list[str] = field(default_factory=list)
 
 
-def passive_road(scenario: Scenario) -> Road:
-    """The road of the passive analysis: the scenario's events, or its seeded ISO 8608 profile."""
-    if scenario.road_class is None:
-        return events_road(scenario.events)
-    behind = -min(float(np.min(wheel_offsets(scenario.params))), 0.0)
-    length = scenario.speed * scenario.duration + behind + ISO_FADE_IN + ISO_AHEAD
-    return ISO8608(scenario.road_class, length=length, seed=scenario.seed, start=-(behind + 1.0), fade_in=ISO_FADE_IN)
+def iso_warmup(speed: float) -> float:
+    """Warm-up on an ISO 8608 road, s: the envs' own (2 s) after the profile's fade-in has passed the rear wheel.
+
+    The env's random road starts at zero height and fades in over its first ``FADE_IN_DEFAULT`` m; the
+    rear wheel starts ``ISO_START_MARGIN`` m into it. Measuring only after the fade-in keeps slow runs
+    from reporting the comfort of a road that is not yet there.
+    """
+    warmup = float(EnvConfig.warmup) + max(0.0, FADE_IN_DEFAULT - ISO_START_MARGIN) / speed
+    period = float(EnvConfig.control_period)
+    return math.ceil(warmup / period - 1e-9) * period  # whole control periods, as the env runs it
+
+
+def env_road(scenario: Scenario, cfg: EnvConfig) -> tuple[Road, float]:
+    """The road of the env's episode seeded ``scenario.seed`` and its leading wheel's start, m."""
+    half = isinstance(scenario.params, HalfCarParams)
+    env = gym.make("suspension_env/HalfCar-v0" if half else "suspension_env/QuarterCar-v0", config=cfg)
+    try:
+        env.reset(seed=scenario.seed)
+        core = env.unwrapped.core  # type: ignore[attr-defined]
+        return core.roads[0], float(core.x0[0])
+    finally:
+        env.close()
 
 
 def transmissibility(scenario: Scenario) -> dict[str, Any]:
@@ -63,7 +86,8 @@ def transmissibility(scenario: Scenario) -> dict[str, Any]:
     return {"f_hz": FREQUENCIES_HZ.tolist(), "body": body.tolist(), "wheels": wheel.T.tolist()}
 
 
-def _env_config(scenario: Scenario) -> Any:
+def env_config_for(scenario: Scenario) -> EnvConfig:
+    """The Gymnasium env's config for the scenario: its car, road, speed, actuator limit and duration."""
     v = scenario.speed
     if scenario.road_class is None:
         road = RoadConfig(kind="events", events=scenario.events, speed_range=(v, v))
@@ -76,6 +100,8 @@ def _env_config(scenario: Scenario) -> Any:
         "actuator": {"mode": "active", "max_force": scenario.max_force},
         "episode_duration": scenario.duration,
     }
+    if scenario.road_class is not None:
+        data["warmup"] = iso_warmup(v)
     if half:
         data["seat"] = scenario.point
     return env_config(data, defaults=HALF_CAR_DEFAULTS if half else None)
@@ -98,7 +124,7 @@ def compare(scenario: Scenario) -> tuple[dict[str, Any], list[str]]:
             specs.append(f"pretrained:{name}")
         else:
             specs.append(c)
-    cfg = _env_config(scenario)
+    cfg = env_config_for(scenario)
     steps = int(round(scenario.duration / cfg.control_period))
 
     def run(policies: list[str]) -> Any:
@@ -138,10 +164,43 @@ def compare(scenario: Scenario) -> tuple[dict[str, Any], list[str]]:
 
 
 def analyze(scenario: Scenario) -> Analysis:
-    """The passive results panel and series, the transmissibility and the controller comparison."""
-    road = passive_road(scenario)
-    panel = results_panel(scenario.params, road, scenario.speed, scenario.duration, point=scenario.point)
-    out = Analysis(scenario, panel, transmissibility(scenario))
+    """The passive results panel and series, the transmissibility and the controller comparison.
+
+    Road events: the car meets them from rest (the events start ahead of the leading wheel). ISO 8608:
+    the env's own road of the seeded episode, driven from the same start and measured after the same
+    warm-up as the env, so the panel and the passive row of the comparison describe one run.
+    """
+    x_start, settle = 0.0, 0.0
+    if scenario.road_class is None:
+        road: Road = events_road(scenario.events)
+    else:
+        settle = iso_warmup(scenario.speed)
+        road, x_start = env_road(scenario, env_config_for(scenario))
+    panel = results_panel(scenario.params, road, scenario.speed, settle + scenario.duration, x_start=x_start,
+                          point=scenario.point, settle=settle)
+    out = Analysis(scenario, panel, transmissibility(scenario), x_start, settle)
+    out.notes += warnings_for(out)
     if scenario.controllers:
-        out.comparison, out.notes = compare(scenario)
+        out.comparison, notes = compare(scenario)
+        out.notes += notes
     return out
+
+
+def warnings_for(a: Analysis) -> list[str]:
+    """Notes on results that the model's assumptions make doubtful, or on a road the car never meets."""
+    s, v = a.scenario, a.panel.values
+    notes = []
+    if s.events:
+        ev = s.events[0]
+        travelled = s.speed * s.duration
+        if travelled < ev["start"]:
+            notes.append(f"the car travels {travelled:.3g} m in {s.duration:g} s and never reaches the road event, "
+                         f"which starts {ev['start']:g} m ahead: increase the speed or the duration")
+    if v["max_stroke_mm"] > STROKE_WARNING * 1e3:
+        notes.append(f"max stroke {v['max_stroke_mm']:.0f} mm: beyond any real suspension travel; this model has "
+                     "linear springs and no bump stops, so the run is outside its validity")
+    airborne = max(v["time_airborne_s"]) / s.duration
+    if airborne > AIRBORNE_WARNING:
+        notes.append(f"a tire is off the road {100 * airborne:.0f} % of the time: the car is jumping, far outside "
+                     "the regime the comfort and contact metrics are meant for")
+    return notes

@@ -65,7 +65,7 @@ def _frame_traces(a: Analysis, k: int, xs_road: np.ndarray) -> list[go.Scatter]:
     p = a.scenario.params
     offs = np.asarray(wheel_offsets(p), dtype=float)  # m, each wheel relative to the leading wheel (<= 0)
     half = isinstance(p, HalfCarParams)
-    x_lead = a.scenario.speed * res.t[k]
+    x_lead = a.x_start + a.scenario.speed * res.t[k]
     road_z = _road_heights(res.road, x_lead + xs_road)
     traces = [go.Scatter(x=xs_road.tolist(), y=road_z.tolist(), mode="lines", line={"color": "#555", "width": 3},
                          fill="tozeroy", fillcolor="rgba(120,120,120,0.25)", name="road", hoverinfo="skip")]
@@ -97,31 +97,52 @@ def _frame_traces(a: Analysis, k: int, xs_road: np.ndarray) -> list[go.Scatter]:
     return traces
 
 
+def _window(speed: float) -> tuple[float, float]:
+    """Metres of road drawn behind the rear wheel and ahead of the front one: at least 0.3 s of driving."""
+    return max(WINDOW_BEHIND, 0.3 * speed), max(WINDOW_AHEAD, 0.3 * speed)
+
+
 def animation_figure(a: Analysis) -> go.Figure:
-    """The passive bump-response animation: the car's own states replayed at :data:`ANIMATION_FPS`."""
+    """The passive response animation: the car's own states replayed at :data:`ANIMATION_FPS`.
+
+    The view follows the car vertically (a random road wanders by metres over a run); its height is the
+    same in every frame, so motions keep their scale.
+    """
     res = a.panel.result
     offs = np.asarray(wheel_offsets(a.scenario.params), dtype=float)
-    xs_road = np.linspace(float(offs.min()) - WINDOW_BEHIND, WINDOW_AHEAD, 160)
+    behind, ahead = _window(a.scenario.speed)
+    xs_road = np.linspace(float(offs.min()) - behind, ahead, 200)
     step = max(1, int(round(1.0 / (ANIMATION_FPS * res.dt))))
-    ks = list(range(0, res.t.size, step))
-    frames = [go.Frame(data=_frame_traces(a, k, xs_road), name=f"{res.t[k]:.2f}") for k in ks]
+    ks = list(range(int(np.searchsorted(res.t, a.settle - 1e-12)), res.t.size, step))
+    p = a.scenario.params
+    reach = max(p.lf, p.lr) if isinstance(p, HalfCarParams) else 0.0  # m from the CG to the farther axle
+    lows, highs = [], []
+    for k in ks:
+        road = _road_heights(res.road, a.x_start + a.scenario.speed * res.t[k] + xs_road)
+        lows.append(min(float(np.nanmin(road)) if np.isfinite(road).any() else 0.0,
+                        float(res.wheel_displacement[k].min())))
+        pitch = abs(float(res.x[k, 1])) * (reach + 0.4) if res.n_body == 2 else 0.0  # body corner rise, m
+        highs.append(float(res.x[k, 0]) + pitch)
+    span = max(h - lo for h, lo in zip(highs, lows, strict=True)) + BODY_BOTTOM + BODY_HEIGHT + 0.5
+    frames = []
+    for k, lo in zip(ks, lows, strict=True):
+        layout = {"yaxis": {"range": [lo - 0.2, lo - 0.2 + span]}}
+        frames.append(go.Frame(data=_frame_traces(a, k, xs_road), name=f"{res.t[k] - a.settle:.2f}", layout=layout))
     fig = go.Figure(data=frames[0].data, frames=frames)
     ms = int(round(1000 / ANIMATION_FPS))
-    z_all = np.concatenate([res.zr.ravel(), res.body_displacement, res.wheel_displacement.ravel()])
-    top = BODY_BOTTOM + BODY_HEIGHT + float(np.max(np.abs(z_all))) + 0.3
-    bottom = min(0.0, float(res.zr.min())) - 0.15
     fig.update_layout(
-        title={"text": "Passive car, drawn to scale", "x": 0.02}, showlegend=False, height=330,
-        margin={"l": 40, "r": 10, "t": 40, "b": 10},
-        xaxis={"range": [float(xs_road[0]), float(xs_road[-1])], "title": "m (leading wheel at 0)", "zeroline": False},
-        yaxis={"range": [bottom, top], "scaleanchor": "x", "scaleratio": 1, "title": "m"},
-        updatemenus=[{"type": "buttons", "x": 1.0, "y": 1.2, "xanchor": "right", "direction": "left", "buttons": [
+        showlegend=False, height=330, margin={"l": 40, "r": 10, "t": 10, "b": 10},
+        xaxis={"range": [float(xs_road[0]), float(xs_road[-1])], "zeroline": False},
+        yaxis={"range": frames[0].layout.yaxis.range, "scaleanchor": "x", "scaleratio": 1},
+        updatemenus=[{"type": "buttons", "x": 0.0, "y": -0.12, "xanchor": "left", "yanchor": "top",
+                      "direction": "left", "pad": {"t": 0}, "buttons": [
             {"label": "▶ Play", "method": "animate",
              "args": [None, {"frame": {"duration": ms, "redraw": True}, "fromcurrent": True,
                              "transition": {"duration": 0}}]},
             {"label": "❚❚ Pause", "method": "animate",
              "args": [[None], {"frame": {"duration": 0, "redraw": False}, "mode": "immediate"}]}]}],
-        sliders=[{"currentvalue": {"prefix": "t = ", "suffix": " s"}, "pad": {"t": 30}, "steps": [
+        sliders=[{"currentvalue": {"prefix": "t = ", "suffix": " s"}, "x": 0.22, "len": 0.78, "y": -0.05,
+                  "pad": {"t": 0}, "steps": [
             {"label": f.name, "method": "animate",
              "args": [[f.name], {"frame": {"duration": 0, "redraw": True}, "mode": "immediate"}]} for f in frames]}],
     )
@@ -131,20 +152,23 @@ def animation_figure(a: Analysis) -> go.Figure:
 def response_figure(a: Analysis) -> go.Figure:
     """Passive response over time: displacements, body acceleration, tire forces."""
     res = a.panel.result
-    e = _every(res.t.size)
-    t = res.t[::e]
+    k0 = int(np.searchsorted(res.t, a.settle - 1e-12))  # the measured run (after an ISO road's warm-up)
+    e = _every(res.t.size - k0)
+    sl = slice(k0, None, e)
+    t = res.t[sl] - a.settle
     half = isinstance(a.scenario.params, HalfCarParams)
-    names = ("front", "rear") if half else ("wheel",)
+    names = ("front", "rear") if half else ("",)
     fig = make_subplots(rows=3, cols=1, shared_xaxes=True, vertical_spacing=0.06,
                         subplot_titles=("Displacements (mm)", "Body acceleration (m/s²)", "Tire force (kN)"))
-    fig.add_trace(go.Scatter(x=t, y=res.body_displacement[::e] * 1e3, name="body" + (" (seat)" if half else ""),
+    fig.add_trace(go.Scatter(x=t, y=res.body_displacement[sl] * 1e3, name="body" + (" (seat)" if half else ""),
                              line={"color": "#2a5caa"}), 1, 1)
     for i, n in enumerate(names):
-        fig.add_trace(go.Scatter(x=t, y=res.wheel_displacement[::e, i] * 1e3, name=f"{n} wheel"), 1, 1)
-        fig.add_trace(go.Scatter(x=t, y=res.zr[::e, i] * 1e3, name=f"road ({n})", line={"dash": "dot"}), 1, 1)
-        fig.add_trace(go.Scatter(x=t, y=res.tire_force[::e, i] / 1e3, name=f"tire force ({n})"), 3, 1)
-    fig.add_trace(go.Scatter(x=t, y=res.body_acceleration[::e], name="body acceleration", line={"color": "#2a5caa"}),
-                  2, 1)
+        where = f" ({n})" if n else ""
+        fig.add_trace(go.Scatter(x=t, y=res.wheel_displacement[sl, i] * 1e3, name=f"{n} wheel".strip()), 1, 1)
+        fig.add_trace(go.Scatter(x=t, y=res.zr[sl, i] * 1e3, name=f"road{where}", line={"dash": "dot"}), 1, 1)
+        fig.add_trace(go.Scatter(x=t, y=res.tire_force[sl, i] / 1e3, name=f"tire force{where}"), 3, 1)
+    fig.add_trace(go.Scatter(x=t, y=res.body_acceleration[sl], name="body acceleration", showlegend=False,
+                             line={"color": "#2a5caa"}), 2, 1)
     fig.update_xaxes(title_text="time (s)", row=3, col=1)
     fig.update_layout(title="Response over time (passive)", height=560, margin={"l": 50, "r": 10, "t": 60, "b": 40})
     return fig

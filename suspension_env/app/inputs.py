@@ -11,6 +11,7 @@ import math
 from dataclasses import dataclass
 from typing import Any
 
+from ..analysis.modes import modes
 from ..envs.config import EnvConfig
 from ..envs.registration import MAX_EPISODE_STEPS
 from ..models import HalfCarParams, QuarterCarParams, VehicleParams, load_vehicle
@@ -39,7 +40,8 @@ class Field:
         try:
             value = float(raw)
         except (TypeError, ValueError):
-            raise InputError(self.key, f"{what}: {raw!r} is not a number") from None
+            hint = " (use a decimal point)" if isinstance(raw, str) and "," in raw else ""
+            raise InputError(self.key, f"{what}: {raw!r} is not a number{hint}") from None
         if not math.isfinite(value):
             raise InputError(self.key, f"{what}: must be a finite number, got {raw!r}")
         low_ok = value >= self.minimum if self.inclusive else value > self.minimum
@@ -67,27 +69,35 @@ _N_MM = 1e3  # N/mm -> N/m, N*s/mm -> N*s/m
 
 VEHICLE_FIELDS: dict[str, tuple[Field, ...]] = {
     "quarter": (
-        Field("ms", "Sprung mass ms", "kg", 1.0, 0.0),
-        Field("mu", "Unsprung mass mu", "kg", 1.0, 0.0),
-        Field("ks", "Spring stiffness ks", "N/mm", _N_MM, 0.0),
-        Field("kt", "Tire stiffness kt", "N/mm", _N_MM, 0.0),
-        Field("cs", "Damping coefficient c", "N·s/mm", _N_MM, 0.0, inclusive=True),
+        Field("ms", "Sprung mass ms", "kg", 1.0, 0.0, maximum=1e5),
+        Field("mu", "Unsprung mass mu", "kg", 1.0, 0.0, maximum=1e4),
+        Field("ks", "Spring stiffness ks", "N/mm", _N_MM, 0.0, maximum=1e4),
+        Field("kt", "Tire stiffness kt", "N/mm", _N_MM, 0.0, maximum=1e5),
+        Field("cs", "Damping coefficient c", "N·s/mm", _N_MM, 0.0, inclusive=True, maximum=1e3),
+        Field("ct", "Tire damping ct", "N·s/m", 1.0, 0.0, inclusive=True, maximum=1e5),
     ),
     "half": (
-        Field("ms", "Sprung mass ms", "kg", 1.0, 0.0),
-        Field("iy", "Pitch inertia Iy", "kg·m²", 1.0, 0.0),
-        Field("muf", "Front unsprung mass", "kg", 1.0, 0.0),
-        Field("mur", "Rear unsprung mass", "kg", 1.0, 0.0),
-        Field("kf", "Front spring rate", "N/mm", _N_MM, 0.0),
-        Field("kr", "Rear spring rate", "N/mm", _N_MM, 0.0),
-        Field("cf", "Front damping", "N·s/mm", _N_MM, 0.0, inclusive=True),
-        Field("cr", "Rear damping", "N·s/mm", _N_MM, 0.0, inclusive=True),
-        Field("ktf", "Front tire stiffness", "N/mm", _N_MM, 0.0),
-        Field("ktr", "Rear tire stiffness", "N/mm", _N_MM, 0.0),
-        Field("lf", "CG to front axle lf", "m", 1.0, 0.0),
-        Field("lr", "CG to rear axle lr", "m", 1.0, 0.0),
+        Field("ms", "Sprung mass ms", "kg", 1.0, 0.0, maximum=1e5),
+        Field("iy", "Pitch inertia Iy", "kg·m²", 1.0, 0.0, maximum=1e6),
+        Field("muf", "Front unsprung mass", "kg", 1.0, 0.0, maximum=1e4),
+        Field("mur", "Rear unsprung mass", "kg", 1.0, 0.0, maximum=1e4),
+        Field("kf", "Front spring rate", "N/mm", _N_MM, 0.0, maximum=1e4),
+        Field("kr", "Rear spring rate", "N/mm", _N_MM, 0.0, maximum=1e4),
+        Field("cf", "Front damping", "N·s/mm", _N_MM, 0.0, inclusive=True, maximum=1e3),
+        Field("cr", "Rear damping", "N·s/mm", _N_MM, 0.0, inclusive=True, maximum=1e3),
+        Field("ktf", "Front tire stiffness", "N/mm", _N_MM, 0.0, maximum=1e5),
+        Field("ktr", "Rear tire stiffness", "N/mm", _N_MM, 0.0, maximum=1e5),
+        Field("ctf", "Front tire damping", "N·s/m", 1.0, 0.0, inclusive=True, maximum=1e5),
+        Field("ctr", "Rear tire damping", "N·s/m", 1.0, 0.0, inclusive=True, maximum=1e5),
+        Field("lf", "CG to front axle lf", "m", 1.0, 0.0, maximum=10.0),
+        Field("lr", "CG to rear axle lr", "m", 1.0, 0.0, maximum=10.0),
     ),
 }
+
+#: the analysis samples at 1 ms (:func:`~suspension_env.analysis.simulate`'s default step): motions and road
+#: inputs faster than this are sampled fewer than ten times a period (ISO 2631-1's Wk band ends at 80 Hz)
+FASTEST_HZ = 100.0
+SHORTEST_EVENT = 0.01  # s, a bump or pothole must last at least ten 1 ms samples
 
 PRESETS: dict[str, tuple[str, ...]] = {
     "quarter": ("sedan_quarter", "matlab_quarter"),
@@ -108,7 +118,8 @@ HEIGHT = Field("height", "Height, depth or amplitude", "mm", 1e-3, 0.0, maximum=
 LENGTH = Field("length", "Bump or pothole length, sine wavelength", "m", 1.0, 0.0, maximum=1000.0)
 SPEED = Field("speed", "Vehicle speed V", "km/h", 1 / 3.6, 0.0, maximum=300.0)
 # at most the envs' time limit, so that the controllers drive the whole run
-DURATION = Field("duration", "Duration", "s", 1.0, 0.0, maximum=MAX_EPISODE_STEPS * EnvConfig.control_period)
+DURATION = Field("duration", "Duration", "s", 1.0, 0.1, inclusive=True,
+                 maximum=MAX_EPISODE_STEPS * EnvConfig.control_period)
 SEED = Field("seed", "Road seed", "", 1.0, 0.0, inclusive=True, maximum=2**31 - 1)
 SEAT = Field("point", "Seat position ahead of the CG", "m", 1.0, -50.0, maximum=50.0)
 MAX_FORCE = Field("max_force", "Actuator force limit", "N", 1.0, 0.0, maximum=1e6)
@@ -159,6 +170,11 @@ def parse_vehicle(model: str, preset: str, values: dict[str, Any]) -> VehiclePar
     expected = QuarterCarParams if model == "quarter" else HalfCarParams
     if not isinstance(params, expected):
         raise InputError("preset", f"preset {preset!r} is not a {model} car")
+    fastest = max(m.natural_frequency for m in modes(params))
+    if fastest > FASTEST_HZ:
+        raise InputError("vehicle", f"vehicle: its fastest mode is at {fastest:.4g} Hz, above the {FASTEST_HZ:g} Hz "
+                                    "that the 1 ms analysis step resolves (ten samples a period); check the masses "
+                                    "and stiffnesses (kg, N/mm)")
     return params
 
 
@@ -204,15 +220,25 @@ def parse_scenario(form: dict[str, Any]) -> Scenario:
     else:
         height = HEIGHT.parse(form.get("height"))
         length = LENGTH.parse(form.get("length")) if road_type != "step" else 0.0
+        if road_type == "sine" and speed / length > FASTEST_HZ:
+            raise InputError(LENGTH.key, f"{LENGTH.label} ({LENGTH.unit}): at {speed * 3.6:g} km/h a {length:g} m "
+                                         f"wavelength excites {speed / length:.4g} Hz, above the {FASTEST_HZ:g} Hz "
+                                         f"that the 1 ms analysis step resolves; give at least {speed / FASTEST_HZ:.3g} m")
+        if road_type in ("bump", "cosine_bump", "pothole") and length / speed < SHORTEST_EVENT:
+            raise InputError(LENGTH.key, f"{LENGTH.label} ({LENGTH.unit}): at {speed * 3.6:g} km/h a {length:g} m "
+                                         f"event lasts {1e3 * length / speed:.3g} ms, less than the "
+                                         f"{1e3 * SHORTEST_EVENT:g} ms (ten 1 ms samples) the analysis needs; give at "
+                                         f"least {speed * SHORTEST_EVENT:.3g} m")
         events = road_events(road_type, height, length)
     point = SEAT.parse(form.get("point", 0.0)) if model == "half" else 0.0
     if isinstance(params, HalfCarParams) and not -params.lr <= point <= params.lf:
         raise InputError(SEAT.key, f"{SEAT.label} ({SEAT.unit}): must lie between the axles, -lr..lf = "
                                    f"[{-params.lr:g}, {params.lf:g}] m, got {point:g}")
-    controllers = tuple(form.get("controllers") or ())
-    bad = [c for c in controllers if c not in CONTROLLERS]
+    chosen = tuple(form.get("controllers") or ())
+    bad = [c for c in chosen if c not in CONTROLLERS]
     if bad:
         raise InputError("controllers", f"controllers must be among {CONTROLLERS}, got {bad}")
+    controllers = tuple(c for c in CONTROLLERS if c in chosen)  # a fixed order, whatever the clicks
     max_force = MAX_FORCE.parse(form.get("max_force", 2500.0))
     return Scenario(model, params, road_type, events, road_class, seed, speed, duration, point,
                     controllers, max_force)

@@ -6,12 +6,13 @@ The numbers are those of :func:`suspension_env.analysis.panel.results_panel` and
 
 from __future__ import annotations
 
+import math
 from typing import Any
 
 #: (key of the cell id, label, formatter of the panel values)
 PANEL_ROWS: tuple[tuple[str, str], ...] = (
-    ("body_frequency_hz", "Body (bounce) frequency"),
-    ("wheel_hop_frequency_hz", "Wheel-hop frequency"),
+    ("body_frequency_hz", "Body (bounce) natural frequency"),
+    ("wheel_hop_frequency_hz", "Wheel-hop natural frequency"),
     ("damping_ratio", "Damping ratio ζ (body mode)"),
     ("response_type", "Response type"),
     ("overshoot_pct", "Overshoot (road step)"),
@@ -40,13 +41,15 @@ def _corners(values: list[float], fmt: str, scale: float = 1.0) -> str:
 def panel_rows(values: dict[str, Any]) -> list[tuple[str, str, str]]:
     """``(key, label, text)`` for every row of the results panel."""
     v = values
+    half = len(v["modes"]) > 2
     text = {
         "body_frequency_hz": f"{v['body_frequency_hz']:.3f} Hz",
-        "wheel_hop_frequency_hz": f"{v['wheel_hop_frequency_hz']:.3f} Hz",
+        "wheel_hop_frequency_hz": f"{v['wheel_hop_frequency_hz']:.3f} Hz" + (" (the lower hop mode)" if half else ""),
         "damping_ratio": _fixed(v["damping_ratio"], 3),
         "response_type": str(v["response_type"]),
         "overshoot_pct": f"{v['overshoot_pct']:.1f} %",
-        "settling_time_s": f"{v['settling_time_s']:.2f} s",
+        "settling_time_s": (f"{v['settling_time_s']:.2f} s" if math.isfinite(v["settling_time_s"])
+                            else "never (within the step response's run)"),
         "weighted_rms_m_s2": f"{v['weighted_rms_m_s2']:.3f} m/s² ({v['weighting']})",
         "comfort": ", ".join(v["comfort"]),
         "peak_body_acceleration_m_s2": f"{v['peak_body_acceleration_m_s2']:.2f} m/s²",
@@ -60,7 +63,7 @@ def panel_rows(values: dict[str, Any]) -> list[tuple[str, str, str]]:
 def mode_rows(values: dict[str, Any]) -> list[tuple[str, str, str, str]]:
     """``(mode, fn, fd, zeta)`` texts of every vibration mode."""
     return [(m["name"], f"{m['natural_frequency_hz']:.3f} Hz", f"{m['damped_frequency_hz']:.3f} Hz",
-             f"{m['damping_ratio']:.3f}") for m in values["modes"]]
+             _fixed(m["damping_ratio"], 3)) for m in values["modes"]]
 
 
 COMPARISON_COLUMNS: tuple[tuple[str, str, str, float, str], ...] = (
@@ -69,8 +72,8 @@ COMPARISON_COLUMNS: tuple[tuple[str, str, str, float, str], ...] = (
     ("vdv", "VDV", "m/s^1.75", 1.0, "{:.3f}"),
     ("tire_load", "RMS tire load / static", "", 1.0, "{:.3f}"),
     ("max_travel", "max travel", "mm", 1e3, "{:.1f}"),
-    ("airborne", "airborne", "%", 1.0, "{:.1f}"),
-    ("return", "return", "", 1.0, "{:.1f}"),
+    ("airborne", "airborne (% of time)", "", 1.0, "{:.1f}"),
+    ("return", "env return (sum of rewards)", "", 1.0, "{:.1f}"),
 )
 
 

@@ -106,7 +106,7 @@ class SuspensionCore:
         self.last_action = np.zeros((N, nc))
         self.signals: dict[str, Any] = {}
         self.rngs: list[np.random.Generator] = [np.random.default_rng(0)] * N
-        self.recorder = EpisodeRecorder(N, self.n_ctrl * self.K, nc, self.dt, config.travel_limit)
+        self.recorder = EpisodeRecorder(N, self.n_ctrl * self.K, nc, self.dt, config.travel_limit, self.n_warm)
         lag = config.actuator.lag
         self._decay = np.exp(-np.arange(self.K + 1) * self.dt / lag) if lag > 0 else np.zeros(self.K + 1)
         self._ar = np.arange(self.K + 1)
@@ -399,6 +399,9 @@ class SuspensionCore:
         elif self.k[idx].max() >= 0:
             live = self.k[idx] >= 0
             self.recorder.record(idx[live], self.k[idx][live], Y[live], L, means[live])
+            self.recorder.record_seat(idx[~live], self.k[idx][~live], Y[~live], L)
+        else:  # warm-up: only the seat acceleration is kept (the comfort filter runs through it)
+            self.recorder.record_seat(idx, self.k[idx], Y, L)
         self._last_Y = Y
         return reward
 

@@ -12,25 +12,30 @@ from .. import iso2631
 class EpisodeRecorder:
     """Physics-rate records and accumulators for N envs.
 
-    The seat acceleration is kept at the physics rate so that the comfort metrics (Wk-weighted RMS,
-    MTVV, VDV) come from :mod:`suspension_env.iso2631` exactly as in
-    :meth:`suspension_env.analysis.SimulationResult.metrics`; the other metrics are accumulated.
-    Sample 0 is the state at the start of the episode.
+    The seat acceleration is kept at the physics rate, the warm-up's ``n_warm`` samples included, so
+    that the comfort metrics (Wk-weighted RMS, MTVV, VDV) come from :mod:`suspension_env.iso2631`
+    exactly as in :meth:`suspension_env.analysis.SimulationResult.metrics` with ``settle`` = the
+    warm-up: the weighting filter runs through the warm-up and only the episode is measured, so the
+    episode starts with the filter settled. The other metrics are accumulated over the episode.
+    Sample ``n_warm`` is the state at the start of the episode.
     """
 
-    def __init__(self, num_envs: int, n_samples: int, nc: int, dt: float, travel_limit: float) -> None:
+    def __init__(self, num_envs: int, n_samples: int, nc: int, dt: float, travel_limit: float, n_warm: int = 0) -> None:
         self.dt = dt
         self.nc = nc
         self.travel_limit = travel_limit
-        self.seat = np.zeros((num_envs, n_samples + 1))
+        self.n_warm = int(n_warm)
+        self.seat = np.zeros((num_envs, self.n_warm + n_samples + 1))
         self.means = np.zeros((num_envs, 6 + 2 * nc))  # sums over steps of the per-step means
         self.maxima = np.zeros((num_envs, 3, nc))  # max travel, max compression, max (1 - Ft/Fs)
         self.power = np.zeros(num_envs)
         self.steps = np.zeros(num_envs, dtype=np.int64)
 
     def reset(self, idx: np.ndarray, initial_seat: np.ndarray | float = 0.0) -> None:
-        self.seat[idx] = 0.0
-        self.seat[idx, 0] = initial_seat
+        """Start the episodes of envs ``idx`` (after their warm-up, whose seat samples are kept)."""
+        w = self.n_warm
+        self.seat[idx, w + 1 :] = 0.0
+        self.seat[idx, w] = initial_seat
         for arr in (self.means, self.power, self.steps):
             arr[idx] = 0
         self.maxima[idx] = -np.inf
@@ -39,7 +44,7 @@ class EpisodeRecorder:
         """:meth:`record` for the whole batch at a common step ``k`` (slices, no fancy indexing)."""
         n = len(Y)
         K = L.seat.stop - L.seat.start
-        c0 = k * K + 1
+        c0 = self.n_warm + k * K + 1
         self.seat[:, c0 : c0 + K] = Y[:, L.seat]
         self.means += means
         np.maximum(self.maxima, Y[:, L.maxima].reshape(n, 3, self.nc, K).max(axis=3), out=self.maxima)
@@ -48,18 +53,27 @@ class EpisodeRecorder:
 
     def record(self, idx, k, Y, L, means) -> None:  # type: ignore[no-untyped-def]
         """Add one control period of output rows ``Y`` (layout ``L``) for envs ``idx`` at steps ``k``."""
-        n = len(idx)
-        seat = Y[:, L.seat]
-        K = seat.shape[1]
-        if np.all(k == k[0]):
-            c0 = int(k[0]) * K + 1
-            self.seat[idx, c0 : c0 + K] = seat
-        else:
-            self.seat[idx[:, None], (k * K)[:, None] + 1 + np.arange(K)] = seat
+        n, K = len(idx), L.seat.stop - L.seat.start
+        self.record_seat(idx, k, Y, L)
         self.means[idx] += means
         self.maxima[idx] = np.maximum(self.maxima[idx], Y[:, L.maxima].reshape(n, 3, self.nc, K).max(axis=3))
         self.power[idx] += np.einsum("ij,ij->i", Y[:, L.force], Y[:, L.rate])
         self.steps[idx] += 1
+
+    def record_seat(self, idx: np.ndarray, k: np.ndarray, Y: np.ndarray, L: Any) -> None:
+        """Keep the seat acceleration of one control period (warm-up steps, ``k < 0``, included)."""
+        seat = Y[:, L.seat]
+        K = seat.shape[1]
+        inside = self.n_warm + k * K >= 0  # (the rest state before an episode without warm-up is not a step)
+        if not inside.all():
+            idx, k, seat = idx[inside], k[inside], seat[inside]
+        if not len(idx):
+            return
+        if np.all(k == k[0]):
+            c0 = self.n_warm + int(k[0]) * K + 1
+            self.seat[idx, c0 : c0 + K] = seat
+        else:
+            self.seat[idx[:, None], (self.n_warm + k * K)[:, None] + 1 + np.arange(K)] = seat
 
     def metrics(self, i: int, n: int, statics: np.ndarray) -> dict[str, Any]:
         """Metrics of env ``i`` over its first ``n`` physics samples (SI units)."""
@@ -67,7 +81,8 @@ class EpisodeRecorder:
         if n <= 0 or steps == 0:
             raise ValueError("no samples recorded in this episode yet")
         fs = 1.0 / self.dt
-        aw_series = iso2631.weight(self.seat[i, : n + 1], fs, "Wk")
+        w = self.n_warm
+        aw_series = iso2631.weight(self.seat[i, : w + n + 1], fs, "Wk")[w:]  # filter settled by the warm-up
         aw = float(np.sqrt(np.mean(aw_series**2)))
         mean = self.means[i] / steps
         mx = self.maxima[i]
@@ -76,7 +91,7 @@ class EpisodeRecorder:
             "comfort": list(iso2631.comfort_reactions(aw)),
             "mtvv": float(iso2631.mtvv(aw_series, fs, weighting=None)),
             "vdv": float(iso2631.vdv(aw_series, fs, weighting=None)),
-            "peak_body_acceleration": float(np.abs(self.seat[i, : n + 1]).max()),
+            "peak_body_acceleration": float(np.abs(self.seat[i, w : w + n + 1]).max()),
             "weighted_rms_streaming": float(np.sqrt(mean[0])),
             "rms_dynamic_tire_load_ratio": np.sqrt(mean[6 : 6 + self.nc]).tolist(),
             "rms_travel": (np.sqrt(mean[6 + self.nc :]) * self.travel_limit).tolist(),

@@ -66,3 +66,18 @@ def test_bad_arguments_are_named(sedan):
         simulate(sedan, Flat(), 1.0, 1.0, point=0.5)
     with pytest.raises(ValueError, match="road"):
         simulate(sedan, "bump", 1.0, 1.0)
+
+
+def test_settle_measures_every_run_metric_from_then_on(sedan):
+    # a 50 mm road step at 0.5 s; 6 s later the car stands still on the raised road again
+    from suspension_env.roads import Step
+
+    r = simulate(sedan, Step(0.05, start=5.0), 10.0, 8.0)
+    whole, tail = r.metrics(), r.metrics(settle=6.5)
+    assert whole["max_stroke"] > 0.02  # the step compresses the suspension by centimetres
+    assert tail["max_stroke"] < 1e-4 and tail["peak_body_acceleration"] < 1e-2
+    static = (sedan.ms + sedan.mu) * sedan.g  # N on the tire at rest, by hand
+    assert tail["min_tire_force"][0] == pytest.approx(static, rel=1e-4)
+    assert tail["max_tire_force"][0] == pytest.approx(static, rel=1e-4)
+    with pytest.raises(ValueError, match=r"settle must be a time in s within the run \[0, 8\)"):
+        r.metrics(settle=9.0)

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import importlib
+
 import numpy as np
 import pytest
 
@@ -62,7 +64,8 @@ def test_half_car_iso_road() -> None:
     form = {"model": "half", "preset": "service_vehicle_half", "road_type": "iso8608", "road_class": "C",
             "seed": "3", "speed": "54", "duration": "3", "point": "0.5",
             "ms": "515.45", "iy": "1238.37", "muf": "23.61", "mur": "28", "kf": "12.394", "kr": "14.662",
-            "cf": "0.6927", "cr": "0.8176", "ktf": "181.8188", "ktr": "181.8188", "lf": "1.25", "lr": "1.25",
+            "cf": "0.6927", "cr": "0.8176", "ktf": "181.8188", "ktr": "181.8188", "ctf": "138", "ctr": "138",
+            "lf": "1.25", "lr": "1.25",
             "controllers": ["lqr"]}
     a = analyze(parse_scenario(form))
     v = a.panel.values
@@ -73,8 +76,38 @@ def test_half_car_iso_road() -> None:
     assert np.all(np.isfinite(a.comparison["series"]["lqr"]["weighted_acceleration"]))
 
 
-def test_a_controller_that_cannot_drive_the_car_is_left_out_with_its_reason() -> None:
-    # a 1 g body: the LQR cannot be designed at 10 ms (see the controllers' tests); skyhook still runs
-    a = analyze(parse_scenario(quarter_form(ms="0.001", controllers=["skyhook", "lqr"])))
+def test_a_controller_that_cannot_be_built_is_left_out_with_its_reason(monkeypatch: pytest.MonkeyPatch) -> None:
+    ev = importlib.import_module("suspension_env.evaluation.evaluate")
+
+    real = ev.make_policy
+
+    def failing_lqr(spec: str, env: object, speed: float | None = None) -> object:
+        if spec == "lqr":
+            raise ValueError("LQR design: no can do")
+        return real(spec, env, speed)
+
+    monkeypatch.setattr(ev, "make_policy", failing_lqr)
+    a = analyze(parse_scenario(quarter_form(controllers=["lqr", "skyhook"])))
     assert [r["policy"] for r in a.comparison["rows"]] == ["passive", "skyhook"]
-    assert any(n.startswith("lqr not shown: LQR design:") for n in a.notes)
+    assert "lqr not shown: LQR design: no can do" in a.notes
+
+
+def test_iso_road_panel_and_passive_episode_are_one_run() -> None:
+    # the panel drives the env's own road of the seeded episode from the env's start, after its warm-up:
+    # the passive row of the comparison (the env's fast path) and the panel (simulate) must agree
+    for speed in ("10", "72"):
+        a = analyze(parse_scenario(quarter_form(road_type="iso8608", road_class="C", seed="5", speed=speed,
+                                                duration="3", controllers=["skyhook"])))
+        passive = a.comparison["rows"][0]
+        assert passive["policy"] == "passive"
+        assert passive["weighted_rms_mean"] == pytest.approx(a.panel.values["weighted_rms_m_s2"], rel=1e-6)
+        assert passive["max_travel_mean"] == pytest.approx(a.panel.values["max_stroke_mm"] / 1e3, rel=1e-6)
+        # the fade-in (10 m, the rear wheel starting 1 m into it) has passed before measuring starts
+        assert float(speed) / 3.6 * (a.settle - 2.0) == pytest.approx(9.0, abs=float(speed) / 3.6 * 0.01)
+
+
+def test_warnings_for_runs_outside_the_model() -> None:
+    never = analyze(parse_scenario(quarter_form(speed="1", duration="1")))
+    assert any("never reaches the road event" in n for n in never.notes)
+    wild = analyze(parse_scenario(quarter_form(height="400", length="1", speed="90")))
+    assert any("beyond any real suspension travel" in n for n in wild.notes)

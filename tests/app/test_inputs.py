@@ -15,7 +15,7 @@ from suspension_env.app.inputs import (
 def quarter_form(**changes: object) -> dict[str, object]:
     form: dict[str, object] = {
         "model": "quarter", "preset": "sedan_quarter", "road_type": "bump", "height": "50", "length": "2.5",
-        "speed": "36", "duration": "3", "ms": "350", "mu": "50", "ks": "20", "kt": "180", "cs": "1.5",
+        "speed": "36", "duration": "3", "ms": "350", "mu": "50", "ks": "20", "kt": "180", "cs": "1.5", "ct": "0",
         "controllers": [],
     }
     form.update(changes)
@@ -82,8 +82,35 @@ def test_half_car_seat_must_lie_between_the_axles() -> None:
     form = {"model": "half", "preset": "service_vehicle_half", "road_type": "step", "height": "20", "speed": "20",
             "duration": "2", "point": "1.3", "ms": "515.45", "iy": "1238.37", "muf": "23.61", "mur": "28",
             "kf": "12.394", "kr": "14.662", "cf": "0.6927", "cr": "0.8176", "ktf": "181.8", "ktr": "181.8",
-            "lf": "1.25", "lr": "1.25"}
+            "ctf": "0", "ctr": "0", "lf": "1.25", "lr": "1.25"}
     with pytest.raises(InputError, match=r"Seat position ahead of the CG \(m\): must lie between the axles, "
                                          r"-lr..lf = \[-1.25, 1.25\] m, got 1.3"):
         parse_scenario(form)
     assert parse_scenario({**form, "point": "-1.25"}).point == -1.25
+
+
+def test_motions_and_roads_too_fast_for_the_1_ms_step_are_refused() -> None:
+    # a 1 g body on 20 N/mm: sqrt(20000 / 0.001) / (2 pi) = 711.8 Hz
+    with pytest.raises(InputError, match=r"vehicle: its fastest mode is at 711.8 Hz, above the 100 Hz"):
+        parse_scenario(quarter_form(ms="0.001"))
+    # a sine of 0.05 m wavelength at 36 km/h: 10 / 0.05 = 200 Hz; the shortest allowed is 10 / 100 = 0.1 m
+    with pytest.raises(InputError, match=r"excites 200 Hz, above the 100 Hz .* give at least 0.1 m"):
+        parse_scenario(quarter_form(road_type="sine", length="0.05"))
+    # a 5 cm bump at 36 km/h lasts 5 ms; ten samples need 0.1 m
+    with pytest.raises(InputError, match=r"event lasts 5 ms, less than the 10 ms .* give at least 0.1 m"):
+        parse_scenario(quarter_form(length="0.05"))
+    assert parse_scenario(quarter_form(road_type="sine", length="0.1")).events[0]["wavelength"] == 0.1
+
+
+def test_huge_values_and_commas_get_their_message() -> None:
+    with pytest.raises(InputError, match=r"Damping coefficient c \(N·s/mm\): must be <= 1000, got 1e\+300"):
+        parse_scenario(quarter_form(cs="1e300"))
+    with pytest.raises(InputError, match=r"'1,5' is not a number \(use a decimal point\)"):
+        parse_scenario(quarter_form(cs="1,5"))
+    with pytest.raises(InputError, match=r"Duration \(s\): must be >= 0.1, got 0.005"):
+        parse_scenario(quarter_form(duration="0.005"))
+
+
+def test_controllers_come_in_a_fixed_order() -> None:
+    assert parse_scenario(quarter_form(controllers=["lqr", "pretrained", "skyhook"])).controllers == (
+        "skyhook", "lqr", "pretrained")

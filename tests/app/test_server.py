@@ -14,7 +14,7 @@ from suspension_env.app.server import create_app, update  # noqa: E402
 
 from .test_compute import body_mode_damping  # noqa: E402
 
-VALUES = {"ms": "350", "mu": "50", "ks": "20", "kt": "180", "cs": "2", "height": "50", "length": "2.5",
+VALUES = {"ms": "350", "mu": "50", "ks": "20", "kt": "180", "cs": "2", "ct": "0", "height": "50", "length": "2.5",
           "seed": "0", "speed": "36", "duration": "2", "max_force": "2500"}
 
 

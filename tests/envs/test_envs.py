@@ -8,6 +8,7 @@ import pytest
 from gymnasium.utils.env_checker import check_env
 
 import suspension_env  # noqa: F401  (registers the envs)
+from suspension_env import iso2631
 from suspension_env.analysis import simulate
 from suspension_env.models import load_vehicle
 from suspension_env.roads import HalfSineBump
@@ -269,3 +270,27 @@ def test_fast_path_with_bump_stops_equals_physics_steps():
         assert r0 == pytest.approx(r1, rel=1e-7, abs=1e-10)
         hits += i0["cost"]["bump_stop"]
     assert hits > 0  # the stops were reached on this road
+
+
+def test_episode_comfort_is_measured_with_the_filter_settled_by_the_warm_up():
+    """A passive ISO 8608 episode is the passive analysis of the same road measured after the warm-up."""
+    env = gym.make("suspension_env/QuarterCar-v0")
+    env.reset(seed=3)
+    core = env.unwrapped.core
+    info = {}
+    for _ in range(1000):
+        _, _, _, tr, info = env.step(np.zeros(1, dtype=np.float32))
+    assert tr
+    m = info["episode_metrics"]
+    warm = env.unwrapped.config.warmup
+    run = simulate(core.params[0], core.roads[0], float(core.speed[0]), warm + 10.0, x_start=float(core.x0[0]))
+    ref = run.metrics(settle=warm)
+    for key in ("weighted_rms", "mtvv", "vdv", "peak_body_acceleration"):
+        assert m[key] == pytest.approx(ref[key], rel=1e-9), key
+    np.testing.assert_allclose(m["min_tire_force"], ref["min_tire_force"], rtol=1e-9)
+    # a filter started cold at the episode start gives another value (its start-up transient): the test tells
+    k0 = int(round(warm / run.dt))
+    cold = float(np.sqrt(np.mean(iso2631.weight(run.body_acceleration[k0:], 1 / run.dt, "Wk") ** 2)))
+    assert abs(cold - m["weighted_rms"]) > 1e-3 * m["weighted_rms"]
+    # the reward's streaming (analogue, settled) Wk filter agrees with the digital filter of the metrics
+    assert m["weighted_rms_streaming"] == pytest.approx(m["weighted_rms"], rel=0.01)
