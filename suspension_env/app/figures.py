@@ -6,6 +6,7 @@ of :func:`suspension_env.analysis.simulate`'s result, the road drawn from the sa
 
 from __future__ import annotations
 
+import itertools
 from typing import Any
 
 import numpy as np
@@ -18,6 +19,7 @@ from .compute import ANIMATION_FPS, Analysis
 COLORS = {"passive": "#444444", "skyhook": "#1f77b4", "groundhook": "#8c564b", "hybrid": "#9467bd",
           "lqr": "#2ca02c"}
 PRETRAINED_COLOR = "#d62728"
+_RUNS = itertools.count()
 MAX_POINTS = 4000
 
 # drawing geometry of the side view, m (the motions are drawn to scale on top of it)
@@ -131,6 +133,7 @@ def animation_figure(a: Analysis) -> go.Figure:
     fig = go.Figure(data=frames[0].data, frames=frames)
     ms = int(round(1000 / ANIMATION_FPS))
     fig.update_layout(
+        meta={"run": next(_RUNS)},  # the page plays each new animation once (see server.py)
         showlegend=False, height=330, margin={"l": 40, "r": 10, "t": 10, "b": 10},
         xaxis={"range": [float(xs_road[0]), float(xs_road[-1])], "zeroline": False},
         yaxis={"range": frames[0].layout.yaxis.range, "scaleanchor": "x", "scaleratio": 1},
@@ -141,7 +144,7 @@ def animation_figure(a: Analysis) -> go.Figure:
                              "transition": {"duration": 0}}]},
             {"label": "❚❚ Pause", "method": "animate",
              "args": [[None], {"frame": {"duration": 0, "redraw": False}, "mode": "immediate"}]}]}],
-        sliders=[{"currentvalue": {"prefix": "t = ", "suffix": " s"}, "x": 0.22, "len": 0.78, "y": -0.05,
+        sliders=[{"currentvalue": {"prefix": "t = ", "suffix": " s"}, "x": 0.3, "len": 0.7, "y": -0.05,
                   "pad": {"t": 0}, "steps": [
             {"label": f.name, "method": "animate",
              "args": [[f.name], {"frame": {"duration": 0, "redraw": True}, "mode": "immediate"}]} for f in frames]}],
@@ -186,9 +189,10 @@ def transmissibility_figure(a: Analysis) -> go.Figure:
         fig.add_trace(go.Scatter(x=tr["f_hz"], y=w, name=f"{label} |xu/xr|"))
     v = a.panel.values
     top = max(max(tr["body"]), *(max(w) for w in tr["wheels"]))
-    for f, label in ((v["body_frequency_hz"], "body"), (v["wheel_hop_frequency_hz"], "wheel hop")):
+    for f, label, side in ((v["body_frequency_hz"], "body", "top right"),
+                           (v["wheel_hop_frequency_hz"], "wheel hop", "top left")):
         fig.add_trace(go.Scatter(x=[f, f], y=[1e-4, 2 * top], mode="lines+text", text=["", f"{label} {f:.2f} Hz"],
-                                 textposition="top right", line={"color": "#888", "dash": "dot"}, showlegend=False,
+                                 textposition=side, line={"color": "#888", "dash": "dot"}, showlegend=False,
                                  hoverinfo="skip"))
     fig.update_layout(title="Transmissibility (all tires on the road)", height=360,
                       xaxis={"type": "log", "title": "frequency (Hz)",

@@ -101,6 +101,13 @@ def _register(app: dash.Dash, model: str) -> None:
     frame_ms = round(1000 / ANIMATION_FPS)
     app.clientside_callback(
         """function(fig, id) {
+            // play a new animation once (the graph also reports the frames' layout changes as figure updates)
+            var run = fig && fig.layout && fig.layout.meta ? fig.layout.meta.run : null;
+            window._suspensionPlayed = window._suspensionPlayed || {};
+            if (run === null || window._suspensionPlayed[id] === run) {
+                return window.dash_clientside.no_update;
+            }
+            window._suspensionPlayed[id] = run;
             setTimeout(function() {
                 var gd = document.querySelector('#' + id + ' .js-plotly-plot');
                 if (gd && window.Plotly) {
