@@ -29,7 +29,6 @@ from ..roads import FADE_IN_DEFAULT, Road
 from .inputs import PRETRAINED, Scenario
 
 FREQUENCIES_HZ = np.logspace(math.log10(0.1), math.log10(40.0), 300)
-ANIMATION_FPS = 25.0
 #: stroke beyond which the linear model (no bump stops) is far outside any real suspension's travel, m
 STROKE_WARNING = 0.15
 AIRBORNE_WARNING = 0.2  # share of the run with a tire off the road

@@ -13,13 +13,15 @@ import numpy as np
 import plotly.graph_objects as go
 from plotly.subplots import make_subplots
 
+from ..envs.rendering import road_for_drawing
 from ..models import HalfCarParams, wheel_offsets
-from .compute import ANIMATION_FPS, Analysis
+from .compute import Analysis
 
 COLORS = {"passive": "#444444", "skyhook": "#1f77b4", "groundhook": "#8c564b", "hybrid": "#9467bd",
           "lqr": "#2ca02c"}
 PRETRAINED_COLOR = "#d62728"
 _RUNS = itertools.count()
+ANIMATION_FPS = 25.0
 MAX_POINTS = 4000
 
 # drawing geometry of the side view, m (the motions are drawn to scale on top of it)
@@ -50,25 +52,12 @@ def _spring(x: float, z0: float, z1: float, turns: int = 6, width: float = 0.07)
     return xs.tolist(), zs.tolist()
 
 
-def _road_heights(road: Any, x: np.ndarray) -> np.ndarray:
-    """Road heights at ``x``; NaN (a gap in the drawing) outside a synthesized profile's extent."""
-    grid = getattr(road, "x_grid", None)
-    if grid is None:
-        return np.asarray(road.height(x), dtype=float)
-    inside = (x >= grid[0]) & (x <= road.x_end)
-    z = np.full(x.shape, np.nan)
-    z[inside] = road.height(x[inside])
-    return z
-
-
-def _frame_traces(a: Analysis, k: int, xs_road: np.ndarray) -> list[go.Scatter]:
+def _frame_traces(a: Analysis, k: int, xs_road: np.ndarray, road_z: np.ndarray) -> list[go.Scatter]:
     """The side view at sample ``k`` of the passive run: road, tires, springs, dampers, body."""
     res = a.panel.result
     p = a.scenario.params
     offs = np.asarray(wheel_offsets(p), dtype=float)  # m, each wheel relative to the leading wheel (<= 0)
     half = isinstance(p, HalfCarParams)
-    x_lead = a.x_start + a.scenario.speed * res.t[k]
-    road_z = _road_heights(res.road, x_lead + xs_road)
     traces = [go.Scatter(x=xs_road.tolist(), y=road_z.tolist(), mode="lines", line={"color": "#555", "width": 3},
                          fill="tozeroy", fillcolor="rgba(120,120,120,0.25)", name="road", hoverinfo="skip")]
     zs, theta = float(res.x[k, 0]), float(res.x[k, 1]) if half else 0.0
@@ -118,18 +107,18 @@ def animation_figure(a: Analysis) -> go.Figure:
     ks = list(range(int(np.searchsorted(res.t, a.settle - 1e-12)), res.t.size, step))
     p = a.scenario.params
     reach = max(p.lf, p.lr) if isinstance(p, HalfCarParams) else 0.0  # m from the CG to the farther axle
-    lows, highs = [], []
+    roads, lows, highs = [], [], []
     for k in ks:
-        road = _road_heights(res.road, a.x_start + a.scenario.speed * res.t[k] + xs_road)
-        lows.append(min(float(np.nanmin(road)) if np.isfinite(road).any() else 0.0,
-                        float(res.wheel_displacement[k].min())))
+        road = road_for_drawing(res.road, a.x_start + a.scenario.speed * res.t[k] + xs_road)  # under the car
+        roads.append(road)
+        lows.append(min(float(road.min()), float(res.wheel_displacement[k].min())))
         pitch = abs(float(res.x[k, 1])) * (reach + 0.4) if res.n_body == 2 else 0.0  # body corner rise, m
         highs.append(float(res.x[k, 0]) + pitch)
     span = max(h - lo for h, lo in zip(highs, lows, strict=True)) + BODY_BOTTOM + BODY_HEIGHT + 0.5
     frames = []
-    for k, lo in zip(ks, lows, strict=True):
+    for k, road, lo in zip(ks, roads, lows, strict=True):
         layout = {"yaxis": {"range": [lo - 0.2, lo - 0.2 + span]}}
-        frames.append(go.Frame(data=_frame_traces(a, k, xs_road), name=f"{res.t[k] - a.settle:.2f}", layout=layout))
+        frames.append(go.Frame(data=_frame_traces(a, k, xs_road, road), name=f"{res.t[k] - a.settle:.2f}", layout=layout))
     fig = go.Figure(data=frames[0].data, frames=frames)
     ms = int(round(1000 / ANIMATION_FPS))
     fig.update_layout(

@@ -13,8 +13,8 @@ from typing import Any
 import dash
 from dash import Input, Output, State, html, no_update
 
-from .compute import ANIMATION_FPS, analyze
-from .figures import animation_figure, comparison_figure, response_figure, transmissibility_figure
+from .compute import analyze
+from .figures import ANIMATION_FPS, animation_figure, comparison_figure, response_figure, transmissibility_figure
 from .inputs import (
     DURATION,
     HEIGHT,

@@ -7,7 +7,7 @@ matplotlib is imported only when a frame is drawn (``render()``), never by the p
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -18,6 +18,18 @@ WHEEL_RADIUS = 0.3  # m, drawing only
 BODY_HEIGHT = 0.35  # m, drawing only
 SUSPENSION_LENGTH = 0.45  # m between wheel centre and body underside at static equilibrium, drawing only
 FORCE_SCALE = 0.25 / 2500.0  # m of arrow per N
+
+
+def road_for_drawing(road: Any, x: np.ndarray) -> np.ndarray:
+    """Road heights at ``x`` for a drawing: a synthesized profile (ISO 8608) is drawn flat beyond its
+    ends, where the physics never looks (drawing only; the road itself refuses such positions)."""
+    x = np.asarray(x, dtype=float)
+    if not hasattr(road, "x_end"):
+        return np.asarray(road.height(x), dtype=float)
+    inside = (x >= road.start) & (x <= road.x_end)
+    z = np.zeros(x.shape)
+    z[inside] = road.height(x[inside])
+    return z
 
 
 class SideView:
@@ -69,11 +81,7 @@ class SideView:
         x_front = c.x0[0] + c.speed[0] * t
         span = (offsets.min() - 2.0, 3.0)
         xs = np.linspace(x_front + span[0], x_front + span[1], 300)
-        road = c.roads[0]
-        if hasattr(road, "x_end"):  # a synthesized road: draw it flat beyond its ends (drawing only)
-            h = np.where((xs >= road.start) & (xs <= road.x_end), road.height(np.clip(xs, road.start, road.x_end)), 0.0)
-        else:
-            h = road.height(xs)
+        h = road_for_drawing(c.roads[0], xs)
         ax.fill_between(xs - x_front, h, -1.0, color="0.6")
         ax.plot(xs - x_front, h, color="0.2", lw=1.5)
         sig = c.signals

@@ -15,7 +15,7 @@ from ..envs.config import EnvConfig, env_config
 from ..envs.registration import ENV_IDS
 from ..models import HalfCarParams, load_vehicle, params_from_dict
 from ..roads import ROAD_CLASSES
-from .policies import check_spec, make_policy, observation_for
+from .policies import check_spec, fixed_speed, make_policy, observation_for, policy_name
 from .report import format_table, summarize, write_csv, write_json
 from .rollout import Progress, RolloutResult, episode_steps, rollout
 
@@ -124,7 +124,7 @@ def evaluate(
     dup = sorted({s for s in specs if specs.count(s) > 1})
     if dup:
         raise ValueError(f"--policy: listed more than once: {dup}")
-    names = [Path(s).stem if s.endswith(".zip") else s for s in specs]
+    names = [policy_name(s) for s in specs]
     same = sorted({n for n in names if names.count(n) > 1})
     if same:
         raise ValueError(f"--policy: model files with the same name {same} would share one row of the table; "
@@ -136,15 +136,11 @@ def evaluate(
     cfg = base.unwrapped.config
     if "road_class" in options and cfg.road.kind != "iso8608":
         raise ValueError("--road applies to ISO 8608 roads; this env's road.kind is 'events'")
-    lo, hi = cfg.road.speed_range
-    fixed_speed = options.get("speed", lo if hi == lo else None)
-    if "lqr_preview" in specs and fixed_speed is None:
-        raise ValueError("--policy lqr_preview needs one speed for its preview (this env draws it from "
-                         f"{cfg.road.speed_range} m/s): give --speed")
+    episode_speed = fixed_speed(cfg, options, specs)
     envs: dict[str, Any] = {repr(None): base}
     plan = []
     for spec in specs:
-        obs = observation_for(spec, cfg.observation, fixed_speed, cfg.control_period)
+        obs = observation_for(spec, cfg.observation, episode_speed, cfg.control_period)
         key = repr(obs)
         if key not in envs:
             envs[key] = _make(env_id, num_envs, {**kwargs, "observation": obs})
@@ -155,8 +151,8 @@ def evaluate(
     results: dict[str, RolloutResult] = {}
     try:
         for spec, venv in plan:
-            policy = make_policy(spec, venv, fixed_speed)
-            name = Path(spec).stem if spec.endswith(".zip") else spec
+            policy = make_policy(spec, venv, episode_speed)
+            name = policy_name(spec)
             bar.set_description(name)
             results[name] = rollout(venv, policy, int(episodes), int(seed), options or None, record, bar)
     finally:

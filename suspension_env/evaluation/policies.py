@@ -38,6 +38,24 @@ def pretrained_names() -> tuple[str, ...]:
     return tuple(sorted(p.stem for p in PRETRAINED_DIR.glob("*.zip")))
 
 
+def policy_name(spec: str) -> str:
+    """The policy's name in the evaluation table and its files (a model file: its stem)."""
+    return Path(spec).stem if spec.endswith(".zip") else spec
+
+
+def fixed_speed(config: Any, options: dict[str, Any], specs: list[str]) -> float | None:
+    """The one speed of every episode (m/s; the ``speed`` option or a one-point speed range), or ``None``.
+
+    The preview LQR needs one, for the spacing of its preview points: a clear error when there is none.
+    """
+    lo, hi = config.road.speed_range
+    speed = options.get("speed", lo if hi == lo else None)
+    if "lqr_preview" in specs and speed is None:
+        raise ValueError("--policy lqr_preview needs one speed for its preview (this env draws it from "
+                         f"{config.road.speed_range} m/s): give --speed")
+    return speed
+
+
 def normalization_path(model_path: str | Path) -> Path:
     """Where the observation statistics of a model file live."""
     p = Path(model_path)

@@ -29,7 +29,7 @@ import numpy as np
 
 from ..envs.config import EnvConfig
 from .evaluate import resolve_env
-from .policies import check_spec, make_policy, observation_for
+from .policies import check_spec, fixed_speed, make_policy, observation_for, policy_name
 
 #: seconds of driving recorded per policy by ``suspension-env evaluate --video`` (``--video-seconds``)
 DEFAULT_SECONDS = 5.0
@@ -63,11 +63,6 @@ def check_seconds(seconds: float | None) -> float | None:
             or not math.isfinite(seconds) or seconds <= 0:
         raise ValueError(f"--video-seconds must be a number of seconds > 0, got {seconds!r}")
     return float(seconds)
-
-
-def policy_name(spec: str) -> str:
-    """The policy's name in the evaluation table (a model file: its stem)."""
-    return Path(spec).stem if spec.endswith(".zip") else spec
 
 
 def file_prefix(name: str) -> str:
@@ -150,11 +145,7 @@ def record_videos(
         cfg = probe.unwrapped.config
     finally:
         probe.close()
-    lo, hi = cfg.road.speed_range
-    fixed_speed = options.get("speed", lo if hi == lo else None)
-    if "lqr_preview" in specs and fixed_speed is None:
-        raise ValueError("--policy lqr_preview needs one speed for its preview (this env draws it from "
-                         f"{cfg.road.speed_range} m/s): give --speed")
+    episode_speed = fixed_speed(cfg, options, specs)
     try:
         folder.mkdir(parents=True, exist_ok=True)
     except OSError as exc:
@@ -165,12 +156,12 @@ def record_videos(
         fps = round(fps)
     written: dict[str, Path] = {}
     for spec, name, prefix in zip(specs, names, prefixes, strict=True):
-        obs = observation_for(spec, cfg.observation, fixed_speed, cfg.control_period)
+        obs = observation_for(spec, cfg.observation, episode_speed, cfg.control_period)
         kw = kwargs if obs is None else {**kwargs, "observation": obs}
         # the policy is built as the evaluation builds it: from the native vector env
         venv = gym.make_vec(env_id, num_envs=1, vectorization_mode="vector_entry_point", **kw)
         try:
-            policy = make_policy(spec, venv, fixed_speed)
+            policy = make_policy(spec, venv, episode_speed)
         finally:
             venv.close()
         single = gym.make(env_id, render_mode="rgb_array", **kw)
