@@ -19,7 +19,7 @@ from typing import Any
 
 import numpy as np
 
-from ..models import HalfCarParams, LinearModel, VehicleParams, build_model
+from ..models import BODY_DOFS, LinearModel, Vehicle, VehicleParams, augmented_model, build_model
 from ..models.augmented import AugmentedModel
 
 
@@ -42,14 +42,15 @@ class EnvLayout:
     ----------
     config : the env's :class:`~suspension_env.envs.config.EnvConfig`
     params : the nominal vehicle (domain randomization is not seen by the controllers)
-    car : its linear model;  nc : number of corners;  half : half car
+    vehicle : its description (dofs, corners, comfort channels);  car : its linear model
+    nc : number of corners
     names, scales : observation channels (physical value = observation * scale)
     """
 
     config: Any
     params: VehicleParams
+    vehicle: Vehicle
     car: LinearModel
-    half: bool
     nc: int
     names: tuple[str, ...]
     scales: np.ndarray
@@ -63,7 +64,7 @@ class EnvLayout:
         if names is None or scales is None:  # the vector env: the same builder as the single env
             names, scales = core.obs.names, core.obs.scales
         params = core.base_params
-        return cls(config=core.config, params=params, car=build_model(params), half=bool(core.half), nc=int(core.nc),
+        return cls(config=core.config, params=params, vehicle=core.vehicle, car=build_model(params), nc=int(core.nc),
                    names=tuple(names), scales=np.asarray(scales, dtype=float))
 
     # ---- configuration shortcuts -------------------------------------------------------------
@@ -89,7 +90,7 @@ class EnvLayout:
 
     @property
     def suffixes(self) -> tuple[str, ...]:
-        return ("_front", "_rear") if self.half else ("",)
+        return self.vehicle.suffixes
 
     @property
     def c_nominal(self) -> np.ndarray:
@@ -102,9 +103,8 @@ class EnvLayout:
         return self.car.static_loads / self.car.g - np.array([c.mass for c in self.car.corners])
 
     def augmented_model(self) -> AugmentedModel:
-        """Car plus comfort filters, built exactly as the env builds them (Wk at the seat; half car: + We pitch)."""
-        filters = (("seat", "Wk"), ("pitch", "We")) if self.half else (("seat", "Wk"),)
-        return AugmentedModel(self.car, filters, point=float(self.config.seat) if self.half else 0.0)
+        """Car plus comfort filters, built exactly as the env builds them (one per comfort channel)."""
+        return augmented_model(self.params, self.config.seat)
 
     def index(self, name: str) -> int:
         try:
@@ -134,7 +134,7 @@ class SignalReader:
         if L.mode == "sensors":
             self._sensor_idx = {key: [L.index(key + s) for s in L.suffixes] for key in ("body_velocity", "travel_rate")}
         else:
-            dofs = ["zs", "theta", "z_wheel_front", "z_wheel_rear"] if L.half else ["zs", "z_wheel"]
+            dofs = [BODY_DOFS[d][1] for d in L.vehicle.dofs] + ["z_wheel" + s for s in L.suffixes]
             car = [L.index(d) for d in dofs] + [L.index("d_" + d) for d in dofs]
             if len(car) != 2 * nd:
                 raise ValueError(f"unexpected state layout: {L.names}")
@@ -266,6 +266,3 @@ def corner_values(value: Any, nc: int, name: str) -> np.ndarray:
         raise ValueError(f"{name} must be a number >= 0 or {nc} numbers >= 0 (one per corner), got {value!r}")
     return arr
 
-
-def is_half(params: VehicleParams) -> bool:
-    return isinstance(params, HalfCarParams)

@@ -5,7 +5,7 @@ Model
 The car's linear model (every tire on the road) ``x_c' = A x_c + B [f, z_r, z_r', 1]`` from
 :func:`suspension_env.models.build_model`, augmented with the ISO 2631-1 weighting filters exactly as
 the env has them (:class:`~suspension_env.models.augmented.AugmentedModel`: Wk on the seat
-acceleration; half car also We on the pitch acceleration; filter states after the car states), and
+acceleration; We on each rotational channel (pitch, roll); filter states after the car states), and
 with the road height ``z_r`` under each wheel as a state driven by the road velocity ``w = z_r'``, the
 disturbance (white for an ISO 8608 road of waviness 2).
 
@@ -55,7 +55,7 @@ import scipy.linalg
 
 from ..config_files import check_keys
 from ..envs.config import RewardConfig
-from ..models import VehicleParams, build_model
+from ..models import VehicleParams, augmented_model, build_model
 from ..models.augmented import AugmentedModel
 from .base import Controller, MissingSignalError
 
@@ -127,12 +127,9 @@ class CostOutputs:
     weights: np.ndarray  # (ny,)
 
 
-def env_model(params: VehicleParams, seat: float = 0.0) -> AugmentedModel:
-    """Car plus comfort filters as the env builds them: Wk at the seat; half car also We on pitch."""
-    car = build_model(params)
-    half = len(car.body_dofs) > 1
-    filters = (("seat", "Wk"), ("pitch", "We")) if half else (("seat", "Wk"),)
-    return AugmentedModel(car, filters, point=float(seat) if half else 0.0)
+def env_model(params: VehicleParams, seat: Any = 0.0) -> AugmentedModel:
+    """Car plus comfort filters as the env builds them: one filter per comfort channel of the vehicle."""
+    return augmented_model(params, seat)
 
 
 def cost_outputs(
@@ -153,13 +150,13 @@ def cost_outputs(
         Dw.append(dw)
         W.append(float(w))
 
-    for (signal, weighting), sl in zip(model.filters, model.filter_slices, strict=True):
-        _, _, Cw, Dwf = AugmentedModel._filter_ss(weighting)
+    for k, (ch, sl) in enumerate(zip(model.channels, model.filter_slices, strict=True)):
+        _, _, Cw, Dwf = AugmentedModel._filter_ss(ch.weighting)
         c = np.zeros(n)
         c[sl] = Cw[0]
-        sig = model.signal_row(signal)  # a = sig @ x_car'
+        sig = model.signal_row(k)  # a = sig @ x_car'
         c[: model.n_car] += Dwf[0, 0] * (sig @ Ac)
-        term = "comfort" if signal == "seat" else "pitch"
+        term = ch.term
         row(term, term, c, Dwf[0, 0] * (sig @ Bc[:, :nc]), Dwf[0, 0] * (sig @ Bc[:, 2 * nc : 3 * nc]),
             getattr(reward, term))
     loads = car.static_loads
@@ -242,7 +239,7 @@ def lqr_design(
     period: float = 0.01,
     discrete: bool = True,
     preview_steps: int = 0,
-    seat: float = 0.0,
+    seat: Any = 0.0,
     travel_limit: float = 0.1,
     max_force: float = 2500.0,
     semi_active: bool = False,
@@ -369,7 +366,7 @@ class LQR(Controller):
     def _design(self, steps: int, discrete: bool = True) -> LQRDesign:
         L = self.layout
         return lqr_design(L.params, self.reward, period=L.period, discrete=discrete, preview_steps=steps,
-                          seat=float(L.config.seat), travel_limit=float(L.config.travel_limit),
+                          seat=L.config.seat, travel_limit=float(L.config.travel_limit),
                           max_force=float(L.actuator.max_force), semi_active=L.semi_active)
 
     def desired_force(self, phys: np.ndarray) -> np.ndarray:

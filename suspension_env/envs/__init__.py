@@ -1,8 +1,9 @@
-"""Gymnasium environments: quarter car and half car, single and native vector versions."""
+"""Gymnasium environments: quarter car, half car and full car, single and native vector versions."""
 
 from .base import SuspensionEnv
 from .config import ActuatorConfig, EnvConfig, ObservationConfig, RewardConfig, RoadConfig, env_config
 from .core import SuspensionCore
+from .full_car import FullCarEnv, FullCarVectorEnv
 from .half_car import HalfCarEnv
 from .quarter_car import QuarterCarEnv
 from .registration import ENV_IDS, MAX_EPISODE_STEPS, register_envs
@@ -15,6 +16,8 @@ __all__ = [
     "REWARD_TERMS",
     "ActuatorConfig",
     "EnvConfig",
+    "FullCarEnv",
+    "FullCarVectorEnv",
     "HalfCarEnv",
     "HalfCarVectorEnv",
     "ObservationConfig",

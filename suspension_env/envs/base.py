@@ -58,9 +58,9 @@ class SuspensionEnv(ObservationLayout, gym.Env[np.ndarray, np.ndarray]):
         self.core = SuspensionCore(self.config, 1)
         # one rendered frame per control step plays in real time
         self.metadata = {**type(self).metadata, "render_fps": 1.0 / self.config.control_period}
-        if (self.vehicle_kind == "half_car") != self.core.half:
+        if self.core.vehicle.kind != self.vehicle_kind:
             raise ValueError(f"{type(self).__name__} needs a {self.vehicle_kind.replace('_', ' ')} vehicle, "
-                             f"got {type(self.core.base_params).__name__}")
+                             f"got a {self.core.vehicle.kind.replace('_', ' ')} ({type(self.core.base_params).__name__})")
         nc = self.core.nc
         self.action_space = spaces.Box(-1.0, 1.0, shape=(nc,), dtype=np.float32)
         self.observation_space = spaces.Box(-np.inf, np.inf, shape=(self.core.obs.size,), dtype=np.float32)

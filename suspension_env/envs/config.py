@@ -14,14 +14,18 @@ from pathlib import Path
 from typing import Any
 
 from ..config_files import build_section, load_mapping
-from ..models import HalfCarParams, QuarterCarParams
+from ..models import VEHICLE_BUILDERS
 from ..roads import ROAD_CLASSES
+from ..roads.registry import build_event, event_names
+from ..roads.tracks import COHERENCE_MODELS
+from .reward import REWARD_TABLE
 
 CONFIG_DIR = Path(__file__).resolve().parents[2] / "configs" / "envs"
 ACTUATOR_MODES = ("active", "semi_active")
 OBSERVATION_MODES = ("sensors", "state")
 ROAD_KINDS = ("iso8608", "events")
-EVENT_TYPES = ("half_sine_bump", "cosine_bump", "step", "pothole", "sine")
+TRACK_MODELS = COHERENCE_MODELS
+EVENT_TYPES = event_names()
 
 
 def _finite(name: str, value: Any, positive: bool = False, non_negative: bool = False) -> float:
@@ -43,7 +47,11 @@ class RoadConfig:
     ``kind="events"``: the fixed events in ``events`` (mappings with ``type`` in
     half_sine_bump / cosine_bump / step / pothole / sine and that road's arguments in SI units, e.g.
     ``{type: half_sine_bump, height: 0.15, length: 1.2, start: 10.0}``), positions measured from the
-    leading wheel at the start of the episode.
+    leading wheel at the start of the episode; an event may name the ``side`` it lies on (``left``,
+    ``right`` or ``both``, the default) for a vehicle with left and right tracks.
+    ``tracks``: how the left and right ISO 8608 tracks of a two-track vehicle (the full car) relate:
+    ``isotropic`` (Kamash and Robson's coherence of an isotropic surface at the vehicle's track
+    width), ``identical`` or ``independent``. Single-track vehicles ignore it.
     """
 
     kind: str = "iso8608"
@@ -51,6 +59,7 @@ class RoadConfig:
     speed_range: tuple[float, float] = (20.0, 20.0)  # m/s (72 km/h)
     events: tuple[dict[str, Any], ...] = ()
     gd_n0: float | None = None  # m^3, overrides the class geometric mean when given
+    tracks: str = "isotropic"  # left/right ISO tracks of a two-track vehicle: isotropic, identical, independent
 
     def __post_init__(self) -> None:
         if self.kind not in ROAD_KINDS:
@@ -73,9 +82,12 @@ class RoadConfig:
         for i, ev in enumerate(self.events):
             if not isinstance(ev, dict) or ev.get("type") not in EVENT_TYPES:
                 raise ValueError(f"road.events[{i}] must be a mapping with type in {EVENT_TYPES}, got {ev!r}")
+            build_event(ev, f"road.events[{i}]")  # arguments checked now, not at the first reset
         object.__setattr__(self, "events", tuple(dict(e) for e in self.events))
         if self.gd_n0 is not None:
             _finite("road.gd_n0", self.gd_n0, positive=True)
+        if self.tracks not in TRACK_MODELS:
+            raise ValueError(f"road.tracks must be one of {TRACK_MODELS}, got {self.tracks!r}")
 
 
 @dataclass(frozen=True)
@@ -131,33 +143,30 @@ class ObservationConfig:
         _finite("observation.noise", self.noise, non_negative=True)
 
 
-@dataclass(frozen=True)
-class RewardConfig:
-    """Weights of the named reward terms; reward = -sum(weight * term) per control step.
+def _check_weights(self: Any) -> None:
+    for f in dataclasses.fields(self):
+        _finite(f"reward.{f.name}", getattr(self, f.name), non_negative=True)
 
-    Terms (means over the physics samples of the step): ``comfort`` (Wk-weighted seat acceleration
-    squared, (m/s^2)^2), ``pitch`` (We-weighted pitch acceleration squared, half car), ``tire_load``
-    (squared dynamic tire load over static load, summed over corners), ``travel`` (squared travel
-    over ``travel_limit``, summed over corners), ``effort`` (squared force over max force, summed over
-    corners), ``airborne`` (fraction of samples with any tire off the road).
 
-    The defaults are chosen so that the env's own LQR (:class:`suspension_env.controllers.LQR`) keeps
-    RMS dynamic tire load and RMS travel no higher than passive on the default road (sedan, class C,
-    72 km/h): it then lowers the weighted acceleration by about 9 % (tire load -1 %, travel -4 to -6 %);
-    more comfort costs tire load, the binding constraint. ``pitch`` = 0.4^2 (ISO 2631-1's seat pitch
-    factor, m/rad). The half car has its own defaults (``HALF_CAR_DEFAULTS``).
-    """
+RewardConfig = dataclasses.make_dataclass(
+    "RewardConfig",
+    [(t.name, float, field(default=t.default)) for t in REWARD_TABLE],
+    frozen=True,
+    namespace={"__post_init__": _check_weights, "__module__": __name__},
+)
+RewardConfig.__doc__ = """Weights of the named reward terms; reward = -sum(weight * term) per control step.
 
-    comfort: float = 1.0
-    pitch: float = 0.16
-    tire_load: float = 40.0
-    travel: float = 8.0
-    effort: float = 0.1
-    airborne: float = 10.0
+The fields and their defaults are :data:`suspension_env.envs.reward.REWARD_TABLE`'s:
 
-    def __post_init__(self) -> None:
-        for f in dataclasses.fields(self):
-            _finite(f"reward.{f.name}", getattr(self, f.name), non_negative=True)
+""" + "\n".join(f"* ``{t.name}`` (default {t.default:g}): {t.signal}, {t.unit}" for t in REWARD_TABLE) + """
+
+The defaults are chosen so that the env's own LQR (:class:`suspension_env.controllers.LQR`) keeps
+RMS dynamic tire load and RMS travel no higher than passive on the default road (sedan, class C,
+72 km/h): it then lowers the weighted acceleration by about 9 % (tire load -1 %, travel -4 to -6 %);
+more comfort costs tire load, the binding constraint. ``pitch`` = 0.4^2 and ``roll`` = 0.63^2 are
+ISO 2631-1's seat factors (m/rad) squared. The half and full cars have their own defaults
+(``HALF_CAR_DEFAULTS``, ``FULL_CAR_DEFAULTS``).
+"""
 
 
 @dataclass(frozen=True)
@@ -174,7 +183,7 @@ class EnvConfig:
     physics_dt: float = 0.001  # s
     episode_duration: float = 10.0  # s of road realized per episode (>= max_episode_steps * control_period)
     warmup: float = 2.0  # s of passive driving before the episode starts (state and filters settle)
-    seat: float = 0.0  # m ahead of the CG (half car): where comfort is measured
+    seat: Any = 0.0  # m ahead of the CG, or [x, y] (m ahead, m left of the CG): where comfort is measured
     travel_limit: float = 0.1  # m, normalizes the travel term
     contact: str = "one_sided"
     randomization: dict[str, tuple[float, float]] = field(default_factory=dict)  # field -> [lo, hi], SI
@@ -187,7 +196,12 @@ class EnvConfig:
             raise ValueError(f"control_period must be a whole multiple of physics_dt, got {cp} and {dt}")
         _finite("episode_duration", self.episode_duration, positive=True)
         _finite("warmup", self.warmup, non_negative=True)
-        _finite("seat", self.seat)
+        if isinstance(self.seat, (list, tuple)):
+            if not 1 <= len(self.seat) <= 2:
+                raise ValueError(f"seat must be x or [x, y] in m, got {self.seat!r}")
+            object.__setattr__(self, "seat", tuple(_finite(f"seat[{i}]", v) for i, v in enumerate(self.seat)))
+        else:
+            _finite("seat", self.seat)
         _finite("travel_limit", self.travel_limit, positive=True)
         if self.contact not in ("one_sided", "linear"):
             raise ValueError(f"contact must be 'one_sided' or 'linear', got {self.contact!r}")
@@ -247,6 +261,6 @@ def env_config(
         if k in data:
             data[k] = build_section(cls, data[k], k)
     vehicle = data.get("vehicle", "sedan_quarter")
-    if not isinstance(vehicle, (str, Path, dict, QuarterCarParams, HalfCarParams)):
+    if not isinstance(vehicle, (str, Path, dict)) and type(vehicle) not in VEHICLE_BUILDERS:
         raise ValueError(f"vehicle must be a preset name, a YAML path, a mapping or a params object, got {vehicle!r}")
     return EnvConfig(**data)

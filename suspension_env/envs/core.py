@@ -9,50 +9,17 @@ delegates the physics to :mod:`suspension_env.models`, the road to :mod:`.scenar
 from __future__ import annotations
 
 import dataclasses
-from dataclasses import dataclass, field
-from functools import lru_cache
 from typing import Any
 
 import numpy as np
 
-from ..models import HalfCarParams, Stepper, VehicleParams, build_model, load_vehicle
-from ..models.augmented import AugmentedModel
-from ..models.control import ControlPeriodMap
+from ..models import Physics, VehicleParams, build_model, describe, load_vehicle, physics_for
 from .config import EnvConfig
 from .metrics import EpisodeRecorder
 from .observation import ObservationBuilder
 from .outputs import OutputLayout, actuator_samples, fast_matrix, sample_outputs
-from .reward import REWARD_TERMS
+from .reward import COST_TERMS, REWARD_TERMS, weight_vector
 from .scenario import realize
-
-
-@dataclass(frozen=True, eq=False)
-class Physics:
-    """Everything built once per parameter set: augmented model, stepper, control-period map."""
-
-    params: VehicleParams
-    model: AugmentedModel
-    stepper: Stepper
-    control_map: ControlPeriodMap
-    c_nominal: np.ndarray  # (nc,) linear suspension damping, N*s/m
-    damper_curve: bool  # a non-linear damper: never the one-matrix path
-    travel_lo: np.ndarray  # (K*nc,) sample-major: bump-stop compression limits (-inf without stops), m
-    travel_hi: np.ndarray  # (K*nc,) extension limits (+inf without stops), m
-    fast_cache: dict = field(default_factory=dict)  # one-matrix maps of this car, per env output layout
-
-
-@lru_cache(maxsize=256)
-def physics_for(params: VehicleParams, dt: float, n_sub: int, contact: str, seat: float) -> Physics:
-    car = build_model(params)
-    half = isinstance(params, HalfCarParams)
-    filters = (("seat", "Wk"), ("pitch", "We")) if half else (("seat", "Wk"),)
-    model = AugmentedModel(car, filters, point=seat if half else 0.0)
-    stepper = Stepper(model, dt=dt, contact=contact)  # type: ignore[arg-type]
-    stops = [c.bump_stops for c in car.corners]
-    lo = np.array([-s.compression if s else -np.inf for s in stops])
-    hi = np.array([s.extension if s else np.inf for s in stops])
-    return Physics(params, model, stepper, ControlPeriodMap(stepper, n_sub), car.c_susp.copy(),
-                   any(c.damper is not None for c in car.corners), np.tile(lo, n_sub), np.tile(hi, n_sub))
 
 
 class SuspensionCore:
@@ -71,15 +38,12 @@ class SuspensionCore:
         self.num_envs = int(num_envs)
         vehicle = _from_mapping(config.vehicle) if isinstance(config.vehicle, dict) else config.vehicle
         self.base_params = load_vehicle(vehicle, config.vehicle_overrides or None)
-        self.half = isinstance(self.base_params, HalfCarParams)
         fields = {f.name for f in dataclasses.fields(self.base_params)}
         bad = sorted(set(config.randomization) - fields)
         if bad:
             raise ValueError(f"randomization: unknown vehicle field(s) {bad}; valid fields: {sorted(fields)}")
-        bp = self.base_params
-        if isinstance(bp, HalfCarParams) and not -bp.lr <= config.seat <= bp.lf:
-            raise ValueError(f"seat must lie between the axles, -lr..lf = [{-bp.lr}, {bp.lf}] m, got {config.seat}")
-        self.nc = 2 if self.half else 1
+        self.vehicle = describe(self.base_params, config.seat)  # checks the seat against the corners
+        self.nc = self.vehicle.n_corners
         self.K = config.n_sub
         self.dt = config.physics_dt
         self.n_warm = int(round(config.warmup / config.physics_dt / self.K)) * self.K
@@ -87,7 +51,7 @@ class SuspensionCore:
         self.n_samples = self.n_warm + self.n_ctrl * self.K
         self.semi_active = config.actuator.mode == "semi_active"
         n_filter = self._physics(self.base_params).model.n_states - build_model(self.base_params).n_states
-        self.obs = ObservationBuilder(config, self.half, n_filter)
+        self.obs = ObservationBuilder(config, self.vehicle, n_filter)
         N, nc = self.num_envs, self.nc
         self.params: list[VehicleParams] = [self.base_params] * N
         self.phys: list[Physics] = [self._physics(self.base_params)] * N
@@ -107,18 +71,21 @@ class SuspensionCore:
         self.signals: dict[str, Any] = {}
         self.rngs: list[np.random.Generator] = [np.random.default_rng(0)] * N
         self.recorder = EpisodeRecorder(N, self.n_ctrl * self.K, nc, self.dt, config.travel_limit, self.n_warm)
+        self.channels = self.vehicle.comfort
         lag = config.actuator.lag
         self._decay = np.exp(-np.arange(self.K + 1) * self.dt / lag) if lag > 0 else np.zeros(self.K + 1)
         self._ar = np.arange(self.K + 1)
-        self.layout = OutputLayout(self.phys[0].model.n_states, self.K, nc, self.obs.n_noisy)
-        self._avg = self.layout.averaging(config.travel_limit)
+        self.layout = OutputLayout(self.phys[0].model.n_states, self.K, nc, self.obs.n_noisy,
+                                   len(self.vehicle.comfort), len(self.vehicle.rotational_dofs))
+        self._avg = self.layout.averaging(tuple(ch.term for ch in self.vehicle.comfort))
         self._out_kw: dict[str, Any] = dict(dt=self.dt, layout=self.layout, obs_mode=self.obs.mode,
                             obs_inv_scale=1.0 / self.obs.scales[: self.obs.n_noisy],
                             max_force=config.actuator.max_force, travel_limit=config.travel_limit)
         kw = self._out_kw
         self._fast_key = (kw["obs_mode"], tuple(kw["obs_inv_scale"]), tuple(self._decay), kw["max_force"],
-                          kw["travel_limit"], self.layout.n_state, self.layout.K, self.layout.nc, self.layout.n_obs)
-        self._weights = np.array([getattr(config.reward, name) for name in REWARD_TERMS])
+                          kw["travel_limit"], self.layout.n_state, self.layout.K, self.layout.nc, self.layout.n_obs,
+                          self.layout.n_channels, self.layout.n_rot)
+        self._weights = weight_vector(config.reward)
         self._one_physics = True
         self.fast_path = True  # one matrix product per control period where the model is linear
         self._stops = any(c.bump_stops is not None for c in build_model(self.base_params).corners) or any(
@@ -139,7 +106,7 @@ class SuspensionCore:
 
     # ---- set-up ---------------------------------------------------------------------------------
     def _physics(self, params: VehicleParams) -> Physics:
-        return physics_for(params, self.dt, self.K, self.config.contact, float(self.config.seat))
+        return physics_for(params, self.dt, self.K, self.config.contact, self.config.seat)
 
     def _draw_params(self, rng: np.random.Generator, overrides: dict[str, float] | None) -> VehicleParams:
         p = self.base_params
@@ -164,7 +131,7 @@ class SuspensionCore:
         for i, rng in zip(idx, rngs, strict=True):
             self.rngs[int(i)] = rng
             params = self._draw_params(rng, opts.get("vehicle"))
-            ep = realize(self.config, params, rng, self.n_samples, self.n_warm,
+            ep = realize(self.config, self._physics(params).vehicle, rng, self.n_samples, self.n_warm,
                          {k: v for k, v in opts.items() if k != "vehicle"})
             self.params[i] = params
             self.phys[i] = self._physics(params)
@@ -372,26 +339,32 @@ class SuspensionCore:
     def _signals(self, idx: np.ndarray, Y: np.ndarray) -> np.ndarray:
         """Reward terms, info signals and records from the output rows of one control period."""
         L, nc = self.layout, self.nc
-        means = (Y[:, L.squared] ** 2) @ self._avg  # the six reward terms, then per-corner load^2
-        reward = -(means[:, :6] @ self._weights)
+        nt = len(REWARD_TERMS)
+        means = (Y[:, L.squared] ** 2) @ self._avg  # the reward terms, then per-corner load^2 and travel^2
+        reward = -(means[:, :nt] @ self._weights)
         statics = self.phys[0].model.static_loads if self._one_physics else \
             np.stack([self.phys[int(i)].model.static_loads for i in idx])
         cols = list(REWARD_TERMS)
         last = slice(L.travel.stop - nc, L.travel.stop)
+        cost = {name: means[:, cols.index(name)] for name in COST_TERMS}
+        cost["bump_stop"] = self._bump_stop_fraction(idx, Y)
         self.signals = {
             "reward_terms": {name: means[:, j] for j, name in enumerate(cols)},
-            "cost": {"airborne": means[:, 5], "bump_stop": self._bump_stop_fraction(idx, Y)},
+            "cost": cost,
             "body_acceleration": Y[:, L.seat.stop - 1],
             "body_acceleration_samples": Y[:, L.seat],  # at every physics sample of the step
-            "weighted_acceleration": Y[:, L.aw.stop - 1],
-            "pitch_acceleration": Y[:, L.pitch.stop - 1],
+            "weighted_acceleration": Y[:, L.channel(L.aw, 0).stop - 1],
+        }
+        for j, ch in enumerate(self.channels[1:], start=1):  # the rotational comfort channels
+            self.signals[f"{ch.signal}_acceleration"] = Y[:, L.channel(L.acc, j).stop - 1]
+        self.signals.update({
             "wheel_acceleration": Y[:, L.wheel_acc],
             "tire_force": statics * Y[:, L.ratio.stop - nc : L.ratio.stop],
             "travel": Y[:, last],
             "travel_rate": Y[:, L.rate.stop - nc : L.rate.stop],
             "actuator_force": Y[:, L.force.stop - nc : L.force.stop],
             "contact": Y[:, L.air.stop - nc : L.air.stop] < 0.5,
-        }
+        })
         if idx is self._all and self.k[0] >= 0 and self._k_uniform():
             self.recorder.record_all(int(self.k[0]), Y, L, means)
         elif self.k[idx].min() >= 0:
@@ -430,7 +403,11 @@ class SuspensionCore:
         return hit.mean(axis=1)
 
     def _update_observation(self, idx: np.ndarray) -> None:
-        self._obs[idx] = self.obs.build(self, idx, self._last_Y[:, self.layout.obs])
+        preview = None
+        if self.config.observation.preview:
+            preview = self.preview[idx, np.minimum(self.k[idx], self.preview.shape[1] - 1)]
+        self._obs[idx] = self.obs.build(self._last_Y[:, self.layout.obs], self.last_action[idx], preview,
+                                        [self.rngs[int(i)] for i in idx])
 
     def episode_metrics(self, i: int) -> dict[str, Any]:
         return self.recorder.metrics(i, int(self.k[i]) * self.K, self.phys[i].model.static_loads)

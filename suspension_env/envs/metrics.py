@@ -7,6 +7,7 @@ from typing import Any
 import numpy as np
 
 from .. import iso2631
+from .reward import REWARD_TERMS
 
 
 class EpisodeRecorder:
@@ -26,7 +27,8 @@ class EpisodeRecorder:
         self.travel_limit = travel_limit
         self.n_warm = int(n_warm)
         self.seat = np.zeros((num_envs, self.n_warm + n_samples + 1))
-        self.means = np.zeros((num_envs, 6 + 2 * nc))  # sums over steps of the per-step means
+        self.nt = len(REWARD_TERMS)
+        self.means = np.zeros((num_envs, self.nt + 2 * nc))  # sums over steps of the per-step means
         self.maxima = np.zeros((num_envs, 3, nc))  # max travel, max compression, max (1 - Ft/Fs)
         self.power = np.zeros(num_envs)
         self.steps = np.zeros(num_envs, dtype=np.int64)
@@ -43,7 +45,7 @@ class EpisodeRecorder:
     def record_all(self, k: int, Y: np.ndarray, L: Any, means: np.ndarray) -> None:
         """:meth:`record` for the whole batch at a common step ``k`` (slices, no fancy indexing)."""
         n = len(Y)
-        K = L.seat.stop - L.seat.start
+        K = L.K
         c0 = self.n_warm + k * K + 1
         self.seat[:, c0 : c0 + K] = Y[:, L.seat]
         self.means += means
@@ -53,7 +55,7 @@ class EpisodeRecorder:
 
     def record(self, idx, k, Y, L, means) -> None:  # type: ignore[no-untyped-def]
         """Add one control period of output rows ``Y`` (layout ``L``) for envs ``idx`` at steps ``k``."""
-        n, K = len(idx), L.seat.stop - L.seat.start
+        n, K = len(idx), L.K
         self.record_seat(idx, k, Y, L)
         self.means[idx] += means
         self.maxima[idx] = np.maximum(self.maxima[idx], Y[:, L.maxima].reshape(n, 3, self.nc, K).max(axis=3))
@@ -93,15 +95,14 @@ class EpisodeRecorder:
             "vdv": float(iso2631.vdv(aw_series, fs, weighting=None)),
             "peak_body_acceleration": float(np.abs(self.seat[i, w : w + n + 1]).max()),
             "weighted_rms_streaming": float(np.sqrt(mean[0])),
-            "rms_dynamic_tire_load_ratio": np.sqrt(mean[6 : 6 + self.nc]).tolist(),
-            "rms_travel": (np.sqrt(mean[6 + self.nc :]) * self.travel_limit).tolist(),
+            "rms_dynamic_tire_load_ratio": np.sqrt(mean[self.nt : self.nt + self.nc]).tolist(),
+            "rms_travel": (np.sqrt(mean[self.nt + self.nc :]) * self.travel_limit).tolist(),
             "max_travel": np.maximum(mx[0], mx[1]).clip(min=0).tolist(),
             "max_compression": mx[1].clip(min=0).tolist(),
             "max_extension": mx[0].clip(min=0).tolist(),
             "min_tire_force": (statics * (1.0 - mx[2])).tolist(),
-            "airborne_fraction": float(mean[5]),
+            "airborne_fraction": float(mean[REWARD_TERMS.index("airborne")]),
             "mean_actuator_power": float(self.power[i] / n),
-            "mean_reward_terms": dict(zip(("comfort", "pitch", "tire_load", "travel", "effort", "airborne"),
-                                          mean[:6].tolist(), strict=True)),
+            "mean_reward_terms": dict(zip(REWARD_TERMS, mean[: self.nt].tolist(), strict=True)),
             "duration": n * self.dt,
         }

@@ -1,49 +1,52 @@
-"""Observation layouts, scales and noise.
+"""Observation layouts, scales and noise, derived from the vehicle description.
 
-``sensors`` (what a production car measures), per corner for the half car (front, rear):
+``sensors`` (what a production car measures), per corner (quarter car: one; half car: front, rear;
+full car: front_left, front_right, rear_left, rear_right), then the rate of each rotational body dof:
 
-====================  ==================  =========
-channel               unit                scale
-====================  ==================  =========
-body acceleration     m/s^2 (body point)  5
-body velocity         m/s (body point)    0.5
-suspension travel     m (extension > 0)   0.05
-travel rate           m/s                 0.5
-wheel acceleration    m/s^2               50
-pitch rate (half)     rad/s               0.5
-last action           -                   1
-====================  ==================  =========
+=======================  ==================  =========
+channel                  unit                scale
+=======================  ==================  =========
+body acceleration        m/s^2 (body point)  5
+body velocity            m/s (body point)    0.5
+suspension travel        m (extension > 0)   0.05
+travel rate              m/s                 0.5
+wheel acceleration       m/s^2               50
+pitch, roll rate         rad/s               0.5
+last action              -                   1
+=======================  ==================  =========
 
 ``state``: the car state (displacements 0.05 m / 0.05 rad, velocities 0.5 m/s / 0.5 rad/s), the road
 height under each wheel (0.05 m), the comfort-filter states (scale 1) and the last action.
-Road preview (``preview`` distances ahead of each wheel) appends heights with scale 0.05 m.
-Observed value = physical value / scale (+ noise * N(0, 1) on every channel but the last action).
+Road preview (``preview`` distances ahead of each wheel, on the wheel's own track) appends heights
+with scale 0.05 m. Observed value = physical value / scale (+ noise * N(0, 1) on every channel but the
+last action).
 """
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
-
 import numpy as np
 
+from ..models import BODY_DOFS, Vehicle
 from .config import EnvConfig
-
-if TYPE_CHECKING:
-    from .core import SuspensionCore
 
 SCALES = {"acc": 5.0, "vel": 0.5, "travel": 0.05, "rate": 0.5, "wheel_acc": 50.0, "pitch_rate": 0.5,
           "disp": 0.05, "road": 0.05, "filter": 1.0, "action": 1.0}
 
 
 class ObservationBuilder:
-    """Builds observation vectors; ``names`` and ``scales`` describe every channel."""
+    """Builds observation vectors; ``names`` and ``scales`` describe every channel.
 
-    def __init__(self, config: EnvConfig, half: bool, n_filter_states: int | None = None) -> None:
+    Parameters
+    ----------
+    config : the env config (observation mode, preview, noise)
+    vehicle : the vehicle description (corners, dofs)
+    n_filter_states : number of comfort-filter states (state mode)
+    """
+
+    def __init__(self, config: EnvConfig, vehicle: Vehicle, n_filter_states: int) -> None:
         self.config = config
-        self.half = half
         self.mode = config.observation.mode
-        corners = ("front", "rear") if half else ("",)
-        sfx = [f"_{c}" if c else "" for c in corners]
+        sfx = vehicle.suffixes
         names: list[str] = []
         scales: list[float] = []
 
@@ -56,18 +59,17 @@ class ObservationBuilder:
                                ("rate", "travel_rate"), ("wheel_acc", "wheel_acceleration")):
                 for s in sfx:
                     add(label + s, SCALES[key])
-            if half:
-                add("pitch_rate", SCALES["pitch_rate"])
+            for dof in vehicle.rotational_dofs:
+                add(f"{dof}_rate", SCALES["pitch_rate"])
         else:
-            dofs = ["zs", "theta", "z_wheel_front", "z_wheel_rear"] if half else ["zs", "z_wheel"]
+            dofs = [BODY_DOFS[d][1] for d in vehicle.dofs] + ["z_wheel" + s for s in sfx]
             for d in dofs:
                 add(d, SCALES["disp"])
             for d in dofs:
                 add("d_" + d, SCALES["vel"])
             for s in sfx:
                 add("z_road" + s, SCALES["road"])
-            nf = n_filter_states if n_filter_states is not None else (8 + 6 if half else 8)
-            for j in range(nf):
+            for j in range(n_filter_states):
                 add(f"filter_state_{j}", SCALES["filter"])
         self.n_noisy = len(names)
         for s in sfx:
@@ -80,16 +82,17 @@ class ObservationBuilder:
         self._inv = 1.0 / self.scales
         self.size = len(names)
 
-    def build(self, core: SuspensionCore, idx: np.ndarray, measured: np.ndarray) -> np.ndarray:
-        """Observations of envs ``idx`` from the scaled measured channels of their last output rows."""
-        parts = [measured, core.last_action[idx]]
-        if self.config.observation.preview:
-            kk = np.minimum(core.k[idx], core.preview.shape[1] - 1)
-            n_prev = core.preview.shape[2] * core.preview.shape[3]  # corners x distances
-            parts.append(core.preview[idx, kk].reshape(len(idx), -1) * self._inv[-n_prev:])
+    def build(self, measured: np.ndarray, last_action: np.ndarray, preview: np.ndarray | None,
+              rngs: list[np.random.Generator]) -> np.ndarray:
+        """Observations from the scaled measured channels ``(n, n_noisy)``, the last actions ``(n, nc)``,
+        the preview heights ``(n, nc, n_preview)`` (m) and each env's generator (sensor noise)."""
+        parts = [measured, last_action]
+        if preview is not None and preview.shape[-1]:
+            n_prev = preview.shape[1] * preview.shape[2]  # corners x distances
+            parts.append(preview.reshape(len(measured), -1) * self._inv[-n_prev:])
         obs = np.concatenate(parts, axis=1)
         noise = self.config.observation.noise
         if noise > 0:
-            for row, i in enumerate(idx):
-                obs[row, : self.n_noisy] += noise * core.rngs[int(i)].standard_normal(self.n_noisy)
+            for row, rng in enumerate(rngs):
+                obs[row, : self.n_noisy] += noise * rng.standard_normal(self.n_noisy)
         return obs

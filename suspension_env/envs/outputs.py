@@ -15,7 +15,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 if TYPE_CHECKING:
-    from .core import Physics
+    from ..models import Physics
 
 
 def actuator_samples(target: np.ndarray, previous: np.ndarray, decay: np.ndarray) -> np.ndarray:
@@ -29,25 +29,32 @@ def actuator_samples(target: np.ndarray, previous: np.ndarray, decay: np.ndarray
 
 @dataclass(frozen=True)
 class OutputLayout:
-    """Column slices of an output row; per-sample blocks are sample-major (sample i, corner c).
+    """Column slices of an output row; per-sample blocks are sample-major (sample i, corner c), the
+    comfort blocks channel-major (channel j, sample i).
 
-    The squared reward signals are contiguous (``squared``: aw, awp, load, travel/limit,
-    force/max_force, any-airborne), and so are the recorder's maxima (``maxima``: travel, -travel,
-    -load, corner-major: corner c, sample i) and the contact check (``check``: tire force / static
-    load, penetration).
+    The squared reward signals are contiguous (``squared``: the weighted comfort channels, load,
+    travel/limit, force/max_force, any-airborne), and so are the recorder's maxima (``maxima``: travel,
+    -travel, -load, corner-major: corner c, sample i) and the contact check (``check``: tire force /
+    static load, penetration).
+
+    Parameters
+    ----------
+    n_state : augmented state size;  K : physics samples per control period;  nc : corners
+    n_obs : measured (noisy) observation channels;  n_channels : comfort channels
+    n_rot : rotational body dofs (their rates are sensor channels)
     """
 
     n_state: int
     K: int
     nc: int
     n_obs: int
+    n_channels: int = 1
+    n_rot: int = 0
     z: slice = field(init=False)
     force_end: slice = field(init=False)
     obs: slice = field(init=False)
-    seat: slice = field(init=False)
-    pitch: slice = field(init=False)
+    acc: slice = field(init=False)
     aw: slice = field(init=False)
-    awp: slice = field(init=False)
     load: slice = field(init=False)
     travel_n: slice = field(init=False)
     effort: slice = field(init=False)
@@ -64,21 +71,21 @@ class OutputLayout:
     wheel_acc: slice = field(init=False)
     bp_acc: slice = field(init=False)
     bp_vel: slice = field(init=False)
-    pitch_rate: slice = field(init=False)
+    rot_rate: slice = field(init=False)
     squared: slice = field(init=False)
     maxima: slice = field(init=False)
     check: slice = field(init=False)
     size: int = field(init=False)
 
     def __post_init__(self) -> None:
-        K, nc = self.K, self.nc
+        K, nc, nch = self.K, self.nc, self.n_channels
         sizes = {
-            "z": self.n_state, "force_end": nc, "obs": self.n_obs, "seat": K, "pitch": K,
-            "aw": K, "awp": K, "load": K * nc, "travel_n": K * nc, "effort": K * nc, "airany": K,
+            "z": self.n_state, "force_end": nc, "obs": self.n_obs, "acc": K * nch,
+            "aw": K * nch, "load": K * nc, "travel_n": K * nc, "effort": K * nc, "airany": K,
             "ext": K * nc, "comp": K * nc, "negload": K * nc, "travel": K * nc,
             "ratio": K * nc, "pen": K * nc,
             "rate": K * nc, "force": K * nc, "air": K * nc, "wheel_acc": nc, "bp_acc": nc, "bp_vel": nc,
-            "pitch_rate": 1,
+            "rot_rate": self.n_rot,
         }
         start = 0
         for name, size in sizes.items():
@@ -89,19 +96,36 @@ class OutputLayout:
         object.__setattr__(self, "maxima", slice(self.ext.start, self.negload.stop))
         object.__setattr__(self, "check", slice(self.ratio.start, self.pen.stop))
 
-    def averaging(self, travel_limit: float) -> np.ndarray:
-        """Matrix from the squared block to the per-step means: the six reward terms, then per corner
-        the mean squared dynamic load ratio, then per corner the mean squared travel / limit."""
+    def channel(self, block: slice, j: int) -> slice:
+        """The K samples of comfort channel ``j`` in ``block`` (``acc`` or ``aw``)."""
+        return slice(block.start + j * self.K, block.start + (j + 1) * self.K)
+
+    @property
+    def seat(self) -> slice:
+        """The seat's vertical acceleration samples (comfort channel 0)."""
+        return self.channel(self.acc, 0)
+
+    def averaging(self, channel_terms: tuple[str, ...]) -> np.ndarray:
+        """Matrix from the squared block to the per-step means: the reward terms of
+        :data:`~suspension_env.envs.reward.REWARD_TERMS` (comfort channel ``j`` feeding the term
+        ``channel_terms[j]``; a term the vehicle has no signal for stays 0), then per corner the mean
+        squared dynamic load ratio, then per corner the mean squared travel / limit."""
+        from .reward import REWARD_TERMS
+
         K, nc = self.K, self.nc
         off = self.aw.start
         sq = self.squared
-        avg = np.zeros((sq.stop - sq.start, 6 + 2 * nc))
-        for col, name in enumerate(("aw", "awp", "load", "travel_n", "effort", "airany")):
-            blk = getattr(self, name)
-            avg[blk.start - off : blk.stop - off, col] = 1.0 / K
+        nt = len(REWARD_TERMS)
+        avg = np.zeros((sq.stop - sq.start, nt + 2 * nc))
+        for j, term in enumerate(channel_terms):
+            blk = self.channel(self.aw, j)
+            avg[blk.start - off : blk.stop - off, REWARD_TERMS.index(term)] = 1.0 / K
+        for name, blk in (("tire_load", self.load), ("travel", self.travel_n), ("effort", self.effort),
+                          ("airborne", self.airany)):
+            avg[blk.start - off : blk.stop - off, REWARD_TERMS.index(name)] = 1.0 / K
         for j, blk in enumerate((self.load, self.travel_n)):
             for c in range(nc):
-                avg[blk.start - off + c : blk.stop - off : nc, 6 + j * nc + c] = 1.0 / K
+                avg[blk.start - off + c : blk.stop - off : nc, nt + j * nc + c] = 1.0 / K
         return avg
 
 
@@ -136,12 +160,10 @@ def sample_outputs(
     Y = np.zeros((n, L.size))
     Y[:, L.z] = Z[:, -1]
     Y[:, L.force_end] = act[:, -1]
-    Y[:, L.seat] = (xdot @ m.signal_row("seat")).reshape(n, K)
     w = m.weighted(Zf, xdot)
-    Y[:, L.aw] = w[:, 0].reshape(n, K)
-    if nb > 1:
-        Y[:, L.pitch] = xdot[:, nd + 1].reshape(n, K)
-        Y[:, L.awp] = w[:, 1].reshape(n, K)
+    for j in range(len(m.channels)):
+        Y[:, L.channel(L.acc, j)] = (xdot @ m.signal_row(j)).reshape(n, K)
+        Y[:, L.channel(L.aw, j)] = w[:, j].reshape(n, K)
     on = ((Pf[:, None] >> np.arange(nc)) & 1).astype(bool)
     tire = np.where(on, m.tire_force_if_contact(Zf, zs, dzs), 0.0)
     if clip_tire:
@@ -170,12 +192,10 @@ def sample_outputs(
     bp = car.travel_map[:, :nb]  # body-point coefficients of each corner
     Y[:, L.bp_acc] = last[:, nd : nd + nb] @ bp.T
     Y[:, L.bp_vel] = Z[:, -1, nd : nd + nb] @ bp.T
-    if nb > 1:
-        Y[:, L.pitch_rate] = Z[:, -1, nd + 1 : nd + 2]
+    rot = [nd + car.body_dofs.index(d) for d in phys.vehicle.rotational_dofs]
+    Y[:, L.rot_rate] = Z[:, -1, rot]
     if obs_mode == "sensors":
-        parts = [Y[:, L.bp_acc], Y[:, L.bp_vel], travel[:, -nc:], rate[:, -nc:], Y[:, L.wheel_acc]]
-        if nb > 1:
-            parts.append(Y[:, L.pitch_rate])
+        parts = [Y[:, L.bp_acc], Y[:, L.bp_vel], travel[:, -nc:], rate[:, -nc:], Y[:, L.wheel_acc], Y[:, L.rot_rate]]
     else:
         parts = [Z[:, -1, : m.n_car], zr[:, -1], Z[:, -1, m.n_car :]]  # car, road under the wheels, filters
     Y[:, L.obs] = np.concatenate(parts, axis=1) * obs_inv_scale

@@ -4,17 +4,19 @@ from __future__ import annotations
 
 from gymnasium.envs.registration import register, registry
 
-ENV_IDS: tuple[str, ...] = ("suspension_env/QuarterCar-v0", "suspension_env/HalfCar-v0")
+#: env id -> (single env class, native vector env class), in suspension_env.envs
+ENV_CLASSES: dict[str, tuple[str, str]] = {
+    "suspension_env/QuarterCar-v0": ("QuarterCarEnv", "QuarterCarVectorEnv"),
+    "suspension_env/HalfCar-v0": ("HalfCarEnv", "HalfCarVectorEnv"),
+    "suspension_env/FullCar-v0": ("FullCarEnv", "FullCarVectorEnv"),
+}
+ENV_IDS: tuple[str, ...] = tuple(ENV_CLASSES)
 MAX_EPISODE_STEPS = 1000  # default episode_duration 10 s / control_period 10 ms
 
 
 def register_envs() -> None:
-    """Register both envs with a time limit and a native vector entry point (idempotent)."""
-    specs = {
-        "suspension_env/QuarterCar-v0": ("QuarterCarEnv", "QuarterCarVectorEnv"),
-        "suspension_env/HalfCar-v0": ("HalfCarEnv", "HalfCarVectorEnv"),
-    }
-    for env_id, (single, vector) in specs.items():
+    """Register every env with a time limit and a native vector entry point (idempotent)."""
+    for env_id, (single, vector) in ENV_CLASSES.items():
         if env_id in registry:
             continue
         register(
@@ -23,3 +25,13 @@ def register_envs() -> None:
             vector_entry_point=f"suspension_env.envs:{vector}",
             max_episode_steps=MAX_EPISODE_STEPS,
         )
+
+
+def env_id_for(vehicle_kind: str) -> str:
+    """The registered env id whose env drives vehicles of ``vehicle_kind`` ("quarter_car", ...)."""
+    from . import __dict__ as classes  # the env classes, imported by the package
+
+    for env_id, (single, _) in ENV_CLASSES.items():
+        if getattr(classes[single], "vehicle_kind", None) == vehicle_kind:
+            return env_id
+    raise ValueError(f"no registered env drives a {vehicle_kind!r} vehicle; registered: {', '.join(ENV_IDS)}")

@@ -1,23 +1,61 @@
-"""Named reward terms.
+"""The reward terms, in one table.
 
 Each term is a non-negative cost averaged over the physics samples of one control step; the reward is
-``-sum(weight[name] * term[name])`` with the weights of :class:`~suspension_env.envs.config.RewardConfig`:
-
-* ``comfort``: Wk-weighted seat acceleration squared, (m/s^2)^2;
-* ``pitch``: We-weighted pitch acceleration squared, (rad/s^2)^2 (half car);
-* ``tire_load``: (dynamic tire load / static load)^2, summed over corners;
-* ``travel``: (suspension travel / travel_limit)^2, summed over corners;
-* ``effort``: (actuator force / max_force)^2, summed over corners (active actuator);
-* ``airborne``: fraction of samples with any tire off the road.
+``-sum(weight[name] * term[name])`` with the weights of :class:`~suspension_env.envs.config.RewardConfig`,
+whose fields and defaults are this table's. The env's output layout (which signal feeds which term),
+the episode metrics, the config's validation and the LQR's quadratic cost are all derived from it.
+A comfort term whose channel the vehicle does not have (``pitch`` on the quarter car, ``roll`` on the
+half car) is identically 0.
 """
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 
-REWARD_TERMS: tuple[str, ...] = ("comfort", "pitch", "tire_load", "travel", "effort", "airborne")
+
+@dataclass(frozen=True)
+class RewardTerm:
+    """One named reward term.
+
+    Attributes
+    ----------
+    name : the term's name (its weight's key in ``reward:``, its key in ``info["reward_terms"]``)
+    signal : what is squared and averaged over the control period's physics samples
+    unit : the unit of the term
+    default : default weight
+    cost : a constraint violation (also reported in ``info["cost"]``)
+    comfort : the term is fed by the vehicle's comfort channel of this name
+    """
+
+    name: str
+    signal: str
+    unit: str
+    default: float
+    cost: bool = False
+    comfort: bool = False
+
+
+REWARD_TABLE: tuple[RewardTerm, ...] = (
+    RewardTerm("comfort", "Wk-weighted vertical seat acceleration, squared", "(m/s^2)^2", 1.0, comfort=True),
+    # ISO 2631-1 seat factors squared: pitch 0.40^2, roll 0.63^2 (m/rad)^2
+    RewardTerm("pitch", "We-weighted pitch acceleration, squared", "(rad/s^2)^2", 0.16, comfort=True),
+    RewardTerm("roll", "We-weighted roll acceleration, squared", "(rad/s^2)^2", 0.3969, comfort=True),
+    RewardTerm("tire_load", "(dynamic tire load / static load)^2, summed over corners", "-", 40.0),
+    RewardTerm("travel", "(suspension travel / travel_limit)^2, summed over corners", "-", 8.0),
+    RewardTerm("effort", "(actuator force / max_force)^2, summed over corners (active actuator)", "-", 0.1),
+    RewardTerm("airborne", "fraction of samples with any tire off the road", "-", 10.0, cost=True),
+)
+REWARD_TERMS: tuple[str, ...] = tuple(t.name for t in REWARD_TABLE)
+COST_TERMS: tuple[str, ...] = tuple(t.name for t in REWARD_TABLE if t.cost)
 
 
 def total_reward(weights: object, terms: dict[str, np.ndarray]) -> np.ndarray:
     """``-sum(weights.<name> * terms[name])`` over :data:`REWARD_TERMS`."""
     return -sum(getattr(weights, name) * terms[name] for name in REWARD_TERMS)  # type: ignore[return-value]
+
+
+def weight_vector(weights: object) -> np.ndarray:
+    """The weights in :data:`REWARD_TERMS` order."""
+    return np.array([float(getattr(weights, name)) for name in REWARD_TERMS])

@@ -7,49 +7,31 @@ once at every control step; stepping then only indexes these arrays.
 
 from __future__ import annotations
 
-import inspect
 from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 
 from .. import roads
-from ..models import VehicleParams, wheel_offsets
+from ..models import Vehicle
+from ..roads.registry import events_pair
+from ..roads.tracks import ISO8608Pair, RoadPair, track_height
 from .config import EnvConfig
 
-_EVENT_CLASSES = {
-    "half_sine_bump": roads.HalfSineBump,
-    "cosine_bump": roads.CosineBump,
-    "step": roads.Step,
-    "pothole": roads.Pothole,
-    "sine": roads.Sine,
-}
 ISO_START_MARGIN = 1.0  # m between the road's start (zero height, fade-in) and the rear wheel at t = 0
 
 
-def events_road(events: tuple[dict[str, Any], ...]) -> roads.Road:
-    """A road from event mappings ``{type: ..., <arguments in SI>}``."""
-    total: roads.Road = roads.Flat()
-    for i, ev in enumerate(events):
-        kind = ev["type"]
-        cls = _EVENT_CLASSES[kind]
-        kw = {k: v for k, v in ev.items() if k != "type"}
-        valid = [p for p in inspect.signature(cls).parameters]
-        unknown = sorted(set(kw) - set(valid))
-        if unknown:
-            raise ValueError(f"road.events[{i}] ({kind}): unknown argument(s) {unknown}; valid: {valid}")
-        try:
-            total = total + cls(**kw)
-        except TypeError as exc:
-            raise ValueError(f"road.events[{i}] ({kind}): {exc}") from None
-    return total
+def events_road(events: tuple[dict[str, Any], ...]) -> roads.Road | RoadPair:
+    """A road from event mappings ``{type: ..., side: left|right|both, <arguments in SI>}`` (the road
+    registry's names): one profile for every track, or a left/right pair when an event has a side."""
+    return events_pair(events, "road.events")
 
 
 @dataclass(frozen=True)
 class Episode:
     """The realized road of one episode."""
 
-    road: roads.Road
+    road: roads.Road | RoadPair  # one profile for every track, or a left/right pair
     speed: float  # m/s
     road_class: str | None
     x0: float  # m, position of the leading wheel at the start of the warm-up
@@ -57,9 +39,19 @@ class Episode:
     preview: np.ndarray  # (n_control + 1, nc, n_preview) road height ahead of each wheel, m
 
 
+def track_width(vehicle: Vehicle) -> float:
+    """Distance between the left and the right road tracks, m: the mean track of the vehicle's axles
+    (both axles run on the same two tracks; 0 for a single-track vehicle)."""
+    widths = []
+    for axle in vehicle.axles:
+        ys = [c.y for c in vehicle.corners if c.axle == axle]
+        widths.append(max(ys) - min(ys))
+    return float(np.mean(widths))
+
+
 def realize(
     config: EnvConfig,
-    params: VehicleParams,
+    vehicle: Vehicle,
     rng: np.random.Generator,
     n_samples: int,
     n_warm: int,
@@ -79,8 +71,9 @@ def realize(
         raise ValueError(f"options['speed'] must be a speed in m/s > 0, got {speed!r}")
     speed = float(speed)
     dt = config.physics_dt
-    offsets = np.asarray(wheel_offsets(params))
-    wheelbase = -float(offsets.min())
+    offsets = vehicle.wheel_offsets
+    wheelbase = vehicle.wheelbase
+    two_track = any(t != "center" for t in vehicle.tracks)
     road_class = None
     if rc.kind == "iso8608":
         road_class = opts.get("road_class")
@@ -93,7 +86,12 @@ def realize(
         x0 = wheelbase + ISO_START_MARGIN
         reach = max(config.observation.preview, default=0.0)
         length = max(x0 + speed * n_samples * dt + reach + 1.0, 2 * roads.FADE_IN_DEFAULT)
-        road: roads.Road = roads.ISO8608(road_class, length=length, rng=road_rng, gd_n0=rc.gd_n0, start=0.0)
+        road: roads.Road | RoadPair
+        if two_track and rc.tracks != "identical":
+            road = ISO8608Pair(road_class, length=length, track_width=track_width(vehicle), rng=road_rng,
+                               gd_n0=rc.gd_n0, start=0.0, coherence=rc.tracks)
+        else:
+            road = roads.ISO8608(road_class, length=length, rng=road_rng, gd_n0=rc.gd_n0, start=0.0)
     else:
         for key in ("road_class", "road_seed"):
             if key in opts:
@@ -101,13 +99,24 @@ def realize(
         road = events_road(rc.events)
         x0 = -speed * n_warm * dt  # the events' positions are measured from the leading wheel at episode start
     t = np.arange(n_samples + 1) * dt
-    zr = road.height(x0 + speed * t[:, None] + offsets)
+    zr = _heights(road, vehicle, x0 + speed * t[:, None] + offsets)
     n_sub = config.n_sub
     prev = np.asarray(config.observation.preview)
     if prev.size:
         tc = (n_warm + np.arange((n_samples - n_warm) // n_sub + 1) * n_sub) * dt
         pos = x0 + speed * tc[:, None, None] + offsets[None, :, None] + prev[None, None, :]
-        preview = road.height(pos)
+        preview = _heights(road, vehicle, pos)
     else:
         preview = np.zeros(((n_samples - n_warm) // n_sub + 1, len(offsets), 0))
     return Episode(road=road, speed=speed, road_class=road_class, x0=x0, zr=zr, preview=preview)
+
+
+def _heights(road: roads.Road | RoadPair, vehicle: Vehicle, x: np.ndarray) -> np.ndarray:
+    """Road heights at positions ``x`` whose axis 1 is the corner (``(n, nc)`` or ``(n, nc, m)``),
+    each corner on its own track."""
+    if isinstance(road, roads.Road):
+        return road.height(x)
+    out = np.empty_like(x, dtype=float)
+    for c, track in enumerate(vehicle.tracks):
+        out[:, c] = track_height(road, track, x[:, c])
+    return out

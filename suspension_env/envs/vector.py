@@ -37,8 +37,9 @@ class SuspensionVectorEnv(ObservationLayout, VectorEnv):
             raise ValueError(f"render_mode must be None for the vector env, got {render_mode!r}")
         self.config = env_config(config, defaults={"vehicle": self.default_vehicle, **self.default_config}, **kwargs)
         self.core = SuspensionCore(self.config, num_envs)
-        if (self.vehicle_kind == "half_car") != self.core.half:
-            raise ValueError(f"{type(self).__name__} needs a {self.vehicle_kind.replace('_', ' ')} vehicle")
+        if self.core.vehicle.kind != self.vehicle_kind:
+            raise ValueError(f"{type(self).__name__} needs a {self.vehicle_kind.replace('_', ' ')} vehicle, "
+                             f"got a {self.core.vehicle.kind.replace('_', ' ')}")
         self.num_envs = self.core.num_envs
         if max_episode_steps is None:
             max_episode_steps = self.core.n_ctrl

@@ -10,6 +10,7 @@ import sys
 from typing import Any
 
 from ..cli_types import int_at_least, positive_float
+from ..envs.registration import ENV_IDS
 from .video import DEFAULT_SECONDS as DEFAULT_VIDEO_SECONDS
 from .video import check_seconds, check_video_dir, record_videos, require_moviepy
 
@@ -43,7 +44,7 @@ def add_evaluate_parser(subparsers: Any) -> None:
                     "trust.",
     )
     p.add_argument("--env", default="suspension_env/QuarterCar-v0",
-                   help="registered env id (suspension_env/QuarterCar-v0, suspension_env/HalfCar-v0), a shipped env "
+                   help=f"registered env id ({', '.join(ENV_IDS)}), a shipped env "
                         "config name (configs/envs) or an env config YAML file (default: %(default)s)")
     p.add_argument("--policy", default=DEFAULT_POLICIES,
                    help="comma-separated policies: passive, skyhook, groundhook, hybrid, lqr, lqr_preview, or the path "

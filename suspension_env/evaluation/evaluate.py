@@ -13,7 +13,8 @@ import numpy as np
 
 from ..envs.config import EnvConfig, env_config
 from ..envs.registration import ENV_IDS
-from ..models import HalfCarParams, load_vehicle, params_from_dict
+from ..envs.registration import env_id_for
+from ..models import load_vehicle, params_from_dict, vehicle_kind
 from ..roads import ROAD_CLASSES
 from .policies import check_spec, fixed_speed, make_policy, observation_for, policy_name
 from .report import format_table, summarize, write_csv, write_json
@@ -59,7 +60,7 @@ def resolve_env(env: str | EnvConfig | Path, env_kwargs: dict[str, Any] | None =
     v = cfg.vehicle
     params = v if not isinstance(v, (str, Path, dict)) else (params_from_dict(v, "vehicle") if isinstance(v, dict)
                                                              else load_vehicle(v))
-    env_id = "suspension_env/HalfCar-v0" if isinstance(params, HalfCarParams) else "suspension_env/QuarterCar-v0"
+    env_id = env_id_for(vehicle_kind(params))
     return env_id, {**kwargs, "config": cfg if isinstance(env, EnvConfig) else str(env)}
 
 

@@ -1,13 +1,27 @@
 """Vehicle models: parameters, the linear state-space core and the batch stepper."""
 
-from .build import build_model, wheel_offsets
-from .linear import Corner, LinearModel, patterns_from_contact
-from .params import BumpStops, DamperCurve, G, HalfCarParams, QuarterCarParams, VehicleParams
+from .build import VEHICLE_BUILDERS, build_model, describe, vehicle_kind, wheel_offsets
+from .linear import BODY_DOFS, Corner, LinearModel, patterns_from_contact, point_row
+from .params import BumpStops, DamperCurve, FullCarParams, G, HalfCarParams, QuarterCarParams, VehicleParams
 from .presets import load_vehicle, params_from_dict, preset_names
 from .stepper import CONTACT_MODES, ContactMode, Stepper, discrete_tables
+from .vehicle import ComfortChannel, Point, Vehicle
+from .physics import Physics, augmented_model, physics_for
 
 __all__ = [
+    "BODY_DOFS",
     "CONTACT_MODES",
+    "VEHICLE_BUILDERS",
+    "ComfortChannel",
+    "FullCarParams",
+    "Physics",
+    "Point",
+    "Vehicle",
+    "augmented_model",
+    "describe",
+    "physics_for",
+    "point_row",
+    "vehicle_kind",
     "G",
     "BumpStops",
     "ContactMode",

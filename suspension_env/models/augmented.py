@@ -4,7 +4,7 @@ The weighting filters are linear systems driven by body accelerations, which are
 the car model, so car and filters form one linear system per contact pattern:
 
     x' = A_p x + B_p u                    (car)
-    a  = c (A_p x + B_p u)                (body acceleration at the seat point, or pitch acceleration)
+    a  = c (A_p x + B_p u)                (a comfort channel: seat acceleration, pitch or roll acceleration)
     w' = A_w w + B_w a,   a_w = C_w w + D_w a
 
 Its exact discretization (the same :class:`~suspension_env.models.Stepper`) yields the weighted
@@ -20,32 +20,30 @@ from functools import cached_property, lru_cache
 import numpy as np
 
 from .linear import LinearModel
+from .vehicle import ComfortChannel, Vehicle
 
-SIGNALS: tuple[str, ...] = ("seat", "pitch")
 
 
 @dataclass(frozen=True, eq=False)
 class AugmentedModel:
-    """Car model plus weighting filters; has the system interface the :class:`Stepper` uses.
+    """Car model plus one weighting filter per comfort channel of the vehicle; has the system
+    interface the :class:`Stepper` uses.
 
     Parameters
     ----------
-    car : the vehicle's linear model
-    filters : pairs ``(signal, weighting)``; signal ``"seat"`` is the vertical acceleration of the body
-        point ``point`` metres ahead of the CG, ``"pitch"`` the pitch acceleration (half car)
-    point : seat position ahead of the CG, m (half car; 0 for the quarter car)
+    vehicle : the vehicle description; its ``comfort`` channels (vertical seat acceleration with Wk,
+        angular accelerations with We) are filtered in order, after the car states
     """
 
-    car: LinearModel
-    filters: tuple[tuple[str, str], ...]
-    point: float = 0.0
+    vehicle: Vehicle
 
-    def __post_init__(self) -> None:
-        for signal, _ in self.filters:
-            if signal not in SIGNALS:
-                raise ValueError(f"filter signal must be one of {SIGNALS}, got {signal!r}")
-            if signal == "pitch" and len(self.car.body_dofs) < 2:
-                raise ValueError("a pitch filter needs a half car")
+    @property
+    def car(self) -> LinearModel:
+        return self.vehicle.model
+
+    @property
+    def channels(self) -> tuple[ComfortChannel, ...]:
+        return self.vehicle.comfort
 
     # ---- the system interface used by the stepper -------------------------------------------------
     @property
@@ -55,15 +53,15 @@ class AugmentedModel:
     @cached_property
     def filter_slices(self) -> tuple[slice, ...]:
         out, start = [], self.n_car
-        for _, w in self.filters:
-            n = self._filter_ss(w)[0].shape[0]
+        for ch in self.channels:
+            n = self._filter_ss(ch.weighting)[0].shape[0]
             out.append(slice(start, start + n))
             start += n
         return tuple(out)
 
     @property
     def n_states(self) -> int:
-        return self.filter_slices[-1].stop if self.filters else self.n_car
+        return self.filter_slices[-1].stop if self.channels else self.n_car
 
     @property
     def n_corners(self) -> int:
@@ -89,16 +87,11 @@ class AugmentedModel:
     def static_loads(self) -> np.ndarray:
         return self.car.static_loads
 
-    def signal_row(self, signal: str) -> np.ndarray:
-        """Row ``c`` over the car's state derivative giving ``signal``."""
+    def signal_row(self, k: int) -> np.ndarray:
+        """Row ``c`` over the car's state derivative giving comfort channel ``k``'s signal."""
         nd = self.car.n_dof
         c = np.zeros(self.n_car)
-        if signal == "seat":
-            c[nd] = 1.0
-            if len(self.car.body_dofs) > 1:
-                c[nd + 1] = -self.point
-        else:
-            c[nd + 1] = 1.0
+        c[nd : nd + len(self.car.body_dofs)] = self.vehicle.channel_row(self.channels[k])
         return c
 
     @staticmethod
@@ -115,9 +108,9 @@ class AugmentedModel:
         B = np.zeros((n, Bc.shape[1]))
         A[: self.n_car, : self.n_car] = Ac
         B[: self.n_car] = Bc
-        for (signal, w), sl in zip(self.filters, self.filter_slices, strict=True):
-            Aw, Bw, _, _ = self._filter_ss(w)
-            c = self.signal_row(signal)
+        for k, (ch, sl) in enumerate(zip(self.channels, self.filter_slices, strict=True)):
+            Aw, Bw, _, _ = self._filter_ss(ch.weighting)
+            c = self.signal_row(k)
             A[sl, : self.n_car] = np.outer(Bw[:, 0], c @ Ac)
             A[sl, sl] = Aw
             B[sl] = np.outer(Bw[:, 0], c @ Bc)
@@ -125,10 +118,10 @@ class AugmentedModel:
 
     def weighted(self, z: np.ndarray, xdot_car: np.ndarray) -> np.ndarray:
         """Weighted signals ``(..., n_filters)`` from augmented states and the car's state derivative."""
-        out = np.empty(z.shape[:-1] + (len(self.filters),))
-        for k, ((signal, w), sl) in enumerate(zip(self.filters, self.filter_slices, strict=True)):
-            _, _, Cw, Dw = self._filter_ss(w)
-            out[..., k] = z[..., sl] @ Cw[0] + Dw[0, 0] * (xdot_car @ self.signal_row(signal))
+        out = np.empty(z.shape[:-1] + (len(self.channels),))
+        for k, (ch, sl) in enumerate(zip(self.channels, self.filter_slices, strict=True)):
+            _, _, Cw, Dw = self._filter_ss(ch.weighting)
+            out[..., k] = z[..., sl] @ Cw[0] + Dw[0, 0] * (xdot_car @ self.signal_row(k))
         return out
 
     # car-part delegation (batch-first: the car states are the first n_car entries)

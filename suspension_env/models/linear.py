@@ -28,15 +28,35 @@ import numpy as np
 from .params import BumpStops, DamperCurve
 
 
+#: Body degrees of freedom a vehicle may have, with the coefficient that maps each to the vertical
+#: displacement of the body point at ``(x, y)`` (x forward of the CG, y to its left, m): heave moves
+#: every point, pitch (positive nose-down) by ``-x``, roll (positive right side down) by ``+y``.
+BODY_DOFS: dict[str, tuple[str, str]] = {
+    "heave": ("m", "zs"),  # unit, state symbol
+    "pitch": ("rad", "theta"),
+    "roll": ("rad", "phi"),
+}
+
+
+def point_row(body_dofs: tuple[str, ...], x: float, y: float = 0.0) -> np.ndarray:
+    """Coefficients ``r`` with ``z(x, y) = r @ q_body``: the vertical displacement of a body point."""
+    coeff = {"heave": 1.0, "pitch": -float(x), "roll": float(y)}
+    unknown = [d for d in body_dofs if d not in coeff]
+    if unknown:
+        raise ValueError(f"body dofs must be among {tuple(BODY_DOFS)}, got {unknown}")
+    return np.array([coeff[d] for d in body_dofs])
+
+
 @dataclass(frozen=True, eq=False)
 class Corner:
     """One suspension corner: body point, spring, damper, actuator, wheel and tire.
 
     Attributes
     ----------
-    name : "front", "rear" or "corner"
-    body_point : coefficients mapping the body dofs to the vertical displacement of the attachment
-        point (quarter car ``[1]``; half car front ``[1, -lf]``, rear ``[1, lr]``)
+    name : "corner" (quarter car), "front"/"rear" (half car), "front_left", ... (full car)
+    x, y : position of the corner on the body, m (x forward of the CG, y to its left)
+    track : the road track its wheel runs on: "center" (single-track vehicles), "left" or "right"
+    axle : the axle it belongs to ("front", "rear"; "corner" for the quarter car)
     mass : unsprung mass, kg
     k : suspension rate, N/m
     c : linear suspension damping, N*s/m
@@ -48,7 +68,10 @@ class Corner:
     """
 
     name: str
-    body_point: tuple[float, ...]
+    x: float  # m
+    y: float  # m
+    track: str
+    axle: str
     mass: float  # kg
     k: float  # N/m
     c: float  # N*s/m
@@ -65,16 +88,19 @@ class LinearModel:
 
     Attributes
     ----------
-    body_dofs : names of the body degrees of freedom
-    body_mass : body mass matrix (diagonal: mass, pitch inertia), in body dof units
+    body_dofs : names of the body degrees of freedom, among :data:`BODY_DOFS`
+    body_mass : body mass matrix (diagonal: mass, pitch inertia, roll inertia), in body dof units
     corners : the corners, one wheel dof each, in order
     g : gravity, m/s^2
+    couplings : anti-roll bars ``(i, j, rate)``: a restoring force ``rate * (s_i - s_j)`` (N, rate in
+        N/m) compressing corner ``i`` and extending corner ``j``
     """
 
     body_dofs: tuple[str, ...]
     body_mass: tuple[float, ...]
     corners: tuple[Corner, ...]
     g: float
+    couplings: tuple[tuple[int, int, float], ...] = ()
 
     # ---- sizes and names -------------------------------------------------------------------------
     @property
@@ -95,7 +121,7 @@ class LinearModel:
 
     @cached_property
     def dof_names(self) -> tuple[str, ...]:
-        return self.body_dofs + tuple(f"z_wheel_{c.name}" for c in self.corners)
+        return tuple(BODY_DOFS[d][1] for d in self.body_dofs) + tuple(f"z_wheel_{c.name}" for c in self.corners)
 
     @cached_property
     def state_names(self) -> tuple[str, ...]:
@@ -127,9 +153,17 @@ class LinearModel:
         nb = len(self.body_dofs)
         S = np.zeros((self.n_corners, self.n_dof))
         for i, c in enumerate(self.corners):
-            S[i, :nb] = c.body_point
+            S[i, :nb] = point_row(self.body_dofs, c.x, c.y)
             S[i, nb + i] = -1.0
         return S
+
+    @cached_property
+    def coupling_stiffness(self) -> np.ndarray:
+        """``K_c`` (n_c, n_c): anti-roll bar forces ``-K_c s`` between corners (positive pushes apart)."""
+        Kc = np.zeros((self.n_corners, self.n_corners))
+        for i, j, rate in self.couplings:
+            Kc[np.ix_([i, j], [i, j])] += rate * np.array([[1.0, -1.0], [-1.0, 1.0]])
+        return Kc
 
     @cached_property
     def wheel_map(self) -> np.ndarray:
@@ -178,7 +212,7 @@ class LinearModel:
         """``K_p, C_p`` (n_dof, n_dof) for contact pattern ``pattern``."""
         S, E = self.travel_map, self.wheel_map
         on = self.contact_mask(pattern)
-        K = S.T @ np.diag(self.k_susp) @ S + E.T @ np.diag(self.kt * on) @ E
+        K = S.T @ (np.diag(self.k_susp) + self.coupling_stiffness) @ S + E.T @ np.diag(self.kt * on) @ E
         C = S.T @ np.diag(self.c_susp) @ S + E.T @ np.diag(self.ct * on) @ E
         return K, C
 

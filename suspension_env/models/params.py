@@ -8,7 +8,15 @@ Sign conventions (used everywhere in the package)
 * Half-car pitch ``theta`` is **positive nose-down**: the body point over the front axle is
   ``zs - lf*theta``, over the rear axle ``zs + lr*theta``, and at a point ``x`` ahead of the centre of
   gravity ``zs - x*theta``.
+* Full-car roll ``phi`` is **positive right side down**: with ``y`` measured to the left of the
+  centre of gravity, the body point at ``(x, y)`` is at ``zs - x*theta + y*phi`` (the left side rises).
+* Corner positions: ``x`` forward of the CG, ``y`` to the left of it (m); the front axle is at
+  ``x = lf``, the rear at ``x = -lr``; the left wheels at ``y = +t/2``, the right at ``y = -t/2``.
 * The actuator force acts between body and wheel; positive pushes them apart (body up, wheel down).
+* Anti-roll bar of an axle (rate ``karb``, N/m at the wheel): a restoring force ``karb * (s_left -
+  s_right)`` compresses the left corner and extends the right one by the same amount, so it acts only
+  when the two sides' travels differ (roll, or one-sided road inputs); equivalently a roll stiffness
+  ``karb * t^2`` (N*m/rad) for an axle of track ``t``.
 """
 
 from __future__ import annotations
@@ -291,4 +299,78 @@ class HalfCarParams:
         )
 
 
-VehicleParams = QuarterCarParams | HalfCarParams
+@dataclass(frozen=True)
+class FullCarParams:
+    """Full-car (7-DOF: heave, pitch, roll and four wheel hops) parameters, left-right symmetric.
+
+    Attributes
+    ----------
+    ms : sprung mass, kg
+    ix : roll moment of inertia about the centre of gravity, kg*m^2
+    iy : pitch moment of inertia about the centre of gravity, kg*m^2
+    muf, mur : unsprung mass per front and per rear wheel, kg
+    kf, kr : suspension rate per front and per rear corner, N/m
+    cf, cr : suspension damping per front and per rear corner, N*s/m
+    ktf, ktr : tire stiffness per front and per rear wheel, N/m
+    ctf, ctr : tire damping per front and per rear wheel, N*s/m
+    lf, lr : distances from the centre of gravity to the front and rear axles, m
+    tf, tr : front and rear track widths, m
+    karb_f, karb_r : anti-roll bar rates at the wheel, N/m (0 = none; see the module's conventions)
+    damper_front, damper_rear : optional non-linear damper curves of the front and rear corners
+    bump_stops_front, bump_stops_rear : optional travel limits of the front and rear corners
+    g : gravitational acceleration, m/s^2
+
+    The corners are, in order, front_left, front_right, rear_left, rear_right; the centre of gravity
+    is on the centre line, so the static loads are equal left and right.
+    """
+
+    ms: float  # kg
+    ix: float  # kg*m^2
+    iy: float  # kg*m^2
+    muf: float  # kg
+    mur: float  # kg
+    kf: float  # N/m
+    kr: float  # N/m
+    cf: float  # N*s/m
+    cr: float  # N*s/m
+    ktf: float  # N/m
+    ktr: float  # N/m
+    ctf: float = 0.0  # N*s/m
+    ctr: float = 0.0  # N*s/m
+    lf: float = 1.25  # m
+    lr: float = 1.45  # m
+    tf: float = 1.55  # m
+    tr: float = 1.55  # m
+    karb_f: float = 0.0  # N/m
+    karb_r: float = 0.0  # N/m
+    damper_front: DamperCurve | None = None
+    damper_rear: DamperCurve | None = None
+    bump_stops_front: BumpStops | None = None
+    bump_stops_rear: BumpStops | None = None
+    g: float = G  # m/s^2
+
+    def __post_init__(self) -> None:
+        for name in ("ms", "ix", "iy", "muf", "mur", "kf", "kr", "ktf", "ktr", "lf", "lr", "tf", "tr", "g"):
+            _check_positive(name, getattr(self, name))
+        for name in ("cf", "cr", "ctf", "ctr", "karb_f", "karb_r"):
+            _check_non_negative(name, getattr(self, name))
+        for name in ("damper_front", "damper_rear"):
+            object.__setattr__(self, name, _coerce_damper(getattr(self, name), name))
+        for name in ("bump_stops_front", "bump_stops_rear"):
+            object.__setattr__(self, name, _coerce_stops(getattr(self, name), name))
+
+    @property
+    def wheelbase(self) -> float:
+        """Axle distance ``lf + lr``, m."""
+        return self.lf + self.lr
+
+    @property
+    def static_tire_loads(self) -> tuple[float, float, float, float]:
+        """Static tire forces (front_left, front_right, rear_left, rear_right), N."""
+        wb = self.wheelbase
+        front = (0.5 * self.ms * self.lr / wb + self.muf) * self.g
+        rear = (0.5 * self.ms * self.lf / wb + self.mur) * self.g
+        return (front, front, rear, rear)
+
+
+VehicleParams = QuarterCarParams | HalfCarParams | FullCarParams

@@ -1,7 +1,7 @@
 """Vehicle presets and YAML vehicle files (``configs/vehicles/*.yaml``, loaded with ``yaml.safe_load``).
 
-A vehicle file is a mapping with ``type: quarter_car`` or ``type: half_car`` and the fields of
-:class:`QuarterCarParams` / :class:`HalfCarParams` in SI units. Conveniences: ``damping_ratio``
+A vehicle file is a mapping with ``type: quarter_car``, ``half_car`` or ``full_car`` and the fields
+of :class:`QuarterCarParams` / :class:`HalfCarParams` / :class:`FullCarParams` in SI units. Conveniences: ``damping_ratio``
 instead of ``cs`` (quarter car, ``cs = 2*zeta*sqrt(ks*ms)``) and ``radius_of_gyration`` instead of
 ``iy`` (half car, ``iy = ms*r^2``). Unknown keys are errors that name the key and list the valid ones.
 """
@@ -15,11 +15,12 @@ from typing import Any
 
 import yaml
 
-from .params import HalfCarParams, QuarterCarParams, VehicleParams
+from .build import VEHICLE_BUILDERS
+from .params import VehicleParams
 
 PRESET_DIR = Path(__file__).resolve().parents[2] / "configs" / "vehicles"
-_TYPES: dict[str, type] = {"quarter_car": QuarterCarParams, "half_car": HalfCarParams}
-_ALIASES = {"quarter_car": {"damping_ratio"}, "half_car": {"radius_of_gyration"}}
+_TYPES: dict[str, type] = {name: cls for cls, (name, _) in VEHICLE_BUILDERS.items()}
+_ALIASES = {"quarter_car": {"damping_ratio"}, "half_car": {"radius_of_gyration"}, "full_car": set()}
 
 
 def preset_names() -> tuple[str, ...]:
@@ -67,7 +68,7 @@ def params_from_dict(data: dict[str, Any], source: str = "vehicle") -> VehiclePa
             if not math.isfinite(zeta) or zeta < 0:
                 raise ValueError(f"{source}: damping_ratio must be finite and >= 0, got {zeta!r}")
             data["cs"] = 2.0 * zeta * math.sqrt(data["ks"] * data["ms"])
-    else:
+    elif kind == "half_car":
         r = data.pop("radius_of_gyration", None)
         if r is not None:
             if "iy" in data:
@@ -98,7 +99,7 @@ def load_vehicle(vehicle: str | Path | VehicleParams, overrides: dict[str, Any] 
 
     ``overrides`` replaces fields (SI units), e.g. ``{"ks": 18000.0}``; unknown fields are errors.
     """
-    if isinstance(vehicle, (QuarterCarParams, HalfCarParams)):
+    if type(vehicle) in VEHICLE_BUILDERS:
         params: VehicleParams = vehicle
         if overrides:
             fnames = {f.name for f in dataclasses.fields(params)}

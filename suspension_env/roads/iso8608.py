@@ -12,12 +12,18 @@ classes A (smoothest) to H. Each class spans a factor of 4 in Gd(n0), i.e. a fac
 Profiles are synthesised as a sum of harmonics with independent random phases
 (inverse FFT): the harmonic at n_k gets the amplitude sqrt(2 Gd(n_k) dn) so that the
 profile variance equals the integral of Gd over [n_min, n_max].
+
+:class:`ISO8608` is such a profile on a uniform grid, linearly interpolated; the grid
+behaviour itself is :class:`GridRoad`, a road from given heights. Two parallel,
+correlated tracks (a full car's left and right wheels) are in
+:mod:`suspension_env.roads.tracks`.
 """
 
 from __future__ import annotations
 
 import math
 from dataclasses import KW_ONLY, dataclass, field
+from typing import ClassVar
 
 import numpy as np
 import scipy.fft
@@ -242,6 +248,29 @@ def iso8608_profiles(
     if isinstance(n_roads, bool) or not isinstance(n_roads, (int, np.integer)) or n_roads < 1:
         raise ValueError(f"n_roads must be an integer >= 1, got {n_roads!r}")
     n_roads = int(n_roads)
+    length_m, dx_m, w, lo, hi, fade = _check_synthesis(length, dx, waviness, n_min, n_max, fade_in)
+    gd = np.asarray(gd_n0, dtype=np.float64)
+    if gd.ndim == 0:
+        gd = np.full(n_roads, float(gd))
+    if gd.shape != (n_roads,):
+        raise ValueError(f"gd_n0 must be a scalar or have shape ({n_roads},) (one per road), got {gd.shape}")
+    if not (np.isfinite(gd).all() and (gd > 0.0).all()):
+        raise ValueError("gd_n0 must be finite and positive (m^3)")
+
+    n_points = _grid_intervals(length_m, dx_m) + 1
+    n_fft, k, amplitude = _harmonics(n_points, dx_m, gd, w, lo, hi)
+    phase = rng.uniform(0.0, 2.0 * np.pi, size=amplitude.shape)  # rad
+    return _synthesise(n_fft, k, amplitude, np.exp(1j * phase), n_points, dx_m, fade)
+
+
+def _check_synthesis(
+    length: object, dx: object, waviness: object, n_min: object, n_max: object, fade_in: object
+) -> tuple[float, float, float, float, float, float]:
+    """Validate the grid and band arguments shared by the synthesis functions.
+
+    Returns ``(length, dx, waviness, n_min, n_max, fade_in)`` as floats (m, m, -,
+    cycles/m, cycles/m, m).
+    """
     length_m = as_positive("length", length, "m")
     dx_m = as_positive("dx", dx, "m")
     if dx_m > length_m:
@@ -257,17 +286,19 @@ def iso8608_profiles(
     fade = as_nonnegative("fade_in", fade_in, "m")
     if fade > length_m:
         raise ValueError(f"fade_in must not exceed length, got fade_in={fade!r} m > length={length_m!r} m")
-    gd = np.asarray(gd_n0, dtype=np.float64)
-    if gd.ndim == 0:
-        gd = np.full(n_roads, float(gd))
-    if gd.shape != (n_roads,):
-        raise ValueError(f"gd_n0 must be a scalar or have shape ({n_roads},) (one per road), got {gd.shape}")
-    if not (np.isfinite(gd).all() and (gd > 0.0).all()):
-        raise ValueError("gd_n0 must be finite and positive (m^3)")
+    return length_m, dx_m, w, lo, hi, fade
 
-    n_points = _grid_intervals(length_m, dx_m) + 1
-    n_fft = scipy.fft.next_fast_len(max(n_points, math.ceil(_MIN_PERIODS / (lo * dx_m))), real=True)
-    dn = 1.0 / (n_fft * dx_m)  # cycles/m
+
+def _harmonics(
+    n_points: int, dx: float, gd: np.ndarray, w: float, lo: float, hi: float
+) -> tuple[int, np.ndarray, np.ndarray]:
+    """FFT length, bin indices and cosine amplitudes (m) of the synthesis.
+
+    ``gd`` holds Gd(n0) (m^3) per road, shape ``(n_roads,)``; the amplitudes have shape
+    ``(n_roads, n_bins)``. The spatial frequency of bin ``k`` is ``k / (n_fft dx)``.
+    """
+    n_fft = scipy.fft.next_fast_len(max(n_points, math.ceil(_MIN_PERIODS / (lo * dx))), real=True)
+    dn = 1.0 / (n_fft * dx)  # cycles/m
     k = np.arange(1, (n_fft - 1) // 2 + 1)  # strictly below Nyquist
     n_k = k * dn
     bandwidth = np.minimum(n_k + 0.5 * dn, hi) - np.maximum(n_k - 0.5 * dn, lo)
@@ -276,22 +307,180 @@ def iso8608_profiles(
 
     psd = gd[:, None] * (n_k / N0_REFERENCE) ** (-w)  # m^3, (n_roads, n_bins)
     amplitude = np.sqrt(2.0 * psd * bandwidth)  # m
-    phase = rng.uniform(0.0, 2.0 * np.pi, size=amplitude.shape)  # rad
-    spectrum = np.zeros((n_roads, n_fft // 2 + 1), dtype=np.complex128)
+    return n_fft, k, amplitude
+
+
+def _synthesise(
+    n_fft: int, k: np.ndarray, amplitude: np.ndarray, phasor: np.ndarray, n_points: int, dx: float, fade: float
+) -> np.ndarray:
+    """Profiles (m) from the cosine amplitudes (m) and unit phasors ``exp(i phi)`` at the bins ``k``.
+
+    Both arrays have shape ``(n_roads, n_bins)``. Returns the first ``n_points`` samples
+    of each profile, faded in over ``fade`` m.
+    """
+    spectrum = np.zeros((amplitude.shape[0], n_fft // 2 + 1), dtype=np.complex128)
     # irfft(X)[m] = (1/N) sum_k X_k exp(2 pi i k m / N): a cosine of amplitude a and
     # phase phi needs X_k = N a exp(i phi) / 2.
-    spectrum[:, k] = 0.5 * n_fft * amplitude * np.exp(1j * phase)
+    spectrum[:, k] = 0.5 * n_fft * amplitude * phasor
     profiles = scipy.fft.irfft(spectrum, n=n_fft, axis=-1)[:, :n_points]
 
     if fade > 0.0:
-        s = dx_m * np.arange(n_points)
+        s = dx * np.arange(n_points)
         taper = np.where(s < fade, 0.5 * (1.0 - np.cos(np.pi * np.minimum(s, fade) / fade)), 1.0)
         profiles *= taper
     return np.ascontiguousarray(profiles)
 
 
+def _generator(seed: object, rng: object) -> np.random.Generator:
+    """The generator of a synthesised road: ``rng`` if given, else ``default_rng(seed)``."""
+    if rng is not None and not isinstance(rng, np.random.Generator):
+        raise ValueError(f"rng must be a numpy.random.Generator or None, got {rng!r}")
+    if seed is not None and (isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0):
+        raise ValueError(f"seed must be a non-negative integer or None, got {seed!r}")
+    return rng if rng is not None else np.random.default_rng(seed)  # type: ignore[arg-type]
+
+
+class _UniformGridRoad(Road):
+    """A road linearly interpolated between heights on a uniform grid.
+
+    Shared machinery of :class:`GridRoad` and :class:`ISO8608`, which are frozen
+    dataclasses with the attributes below; they call :meth:`_store_grid` once at
+    construction. The slope is the piecewise-constant cell slope (right-hand at grid
+    points), the grid points are the breakpoints, and positions outside the grid raise
+    ``ValueError``.
+    """
+
+    dx: float  # m, grid spacing
+    _x_grid: np.ndarray  # m
+    _heights: np.ndarray  # m
+    _cell_slopes: np.ndarray  # m/m
+    #: How the out-of-range error names the road, and what it suggests.
+    _what: ClassVar[str] = "grid road"
+    _remedy: ClassVar[str] = "give heights that cover the positions"
+
+    def _store_grid(self, start: float, dx: float, heights: np.ndarray) -> None:
+        """Set the read-only grid ``start + dx * arange(heights.size)``, the heights and the cell slopes."""
+        x_grid = start + dx * np.arange(heights.size)
+        cell_slopes = np.diff(heights) / np.diff(x_grid)
+        for name, arr in (("_x_grid", x_grid), ("_heights", heights), ("_cell_slopes", cell_slopes)):
+            arr.setflags(write=False)
+            object.__setattr__(self, name, arr)
+
+    @property
+    def x_grid(self) -> np.ndarray:
+        """Grid positions (m), read-only, spacing ``dx``, from ``start`` to :attr:`x_end`."""
+        return self._x_grid
+
+    @property
+    def heights(self) -> np.ndarray:
+        """Heights at :attr:`x_grid` (m), read-only."""
+        return self._heights
+
+    @property
+    def x_end(self) -> float:
+        """Last covered position (m)."""
+        return float(self._x_grid[-1])
+
+    def _check_range(self, x: np.ndarray) -> None:
+        if x.size == 0:
+            return
+        lo = float(x.min())
+        hi = float(x.max())
+        x0 = float(self._x_grid[0])
+        x1 = float(self._x_grid[-1])
+        if lo < x0 or hi > x1:
+            bad = lo if lo < x0 else hi
+            raise ValueError(
+                f"position x={bad!r} m is outside the {self._what}, which covers "
+                f"[{x0!r}, {x1!r}] m; {self._remedy}"
+            )
+
+    def _cell(self, x: np.ndarray) -> np.ndarray:
+        """Cell index i with x_grid[i] <= x < x_grid[i + 1] for 1-d ``x`` (last cell at x_end)."""
+        # The grid is uniform, so the cell follows from arithmetic (much faster than a
+        # binary search for unsorted queries); one correction step fixes rounding.
+        last = self._cell_slopes.size - 1
+        cell = np.floor((x - self._x_grid[0]) / self.dx).astype(np.intp)
+        np.clip(cell, 0, last, out=cell)
+        cell += x >= self._x_grid[cell + 1]
+        np.clip(cell, 0, last, out=cell)
+        cell -= x < self._x_grid[cell]
+        np.clip(cell, 0, last, out=cell)
+        return cell
+
+    def _height(self, x: np.ndarray) -> np.ndarray:
+        self._check_range(x)
+        # Linear interpolation on the uniform grid (same result as numpy.interp up to
+        # rounding, but several times faster for unsorted queries). The height is
+        # continuous, so a cell index off by one at a grid point does not matter.
+        t = (x.reshape(-1) - self._x_grid[0]) / self.dx  # position in cells
+        cell = t.astype(np.intp)
+        out = np.take(self._cell_slopes, cell, mode="clip")
+        t -= np.clip(cell, 0, self._cell_slopes.size - 1)
+        out *= t
+        out *= self.dx
+        out += np.take(self._heights[:-1], cell, mode="clip")
+        return out.reshape(x.shape)
+
+    def _slope(self, x: np.ndarray) -> np.ndarray:
+        self._check_range(x)
+        return self._cell_slopes[self._cell(x.reshape(-1))].reshape(x.shape)
+
+    def _breakpoints(self, x_min: float, x_max: float) -> np.ndarray:
+        i0 = np.searchsorted(self._x_grid, x_min, side="left")
+        i1 = np.searchsorted(self._x_grid, x_max, side="right")
+        return self._x_grid[i0:i1]
+
+
+@dataclass(frozen=True, eq=False, init=False)
+class GridRoad(_UniformGridRoad):
+    """A road given by its heights on a uniform grid, linearly interpolated in between.
+
+    The grid is ``x_grid = start + dx * arange(len(heights))``; between grid points the
+    height is interpolated linearly (as ``numpy.interp``), the slope is the
+    piecewise-constant cell slope (right-hand at grid points, the last cell's at
+    :attr:`x_end`) and the grid points are the breakpoints. Positions outside
+    [start, x_end] raise ``ValueError`` (no extrapolation or clipping). This is how an
+    :class:`ISO8608` road behaves; the tracks of
+    :class:`~suspension_env.roads.ISO8608Pair` are grid roads.
+
+    Equality is identity.
+
+    Parameters
+    ----------
+    heights : array_like
+        Heights at the grid points (m), 1-d, at least two, finite. Copied and stored
+        read-only (the :attr:`heights` property).
+    dx : float
+        Grid spacing (m), > 0.
+    start : float, default 0.0
+        Position of the first grid point (m).
+    """
+
+    dx: float  # m
+    start: float = 0.0  # m
+    _x_grid: np.ndarray = field(init=False, repr=False)
+    _heights: np.ndarray = field(init=False, repr=False)
+    _cell_slopes: np.ndarray = field(init=False, repr=False)
+
+    def __init__(self, heights: ArrayLike, dx: float, start: float = 0.0) -> None:
+        try:
+            arr = np.array(heights, dtype=np.float64)
+        except (TypeError, ValueError) as exc:
+            raise ValueError(f"heights must be real heights in metres, got {heights!r}") from exc
+        if arr.ndim != 1 or arr.size < 2:
+            raise ValueError(f"heights must be a 1-d array of at least 2 heights (m), got shape {arr.shape}")
+        if not np.isfinite(arr).all():
+            raise ValueError("heights must contain only finite heights (m); got NaN or infinity")
+        dx_m = as_positive("dx", dx, "m")
+        start_m = as_real("start", start)
+        object.__setattr__(self, "dx", dx_m)
+        object.__setattr__(self, "start", start_m)
+        self._store_grid(start_m, dx_m, arr)
+
+
 @dataclass(frozen=True, eq=False)
-class ISO8608(Road):
+class ISO8608(_UniformGridRoad):
     """Random road profile of an ISO 8608 class, synthesised once at construction.
 
     The profile is generated by :func:`iso8608_profiles` on the grid
@@ -347,6 +536,8 @@ class ISO8608(Road):
     _x_grid: np.ndarray = field(init=False, repr=False)
     _heights: np.ndarray = field(init=False, repr=False)
     _cell_slopes: np.ndarray = field(init=False, repr=False)
+    _what: ClassVar[str] = "synthesized ISO 8608 road"
+    _remedy: ClassVar[str] = "construct the road with a larger length"
 
     def __post_init__(self) -> None:
         setattr_ = object.__setattr__
@@ -357,14 +548,7 @@ class ISO8608(Road):
             setattr_(self, "gd_n0", as_positive("gd_n0", self.gd_n0, "m^3"))
         setattr_(self, "waviness", as_positive("waviness", self.waviness))
         setattr_(self, "start", as_real("start", self.start))
-        if self.rng is not None and not isinstance(self.rng, np.random.Generator):
-            raise ValueError(f"rng must be a numpy.random.Generator or None, got {self.rng!r}")
-        if self.seed is not None and (
-            isinstance(self.seed, bool) or not isinstance(self.seed, (int, np.integer)) or self.seed < 0
-        ):
-            raise ValueError(f"seed must be a non-negative integer or None, got {self.seed!r}")
-
-        rng = self.rng if self.rng is not None else np.random.default_rng(self.seed)
+        rng = _generator(self.seed, self.rng)
         heights = iso8608_profiles(
             rng,
             1,
@@ -376,11 +560,7 @@ class ISO8608(Road):
             n_max=self.n_max,
             fade_in=self.fade_in,
         )[0]
-        x_grid = self.start + self.dx * np.arange(heights.size)
-        cell_slopes = np.diff(heights) / np.diff(x_grid)
-        for name, arr in (("_x_grid", x_grid), ("_heights", heights), ("_cell_slopes", cell_slopes)):
-            arr.setflags(write=False)
-            setattr_(self, name, arr)
+        self._store_grid(self.start, self.dx, heights)
 
     @property
     def effective_gd_n0(self) -> float:
@@ -393,66 +573,6 @@ class ISO8608(Road):
         return iso8608_variance(self.effective_gd_n0, self.waviness, self.n_min, self.n_max)
 
     @property
-    def x_grid(self) -> np.ndarray:
-        """Grid positions (m), read-only, spacing ``dx``, from ``start`` to :attr:`x_end`."""
-        return self._x_grid
-
-    @property
-    def heights(self) -> np.ndarray:
-        """Heights at :attr:`x_grid` (m), read-only."""
-        return self._heights
-
-    @property
     def x_end(self) -> float:
         """Last covered position (m), >= start + length."""
         return float(self._x_grid[-1])
-
-    def _check_range(self, x: np.ndarray) -> None:
-        if x.size == 0:
-            return
-        lo = float(x.min())
-        hi = float(x.max())
-        x0 = float(self._x_grid[0])
-        x1 = float(self._x_grid[-1])
-        if lo < x0 or hi > x1:
-            bad = lo if lo < x0 else hi
-            raise ValueError(
-                f"position x={bad!r} m is outside the synthesized ISO 8608 road, which covers "
-                f"[{x0!r}, {x1!r}] m; construct the road with a larger length"
-            )
-
-    def _cell(self, x: np.ndarray) -> np.ndarray:
-        """Cell index i with x_grid[i] <= x < x_grid[i + 1] for 1-d ``x`` (last cell at x_end)."""
-        # The grid is uniform, so the cell follows from arithmetic (much faster than a
-        # binary search for unsorted queries); one correction step fixes rounding.
-        last = self._cell_slopes.size - 1
-        cell = np.floor((x - self._x_grid[0]) / self.dx).astype(np.intp)
-        np.clip(cell, 0, last, out=cell)
-        cell += x >= self._x_grid[cell + 1]
-        np.clip(cell, 0, last, out=cell)
-        cell -= x < self._x_grid[cell]
-        np.clip(cell, 0, last, out=cell)
-        return cell
-
-    def _height(self, x: np.ndarray) -> np.ndarray:
-        self._check_range(x)
-        # Linear interpolation on the uniform grid (same result as numpy.interp up to
-        # rounding, but several times faster for unsorted queries). The height is
-        # continuous, so a cell index off by one at a grid point does not matter.
-        t = (x.reshape(-1) - self._x_grid[0]) / self.dx  # position in cells
-        cell = t.astype(np.intp)
-        out = np.take(self._cell_slopes, cell, mode="clip")
-        t -= np.clip(cell, 0, self._cell_slopes.size - 1)
-        out *= t
-        out *= self.dx
-        out += np.take(self._heights[:-1], cell, mode="clip")
-        return out.reshape(x.shape)
-
-    def _slope(self, x: np.ndarray) -> np.ndarray:
-        self._check_range(x)
-        return self._cell_slopes[self._cell(x.reshape(-1))].reshape(x.shape)
-
-    def _breakpoints(self, x_min: float, x_max: float) -> np.ndarray:
-        i0 = np.searchsorted(self._x_grid, x_min, side="left")
-        i1 = np.searchsorted(self._x_grid, x_max, side="right")
-        return self._x_grid[i0:i1]

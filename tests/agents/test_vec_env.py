@@ -39,7 +39,7 @@ def test_is_an_sb3_vec_env_with_single_env_spaces_shapes_and_dtypes():
     for i, info in enumerate(infos):
         assert set(info) == {"reward_terms", "cost", "TimeLimit.truncated"}
         assert info["TimeLimit.truncated"] is False
-        assert set(info["reward_terms"]) == {"comfort", "pitch", "tire_load", "travel", "effort", "airborne"}
+        assert set(info["reward_terms"]) == {"comfort", "pitch", "roll", "tire_load", "travel", "effort", "airborne"}
         assert set(info["cost"]) == {"airborne", "bump_stop"}
         assert all(type(v) is float for v in info["reward_terms"].values())
         # the per-env dicts are the native env's batched info, row i

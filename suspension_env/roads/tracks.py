@@ -1,0 +1,508 @@
+"""Two parallel wheel tracks: roads for a full car, and their ISO 8608 coherence.
+
+A full car's left and right wheels run on two tracks a distance ``track_width`` apart.
+:class:`RoadPair` holds one :class:`~suspension_env.roads.Road` per track; a plain
+``Road`` is the same on every track (:func:`track_height`). A single-track vehicle
+(quarter or half car) reads the ``"center"`` track, which is the left track.
+
+Random tracks of an isotropic surface (:func:`iso8608_track_pair`, :class:`ISO8608Pair`)
+each have the ISO 8608 PSD, and their cross-spectrum follows Kamash & Robson's
+isotropic model (:func:`isotropic_rho`, :func:`isotropic_coherence`): long waves are
+nearly the same under both wheels, short waves are unrelated.
+
+References
+----------
+K. M. A. Kamash and J. D. Robson, "The application of isotropy in road surface
+modelling", Journal of Sound and Vibration 57(1), 89-100, 1978.
+"""
+
+from __future__ import annotations
+
+from dataclasses import KW_ONLY, dataclass, field
+
+import numpy as np
+import scipy.special
+from numpy.typing import ArrayLike
+
+from suspension_env.roads._validation import as_positive, as_real
+from suspension_env.roads.base import Road
+from suspension_env.roads.iso8608 import (
+    FADE_IN_DEFAULT,
+    N_MAX_DEFAULT,
+    N_MIN_DEFAULT,
+    GridRoad,
+    _check_synthesis,
+    _generator,
+    _grid_intervals,
+    _harmonics,
+    _normalize_class,
+    _synthesise,
+    gd_n0_for_class,
+    iso8608_variance,
+)
+
+#: Track names: a full car's ``"left"`` and ``"right"`` wheels; ``"center"`` is the
+#: single track of a quarter or half car and reads the left track.
+TRACKS: tuple[str, ...] = ("left", "right", "center")
+
+#: Cross-track models of :func:`iso8608_track_pair`.
+COHERENCE_MODELS: tuple[str, ...] = ("isotropic", "identical", "independent")
+
+# rho below this is treated as 0 when converting it to a phase spread (rad); the
+# wrapped normal with this spread has |E exp(i theta)| = 1e-300, i.e. no correlation.
+_RHO_FLOOR = 1e-300
+
+
+def _check_track(track: object) -> str:
+    if not isinstance(track, str):
+        raise TypeError(f"track must be a str, one of {TRACKS}, got {type(track).__name__} {track!r}")
+    if track not in TRACKS:
+        raise ValueError(f"track must be one of {TRACKS} ('center' reads the left track), got {track!r}")
+    return track
+
+
+# --------------------------------------------------------------------------- road pairs
+@dataclass(frozen=True)
+class RoadPair:
+    """The roads under a full car's left and right wheel tracks.
+
+    ``"center"`` is the track of a single-track vehicle (a quarter or half car driving
+    on a pair): it reads the **left** track, so a single-track simulation of a pair
+    sees what the full car's left wheels see.
+
+    A pair is not itself a :class:`~suspension_env.roads.Road`; read it with
+    :meth:`height_on` / :meth:`slope_on` or :func:`track_height`, which also accept a
+    plain road. Pairs add track by track, and a road added to a pair is added to both
+    tracks: ``pair + bump`` puts the bump under both wheels.
+
+    Parameters
+    ----------
+    left, right : Road
+        Road under the left and the right wheel track.
+
+    Raises
+    ------
+    TypeError
+        If ``left`` or ``right`` is not a Road.
+    """
+
+    left: Road
+    right: Road
+
+    def __post_init__(self) -> None:
+        for name in ("left", "right"):
+            value = getattr(self, name)
+            if not isinstance(value, Road):
+                raise TypeError(f"{name} must be a Road, got {type(value).__name__} {value!r}")
+
+    @classmethod
+    def identical(cls, road: Road) -> RoadPair:
+        """A pair with the same ``road`` under both tracks (always a plain :class:`RoadPair`)."""
+        return RoadPair(road, road)
+
+    def track(self, track: str) -> Road:
+        """The road of ``track``: ``"left"``, ``"right"`` or ``"center"`` (= left).
+
+        Raises
+        ------
+        TypeError
+            If ``track`` is not a str.
+        ValueError
+            If ``track`` is not one of :data:`TRACKS`.
+        """
+        return self.right if _check_track(track) == "right" else self.left
+
+    def height_on(self, track: str, x: ArrayLike) -> np.ndarray:
+        """Height (m) of ``track`` at the positions ``x`` (m); see :meth:`Road.height`."""
+        return self.track(track).height(x)
+
+    def slope_on(self, track: str, x: ArrayLike) -> np.ndarray:
+        """Slope dh/dx (m/m) of ``track`` at the positions ``x`` (m); see :meth:`Road.slope`."""
+        return self.track(track).slope(x)
+
+    def breakpoints(self, x_min: float, x_max: float) -> np.ndarray:
+        """Sorted union of both tracks' breakpoints (m) in ``[x_min, x_max]``; see :meth:`Road.breakpoints`."""
+        return np.union1d(self.left.breakpoints(x_min, x_max), self.right.breakpoints(x_min, x_max))
+
+    def __add__(self, other: object) -> RoadPair:
+        if isinstance(other, RoadPair):
+            return RoadPair(self.left + other.left, self.right + other.right)
+        if isinstance(other, Road):
+            return RoadPair(self.left + other, self.right + other)
+        return NotImplemented
+
+    def __radd__(self, other: object) -> RoadPair:
+        # ``road + pair`` (Road.__add__ declines a pair) and ``sum(pairs)`` (start value 0).
+        if isinstance(other, Road):
+            return RoadPair(other + self.left, other + self.right)
+        if isinstance(other, (int, float)) and not isinstance(other, bool) and other == 0:
+            return self
+        return NotImplemented
+
+
+def track_road(road: Road | RoadPair, track: str) -> Road:
+    """The road under ``track``: a plain road is the same on every track.
+
+    Parameters
+    ----------
+    road : Road or RoadPair
+        Single road or pair of tracks.
+    track : {"left", "right", "center"}
+        Track; ``"center"`` reads a pair's left track.
+
+    Returns
+    -------
+    Road
+        ``road`` itself for a plain road, else ``road.track(track)``.
+
+    Raises
+    ------
+    TypeError
+        If ``road`` is neither a Road nor a RoadPair, or ``track`` is not a str.
+    ValueError
+        If ``track`` is not one of :data:`TRACKS`.
+    """
+    if isinstance(road, RoadPair):
+        return road.track(track)
+    _check_track(track)
+    if not isinstance(road, Road):
+        raise TypeError(f"road must be a Road or a RoadPair, got {type(road).__name__} {road!r}")
+    return road
+
+
+def track_height(road: Road | RoadPair, track: str, x: ArrayLike) -> np.ndarray:
+    """Height (m) of ``track`` at the positions ``x`` (m); a plain road is the same on every track.
+
+    See :func:`track_road` for the arguments and errors, :meth:`Road.height` for ``x``.
+    """
+    return track_road(road, track).height(x)
+
+
+def track_slope(road: Road | RoadPair, track: str, x: ArrayLike) -> np.ndarray:
+    """Slope dh/dx (m/m) of ``track`` at the positions ``x`` (m); a plain road is the same on every track.
+
+    See :func:`track_road` for the arguments and errors, :meth:`Road.slope` for ``x``.
+    """
+    return track_road(road, track).slope(x)
+
+
+# --------------------------------------------------------------------------- coherence
+def isotropic_rho(n: ArrayLike, track_width: float, waviness: float = 2.0) -> np.ndarray:
+    """Normalised cross-spectral density rho(n) of two tracks of an isotropic surface.
+
+    For a homogeneous, isotropic random surface whose single-track one-sided PSD is
+    G(n) ∝ n^-w, the cross-spectral density of two parallel tracks a distance B apart
+    is real and equal to G(n) rho(x), with
+
+        rho(x) = 2^(1 - nu) x^nu K_nu(x) / Gamma(nu),    x = 2 pi n B,  nu = w / 2,
+
+    K_nu the modified Bessel function of the second kind (for w = 2: rho = x K_1(x)).
+
+    Derivation (Kamash & Robson 1978). Let S(n, m) be the 2-D wavenumber spectrum, n
+    along and m across the road (cycles/m). Isotropy makes it a function of
+    kappa = sqrt(n^2 + m^2) alone; S ∝ kappa^-(w+1) = (n^2 + m^2)^-(nu + 1/2). A track
+    is the surface along a line; its spectrum integrates S over m, and the
+    cross-spectrum of two lines B apart integrates S exp(2 pi i m B), which is real
+    because S is even in m:
+
+        G_LR(n) ∝ ∫_0^∞ cos(2 pi m B) (m^2 + n^2)^-(nu + 1/2) dm
+                = sqrt(pi) (a / 2n)^nu K_nu(a n) / Gamma(nu + 1/2),   a = 2 pi B,
+
+    by Basset's integral (DLMF 10.32.11). At B = 0 the same integral is
+    sqrt(pi) Gamma(nu) / (2 Gamma(nu + 1/2)) n^-2nu, i.e. G(n) ∝ n^-w: the ISO 8608
+    slope, so the model is consistent. Their ratio is rho above. rho falls
+    monotonically from rho(0) = 1 (x^nu K_nu(x) -> 2^(nu-1) Gamma(nu)) to 0 like
+    sqrt(pi / 2) 2^(1-nu) x^(nu - 1/2) exp(-x) / Gamma(nu) for large x.
+
+    Parameters
+    ----------
+    n : array_like
+        Spatial frequencies (cycles/m), >= 0, finite; n = 0 gives exactly 1.
+    track_width : float
+        Lateral distance B between the two tracks (m), > 0.
+    waviness : float, default 2.0
+        ISO 8608 PSD exponent w (-), > 0.
+
+    Returns
+    -------
+    numpy.ndarray
+        rho (-), in [0, 1], float64, same shape as ``n``.
+
+    Raises
+    ------
+    ValueError
+        If ``n`` is negative or not finite, ``track_width <= 0`` or ``waviness <= 0``.
+    """
+    width = as_positive("track_width", track_width, "m")
+    nu = 0.5 * as_positive("waviness", waviness)
+    try:
+        n_arr = np.asarray(n, dtype=np.float64)
+    except (TypeError, ValueError) as exc:
+        raise ValueError(f"n must be spatial frequencies in cycles/m, got {n!r}") from exc
+    if not (np.isfinite(n_arr).all() and (n_arr >= 0.0).all()):
+        raise ValueError("n must contain only finite, non-negative spatial frequencies (cycles/m)")
+    x = 2.0 * np.pi * width * n_arr
+    # rho in logarithms with the scaled Bessel function kve(nu, x) = exp(x) K_nu(x):
+    # no overflow of K_nu at small x nor underflow at large x. kve is infinite where x
+    # is so small that rho equals 1 to machine precision (and at x = 0).
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        kve = scipy.special.kve(nu, x)
+        log_rho = (1.0 - nu) * np.log(2.0) + nu * np.log(x) - x + np.log(kve) - scipy.special.gammaln(nu)
+        rho = np.exp(log_rho)
+    rho = np.where((x > 0.0) & np.isfinite(kve), rho, 1.0)
+    return np.clip(rho, 0.0, 1.0)
+
+
+def isotropic_coherence(n: ArrayLike, track_width: float, waviness: float = 2.0) -> np.ndarray:
+    """Coherence gamma^2(n) of two parallel tracks of an isotropic ISO 8608 surface.
+
+    gamma^2 = |G_LR|^2 / (G_LL G_RR) = rho^2 with the real, normalised cross-spectral
+    density rho of :func:`isotropic_rho` (see there for the model and its derivation):
+    1 at n = 0; e.g. for w = 2 and B = 1.5 m about 0.71 at 0.05 cycles/m (20 m waves),
+    0.39 at 0.1, 0.09 at 0.2 and below 1e-3 at 0.5 cycles/m (2 m waves).
+
+    Parameters
+    ----------
+    n : array_like
+        Spatial frequencies (cycles/m), >= 0, finite.
+    track_width : float
+        Lateral distance B between the tracks (m), > 0.
+    waviness : float, default 2.0
+        ISO 8608 PSD exponent w (-), > 0.
+
+    Returns
+    -------
+    numpy.ndarray
+        gamma^2 (-), in [0, 1], same shape as ``n``.
+
+    Raises
+    ------
+    ValueError
+        If ``n`` is negative or not finite, ``track_width <= 0`` or ``waviness <= 0``.
+    """
+    return isotropic_rho(n, track_width, waviness) ** 2
+
+
+def _check_coherence(coherence: object) -> str:
+    if not isinstance(coherence, str):
+        raise TypeError(f"coherence must be a str, one of {COHERENCE_MODELS}, got {coherence!r}")
+    if coherence not in COHERENCE_MODELS:
+        raise ValueError(f"coherence must be one of {COHERENCE_MODELS}, got {coherence!r}")
+    return coherence
+
+
+# --------------------------------------------------------------------------- synthesis
+def iso8608_track_pair(
+    rng: np.random.Generator,
+    length: float,
+    track_width: float,
+    dx: float = 0.05,
+    gd_n0: float = 256e-6,
+    waviness: float = 2.0,
+    n_min: float = N_MIN_DEFAULT,
+    n_max: float = N_MAX_DEFAULT,
+    fade_in: float = FADE_IN_DEFAULT,
+    coherence: str = "isotropic",
+) -> tuple[np.ndarray, np.ndarray]:
+    """Synthesise the left and right tracks of an ISO 8608 road.
+
+    Both tracks are sums of the same harmonics as
+    :func:`~suspension_env.roads.iso8608_profiles` (same grid, FFT bins, amplitudes
+    sqrt(2 Gd(n_k) dn_k) and fade-in): the left track has independent phases phi_k
+    uniform in [0, 2 pi), the right track the phases phi_k + theta_k. The phase offsets
+    theta_k set the cross-spectrum:
+
+    * ``"isotropic"``: theta_k ~ Normal(0, sigma_k^2), independent, with
+      sigma_k^2 = -2 ln rho(n_k) (:func:`isotropic_rho`). Then
+      E[exp(i theta_k)] = exp(-sigma_k^2 / 2) = rho(n_k), so the expected
+      cross-spectrum is the real G(n) rho(n) and the coherence rho^2 of Kamash &
+      Robson's isotropic surface; phi_k + theta_k is again uniform, so the right track
+      alone is distributed exactly like the left one.
+    * ``"identical"``: theta_k = 0, the right track equals the left (rho = 1).
+    * ``"independent"``: theta_k uniform, unrelated tracks (rho = 0).
+
+    Consequence of this choice (phase offsets rather than mixing the left harmonic with
+    an independent one, ``rho u_left + sqrt(1 - rho^2) u_indep``): every harmonic keeps
+    the class amplitude on **both** tracks in every realisation, so each track has
+    exactly the variance of a single-track profile (the PSD integral over one FFT
+    period), not only in expectation; mixing would keep it only in expectation, with a
+    scatter of the right track's amplitudes where rho is neither 0 nor 1. The
+    cross-spectrum, on the other hand, is rho only in expectation; a narrow-band
+    estimate from one realisation scatters around it as for any random road.
+
+    The left track is bit-identical to ``iso8608_profiles(rng, 1, ...)[0]`` for the same
+    generator state (its phases are drawn first, in the same way); the phase offsets
+    are drawn after them.
+
+    Parameters
+    ----------
+    rng : numpy.random.Generator
+        Source of all randomness; advanced by the synthesis.
+    length : float
+        Profile length (m), > 0; the grid has ``ceil(length / dx) + 1`` points.
+    track_width : float
+        Lateral distance B between the tracks (m), > 0 (also validated when the
+        ``coherence`` model does not use it).
+    dx : float, default 0.05
+        Grid spacing (m), > 0, <= length, 1 / (2 dx) >= n_max.
+    gd_n0 : float, default 256e-6
+        Degree of roughness Gd(n0) (m^3) of both tracks, > 0.
+    waviness : float, default 2.0
+        PSD exponent w (-), > 0; also the exponent of the isotropic model.
+    n_min, n_max : float, default 0.011, 2.83
+        Synthesis band (cycles/m), 0 < n_min < n_max <= 1 / (2 dx).
+    fade_in : float, default 10.0
+        Raised-cosine fade-in of both tracks (m), 0 <= fade_in <= length.
+    coherence : {"isotropic", "identical", "independent"}, default "isotropic"
+        Cross-track model, see above.
+
+    Returns
+    -------
+    left, right : numpy.ndarray
+        Heights (m) of the two tracks, each of shape ``(n_points,)``; sample i is at
+        ``i * dx``.
+
+    Raises
+    ------
+    TypeError
+        If ``coherence`` is not a str.
+    ValueError
+        For any other argument outside the ranges above, naming it.
+    """
+    if not isinstance(rng, np.random.Generator):
+        raise ValueError(f"rng must be a numpy.random.Generator, got {rng!r}")
+    length_m, dx_m, w, lo, hi, fade = _check_synthesis(length, dx, waviness, n_min, n_max, fade_in)
+    width = as_positive("track_width", track_width, "m")
+    gd = as_positive("gd_n0", gd_n0, "m^3")
+    model = _check_coherence(coherence)
+
+    n_points = _grid_intervals(length_m, dx_m) + 1
+    n_fft, k, amplitude = _harmonics(n_points, dx_m, np.array([gd]), w, lo, hi)
+    phase = rng.uniform(0.0, 2.0 * np.pi, size=amplitude.shape)  # rad, as iso8608_profiles
+    if model == "identical":
+        right_phase = phase
+    elif model == "independent":
+        right_phase = rng.uniform(0.0, 2.0 * np.pi, size=amplitude.shape)  # rad
+    else:
+        rho = isotropic_rho(k / (n_fft * dx_m), width, w)
+        spread = np.sqrt(-2.0 * np.log(np.maximum(rho, _RHO_FLOOR)))  # rad
+        right_phase = phase + spread * rng.standard_normal(size=amplitude.shape)  # rad
+    both_amplitude = np.concatenate([amplitude, amplitude])
+    phasor = np.exp(1j * np.concatenate([phase, right_phase]))
+    profiles = _synthesise(n_fft, k, both_amplitude, phasor, n_points, dx_m, fade)
+    return profiles[0], profiles[1]
+
+
+@dataclass(frozen=True, eq=False)
+class ISO8608Pair(RoadPair):
+    """Left and right tracks of a random ISO 8608 road, synthesised once at construction.
+
+    The heights come from :func:`iso8608_track_pair` (see there for the cross-track
+    model and the phase-offset synthesis); :attr:`left` and :attr:`right` are
+    :class:`~suspension_env.roads.GridRoad` objects on the grid
+    ``start + dx * arange(n_points)`` and behave like an
+    :class:`~suspension_env.roads.ISO8608` road: linear interpolation, cell slopes,
+    grid points as breakpoints, ``ValueError`` outside [start, x_end]. With the same
+    generator, :attr:`left` has the heights of ``ISO8608`` with the same arguments.
+
+    Equality is identity.
+
+    Parameters
+    ----------
+    road_class : str, default "C"
+        ISO 8608 class ``"A"`` ... ``"H"`` (lower case accepted, stored upper case).
+    length : float, default 1000.0
+        Minimum length of the synthesised road (m), > 0.
+    track_width : float
+        Lateral distance between the wheel tracks (m), > 0; keyword only, required.
+    seed : int, optional
+        Seed for ``numpy.random.default_rng`` (>= 0). Ignored when ``rng`` is given.
+    rng : numpy.random.Generator, optional
+        Random generator; wins over ``seed`` and is advanced. With neither, a fresh
+        unseeded generator is used (non-reproducible).
+    dx : float, default 0.05
+        Grid spacing (m), > 0.
+    gd_n0 : float, optional
+        Explicit degree of roughness Gd(n0) (m^3), > 0; overrides the class mean.
+    waviness : float, default 2.0
+        PSD exponent w (-), > 0.
+    n_min, n_max : float, default 0.011, 2.83
+        Synthesis band (cycles/m), 0 < n_min < n_max <= 1 / (2 dx).
+    start : float, default 0.0
+        Position of the first grid point (m).
+    fade_in : float, default 10.0
+        Raised-cosine fade-in (m), 0 <= fade_in <= length; 0 disables it.
+    coherence : {"isotropic", "identical", "independent"}, default "isotropic"
+        Cross-track model.
+    """
+
+    left: GridRoad = field(init=False, repr=False)
+    right: GridRoad = field(init=False, repr=False)
+    road_class: str = "C"
+    length: float = 1000.0  # m
+    _: KW_ONLY
+    track_width: float  # m
+    seed: int | None = None
+    rng: np.random.Generator | None = field(default=None, repr=False)
+    dx: float = 0.05  # m
+    gd_n0: float | None = None  # m^3
+    waviness: float = 2.0  # -
+    n_min: float = N_MIN_DEFAULT  # cycles/m
+    n_max: float = N_MAX_DEFAULT  # cycles/m
+    start: float = 0.0  # m
+    fade_in: float = FADE_IN_DEFAULT  # m
+    coherence: str = "isotropic"
+
+    def __post_init__(self) -> None:
+        setattr_ = object.__setattr__
+        setattr_(self, "road_class", _normalize_class(self.road_class))
+        setattr_(self, "length", as_positive("length", self.length, "m"))
+        setattr_(self, "track_width", as_positive("track_width", self.track_width, "m"))
+        setattr_(self, "dx", as_positive("dx", self.dx, "m"))
+        if self.gd_n0 is not None:
+            setattr_(self, "gd_n0", as_positive("gd_n0", self.gd_n0, "m^3"))
+        setattr_(self, "waviness", as_positive("waviness", self.waviness))
+        setattr_(self, "start", as_real("start", self.start))
+        left, right = iso8608_track_pair(
+            _generator(self.seed, self.rng),
+            self.length,
+            self.track_width,
+            dx=self.dx,
+            gd_n0=self.effective_gd_n0,
+            waviness=self.waviness,
+            n_min=self.n_min,
+            n_max=self.n_max,
+            fade_in=self.fade_in,
+            coherence=self.coherence,
+        )
+        setattr_(self, "left", GridRoad(left, self.dx, self.start))
+        setattr_(self, "right", GridRoad(right, self.dx, self.start))
+
+    @property
+    def effective_gd_n0(self) -> float:
+        """Gd(n0) used (m^3): the explicit ``gd_n0`` or the class geometric mean."""
+        return self.gd_n0 if self.gd_n0 is not None else gd_n0_for_class(self.road_class)
+
+    @property
+    def variance(self) -> float:
+        """Analytic height variance of each track (m^2): the integral of Gd over [n_min, n_max]."""
+        return iso8608_variance(self.effective_gd_n0, self.waviness, self.n_min, self.n_max)
+
+    @property
+    def x_end(self) -> float:
+        """Last covered position of both tracks (m), >= start + length."""
+        return self.left.x_end
+
+    def coherence_at(self, n: ArrayLike) -> np.ndarray:
+        """Model coherence gamma^2 (-) of the two tracks at the spatial frequencies ``n`` (cycles/m).
+
+        :func:`isotropic_coherence` for ``"isotropic"``, 1 for ``"identical"``, 0 for
+        ``"independent"``.
+        """
+        gamma2 = isotropic_coherence(n, self.track_width, self.waviness)
+        if self.coherence == "identical":
+            return np.ones_like(gamma2)
+        if self.coherence == "independent":
+            return np.zeros_like(gamma2)
+        return gamma2
+
