@@ -21,6 +21,7 @@ TASKS: tuple[tuple[str, str, tuple[str, ...]], ...] = (
     ("quarter_semi_active", "quarter_semi_active", ("passive", "skyhook", "lqr")),
     ("quarter_severe", "quarter_severe", ("passive", "skyhook", "lqr")),
     ("half_active", "half_class_c", ("passive", "skyhook", "lqr")),
+    ("full_active", "full_class_c", ("passive", "skyhook", "lqr")),
 )
 
 
