@@ -11,11 +11,12 @@ car's; the table then gives its weighted RMS acceleration against passive.
 The project owners' reference: about 9 % at 10 ms and 15 % at 1 ms without preview, near 50 % with
 2 m of preview.
 
-A second table shows the trade-off of the env's default reward weights (:class:`RewardConfig`): the
-10 ms LQR designed on them against passive, for the quarter car and the half car (class C, 72 km/h).
+A second table shows the trade-off of each env's default reward weights (:class:`RewardConfig`, or the
+env's own defaults): the 10 ms LQR designed on them against passive, for every registered car (class C,
+72 km/h).
 
 Run: ``.venv/bin/python benchmarks/lqr_bound.py`` (a few minutes; ``--quick`` for 4 episodes and the
-10 ms rows only). ``--half`` adds the same tuning for the half car (``service_vehicle_half``) at 10 ms.
+10 ms rows only). ``--cars`` adds the same tuning for the half car and the full car at 10 ms.
 """
 
 from __future__ import annotations
@@ -104,21 +105,23 @@ def main() -> None:
     ap.add_argument("--episodes", type=int, default=16, help="seeded 10 s episodes per evaluation (default 16)")
     ap.add_argument("--effort", type=float, default=0.0, help="effort weight of the design (default 0)")
     ap.add_argument("--quick", action="store_true", help="4 episodes, 10 ms rows only")
-    ap.add_argument("--half", action="store_true", help="also tune the half car at 10 ms (no preview)")
+    ap.add_argument("--cars", action="store_true", help="also tune the other registered cars (half, full) at 10 ms "
+                    "(no preview)")
     args = ap.parse_args()
     episodes = 4 if args.quick else args.episodes
     n_envs = 16
     periods = (0.01,) if args.quick else (0.01, 0.001)
-    base = RewardConfig(comfort=1.0, pitch=0.0, tire_load=20.0, travel=20.0, effort=args.effort, airborne=0.0)
+    # the rotational comfort terms at their defaults (ISO 2631-1 factors squared; zero on a car without them)
+    base = RewardConfig(comfort=1.0, tire_load=20.0, travel=20.0, effort=args.effort, airborne=0.0)
     cases = [("suspension_env/QuarterCar-v0", p, pv) for p in periods for pv in (False, True)]
-    if args.half:
-        cases.append(("suspension_env/HalfCar-v0", 0.01, False))
+    if args.cars:
+        cases += [(env_id, 0.01, False) for env_id in suspension_env.ENV_IDS if env_id != "suspension_env/QuarterCar-v0"]
     rows = []
     passive_cache: dict[tuple[str, float], dict[str, Any]] = {}
     for env_id, period, preview in cases:
         t0 = time.perf_counter()
         kw = env_kwargs(period, preview)
-        w0 = dataclasses.replace(base, pitch=0.16) if "Half" in env_id else base
+        w0 = base
         key = (env_id, period)
         if key not in passive_cache:
             passive_cache[key] = measure(env_id, kw, Passive, episodes, n_envs)
@@ -138,12 +141,11 @@ def main() -> None:
               f"{p['aw']:>11.3f} {r['aw']:>8.3f} {gain:>7.1f} {np.max(r['load'] / p['load']):>10.3f} "
               f"{np.max(r['travel'] / p['travel']):>12.3f} {r['power']:>8.1f}")
     print("\nreference (project owners): about 9 % at 10 ms and 15 % at 1 ms without preview, near 50 % with 2 m preview")
-    default = RewardConfig()
-    print(f"\nThe default reward weights {default}: 10 ms LQR against passive ({episodes} episodes, seeds from 0)\n")
+    print(f"\nEach env's default reward weights: 10 ms LQR against passive ({episodes} episodes, seeds from 0)\n")
     head = f"{'env':<14} {'aw passive':>11} {'aw LQR':>8} {'aw %':>7} {'tire load %':>20} {'RMS travel %':>20}"
     print(head)
     print("-" * len(head))
-    for env_id in ("suspension_env/QuarterCar-v0", "suspension_env/HalfCar-v0"):
+    for env_id in suspension_env.ENV_IDS:
         kw = env_kwargs(0.01, False)
         p = measure(env_id, kw, Passive, episodes, n_envs)
         r = measure(env_id, kw, LQR, episodes, n_envs)
@@ -151,7 +153,7 @@ def main() -> None:
         trav = " / ".join(f"{100 * (a / b - 1):+.1f}" for a, b in zip(r["travel"], p["travel"], strict=True))
         print(f"{env_id.split('/')[1]:<14} {p['aw']:>11.3f} {r['aw']:>8.3f} {100 * (r['aw'] / p['aw'] - 1):>+7.1f} "
               f"{load:>20} {trav:>20}")
-    print("(half car: front / rear corner)")
+    print("(per corner, in each vehicle's corner order: half car front / rear; full car FL / FR / RL / RR)")
 
 
 if __name__ == "__main__":

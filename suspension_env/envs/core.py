@@ -70,7 +70,8 @@ class SuspensionCore:
         self.last_action = np.zeros((N, nc))
         self.signals: dict[str, Any] = {}
         self.rngs: list[np.random.Generator] = [np.random.default_rng(0)] * N
-        self.recorder = EpisodeRecorder(N, self.n_ctrl * self.K, nc, self.dt, config.travel_limit, self.n_warm)
+        self.recorder = EpisodeRecorder(N, self.n_ctrl * self.K, nc, self.dt, config.travel_limit, self.n_warm,
+                                        tuple(ch.term for ch in self.vehicle.comfort))
         self.channels = self.vehicle.comfort
         lag = config.actuator.lag
         self._decay = np.exp(-np.arange(self.K + 1) * self.dt / lag) if lag > 0 else np.zeros(self.K + 1)

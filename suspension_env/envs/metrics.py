@@ -21,8 +21,10 @@ class EpisodeRecorder:
     Sample ``n_warm`` is the state at the start of the episode.
     """
 
-    def __init__(self, num_envs: int, n_samples: int, nc: int, dt: float, travel_limit: float, n_warm: int = 0) -> None:
+    def __init__(self, num_envs: int, n_samples: int, nc: int, dt: float, travel_limit: float, n_warm: int = 0,
+                 channel_terms: tuple[str, ...] = ("comfort",)) -> None:
         self.dt = dt
+        self.channel_terms = channel_terms
         self.nc = nc
         self.travel_limit = travel_limit
         self.n_warm = int(n_warm)
@@ -95,6 +97,8 @@ class EpisodeRecorder:
             "vdv": float(iso2631.vdv(aw_series, fs, weighting=None)),
             "peak_body_acceleration": float(np.abs(self.seat[i, w : w + n + 1]).max()),
             "weighted_rms_streaming": float(np.sqrt(mean[0])),
+            # the rotational comfort channels (We-weighted angular acceleration RMS, rad/s^2)
+            **{f"weighted_rms_{term}": float(np.sqrt(mean[REWARD_TERMS.index(term)])) for term in self.channel_terms[1:]},
             "rms_dynamic_tire_load_ratio": np.sqrt(mean[self.nt : self.nt + self.nc]).tolist(),
             "rms_travel": (np.sqrt(mean[self.nt + self.nc :]) * self.travel_limit).tolist(),
             "max_travel": np.maximum(mx[0], mx[1]).clip(min=0).tolist(),
