@@ -17,7 +17,9 @@ actuator and the observation layout from it, and maps observations (one ``(n,)``
 * :class:`Skyhook`, :class:`Groundhook`, :class:`Hybrid`: velocity feedback; ideal active, or
   semi-active continuous (clipped) and on-off (any observation mode);
 * :class:`LQR`: the Riccati solution on the car + ISO-filter model with the reward's own weights
-  (observation mode ``"state"``); :class:`PreviewLQR` adds road preview (``observation.preview``).
+  (observation mode ``"state"``); :class:`PreviewLQR` adds road preview (``observation.preview``);
+  :class:`WheelbaseLQR` feeds the preview LQR what the leading wheels have already crossed (memory,
+  no road sensor: the bound for policies without road preview on a car with a wheelbase).
 
 :func:`make_controller` builds one by name (the evaluation tool's policy names).
 """
@@ -29,6 +31,7 @@ from typing import Any
 from .base import Controller, EnvLayout, MissingSignalError, SignalReader
 from .classical import Groundhook, Hybrid, Passive, Skyhook
 from .lqr import LQR, LQRDesign, PreviewLQR, cost_outputs, discretize, lqr_continuous, lqr_design, lqr_discrete, van_loan
+from .wheelbase import WheelbaseLQR
 
 CONTROLLERS: dict[str, type[Controller]] = {
     "passive": Passive,
@@ -37,6 +40,7 @@ CONTROLLERS: dict[str, type[Controller]] = {
     "hybrid": Hybrid,
     "lqr": LQR,
     "lqr_preview": PreviewLQR,
+    "lqr_wheelbase": WheelbaseLQR,
 }
 
 
@@ -60,6 +64,7 @@ __all__ = [
     "PreviewLQR",
     "SignalReader",
     "Skyhook",
+    "WheelbaseLQR",
     "cost_outputs",
     "discretize",
     "lqr_continuous",

@@ -198,6 +198,14 @@ class Controller:
 
     #: short name used by the evaluation tool
     name = "controller"
+    #: reads the full model state (observation mode "state")
+    needs_state = False
+    #: reads the road ahead (observation.preview)
+    needs_preview = False
+    #: needs the one speed of its episodes (m/s)
+    needs_speed = False
+    #: keeps a memory in ``predict``'s ``state`` (pass it back; None starts an episode)
+    recurrent = False
 
     def __init__(self, env: Any) -> None:
         self.layout = EnvLayout.from_env(env)

@@ -348,6 +348,7 @@ class LQR(Controller):
     """
 
     name = "lqr"
+    needs_state = True
 
     def __init__(self, env: Any, reward: RewardConfig | dict[str, float] | None = None, discrete: bool = True) -> None:
         super().__init__(env)
@@ -404,6 +405,8 @@ class PreviewLQR(LQR):
     """
 
     name = "lqr_preview"
+    needs_preview = True
+    needs_speed = True
 
     def __init__(self, env: Any, horizon: float | None = None, speed: float | None = None,
                  reward: RewardConfig | dict[str, float] | None = None) -> None:

@@ -10,6 +10,7 @@ import sys
 from typing import Any
 
 from ..cli_types import int_at_least, positive_float
+from ..controllers import CONTROLLERS
 from ..envs.registration import ENV_IDS
 from .video import DEFAULT_SECONDS as DEFAULT_VIDEO_SECONDS
 from .video import check_seconds, check_video_dir, record_videos, require_moviepy
@@ -47,7 +48,7 @@ def add_evaluate_parser(subparsers: Any) -> None:
                    help=f"registered env id ({', '.join(ENV_IDS)}), a shipped env "
                         "config name (configs/envs) or an env config YAML file (default: %(default)s)")
     p.add_argument("--policy", default=DEFAULT_POLICIES,
-                   help="comma-separated policies: passive, skyhook, groundhook, hybrid, lqr, lqr_preview, or the path "
+                   help=f"comma-separated policies: {', '.join(CONTROLLERS)}, pretrained:<name>, or the path "
                         "of a Stable-Baselines3 PPO/SAC/TD3 model .zip (default: %(default)s; passive, the reference, "
                         "is added when missing)")
     p.add_argument("--episodes", type=_episodes, default=10, help="episodes per policy (default: %(default)s)")

@@ -23,9 +23,11 @@ from ..controllers import CONTROLLERS, make_controller
 #: baseline policy names (the controllers of :mod:`suspension_env.controllers`)
 BASELINES: tuple[str, ...] = tuple(CONTROLLERS)
 #: the baselines that read the full model state (observation mode "state")
-NEEDS_STATE: frozenset[str] = frozenset({"lqr", "lqr_preview"})
+NEEDS_STATE: frozenset[str] = frozenset(n for n, c in CONTROLLERS.items() if c.needs_state)
 #: the baselines that read the road ahead (observation.preview)
-NEEDS_PREVIEW: frozenset[str] = frozenset({"lqr_preview"})
+NEEDS_PREVIEW: frozenset[str] = frozenset(n for n, c in CONTROLLERS.items() if c.needs_preview)
+#: the baselines that need the one speed of the episodes
+NEEDS_SPEED: frozenset[str] = frozenset(n for n, c in CONTROLLERS.items() if c.needs_speed)
 #: preview distance given to the preview LQR when the env observes none, m
 DEFAULT_PREVIEW = 2.0
 SB3_ALGORITHMS: tuple[str, ...] = ("PPO", "SAC", "TD3")
@@ -50,8 +52,9 @@ def fixed_speed(config: Any, options: dict[str, Any], specs: list[str]) -> float
     """
     lo, hi = config.road.speed_range
     speed = options.get("speed", lo if hi == lo else None)
-    if "lqr_preview" in specs and speed is None:
-        raise ValueError("--policy lqr_preview needs one speed for its preview (this env draws it from "
+    need = [s for s in specs if s in NEEDS_SPEED]
+    if need and speed is None:
+        raise ValueError(f"--policy {need[0]} needs one speed for its preview (this env draws it from "
                          f"{config.road.speed_range} m/s): give --speed")
     return speed
 
@@ -158,7 +161,7 @@ def load_model(path: str, env: Any) -> Any:
 def make_policy(spec: str, env: Any, speed: float | None = None) -> Any:
     """The policy ``spec`` for ``env`` (a baseline built from the env, or a loaded model)."""
     if spec in BASELINES:
-        kwargs = {"speed": speed} if spec == "lqr_preview" and speed is not None else {}
+        kwargs = {"speed": speed} if spec in NEEDS_SPEED and speed is not None else {}
         return make_controller(spec, env, **kwargs)
     path = str(PRETRAINED_DIR / f"{spec.split(':', 1)[1]}.zip") if spec.startswith("pretrained:") else spec
     model = load_model(path, env)

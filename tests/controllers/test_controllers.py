@@ -121,8 +121,8 @@ def _check_shapes(env_id, name, obs_cfg):
     vobs, _ = vec.reset(seed=0)
     for env in (single, vec):
         ctrl = make_controller(name, env)
-        a, state = ctrl.predict(obs, state="s")
-        assert a.shape == (nc,) and a.dtype == np.float32 and state == "s"
+        a, state = ctrl.predict(obs, state=None if ctrl.recurrent else "s")
+        assert a.shape == (nc,) and a.dtype == np.float32 and (ctrl.recurrent or state == "s")
         b, _ = ctrl.predict(vobs, episode_start=np.ones(3, dtype=bool), deterministic=True)
         assert b.shape == (3, nc) and np.all(np.abs(b) <= 1.0)
         np.testing.assert_allclose(b[0], a, rtol=1e-6)  # env 0 of the vector env is the single env seeded alike
