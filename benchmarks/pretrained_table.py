@@ -20,8 +20,8 @@ TASKS: tuple[tuple[str, str, tuple[str, ...]], ...] = (
     ("quarter_preview", "quarter_preview", ("passive", "lqr", "lqr_preview")),
     ("quarter_semi_active", "quarter_semi_active", ("passive", "skyhook", "lqr")),
     ("quarter_severe", "quarter_severe", ("passive", "skyhook", "lqr")),
-    ("half_active", "half_class_c", ("passive", "skyhook", "lqr")),
-    ("full_active", "full_class_c", ("passive", "skyhook", "lqr")),
+    ("half_active", "half_class_c", ("passive", "skyhook", "lqr", "lqr_wheelbase")),
+    ("full_active", "full_class_c", ("passive", "skyhook", "lqr", "lqr_wheelbase")),
 )
 
 
