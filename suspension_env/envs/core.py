@@ -43,6 +43,12 @@ class SuspensionCore:
         if bad:
             raise ValueError(f"randomization: unknown vehicle field(s) {bad}; valid fields: {sorted(fields)}")
         self.vehicle = describe(self.base_params, config.seat)  # checks the seat against the corners
+        sides = sorted({t for t in self.vehicle.tracks if t != "center"})
+        for i, ev in enumerate(config.road.events):
+            if ev.get("side", "both") not in ("both", *sides):
+                raise ValueError(f"road.events[{i}].side = {ev['side']!r}: this {self.vehicle.kind.replace('_', ' ')} "
+                                 f"runs on one track; side must be 'both' (or left out)" if not sides else
+                                 f"road.events[{i}].side must be one of {['both', *sides]}, got {ev['side']!r}")
         self.nc = self.vehicle.n_corners
         self.K = config.n_sub
         self.dt = config.physics_dt

@@ -108,3 +108,12 @@ def test_off_centre_seat_feels_roll():
     for x, y in zip(centre, side, strict=True):
         assert y["body_acceleration"] == pytest.approx(x["body_acceleration"] + 0.5 * x["roll_acceleration"],
                                                        rel=1e-9, abs=1e-12)
+
+
+def test_a_one_sided_event_on_a_single_track_car_is_refused():
+    ev = {"kind": "events", "events": [{**BUMP, "side": "left"}]}
+    for env_id in ("suspension_env/QuarterCar-v0", "suspension_env/HalfCar-v0"):
+        with pytest.raises(ValueError, match=r"road.events\[0\].side"):
+            gym.make(env_id, road=ev)
+    with pytest.raises(ValueError, match="side"):
+        gym.make("suspension_env/FullCar-v0", road={"kind": "events", "events": [{**BUMP, "side": "middle"}]})
