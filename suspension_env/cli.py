@@ -17,7 +17,11 @@ from typing import Any
 
 import numpy as np
 
-ROAD_KINDS = ("bump", "cosine-bump", "step", "pothole", "sine", "iso8608", "flat")
+from .roads.registry import ALIASES, ROADS
+
+#: The ``--road`` choices: the road registry's aliases (today's CLI spellings) and canonical names.
+ROAD_KINDS: tuple[str, ...] = tuple(dict.fromkeys([*ALIASES, *ROADS]))
+SIDES = ("both", "left", "right")
 
 
 def _parse_set(items: list[str]) -> dict[str, float]:
@@ -39,43 +43,80 @@ def _positive(name: str, value: float) -> float:
     return value
 
 
-def build_road(args: argparse.Namespace) -> Any:
-    """The road described by the command-line flags (heights in mm, lengths in m)."""
-    from . import roads
+def _event_arguments(name: str, args: argparse.Namespace) -> dict[str, Any]:
+    """Constructor arguments (SI) of the event road ``name`` from the flags (heights in mm, lengths in m)."""
+    import inspect
 
-    kind = args.road
+    from .roads import ROADS
+
     h = args.height / 1e3
-    if kind == "bump":
-        return roads.HalfSineBump(height=h, length=args.length, start=args.start)
-    if kind == "cosine-bump":
-        return roads.CosineBump(height=h, length=args.length, start=args.start)
-    if kind == "step":
-        return roads.Step(height=h, start=args.start)
-    if kind == "pothole":
-        return roads.Pothole(depth=h, length=args.length, start=args.start)
-    if kind == "sine":
+    flags: dict[str, Any] = {"height": h, "depth": h, "amplitude": h, "length": args.length, "start": args.start}
+    if name == "sine":
         if (args.wavelength is None) == (args.frequency is None):
             raise ValueError("--road sine needs exactly one of --wavelength (m) or --frequency (Hz)")
         if args.wavelength is not None:
-            return roads.Sine(amplitude=h, wavelength=args.wavelength, start=args.start)
-        return roads.Sine(amplitude=h, frequency=args.frequency, speed=args.speed / 3.6, start=args.start)
+            flags["wavelength"] = args.wavelength
+        else:
+            flags.update(frequency=args.frequency, speed=args.speed / 3.6)
+    accepted = inspect.signature(ROADS[name]).parameters
+    return {key: value for key, value in flags.items() if key in accepted}
+
+
+def build_road(args: argparse.Namespace, vehicle: Any = None) -> Any:
+    """The road described by the command-line flags (heights in mm, lengths in m, speed in km/h).
+
+    Road names are those of :mod:`suspension_env.roads.registry` (canonical names and aliases).
+    ``--side left`` / ``right`` puts an event under one side's wheels only (a
+    :class:`~suspension_env.roads.RoadPair` with a flat other track); it needs ``vehicle``, the
+    description of a vehicle with left and right wheel tracks. An ISO 8608 road under such a vehicle
+    is a pair of tracks of one surface (``--tracks`` sets their coherence).
+    """
+    from . import roads
+
+    kind = roads.canonical(args.road)
+    side = getattr(args, "side", "both")
+    two_track = vehicle is not None and all(t in ("left", "right") for t in vehicle.tracks)
+    if side != "both":
+        if kind not in roads.event_names():
+            raise ValueError(f"--side {side} applies to event roads {roads.event_names()}, not to --road {args.road}")
+        if not two_track:
+            what = f"this {vehicle.kind.replace('_', ' ')}" if vehicle is not None else "the vehicle"
+            raise ValueError(f"--side {side} needs a vehicle with left and right wheel tracks; {what} runs on one "
+                             "track (use --side both)")
+    if kind in roads.event_names():
+        event = roads.build_event({"type": kind, **_event_arguments(kind, args)}, where=f"--road {args.road}")
+        if side == "both":
+            return event
+        return roads.RoadPair(event, roads.Flat()) if side == "left" else roads.RoadPair(roads.Flat(), event)
     if kind == "iso8608":
-        length = args.speed / 3.6 * args.duration + 20.0
-        return roads.ISO8608(road_class=args.road_class, length=length, seed=args.seed, start=0.0)
+        behind = vehicle.wheelbase if vehicle is not None else 0.0  # the trailing wheels start behind x = 0
+        length = args.speed / 3.6 * args.duration + 20.0 + behind
+        if two_track:
+            return roads.ISO8608Pair(args.road_class, length=length, track_width=vehicle.track_width,
+                                     seed=args.seed, start=-behind, coherence=getattr(args, "tracks", "isotropic"))
+        return roads.ISO8608(road_class=args.road_class, length=length, seed=args.seed, start=-behind)
     if kind == "flat":
         return roads.Flat()
-    raise ValueError(f"--road must be one of {ROAD_KINDS}, got {kind!r}")
+    raise ValueError(f"--road must be one of {ROAD_KINDS}, got {args.road!r}")
 
 
 def _add_run_flags(p: argparse.ArgumentParser) -> None:
+    from .models import preset_names
+    from .roads import COHERENCE_MODELS
+
+    aliases = ", ".join(f"{a} = {n}" for a, n in ALIASES.items())
     p.add_argument("--vehicle", default="sedan_quarter",
-                   help="preset name or YAML vehicle file (presets: sedan_quarter, matlab_quarter, "
-                        "service_vehicle_half; default: %(default)s)")
+                   help=f"preset name or YAML vehicle file (presets: {', '.join(preset_names())}; "
+                        "default: %(default)s)")
     p.add_argument("--set", action="append", default=[], metavar="FIELD=VALUE",
                    help="override a vehicle field in SI units, e.g. --set ks=18000 (repeatable)")
-    p.add_argument("--road", default="bump", choices=ROAD_KINDS,
-                   help="road profile: half-sine bump, one-minus-cosine bump, step, pothole, sine, "
-                        "ISO 8608 random road, flat (default: %(default)s)")
+    p.add_argument("--road", default="bump", choices=ROAD_KINDS, metavar="ROAD",
+                   help=f"road profile, one of {', '.join(ROAD_KINDS)} ({aliases}): half-sine bump, "
+                        "one-minus-cosine bump, step, pothole, sine, ISO 8608 random road, flat "
+                        "(default: %(default)s)")
+    p.add_argument("--side", default="both", choices=SIDES,
+                   help="event roads: which wheel track the event is on, both or one side only "
+                        "(left/right need a vehicle with left and right wheels; default: %(default)s)")
     p.add_argument("--height", type=float, default=50.0,
                    help="bump height / step height / pothole depth / sine amplitude in mm (default: %(default)s)")
     p.add_argument("--length", type=float, default=1.0, help="bump or pothole length in m (default: %(default)s)")
@@ -85,13 +126,18 @@ def _add_run_flags(p: argparse.ArgumentParser) -> None:
     p.add_argument("--frequency", type=float, default=None, help="sine road: excitation frequency in Hz at --speed")
     p.add_argument("--road-class", default="C", help="ISO 8608 road class A-H (default: %(default)s)")
     p.add_argument("--seed", type=int, default=0, help="ISO 8608 road seed (default: %(default)s)")
+    p.add_argument("--tracks", default="isotropic", choices=COHERENCE_MODELS,
+                   help="ISO 8608 road under a vehicle with left and right wheels: how the two tracks are "
+                        "related (default: %(default)s)")
     p.add_argument("--speed", type=float, default=36.0, help="vehicle speed in km/h (default: %(default)s)")
     p.add_argument("--duration", type=float, default=4.0, help="simulated time in s (default: %(default)s)")
     p.add_argument("--dt", type=float, default=1.0, help="physics step in ms (default: %(default)s)")
     p.add_argument("--contact", default="one_sided", choices=("one_sided", "linear"),
                    help="tire contact: one_sided (tires can lift off) or linear (default: %(default)s)")
     p.add_argument("--point", type=float, default=0.0,
-                   help="half car: body point (seat) in m ahead of the CG (default: %(default)s)")
+                   help="body point (seat) in m ahead of the CG, between the axles (default: %(default)s)")
+    p.add_argument("--point-y", type=float, default=0.0,
+                   help="body point (seat) in m left of the CG, between the wheel tracks (default: %(default)s)")
 
 
 def _run(args: argparse.Namespace) -> Any:
@@ -102,10 +148,13 @@ def _run(args: argparse.Namespace) -> Any:
         _positive(f"--{name}", getattr(args, name))
     for name in ("length",):
         _positive(f"--{name}", getattr(args, name))
+    from .models import describe
+
     params = load_vehicle(args.vehicle, _parse_set(args.set))
-    road = build_road(args)
+    road = build_road(args, describe(params))
+    point = (args.point, args.point_y) if args.point_y else args.point
     return results_panel(params, road, args.speed / 3.6, args.duration, dt=args.dt / 1e3,
-                         contact=args.contact, point=args.point)
+                         contact=args.contact, point=point)
 
 
 def _jsonable(obj: Any) -> Any:
@@ -125,7 +174,9 @@ def cmd_analyze(args: argparse.Namespace) -> int:
     if args.json:
         print(json.dumps(_jsonable(panel.values), indent=2))
     else:
-        print(f"suspension-env analyze: {args.vehicle}, road {args.road}, {args.speed:g} km/h, {args.duration:g} s")
+        side = "" if args.side == "both" else f" under the {args.side} wheels"
+        print(f"suspension-env analyze: {args.vehicle}, road {args.road}{side}, {args.speed:g} km/h, "
+              f"{args.duration:g} s")
         print("\n".join(panel.lines()))
     if args.plot:
         from .analysis.plots import plot_analysis
@@ -207,7 +258,11 @@ def build_parser() -> argparse.ArgumentParser:
                     "(km/h, mm, ms); the Python API is SI.",
     )
     sub = parser.add_subparsers(dest="command", required=True)
-    p = sub.add_parser("analyze", help="print the results panel of a passive vehicle over a road")
+    p = sub.add_parser("analyze", help="print the results panel of a passive vehicle over a road",
+                       description="Modes, step response and the metrics of one run of a passive vehicle (any "
+                                   "preset: quarter, half or full car) over a road. Flags use engineering units: "
+                                   "speed in km/h, heights in mm, lengths in m, the physics step in ms; "
+                                   "--set takes SI units and every --json key names its unit.")
     _add_run_flags(p)
     p.add_argument("--json", action="store_true", help="print the panel as JSON")
     p.add_argument("--plot", default=None, metavar="FILE", help="write the bump response and transmissibility PNG")

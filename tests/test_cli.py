@@ -57,3 +57,51 @@ def test_unknown_flag_is_rejected(capsys):
         main(["analyze", "--sped", "20"])
     assert exc.value.code == 2
     assert "--sped" in capsys.readouterr().err
+
+
+def test_analyze_full_car(tmp_path, capsys):
+    png = tmp_path / "full.png"
+    assert main(["analyze", "--vehicle", "sedan_full", "--side", "left", "--height", "80", "--plot", str(png)]) == 0
+    out = capsys.readouterr().out
+    for mode in ("bounce", "pitch", "roll", "front axle hop", "front axle tramp", "rear axle hop", "rear axle tramp"):
+        assert f"\n{mode} " in out
+    for label in ("Peak roll angle", "Per corner", "front_left", "rear_right", "under the left wheels"):
+        assert label in out
+    assert png.stat().st_size > 10_000
+
+
+def test_analyze_full_car_json_per_corner(capsys):
+    assert main(["analyze", "--vehicle", "sedan_full", "--road", "half_sine_bump", "--side", "right", "--json"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    assert len(data["modes"]) == 7
+    assert data["corners"] == ["front_left", "front_right", "rear_left", "rear_right"]
+    stroke = data["max_stroke_per_corner_mm"]
+    assert stroke[1] > stroke[0] and stroke[3] > stroke[2]  # the event is under the right wheels
+    assert data["max_roll_deg"] > 0 and data["max_roll_rate_deg_s"] > 0
+
+
+@pytest.mark.parametrize("road", ["bump", "half_sine_bump", "cosine-bump", "cosine_bump", "step", "pothole"])
+def test_cli_road_names_come_from_the_registry(road, capsys):
+    assert main(["analyze", "--vehicle", "sedan_quarter", "--road", road, "--duration", "1", "--json"]) == 0
+    assert json.loads(capsys.readouterr().out)["max_stroke_mm"] > 1.0
+
+
+def test_help_names_the_units(capsys):
+    with pytest.raises(SystemExit):
+        main(["analyze", "--help"])
+    text = " ".join(capsys.readouterr().out.split())
+    for needle in ("km/h", "in mm", "sedan_full", "--side", "half_sine_bump"):
+        assert needle in text
+
+
+@pytest.mark.parametrize(
+    "argv, needle",
+    [
+        (["analyze", "--side", "left"], "--side left needs a vehicle with left and right wheel tracks"),
+        (["analyze", "--vehicle", "sedan_full", "--road", "iso8608", "--side", "left"], "applies to event roads"),
+        (["analyze", "--vehicle", "sedan_full", "--point-y", "1.0"], "point"),
+    ],
+)
+def test_side_and_point_errors(argv, needle, capsys):
+    assert main(argv) == 2
+    assert needle in capsys.readouterr().err

@@ -1,17 +1,20 @@
 """Frequency responses of the linear model to road displacement (all tires in contact).
 
-The road input is a harmonic ``z_r(t) = Z e^{j w t}`` under the leading wheel; the half car's rear
-wheel sees it delayed by ``wheelbase / speed`` (so ``speed`` is needed), and the tire damper sees
-``j w z_r``. Responses are complex ratios per unit road displacement amplitude.
+The road input is a harmonic ``z_r(t) = Z e^{j w t}`` under the leading wheels; a wheel
+``vehicle.wheel_offsets`` behind sees it delayed by ``-offset / speed`` (so ``speed`` is needed
+whenever the wheelbase is not zero), and the tire damper sees ``j w z_r``. A two-track vehicle
+takes the input ``"heave"`` (the same on the left and the right track) or ``"roll"`` (``+Z`` on
+the left track, ``-Z`` on the right). Responses are complex ratios per metre of road amplitude.
 """
 
 from __future__ import annotations
 
-import math
+from typing import Any
 
 import numpy as np
 
-from ..models import HalfCarParams, VehicleParams, build_model, wheel_offsets
+from ..models import VehicleParams
+from ._common import positive, vehicle_at
 
 OUTPUTS: tuple[str, ...] = (
     "body_displacement",
@@ -19,7 +22,17 @@ OUTPUTS: tuple[str, ...] = (
     "suspension_travel",
     "tire_force",
     "wheel_displacement",
+    "pitch",
+    "roll",
+    "pitch_acceleration",
+    "roll_acceleration",
 )
+
+#: Road inputs: the sign of the road amplitude on each track.
+ROAD_INPUTS: dict[str, dict[str, float]] = {
+    "heave": {"center": 1.0, "left": 1.0, "right": 1.0},
+    "roll": {"left": 1.0, "right": -1.0},
+}
 
 
 def frequency_response(
@@ -27,7 +40,8 @@ def frequency_response(
     f_hz: np.ndarray,
     output: str = "body_displacement",
     speed: float | None = None,
-    point: float = 0.0,
+    point: Any = 0.0,
+    road_input: str = "heave",
 ) -> np.ndarray:
     """Complex response of ``output`` per metre of road displacement at frequencies ``f_hz``.
 
@@ -35,47 +49,73 @@ def frequency_response(
     ----------
     params : vehicle
     f_hz : frequencies, Hz (>= 0, finite)
-    output : one of :data:`OUTPUTS`. ``body_displacement`` is the transmissibility ``xs/xr``
-        (its modulus), ``body_acceleration`` in (m/s^2)/m, ``suspension_travel`` in m/m (extension
-        positive), ``tire_force`` the dynamic tire force in N/m, ``wheel_displacement`` in m/m
-    speed : forward speed, m/s (required for the half car: sets the rear-wheel delay)
-    point : half car: body point, metres ahead of the CG
+    output : one of :data:`OUTPUTS`. ``body_displacement`` is the transmissibility ``xs/xr`` of the
+        body point (its modulus), ``body_acceleration`` in (m/s^2)/m, ``suspension_travel`` in m/m
+        (extension positive), ``tire_force`` the dynamic tire force in N/m, ``wheel_displacement``
+        in m/m, ``pitch`` / ``roll`` the body angle in rad/m and ``pitch_acceleration`` /
+        ``roll_acceleration`` in (rad/s^2)/m (for a vehicle with that dof)
+    speed : forward speed, m/s (required when the wheelbase is not zero: sets the trailing wheels'
+        delay)
+    point : the body point of the body outputs, ``x`` or ``(x, y)`` m from the CG, within the wheels'
+        footprint
+    road_input : ``"heave"`` (the same road on every track) or ``"roll"`` (left track ``+Z``, right
+        track ``-Z``; vehicles with left and right tracks only)
 
     Returns
     -------
     ndarray, shape ``(F,)`` for body outputs and ``(F, n_corners)`` for per-corner outputs
+
+    Raises
+    ------
+    ValueError
+        For an unknown ``output`` or ``road_input``, an output or input the vehicle cannot have, a
+        missing ``speed``, or bad frequencies.
     """
     if output not in OUTPUTS:
         raise ValueError(f"output must be one of {OUTPUTS}, got {output!r}")
+    if road_input not in ROAD_INPUTS:
+        raise ValueError(f"road_input must be one of {tuple(ROAD_INPUTS)}, got {road_input!r}")
     f = np.asarray(f_hz, dtype=float)
     if f.ndim != 1 or not np.all(np.isfinite(f)) or np.any(f < 0):
         raise ValueError("f_hz must be a 1-D array of finite frequencies >= 0 Hz")
-    half = isinstance(params, HalfCarParams)
-    if half and (speed is None or not math.isfinite(speed) or speed <= 0):
-        raise ValueError("speed (m/s, > 0) is required for the half car: it sets the rear-wheel delay")
-    if point and not half:
-        raise ValueError("point applies to the half car only")
-    model = build_model(params)
+    vehicle = vehicle_at(params, point)
+    model = vehicle.model
+    signs = ROAD_INPUTS[road_input]
+    missing = sorted({t for t in vehicle.tracks if t not in signs})
+    if missing:
+        raise ValueError(f"road_input {road_input!r} needs left and right road tracks; this "
+                         f"{vehicle.kind.replace('_', ' ')} runs on the {', '.join(missing)} track")
+    nb = len(vehicle.dofs)
+    dof = output.removesuffix("_acceleration")
+    if dof in ("pitch", "roll") and dof not in vehicle.dofs:
+        raise ValueError(f"output {output!r}: this {vehicle.kind.replace('_', ' ')} has no {dof!r} dof; "
+                         f"its dofs are {vehicle.dofs}")
+    if vehicle.wheelbase > 0:
+        if speed is None:
+            raise ValueError("speed (m/s, > 0) is required for a vehicle with a wheelbase: it sets the "
+                             "trailing wheels' delay")
+        delays = -vehicle.wheel_offsets / positive("speed", speed, "m/s")
+    else:
+        delays = np.zeros(vehicle.n_corners)
     A, B = model.continuous()
     n, nc, nd = model.n_states, model.n_corners, model.n_dof
-    w = 2 * math.pi * f
-    delays = -np.asarray(wheel_offsets(params)) / speed if half else np.zeros(1)  # type: ignore[operator]
-    zr = np.exp(-1j * w[:, None] * delays[None, :])  # (F, nc) road at each wheel per unit amplitude
+    w = 2 * np.pi * f
+    sign = np.array([signs[t] for t in vehicle.tracks])
+    zr = sign[None, :] * np.exp(-1j * w[:, None] * delays[None, :])  # (F, nc) road at each wheel per unit amplitude
     u = np.zeros((f.size, model.n_inputs), dtype=complex)
     u[:, nc : 2 * nc] = zr
     u[:, 2 * nc : 3 * nc] = 1j * w[:, None] * zr
     eye = np.eye(n)
     x = np.stack([np.linalg.solve(1j * wk * eye - A, B @ uk) for wk, uk in zip(w, u, strict=True)])
     q = x[:, :nd]
-    nb = len(model.body_dofs)
-    body_map = np.zeros(nd)
-    body_map[0] = 1.0
-    if half:
-        body_map[1] = -point
+    if dof in ("pitch", "roll"):
+        angle = q[:, vehicle.dof_index(dof)]
+        return -(w**2) * angle if output.endswith("_acceleration") else angle
+    body = q[:, :nb] @ vehicle.point_row(vehicle.seat.x, vehicle.seat.y)
     if output == "body_displacement":
-        return q @ body_map
+        return body
     if output == "body_acceleration":
-        return -(w**2) * (q @ body_map)
+        return -(w**2) * body
     if output == "suspension_travel":
         return q @ model.travel_map.T
     if output == "wheel_displacement":

@@ -1,7 +1,10 @@
 """The quarter-car page's "results panel", computed exactly, for any vehicle and road.
 
 Shared by the CLI (``suspension-env analyze``), the reproduction reports and the app, so that every
-place shows the same numbers.
+place shows the same numbers. What the panel shows beyond the quarter car's entries is read from the
+vehicle's description: every mode (:func:`~suspension_env.analysis.modes.modes`), the body point's
+position along each axis the wheels span, the peaks of each rotational body dof (pitch, roll), and a
+row per corner when there are several.
 """
 
 from __future__ import annotations
@@ -10,9 +13,11 @@ import math
 from dataclasses import dataclass
 from typing import Any
 
-from ..models import ContactMode, HalfCarParams, VehicleParams
-from ..roads import Road
-from .modes import approximate_frequencies, modes
+import numpy as np
+
+from ..models import ContactMode, VehicleParams
+from ..roads import Road, RoadPair
+from .modes import approximate_frequencies, bounce_mode, mode_names, modes
 from .simulate import SimulationResult, simulate
 from .step_response import step_response
 
@@ -48,6 +53,18 @@ class Panel:
             f"{'Min contact force':<22s} {min(v['min_tire_force_kN']):.3f} kN",
             f"{'Time airborne':<22s} {max(v['time_airborne_s']) * 1e3:.1f} ms",
         ]
+        for d in self.result.vehicle.rotational_dofs:
+            out.append(f"{'Peak ' + d + ' angle':<22s} {v[f'max_{d}_deg']:.3f} deg   rate {v[f'max_{d}_rate_deg_s']:.2f} "
+                       f"deg/s   acceleration {v[f'peak_{d}_acceleration_rad_s2']:.3f} rad/s^2")
+        if "corners" in v:
+            out.append(f"{'Per corner':<22s} {'stroke':>8s} {'compr.':>8s} {'ext.':>8s} {'min Ft':>9s} "
+                       f"{'max Ft':>9s} {'airborne':>9s}")
+            for i, name in enumerate(v["corners"]):
+                out.append(
+                    f"  {name:<20s} {v['max_stroke_per_corner_mm'][i]:5.1f} mm {v['max_compression_mm'][i]:5.1f} mm "
+                    f"{v['max_extension_mm'][i]:5.1f} mm {v['min_tire_force_kN'][i]:6.3f} kN "
+                    f"{v['max_tire_force_kN'][i]:6.3f} kN {v['time_airborne_s'][i] * 1e3:6.1f} ms"
+                )
         out.append("Approximations (one-line formulas, for comparison):")
         for k, val in v["approximations"].items():
             unit = "" if "damping_ratio" in k else " %" if "pct" in k else " s" if "_s_" in k else " Hz"
@@ -70,13 +87,13 @@ def _approximations(params: VehicleParams) -> dict[str, float]:
 
 def results_panel(
     params: VehicleParams,
-    road: Road,
+    road: Road | RoadPair,
     speed: float,
     duration: float,
     dt: float = 1e-3,
     contact: ContactMode = "one_sided",
     x_start: float = 0.0,
-    point: float = 0.0,
+    point: float | tuple[float, float] = 0.0,
     weighting: str = "Wk",
     settle: float = 0.0,
 ) -> Panel:
@@ -84,12 +101,17 @@ def results_panel(
 
     The run starts at rest with the leading wheel at ``x_start`` (m); its metrics are measured from
     ``settle`` (s) on (a warm-up that lets the car and the weighting filter reach steady state).
+    ``road`` and ``point`` are as for :func:`~suspension_env.analysis.simulate`. Values are in the
+    units their keys name; per-corner lists are in corner order (``values["corners"]`` names them
+    for a vehicle with several corners).
     """
     result = simulate(params, road, speed, duration, dt=dt, contact=contact, x_start=x_start, point=point)
     m = result.metrics(weighting=weighting, settle=settle)
+    vehicle = result.vehicle
     ms = modes(params)
-    body = next(x for x in ms if x.name in ("body bounce", "bounce"))
-    hops = [x for x in ms if "hop" in x.name]
+    body = bounce_mode(params)
+    wheel_modes = {n for n in mode_names(params)[len(vehicle.dofs) :] if n.endswith("hop")}
+    hops = [x for x in ms if x.name in wheel_modes]
     step = step_response(params)
     values: dict[str, Any] = {
         "vehicle": type(params).__name__,
@@ -124,7 +146,19 @@ def results_panel(
         "time_airborne_s": m["time_airborne"],
         "approximations": _approximations(params),
     }
-    if isinstance(params, HalfCarParams):
-        values["body_point_m_ahead_of_cg"] = point
-        values["peak_pitch_acceleration_rad_s2"] = m["peak_pitch_acceleration"]
+    xs = [c.x for c in vehicle.corners]
+    ys = [c.y for c in vehicle.corners]
+    if max(xs) > min(xs):
+        values["body_point_m_ahead_of_cg"] = vehicle.seat.x
+    if max(ys) > min(ys):
+        values["body_point_m_left_of_cg"] = vehicle.seat.y
+    for d in vehicle.rotational_dofs:
+        values[f"peak_{d}_acceleration_rad_s2"] = m[f"peak_{d}_acceleration"]
+        values[f"max_{d}_deg"] = math.degrees(m[f"max_{d}"])
+        values[f"max_{d}_rate_deg_s"] = math.degrees(m[f"max_{d}_rate"])
+    if vehicle.n_corners > 1:
+        values["corners"] = list(vehicle.corner_names)
+        travel = result.travel[result.t >= settle]
+        values["max_stroke_per_corner_mm"] = (np.abs(travel).max(axis=0) * 1e3).tolist()
+        values["peak_dynamic_tire_force_kN"] = [f / 1e3 for f in m["peak_dynamic_tire_force"]]
     return Panel(values=values, result=result)

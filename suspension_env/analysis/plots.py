@@ -7,28 +7,48 @@ from pathlib import Path
 import numpy as np
 
 from .. import iso2631
-from ..models import HalfCarParams
 from .frequency_response import frequency_response
 from .panel import Panel
 
+_CORNER_COLORS = ("tab:blue", "tab:orange", "tab:green", "tab:purple", "tab:brown", "tab:olive", "tab:cyan")
+
+
+def _color(i: int) -> str:
+    """Colour of corner ``i`` (never the body's red)."""
+    return _CORNER_COLORS[i % len(_CORNER_COLORS)]
+
 
 def plot_analysis(panel: Panel, path: str | Path) -> Path:
-    """Bump response (displacements, body acceleration, tire force) and transmissibility, one PNG."""
+    """Bump response (displacements, body acceleration, tire force) and transmissibility, one PNG.
+
+    Everything is drawn from the run's vehicle description: one curve per corner, and for a vehicle
+    with rotational body dofs a third row with the body angles over time and, for a two-track
+    vehicle, the roll response to a road that is ``+Z`` on the left track and ``-Z`` on the right.
+    """
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
     r = panel.result
-    half = isinstance(r.params, HalfCarParams)
-    names = ("front", "rear") if half else ("wheel",)
-    fig, ax = plt.subplots(2, 2, figsize=(12, 8), constrained_layout=True)
+    vehicle = r.vehicle
+    names = vehicle.corner_names
+    single = vehicle.n_corners == 1
+    rotational = vehicle.rotational_dofs
+    two_track = all(t in ("left", "right") for t in vehicle.tracks)
+    rows = 3 if rotational else 2
+    fig, ax = plt.subplots(rows, 2, figsize=(12, 4 * rows), constrained_layout=True)
     t = r.t
+    p = r.point
+    where = f" ({p.x:+.2f} m ahead" + (f", {p.y:+.2f} m left" if two_track else "") + " of the CG)"
     a = ax[0, 0]
-    a.plot(t, r.zr[:, 0] * 1e3, "k:", label="road under front wheel" if half else "road")
-    a.plot(t, r.body_displacement * 1e3, "r", label="body" + (f" ({r.point:+.2f} m from CG)" if half else ""))
+    leading = [i for i, o in enumerate(vehicle.wheel_offsets) if o == vehicle.wheel_offsets.max()]
+    for i in leading:
+        a.plot(t, r.zr[:, i] * 1e3, ":", color="k" if i == leading[0] else "0.5",
+               label="road" if single else f"road under the {names[i]} wheel")
+    a.plot(t, r.body_displacement * 1e3, "r", label="body" + ("" if single else where))
     for i, n in enumerate(names):
-        a.plot(t, r.wheel_displacement[:, i] * 1e3, label=f"{n} wheel" if half else "wheel")
+        a.plot(t, r.wheel_displacement[:, i] * 1e3, color=_color(i), label="wheel" if single else f"{n} wheel")
     a.set(xlabel="time [s]", ylabel="displacement [mm]", title="Bump response")
     a.legend(fontsize=8)
     a = ax[0, 1]
@@ -39,20 +59,39 @@ def plot_analysis(panel: Panel, path: str | Path) -> Path:
     a.legend(fontsize=8)
     a = ax[1, 0]
     for i, n in enumerate(names):
-        a.plot(t, r.tire_force[:, i] / 1e3, label=f"{n} tire")
+        a.plot(t, r.tire_force[:, i] / 1e3, color=_color(i), label="tire" if single else f"{n} tire")
         a.axhline(r.static_loads[i] / 1e3, ls="--", lw=0.6, color="gray")
     a.set(xlabel="time [s]", ylabel="total tire force [kN]", title="Tire contact force (dashed: static)")
     a.legend(fontsize=8)
     a = ax[1, 1]
     f = np.logspace(-1, np.log10(50), 600)
-    T = np.abs(frequency_response(r.params, f, "body_displacement", speed=r.speed if half else None, point=r.point))
-    a.loglog(f, T, "r", label="|xs / xr|")
+    point = (p.x, p.y)
+    T = np.abs(frequency_response(r.params, f, "body_displacement", speed=r.speed, point=point))
+    a.loglog(f, T, "r", label="|xs / xr|" + ("" if single else " (same road on every track)"))
     for m in panel.values["modes"]:
         a.axvline(m["natural_frequency_hz"], ls=":", color="gray")
         a.text(m["natural_frequency_hz"], T.max(), m["name"], rotation=90, fontsize=7, va="top")
     a.axhline(1.0, color="k", lw=0.5)
     a.set(xlabel="frequency [Hz]", ylabel="transmissibility [-]", title="Frequency response (transmissibility)")
     a.legend(fontsize=8)
+    if rotational:
+        a = ax[2, 0]
+        for d in rotational:
+            a.plot(t, np.degrees(r.dof(d)), label=d)
+        a.set(xlabel="time [s]", ylabel="angle [deg]", title="Body angles (pitch nose-down, roll right side down)")
+        a.legend(fontsize=8)
+        a = ax[2, 1]
+        if two_track and "roll" in rotational:
+            half_track = 0.5 * (max(c.y for c in vehicle.corners) - min(c.y for c in vehicle.corners))
+            R = np.abs(frequency_response(r.params, f, "roll", speed=r.speed, road_input="roll")) * half_track
+            a.loglog(f, R, "m", label="|phi| * t/2 / Z (left +Z, right -Z)")
+            a.axhline(1.0, color="k", lw=0.5)
+            a.set(xlabel="frequency [Hz]", ylabel="roll transmissibility [-]", title="Roll response to a twisting road")
+        else:
+            P = np.abs(frequency_response(r.params, f, "pitch", speed=r.speed))
+            a.loglog(f, P, "m", label="|theta / Z|")
+            a.set(xlabel="frequency [Hz]", ylabel="pitch [rad/m]", title="Pitch response")
+        a.legend(fontsize=8)
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(path, dpi=110)

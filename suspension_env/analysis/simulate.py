@@ -1,4 +1,12 @@
-"""Passive (or prescribed-force) simulation over a road, and the summary metrics of a run."""
+"""Passive (or prescribed-force) simulation over a road, and the summary metrics of a run.
+
+Everything vehicle-specific is read from the vehicle's description
+(:func:`~suspension_env.models.describe`): the body dofs by name, the corners with their positions
+and road tracks, the body point. Each wheel samples the road of its own track (a plain
+:class:`~suspension_env.roads.Road` is the same under every wheel; a
+:class:`~suspension_env.roads.RoadPair` gives the left and right tracks) at its own position: a
+trailing wheel is ``wheelbase`` behind the leading one.
+"""
 
 from __future__ import annotations
 
@@ -10,32 +18,47 @@ from typing import Any
 import numpy as np
 
 from .. import iso2631
-from ..models import ContactMode, HalfCarParams, Stepper, VehicleParams, build_model, wheel_offsets
-from ..roads import Road
+from ..models import ContactMode, Point, Stepper, Vehicle, VehicleParams
+from ..roads import Road, RoadPair
+from ..validation import check_real
+from ._common import check_road, positive, vehicle_at, wheel_heights
 from .step_response import step_response
-
-
-def _check_positive(name: str, value: float) -> float:
-    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value) or value <= 0:
-        raise ValueError(f"{name} must be a finite number > 0, got {value!r}")
-    return float(value)
 
 
 @dataclass(frozen=True, eq=False)
 class SimulationResult:
     """Time series of one run; arrays are indexed by sample (and corner where it applies).
 
-    Corner order: the quarter car has one corner; the half car ``(front, rear)``. The body point is
-    ``point`` metres ahead of the centre of gravity (half car; 0 = CG; the quarter car's body is a
-    point mass).
+    Corners are in the order of ``vehicle.corners`` (names in :attr:`corner_names`: ``corner`` for
+    the quarter car, ``front, rear`` for the half car, ``front_left, front_right, rear_left,
+    rear_right`` for the full car). The body point reported as "body" is ``vehicle.seat``
+    (:attr:`point`), at ``x`` m ahead of and ``y`` m left of the centre of gravity. Body dofs are
+    read by name (:meth:`dof`) or as the attributes ``heave``, ``pitch``, ``roll`` and their
+    ``_rate`` / ``_acceleration``; a dof the vehicle does not have raises an error saying so.
+
+    Attributes
+    ----------
+    params : vehicle parameters
+    vehicle : the description of ``params`` with the body point as its seat
+    road : the road (a Road, or a RoadPair of left and right tracks)
+    speed : forward speed, m/s
+    dt : physics step, s
+    contact : tire contact model
+    t : (T,) sample times, s
+    x : (T, n) model states (body dofs, wheel dofs, then their rates; SI, from static equilibrium)
+    xdot : (T, n) state derivatives
+    zr : (T, n_c) road height under each wheel, m
+    dzr : (T, n_c) road vertical velocity under each wheel (step slope), m/s
+    pattern : (T,) contact pattern (bit i set: corner i touches the road)
+    tire_force : (T, n_c) total tire force, N
     """
 
     params: VehicleParams
-    road: Road
+    vehicle: Vehicle
+    road: Road | RoadPair
     speed: float  # m/s
     dt: float  # s
     contact: ContactMode
-    point: float  # m ahead of the CG
     t: np.ndarray  # (T,) s
     x: np.ndarray  # (T, n) model states
     xdot: np.ndarray  # (T, n) state derivatives
@@ -44,51 +67,119 @@ class SimulationResult:
     pattern: np.ndarray  # (T,) contact pattern
     tire_force: np.ndarray  # (T, nc) total tire force, N
 
+    # ---- layout -----------------------------------------------------------------------------------
+    @property
+    def point(self) -> Point:
+        """The body point reported as "body" (x m ahead of, y m left of the CG)."""
+        return self.vehicle.seat
+
+    @property
+    def dofs(self) -> tuple[str, ...]:
+        """Body degrees of freedom, in state order."""
+        return self.vehicle.dofs
+
+    @property
+    def corner_names(self) -> tuple[str, ...]:
+        return self.vehicle.corner_names
+
     @property
     def n_body(self) -> int:
-        return 2 if isinstance(self.params, HalfCarParams) else 1
+        """Number of body dofs."""
+        return len(self.vehicle.dofs)
 
     @property
     def _n_dof(self) -> int:
         return self.x.shape[1] // 2
 
-    def _at_point(self, block: np.ndarray) -> np.ndarray:
-        return block[:, 0] - self.point * block[:, 1] if self.n_body == 2 else block[:, 0]
+    # ---- body dofs by name ------------------------------------------------------------------------
+    def dof(self, name: str) -> np.ndarray:
+        """(T,) displacement of body dof ``name`` (m for heave, rad for pitch and roll).
+
+        Raises
+        ------
+        ValueError
+            If the vehicle has no such dof (the message lists its dofs).
+        """
+        return self.x[:, self.vehicle.dof_index(name)]
+
+    def dof_rate(self, name: str) -> np.ndarray:
+        """(T,) rate of body dof ``name`` (m/s or rad/s)."""
+        return self.x[:, self._n_dof + self.vehicle.dof_index(name)]
+
+    def dof_acceleration(self, name: str) -> np.ndarray:
+        """(T,) acceleration of body dof ``name`` (m/s^2 or rad/s^2)."""
+        return self.xdot[:, self._n_dof + self.vehicle.dof_index(name)]
+
+    def _named(self, name: str, which: str) -> np.ndarray:
+        try:
+            return getattr(self, which)(name)
+        except ValueError as exc:  # an attribute the vehicle does not have
+            raise AttributeError(str(exc)) from None
+
+    @property
+    def heave(self) -> np.ndarray:
+        """Heave of the centre of gravity, m (up positive)."""
+        return self._named("heave", "dof")
+
+    @property
+    def heave_velocity(self) -> np.ndarray:
+        return self._named("heave", "dof_rate")
+
+    @property
+    def heave_acceleration(self) -> np.ndarray:
+        return self._named("heave", "dof_acceleration")
+
+    @property
+    def pitch(self) -> np.ndarray:
+        """Pitch angle, rad, positive nose-down (AttributeError for a vehicle without pitch)."""
+        return self._named("pitch", "dof")
+
+    @property
+    def pitch_rate(self) -> np.ndarray:
+        """Pitch rate, rad/s."""
+        return self._named("pitch", "dof_rate")
+
+    @property
+    def pitch_acceleration(self) -> np.ndarray:
+        """Pitch acceleration, rad/s^2."""
+        return self._named("pitch", "dof_acceleration")
+
+    @property
+    def roll(self) -> np.ndarray:
+        """Roll angle, rad, positive right side down (AttributeError for a vehicle without roll)."""
+        return self._named("roll", "dof")
+
+    @property
+    def roll_rate(self) -> np.ndarray:
+        """Roll rate, rad/s."""
+        return self._named("roll", "dof_rate")
+
+    @property
+    def roll_acceleration(self) -> np.ndarray:
+        """Roll acceleration, rad/s^2."""
+        return self._named("roll", "dof_acceleration")
+
+    # ---- the body point ---------------------------------------------------------------------------
+    @cached_property
+    def _point_row(self) -> np.ndarray:
+        return self.vehicle.point_row(self.point.x, self.point.y)
 
     @cached_property
     def body_displacement(self) -> np.ndarray:
         """Vertical displacement of the body point from equilibrium, m."""
-        return self._at_point(self.x[:, : self.n_body])
+        return self.x[:, : self.n_body] @ self._point_row
 
     @cached_property
     def body_velocity(self) -> np.ndarray:
-        return self._at_point(self.x[:, self._n_dof : self._n_dof + self.n_body])
+        """Vertical velocity of the body point, m/s."""
+        return self.x[:, self._n_dof : self._n_dof + self.n_body] @ self._point_row
 
     @cached_property
     def body_acceleration(self) -> np.ndarray:
         """Vertical acceleration of the body point, m/s^2."""
-        return self._at_point(self.xdot[:, self._n_dof : self._n_dof + self.n_body])
+        return self.xdot[:, self._n_dof : self._n_dof + self.n_body] @ self._point_row
 
-    @cached_property
-    def pitch(self) -> np.ndarray:
-        """Pitch angle, rad, positive nose-down (half car only)."""
-        self._need_half_car("pitch")
-        return self.x[:, 1]
-
-    @cached_property
-    def pitch_rate(self) -> np.ndarray:
-        self._need_half_car("pitch_rate")
-        return self.x[:, self._n_dof + 1]
-
-    @cached_property
-    def pitch_acceleration(self) -> np.ndarray:
-        self._need_half_car("pitch_acceleration")
-        return self.xdot[:, self._n_dof + 1]
-
-    def _need_half_car(self, what: str) -> None:
-        if self.n_body != 2:
-            raise AttributeError(f"{what} exists for the half car only")
-
+    # ---- corners ----------------------------------------------------------------------------------
     @cached_property
     def wheel_displacement(self) -> np.ndarray:
         """(T, nc) wheel displacement, m."""
@@ -96,6 +187,7 @@ class SimulationResult:
 
     @cached_property
     def wheel_velocity(self) -> np.ndarray:
+        """(T, nc) wheel velocity, m/s."""
         return self.x[:, self._n_dof + self.n_body :]
 
     @cached_property
@@ -106,19 +198,27 @@ class SimulationResult:
     @cached_property
     def travel(self) -> np.ndarray:
         """(T, nc) suspension travel, m (extension positive)."""
-        return build_model(self.params).travel(self.x)
+        return self.vehicle.model.travel(self.x)
 
     @cached_property
     def contact_flags(self) -> np.ndarray:
         """(T, nc) True where the tire touches the road."""
         return ((self.pattern[:, None] >> np.arange(self.zr.shape[1])) & 1).astype(bool)
 
+    @cached_property
+    def static_loads(self) -> np.ndarray:
+        """(nc,) static tire loads, N."""
+        return self.vehicle.static_loads
+
+    # ---- summaries --------------------------------------------------------------------------------
     def metrics(self, weighting: str = "Wk", settle: float = 0.0) -> dict[str, Any]:
         """Summary of the run (SI units), measured from ``settle`` (s) on.
 
         ``settle`` discards the start of the run (a warm-up, a transient) for every run metric: the
         comfort values (weighted RMS, MTVV, VDV, the weighting filter runs over the whole run so that
-        its state has settled), peaks, travel, tire forces and time airborne. Step-response entries
+        its state has settled), peaks, travel, tire forces and time airborne. Per-corner entries are
+        lists in corner order. Each rotational body dof ``d`` (pitch, roll) adds ``max_d`` (rad),
+        ``max_d_rate`` (rad/s) and ``peak_d_acceleration`` (rad/s^2). Step-response entries
         (overshoot, settling time, response type) describe the vehicle's body response to a road step
         under every wheel, computed with :func:`step_response`.
         """
@@ -152,80 +252,86 @@ class SimulationResult:
             "settling_time": step.settling_time,
             "response_type": step.response_type,
         }
-        if self.n_body == 2:
-            out["peak_pitch_acceleration"] = float(np.max(np.abs(self.pitch_acceleration[keep])))
-            out["max_pitch"] = float(np.max(np.abs(self.pitch[keep])))
+        for d in self.vehicle.rotational_dofs:
+            out[f"peak_{d}_acceleration"] = float(np.max(np.abs(self.dof_acceleration(d)[keep])))
+            out[f"max_{d}"] = float(np.max(np.abs(self.dof(d)[keep])))
+            out[f"max_{d}_rate"] = float(np.max(np.abs(self.dof_rate(d)[keep])))
         return out
 
-    @cached_property
-    def static_loads(self) -> np.ndarray:
-        """(nc,) static tire loads, N."""
-        return build_model(self.params).static_loads
-
     def to_columns(self) -> dict[str, np.ndarray]:
-        """Named time series (for CSV export)."""
+        """Named time series in SI units (for CSV export); per-corner columns carry the corner's
+        suffix (none for a single corner, else ``_<corner name>``)."""
         cols: dict[str, np.ndarray] = {
             "t_s": self.t,
             "body_displacement_m": self.body_displacement,
             "body_velocity_m_s": self.body_velocity,
             "body_acceleration_m_s2": self.body_acceleration,
         }
-        if self.n_body == 2:
-            cols["pitch_rad"] = self.pitch
-            cols["pitch_rate_rad_s"] = self.pitch_rate
-            cols["pitch_acceleration_rad_s2"] = self.pitch_acceleration
-        names = ("front", "rear") if self.n_body == 2 else ("wheel",)
-        for i, n in enumerate(names):
-            cols[f"road_{n}_m"] = self.zr[:, i]
-            cols[f"wheel_{n}_displacement_m"] = self.wheel_displacement[:, i]
-            cols[f"wheel_{n}_acceleration_m_s2"] = self.wheel_acceleration[:, i]
-            cols[f"travel_{n}_m"] = self.travel[:, i]
-            cols[f"tire_force_{n}_N"] = self.tire_force[:, i]
-            cols[f"contact_{n}"] = self.contact_flags[:, i].astype(float)
+        for d in self.vehicle.rotational_dofs:
+            cols[f"{d}_rad"] = self.dof(d)
+            cols[f"{d}_rate_rad_s"] = self.dof_rate(d)
+            cols[f"{d}_acceleration_rad_s2"] = self.dof_acceleration(d)
+        for i, sfx in enumerate(self.vehicle.suffixes):
+            cols[f"road{sfx}_m"] = self.zr[:, i]
+            cols[f"wheel_displacement{sfx}_m"] = self.wheel_displacement[:, i]
+            cols[f"wheel_acceleration{sfx}_m_s2"] = self.wheel_acceleration[:, i]
+            cols[f"travel{sfx}_m"] = self.travel[:, i]
+            cols[f"tire_force{sfx}_N"] = self.tire_force[:, i]
+            cols[f"contact{sfx}"] = self.contact_flags[:, i].astype(float)
         return cols
 
 
 def simulate(
     params: VehicleParams,
-    road: Road,
+    road: Road | RoadPair,
     speed: float,
     duration: float,
     dt: float = 1e-3,
     contact: ContactMode = "one_sided",
     x_start: float = 0.0,
-    point: float = 0.0,
+    point: float | tuple[float, float] = 0.0,
 ) -> SimulationResult:
     """Simulate the passive vehicle driving over ``road`` at constant ``speed``.
 
     Parameters
     ----------
     params : vehicle parameters
-    road : spatial road profile
+    road : spatial road profile: a :class:`~suspension_env.roads.Road` (the same under every wheel)
+        or a :class:`~suspension_env.roads.RoadPair` (left and right tracks; a single-track vehicle
+        reads the left one)
     speed : forward speed, m/s (> 0)
     duration : simulated time, s (> 0)
     dt : physics step, s
     contact : ``"one_sided"`` (tires can lift off) or ``"linear"``
-    x_start : position of the leading wheel at t = 0, m (a half car's rear wheel is a wheelbase behind)
-    point : half car only: the body point reported as "body", metres ahead of the CG (a seat position)
+    x_start : position of the leading wheel at t = 0, m (every other wheel is its
+        ``vehicle.wheel_offsets`` behind)
+    point : the body point reported as "body" (a seat position): ``x`` m ahead of the CG, or
+        ``(x, y)`` with ``y`` m to its left; it must lie within the wheels' footprint (the rule the
+        env applies to its seat), so the quarter car's only point is 0
+
+    Returns
+    -------
+    SimulationResult
+
+    Raises
+    ------
+    TypeError
+        If ``road`` is not a Road or RoadPair, or a number is not a number.
+    ValueError
+        For a non-positive ``speed``, ``duration`` or ``dt``, or a ``point`` outside the footprint.
 
     The vehicle starts at rest in static equilibrium with the road under its wheels.
     """
-    speed = _check_positive("speed", speed)
-    duration = _check_positive("duration", duration)
-    dt = _check_positive("dt", dt)
-    if not isinstance(road, Road):
-        raise ValueError(f"road must be a suspension_env.roads.Road, got {type(road).__name__}")
-    if isinstance(point, bool) or not isinstance(point, (int, float)) or not math.isfinite(point):
-        raise ValueError(f"point must be a finite distance ahead of the CG in m, got {point!r}")
-    if point and not isinstance(params, HalfCarParams):
-        raise ValueError("point applies to the half car only (the quarter-car body is a point mass)")
-    if isinstance(x_start, bool) or not isinstance(x_start, (int, float)) or not math.isfinite(x_start):
-        raise ValueError(f"x_start must be a finite position in m, got {x_start!r}")
+    speed = positive("speed", speed, "m/s")
+    duration = positive("duration", duration, "s")
+    dt = positive("dt", dt, "s")
+    road = check_road(road)
+    x_start = check_real("x_start", x_start)
+    vehicle = vehicle_at(params, point)
     stepper = Stepper(params, dt=dt, contact=contact)
     n = int(round(duration / dt))
     t = np.arange(n + 1) * dt
-    offsets = np.asarray(wheel_offsets(params))
-    zr = road.height(x_start + speed * t[:, None] + offsets)  # (T, nc)
+    zr = wheel_heights(road, vehicle, x_start + speed * t[:, None] + vehicle.wheel_offsets)  # (T, nc)
     dzr = np.vstack([np.zeros((1, zr.shape[1])), np.diff(zr, axis=0) / dt])
     model = stepper.model
     x = np.empty((n + 1, model.n_states))
@@ -242,6 +348,6 @@ def simulate(
     xdot = stepper.derivative(x, pat, zeros, zr, dzr)
     ft = stepper.tire_forces(x, pat, zr, dzr)
     return SimulationResult(
-        params=params, road=road, speed=speed, dt=dt, contact=contact, point=float(point),
+        params=params, vehicle=vehicle, road=road, speed=speed, dt=dt, contact=contact,
         t=t, x=x, xdot=xdot, zr=zr, dzr=dzr, pattern=pat, tire_force=ft,
     )

@@ -8,13 +8,13 @@ from functools import lru_cache
 
 import numpy as np
 
-from ..models import Stepper, VehicleParams
-from .modes import modes
+from ..models import Stepper, VehicleParams, describe
+from .modes import bounce_mode
 
 
 @dataclass(frozen=True)
 class StepResponse:
-    """Step response of the body (the CG for the half car) to a road step of ``height``."""
+    """Step response of the body's heave (the centre of gravity) to a road step of ``height``."""
 
     t: np.ndarray  # s
     body_displacement: np.ndarray  # m
@@ -40,10 +40,11 @@ def step_response(params: VehicleParams, height: float = 0.01, dt: float = 1e-3,
     """
     if not math.isfinite(height) or height <= 0:
         raise ValueError(f"height must be a finite step height > 0 in m, got {height!r}")
-    body = next(m for m in modes(params) if m.name in ("body bounce", "bounce"))
+    body = bounce_mode(params)
     tau = 1.0 / max(body.damping_ratio * body.natural_frequency * 2 * math.pi, 1e-6)
     duration = min(max(5.0, 10.0 * tau), 60.0)
     stepper = Stepper(params, dt=dt, contact="linear")
+    heave = describe(params).dof_index("heave")
     n = int(round(duration / dt))
     nc = stepper.n_corners
     x, pat = stepper.equilibrium(1)
@@ -52,7 +53,7 @@ def step_response(params: VehicleParams, height: float = 0.01, dt: float = 1e-3,
     z0, z1 = np.zeros((1, nc)), np.full((1, nc), height)
     for k in range(n):
         x, pat = stepper.step(x, pat, z0 if k == 0 else z1, z1)
-        zs[k + 1] = x[0, 0]
+        zs[k + 1] = x[0, heave]
     t = np.arange(n + 1) * dt
     overshoot = max(0.0, (zs.max() - height) / height * 100.0)
     outside = np.flatnonzero(np.abs(zs - height) > band * height)

@@ -39,16 +39,6 @@ class Episode:
     preview: np.ndarray  # (n_control + 1, nc, n_preview) road height ahead of each wheel, m
 
 
-def track_width(vehicle: Vehicle) -> float:
-    """Distance between the left and the right road tracks, m: the mean track of the vehicle's axles
-    (both axles run on the same two tracks; 0 for a single-track vehicle)."""
-    widths = []
-    for axle in vehicle.axles:
-        ys = [c.y for c in vehicle.corners if c.axle == axle]
-        widths.append(max(ys) - min(ys))
-    return float(np.mean(widths))
-
-
 def realize(
     config: EnvConfig,
     vehicle: Vehicle,
@@ -88,7 +78,7 @@ def realize(
         length = max(x0 + speed * n_samples * dt + reach + 1.0, 2 * roads.FADE_IN_DEFAULT)
         road: roads.Road | RoadPair
         if two_track and rc.tracks != "identical":
-            road = ISO8608Pair(road_class, length=length, track_width=track_width(vehicle), rng=road_rng,
+            road = ISO8608Pair(road_class, length=length, track_width=vehicle.track_width, rng=road_rng,
                                gd_n0=rc.gd_n0, start=0.0, coherence=rc.tracks)
         else:
             road = roads.ISO8608(road_class, length=length, rng=road_rng, gd_n0=rc.gd_n0, start=0.0)

@@ -136,6 +136,16 @@ class Vehicle:
         return float(-self.wheel_offsets.min())
 
     @property
+    def track_width(self) -> float:
+        """Distance between the left and the right road tracks, m: the mean track of the axles (both
+        axles run on the same two tracks; 0 for a single-track vehicle)."""
+        widths = []
+        for axle in self.axles:
+            ys = [c.y for c in self.corners if c.axle == axle]
+            widths.append(max(ys) - min(ys))
+        return float(np.mean(widths))
+
+    @property
     def static_loads(self) -> np.ndarray:
         """Static tire force of each corner, N."""
         return self.model.static_loads

@@ -47,3 +47,58 @@ def test_errors_are_named(report_half, sedan):
         frequency_response(sedan, np.array([1.0]), "pitch")
     with pytest.raises(ValueError, match="f_hz"):
         frequency_response(sedan, np.array([-1.0]))
+
+
+def _axle_summed(p):
+    from suspension_env.models import HalfCarParams
+
+    return HalfCarParams(ms=p.ms, iy=p.iy, muf=2 * p.muf, mur=2 * p.mur, kf=2 * p.kf, kr=2 * p.kr, cf=2 * p.cf,
+                         cr=2 * p.cr, ktf=2 * p.ktf, ktr=2 * p.ktr, ctf=2 * p.ctf, ctr=2 * p.ctr, lf=p.lf, lr=p.lr)
+
+
+def test_full_car_heave_input_is_the_axle_summed_half_car():
+    from suspension_env.models import load_vehicle
+
+    full = load_vehicle("sedan_full")
+    half = _axle_summed(full)
+    f = np.linspace(0.2, 25.0, 60)
+    for out in ("body_displacement", "body_acceleration", "pitch"):
+        np.testing.assert_allclose(frequency_response(full, f, out, speed=10.0),
+                                   frequency_response(half, f, out, speed=10.0), rtol=1e-9)
+    w_full = frequency_response(full, f, "wheel_displacement", speed=10.0)
+    np.testing.assert_allclose(w_full[:, [0, 2]], frequency_response(half, f, "wheel_displacement", speed=10.0),
+                               rtol=1e-9)
+    # identical tracks do not roll the symmetric car
+    assert np.max(np.abs(frequency_response(full, f, "roll", speed=10.0))) < 1e-12
+
+
+def test_full_car_roll_input():
+    """Left track +Z, right -Z: at low frequency the body follows the twist rigidly, phi = Z / (t/2)."""
+    from suspension_env.models import load_vehicle
+
+    full = load_vehicle("sedan_full")  # tf = tr = 1.55 m
+    low = frequency_response(full, np.array([1e-4]), "roll", speed=10.0, road_input="roll")
+    assert abs(low[0]) == pytest.approx(2 / 1.55, rel=1e-6)
+    f = np.linspace(0.2, 25.0, 40)
+    # no heave at the CG and antisymmetric wheels
+    assert np.max(np.abs(frequency_response(full, f, speed=10.0, road_input="roll"))) < 1e-12
+    w = frequency_response(full, f, "wheel_displacement", speed=10.0, road_input="roll")
+    np.testing.assert_allclose(w[:, 1], -w[:, 0], rtol=1e-9)
+    # a seat 0.4 m left of the centre line sees y * phi
+    seat = frequency_response(full, f, speed=10.0, road_input="roll", point=(0.0, 0.4))
+    np.testing.assert_allclose(seat, 0.4 * frequency_response(full, f, "roll", speed=10.0, road_input="roll"),
+                               rtol=1e-9)
+
+
+def test_full_car_frequency_response_errors(report_half):
+    from suspension_env.models import load_vehicle
+
+    full = load_vehicle("sedan_full")
+    with pytest.raises(ValueError, match="speed"):
+        frequency_response(full, np.array([1.0]))
+    with pytest.raises(ValueError, match="road_input 'roll' needs left and right road tracks"):
+        frequency_response(report_half, np.array([1.0]), speed=5.0, road_input="roll")
+    with pytest.raises(ValueError, match="output 'roll': this half car has no 'roll' dof"):
+        frequency_response(report_half, np.array([1.0]), "roll", speed=5.0)
+    with pytest.raises(ValueError, match="road_input must be one of"):
+        frequency_response(full, np.array([1.0]), speed=5.0, road_input="twist")

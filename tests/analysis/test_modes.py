@@ -68,3 +68,54 @@ def test_approximations_are_the_one_line_formulas(sedan):
     assert a["body_sqrt_ks_over_ms"] == pytest.approx(1.2031, abs=1e-4)  # sqrt(20000/350)/2pi
     assert a["wheel_hop_sqrt_ks_plus_kt_over_mu"] == pytest.approx(10.066, abs=1e-3)  # sqrt(200000/50)/2pi
     assert a["damping_ratio_1dof"] == pytest.approx(0.35, rel=1e-5)
+
+
+def test_full_car_modes_are_named_from_its_dofs_and_axles():
+    from suspension_env.analysis import mode_names
+    from suspension_env.models import load_vehicle
+
+    p = load_vehicle("sedan_full")
+    assert mode_names(p) == ("bounce", "pitch", "roll", "front axle hop", "front axle tramp", "rear axle hop",
+                             "rear axle tramp")
+    assert sorted(m.name for m in modes(p)) == sorted(mode_names(p))
+    q = QuarterCarParams(ms=350.0, mu=50.0, ks=20_000.0, kt=180_000.0, cs=0.0)
+    assert mode_names(q) == ("body bounce", "wheel hop")
+
+
+def test_roll_mode_one_dof_limit():
+    """Rigid tires, light wheels, no damping: the roll mode is sqrt(K_roll / ix) with the hand roll stiffness
+    K_roll = kf tf^2/2 + kr tr^2/2 + karb_f tf^2 + karb_r tr^2."""
+    from suspension_env.models import FullCarParams
+
+    p = FullCarParams(ms=1400.0, ix=550.0, iy=2537.5, muf=0.05, mur=0.05, kf=20_000.0, kr=22_000.0, cf=0.0, cr=0.0,
+                      ktf=1e10, ktr=1e10, lf=1.25, lr=1.45, tf=1.55, tr=1.50, karb_f=10_000.0, karb_r=4_000.0)
+    k_roll = 20_000 * 1.55**2 / 2 + 22_000 * 1.50**2 / 2 + 10_000 * 1.55**2 + 4_000 * 1.50**2
+    by_name = {m.name: m for m in modes(p)}
+    assert by_name["roll"].natural_frequency == pytest.approx(math.sqrt(k_roll / 550.0) / (2 * math.pi), rel=1e-5)
+    assert by_name["roll"].damping_ratio == pytest.approx(0.0, abs=1e-9)
+
+
+def test_full_car_approximations_by_hand():
+    from suspension_env.models import load_vehicle
+
+    a = approximate_frequencies(load_vehicle("sedan_full"))
+    two_pi = 2 * math.pi
+    assert a["front_hop"] == pytest.approx(math.sqrt((20_000 + 180_000) / 50) / two_pi, rel=1e-12)
+    # antiphase wheels twist the bar: (k + kt + 2 karb) / mu per wheel
+    assert a["front_tramp"] == pytest.approx(math.sqrt((20_000 + 180_000 + 2 * 10_000) / 50) / two_pi, rel=1e-12)
+    assert a["rear_tramp"] == pytest.approx(math.sqrt((20_000 + 180_000 + 2 * 4_000) / 50) / two_pi, rel=1e-12)
+    # the front corner carries 1400 * 1.45 / 2.70 / 2 kg of body
+    msf = 1400 * 1.45 / 2.70 / 2
+    assert a["front_body_ride_rate"] == pytest.approx(
+        math.sqrt(20_000 * 180_000 / 200_000 / msf) / two_pi, rel=1e-12)
+    assert a["front_damping_ratio_1dof"] == pytest.approx(1852 / (2 * math.sqrt(20_000 * msf)), rel=1e-12)
+    t2 = 1.55**2
+    k_front = (20_000 * t2 / 2 + 10_000 * t2) * (180_000 * t2 / 2) / (20_000 * t2 / 2 + 10_000 * t2 + 180_000 * t2 / 2)
+    k_rear = (20_000 * t2 / 2 + 4_000 * t2) * (180_000 * t2 / 2) / (20_000 * t2 / 2 + 4_000 * t2 + 180_000 * t2 / 2)
+    assert a["roll_ride_rate"] == pytest.approx(math.sqrt((k_front + k_rear) / 550) / two_pi, rel=1e-12)
+
+
+def test_half_car_approximation_keys_are_unchanged(report_half):
+    assert list(approximate_frequencies(report_half)) == [
+        "front_body_ride_rate", "rear_body_ride_rate", "front_hop", "rear_hop", "front_damping_ratio_1dof",
+        "rear_damping_ratio_1dof"]

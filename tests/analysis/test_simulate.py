@@ -6,8 +6,8 @@ import numpy as np
 import pytest
 
 from suspension_env.analysis import simulate
-from suspension_env.models import QuarterCarParams
-from suspension_env.roads import Flat, HalfSineBump, Sine
+from suspension_env.models import QuarterCarParams, load_vehicle
+from suspension_env.roads import Flat, HalfSineBump, RoadPair, Sine, Step
 
 
 def test_flat_road_metrics_are_static(sedan, report_half):
@@ -62,10 +62,12 @@ def test_bad_arguments_are_named(sedan):
         simulate(sedan, Flat(), -1.0, 1.0)
     with pytest.raises(ValueError, match="duration"):
         simulate(sedan, Flat(), 1.0, float("nan"))
-    with pytest.raises(ValueError, match="point"):
+    with pytest.raises(ValueError, match=r"point .*within the quarter car's corners"):
         simulate(sedan, Flat(), 1.0, 1.0, point=0.5)
-    with pytest.raises(ValueError, match="road"):
+    with pytest.raises(TypeError, match="road must be a suspension_env.roads.Road or RoadPair"):
         simulate(sedan, "bump", 1.0, 1.0)
+    with pytest.raises(TypeError, match="speed must be a real number"):
+        simulate(sedan, Flat(), "fast", 1.0)
 
 
 def test_settle_measures_every_run_metric_from_then_on(sedan):
@@ -81,3 +83,51 @@ def test_settle_measures_every_run_metric_from_then_on(sedan):
     assert tail["max_tire_force"][0] == pytest.approx(static, rel=1e-4)
     with pytest.raises(ValueError, match=r"settle must be a time in s within the run \[0, 8\)"):
         r.metrics(settle=9.0)
+
+
+def test_dofs_are_read_by_name_and_missing_ones_say_so(sedan, report_half):
+    q = simulate(sedan, Flat(), 5.0, 0.1)
+    np.testing.assert_array_equal(q.heave, q.x[:, 0])
+    with pytest.raises(AttributeError, match=r"this quarter car has no 'pitch' dof; its dofs are \('heave',\)"):
+        q.pitch  # noqa: B018
+    assert not hasattr(q, "roll_rate")
+    h = simulate(report_half, Flat(), 5.0, 0.1)
+    assert h.dofs == ("heave", "pitch") and h.corner_names == ("front", "rear")
+    np.testing.assert_array_equal(h.pitch_rate, h.x[:, 5])  # states: zs, theta, two wheels, then the rates
+    with pytest.raises(AttributeError, match="this half car has no 'roll' dof"):
+        h.roll_acceleration  # noqa: B018
+    with pytest.raises(ValueError, match="has no 'roll' dof"):
+        h.dof("roll")
+
+
+def test_full_car_wheels_read_their_own_track_at_their_own_position():
+    """A bump on the left track only: the left wheels meet it, the front first, the rear a wheelbase later."""
+    p = load_vehicle("sedan_full")  # lf + lr = 1.25 + 1.45 = 2.70 m
+    bump = HalfSineBump(height=0.03, length=0.5, start=1.0)
+    r = simulate(p, RoadPair(bump, Flat()), 5.0, 1.5)
+    assert r.corner_names == ("front_left", "front_right", "rear_left", "rear_right")
+    np.testing.assert_array_equal(r.zr[:, 1], 0.0)
+    np.testing.assert_array_equal(r.zr[:, 3], 0.0)
+    t = r.t
+    np.testing.assert_allclose(r.zr[:, 0], bump.height(5.0 * t), rtol=0, atol=1e-15)
+    np.testing.assert_allclose(r.zr[:, 2], bump.height(5.0 * t - 2.70), rtol=0, atol=1e-15)
+    # left side up: roll is positive right side down, so the body rolls positive
+    assert r.roll.max() > 0 and r.roll.max() > -r.roll.min()
+    assert "max_roll" in r.metrics() and "max_roll_rate" in r.metrics()
+    cols = r.to_columns()
+    assert {"roll_rad", "roll_rate_rad_s", "tire_force_front_left_N", "travel_rear_right_m"} <= set(cols)
+
+
+def test_full_car_body_point_off_the_centre_line():
+    """The body point (x, y) moves by zs - x*theta + y*phi (params.py's conventions)."""
+    p = load_vehicle("sedan_full")
+    road = RoadPair(HalfSineBump(height=0.03, length=0.5, start=1.0), Step(0.01, start=2.0))
+    cg = simulate(p, road, 5.0, 1.5)
+    seat = simulate(p, road, 5.0, 1.5, point=(0.4, 0.35))
+    np.testing.assert_allclose(seat.body_displacement, cg.heave - 0.4 * cg.pitch + 0.35 * cg.roll, rtol=0, atol=1e-15)
+    np.testing.assert_allclose(seat.body_acceleration,
+                               cg.heave_acceleration - 0.4 * cg.pitch_acceleration + 0.35 * cg.roll_acceleration,
+                               rtol=0, atol=1e-12)
+    assert (seat.point.x, seat.point.y) == (0.4, 0.35)
+    with pytest.raises(ValueError, match=r"point .*y \(m left of the CG\) in \[-0.775, 0.775\]"):
+        simulate(p, road, 5.0, 0.1, point=(0.0, 0.8))  # outside the 1.55 m track
