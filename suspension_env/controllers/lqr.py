@@ -55,7 +55,7 @@ import scipy.linalg
 
 from ..config_files import check_keys
 from ..envs.config import RewardConfig
-from ..models import VehicleParams, augmented_model, build_model
+from ..models import VehicleParams, augmented_model
 from ..models.augmented import AugmentedModel
 from .base import Controller, MissingSignalError
 
@@ -325,7 +325,7 @@ def _reward(layout_reward: RewardConfig, reward: RewardConfig | dict[str, float]
     if not isinstance(reward, dict):
         raise ValueError(f"reward must be a RewardConfig or a mapping of weights, got {reward!r}")
     check_keys(reward, RewardConfig, "reward")
-    return dataclasses.replace(layout_reward, **reward)
+    return dataclasses.replace(layout_reward, **reward)  # type: ignore[type-var]
 
 
 # ---- controllers ------------------------------------------------------------------------------------

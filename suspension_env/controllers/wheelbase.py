@@ -56,7 +56,7 @@ class WheelbaseLQR(LQR):
         self.speed = self._speed(speed)
         T = L.period
         v = L.vehicle
-        lead = {}
+        lead: dict[str, int] = {}
         for c in v.corners:  # the leading corner of every track
             if c.track not in lead or c.x > v.corners[lead[c.track]].x:
                 lead[c.track] = v.corner_names.index(c.name)

@@ -11,7 +11,7 @@ import dataclasses
 import math
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from ..config_files import build_section, load_mapping
 from ..models import VEHICLE_BUILDERS
@@ -148,12 +148,19 @@ def _check_weights(self: Any) -> None:
         _finite(f"reward.{f.name}", getattr(self, f.name), non_negative=True)
 
 
-RewardConfig = dataclasses.make_dataclass(
-    "RewardConfig",
-    [(t.name, float, field(default=t.default)) for t in REWARD_TABLE],
-    frozen=True,
-    namespace={"__post_init__": _check_weights, "__module__": __name__},
-)
+if TYPE_CHECKING:
+    class RewardConfig:
+        """The generated dataclass below, as type checkers see it: one float weight per reward term."""
+
+        def __init__(self, **weights: float) -> None: ...
+        def __getattr__(self, name: str) -> float: ...
+else:
+    RewardConfig = dataclasses.make_dataclass(
+        "RewardConfig",
+        [(t.name, float, field(default=t.default)) for t in REWARD_TABLE],
+        frozen=True,
+        namespace={"__post_init__": _check_weights, "__module__": __name__},
+    )
 RewardConfig.__doc__ = """Weights of the named reward terms; reward = -sum(weight * term) per control step.
 
 The fields and their defaults are :data:`suspension_env.envs.reward.REWARD_TABLE`'s:

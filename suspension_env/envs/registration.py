@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import importlib
+
 from gymnasium.envs.registration import register, registry
 
 #: env id -> (single env class, native vector env class), in suspension_env.envs
@@ -29,9 +31,8 @@ def register_envs() -> None:
 
 def env_id_for(vehicle_kind: str) -> str:
     """The registered env id whose env drives vehicles of ``vehicle_kind`` ("quarter_car", ...)."""
-    from . import __dict__ as classes  # the env classes, imported by the package
-
+    envs = importlib.import_module("suspension_env.envs")  # the env classes
     for env_id, (single, _) in ENV_CLASSES.items():
-        if getattr(classes[single], "vehicle_kind", None) == vehicle_kind:
+        if getattr(getattr(envs, single), "vehicle_kind", None) == vehicle_kind:
             return env_id
     raise ValueError(f"no registered env drives a {vehicle_kind!r} vehicle; registered: {', '.join(ENV_IDS)}")

@@ -12,8 +12,7 @@ import gymnasium as gym
 import numpy as np
 
 from ..envs.config import EnvConfig, env_config
-from ..envs.registration import ENV_IDS
-from ..envs.registration import env_id_for
+from ..envs.registration import ENV_IDS, env_id_for
 from ..models import load_vehicle, params_from_dict, vehicle_kind
 from ..roads import ROAD_CLASSES
 from .policies import check_spec, fixed_speed, make_policy, observation_for, policy_name

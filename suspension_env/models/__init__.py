@@ -3,10 +3,10 @@
 from .build import VEHICLE_BUILDERS, build_model, describe, vehicle_kind, wheel_offsets
 from .linear import BODY_DOFS, Corner, LinearModel, patterns_from_contact, point_row
 from .params import BumpStops, DamperCurve, FullCarParams, G, HalfCarParams, QuarterCarParams, VehicleParams
+from .physics import Physics, augmented_model, physics_for
 from .presets import load_vehicle, params_from_dict, preset_names
 from .stepper import CONTACT_MODES, ContactMode, Stepper, discrete_tables
 from .vehicle import ComfortChannel, Point, Vehicle
-from .physics import Physics, augmented_model, physics_for
 
 __all__ = [
     "BODY_DOFS",

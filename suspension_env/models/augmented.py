@@ -23,7 +23,6 @@ from .linear import LinearModel
 from .vehicle import ComfortChannel, Vehicle
 
 
-
 @dataclass(frozen=True, eq=False)
 class AugmentedModel:
     """Car model plus one weighting filter per comfort channel of the vehicle; has the system

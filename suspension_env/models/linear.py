@@ -27,7 +27,6 @@ import numpy as np
 
 from .params import BumpStops, DamperCurve
 
-
 #: Body degrees of freedom a vehicle may have, with the coefficient that maps each to the vertical
 #: displacement of the body point at ``(x, y)`` (x forward of the CG, y to its left, m): heave moves
 #: every point, pitch (positive nose-down) by ``-x``, roll (positive right side down) by ``+y``.

@@ -99,7 +99,10 @@ def load_vehicle(vehicle: str | Path | VehicleParams, overrides: dict[str, Any] 
 
     ``overrides`` replaces fields (SI units), e.g. ``{"ks": 18000.0}``; unknown fields are errors.
     """
-    if type(vehicle) in VEHICLE_BUILDERS:
+    if not isinstance(vehicle, (str, Path)):
+        if type(vehicle) not in VEHICLE_BUILDERS:
+            raise TypeError(f"vehicle must be a preset name, a YAML path or vehicle parameters "
+                            f"({', '.join(c.__name__ for c in VEHICLE_BUILDERS)}), got {type(vehicle).__name__}")
         params: VehicleParams = vehicle
         if overrides:
             fnames = {f.name for f in dataclasses.fields(params)}
