@@ -413,8 +413,8 @@ class SuspensionCore:
         preview = None
         if self.config.observation.preview:
             preview = self.preview[idx, np.minimum(self.k[idx], self.preview.shape[1] - 1)]
-        self._obs[idx] = self.obs.build(self._last_Y[:, self.layout.obs], self.last_action[idx], preview,
-                                        [self.rngs[int(i)] for i in idx])
+        rngs = [self.rngs[int(i)] for i in idx] if self.config.observation.noise > 0 else None
+        self._obs[idx] = self.obs.build(self._last_Y[:, self.layout.obs], self.last_action[idx], preview, rngs)
 
     def episode_metrics(self, i: int) -> dict[str, Any]:
         return self.recorder.metrics(i, int(self.k[i]) * self.K, self.phys[i].model.static_loads)

@@ -83,9 +83,10 @@ class ObservationBuilder:
         self.size = len(names)
 
     def build(self, measured: np.ndarray, last_action: np.ndarray, preview: np.ndarray | None,
-              rngs: list[np.random.Generator]) -> np.ndarray:
+              rngs: list[np.random.Generator] | None = None) -> np.ndarray:
         """Observations from the scaled measured channels ``(n, n_noisy)``, the last actions ``(n, nc)``,
-        the preview heights ``(n, nc, n_preview)`` (m) and each env's generator (sensor noise)."""
+        the preview heights ``(n, nc, n_preview)`` (m) and each env's generator (sensor noise; needed
+        when ``observation.noise > 0``)."""
         parts = [measured, last_action]
         if preview is not None and preview.shape[-1]:
             n_prev = preview.shape[1] * preview.shape[2]  # corners x distances
@@ -93,6 +94,8 @@ class ObservationBuilder:
         obs = np.concatenate(parts, axis=1)
         noise = self.config.observation.noise
         if noise > 0:
+            if rngs is None or len(rngs) != len(obs):
+                raise ValueError("sensor noise needs one generator per observation row (rngs)")
             for row, rng in enumerate(rngs):
                 obs[row, : self.n_noisy] += noise * rng.standard_normal(self.n_noisy)
         return obs
