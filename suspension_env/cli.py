@@ -231,6 +231,10 @@ def cmd_demo(args: argparse.Namespace) -> int:
             "analyze", "--vehicle", "sedan_quarter", "--road", "iso8608", "--road-class", "C", "--speed", "72",
             "--duration", "20", "--plot", str(analysis / "sedan_quarter_iso8608_C.png"),
         ]),
+        ("sedan_full_left_bump", [
+            "analyze", "--vehicle", "sedan_full", "--road", "bump", "--height", "50", "--length", "1.0", "--side", "left",
+            "--start", "5", "--speed", "36", "--duration", "4", "--plot", str(analysis / "sedan_full_left_bump.png"),
+        ]),
     ]
     summary = {}
     from .analysis.plots import plot_analysis
