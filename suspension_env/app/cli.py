@@ -14,10 +14,11 @@ def add_app_parser(subparsers: Any) -> None:
     """Add the ``app`` subcommand to ``subparsers`` (from ``ArgumentParser.add_subparsers``)."""
     p = subparsers.add_parser(
         "app",
-        help="serve the interactive suspension analysis page (quarter and half car) on localhost",
-        description="Serve the interactive analysis page: presets and vehicle inputs (kg, N/mm, N s/mm), road "
-                    "profile (bump, pothole, step, sine, ISO 8608 class), speed in km/h; the bump animation, the "
-                    "response over time, the transmissibility, the results panel, and skyhook, LQR and pretrained "
+        help="serve the interactive suspension analysis page (quarter, half and full car) on localhost",
+        description="Serve the interactive analysis page: presets and vehicle inputs (kg, N/mm, N s/mm), the seat, "
+                    "road profile (bump, pothole, step, sine under both or one side of the car, ISO 8608 class), "
+                    "speed in km/h; the animation (side view, and a rear view of a car that rolls), the response "
+                    "over time, the transmissibility, the results panel, and skyhook, groundhook, LQR and pretrained "
                     "policies against passive on the same road. Every number is computed by the package. Needs the "
                     "'app' extra (pip install 'suspension-env[app]').",
     )

@@ -2,11 +2,15 @@
 
 * the results panel: :func:`suspension_env.analysis.panel.results_panel` (modes, step response and
   the metrics of :func:`suspension_env.analysis.simulate` over the chosen road);
-* the transmissibility: :func:`suspension_env.analysis.frequency_response`;
+* the transmissibility: :func:`suspension_env.analysis.frequency_response`, for every road input
+  the vehicle's tracks allow (the same road under every wheel; left and right in antiphase);
 * the controllers against passive: :func:`suspension_env.evaluation.evaluate`, one seeded episode of
-  the Gymnasium env for every policy on the same road (10 ms control period, 2 s warm-up).
+  the Gymnasium env that drives the vehicle (:func:`~suspension_env.envs.registration.env_id_for`),
+  for every policy on the same road (10 ms control period, 2 s warm-up).
 
-:func:`analyze` returns plain data (lists, floats, strings) for the figures and the panel.
+Nothing here asks the vehicle's kind: the env, its defaults, the road tracks and the outputs are read
+from the vehicle's description. :func:`analyze` returns plain data (lists, floats, strings) for the
+figures and the panel.
 """
 
 from __future__ import annotations
@@ -19,19 +23,21 @@ from typing import Any
 import gymnasium as gym
 import numpy as np
 
-from ..analysis import frequency_response
+from ..analysis import ROAD_INPUTS, frequency_response
 from ..analysis.panel import Panel, results_panel
 from ..envs.config import EnvConfig, RoadConfig, env_config
-from ..envs.half_car import HALF_CAR_DEFAULTS
 from ..envs.scenario import ISO_START_MARGIN, events_road
-from ..models import HalfCarParams
-from ..roads import FADE_IN_DEFAULT, Road
-from .inputs import PRETRAINED, Scenario
+from ..models import Vehicle
+from ..roads import FADE_IN_DEFAULT, Road, RoadPair
+from .inputs import ACTUATOR_MODE, ISO_ROAD, PRETRAINED, Scenario, env_defaults, env_for, pretrained_models
 
 FREQUENCIES_HZ = np.logspace(math.log10(0.1), math.log10(40.0), 300)
 #: stroke beyond which the linear model (no bump stops) is far outside any real suspension's travel, m
 STROKE_WARNING = 0.15
 AIRBORNE_WARNING = 0.2  # share of the run with a tire off the road
+#: what each road input of :func:`~suspension_env.analysis.frequency_response` means, for the page
+ROAD_INPUT_LABELS: dict[str, str] = {"heave": "the same road under every wheel",
+                                     "roll": "left track up, right track down (antiphase)"}
 
 
 @dataclass
@@ -50,6 +56,11 @@ class Analysis:
     comparison: dict[str, Any] = field(default_factory=dict)
     notes: list[str] = field(default_factory=list)
 
+    @property
+    def vehicle(self) -> Vehicle:
+        """The description of the analysed vehicle, its seat the scenario's."""
+        return self.panel.result.vehicle
+
 
 def iso_warmup(speed: float) -> float:
     """Warm-up on an ISO 8608 road, s: the envs' own (2 s) after the profile's fade-in has passed the rear wheel.
@@ -63,10 +74,9 @@ def iso_warmup(speed: float) -> float:
     return math.ceil(warmup / period - 1e-9) * period  # whole control periods, as the env runs it
 
 
-def env_road(scenario: Scenario, cfg: EnvConfig) -> tuple[Road, float]:
+def env_road(scenario: Scenario, cfg: EnvConfig) -> tuple[Road | RoadPair, float]:
     """The road of the env's episode seeded ``scenario.seed`` and its leading wheel's start, m."""
-    half = isinstance(scenario.params, HalfCarParams)
-    env = gym.make("suspension_env/HalfCar-v0" if half else "suspension_env/QuarterCar-v0", config=cfg)
+    env = gym.make(env_for(scenario.model)[0], config=cfg)
     try:
         env.reset(seed=scenario.seed)
         core = env.unwrapped.core  # type: ignore[attr-defined]
@@ -75,35 +85,56 @@ def env_road(scenario: Scenario, cfg: EnvConfig) -> tuple[Road, float]:
         env.close()
 
 
+def road_inputs(vehicle: Vehicle) -> tuple[str, ...]:
+    """The road inputs of :func:`~suspension_env.analysis.frequency_response` that the vehicle's tracks allow."""
+    return tuple(name for name, signs in ROAD_INPUTS.items() if all(t in signs for t in vehicle.tracks))
+
+
+def rotation_levers(vehicle: Vehicle) -> dict[str, float]:
+    """Rotational dof -> the largest vertical motion of a body point over a corner per radian, m."""
+    rows = np.abs(vehicle.corner_rows)
+    return {d: float(rows[:, vehicle.dof_index(d)].max()) for d in vehicle.rotational_dofs}
+
+
 def transmissibility(scenario: Scenario) -> dict[str, Any]:
-    """|xs/xr| at the body point and |xu/xr| of every wheel, per unit road displacement."""
-    half = isinstance(scenario.params, HalfCarParams)
-    kw: dict[str, Any] = {"speed": scenario.speed, "point": scenario.point} if half else {}
-    body = np.abs(frequency_response(scenario.params, FREQUENCIES_HZ, "body_displacement", **kw))
-    wheel = np.abs(frequency_response(scenario.params, FREQUENCIES_HZ, "wheel_displacement", **kw))
-    wheel = wheel.reshape(FREQUENCIES_HZ.size, -1)
-    return {"f_hz": FREQUENCIES_HZ.tolist(), "body": body.tolist(), "wheels": wheel.T.tolist()}
+    """Per road input: |xs/xr| at the seat, |xu/xr| of every wheel and, for each rotational dof, its
+    angle times the lever of the farthest corner (the body's motion there), per unit road displacement."""
+    vehicle = scenario.vehicle
+    kw: dict[str, Any] = {"speed": scenario.speed, "point": scenario.point}
+    levers = rotation_levers(vehicle)
+    out: dict[str, Any] = {"f_hz": FREQUENCIES_HZ.tolist(), "levers_m": levers, "inputs": {}}
+    for name in road_inputs(vehicle):
+        def response(output: str, name: str = name) -> np.ndarray:
+            return np.abs(frequency_response(scenario.params, FREQUENCIES_HZ, output, road_input=name, **kw))
+
+        wheels = response("wheel_displacement").reshape(FREQUENCIES_HZ.size, -1)
+        out["inputs"][name] = {
+            "label": ROAD_INPUT_LABELS.get(name, name),
+            "body": response("body_displacement").tolist(),
+            "wheels": wheels.T.tolist(),
+            "rotations": {d: (response(d) * lever).tolist() for d, lever in levers.items()},
+        }
+    return out
 
 
 def env_config_for(scenario: Scenario) -> EnvConfig:
-    """The Gymnasium env's config for the scenario: its car, road, speed, actuator limit and duration."""
+    """The Gymnasium env's config for the scenario: its car, road, speed, seat, actuator limit and duration,
+    with the env's own defaults (its reward weights) where the page sets nothing."""
     v = scenario.speed
     if scenario.road_class is None:
         road = RoadConfig(kind="events", events=scenario.events, speed_range=(v, v))
     else:
         road = RoadConfig(kind="iso8608", classes=(scenario.road_class,), speed_range=(v, v))
-    half = isinstance(scenario.params, HalfCarParams)
     data: dict[str, Any] = {
         "vehicle": scenario.params,
         "road": road,
-        "actuator": {"mode": "active", "max_force": scenario.max_force},
+        "actuator": {"mode": ACTUATOR_MODE, "max_force": scenario.max_force},
         "episode_duration": scenario.duration,
+        "seat": scenario.point,
     }
     if scenario.road_class is not None:
         data["warmup"] = iso_warmup(v)
-    if half:
-        data["seat"] = scenario.point
-    return env_config(data, defaults=HALF_CAR_DEFAULTS if half else None)
+    return env_config(data, defaults=env_defaults(scenario.model))
 
 
 def compare(scenario: Scenario) -> tuple[dict[str, Any], list[str]]:
@@ -112,17 +143,17 @@ def compare(scenario: Scenario) -> tuple[dict[str, Any], list[str]]:
 
     notes: list[str] = []
     specs = ["passive"]
+    shipped = [f"pretrained:{name}" for name in pretrained_models(scenario.model)]
     for c in scenario.controllers:
-        if c == "pretrained":
-            name = PRETRAINED[scenario.model]
-            try:
-                import stable_baselines3  # noqa: F401, PLC0415
-            except ImportError:
-                notes.append(f"pretrained:{name} needs stable-baselines3 (pip install 'suspension-env[train]')")
-                continue
-            specs.append(f"pretrained:{name}")
-        else:
+        if c != PRETRAINED:
             specs.append(c)
+            continue
+        try:
+            import stable_baselines3  # noqa: F401, PLC0415
+        except ImportError:
+            notes += [f"{s} needs stable-baselines3 (pip install 'suspension-env[train]')" for s in shipped]
+            continue
+        specs += shipped
     cfg = env_config_for(scenario)
     steps = int(round(scenario.duration / cfg.control_period))
 
@@ -156,22 +187,24 @@ def compare(scenario: Scenario) -> tuple[dict[str, Any], list[str]]:
             "actuator_force": np.asarray(h["actuator_force"][0]).reshape(steps, -1).T.tolist(),
         }
     rows = [{k: (v if not isinstance(v, float) or math.isfinite(v) else None) for k, v in r.items()} for r in ev.rows]
-    if "pretrained" in scenario.controllers and any(s.startswith("pretrained:") for s in ev.results):
-        notes.append(f"pretrained:{PRETRAINED[scenario.model]} was trained on its own road and vehicle "
-                     "(see suspension_env/pretrained); here it drives the car and road above unchanged")
+    for spec in shipped:
+        if spec.split(":", 1)[1] in ev.results:
+            notes.append(f"{spec} was trained on its own road and vehicle (see suspension_env/pretrained); here it "
+                         "drives the car and road above unchanged")
     return {"t": t.tolist(), "series": series, "rows": rows, "control_period": ev.control_period}, notes
 
 
 def analyze(scenario: Scenario) -> Analysis:
     """The passive results panel and series, the transmissibility and the controller comparison.
 
-    Road events: the car meets them from rest (the events start ahead of the leading wheel). ISO 8608:
-    the env's own road of the seeded episode, driven from the same start and measured after the same
-    warm-up as the env, so the panel and the passive row of the comparison describe one run.
+    Road events: the car meets them from rest (the events start ahead of the leading wheel); an event
+    on one side is a pair of tracks. ISO 8608: the env's own road of the seeded episode (two coherent
+    tracks for a vehicle with left and right wheels), driven from the same start and measured after the
+    same warm-up as the env, so the panel and the passive row of the comparison describe one run.
     """
     x_start, settle = 0.0, 0.0
-    if scenario.road_class is None:
-        road: Road = events_road(scenario.events)
+    if scenario.road_type != ISO_ROAD:
+        road: Road | RoadPair = events_road(scenario.events)
     else:
         settle = iso_warmup(scenario.speed)
         road, x_start = env_road(scenario, env_config_for(scenario))

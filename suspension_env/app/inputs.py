@@ -3,21 +3,35 @@
 Everything the page lets a person type is described here once (label, unit, factor to SI, bounds),
 and :func:`parse_scenario` turns the raw form values into a validated :class:`Scenario` in SI units,
 or raises :class:`InputError` naming the field and what is allowed. Nothing is clipped.
+
+Nothing here asks a vehicle's kind. A tab (:data:`TABS`) is a vehicle given by its default preset;
+its vehicle fields are the scalar fields of the preset's parameter class
+(``dataclasses.fields`` of a class registered in :data:`~suspension_env.models.VEHICLE_BUILDERS`),
+each typed in the units of :data:`FIELD_UNITS`; its seat coordinates, its road side selector and
+its controllers are read from the vehicle's description (:func:`~suspension_env.models.describe`)
+and from the env that drives it. A new vehicle needs its preset, a line in :data:`TABS` and the
+units of any new field name. Road names come from the road registry
+(:mod:`suspension_env.roads.registry`); its aliases keep older names working (``bump``).
 """
 
 from __future__ import annotations
 
+import dataclasses
+import inspect
 import math
-from dataclasses import dataclass
+import typing
+from dataclasses import dataclass, field
+from functools import cache
 from typing import Any
 
-from ..analysis.modes import modes
-from ..envs.config import EnvConfig
-from ..envs.registration import MAX_EPISODE_STEPS
-from ..models import HalfCarParams, QuarterCarParams, VehicleParams, load_vehicle
-from ..roads import ROAD_CLASSES
+import yaml
 
-MODELS: tuple[str, ...] = ("quarter", "half")
+from .. import envs
+from ..analysis.modes import modes
+from ..envs.config import EnvConfig, ObservationConfig, env_config
+from ..envs.registration import ENV_CLASSES, MAX_EPISODE_STEPS, env_id_for
+from ..models import Vehicle, VehicleParams, describe, load_vehicle, preset_names, vehicle_kind
+from ..roads import ROAD_CLASSES, ROADS, SIDES, canonical, event_names
 
 
 @dataclass(frozen=True)
@@ -32,9 +46,14 @@ class Field:
     inclusive: bool = False
     maximum: float | None = None  # typed units, inclusive
 
+    @property
+    def title(self) -> str:
+        """The label with its unit, as the page shows it and as messages name the field."""
+        return f"{self.label} ({self.unit})" if self.unit else self.label
+
     def parse(self, raw: Any) -> float:
         """The SI value of a typed ``raw`` value, or :class:`InputError`."""
-        what = f"{self.label} ({self.unit})" if self.unit else self.label
+        what = self.title
         if raw is None or (isinstance(raw, str) and not raw.strip()):
             raise InputError(self.key, f"{what}: enter a number")
         try:
@@ -65,53 +84,166 @@ class InputError(ValueError):
         self.key = key
 
 
-_N_MM = 1e3  # N/mm -> N/m, N*s/mm -> N*s/m
+# ---- vehicle fields ---------------------------------------------------------------------------------
+#: typed unit -> factor to SI
+UNITS: dict[str, float] = {"kg": 1.0, "kg·m²": 1.0, "N/mm": 1e3, "N·s/mm": 1e3, "N·s/m": 1.0, "m": 1.0}
 
-VEHICLE_FIELDS: dict[str, tuple[Field, ...]] = {
-    "quarter": (
-        Field("ms", "Sprung mass ms", "kg", 1.0, 0.0, maximum=1e5),
-        Field("mu", "Unsprung mass mu", "kg", 1.0, 0.0, maximum=1e4),
-        Field("ks", "Spring stiffness ks", "N/mm", _N_MM, 0.0, maximum=1e4),
-        Field("kt", "Tire stiffness kt", "N/mm", _N_MM, 0.0, maximum=1e5),
-        Field("cs", "Damping coefficient c", "N·s/mm", _N_MM, 0.0, inclusive=True, maximum=1e3),
-        Field("ct", "Tire damping ct", "N·s/m", 1.0, 0.0, inclusive=True, maximum=1e5),
-    ),
-    "half": (
-        Field("ms", "Sprung mass ms", "kg", 1.0, 0.0, maximum=1e5),
-        Field("iy", "Pitch inertia Iy", "kg·m²", 1.0, 0.0, maximum=1e6),
-        Field("muf", "Front unsprung mass", "kg", 1.0, 0.0, maximum=1e4),
-        Field("mur", "Rear unsprung mass", "kg", 1.0, 0.0, maximum=1e4),
-        Field("kf", "Front spring rate", "N/mm", _N_MM, 0.0, maximum=1e4),
-        Field("kr", "Rear spring rate", "N/mm", _N_MM, 0.0, maximum=1e4),
-        Field("cf", "Front damping", "N·s/mm", _N_MM, 0.0, inclusive=True, maximum=1e3),
-        Field("cr", "Rear damping", "N·s/mm", _N_MM, 0.0, inclusive=True, maximum=1e3),
-        Field("ktf", "Front tire stiffness", "N/mm", _N_MM, 0.0, maximum=1e5),
-        Field("ktr", "Rear tire stiffness", "N/mm", _N_MM, 0.0, maximum=1e5),
-        Field("ctf", "Front tire damping", "N·s/m", 1.0, 0.0, inclusive=True, maximum=1e5),
-        Field("ctr", "Rear tire damping", "N·s/m", 1.0, 0.0, inclusive=True, maximum=1e5),
-        Field("lf", "CG to front axle lf", "m", 1.0, 0.0, maximum=10.0),
-        Field("lr", "CG to rear axle lr", "m", 1.0, 0.0, maximum=10.0),
-    ),
-}
 
+def _unit_field(key: str, label: str, unit: str, maximum: float, zero_allowed: bool = False) -> Field:
+    """A vehicle field: > 0 (or >= 0 when ``zero_allowed``) and at most ``maximum``, typed in ``unit``."""
+    return Field(key, label, unit, UNITS[unit], 0.0, inclusive=zero_allowed, maximum=maximum)
+
+
+#: every scalar vehicle parameter the page edits, by field name: label, typed unit, upper bound
+#: (a number typed far beyond it is a typo, not a vehicle). The parameter classes' docstrings give
+#: the meanings; per-corner values for the full car, per axle for the half car.
+FIELD_UNITS: dict[str, Field] = {f.key: f for f in (
+    _unit_field("ms", "Sprung mass ms", "kg", 1e5),
+    _unit_field("mu", "Unsprung mass mu", "kg", 1e4),
+    _unit_field("ks", "Spring stiffness ks", "N/mm", 1e4),
+    _unit_field("kt", "Tire stiffness kt", "N/mm", 1e5),
+    _unit_field("cs", "Damping coefficient c", "N·s/mm", 1e3, zero_allowed=True),
+    _unit_field("ct", "Tire damping ct", "N·s/m", 1e5, zero_allowed=True),
+    _unit_field("ix", "Roll inertia Ix", "kg·m²", 1e6),
+    _unit_field("iy", "Pitch inertia Iy", "kg·m²", 1e6),
+    _unit_field("muf", "Front unsprung mass", "kg", 1e4),
+    _unit_field("mur", "Rear unsprung mass", "kg", 1e4),
+    _unit_field("kf", "Front spring rate", "N/mm", 1e4),
+    _unit_field("kr", "Rear spring rate", "N/mm", 1e4),
+    _unit_field("cf", "Front damping", "N·s/mm", 1e3, zero_allowed=True),
+    _unit_field("cr", "Rear damping", "N·s/mm", 1e3, zero_allowed=True),
+    _unit_field("ktf", "Front tire stiffness", "N/mm", 1e5),
+    _unit_field("ktr", "Rear tire stiffness", "N/mm", 1e5),
+    _unit_field("ctf", "Front tire damping", "N·s/m", 1e5, zero_allowed=True),
+    _unit_field("ctr", "Rear tire damping", "N·s/m", 1e5, zero_allowed=True),
+    _unit_field("lf", "CG to front axle lf", "m", 10.0),
+    _unit_field("lr", "CG to rear axle lr", "m", 10.0),
+    _unit_field("tf", "Front track tf", "m", 10.0),
+    _unit_field("tr", "Rear track tr", "m", 10.0),
+    _unit_field("karb_f", "Front anti-roll bar (at the wheel)", "N/mm", 1e4, zero_allowed=True),
+    _unit_field("karb_r", "Rear anti-roll bar (at the wheel)", "N/mm", 1e4, zero_allowed=True),
+)}
+#: scalar parameters the page leaves at the preset's value (gravity is not a vehicle property)
+NOT_EDITED: frozenset[str] = frozenset({"g"})
+
+
+def vehicle_fields(params_class: type) -> tuple[Field, ...]:
+    """The page's fields of a parameter class: its scalar (float) fields, in declaration order.
+
+    Raises
+    ------
+    KeyError
+        If a scalar field has no entry in :data:`FIELD_UNITS` (the message names it).
+    """
+    hints = typing.get_type_hints(params_class)
+    out = []
+    for f in dataclasses.fields(params_class):
+        if hints[f.name] is not float or f.name in NOT_EDITED:
+            continue
+        if f.name not in FIELD_UNITS:
+            raise KeyError(f"{params_class.__name__}.{f.name} has no label and unit in "
+                           "suspension_env.app.inputs.FIELD_UNITS: add one")
+        out.append(FIELD_UNITS[f.name])
+    return tuple(out)
+
+
+# ---- tabs -------------------------------------------------------------------------------------------
+@dataclass(frozen=True)
+class Tab:
+    """One tab of the page: the vehicle of its default ``preset`` and the road it opens on.
+
+    The tab offers every shipped preset of the same vehicle kind (:func:`tab_presets`). ``road``
+    holds the form's road and run values in typed units (road type, height mm, length m, speed
+    km/h, duration s, and a ``side`` for a vehicle with left and right tracks); ``seat`` the seat
+    it opens with, m ahead of and left of the CG.
+    """
+
+    key: str
+    title: str
+    preset: str
+    road: dict[str, Any] = field(default_factory=dict)
+    seat: tuple[float, float] = (0.0, 0.0)  # m
+
+
+TABS: dict[str, Tab] = {t.key: t for t in (
+    Tab("quarter", "Quarter car (2-DOF)", "sedan_quarter",
+        {"road_type": "half_sine_bump", "height": 50.0, "length": 2.5, "speed": 36.0, "duration": 3.0}),
+    Tab("half", "Half car (4-DOF pitch plane)", "service_vehicle_half",
+        {"road_type": "half_sine_bump", "height": 150.0, "length": 1.2, "speed": 20.0, "duration": 4.0}),
+    # the quarter car's bump under the left wheels only; the driver's seat of a left-hand-drive car
+    Tab("full", "Full car (7-DOF)", "sedan_full",
+        {"road_type": "half_sine_bump", "height": 50.0, "length": 2.5, "speed": 36.0, "duration": 3.0,
+         "side": "left"}, seat=(0.0, 0.35)),
+)}
+MODELS: tuple[str, ...] = tuple(TABS)
+
+
+def _tab(model: Any) -> Tab:
+    if model not in TABS:
+        raise InputError("model", f"model must be one of {MODELS}, got {model!r}")
+    return TABS[model]
+
+
+@cache
+def tab_params(model: str) -> VehicleParams:
+    """The parameters of the tab's default preset."""
+    return load_vehicle(_tab(model).preset)
+
+
+def tab_vehicle(model: str) -> Vehicle:
+    """The description of the tab's default preset (its dofs, corners and tracks)."""
+    return describe(tab_params(model))
+
+
+@cache
+def tab_presets(model: str) -> tuple[str, ...]:
+    """The tab's presets: its default first, then the other shipped presets of the same vehicle kind."""
+    tab = _tab(model)
+    kind = vehicle_kind(tab_params(model))
+    others = [p for p in preset_names() if p != tab.preset and vehicle_kind(load_vehicle(p)) == kind]
+    return (tab.preset, *others)
+
+
+def tab_fields(model: str) -> tuple[Field, ...]:
+    """The vehicle fields of the tab (see :func:`vehicle_fields`)."""
+    return vehicle_fields(type(tab_params(model)))
+
+
+# ---- the seat ---------------------------------------------------------------------------------------
+SEAT_X = Field("point", "Seat position ahead of the CG", "m", 1.0, -50.0, maximum=50.0)
+SEAT_Y = Field("point_y", "Seat position left of the CG", "m", 1.0, -50.0, maximum=50.0)
+
+
+def seat_fields(vehicle: Vehicle) -> tuple[Field, ...]:
+    """The seat coordinates a person may choose: x where the wheels span a length, y where they span a width."""
+    xs = [c.x for c in vehicle.corners]
+    ys = [c.y for c in vehicle.corners]
+    return tuple(f for f, values in ((SEAT_X, xs), (SEAT_Y, ys)) if max(values) > min(values))
+
+
+def two_track(vehicle: Vehicle) -> bool:
+    """Whether the vehicle's wheels run on a left and a right road track (the side selector applies)."""
+    return {"left", "right"} <= set(vehicle.tracks)
+
+
+# ---- roads ------------------------------------------------------------------------------------------
 #: the analysis samples at 1 ms (:func:`~suspension_env.analysis.simulate`'s default step): motions and road
 #: inputs faster than this are sampled fewer than ten times a period (ISO 2631-1's Wk band ends at 80 Hz)
 FASTEST_HZ = 100.0
 SHORTEST_EVENT = 0.01  # s, a bump or pothole must last at least ten 1 ms samples
 
-PRESETS: dict[str, tuple[str, ...]] = {
-    "quarter": ("sedan_quarter", "matlab_quarter"),
-    "half": ("service_vehicle_half",),
-}
-
-ROAD_TYPES: dict[str, str] = {
-    "bump": "Bump (half-sine)",
+ISO_ROAD = "iso8608"
+#: labels of the registry's road names on the page (a name without one shows as itself)
+ROAD_LABELS: dict[str, str] = {
+    "half_sine_bump": "Bump (half-sine)",
     "cosine_bump": "Bump (cosine)",
     "pothole": "Pothole (cosine)",
     "step": "Step",
     "sine": "Sine",
-    "iso8608": "ISO 8608 random road",
+    ISO_ROAD: "ISO 8608 random road",
 }
+#: the page's road types: the registry's event roads, then its random road
+ROAD_TYPES: dict[str, str] = {name: ROAD_LABELS.get(name, name) for name in (*event_names(), ISO_ROAD)}
 
 #: road and run settings, typed units
 HEIGHT = Field("height", "Height, depth or amplitude", "mm", 1e-3, 0.0, maximum=500.0)
@@ -121,55 +253,167 @@ SPEED = Field("speed", "Vehicle speed V", "km/h", 1 / 3.6, 0.0, maximum=300.0)
 DURATION = Field("duration", "Duration", "s", 1.0, 0.1, inclusive=True,
                  maximum=MAX_EPISODE_STEPS * EnvConfig.control_period)
 SEED = Field("seed", "Road seed", "", 1.0, 0.0, inclusive=True, maximum=2**31 - 1)
-SEAT = Field("point", "Seat position ahead of the CG", "m", 1.0, -50.0, maximum=50.0)
 MAX_FORCE = Field("max_force", "Actuator force limit", "N", 1.0, 0.0, maximum=1e6)
+SIDE_LABEL = "Road side of the event"
 
+#: event constructor argument -> the field that sets it; ``start`` is :data:`EVENT_START`
+EVENT_ARGUMENTS: dict[str, Field] = {"height": HEIGHT, "depth": HEIGHT, "amplitude": HEIGHT,
+                                     "length": LENGTH, "wavelength": LENGTH}
 EVENT_START = 2.0  # m ahead of the leading wheel at t = 0, where bumps, potholes, steps and sines begin
-CONTROLLERS: tuple[str, ...] = ("skyhook", "groundhook", "hybrid", "lqr", "pretrained")
-PRETRAINED: dict[str, str] = {"quarter": "quarter_active", "half": "half_active"}
 
 
+def road_name(road_type: Any) -> str:
+    """The registry's canonical name of a road type (aliases such as ``bump`` accepted), or InputError."""
+    try:
+        name = canonical(road_type)
+    except (TypeError, ValueError):
+        name = None
+    if name not in ROAD_TYPES:
+        raise InputError("road_type", f"road type must be one of {tuple(ROAD_TYPES)}, got {road_type!r}")
+    return name
+
+
+def road_fields(road_type: str) -> dict[str, Field]:
+    """Event argument -> field for the arguments of ``road_type`` the page sets (none for a random road)."""
+    name = road_name(road_type)
+    if name == ISO_ROAD:
+        return {}
+    return {arg: EVENT_ARGUMENTS[arg] for arg in inspect.signature(ROADS[name]).parameters if arg in EVENT_ARGUMENTS}
+
+
+def road_events(road_type: str, height: float, length: float, side: str = "both") -> tuple[dict[str, Any], ...]:
+    """The road as env event mappings (SI), starting :data:`EVENT_START` m ahead of the leading wheel.
+
+    ``side`` (``"left"``, ``"right"`` or ``"both"``) is recorded only when it is not ``"both"``.
+    """
+    name = road_name(road_type)
+    if name == ISO_ROAD:
+        raise InputError("road_type", "the ISO 8608 road is random, not an event")
+    values = {HEIGHT.key: height, LENGTH.key: length}
+    event: dict[str, Any] = {"type": name, **{arg: values[f.key] for arg, f in road_fields(name).items()},
+                             "start": EVENT_START}
+    if side != "both":
+        event["side"] = side
+    return (event,)
+
+
+# ---- controllers ------------------------------------------------------------------------------------
+#: the env's baseline controllers the page offers, then "pretrained" (the tab's shipped policies)
+BASELINE_CONTROLLERS: tuple[str, ...] = ("skyhook", "groundhook", "hybrid", "lqr", "lqr_wheelbase")
+PRETRAINED = "pretrained"
+ACTUATOR_MODE = "active"  # the page's actuator: a force at each corner, up to the typed limit
+CONTROLLERS: tuple[str, ...] = (*BASELINE_CONTROLLERS, PRETRAINED)
+
+
+def pretrained_metadata() -> dict[str, dict[str, Any]]:
+    """Name -> the metadata file (env id, algorithm, ...) of every shipped pretrained policy."""
+    from ..evaluation.policies import PRETRAINED_DIR, pretrained_names  # noqa: PLC0415
+
+    out = {}
+    for name in pretrained_names():
+        path = PRETRAINED_DIR / f"{name}.yaml"
+        meta = yaml.safe_load(path.read_text(encoding="utf-8")) if path.is_file() else None
+        out[name] = meta if isinstance(meta, dict) else {}
+    return out
+
+
+def env_for(model: str) -> tuple[str, Any]:
+    """The registered env id that drives the tab's vehicle and its env class (its defaults)."""
+    env_id = env_id_for(vehicle_kind(tab_params(model)))
+    return env_id, getattr(envs, ENV_CLASSES[env_id][0])
+
+
+def env_defaults(model: str) -> dict[str, Any]:
+    """The config defaults the tab's env applies where a config sets nothing (its vehicle, reward weights)."""
+    cls = env_for(model)[1]
+    return {"vehicle": cls.default_vehicle, **cls.default_config}
+
+
+def pretrained_models(model: str) -> tuple[str, ...]:
+    """The shipped pretrained policies that can drive the tab's env as the page configures it (looked up, not
+    listed): trained on the env that drives the tab's vehicle, on that vehicle as shipped (no field overrides, no
+    randomization: quarter_severe's bump stops are another car), with the page's actuator mode and observation
+    (an observation with road preview, or a semi-active damper command, means another interface)."""
+    env_id = env_for(model)[0]
+    page = ObservationConfig()
+    out = []
+    for name, meta in pretrained_metadata().items():
+        if meta.get("env_id") != env_id:
+            continue
+        kwargs = dict(meta.get("env") or {})
+        try:
+            trained = env_config(kwargs.pop("config", None), defaults=env_defaults(model), **kwargs)
+        except (TypeError, ValueError):
+            continue
+        same_car = not trained.vehicle_overrides and not trained.randomization  # the preset the page starts from
+        if same_car and trained.actuator.mode == ACTUATOR_MODE and (
+                trained.observation.mode, trained.observation.preview) == (page.mode, page.preview):
+            out.append(name)
+    return tuple(out)
+
+
+def controller_choices(model: str) -> tuple[str, ...]:
+    """The controllers the tab offers: the baselines, and "pretrained" when a policy is shipped for it."""
+    return BASELINE_CONTROLLERS + ((PRETRAINED,) if pretrained_models(model) else ())
+
+
+# ---- the form ---------------------------------------------------------------------------------------
+def text_fields(model: str) -> tuple[Field, ...]:
+    """Every typed field of the tab, in page order: vehicle, seat, road, run, actuator."""
+    return (*tab_fields(model), *seat_fields(tab_vehicle(model)), HEIGHT, LENGTH, SEED, SPEED, DURATION, MAX_FORCE)
+
+
+def choice_keys(model: str) -> tuple[str, ...]:
+    """The tab's drop-down and check-list inputs: the road type, its ISO class, the side of an event
+    (for a vehicle with left and right tracks) and the controllers."""
+    return ("road_type", "road_class", *(("side",) if two_track(tab_vehicle(model)) else ()), "controllers")
+
+
+# ---- the request ------------------------------------------------------------------------------------
 @dataclass(frozen=True)
 class Scenario:
     """A validated analysis request, SI units."""
 
-    model: str  # "quarter" or "half"
+    model: str  # a key of TABS
     params: VehicleParams
-    road_type: str
+    road_type: str  # the registry's canonical name
     events: tuple[dict[str, Any], ...]  # the road as env events (empty for ISO 8608)
     road_class: str | None
     seed: int
     speed: float  # m/s
     duration: float  # s
-    point: float  # m ahead of the CG (half car)
+    point: tuple[float, float]  # the seat, m ahead of and left of the CG
     controllers: tuple[str, ...]
     max_force: float  # N
+
+    @property
+    def vehicle(self) -> Vehicle:
+        """The description of the vehicle with its seat at :attr:`point`."""
+        return describe(self.params, self.point)
+
+
+def _check_preset(model: str, preset: Any) -> None:
+    if preset not in tab_presets(model):
+        raise InputError("preset", f"preset must be one of {tab_presets(model)}, got {preset!r}")
 
 
 def preset_values(model: str, preset: str) -> dict[str, float]:
     """The form values (typed units) of a shipped preset."""
-    if model not in MODELS:
-        raise InputError("model", f"model must be one of {MODELS}, got {model!r}")
-    if preset not in PRESETS[model]:
-        raise InputError("preset", f"preset must be one of {PRESETS[model]}, got {preset!r}")
+    _tab(model)
+    _check_preset(model, preset)
     params = load_vehicle(preset)
-    return {f.key: f.display(getattr(params, f.key)) for f in VEHICLE_FIELDS[model]}
+    return {f.key: f.display(getattr(params, f.key)) for f in tab_fields(model)}
 
 
 def parse_vehicle(model: str, preset: str, values: dict[str, Any]) -> VehicleParams:
     """Vehicle parameters: the preset with the typed fields replacing its values."""
-    if model not in MODELS:
-        raise InputError("model", f"model must be one of {MODELS}, got {model!r}")
-    if preset not in PRESETS[model]:
-        raise InputError("preset", f"preset must be one of {PRESETS[model]}, got {preset!r}")
-    overrides = {f.key: f.parse(values.get(f.key)) for f in VEHICLE_FIELDS[model]}
+    _tab(model)
+    _check_preset(model, preset)
+    overrides = {f.key: f.parse(values.get(f.key)) for f in tab_fields(model)}
     try:
         params = load_vehicle(load_vehicle(preset), overrides)
     except ValueError as exc:  # the params' own checks name the field
         raise InputError("vehicle", f"vehicle: {exc}") from None
-    expected = QuarterCarParams if model == "quarter" else HalfCarParams
-    if not isinstance(params, expected):
-        raise InputError("preset", f"preset {preset!r} is not a {model} car")
     fastest = max(m.natural_frequency for m in modes(params))
     if fastest > FASTEST_HZ:
         raise InputError("vehicle", f"vehicle: its fastest mode is at {fastest:.4g} Hz, above the {FASTEST_HZ:g} Hz "
@@ -178,37 +422,37 @@ def parse_vehicle(model: str, preset: str, values: dict[str, Any]) -> VehiclePar
     return params
 
 
-def road_events(road_type: str, height: float, length: float) -> tuple[dict[str, Any], ...]:
-    """The road as env event mappings (SI), starting :data:`EVENT_START` m ahead of the leading wheel."""
-    s = EVENT_START
-    if road_type == "bump":
-        return ({"type": "half_sine_bump", "height": height, "length": length, "start": s},)
-    if road_type == "cosine_bump":
-        return ({"type": "cosine_bump", "height": height, "length": length, "start": s},)
-    if road_type == "pothole":
-        return ({"type": "pothole", "depth": height, "length": length, "start": s},)
-    if road_type == "step":
-        return ({"type": "step", "height": height, "start": s},)
-    if road_type == "sine":
-        return ({"type": "sine", "amplitude": height, "wavelength": length, "start": s},)
-    raise InputError("road_type", f"road type must be one of {tuple(ROAD_TYPES)}, got {road_type!r}")
+def parse_seat(model: str, params: VehicleParams, form: dict[str, Any]) -> tuple[float, float]:
+    """The seat (x, y), m: the typed coordinates the vehicle lets a person choose, else the tab's default.
+
+    The footprint rule is the package's own (:func:`~suspension_env.models.describe`): its message
+    says what is allowed.
+    """
+    vehicle = describe(params)
+    default = dict(zip((SEAT_X.key, SEAT_Y.key), _tab(model).seat, strict=True))
+    chosen = {f.key: f.parse(form.get(f.key, default[f.key])) for f in seat_fields(vehicle)}
+    x, y = (chosen.get(k, default[k]) for k in (SEAT_X.key, SEAT_Y.key))
+    try:
+        describe(params, (x, y))
+    except ValueError as exc:
+        xs = [c.x for c in vehicle.corners]
+        key = SEAT_X.key if not min(xs) <= x <= max(xs) else SEAT_Y.key
+        raise InputError(key, f"Seat position (m): {exc}") from None
+    return float(x), float(y)
 
 
 def parse_scenario(form: dict[str, Any]) -> Scenario:
     """Validate the raw form values of one model's tab (typed units) into a :class:`Scenario` (SI)."""
-    model = form.get("model")
-    if model not in MODELS:
-        raise InputError("model", f"model must be one of {MODELS}, got {model!r}")
+    model = _tab(form.get("model")).key
     params = parse_vehicle(model, form.get("preset", ""), form)
-    road_type = form.get("road_type")
-    if road_type not in ROAD_TYPES:
-        raise InputError("road_type", f"road type must be one of {tuple(ROAD_TYPES)}, got {road_type!r}")
+    vehicle = describe(params)
+    name = road_name(form.get("road_type"))
     speed = SPEED.parse(form.get("speed"))
     duration = DURATION.parse(form.get("duration"))
     road_class = None
     seed = 0
     events: tuple[dict[str, Any], ...] = ()
-    if road_type == "iso8608":
+    if name == ISO_ROAD:
         road_class = str(form.get("road_class") or "").strip().upper()
         if road_class not in ROAD_CLASSES:
             raise InputError("road_class", f"ISO 8608 class: must be one of {', '.join(ROAD_CLASSES)}, "
@@ -218,27 +462,31 @@ def parse_scenario(form: dict[str, Any]) -> Scenario:
             raise InputError("seed", f"Road seed: must be a whole number, got {seed_value:g}")
         seed = int(seed_value)
     else:
-        height = HEIGHT.parse(form.get("height"))
-        length = LENGTH.parse(form.get("length")) if road_type != "step" else 0.0
-        if road_type == "sine" and speed / length > FASTEST_HZ:
-            raise InputError(LENGTH.key, f"{LENGTH.label} ({LENGTH.unit}): at {speed * 3.6:g} km/h a {length:g} m "
+        args = road_fields(name)
+        typed = {f.key: f.parse(form.get(f.key)) for f in args.values()}
+        height, length = typed.get(HEIGHT.key, 0.0), typed.get(LENGTH.key, 0.0)
+        if "wavelength" in args and speed / length > FASTEST_HZ:
+            raise InputError(LENGTH.key, f"{LENGTH.title}: at {speed * 3.6:g} km/h a {length:g} m "
                                          f"wavelength excites {speed / length:.4g} Hz, above the {FASTEST_HZ:g} Hz "
                                          f"that the 1 ms analysis step resolves; give at least {speed / FASTEST_HZ:.3g} m")
-        if road_type in ("bump", "cosine_bump", "pothole") and length / speed < SHORTEST_EVENT:
-            raise InputError(LENGTH.key, f"{LENGTH.label} ({LENGTH.unit}): at {speed * 3.6:g} km/h a {length:g} m "
+        if "length" in args and length / speed < SHORTEST_EVENT:
+            raise InputError(LENGTH.key, f"{LENGTH.title}: at {speed * 3.6:g} km/h a {length:g} m "
                                          f"event lasts {1e3 * length / speed:.3g} ms, less than the "
                                          f"{1e3 * SHORTEST_EVENT:g} ms (ten 1 ms samples) the analysis needs; give at "
                                          f"least {speed * SHORTEST_EVENT:.3g} m")
-        events = road_events(road_type, height, length)
-    point = SEAT.parse(form.get("point", 0.0)) if model == "half" else 0.0
-    if isinstance(params, HalfCarParams) and not -params.lr <= point <= params.lf:
-        raise InputError(SEAT.key, f"{SEAT.label} ({SEAT.unit}): must lie between the axles, -lr..lf = "
-                                   f"[{-params.lr:g}, {params.lf:g}] m, got {point:g}")
+        side = form.get("side") or "both"
+        if side not in SIDES:
+            raise InputError("side", f"{SIDE_LABEL}: must be one of {', '.join(SIDES)}, got {side!r}")
+        if side != "both" and not two_track(vehicle):
+            raise InputError("side", f"{SIDE_LABEL}: this vehicle's wheels run on one track; only 'both' applies, "
+                                     f"got {side!r}")
+        events = road_events(name, height, length, side)
+    point = parse_seat(model, params, form)
     chosen = tuple(form.get("controllers") or ())
-    bad = [c for c in chosen if c not in CONTROLLERS]
+    offered = controller_choices(model)
+    bad = [c for c in chosen if c not in offered]
     if bad:
-        raise InputError("controllers", f"controllers must be among {CONTROLLERS}, got {bad}")
-    controllers = tuple(c for c in CONTROLLERS if c in chosen)  # a fixed order, whatever the clicks
+        raise InputError("controllers", f"controllers must be among {offered}, got {bad}")
+    controllers = tuple(c for c in offered if c in chosen)  # a fixed order, whatever the clicks
     max_force = MAX_FORCE.parse(form.get("max_force", 2500.0))
-    return Scenario(model, params, road_type, events, road_class, seed, speed, duration, point,
-                    controllers, max_force)
+    return Scenario(model, params, name, events, road_class, seed, speed, duration, point, controllers, max_force)

@@ -16,21 +16,23 @@ from dash import Input, Output, State, html, no_update
 from .compute import analyze
 from .figures import ANIMATION_FPS, animation_figure, comparison_figure, response_figure, transmissibility_figure
 from .inputs import (
-    DURATION,
     HEIGHT,
+    ISO_ROAD,
     LENGTH,
-    MAX_FORCE,
     MODELS,
-    SEAT,
     SEED,
-    SPEED,
-    VEHICLE_FIELDS,
     InputError,
+    choice_keys,
     parse_scenario,
     preset_values,
+    road_fields,
+    road_name,
+    tab_fields,
+    tab_vehicle,
+    text_fields,
 )
 from .layout import page
-from .results import PANEL_ROWS, comparison_rows, mode_rows, panel_rows
+from .results import comparison_rows, mode_rows, panel_row_specs, panel_rows
 
 log = logging.getLogger(__name__)
 
@@ -38,16 +40,15 @@ _HIDDEN, _SHOWN = {"display": "none"}, {"display": "block"}
 
 
 def _keys(model: str) -> list[str]:
-    keys = [f.key for f in VEHICLE_FIELDS[model]] + ([SEAT.key] if model == "half" else [])
-    return keys + [HEIGHT.key, LENGTH.key, SEED.key, SPEED.key, DURATION.key, MAX_FORCE.key]
+    """The tab's inputs in callback order: its choices, then its typed fields."""
+    return [*choice_keys(model), *(f.key for f in text_fields(model))]
 
 
-def update(model: str, preset: str, road_type: str, road_class: str, controllers: list[str] | None,
-           values: dict[str, Any]) -> tuple[Any, ...]:
-    """Everything a tab shows for one set of inputs: (error, panel cells..., modes, figures, table, notes)."""
-    n_out = 1 + len(PANEL_ROWS) + 7  # error, panel cells, modes, 4 figures, table, notes
-    form = {"model": model, "preset": preset, "road_type": road_type, "road_class": road_class,
-            "controllers": controllers or [], **values}
+def update(model: str, preset: str, values: dict[str, Any]) -> tuple[Any, ...]:
+    """Everything a tab shows for one form (``values``: input key -> raw value):
+    (error, panel cells..., modes, figures, table, notes)."""
+    n_out = 1 + len(panel_row_specs(tab_vehicle(model))) + 7  # error, panel cells, modes, 4 figures, table, notes
+    form = {"model": model, "preset": preset, **values, "controllers": values.get("controllers") or []}
     try:
         a = analyze(parse_scenario(form))
         figures = (animation_figure(a), response_figure(a), transmissibility_figure(a), comparison_figure(a))
@@ -59,7 +60,7 @@ def update(model: str, preset: str, road_type: str, road_class: str, controllers
         log.error("analysis failed:\n%s", traceback.format_exc())
         return (f"Internal error ({type(exc).__name__}: {exc}); the results shown are for the last valid inputs",) \
             + (no_update,) * (n_out - 1)
-    cells = [text for _, _, text in panel_rows(a.panel.values)]
+    cells = [text for _, _, text in panel_rows(a.panel.values, a.vehicle)]
     modes = [html.Tr([html.Th(h) for h in ("mode", "fn", "fd", "ζ")])] + \
             [html.Tr([html.Td(c) for c in row]) for row in mode_rows(a.panel.values)]
     table = [html.Tr([html.Td(c) for c in row]) for row in comparison_rows(a.comparison.get("rows", []))]
@@ -69,7 +70,7 @@ def update(model: str, preset: str, road_type: str, road_class: str, controllers
 
 def _register(app: dash.Dash, model: str) -> None:
     keys = _keys(model)
-    fields = [f.key for f in VEHICLE_FIELDS[model]]
+    fields = [f.key for f in tab_fields(model)]
 
     @app.callback([Output(f"{model}-{k}", "value") for k in fields], Input(f"{model}-preset", "value"),
                   prevent_initial_call=True)
@@ -80,22 +81,27 @@ def _register(app: dash.Dash, model: str) -> None:
             return [no_update] * len(fields)
         return [str(values[k]) for k in fields]
 
-    @app.callback(
-        [Output(f"{model}-row-{k}", "style") for k in (HEIGHT.key, LENGTH.key, "road_class", SEED.key)],
-        Input(f"{model}-road_type", "value"),
-    )
-    def _visible(road_type: str) -> list[dict[str, str]]:
-        iso = road_type == "iso8608"
-        return [_HIDDEN if iso else _SHOWN, _HIDDEN if iso or road_type == "step" else _SHOWN,
-                _SHOWN if iso else _HIDDEN, _SHOWN if iso else _HIDDEN]
+    # the rows that depend on the road type: its event arguments, or the random road's class and seed
+    rows = [HEIGHT.key, LENGTH.key, "road_class", SEED.key, *(["side"] if "side" in keys else [])]
+
+    @app.callback([Output(f"{model}-row-{k}", "style") for k in rows], Input(f"{model}-road_type", "value"))
+    def _visible(road_type: str) -> list[Any]:
+        try:
+            iso = road_name(road_type) == ISO_ROAD
+            used = {f.key for f in road_fields(road_type).values()}
+        except InputError:
+            return [no_update] * len(rows)
+        shown = {HEIGHT.key: HEIGHT.key in used, LENGTH.key: LENGTH.key in used, "road_class": iso, SEED.key: iso,
+                 "side": not iso}
+        return [_SHOWN if shown[k] else _HIDDEN for k in rows]
 
     outputs = [Output(f"{model}-error", "children")]
-    outputs += [Output(f"{model}-value-{key}", "children") for key, _ in PANEL_ROWS]
+    outputs += [Output(f"{model}-value-{key}", "children") for key, _ in panel_row_specs(tab_vehicle(model))]
     outputs += [Output(f"{model}-modes", "children"), Output(f"{model}-animation", "figure"),
                 Output(f"{model}-response", "figure"), Output(f"{model}-transmissibility", "figure"),
                 Output(f"{model}-comparison", "figure"), Output(f"{model}-comparison-table", "children"),
                 Output(f"{model}-notes", "children")]
-    inputs = [Input(f"{model}-{k}", "value") for k in ("road_type", "road_class", "controllers", *keys)]
+    inputs = [Input(f"{model}-{k}", "value") for k in keys]
 
     # play the bump animation once whenever it is redrawn (playback of the frames computed above)
     frame_ms = round(1000 / ANIMATION_FPS)
@@ -123,9 +129,9 @@ def _register(app: dash.Dash, model: str) -> None:
     )
 
     @app.callback(outputs, inputs, State(f"{model}-preset", "value"))
-    def _update(road_type: str, road_class: str, controllers: list[str], *rest: Any) -> tuple[Any, ...]:
-        *vals, preset = rest
-        return update(model, preset, road_type, road_class, controllers, dict(zip(keys, vals, strict=True)))
+    def _update(*values: Any) -> tuple[Any, ...]:
+        *vals, preset = values
+        return update(model, preset, dict(zip(keys, vals, strict=True)))
 
 
 def create_app() -> dash.Dash:

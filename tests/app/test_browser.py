@@ -3,7 +3,9 @@
 The test starts the app on a free localhost port, opens the page, changes the damping coefficient,
 and checks that the results panel shows what the package computes for the new damping (and what a
 hand-written 2-DOF eigenvalue calculation gives), that a negative mass shows a message and leaves
-the plots in place, and saves a screenshot. Without Chromium it skips, saying why; under CI
+the plots in place, and saves a screenshot; then that the half-car and full-car tabs render their
+panels (the full car's roll, seven modes, the rear view of the animation, and the package's seat
+message for a seat outside the footprint). Without Chromium it skips, saying why; under CI
 (``CI`` set) a missing browser is a failure, because ``make test`` installs it there.
 """
 
@@ -157,3 +159,31 @@ def test_half_car_tab(page: object) -> None:
     hz = _text_when(pg, "half-value-body_frequency_hz", "t !== '…'")
     assert hz.endswith(" Hz") and 0.9 < float(hz.split()[0]) < 1.4
     assert pg.locator("#half-comparison-table tr").count() == 4  # type: ignore[attr-defined]
+
+
+def test_full_car_tab(page: object) -> None:
+    from suspension_env.app.inputs import pretrained_models
+    from suspension_env.app.layout import DEFAULT_CONTROLLERS
+
+    pg = page
+    pg.click("text=Full car (7-DOF)")  # type: ignore[attr-defined]
+    # the sedan on a bump under its left wheels only: the panel shows the roll it causes
+    hz = _text_when(pg, "full-value-body_frequency_hz", "t !== '…'")
+    assert hz.endswith(" Hz") and 0.9 < float(hz.split()[0]) < 1.4
+    roll = _text_when(pg, "full-value-max_roll", "t !== '…'")
+    assert roll.endswith("rad/s²") and float(roll.split()[0]) > 0.1
+    stroke = pg.inner_text("#full-value-max_stroke_per_corner_mm")  # type: ignore[attr-defined]
+    assert stroke.endswith("(front left / front right / rear left / rear right)")
+    # seven named modes, and the animation's rear view beside the side view
+    assert pg.locator("#full-modes tr").count() == 1 + 7  # type: ignore[attr-defined]
+    assert "roll" in pg.inner_text("#full-modes")  # type: ignore[attr-defined]
+    assert pg.locator("#full-animation .subplot.x2y2").count() == 1  # type: ignore[attr-defined]
+    runs = sum(len(pretrained_models("full")) if c == "pretrained" else 1 for c in DEFAULT_CONTROLLERS)
+    _text_when(pg, "full-comparison-table", "t.length > 0")
+    assert pg.locator("#full-comparison-table tr").count() == 1 + runs  # type: ignore[attr-defined]
+    # a seat outside the footprint: the package's message, the results stay
+    pg.fill("#full-point_y", "2")  # type: ignore[attr-defined]
+    pg.press("#full-point_y", "Enter")  # type: ignore[attr-defined]
+    msg = _text_when(pg, "full-error", "t.length > 0", 30_000)
+    assert msg.startswith("Seat position (m): seat must lie within the full car's corners")
+    assert pg.inner_text("#full-value-max_roll") == roll  # type: ignore[attr-defined]

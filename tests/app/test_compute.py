@@ -35,7 +35,8 @@ def test_panel_follows_the_typed_damping() -> None:
 def test_transmissibility_invariants() -> None:
     a = analyze(parse_scenario(quarter_form()))
     f = np.asarray(a.transmissibility["f_hz"])
-    body = np.asarray(a.transmissibility["body"])
+    assert list(a.transmissibility["inputs"]) == ["heave"]  # a single track: no left/right input
+    body = np.asarray(a.transmissibility["inputs"]["heave"]["body"])
     # the body follows the road at low frequency (1-DOF estimate at 0.1 Hz: 1 / (1 - (0.1 / 1.2)^2) = 1.007)
     # and is isolated far above the wheel-hop frequency
     assert f[0] == pytest.approx(0.1) and 1.0 < body[0] < 1.02
@@ -72,7 +73,7 @@ def test_half_car_iso_road() -> None:
     assert v["vehicle"] == "HalfCarParams" and v["body_point_m_ahead_of_cg"] == 0.5
     names = [m["name"] for m in v["modes"]]
     assert len(names) == 4 and "pitch" in names
-    assert len(a.transmissibility["wheels"]) == 2
+    assert len(a.transmissibility["inputs"]["heave"]["wheels"]) == 2
     assert np.all(np.isfinite(a.comparison["series"]["lqr"]["weighted_acceleration"]))
 
 

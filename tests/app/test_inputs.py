@@ -83,10 +83,32 @@ def test_half_car_seat_must_lie_between_the_axles() -> None:
             "duration": "2", "point": "1.3", "ms": "515.45", "iy": "1238.37", "muf": "23.61", "mur": "28",
             "kf": "12.394", "kr": "14.662", "cf": "0.6927", "cr": "0.8176", "ktf": "181.8", "ktr": "181.8",
             "ctf": "0", "ctr": "0", "lf": "1.25", "lr": "1.25"}
-    with pytest.raises(InputError, match=r"Seat position ahead of the CG \(m\): must lie between the axles, "
-                                         r"-lr..lf = \[-1.25, 1.25\] m, got 1.3"):
+    # the package's one seat rule (models.describe): within the wheels' footprint
+    with pytest.raises(InputError, match=r"Seat position \(m\): seat must lie within the half car's corners: "
+                                         r"x \(m ahead of the CG\) in \[-1.25, 1.25\] .* got \(1.3, 0\)") as err:
         parse_scenario(form)
-    assert parse_scenario({**form, "point": "-1.25"}).point == -1.25
+    assert err.value.key == "point"
+    assert parse_scenario({**form, "point": "-1.25"}).point == (-1.25, 0.0)
+
+
+def test_old_road_names_still_work() -> None:
+    # the road registry's aliases: the page's earlier "bump" is the half-sine bump
+    assert parse_scenario(quarter_form(road_type="bump")).road_type == "half_sine_bump"
+    assert parse_scenario(quarter_form(road_type="half_sine_bump")).events[0]["type"] == "half_sine_bump"
+    assert parse_scenario(quarter_form(road_type="cosine-bump")).events[0]["type"] == "cosine_bump"
+    pothole = parse_scenario(quarter_form(road_type="pothole", height="30")).events[0]
+    assert pothole == {"type": "pothole", "depth": 0.03, "length": 2.5, "start": EVENT_START}
+    sine = parse_scenario(quarter_form(road_type="sine", height="10", length="5")).events[0]
+    assert sine == {"type": "sine", "amplitude": 0.01, "wavelength": 5.0, "start": EVENT_START}
+    assert parse_scenario(quarter_form(road_type="step", length="abc")).events[0] == {
+        "type": "step", "height": 0.05, "start": EVENT_START}  # a step has no length: the field is not read
+
+
+def test_a_single_track_vehicle_has_no_road_side() -> None:
+    with pytest.raises(InputError, match=r"Road side of the event: this vehicle's wheels run on one track; "
+                                         r"only 'both' applies, got 'left'") as err:
+        parse_scenario(quarter_form(side="left"))
+    assert err.value.key == "side"
 
 
 def test_motions_and_roads_too_fast_for_the_1_ms_step_are_refused() -> None:
