@@ -23,8 +23,8 @@ mode.
 Cost
 ----
 The reward's weights on the reward's terms (:mod:`suspension_env.envs.reward`), as a quadratic form
-of outputs ``y = C x~ + D f (+ D_w w)``: comfort ``a_w^2`` (Wk seat), pitch ``a_w,pitch^2`` (We, half
-car), tire load ``((F_t - F_s)/F_s)^2``, travel ``(s / travel_limit)^2`` and effort
+of outputs ``y = C x~ + D f (+ D_w w)``: one row per comfort channel of the vehicle (Wk seat; We
+pitch and roll where the vehicle has them), tire load ``((F_t - F_s)/F_s)^2``, travel ``(s / travel_limit)^2`` and effort
 ``(f / max_force)^2`` per corner, summed (effort only for the active actuator, as in the env; the
 airborne penalty is not quadratic and not part of the design).
 

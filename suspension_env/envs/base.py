@@ -1,4 +1,4 @@
-"""The Gymnasium shell shared by the quarter-car and half-car environments (a core of one)."""
+"""The Gymnasium shell shared by every vehicle's environment (a core of one)."""
 
 from __future__ import annotations
 

@@ -190,12 +190,12 @@ class SideView:
         self.text = ax.text(0.015, 0.975, "", transform=self.fig.transFigure, linespacing=1.4, **text_kw)
         # rear view: a panel at the top right, the leading axle seen from behind
         ys = np.array([corners[i].y for i in self.rear])
-        half = float(np.abs(ys).max()) + BODY_SIDE_OVERHANG + REAR_MARGIN
+        half_width = float(np.abs(ys).max()) + BODY_SIDE_OVERHANG + REAR_MARGIN
         w_px, h_px = self.size
         px_per_m = REAR_HEIGHT * h_px / (REAR_YLIM[1] - REAR_YLIM[0])
-        width = min(2.0 * half * px_per_m / w_px, 0.5)
+        width = min(2.0 * half_width * px_per_m / w_px, 0.5)
         rax = self.rear_ax = self.fig.add_axes((0.99 - width, 0.99 - REAR_HEIGHT, width, REAR_HEIGHT))
-        rax.set_xlim(-half, half)
+        rax.set_xlim(-half_width, half_width)
         rax.set_ylim(*REAR_YLIM)
         rax.set_aspect("equal")
         rax.set_anchor("NE")
@@ -206,7 +206,7 @@ class SideView:
             spine.set_edgecolor("0.6")
         rax.text(0.03, 0.96, f"{corners[self.rear[0]].axle} axle from behind", transform=rax.transAxes,
                  fontsize=9, va="top", color="0.35")
-        sx = np.array([-half - 1.0, *(-ys), half + 1.0])
+        sx = np.array([-half_width - 1.0, *(-ys), half_width + 1.0])
         self.rear_x = sx
         self.rear_fill = rax.fill_between(sx, np.zeros(len(sx)), REAR_YLIM[0] - 1.0, color="0.6")
         self.rear_road = rax.plot(sx, np.zeros(len(sx)), color="0.2", lw=1.5)[0]

@@ -1,0 +1,48 @@
+"""The vehicle is data: outside ``models/`` (and the reproduction of the two source documents, which are
+about their own vehicles) no module names a vehicle parameter class or asks a vehicle's kind; every
+consumer reads the description. Checked on the code itself (names in the syntax tree, not in comments)."""
+
+from __future__ import annotations
+
+import ast
+from pathlib import Path
+
+import suspension_env
+
+PACKAGE = Path(suspension_env.__file__).parent
+ALLOWED = {"models", "reproduction"}  # the vehicles' own home; the source documents' vehicles
+CLASSES = {"QuarterCarParams", "HalfCarParams", "FullCarParams"}
+KIND_FLAGS = {"half", "is_half", "is_full", "is_quarter"}
+
+
+def _offences(path: Path) -> list[str]:
+    tree = ast.parse(path.read_text(encoding="utf-8"))
+    out = []
+    for node in ast.walk(tree):
+        if isinstance(node, ast.Name) and node.id in CLASSES:
+            out.append(f"{node.lineno}: {node.id}")
+        elif isinstance(node, ast.alias) and node.name in CLASSES:
+            out.append(f"{node.lineno}: import {node.name}")
+        elif isinstance(node, ast.Attribute) and node.attr in KIND_FLAGS:
+            out.append(f"{node.lineno}: .{node.attr}")
+        elif isinstance(node, ast.Name) and node.id in KIND_FLAGS and isinstance(node.ctx, ast.Store):
+            out.append(f"{node.lineno}: {node.id} =")
+    return out
+
+
+def test_no_consumer_names_a_vehicle_class_or_asks_its_kind():
+    offences = {}
+    for path in sorted(PACKAGE.rglob("*.py")):
+        rel = path.relative_to(PACKAGE)
+        if rel.parts[0] in ALLOWED:
+            continue
+        found = _offences(path)
+        if found:
+            offences[str(rel)] = found
+    assert offences == {}
+
+
+def test_the_checker_finds_a_kind_branch(tmp_path):
+    bad = tmp_path / "bad.py"
+    bad.write_text("from x import HalfCarParams\nhalf = isinstance(p, HalfCarParams)\nif core.half: pass\n")
+    assert len(_offences(bad)) == 4
