@@ -247,13 +247,17 @@ class Controller:
         deterministic: bool = True,
     ) -> tuple[np.ndarray, Any]:
         """Action(s) for one observation ``(n,)`` or a batch ``(N, n)`` (Stable-Baselines3's signature)."""
+        single, phys = self.physical_batch(observation)
+        action = np.clip(self.act(phys), -1.0, 1.0).astype(np.float32)
+        return (action[0] if single else action), state
+
+    def physical_batch(self, observation: np.ndarray) -> tuple[bool, np.ndarray]:
+        """``(single, phys)``: whether one observation was given, and the physical batch ``(N, n)``."""
         obs = np.asarray(observation, dtype=float)
         if obs.ndim not in (1, 2) or obs.shape[-1] != self.reader.n_obs:
             raise ValueError(f"observation must have shape ({self.reader.n_obs},) or (N, {self.reader.n_obs}), "
                              f"got {obs.shape}")
-        batch = obs[None] if obs.ndim == 1 else obs
-        action = np.clip(self.act(self.reader.physical(batch)), -1.0, 1.0).astype(np.float32)
-        return (action[0] if obs.ndim == 1 else action), state
+        return obs.ndim == 1, self.reader.physical(obs[None] if obs.ndim == 1 else obs)
 
     def __repr__(self) -> str:
         return f"{type(self).__name__}({self.describe()})"

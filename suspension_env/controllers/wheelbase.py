@@ -117,11 +117,7 @@ class WheelbaseLQR(LQR):
         deterministic: bool = True,
     ) -> tuple[np.ndarray, Any]:
         """As :meth:`Controller.predict`; ``state`` is the road memory (None: a new episode)."""
-        obs = np.asarray(observation, dtype=float)
-        if obs.ndim not in (1, 2) or obs.shape[-1] != self.reader.n_obs:
-            raise ValueError(f"observation must have shape ({self.reader.n_obs},) or (N, {self.reader.n_obs}), "
-                             f"got {obs.shape}")
-        phys = self.reader.physical(obs[None] if obs.ndim == 1 else obs)
+        single, phys = self.physical_batch(observation)
         x, zr = self.reader.state(phys, "LQR wheelbase preview")
         shape = (len(zr), self.memory, self.nc)
         if state is not None and (not isinstance(state, np.ndarray) or state.shape != shape):
@@ -137,7 +133,7 @@ class WheelbaseLQR(LQR):
                     memory[new] = self.initial_memory(zr[new])
         force = self.design.force(x, zr, self.road_increments(memory) if self.steps else None)
         action = np.clip(self.realize(force, phys), -1.0, 1.0).astype(np.float32)
-        return (action[0] if obs.ndim == 1 else action), memory
+        return (action[0] if single else action), memory
 
     def describe(self) -> str:
         T = self.layout.period

@@ -145,6 +145,20 @@ class BumpStops:
         return self.stiffness * (under - over)
 
 
+def _validate(obj: Any, positive: tuple[str, ...], non_negative: tuple[str, ...]) -> None:
+    """The checks of a vehicle parameter class: numbers, and the damper curves and bump stops of every
+    ``damper*`` / ``bump_stops*`` field coerced from mappings."""
+    for name in positive:
+        _check_positive(name, getattr(obj, name))
+    for name in non_negative:
+        _check_non_negative(name, getattr(obj, name))
+    for f in fields(obj):
+        if f.name.startswith("damper"):
+            object.__setattr__(obj, f.name, _coerce_damper(getattr(obj, f.name), f.name))
+        elif f.name.startswith("bump_stops"):
+            object.__setattr__(obj, f.name, _coerce_stops(getattr(obj, f.name), f.name))
+
+
 def _coerce_damper(value: Any, name: str) -> DamperCurve | None:
     if value is None or isinstance(value, DamperCurve):
         return value
@@ -202,12 +216,7 @@ class QuarterCarParams:
     g: float = G  # m/s^2
 
     def __post_init__(self) -> None:
-        for name in ("ms", "mu", "ks", "kt", "g"):
-            _check_positive(name, getattr(self, name))
-        for name in ("cs", "ct"):
-            _check_non_negative(name, getattr(self, name))
-        object.__setattr__(self, "damper", _coerce_damper(self.damper, "damper"))
-        object.__setattr__(self, "bump_stops", _coerce_stops(self.bump_stops, "bump_stops"))
+        _validate(self, ("ms", "mu", "ks", "kt", "g"), ("cs", "ct"))
 
     @classmethod
     def from_damping_ratio(cls, ms: float, mu: float, ks: float, kt: float, zeta: float, **kw: Any) -> QuarterCarParams:
@@ -268,14 +277,7 @@ class HalfCarParams:
     g: float = G  # m/s^2
 
     def __post_init__(self) -> None:
-        for name in ("ms", "iy", "muf", "mur", "kf", "kr", "ktf", "ktr", "lf", "lr", "g"):
-            _check_positive(name, getattr(self, name))
-        for name in ("cf", "cr", "ctf", "ctr"):
-            _check_non_negative(name, getattr(self, name))
-        for name in ("damper_front", "damper_rear"):
-            object.__setattr__(self, name, _coerce_damper(getattr(self, name), name))
-        for name in ("bump_stops_front", "bump_stops_rear"):
-            object.__setattr__(self, name, _coerce_stops(getattr(self, name), name))
+        _validate(self, ("ms", "iy", "muf", "mur", "kf", "kr", "ktf", "ktr", "lf", "lr", "g"), ("cf", "cr", "ctf", "ctr"))
 
     @classmethod
     def from_radius_of_gyration(cls, ms: float, radius_of_gyration: float, **kw: Any) -> HalfCarParams:
@@ -350,14 +352,8 @@ class FullCarParams:
     g: float = G  # m/s^2
 
     def __post_init__(self) -> None:
-        for name in ("ms", "ix", "iy", "muf", "mur", "kf", "kr", "ktf", "ktr", "lf", "lr", "tf", "tr", "g"):
-            _check_positive(name, getattr(self, name))
-        for name in ("cf", "cr", "ctf", "ctr", "karb_f", "karb_r"):
-            _check_non_negative(name, getattr(self, name))
-        for name in ("damper_front", "damper_rear"):
-            object.__setattr__(self, name, _coerce_damper(getattr(self, name), name))
-        for name in ("bump_stops_front", "bump_stops_rear"):
-            object.__setattr__(self, name, _coerce_stops(getattr(self, name), name))
+        _validate(self, ("ms", "ix", "iy", "muf", "mur", "kf", "kr", "ktf", "ktr", "lf", "lr", "tf", "tr", "g"),
+                  ("cf", "cr", "ctf", "ctr", "karb_f", "karb_r"))
 
     @property
     def wheelbase(self) -> float:
