@@ -7,10 +7,10 @@ from typing import Any
 from .base import SuspensionEnv
 from .vector import SuspensionVectorEnv
 
-# The full car's own reward weights; with them its LQR keeps RMS tire load and travel at or below
-# passive on class C roads (see FullCarEnv's Rewards section).
+# The full car's own reward weights; with them its LQR keeps RMS tire load and travel below passive at
+# every corner on class C roads (see FullCarEnv's Rewards section).
 FULL_CAR_DEFAULTS: dict[str, Any] = {
-    "reward": {"comfort": 1.0, "pitch": 0.16, "roll": 0.3969, "tire_load": 2.0, "travel": 1.0, "effort": 0.1,
+    "reward": {"comfort": 1.0, "pitch": 0.16, "roll": 0.3969, "tire_load": 3.0, "travel": 5.0, "effort": 0.1,
                "airborne": 10.0},
 }
 
@@ -60,9 +60,11 @@ class FullCarEnv(SuspensionEnv):
     As in the quarter car, with ``comfort`` at the seat, ``pitch`` and ``roll`` the We-weighted angular
     accelerations squared ((rad/s^2)^2) and the per-corner terms summed over the four corners. The
     full car has its own default weights (``FULL_CAR_DEFAULTS``: comfort 1, pitch 0.16 = 0.40^2 and roll
-    0.3969 = 0.63^2 from ISO 2631-1's seat factors, tire_load 2, travel 1, effort 0.1, airborne 10); with them
-    the full-car LQR keeps RMS tire load and travel below passive on class C roads at 72 km/h (8
-    held-out episodes: a_w -38 %, worst-corner tire load -8 %, travel -2 %).
+    0.3969 = 0.63^2 from ISO 2631-1's seat factors, tire_load 3, travel 5, effort 0.1, airborne 10); with them
+    the full-car LQR keeps RMS tire load and RMS travel below passive at every corner on class C roads
+    at 72 km/h (16 episodes: a_w -29 %, tire load -4 to -10 %, travel -3 to -15 % per corner; the
+    tire-load and travel weights ``benchmarks/lqr_bound.py --cars`` finds to hold both at passive give
+    the same 29 %).
 
     ## Starting State
 

@@ -4,6 +4,6 @@ env:
   config: full_class_c
 algorithm: PPO
 timesteps: 3002368
-training_seconds: 495.0
+training_seconds: 341.7
 retrain: python train.py --config configs/train/full_active.yaml --run-dir runs/pretrain/full_active
   && python -m agents.pretrained runs/pretrain/full_active full_active
