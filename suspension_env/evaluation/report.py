@@ -6,6 +6,8 @@ Metrics (SI) per episode, from ``info["episode_metrics"]`` (the analysis tools' 
 column              meaning                                                              unit
 ==================  ===================================================================  ========
 weighted_rms        ISO 2631-1 Wk-weighted RMS seat acceleration                         m/s^2
+pitch_weighted_rms  We-weighted RMS pitch acceleration (NaN for a car without pitch)     rad/s^2
+roll_weighted_rms   We-weighted RMS roll acceleration (NaN for a car without roll)       rad/s^2
 mtvv                maximum transient vibration value (1 s running RMS)                  m/s^2
 vdv                 vibration dose value                                                 m/s^1.75
 tire_load           RMS dynamic tire load / static load (worst corner)                   -
@@ -35,6 +37,9 @@ import numpy as np
 #: (key, label, unit, per-episode extractor from (metrics, return))
 METRICS: tuple[tuple[str, str, str, Callable[[dict[str, Any], float], float]], ...] = (
     ("weighted_rms", "a_w RMS", "m/s^2", lambda m, r: m["weighted_rms"]),
+    # the rotational comfort channels, where the vehicle has them (the episode metrics carry them)
+    ("pitch_weighted_rms", "We pitch RMS", "rad/s^2", lambda m, r: m.get("weighted_rms_pitch", math.nan)),
+    ("roll_weighted_rms", "We roll RMS", "rad/s^2", lambda m, r: m.get("weighted_rms_roll", math.nan)),
     ("mtvv", "MTVV", "m/s^2", lambda m, r: m["mtvv"]),
     ("vdv", "VDV", "m/s^1.75", lambda m, r: m["vdv"]),
     ("tire_load", "RMS tire load", "-", lambda m, r: float(np.max(m["rms_dynamic_tire_load_ratio"]))),
@@ -98,9 +103,15 @@ def _pct(v: float) -> str:
 
 
 def format_table(rows: list[dict[str, Any]], reference: str = "passive") -> str:
-    """The printed table (travel in mm; changes in % against ``reference``)."""
-    head = ["policy", "a_w RMS m/s^2 [95% CI]", "d%", "MTVV", "VDV", "tire load", "d%", "RMS travel mm", "d%",
-            "max travel mm", "d%", "airborne %", "power W", "return [95% CI]", "d%"]
+    """The printed table (travel in mm; changes in % against ``reference``); the rotational comfort
+    columns appear where the vehicle has those dofs."""
+    rot = [k for k in ("pitch_weighted_rms", "roll_weighted_rms")
+           if any(math.isfinite(r.get(f"{k}_mean", math.nan)) for r in rows)]
+    head = ["policy", "a_w RMS m/s^2 [95% CI]", "d%"]
+    for k in rot:
+        head += [f"{k.split('_')[0]} We rad/s^2", "d%"]
+    head += ["MTVV", "VDV", "tire load", "d%", "RMS travel mm", "d%",
+             "max travel mm", "d%", "airborne %", "power W", "return [95% CI]", "d%"]
     body = []
     for r in rows:
         ci = (f" [{r['weighted_rms_ci_low']:.3f}, {r['weighted_rms_ci_high']:.3f}]"
@@ -108,6 +119,7 @@ def format_table(rows: list[dict[str, Any]], reference: str = "passive") -> str:
         rci = (f" [{r['return_ci_low']:.0f}, {r['return_ci_high']:.0f}]" if math.isfinite(r["return_ci_low"]) else "")
         body.append([
             r["policy"], f"{r['weighted_rms_mean']:.3f}{ci}", _pct(r["weighted_rms_change_pct"]),
+            *[c for k in rot for c in (f"{r[f'{k}_mean']:.3f}", _pct(r[f"{k}_change_pct"]))],
             f"{r['mtvv_mean']:.3f}", f"{r['vdv_mean']:.3f}", f"{r['tire_load_mean']:.4f}", _pct(r["tire_load_change_pct"]),
             f"{1e3 * r['rms_travel_mean']:.2f}", _pct(r["rms_travel_change_pct"]),
             f"{1e3 * r['max_travel_mean']:.1f}", _pct(r["max_travel_change_pct"]), f"{r['airborne_mean']:.2f}",

@@ -158,3 +158,15 @@ def test_two_models_with_one_name_are_refused(tmp_path, capsys):
             "--out", str(tmp_path / "out")]
     assert main(argv) == 2
     assert "model files with the same name ['m'] would share one row" in capsys.readouterr().err
+
+
+def test_rotational_comfort_columns_follow_the_vehicle():
+    """The We pitch and roll columns are printed for the cars that have those dofs; on identical left
+    and right tracks the symmetric full car does not roll (a physical invariant), so its roll RMS is 0."""
+
+    q = evaluate("quarter_class_c", ("passive",), episodes=1, seed=0, progress=False)
+    assert "We" not in q.table() and math.isnan(q.rows[0]["roll_weighted_rms_mean"])
+    f = evaluate("full_class_c", ("passive",), episodes=1, seed=0, env_kwargs={"road": {"tracks": "identical"}},
+                 progress=False)
+    assert "pitch We" in f.table() and "roll We" in f.table()
+    assert f.rows[0]["roll_weighted_rms_mean"] < 1e-9 < f.rows[0]["pitch_weighted_rms_mean"]
