@@ -7,7 +7,7 @@ from typing import Any
 import numpy as np
 
 from ..models import Vehicle, VehicleParams, describe
-from ..roads import Road, RoadPair, track_height, track_slope
+from ..roads import Road, RoadPair
 from ..validation import check_real
 
 
@@ -39,26 +39,6 @@ def check_road(road: Any) -> Road | RoadPair:
     if not isinstance(road, (Road, RoadPair)):
         raise TypeError(f"road must be a suspension_env.roads.Road or RoadPair, got {type(road).__name__} {road!r}")
     return road
-
-
-def wheel_heights(road: Road | RoadPair, vehicle: Vehicle, x: np.ndarray) -> np.ndarray:
-    """Road height (m) under each wheel at positions ``x`` (..., n_c): corner ``c`` on its own track."""
-    if isinstance(road, Road):
-        return road.height(x)
-    out = np.empty(np.shape(x), dtype=float)
-    for c, track in enumerate(vehicle.tracks):
-        out[..., c] = track_height(road, track, x[..., c])
-    return out
-
-
-def wheel_slopes(road: Road | RoadPair, vehicle: Vehicle, x: np.ndarray) -> np.ndarray:
-    """Road slope dh/dx (m/m) under each wheel at positions ``x`` (..., n_c)."""
-    if isinstance(road, Road):
-        return road.slope(x)
-    out = np.empty(np.shape(x), dtype=float)
-    for c, track in enumerate(vehicle.tracks):
-        out[..., c] = track_slope(road, track, x[..., c])
-    return out
 
 
 def track_breakpoints(road: Road | RoadPair, track: str, x_min: float, x_max: float) -> np.ndarray:

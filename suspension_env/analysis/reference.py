@@ -35,8 +35,8 @@ import numpy as np
 from scipy.integrate import solve_ivp
 
 from ..models import ContactMode, VehicleParams, describe
-from ..roads import Road, RoadPair
-from ._common import check_road, positive, track_breakpoints, wheel_heights, wheel_slopes
+from ..roads import Road, RoadPair, wheel_heights, wheel_slopes
+from ._common import check_road, positive, track_breakpoints
 
 
 @dataclass(frozen=True)
@@ -145,7 +145,7 @@ def reference_solution(
 
     def road_at(t: float | np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         xw = x_start + np.asarray(t)[..., None] * speed + offsets
-        return wheel_heights(road, vehicle, xw), speed * wheel_slopes(road, vehicle, xw)
+        return wheel_heights(road, vehicle.tracks, xw), speed * wheel_slopes(road, vehicle.tracks, xw)
 
     def mask(p: int) -> np.ndarray:
         return np.array([(p >> i) & 1 for i in range(nc)], dtype=bool)

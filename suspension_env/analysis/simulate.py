@@ -19,9 +19,9 @@ import numpy as np
 
 from .. import iso2631
 from ..models import ContactMode, Point, Stepper, Vehicle, VehicleParams
-from ..roads import Road, RoadPair
+from ..roads import Road, RoadPair, wheel_heights
 from ..validation import check_real
-from ._common import check_road, positive, vehicle_at, wheel_heights
+from ._common import check_road, positive, vehicle_at
 from .step_response import step_response
 
 
@@ -331,7 +331,7 @@ def simulate(
     stepper = Stepper(params, dt=dt, contact=contact)
     n = int(round(duration / dt))
     t = np.arange(n + 1) * dt
-    zr = wheel_heights(road, vehicle, x_start + speed * t[:, None] + vehicle.wheel_offsets)  # (T, nc)
+    zr = wheel_heights(road, vehicle.tracks, x_start + speed * t[:, None] + vehicle.wheel_offsets)  # (T, nc)
     dzr = np.vstack([np.zeros((1, zr.shape[1])), np.diff(zr, axis=0) / dt])
     model = stepper.model
     x = np.empty((n + 1, model.n_states))

@@ -364,6 +364,19 @@ class LQR(Controller):
         if preview:
             self.reader.preview(probe, who)
 
+    def _episode_speed(self, speed: float | None) -> float:
+        """The one speed of the episodes (m/s): ``speed``, or the env's one-point ``road.speed_range``."""
+        if speed is None:
+            lo, hi = self.layout.config.road.speed_range
+            if hi > lo:
+                raise ValueError(f"the env's speed is drawn from {self.layout.config.road.speed_range} m/s; give "
+                                 f"{type(self).__name__} the speed (m/s) of the episodes it drives, e.g. "
+                                 f"{type(self).__name__}(env, speed=20.0)")
+            speed = lo
+        if isinstance(speed, bool) or not isinstance(speed, (int, float)) or not np.isfinite(speed) or speed <= 0:
+            raise ValueError(f"speed must be a speed in m/s > 0, got {speed!r}")
+        return float(speed)
+
     def _design(self, steps: int, discrete: bool = True) -> LQRDesign:
         L = self.layout
         return lqr_design(L.params, self.reward, period=L.period, discrete=discrete, preview_steps=steps,
@@ -419,15 +432,7 @@ class PreviewLQR(LQR):
         if isinstance(horizon, bool) or not isinstance(horizon, (int, float)) or not 0 < horizon <= far + 1e-9:
             raise ValueError(f"horizon must be a distance in m in (0, {far:g}] (the farthest observed preview), "
                              f"got {horizon!r}")
-        if speed is None:
-            lo, hi = L.config.road.speed_range
-            if hi > lo:
-                raise ValueError(f"the env's speed is drawn from {L.config.road.speed_range} m/s; give the preview LQR "
-                                 "the speed (m/s) of the episodes it drives, e.g. PreviewLQR(env, speed=20.0)")
-            speed = lo
-        if isinstance(speed, bool) or not isinstance(speed, (int, float)) or not np.isfinite(speed) or speed <= 0:
-            raise ValueError(f"speed must be a speed in m/s > 0, got {speed!r}")
-        self.speed = float(speed)
+        self.speed = self._episode_speed(speed)
         self.horizon = float(horizon)
         step = self.speed * L.period
         steps = int(np.floor(self.horizon / step + 1e-9))

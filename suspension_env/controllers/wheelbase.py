@@ -53,7 +53,7 @@ class WheelbaseLQR(LQR):
         self._require(preview=False)
         L = self.layout
         self.reward = _reward(L.config.reward, reward)
-        self.speed = self._speed(speed)
+        self.speed = self._episode_speed(speed)
         T = L.period
         v = L.vehicle
         lead: dict[str, int] = {}
@@ -65,18 +65,6 @@ class WheelbaseLQR(LQR):
         self.steps = int(np.ceil(self.delay.max() - 1e-9))
         self.memory = self.steps + 2
         self.design = self._design(self.steps)
-
-    def _speed(self, speed: float | None) -> float:
-        if speed is None:
-            lo, hi = self.layout.config.road.speed_range
-            if hi > lo:
-                raise ValueError(f"the env's speed is drawn from {self.layout.config.road.speed_range} m/s; give the "
-                                 f"{self.name} controller the speed (m/s) of the episodes it drives, "
-                                 "e.g. WheelbaseLQR(env, speed=20.0)")
-            speed = lo
-        if isinstance(speed, bool) or not isinstance(speed, (int, float)) or not np.isfinite(speed) or speed <= 0:
-            raise ValueError(f"speed must be a speed in m/s > 0, got {speed!r}")
-        return float(speed)
 
     def initial_memory(self, zr: np.ndarray) -> np.ndarray:
         """Memory ``(N, memory, nc)`` at an episode start: each leader's road as the straight line from its

@@ -24,7 +24,6 @@ CONFIG_DIR = Path(__file__).resolve().parents[2] / "configs" / "envs"
 ACTUATOR_MODES = ("active", "semi_active")
 OBSERVATION_MODES = ("sensors", "state")
 ROAD_KINDS = ("iso8608", "events")
-TRACK_MODELS = COHERENCE_MODELS
 EVENT_TYPES = event_names()
 
 
@@ -86,8 +85,8 @@ class RoadConfig:
         object.__setattr__(self, "events", tuple(dict(e) for e in self.events))
         if self.gd_n0 is not None:
             _finite("road.gd_n0", self.gd_n0, positive=True)
-        if self.tracks not in TRACK_MODELS:
-            raise ValueError(f"road.tracks must be one of {TRACK_MODELS}, got {self.tracks!r}")
+        if self.tracks not in COHERENCE_MODELS:
+            raise ValueError(f"road.tracks must be one of {COHERENCE_MODELS}, got {self.tracks!r}")
 
 
 @dataclass(frozen=True)

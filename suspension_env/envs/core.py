@@ -43,12 +43,11 @@ class SuspensionCore:
         if bad:
             raise ValueError(f"randomization: unknown vehicle field(s) {bad}; valid fields: {sorted(fields)}")
         self.vehicle = describe(self.base_params, config.seat)  # checks the seat against the corners
-        sides = sorted({t for t in self.vehicle.tracks if t != "center"})
-        for i, ev in enumerate(config.road.events):
-            if ev.get("side", "both") not in ("both", *sides):
-                raise ValueError(f"road.events[{i}].side = {ev['side']!r}: this {self.vehicle.kind.replace('_', ' ')} "
-                                 f"runs on one track; side must be 'both' (or left out)" if not sides else
-                                 f"road.events[{i}].side must be one of {['both', *sides]}, got {ev['side']!r}")
+        allowed = ["both", *sorted({t for t in self.vehicle.tracks if t != "center"})]
+        for i, ev in enumerate(config.road.events):  # a one-sided event needs a car with left and right tracks
+            if ev.get("side", "both") not in allowed:
+                raise ValueError(f"road.events[{i}].side must be one of {allowed} for this "
+                                 f"{self.vehicle.kind.replace('_', ' ')}, got {ev['side']!r}")
         self.nc = self.vehicle.n_corners
         self.K = config.n_sub
         self.dt = config.physics_dt
@@ -78,7 +77,6 @@ class SuspensionCore:
         self.rngs: list[np.random.Generator] = [np.random.default_rng(0)] * N
         self.recorder = EpisodeRecorder(N, self.n_ctrl * self.K, nc, self.dt, config.travel_limit, self.n_warm,
                                         tuple(ch.term for ch in self.vehicle.comfort))
-        self.channels = self.vehicle.comfort
         lag = config.actuator.lag
         self._decay = np.exp(-np.arange(self.K + 1) * self.dt / lag) if lag > 0 else np.zeros(self.K + 1)
         self._ar = np.arange(self.K + 1)
@@ -138,10 +136,11 @@ class SuspensionCore:
         for i, rng in zip(idx, rngs, strict=True):
             self.rngs[int(i)] = rng
             params = self._draw_params(rng, opts.get("vehicle"))
-            ep = realize(self.config, self._physics(params).vehicle, rng, self.n_samples, self.n_warm,
+            phys = self._physics(params)
+            ep = realize(self.config, phys.vehicle, rng, self.n_samples, self.n_warm,
                          {k: v for k, v in opts.items() if k != "vehicle"})
             self.params[i] = params
-            self.phys[i] = self._physics(params)
+            self.phys[i] = phys
             self.speed[i], self.road_class[i] = ep.speed, ep.road_class
             self.roads[i], self.x0[i] = ep.road, ep.x0
             self.zr[i] = ep.zr
@@ -362,7 +361,7 @@ class SuspensionCore:
             "body_acceleration_samples": Y[:, L.seat],  # at every physics sample of the step
             "weighted_acceleration": Y[:, L.channel(L.aw, 0).stop - 1],
         }
-        for j, ch in enumerate(self.channels[1:], start=1):  # the rotational comfort channels
+        for j, ch in enumerate(self.vehicle.comfort[1:], start=1):  # the rotational comfort channels
             self.signals[f"{ch.signal}_acceleration"] = Y[:, L.channel(L.acc, j).stop - 1]
         self.signals.update({
             "wheel_acceleration": Y[:, L.wheel_acc],

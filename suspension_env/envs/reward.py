@@ -51,10 +51,6 @@ REWARD_TERMS: tuple[str, ...] = tuple(t.name for t in REWARD_TABLE)
 COST_TERMS: tuple[str, ...] = tuple(t.name for t in REWARD_TABLE if t.cost)
 
 
-def total_reward(weights: object, terms: dict[str, np.ndarray]) -> np.ndarray:
-    """``-sum(weights.<name> * terms[name])`` over :data:`REWARD_TERMS`."""
-    return -sum(getattr(weights, name) * terms[name] for name in REWARD_TERMS)  # type: ignore[return-value]
-
 
 def weight_vector(weights: object) -> np.ndarray:
     """The weights in :data:`REWARD_TERMS` order."""

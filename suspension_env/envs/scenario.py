@@ -15,7 +15,7 @@ import numpy as np
 from .. import roads
 from ..models import Vehicle
 from ..roads.registry import events_pair
-from ..roads.tracks import ISO8608Pair, RoadPair, track_height
+from ..roads.tracks import ISO8608Pair, RoadPair, wheel_heights
 from .config import EnvConfig
 
 ISO_START_MARGIN = 1.0  # m between the road's start (zero height, fade-in) and the rear wheel at t = 0
@@ -89,24 +89,14 @@ def realize(
         road = events_road(rc.events)
         x0 = -speed * n_warm * dt  # the events' positions are measured from the leading wheel at episode start
     t = np.arange(n_samples + 1) * dt
-    zr = _heights(road, vehicle, x0 + speed * t[:, None] + offsets)
+    zr = wheel_heights(road, vehicle.tracks, x0 + speed * t[:, None] + offsets)  # (samples, nc)
     n_sub = config.n_sub
     prev = np.asarray(config.observation.preview)
     if prev.size:
         tc = (n_warm + np.arange((n_samples - n_warm) // n_sub + 1) * n_sub) * dt
         pos = x0 + speed * tc[:, None, None] + offsets[None, :, None] + prev[None, None, :]
-        preview = _heights(road, vehicle, pos)
+        preview = wheel_heights(road, vehicle.tracks, pos, axis=1)  # (steps, nc, n_preview)
     else:
         preview = np.zeros(((n_samples - n_warm) // n_sub + 1, len(offsets), 0))
     return Episode(road=road, speed=speed, road_class=road_class, x0=x0, zr=zr, preview=preview)
 
-
-def _heights(road: roads.Road | RoadPair, vehicle: Vehicle, x: np.ndarray) -> np.ndarray:
-    """Road heights at positions ``x`` whose axis 1 is the corner (``(n, nc)`` or ``(n, nc, m)``),
-    each corner on its own track."""
-    if isinstance(road, roads.Road):
-        return road.height(x)
-    out = np.empty_like(x, dtype=float)
-    for c, track in enumerate(vehicle.tracks):
-        out[:, c] = track_height(road, track, x[:, c])
-    return out

@@ -1,6 +1,6 @@
 """Vehicle models: parameters, the linear state-space core and the batch stepper."""
 
-from .build import VEHICLE_BUILDERS, build_model, describe, vehicle_kind, wheel_offsets
+from .build import VEHICLE_BUILDERS, build_model, describe, vehicle_kind
 from .linear import BODY_DOFS, Corner, LinearModel, patterns_from_contact, point_row
 from .params import BumpStops, DamperCurve, FullCarParams, G, HalfCarParams, QuarterCarParams, VehicleParams
 from .physics import Physics, augmented_model, physics_for
@@ -38,5 +38,4 @@ __all__ = [
     "params_from_dict",
     "patterns_from_contact",
     "preset_names",
-    "wheel_offsets",
 ]

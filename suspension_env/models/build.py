@@ -98,7 +98,3 @@ def _describe(params: VehicleParams, seat: Any) -> Vehicle:
     kind = vehicle_kind(params)
     return Vehicle(kind, params, model, seat_point(model, seat, kind), comfort_channels(model.body_dofs))
 
-
-def wheel_offsets(params: VehicleParams) -> tuple[float, ...]:
-    """Longitudinal position of each wheel relative to the leading axle, m (rear: minus wheelbase)."""
-    return tuple(float(v) for v in describe(params).wheel_offsets)

@@ -173,8 +173,8 @@ class Vehicle:
 
     @cached_property
     def corner_rows(self) -> np.ndarray:
-        """(n_c, n_body): body-point coefficients over each corner (= the travel map's body part)."""
-        return np.stack([self.point_row(c.x, c.y) for c in self.corners])
+        """(n_c, n_body): body-point coefficients over each corner (the travel map's body part)."""
+        return self.model.travel_map[:, : len(self.dofs)]
 
 
 def comfort_channels(body_dofs: tuple[str, ...]) -> tuple[ComfortChannel, ...]:

@@ -48,6 +48,8 @@ from suspension_env.roads.tracks import (
     track_height,
     track_road,
     track_slope,
+    wheel_heights,
+    wheel_slopes,
 )
 
 __all__ = [
@@ -92,4 +94,6 @@ __all__ = [
     "track_height",
     "track_road",
     "track_slope",
+    "wheel_heights",
+    "wheel_slopes",
 ]

@@ -186,6 +186,29 @@ def track_slope(road: Road | RoadPair, track: str, x: ArrayLike) -> np.ndarray:
     return track_road(road, track).slope(x)
 
 
+def wheel_heights(road: Road | RoadPair, tracks: tuple[str, ...], x: ArrayLike, axis: int = -1) -> np.ndarray:
+    """Road height (m) under each wheel: ``x`` holds the wheels' positions (m) with the wheel on
+    ``axis``, wheel ``c`` reading track ``tracks[c]`` (a plain road is the same under every wheel)."""
+    return _per_wheel(track_height, road, tracks, x, axis)
+
+
+def wheel_slopes(road: Road | RoadPair, tracks: tuple[str, ...], x: ArrayLike, axis: int = -1) -> np.ndarray:
+    """Road slope dh/dx (m/m) under each wheel, as :func:`wheel_heights`."""
+    return _per_wheel(track_slope, road, tracks, x, axis)
+
+
+def _per_wheel(fn, road, tracks, x, axis):  # type: ignore[no-untyped-def]
+    if isinstance(road, Road):
+        return fn(road, "center", x)
+    x = np.asarray(x, dtype=float)
+    out = np.empty(x.shape)
+    for c, track in enumerate(tracks):
+        idx = [slice(None)] * x.ndim
+        idx[axis] = c  # type: ignore[call-overload]
+        out[tuple(idx)] = fn(road, track, x[tuple(idx)])
+    return out
+
+
 # --------------------------------------------------------------------------- coherence
 def isotropic_rho(n: ArrayLike, track_width: float, waviness: float = 2.0) -> np.ndarray:
     """Normalised cross-spectral density rho(n) of two tracks of an isotropic surface.
