@@ -8,9 +8,10 @@ import signal
 from pathlib import Path
 from typing import Any
 
-from stable_baselines3.common.callbacks import BaseCallback
+from stable_baselines3.common.callbacks import BaseCallback, EvalCallback
 from stable_baselines3.common.vec_env import VecNormalize
 
+from suspension_env.controllers.residual import save_base
 from suspension_env.evaluation.policies import save_normalization
 
 
@@ -20,11 +21,25 @@ def _atomic(path: Path, write: Any) -> None:
     os.replace(tmp, path)
 
 
+def policy_base(model: Any) -> str | None:
+    """The base controller of a residual policy's training env (``None``: a plain policy)."""
+    env = model.get_env()
+    while env is not None:
+        name = getattr(env, "base_name", None)
+        if name is not None:
+            return str(name)
+        env = getattr(env, "venv", None)
+    return None
+
+
 def save_checkpoint(model: Any, folder: Path, stem: str, replay_buffer: bool) -> Path:
-    """Write ``<stem>.zip``, its VecNormalize state and observation statistics (and replay buffer), each
-    atomically (a crash leaves the previous files intact)."""
+    """Write ``<stem>.zip``, its VecNormalize state and observation statistics (and replay buffer, and the
+    base controller of a residual policy), each atomically (a crash leaves the previous files intact)."""
     folder.mkdir(parents=True, exist_ok=True)
     zip_path = folder / f"{stem}.zip"
+    base = policy_base(model)
+    if base is not None:
+        save_base(zip_path, base)
     venv = model.get_vec_normalize_env()
     if venv is not None:
         _atomic(folder / f"{stem}_vecnormalize.pkl", lambda p: venv.save(str(p)))
@@ -78,6 +93,9 @@ class SaveBestNormalization(BaseCallback):
         self.best_dir = best_dir
 
     def _on_step(self) -> bool:
+        base = policy_base(self.model)
+        if base is not None:
+            save_base(self.best_dir / "best_model.zip", base)
         venv = self.model.get_vec_normalize_env()
         if isinstance(venv, VecNormalize):
             _atomic(self.best_dir / "best_model_vecnormalize.pkl", lambda p: venv.save(str(p)))
@@ -85,3 +103,18 @@ class SaveBestNormalization(BaseCallback):
             save_normalization(self.best_dir / "best_model.zip", stats.mean, stats.var,  # type: ignore[union-attr,attr-defined]
                                venv.epsilon, venv.clip_obs)
         return True
+
+
+class SeededEvalCallback(EvalCallback):
+    """SB3's ``EvalCallback`` that re-seeds its env before every evaluation (``seed``, ``seed + 1``, ... per
+    env): every point of the learning curve is measured on the same episodes, the ones the baselines'
+    lines are measured on."""
+
+    def __init__(self, *args: Any, seed: int, **kwargs: Any) -> None:
+        super().__init__(*args, **kwargs)
+        self.seed = seed
+
+    def _on_step(self) -> bool:
+        if self.eval_freq > 0 and self.n_calls % self.eval_freq == 0:
+            self.eval_env.seed(self.seed)
+        return super()._on_step()

@@ -93,6 +93,7 @@ class TrainConfig:
     eval: EvalConfig = field(default_factory=EvalConfig)
     checkpoint_frequency: int = 20_000  # timesteps between checkpoints
     torch_threads: int = 1
+    policy_base: str | None = None  # residual policy on this controller: action = base + policy (None: plain)
 
     def __post_init__(self) -> None:
         if not isinstance(self.env_id, str) or not self.env_id:
@@ -119,6 +120,10 @@ class TrainConfig:
         _check_int("checkpoint_frequency", self.checkpoint_frequency)
         _check_int("torch_threads", self.torch_threads)
         check_hyperparameters(self.algorithm, self.hyperparameters)
+        if self.policy_base is not None:
+            from suspension_env.controllers.residual import check_base
+
+            check_base(self.policy_base)
 
     def to_dict(self) -> dict[str, Any]:
         out = dataclasses.asdict(self)

@@ -23,11 +23,17 @@ def make_env(config: TrainConfig, num_envs: int, seed: int, training: bool,
              normalize_from: Path | None = None) -> VecEnv:
     """The training (or evaluation) ``VecEnv``: the native vector env behind SB3's adapter, normalized.
 
-    Evaluation envs do not update the statistics and report raw rewards.
+    Evaluation envs do not update the statistics and report raw rewards. With ``policy_base`` the
+    actions are residuals on that controller (:class:`agents.residual.ResidualVecEnv`, under the
+    normalization, which sees the raw observations).
     """
     from .vec_env import make_vec_env
 
     venv: VecEnv = make_vec_env(config.env_id, num_envs, seed=seed, env_kwargs=dict(config.env))
+    if config.policy_base is not None:
+        from .residual import ResidualVecEnv
+
+        venv = ResidualVecEnv(venv, config.policy_base)  # type: ignore[arg-type]
     n = config.normalize
     if not (n.observation or n.reward):
         return venv

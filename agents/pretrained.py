@@ -14,6 +14,7 @@ from pathlib import Path
 
 import yaml
 
+from suspension_env.controllers.residual import base_path
 from suspension_env.evaluation.policies import PRETRAINED_DIR, normalization_path
 
 
@@ -30,12 +31,16 @@ def package(run_dir: str | Path, name: str, config_name: str | None = None) -> P
     stats = normalization_path(model)
     if stats.is_file():
         shutil.copyfile(stats, normalization_path(dest))
+    base = base_path(model)
+    if base.is_file():
+        shutil.copyfile(base, base_path(dest))
     config_name = config_name or name
     card = {
         "name": name,
         "env_id": cfg["env_id"],
         "env": cfg["env"],
         "algorithm": cfg["algorithm"],
+        "policy_base": cfg.get("policy_base"),
         "timesteps": status["timesteps"],
         "training_seconds": status.get("seconds"),
         "retrain": f"python train.py --config configs/train/{config_name}.yaml --run-dir runs/pretrain/{name} && "

@@ -30,7 +30,7 @@ from typing import Any
 
 import yaml
 
-from .callbacks import CheckpointCallback, SaveBestNormalization, save_checkpoint
+from .callbacks import CheckpointCallback, SaveBestNormalization, SeededEvalCallback, save_checkpoint
 from .config import OFF_POLICY, TrainConfig, train_config
 from .factory import algorithm_class, make_env, make_model
 
@@ -130,7 +130,7 @@ def train(
     else:
         env = make_env(cfg, cfg.num_envs, cfg.seed, training=True)
         model = make_model(cfg, env, tensorboard_log=str(run / "logs"))
-    from stable_baselines3.common.callbacks import CallbackList, EvalCallback
+    from stable_baselines3.common.callbacks import CallbackList
     from stable_baselines3.common.logger import configure
 
     model.set_logger(configure(str(run / "logs"), ["csv", "tensorboard"]))
@@ -139,8 +139,9 @@ def train(
     eval_env = make_env(cfg, min(cfg.eval.episodes, 16), cfg.eval.seed, training=False)
     checkpoint = CheckpointCallback(ckpt_dir, cfg.checkpoint_frequency, replay_buffer=off_policy)
     best_dir.mkdir(parents=True, exist_ok=True)
-    evaluation_cb = EvalCallback(
-        eval_env, n_eval_episodes=cfg.eval.episodes, eval_freq=max(1, cfg.eval.frequency // cfg.num_envs),
+    evaluation_cb = SeededEvalCallback(
+        eval_env, seed=cfg.eval.seed, n_eval_episodes=cfg.eval.episodes,
+        eval_freq=max(1, cfg.eval.frequency // cfg.num_envs),
         best_model_save_path=str(best_dir), log_path=str(best_dir), deterministic=True, verbose=0,
         callback_on_new_best=SaveBestNormalization(best_dir),
     )

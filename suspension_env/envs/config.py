@@ -47,7 +47,9 @@ class RoadConfig:
     half_sine_bump / cosine_bump / step / pothole / sine and that road's arguments in SI units, e.g.
     ``{type: half_sine_bump, height: 0.15, length: 1.2, start: 10.0}``), positions measured from the
     leading wheel at the start of the episode; an event may name the ``side`` it lies on (``left``,
-    ``right`` or ``both``, the default) for a vehicle with left and right tracks.
+    ``right`` or ``both``, the default) for a vehicle with left and right tracks. With
+    ``kind="iso8608"``, ``events`` (optional) are an event course added on top of the random road,
+    placed the same way.
     ``tracks``: how the left and right ISO 8608 tracks of a two-track vehicle (the full car) relate:
     ``isotropic`` (Kamash and Robson's coherence of an isotropic surface at the vehicle's track
     width), ``identical`` or ``independent``. Single-track vehicles ignore it.

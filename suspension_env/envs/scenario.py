@@ -21,9 +21,12 @@ from .config import EnvConfig
 ISO_START_MARGIN = 1.0  # m between the road's start (zero height, fade-in) and the rear wheel at t = 0
 
 
-def events_road(events: tuple[dict[str, Any], ...]) -> roads.Road | RoadPair:
+def events_road(events: tuple[dict[str, Any], ...], shift: float = 0.0) -> roads.Road | RoadPair:
     """A road from event mappings ``{type: ..., side: left|right|both, <arguments in SI>}`` (the road
-    registry's names): one profile for every track, or a left/right pair when an event has a side."""
+    registry's names): one profile for every track, or a left/right pair when an event has a side.
+    ``shift`` (m) moves every event's ``start`` along the road."""
+    if shift:
+        events = tuple({**e, "start": float(e.get("start", 0.0)) + shift} for e in events)
     return events_pair(events, "road.events")
 
 
@@ -82,6 +85,8 @@ def realize(
                                gd_n0=rc.gd_n0, start=0.0, coherence=rc.tracks)
         else:
             road = roads.ISO8608(road_class, length=length, rng=road_rng, gd_n0=rc.gd_n0, start=0.0)
+        if rc.events:  # an event course on top of the random road, placed from the leading wheel at episode start
+            road = road + events_road(rc.events, shift=x0 + speed * n_warm * dt)
     else:
         for key in ("road_class", "road_seed"):
             if key in opts:

@@ -4,7 +4,9 @@ A policy spec is one of :data:`BASELINES`, the path of an SB3 model ``.zip`` (lo
 SAC or TD3, whichever reads it), or ``pretrained:<name>`` for a model shipped in
 ``suspension_env/pretrained/`` (only those files). A model trained with observation normalization has
 its statistics beside it (``<model>_normalization.npz``, plain arrays, no pickle); they are applied
-before the model sees an observation. Loading a ``.zip`` runs pickled code from it: load only files
+before the model sees an observation. A residual policy (trained with ``policy_base``) has its base
+controller recorded beside it (``<model>_base.json``): its action is the base's plus the model's.
+Loading a ``.zip`` runs pickled code from it: load only files
 you trust.
 """
 
@@ -19,6 +21,7 @@ from typing import Any
 import numpy as np
 
 from ..controllers import CONTROLLERS, make_controller
+from ..controllers.residual import ResidualPolicy, load_base
 
 #: baseline policy names (the controllers of :mod:`suspension_env.controllers`)
 BASELINES: tuple[str, ...] = tuple(CONTROLLERS)
@@ -166,4 +169,6 @@ def make_policy(spec: str, env: Any, speed: float | None = None) -> Any:
     path = str(PRETRAINED_DIR / f"{spec.split(':', 1)[1]}.zip") if spec.startswith("pretrained:") else spec
     model = load_model(path, env)
     stats = normalization_path(path)
-    return NormalizedPolicy(model, stats) if stats.is_file() else model
+    policy = NormalizedPolicy(model, stats) if stats.is_file() else model
+    base = load_base(path)
+    return policy if base is None else ResidualPolicy(make_controller(base, env), policy)

@@ -1,0 +1,98 @@
+"""Residual policies: a learned correction on top of a baseline controller.
+
+The action is the base controller's plus the policy's, clipped to the action space::
+
+    a = clip(a_base(obs) + a_policy(obs), -1, 1)
+
+so training starts from a good controller (SB3's policies start with an action mean near zero: the
+base controller itself) and learns only what the base gets wrong: saturation, bump stops, tire
+lift-off, a damper that can only dissipate. The same composition is used in training (the
+``policy_base`` key of a train config) and by the evaluation tool (a model file with a
+``<stem>_base.json`` beside it).
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from .base import Controller
+
+BASE_SUFFIX = "_base.json"
+
+
+def residual_bases() -> tuple[str, ...]:
+    """Controller names a residual policy can sit on: the stateless ones that need no episode speed."""
+    from . import CONTROLLERS
+
+    return tuple(n for n, c in CONTROLLERS.items() if not (c.recurrent or c.needs_speed))
+
+
+def check_base(name: Any, where: str = "policy_base") -> str:
+    """``name`` if it is a controller a residual policy can sit on, else a ValueError naming ``where``."""
+    if not isinstance(name, str):
+        raise TypeError(f"{where} must be a controller name (one of {residual_bases()}), got {name!r}")
+    if name not in residual_bases():
+        raise ValueError(f"{where} must be one of {residual_bases()} (stateless controllers that need no episode "
+                         f"speed), got {name!r}")
+    return name
+
+
+def combine(base_action: np.ndarray, residual: np.ndarray) -> np.ndarray:
+    """The applied action: base plus residual, clipped to the action space [-1, 1]."""
+    return np.clip(np.asarray(base_action, dtype=np.float64) + residual, -1.0, 1.0).astype(np.float32)
+
+
+def base_path(model_path: str | Path) -> Path:
+    """Where the base controller of a model file is recorded."""
+    p = Path(model_path)
+    return p.with_name(p.stem + BASE_SUFFIX)
+
+
+def save_base(model_path: str | Path, name: str) -> Path:
+    """Record beside a model file that its actions are residuals on the controller ``name``."""
+    path = base_path(model_path)
+    path.write_text(json.dumps({"policy_base": check_base(name)}) + "\n")
+    return path
+
+
+def load_base(model_path: str | Path) -> str | None:
+    """The base controller recorded beside a model file, or ``None`` for a plain policy."""
+    path = base_path(model_path)
+    if not path.is_file():
+        return None
+    try:
+        data = json.loads(path.read_text())
+    except (OSError, json.JSONDecodeError) as exc:
+        raise ValueError(f"{str(path)!r}: not a residual-policy record ({exc})") from None
+    if not isinstance(data, dict) or set(data) != {"policy_base"}:
+        raise ValueError(f"{str(path)!r}: expected {{\"policy_base\": <controller>}}, got {data!r}")
+    return check_base(data["policy_base"], f"{path}: policy_base")
+
+
+class ResidualPolicy:
+    """``predict`` of a residual policy: the base controller's action plus the policy's.
+
+    Parameters
+    ----------
+    base : the base controller, built from the env the policy drives
+    policy : anything with SB3's ``predict`` (the trained model, with its observation normalization)
+    """
+
+    def __init__(self, base: Controller, policy: Any) -> None:
+        self.base = base
+        self.policy = policy
+        self.observation_space = getattr(policy, "observation_space", None)
+
+    def predict(self, observation: np.ndarray, state: Any = None, episode_start: Any = None,
+                deterministic: bool = True) -> tuple[np.ndarray, Any]:
+        base_action, _ = self.base.predict(observation)
+        residual, state = self.policy.predict(observation, state=state, episode_start=episode_start,
+                                              deterministic=deterministic)
+        return combine(base_action, residual), state
+
+    def __repr__(self) -> str:
+        return f"ResidualPolicy(base={self.base.name})"

@@ -1,0 +1,56 @@
+"""An event course on top of an ISO 8608 road (road.kind iso8608 with road.events)."""
+
+from __future__ import annotations
+
+import gymnasium as gym
+import numpy as np
+import pytest
+
+import suspension_env  # noqa: F401
+
+
+def _road_under_wheel(env_kwargs: dict, seed: int, steps: int) -> tuple[np.ndarray, float]:
+    env = gym.make("suspension_env/QuarterCar-v0", observation={"mode": "state"}, **env_kwargs)
+    obs, info = env.reset(seed=seed)
+    u = env.unwrapped
+    i, scale = u.observation_names.index("z_road"), u.observation_scales[u.observation_names.index("z_road")]
+    z = [obs[i] * scale]
+    for _ in range(steps):
+        obs, *_ = env.step(np.zeros(1, dtype=np.float32))
+        z.append(obs[i] * scale)
+    env.close()
+    return np.array(z, dtype=float), float(info["speed"])
+
+
+@pytest.mark.parametrize("speed", [12.0, 23.5])
+def test_events_on_an_iso_road_add_the_event_profile_at_its_position(speed):
+    """Same seed with and without the course: the difference under the wheel is the bump's own formula,
+    h sin(pi u / L) for u = v t - start in [0, L], placed from the wheel at the start of the episode."""
+    h, L, start = 0.05, 0.8, 3.0
+    base = {"road": {"kind": "iso8608", "classes": ["B"], "speed_range": [speed, speed]}}
+    course = {"road": {**base["road"], "events": [{"type": "half_sine_bump", "height": h, "length": L,
+                                                    "start": start}]}}
+    steps = 60
+    z0, v0 = _road_under_wheel(base, 11, steps)
+    z1, v1 = _road_under_wheel(course, 11, steps)
+    assert v0 == v1 == speed
+    u = speed * 0.01 * np.arange(steps + 1) - start  # control period 10 ms
+    expected = np.where((u >= 0) & (u <= L), h * np.sin(np.pi * np.clip(u, 0, L) / L), 0.0)
+    assert np.max(expected) > 0.9 * h  # the window covers the bump
+    np.testing.assert_allclose(z1 - z0, expected, atol=1e-6)
+    assert np.std(z0) > 1e-4  # the random road is there underneath
+
+
+def test_the_course_task_config_builds_and_has_its_events():
+    env = gym.make("suspension_env/QuarterCar-v0", config="quarter_course")
+    cfg = env.unwrapped.config
+    assert cfg.road.kind == "iso8608" and cfg.road.classes == ("B",)
+    assert {e["type"] for e in cfg.road.events} >= {"half_sine_bump", "pothole", "step"}
+    assert cfg.contact == "one_sided" and cfg.observation.mode == "state"
+    env.close()
+
+
+def test_a_bad_event_on_an_iso_road_is_refused_by_name():
+    with pytest.raises(ValueError, match=r"road\.events\[0\]"):
+        gym.make("suspension_env/QuarterCar-v0",
+                 road={"kind": "iso8608", "events": [{"type": "half_sine_bump", "height": 0.05, "length": -1.0}]})
