@@ -6,9 +6,9 @@ The action is the base controller's plus the policy's, clipped to the action spa
 
 so training starts from a good controller (SB3's policies start with an action mean near zero: the
 base controller itself) and learns only what the base gets wrong: saturation, bump stops, tire
-lift-off, a damper that can only dissipate. The same composition is used in training (the
-``policy_base`` key of a train config) and by the evaluation tool (a model file with a
-``<stem>_base.json`` beside it).
+lift-off, a damper that can only dissipate. The same composition, and the same policy input
+(:class:`PolicyInput`), is used in training (the ``policy_base`` key of a train config) and by the
+evaluation tool (a model file with a ``<stem>_base.json`` beside it).
 """
 
 from __future__ import annotations
@@ -19,7 +19,7 @@ from typing import Any
 
 import numpy as np
 
-from .base import Controller
+from .base import Controller, EnvLayout, SignalReader
 
 BASE_SUFFIX = "_base.json"
 
@@ -73,6 +73,36 @@ def load_base(model_path: str | Path) -> str | None:
     return check_base(data["policy_base"], f"{path}: policy_base")
 
 
+class PolicyInput:
+    """What the residual policy observes: the env's observation, with the model state (observation mode
+    ``"state"``) in static-deflection coordinates ``x - G z_r`` and the road height itself zeroed.
+
+    The absolute heights of body, wheels and road wander with the road's elevation, which moves the
+    car rigidly and costs nothing; a network fed them learns spurious features of the elevation. The
+    deflection coordinates are what the LQR's gain acts on (:class:`~suspension_env.controllers.lqr.LQRDesign`).
+    Other observation modes pass unchanged (their channels are relative already).
+    """
+
+    def __init__(self, layout: EnvLayout, reader: SignalReader) -> None:
+        self.idx = reader._state_idx
+        self.scales = layout.scales
+        if self.idx is not None:
+            car, road, filt = self.idx
+            self.state_cols = np.array(car + filt)
+            self.road_cols = np.array(road)
+            self.G = layout.augmented_model().static_state(np.eye(layout.nc))  # (nc, n): state per unit road height
+
+    def __call__(self, observation: np.ndarray) -> np.ndarray:
+        if self.idx is None:
+            return observation
+        obs = np.array(observation, dtype=np.float32, copy=True)
+        flat = obs.reshape(-1, obs.shape[-1])
+        zr = flat[:, self.road_cols] * self.scales[self.road_cols]
+        flat[:, self.state_cols] -= (zr @ self.G / self.scales[self.state_cols]).astype(np.float32)
+        flat[:, self.road_cols] = 0.0
+        return flat.reshape(obs.shape)
+
+
 class ResidualPolicy:
     """``predict`` of a residual policy: the base controller's action plus the policy's.
 
@@ -85,13 +115,14 @@ class ResidualPolicy:
     def __init__(self, base: Controller, policy: Any) -> None:
         self.base = base
         self.policy = policy
+        self.policy_input = PolicyInput(base.layout, base.reader)
         self.observation_space = getattr(policy, "observation_space", None)
 
     def predict(self, observation: np.ndarray, state: Any = None, episode_start: Any = None,
                 deterministic: bool = True) -> tuple[np.ndarray, Any]:
         base_action, _ = self.base.predict(observation)
-        residual, state = self.policy.predict(observation, state=state, episode_start=episode_start,
-                                              deterministic=deterministic)
+        residual, state = self.policy.predict(self.policy_input(observation), state=state,
+                                              episode_start=episode_start, deterministic=deterministic)
         return combine(base_action, residual), state
 
     def __repr__(self) -> str:

@@ -75,3 +75,31 @@ def test_skyhook_base_in_sensor_mode():
     obs, _ = env.reset(seed=1)
     got, _ = ResidualPolicy(Skyhook(env), Constant(0.0)).predict(obs)
     np.testing.assert_allclose(got, Skyhook(env).predict(obs)[0], rtol=1e-6)
+
+
+@pytest.mark.parametrize("env_id", ["suspension_env/QuarterCar-v0", "suspension_env/HalfCar-v0"])
+def test_policy_input_does_not_see_the_roads_elevation(env_id):
+    """Raising road, body and wheels together by h (a rigid motion on a raised road: no deflection, no force)
+    leaves the policy's input unchanged; a real deflection changes it."""
+    env = gym.make(env_id, observation={"mode": "state"})
+    obs, _ = env.reset(seed=2)
+    for _ in range(40):
+        obs, *_ = env.step(np.zeros(env.action_space.shape, dtype=np.float32))
+    u = env.unwrapped
+    names, scales = list(u.observation_names), np.asarray(u.observation_scales)
+    lqr = LQR(env)
+    from suspension_env.controllers.residual import PolicyInput
+
+    inp = PolicyInput(lqr.layout, lqr.reader)
+    h = 0.3  # m
+    raised = obs.astype(float) * scales
+    for i, n in enumerate(names):
+        if n.startswith(("z_road", "zs", "z_wheel")):
+            raised[i] += h
+    raised = (raised / scales).astype(np.float32)
+    np.testing.assert_allclose(inp(raised), inp(obs), atol=1e-5)
+    wheel = names.index("z_wheel" if "z_wheel" in names else "z_wheel_front")
+    moved = obs.copy()
+    moved[wheel] += 0.01 / scales[wheel]
+    assert not np.allclose(inp(moved), inp(obs), atol=1e-5)
+    assert np.all(inp(obs)[[i for i, n in enumerate(names) if n.startswith("z_road")]] == 0.0)
