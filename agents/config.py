@@ -94,6 +94,7 @@ class TrainConfig:
     checkpoint_frequency: int = 20_000  # timesteps between checkpoints
     torch_threads: int = 1
     policy_base: str | None = None  # residual policy on this controller: action = base + policy (None: plain)
+    reward_over_base: bool = False  # train on reward minus the base's on the same road (agents.residual)
 
     def __post_init__(self) -> None:
         if not isinstance(self.env_id, str) or not self.env_id:
@@ -124,6 +125,10 @@ class TrainConfig:
             from suspension_env.controllers.residual import check_base
 
             check_base(self.policy_base)
+        if not isinstance(self.reward_over_base, bool):
+            raise ValueError(f"reward_over_base must be true or false, got {self.reward_over_base!r}")
+        if self.reward_over_base and self.policy_base is None:
+            raise ValueError("reward_over_base needs a policy_base (the controller whose reward is subtracted)")
 
     def to_dict(self) -> dict[str, Any]:
         out = dataclasses.asdict(self)

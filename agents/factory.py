@@ -33,7 +33,9 @@ def make_env(config: TrainConfig, num_envs: int, seed: int, training: bool,
     if config.policy_base is not None:
         from .residual import ResidualVecEnv
 
-        venv = ResidualVecEnv(venv, config.policy_base)  # type: ignore[arg-type]
+        shadow = (make_vec_env(config.env_id, num_envs, seed=seed, env_kwargs=dict(config.env))
+                  if training and config.reward_over_base else None)
+        venv = ResidualVecEnv(venv, config.policy_base, shadow=shadow)  # type: ignore[arg-type]
     n = config.normalize
     if not (n.observation or n.reward):
         return venv

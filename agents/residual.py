@@ -5,6 +5,16 @@ it keeps the raw observation of every env, asks the base controller (built once 
 for its action, and steps the env with :func:`suspension_env.controllers.residual.combine` of the two.
 The policy sees the observations through :class:`~suspension_env.controllers.residual.PolicyInput`
 (then normalized), as the evaluation tool shows them to it, and its actions are residuals.
+
+**Reward relative to the base on the same road** (``shadow``, the train config's
+``reward_over_base: true``): a second set of N cars, seeded like the first and driven by the base
+controller alone, drives the same roads (the road and the speed are drawn from each env's generator
+at reset and do not depend on the actions, so equal seeds and synchronous resets give equal roads),
+and the policy is trained on ``r - r_shadow``. The shadow's reward is a function of the road alone,
+independent of the policy's actions, so subtracting it changes no optimal policy and biases no policy
+gradient; it removes from the returns the road-driven part common to both cars, which on these tasks
+dwarfs the effect of a residual (the critic explains almost none of the raw return's variance). The
+per-episode returns reported to the logger (``rollout/ep_rew_mean``) remain the env's own.
 """
 
 from __future__ import annotations
@@ -24,18 +34,29 @@ from .vec_env import SuspensionVecEnv
 class ResidualVecEnv(VecEnvWrapper):
     """Apply ``combine(base(obs), action)`` to a :class:`SuspensionVecEnv` (raw, unnormalized observations)."""
 
-    def __init__(self, venv: SuspensionVecEnv, base: str) -> None:
+    def __init__(self, venv: SuspensionVecEnv, base: str, shadow: SuspensionVecEnv | None = None) -> None:
         if not isinstance(venv, SuspensionVecEnv):
             raise TypeError(f"ResidualVecEnv wraps a SuspensionVecEnv, got {type(venv).__name__}")
+        if shadow is not None and (not isinstance(shadow, SuspensionVecEnv) or shadow.num_envs != venv.num_envs):
+            raise TypeError(f"shadow must be a SuspensionVecEnv of {venv.num_envs} envs like venv, got {shadow!r}")
         super().__init__(venv)
         self.base_name = check_base(base)
         self.base = make_controller(self.base_name, venv.venv)
         self.policy_input = PolicyInput(self.base.layout, self.base.reader)
+        self.shadow = shadow
         self._obs: np.ndarray | None = None
+        self._shadow_obs: np.ndarray | None = None
+
+    def seed(self, seed: int | None = None) -> Any:
+        if self.shadow is not None:
+            self.shadow.seed(seed)
+        return self.venv.seed(seed)
 
     def reset(self) -> VecEnvObs:
         obs = self.venv.reset()
         self._obs = np.asarray(obs)
+        if self.shadow is not None:
+            self._shadow_obs = np.asarray(self.shadow.reset())
         return self.policy_input(self._obs)
 
     def step_async(self, actions: np.ndarray) -> None:
@@ -43,14 +64,26 @@ class ResidualVecEnv(VecEnvWrapper):
             raise RuntimeError("ResidualVecEnv: call reset() before step()")
         base_action, _ = self.base.predict(self._obs)
         self.venv.step_async(combine(base_action, actions))
+        if self.shadow is not None:
+            self.shadow.step_async(self.base.predict(self._shadow_obs)[0])
 
     def step_wait(self) -> VecEnvStepReturn:
         obs, reward, done, infos = self.venv.step_wait()
+        if self.shadow is not None:
+            self._shadow_obs, shadow_reward, shadow_done, _ = self.shadow.step_wait()
+            if not np.array_equal(done, shadow_done):
+                raise RuntimeError("ResidualVecEnv: the shadow cars' episodes went out of step with the policy's")
+            reward = reward - shadow_reward
         self._obs = np.asarray(obs)  # after an autoreset: the new episode's first observation
         for info in infos:
             if "terminal_observation" in info:
                 info["terminal_observation"] = self.policy_input(info["terminal_observation"])
         return self.policy_input(self._obs), reward, done, infos
+
+    def close(self) -> None:
+        if self.shadow is not None:
+            self.shadow.close()
+        self.venv.close()
 
     def env_method(self, method_name: str, *method_args: Any, indices: Any = None, **method_kwargs: Any) -> list[Any]:
         return self.venv.env_method(method_name, *method_args, indices=indices, **method_kwargs)

@@ -61,3 +61,37 @@ def test_a_residual_run_records_its_base_and_is_evaluated_as_a_residual(tmp_path
     policy = make_policy(str(run / "final" / "model.zip"), venv)
     assert isinstance(policy, ResidualPolicy) and policy.base.name == "lqr"
     venv.close()
+
+
+def test_reward_over_base_is_zero_for_a_zero_residual_and_the_difference_otherwise():
+    """The shadow cars drive the same roads under the base alone: a zero residual earns exactly zero on every
+    step and across the autoreset; a nonzero one earns its reward minus the base's on the same road."""
+    kw = {**TINY_ENV, **STATE}
+    cfg = train_config({"env": kw, "policy_base": "lqr", "reward_over_base": True, "normalize": {"observation": False,
+                                                                                                 "reward": False}})
+    from agents.factory import make_env
+
+    env = make_env(cfg, 2, 21, training=True)
+    env.reset()
+    steps = 2 * int(round(TINY_ENV["episode_duration"] / 0.01)) + 3  # across an autoreset
+    for _ in range(steps):
+        _, r, _, _ = env.step(np.zeros((2, 1), dtype=np.float32))
+        assert np.all(r == 0.0)
+    env.close()
+    push = np.full((2, 1), 0.3, dtype=np.float32)
+    env = make_env(cfg, 2, 21, training=True)
+    plain = ResidualVecEnv(make_vec_env("suspension_env/QuarterCar-v0", 2, seed=21, env_kwargs=kw), "lqr")
+    base = ResidualVecEnv(make_vec_env("suspension_env/QuarterCar-v0", 2, seed=21, env_kwargs=kw), "lqr")
+    env.reset(), plain.reset(), base.reset()
+    for _ in range(20):
+        _, r, _, _ = env.step(push)
+        _, r_plain, _, _ = plain.step(push)
+        _, r_base, _, _ = base.step(np.zeros((2, 1), dtype=np.float32))
+        np.testing.assert_allclose(r, r_plain - r_base, rtol=1e-5, atol=1e-6)
+    for e in (env, plain, base):
+        e.close()
+
+
+def test_reward_over_base_needs_a_base():
+    with pytest.raises(ValueError, match="reward_over_base needs a policy_base"):
+        train_config({"reward_over_base": True})
