@@ -65,12 +65,14 @@ class ResidualVecEnv(VecEnvWrapper):
         base_action, _ = self.base.predict(self._obs)
         self.venv.step_async(combine(base_action, actions))
         if self.shadow is not None:
+            assert self._shadow_obs is not None
             self.shadow.step_async(self.base.predict(self._shadow_obs)[0])
 
     def step_wait(self) -> VecEnvStepReturn:
         obs, reward, done, infos = self.venv.step_wait()
         if self.shadow is not None:
-            self._shadow_obs, shadow_reward, shadow_done, _ = self.shadow.step_wait()
+            shadow_obs, shadow_reward, shadow_done, _ = self.shadow.step_wait()
+            self._shadow_obs = np.asarray(shadow_obs)
             if not np.array_equal(done, shadow_done):
                 raise RuntimeError("ResidualVecEnv: the shadow cars' episodes went out of step with the policy's")
             reward = reward - shadow_reward
