@@ -118,3 +118,35 @@ class SeededEvalCallback(EvalCallback):
         if self.eval_freq > 0 and self.n_calls % self.eval_freq == 0:
             self.eval_env.seed(self.seed)
         return super()._on_step()
+
+
+class CriticWarmup(BaseCallback):
+    """Train only the value function in the updates on the first ``steps`` timesteps (PPO): the policy's parameters are
+    frozen until then, so a policy that starts at a good controller (a residual on its base) is not moved by
+    the advantages of a critic that has not learnt anything yet."""
+
+    def __init__(self, steps: int) -> None:
+        super().__init__()
+        self.steps = int(steps)
+        self.frozen = False
+
+    def _actor_parameters(self) -> list[Any]:
+        policy: Any = self.model.policy
+        params = list(policy.mlp_extractor.policy_net.parameters()) + list(policy.action_net.parameters())
+        log_std = getattr(policy, "log_std", None)
+        return params + ([log_std] if log_std is not None else [])
+
+    def _set(self, frozen: bool) -> None:
+        for p in self._actor_parameters():
+            p.requires_grad_(not frozen)
+        self.frozen = frozen
+
+    def _on_training_start(self) -> None:
+        self._set(self.num_timesteps < self.steps)
+
+    def _on_rollout_end(self) -> None:
+        if self.frozen and self.num_timesteps > self.steps:
+            self._set(False)
+
+    def _on_step(self) -> bool:
+        return True

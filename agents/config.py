@@ -95,6 +95,7 @@ class TrainConfig:
     torch_threads: int = 1
     policy_base: str | None = None  # residual policy on this controller: action = base + policy (None: plain)
     reward_over_base: bool = False  # train on reward minus the base's on the same road (agents.residual)
+    critic_warmup: int = 0  # PPO: timesteps during which only the value function learns (the policy is frozen)
 
     def __post_init__(self) -> None:
         if not isinstance(self.env_id, str) or not self.env_id:
@@ -127,6 +128,9 @@ class TrainConfig:
             check_base(self.policy_base)
         if not isinstance(self.reward_over_base, bool):
             raise ValueError(f"reward_over_base must be true or false, got {self.reward_over_base!r}")
+        _check_int("critic_warmup", self.critic_warmup, 0)
+        if self.critic_warmup and self.algorithm != "PPO":
+            raise ValueError(f"critic_warmup applies to PPO (its policy and value networks), not {self.algorithm}")
         if self.reward_over_base and self.policy_base is None:
             raise ValueError("reward_over_base needs a policy_base (the controller whose reward is subtracted)")
 

@@ -58,5 +58,31 @@ def make_model(config: TrainConfig, env: VecEnv, tensorboard_log: str | None) ->
     policy_kwargs: dict[str, Any] = {"net_arch": list(config.net_arch), "activation_fn": activation}
     if config.log_std_init is not None:
         policy_kwargs["log_std_init"] = config.log_std_init
-    return cls(config.policy, env, seed=config.seed, policy_kwargs=policy_kwargs, tensorboard_log=tensorboard_log,
-               verbose=0, device="cpu", **config.hyperparameters)
+    model = cls(config.policy, env, seed=config.seed, policy_kwargs=policy_kwargs, tensorboard_log=tensorboard_log,
+                verbose=0, device="cpu", **config.hyperparameters)
+    if config.policy_base is not None:
+        start_at_base(model, config.log_std_init)
+    return model
+
+
+def start_at_base(model: BaseAlgorithm, log_std_init: float | None) -> None:
+    """A residual policy starts as its base controller: zero residual mean (SB3's PPO does it already with its
+    0.01-gain action layer; the SAC and TD3 actors' output layers are zeroed, with SAC's log std at
+    ``log_std_init``)."""
+    import torch
+
+    policy: Any = model.policy
+    actor = getattr(policy, "actor", None)
+    if actor is None:
+        return
+    nets = [actor] + ([policy.actor_target] if getattr(policy, "actor_target", None) is not None else [])
+    with torch.no_grad():
+        for net in nets:
+            mu = net.mu
+            last = mu if isinstance(mu, torch.nn.Linear) else [m for m in mu if isinstance(m, torch.nn.Linear)][-1]
+            last.weight.zero_()
+            last.bias.zero_()
+            log_std = getattr(net, "log_std", None)
+            if isinstance(log_std, torch.nn.Linear):
+                log_std.weight.zero_()
+                log_std.bias.fill_(-3.0 if log_std_init is None else float(log_std_init))

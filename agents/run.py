@@ -30,7 +30,7 @@ from typing import Any
 
 import yaml
 
-from .callbacks import CheckpointCallback, SaveBestNormalization, SeededEvalCallback, save_checkpoint
+from .callbacks import CheckpointCallback, CriticWarmup, SaveBestNormalization, SeededEvalCallback, save_checkpoint
 from .config import OFF_POLICY, TrainConfig, train_config
 from .factory import algorithm_class, make_env, make_model
 
@@ -147,7 +147,8 @@ def train(
     )
     remaining = max(0, cfg.timesteps - model.num_timesteps)
     if remaining:
-        model.learn(total_timesteps=remaining, callback=CallbackList([checkpoint, evaluation_cb]),
+        callbacks = [checkpoint, evaluation_cb] + ([CriticWarmup(cfg.critic_warmup)] if cfg.critic_warmup else [])
+        model.learn(total_timesteps=remaining, callback=CallbackList(callbacks),
                     reset_num_timesteps=resume is None, progress_bar=progress_bar)
     status = f"interrupted by {checkpoint.interrupted}" if checkpoint.interrupted else "completed"
     final = save_checkpoint(model, run / "final", "model", replay_buffer=False)

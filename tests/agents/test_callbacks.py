@@ -35,3 +35,32 @@ def test_seeded_evaluations_repeat_the_evaluation_tools_episodes():
     np.testing.assert_allclose(runs[0], want, rtol=1e-5)
     np.testing.assert_allclose(runs[1], want, rtol=1e-5)
     env.close()
+
+
+def test_critic_warmup_freezes_the_policy_and_trains_the_value_function():
+    import torch
+
+    from agents.callbacks import CriticWarmup
+    from agents.factory import make_model
+
+    cfg = train_config({"env": TINY_ENV, "hyperparameters": {"n_steps": 16, "batch_size": 32, "n_epochs": 2},
+                        "net_arch": [8], "num_envs": 2, "critic_warmup": 64})
+    env = make_env(cfg, 2, 3, training=True)
+    model = make_model(cfg, env, tensorboard_log=None)
+    pi = lambda: torch.cat([p.detach().flatten().clone() for p in  # noqa: E731
+                            [*model.policy.mlp_extractor.policy_net.parameters(), *model.policy.action_net.parameters(),
+                             model.policy.log_std]])
+    vf = lambda: torch.cat([p.detach().flatten().clone() for p in model.policy.value_net.parameters()])  # noqa: E731
+    pi0, vf0 = pi(), vf()
+    model.learn(total_timesteps=64, callback=CriticWarmup(64))  # two updates, both inside the warm-up
+    assert torch.equal(pi(), pi0) and not torch.equal(vf(), vf0)
+    model.learn(total_timesteps=64, callback=CriticWarmup(64), reset_num_timesteps=False)  # past it
+    assert not torch.equal(pi(), pi0)
+    env.close()
+
+
+def test_critic_warmup_is_for_ppo():
+    import pytest
+
+    with pytest.raises(ValueError, match="critic_warmup applies to PPO"):
+        train_config({"algorithm": "SAC", "critic_warmup": 10, "hyperparameters": {}})
