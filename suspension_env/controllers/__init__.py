@@ -20,6 +20,8 @@ actuator and the observation layout from it, and maps observations (one ``(n,)``
   (observation mode ``"state"``); :class:`PreviewLQR` adds road preview (``observation.preview``);
   :class:`WheelbaseLQR` feeds the preview LQR what the leading wheels have already crossed (memory,
   no road sensor: the bound for policies without road preview on a car with a wheelbase).
+* :class:`MPC`: the LQR's model and cost over a horizon with the force, rate, bump-stop and tire lift-off
+  limits (OSQP); :class:`PreviewMPC` adds road preview.
 
 :func:`make_controller` builds one by name (the evaluation tool's policy names).
 """
@@ -31,6 +33,7 @@ from typing import Any
 from .base import Controller, EnvLayout, MissingSignalError, SignalReader
 from .classical import Groundhook, Hybrid, Passive, Skyhook
 from .lqr import LQR, LQRDesign, PreviewLQR, cost_outputs, discretize, lqr_continuous, lqr_design, lqr_discrete, van_loan
+from .mpc import MPC, PreviewMPC
 from .wheelbase import WheelbaseLQR
 
 CONTROLLERS: dict[str, type[Controller]] = {
@@ -41,6 +44,8 @@ CONTROLLERS: dict[str, type[Controller]] = {
     "lqr": LQR,
     "lqr_preview": PreviewLQR,
     "lqr_wheelbase": WheelbaseLQR,
+    "mpc": MPC,
+    "mpc_preview": PreviewMPC,
 }
 
 
@@ -59,9 +64,11 @@ __all__ = [
     "Groundhook",
     "Hybrid",
     "LQRDesign",
+    "MPC",
     "MissingSignalError",
     "Passive",
     "PreviewLQR",
+    "PreviewMPC",
     "SignalReader",
     "Skyhook",
     "WheelbaseLQR",

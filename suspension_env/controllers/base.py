@@ -206,6 +206,8 @@ class Controller:
     needs_speed = False
     #: keeps a memory in ``predict``'s ``state`` (pass it back; None starts an episode)
     recurrent = False
+    #: cheap and stateless enough to run under a residual policy at every training step
+    residual_base = True
 
     def __init__(self, env: Any) -> None:
         self.layout = EnvLayout.from_env(env)

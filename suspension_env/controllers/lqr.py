@@ -183,6 +183,23 @@ def cost_outputs(
 
 
 @dataclass(frozen=True, eq=False)
+class PeriodCost:
+    """One control period of the design model: ``x~+ = Ad x~ + Bd f + Ed d`` (force held, road increment ``d``
+    linear in time) and the cost over the period, ``[x~; f; d]' [[Qxx, Qxf, Qxd], [., Qff, Qfd], [., ., Qdd]]
+    [x~; f; d]`` (the env's quadratic terms integrated exactly; SI units)."""
+
+    Ad: np.ndarray  # (n, n)
+    Bd: np.ndarray  # (n, nc)
+    Ed: np.ndarray  # (n, nc)
+    Qxx: np.ndarray
+    Qxf: np.ndarray
+    Qff: np.ndarray
+    Qxd: np.ndarray
+    Qfd: np.ndarray
+    Qdd: np.ndarray
+
+
+@dataclass(frozen=True, eq=False)
 class LQRDesign:
     """An LQR designed on the env's model and cost.
 
@@ -224,6 +241,21 @@ class LQRDesign:
         F[:n, n + nc :] = self.Bw / T
         phi = scipy.linalg.expm(F * T)
         return phi[:n, :n], phi[:n, n : n + nc], phi[:n, n + nc :]
+
+    def period_cost(self) -> PeriodCost:
+        """The discrete model and the env's cost integrated over one control period (Van Loan), with the road
+        increment as a held input: what :func:`lqr_design` builds the discrete design from (the MPC reuses it)."""
+        T, out = self.period, self.outputs
+        n, nc = self.A.shape[0], self.Bf.shape[1]
+        Cz = np.concatenate([out.C, out.D, out.Dw / T], axis=1)
+        F = np.zeros((n + 2 * nc, n + 2 * nc))
+        F[:n, :n] = self.A
+        F[:n, n : n + nc] = self.Bf
+        F[:n, n + nc :] = self.Bw / T
+        phi, Qz = van_loan(F, Cz.T @ np.diag(out.weights) @ Cz, T)
+        f, d = slice(n, n + nc), slice(n + nc, n + 2 * nc)
+        return PeriodCost(phi[:n, :n], phi[:n, f], phi[:n, d], Qz[:n, :n], Qz[:n, f], Qz[f, f], Qz[:n, d], Qz[f, d],
+                          Qz[d, d])
 
     def force(self, x: np.ndarray, zr: np.ndarray, D: np.ndarray | None = None) -> np.ndarray:
         f = -self.reduced(x, zr) @ self.K.T
@@ -465,5 +497,5 @@ class PreviewLQR(LQR):
         return f"preview {n} periods = {n * self.speed * T:g} m at {self.speed:g} m/s, period={T} s"
 
 
-__all__ = ["LQR", "CostOutputs", "LQRDesign", "MissingSignalError", "PreviewLQR", "cost_outputs", "discretize",
-           "env_model", "lqr_continuous", "lqr_design", "lqr_discrete", "van_loan"]
+__all__ = ["LQR", "CostOutputs", "LQRDesign", "MissingSignalError", "PeriodCost", "PreviewLQR", "cost_outputs",
+           "discretize", "env_model", "lqr_continuous", "lqr_design", "lqr_discrete", "van_loan"]

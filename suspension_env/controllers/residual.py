@@ -25,10 +25,10 @@ BASE_SUFFIX = "_base.json"
 
 
 def residual_bases() -> tuple[str, ...]:
-    """Controller names a residual policy can sit on: the stateless ones that need no episode speed."""
+    """Controller names a residual policy can sit on: the cheap, stateless ones that need no episode speed."""
     from . import CONTROLLERS
 
-    return tuple(n for n, c in CONTROLLERS.items() if not (c.recurrent or c.needs_speed))
+    return tuple(n for n, c in CONTROLLERS.items() if c.residual_base and not (c.recurrent or c.needs_speed))
 
 
 def check_base(name: Any, where: str = "policy_base") -> str:
@@ -36,8 +36,8 @@ def check_base(name: Any, where: str = "policy_base") -> str:
     if not isinstance(name, str):
         raise TypeError(f"{where} must be a controller name (one of {residual_bases()}), got {name!r}")
     if name not in residual_bases():
-        raise ValueError(f"{where} must be one of {residual_bases()} (stateless controllers that need no episode "
-                         f"speed), got {name!r}")
+        raise ValueError(f"{where} must be one of {residual_bases()} (cheap stateless controllers that need no "
+                         f"episode speed), got {name!r}")
     return name
 
 

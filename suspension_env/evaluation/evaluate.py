@@ -37,7 +37,14 @@ class Evaluation:
     control_period: float
 
     def table(self) -> str:
-        return format_table(self.rows, REFERENCE)
+        lines = [format_table(self.rows, REFERENCE)]
+        for name, res in self.results.items():
+            t = res.extras.get("timing")
+            if t:
+                lines.append(f"{name}: solve time per car and control period median {t['median_ms']:.2f} ms, p95 "
+                             f"{t['p95_ms']:.2f} ms, max {t['max_ms']:.2f} ms (control period "
+                             f"{1e3 * self.control_period:g} ms; {t['solves']} solves, {t['fallbacks']} fallbacks)")
+        return "\n".join(lines)
 
     def row(self, policy: str) -> dict[str, Any]:
         for r in self.rows:
@@ -155,6 +162,8 @@ def evaluate(
             name = policy_name(spec)
             bar.set_description(name)
             results[name] = rollout(venv, policy, int(episodes), int(seed), options or None, record, bar)
+            if callable(getattr(policy, "timing", None)):  # an optimizing controller: its solve times
+                results[name].extras["timing"] = policy.timing()
     finally:
         bar.close()
         for venv in envs.values():
@@ -164,7 +173,8 @@ def evaluate(
                                                  and not isinstance(v, type) else v)
                                              for k, v in kwargs.items()},
             "episodes": int(episodes), "seed": int(seed), "options": options, "policies": list(results),
-            "control_period": cfg.control_period, "episode_steps": steps}
+            "control_period": cfg.control_period, "episode_steps": steps,
+            "timing": {n: r.extras["timing"] for n, r in results.items() if "timing" in r.extras}}
     files: dict[str, Path] = {}
     if out_dir is not None:
         out = Path(out_dir)

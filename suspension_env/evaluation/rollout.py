@@ -34,6 +34,8 @@ class RolloutResult:
     histories: dict[str, np.ndarray] = field(default_factory=dict)
     actions: np.ndarray | None = None
     body_acceleration_batch: np.ndarray | None = None
+    #: what the policy reports of itself after the roll-out (e.g. the MPC's ``timing()``: solve times in ms)
+    extras: dict[str, Any] = field(default_factory=dict)
 
 
 class Progress:

@@ -131,14 +131,15 @@ def _check_shapes(env_id, name, obs_cfg):
 
 
 @pytest.mark.parametrize("env_id", [QC, HC])
-@pytest.mark.parametrize("name", sorted(set(CONTROLLERS) - {"lqr_preview"}))
+@pytest.mark.parametrize("name", sorted(n for n, c in CONTROLLERS.items() if not c.needs_preview))
 def test_predict_shapes_single_and_batch(env_id, name):
     _check_shapes(env_id, name, {"mode": "state"})
 
 
 @pytest.mark.parametrize("env_id", [QC, HC])
-def test_preview_lqr_predict_shapes(env_id):
-    _check_shapes(env_id, "lqr_preview", {"mode": "state", "preview": [0.5, 1.0, 2.0]})
+@pytest.mark.parametrize("name", sorted(n for n, c in CONTROLLERS.items() if c.needs_preview))
+def test_preview_controllers_predict_shapes(env_id, name):
+    _check_shapes(env_id, name, {"mode": "state", "preview": [0.5, 1.0, 2.0]})
 
 
 def test_missing_signals_name_the_observation_that_has_them():

@@ -50,7 +50,7 @@ def test_residual_policy_is_base_plus_residual(residual):
 
 def test_bases_are_the_stateless_controllers_without_a_speed():
     assert {"passive", "skyhook", "lqr"} <= set(residual_bases())
-    assert "lqr_preview" not in residual_bases() and "lqr_wheelbase" not in residual_bases()
+    assert not {"lqr_preview", "lqr_wheelbase", "mpc", "mpc_preview"} & set(residual_bases())
     with pytest.raises(ValueError, match="policy_base must be one of"):
         check_base("lqr_wheelbase")
     with pytest.raises(TypeError, match="policy_base must be a controller name"):

@@ -170,3 +170,17 @@ def test_rotational_comfort_columns_follow_the_vehicle():
                  progress=False)
     assert "pitch We" in f.table() and "roll We" in f.table()
     assert f.rows[0]["roll_weighted_rms_mean"] < 1e-9 < f.rows[0]["pitch_weighted_rms_mean"]
+
+
+def test_the_mpc_reports_its_solve_times_in_the_table_and_the_json(tmp_path):
+    """A severe-road scenario with bump stops so that the MPC solves QPs; its timing is in the table and the JSON."""
+    env = {"vehicle_overrides": {"bump_stops": {"compression": 0.03, "extension": 0.03, "stiffness": 2e5}},
+           "road": {"kind": "iso8608", "classes": ["E"], "speed_range": [25.0, 25.0]}, "episode_duration": 1.0,
+           "warmup": 0.2}
+    ev = evaluate("suspension_env/QuarterCar-v0", ["passive", "lqr", "mpc"], episodes=2, seed=3, env_kwargs=env,
+                  out_dir=tmp_path, plots=False, progress=False)
+    t = ev.results["mpc"].extras["timing"]
+    assert t["steps"] == 2 * 100 and t["solves"] > 0 and t["median_ms"] > 0
+    assert "mpc: solve time per car and control period" in ev.table()
+    assert json.loads((tmp_path / "evaluation.json").read_text())["timing"]["mpc"]["solves"] == t["solves"]
+    assert "timing" not in ev.results["lqr"].extras
