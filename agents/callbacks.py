@@ -121,8 +121,8 @@ class SeededEvalCallback(EvalCallback):
 
 
 class CriticWarmup(BaseCallback):
-    """Train only the value function in the updates on the first ``steps`` timesteps (PPO): the policy's parameters are
-    frozen until then, so a policy that starts at a good controller (a residual on its base) is not moved by
+    """Train only the critic in the updates on the first ``steps`` timesteps (PPO's value function, SAC's and
+    TD3's Q networks): the policy's parameters are frozen until then, so a policy that starts at a good controller (a residual on its base) is not moved by
     the advantages of a critic that has not learnt anything yet."""
 
     def __init__(self, steps: int) -> None:
@@ -132,6 +132,8 @@ class CriticWarmup(BaseCallback):
 
     def _actor_parameters(self) -> list[Any]:
         policy: Any = self.model.policy
+        if getattr(policy, "actor", None) is not None:  # SAC, TD3: the actor network (its target follows it)
+            return list(policy.actor.parameters())
         params = list(policy.mlp_extractor.policy_net.parameters()) + list(policy.action_net.parameters())
         log_std = getattr(policy, "log_std", None)
         return params + ([log_std] if log_std is not None else [])

@@ -95,7 +95,8 @@ class TrainConfig:
     torch_threads: int = 1
     policy_base: str | None = None  # residual policy on this controller: action = base + policy (None: plain)
     reward_over_base: bool = False  # train on reward minus the base's on the same road (agents.residual)
-    critic_warmup: int = 0  # PPO: timesteps during which only the value function learns (the policy is frozen)
+    critic_warmup: int = 0  # timesteps during which only the critic learns (the policy is frozen)
+    action_noise: float | None = None  # TD3: std of the Gaussian exploration noise, in action units
 
     def __post_init__(self) -> None:
         if not isinstance(self.env_id, str) or not self.env_id:
@@ -129,8 +130,10 @@ class TrainConfig:
         if not isinstance(self.reward_over_base, bool):
             raise ValueError(f"reward_over_base must be true or false, got {self.reward_over_base!r}")
         _check_int("critic_warmup", self.critic_warmup, 0)
-        if self.critic_warmup and self.algorithm != "PPO":
-            raise ValueError(f"critic_warmup applies to PPO (its policy and value networks), not {self.algorithm}")
+        if self.action_noise is not None:
+            _check_float("action_noise", self.action_noise)
+            if self.algorithm != "TD3":
+                raise ValueError(f"action_noise (Gaussian exploration std) applies to TD3, not {self.algorithm}")
         if self.reward_over_base and self.policy_base is None:
             raise ValueError("reward_over_base needs a policy_base (the controller whose reward is subtracted)")
 

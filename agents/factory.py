@@ -58,8 +58,15 @@ def make_model(config: TrainConfig, env: VecEnv, tensorboard_log: str | None) ->
     policy_kwargs: dict[str, Any] = {"net_arch": list(config.net_arch), "activation_fn": activation}
     if config.log_std_init is not None:
         policy_kwargs["log_std_init"] = config.log_std_init
+    extra: dict[str, Any] = {}
+    if config.action_noise is not None:
+        import numpy as np
+        from stable_baselines3.common.noise import NormalActionNoise
+
+        n = int(np.prod(env.action_space.shape))
+        extra["action_noise"] = NormalActionNoise(np.zeros(n), np.full(n, config.action_noise))
     model = cls(config.policy, env, seed=config.seed, policy_kwargs=policy_kwargs, tensorboard_log=tensorboard_log,
-                verbose=0, device="cpu", **config.hyperparameters)
+                verbose=0, device="cpu", **extra, **config.hyperparameters)
     if config.policy_base is not None:
         start_at_base(model, config.log_std_init)
     return model

@@ -34,6 +34,9 @@ def package(run_dir: str | Path, name: str, config_name: str | None = None) -> P
     base = base_path(model)
     if base.is_file():
         shutil.copyfile(base, base_path(dest))
+    curve = run / "best" / "evaluations.npz"  # the periodic evaluation: the learning curve
+    if curve.is_file():
+        shutil.copyfile(curve, PRETRAINED_DIR / f"{name}_evaluations.npz")
     config_name = config_name or name
     card = {
         "name": name,
@@ -43,7 +46,8 @@ def package(run_dir: str | Path, name: str, config_name: str | None = None) -> P
         "policy_base": cfg.get("policy_base"),
         "timesteps": status["timesteps"],
         "training_seconds": status.get("seconds"),
-        "retrain": f"python train.py --config configs/train/{config_name}.yaml --run-dir runs/pretrain/{name} && "
+        "retrain": f"python train.py --config configs/train/{config_name}.yaml --seed {cfg['seed']} "
+                   f"--run-dir runs/pretrain/{name} && "
                    f"python -m agents.pretrained runs/pretrain/{name} {name}",
     }
     (PRETRAINED_DIR / f"{name}.yaml").write_text(yaml.safe_dump(card, sort_keys=False))

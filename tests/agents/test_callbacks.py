@@ -59,8 +59,9 @@ def test_critic_warmup_freezes_the_policy_and_trains_the_value_function():
     env.close()
 
 
-def test_critic_warmup_is_for_ppo():
+def test_action_noise_is_for_td3():
     import pytest
 
-    with pytest.raises(ValueError, match="critic_warmup applies to PPO"):
-        train_config({"algorithm": "SAC", "critic_warmup": 10, "hyperparameters": {}})
+    with pytest.raises(ValueError, match="action_noise .* applies to TD3"):
+        train_config({"algorithm": "SAC", "action_noise": 0.1, "hyperparameters": {}})
+    assert train_config({"algorithm": "TD3", "action_noise": 0.1, "hyperparameters": {}}).action_noise == 0.1
