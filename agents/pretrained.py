@@ -18,6 +18,17 @@ from suspension_env.controllers.residual import base_path
 from suspension_env.evaluation.policies import PRETRAINED_DIR, normalization_path
 
 
+def best_timesteps(run: Path) -> int | None:
+    """Timesteps at which the periodic evaluation found the shipped best model (None without its log)."""
+    log = run / "best" / "evaluations.npz"
+    if not log.is_file():
+        return None
+    import numpy as np
+
+    with np.load(log) as d:
+        return int(d["timesteps"][int(np.argmax(d["results"].mean(axis=1)))])
+
+
 def package(run_dir: str | Path, name: str, config_name: str | None = None) -> Path:
     run = Path(run_dir)
     model = run / "best" / "best_model.zip"
@@ -45,6 +56,7 @@ def package(run_dir: str | Path, name: str, config_name: str | None = None) -> P
         "algorithm": cfg["algorithm"],
         "policy_base": cfg.get("policy_base"),
         "timesteps": status["timesteps"],
+        "best_model_timesteps": best_timesteps(run),
         "training_seconds": status.get("seconds"),
         "retrain": f"python train.py --config configs/train/{config_name}.yaml --seed {cfg['seed']} "
                    f"--run-dir runs/pretrain/{name} && "

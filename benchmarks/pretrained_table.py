@@ -5,6 +5,10 @@ on the same seeded episodes (seeds from ``--seed``, never used in training or it
 evaluation), and printed as Markdown: mean and 95 % confidence interval of the weighted RMS
 acceleration, the changes against passive, RMS tire load and travel, airborne time and the return.
 
+The hard tasks (saturation, bump stops, one-sided contact, a semi-active damper: quarter_severe,
+quarter_semi_active, quarter_course), with three training seeds each and the MPC, are in the sibling
+script ``benchmarks/hard_tasks.py``.
+
 Run: ``.venv/bin/python benchmarks/pretrained_table.py`` (a few minutes).
 """
 
@@ -18,8 +22,6 @@ from suspension_env.evaluation.policies import pretrained_names
 TASKS: tuple[tuple[str, str, tuple[str, ...]], ...] = (
     ("quarter_active", "quarter_class_c", ("passive", "skyhook", "lqr")),
     ("quarter_preview", "quarter_preview", ("passive", "lqr", "lqr_preview")),
-    ("quarter_semi_active", "quarter_semi_active", ("passive", "skyhook", "lqr")),
-    ("quarter_severe", "quarter_severe", ("passive", "skyhook", "lqr")),
     ("half_active", "half_class_c", ("passive", "skyhook", "lqr", "lqr_wheelbase")),
     ("full_active", "full_class_c", ("passive", "skyhook", "lqr", "lqr_wheelbase")),
 )

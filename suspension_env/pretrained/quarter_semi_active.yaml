@@ -3,8 +3,10 @@ env_id: suspension_env/QuarterCar-v0
 env:
   config: quarter_semi_active
 algorithm: PPO
-timesteps: 2002944
-training_seconds: 706.3
-retrain: python train.py --config configs/train/quarter_semi_active.yaml --run-dir
-  runs/pretrain/quarter_semi_active && python -m agents.pretrained runs/pretrain/quarter_semi_active
+policy_base: lqr
+timesteps: 401408
+best_model_timesteps: 65536
+training_seconds: 201.8
+retrain: python train.py --config configs/train/quarter_semi_active.yaml --seed 0
+  --run-dir runs/pretrain/quarter_semi_active && python -m agents.pretrained runs/pretrain/quarter_semi_active
   quarter_semi_active

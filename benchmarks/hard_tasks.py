@@ -1,0 +1,185 @@
+"""The hard tasks' results: shipped residual policies (three training seeds each) against passive,
+skyhook, the saturated or clipped LQR and the constrained MPC, on held-out seeds; and the learning curves.
+
+For each task every policy is rolled out on the same seeded episodes (seeds from ``--seed``, never used
+in training or its periodic evaluation) in one evaluation run. Printed as Markdown:
+
+- one row per policy (the three seeds of the trained policy each on its own row);
+- the trained policy over its seeds: mean and spread (min .. max) of the return, and, per seed, the
+  paired difference of return against each baseline with its 95 % confidence interval (Student t over
+  the same episodes) and the fraction of the MPC's improvement over passive that it reaches;
+- the checks of issue 11 per seed.
+
+The learning curves (return of the periodic evaluation, which re-seeds its episodes every time,
+against environment steps; mean and min-max band over the seeds) are drawn from the evaluation logs
+shipped beside the models (``<name>_evaluations.npz``), with the baselines' returns on the same
+evaluation episodes as horizontal lines, to ``docs/learning_curves.png``.
+
+Run: ``.venv/bin/python benchmarks/hard_tasks.py`` (some minutes: the MPC solves one QP per car and step).
+"""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+import numpy as np
+import yaml
+
+from suspension_env.evaluation import evaluate
+from suspension_env.evaluation.policies import PRETRAINED_DIR, pretrained_names
+from suspension_env.evaluation.report import confidence_interval
+
+ROOT = Path(__file__).resolve().parents[1]
+#: (task = shipped policy name, env config, baselines)
+TASKS: tuple[tuple[str, str, tuple[str, ...]], ...] = (
+    ("quarter_severe", "quarter_severe", ("passive", "skyhook", "lqr", "mpc")),
+    ("quarter_semi_active", "quarter_semi_active", ("passive", "skyhook", "lqr", "mpc")),
+    ("quarter_course", "quarter_course", ("passive", "skyhook", "lqr", "mpc")),
+)
+SEED_SUFFIXES: tuple[str, ...] = ("", "_seed1", "_seed2")
+CHECKED = ("weighted_rms", "tire_load", "rms_travel", "airborne")
+
+
+def seed_names(task: str) -> list[str]:
+    shipped = set(pretrained_names())
+    return [task + s for s in SEED_SUFFIXES if task + s in shipped]
+
+
+def paired(a: np.ndarray, b: np.ndarray) -> tuple[float, float, float]:
+    return confidence_interval(np.asarray(a) - np.asarray(b))
+
+
+def task_table(task: str, env: str, baselines: tuple[str, ...], episodes: int, seed: int) -> list[str]:
+    names = seed_names(task)
+    ev = evaluate(env, [*baselines, *(f"pretrained:{n}" for n in names)], episodes=episodes, seed=seed,
+                  progress=False)
+    lines = [f"#### {task} (`configs/envs/{env}.yaml`), {episodes} held-out episodes, seeds {seed}..{seed + episodes - 1}",
+             "", "| policy | a_w RMS m/s^2 [95 % CI] | a_w | tire load | RMS travel | airborne % | return [95 % CI] |",
+             "|---|---|---|---|---|---|---|"]
+    for r in ev.rows:
+        def pct(key: str, row: dict = r) -> str:
+            v = row[f"{key}_change_pct"]
+            return "-" if v is None or row["policy"] == "passive" else f"{v:+.1f} %"
+        pol = r["policy"].replace("pretrained:", "PPO residual ") if r["policy"].startswith("pretrained:") else r["policy"]
+        lines.append(f"| {pol} | {r['weighted_rms_mean']:.3f} [{r['weighted_rms_ci_low']:.3f}, "
+                     f"{r['weighted_rms_ci_high']:.3f}] | {pct('weighted_rms')} | {pct('tire_load')} | "
+                     f"{pct('rms_travel')} | {r['airborne_mean']:.2f} | {r['return_mean']:.0f} "
+                     f"[{r['return_ci_low']:.0f}, {r['return_ci_high']:.0f}] |")
+    timing = getattr(ev.results.get("mpc"), "extras", {}).get("timing") if "mpc" in ev.results else None
+    if timing:
+        lines.append("")
+        lines.append(f"MPC solve time per car and control period: median {timing['median_ms']:.2f} ms, p95 "
+                     f"{timing['p95_ms']:.2f} ms (control period 10 ms; {timing['solves']} solves, "
+                     f"{timing['fallbacks']} fallbacks to the saturated LQR).")
+    if not names:
+        lines.append("")
+        lines.append("(no trained policy shipped for this task)")
+        return lines
+    R = {name: ev.results[name].returns for name in ev.results}
+    pas = R["passive"]
+    pols = [f"pretrained:{n}" for n in names]
+    means = [float(np.mean(R[p])) for p in pols]
+    lines += ["", f"Trained policy over {len(pols)} training seeds: return {np.mean(means):.0f} (seeds "
+              f"{min(means):.0f} .. {max(means):.0f}).", "",
+              "| seed | " + " | ".join(f"return - {b} [95 % CI]" for b in baselines)
+              + " | share of the MPC's gain | checks |",
+              "|---|" + "---|" * (len(baselines) + 2)]
+    for n, p in zip(names, pols, strict=True):
+        cells, ok = [], []
+        for b in baselines:
+            m, lo, hi = paired(R[p], R[b])
+            cells.append(f"{m:+.0f} [{lo:+.0f}, {hi:+.0f}]")
+            if b != "mpc":
+                ok.append(lo > 0)
+        share = float("nan")
+        if "mpc" in R:
+            gain = float(np.mean(R["mpc"] - pas))
+            share = float(np.mean(R[p] - pas)) / gain if gain > 0 else float("nan")
+        row = ev.row(p)
+        worse_all = all(row[f"{k}_change_pct"] > 0 for k in CHECKED if np.isfinite(row[f"{k}_change_pct"]))
+        mpc_check = ("the MPC gains nothing over passive" if not np.isfinite(share)
+                     else ">= 90 % of the MPC's gain" if share >= 0.9 else "< 90 % of the MPC's gain")
+        checks = ["beats every baseline" if all(ok) else "does NOT beat every baseline", mpc_check,
+                  "worse than passive on all four" if worse_all else "not worse than passive on all four"]
+        shown = f"{100 * share:.0f} %" if np.isfinite(share) else "-"
+        lines.append(f"| {n} | " + " | ".join(cells) + f" | {shown} | {'; '.join(checks)} |")
+    return lines
+
+
+def curve_files(task: str, runs: Path | None) -> list[Path]:
+    """The periodic-evaluation logs of a task's seeds: from the training run folders ``runs/<task>_seed<k>``
+    when given (the policies that were not shipped included), else the ones shipped beside the models."""
+    if runs is not None:
+        return sorted(p for p in runs.glob(f"{task}_seed*/best/evaluations.npz"))
+    return [f for f in (PRETRAINED_DIR / f"{n}_evaluations.npz" for n in seed_names(task)) if f.is_file()]
+
+
+def learning_curves(out: Path, episodes_cache: dict[str, dict[str, float]], runs: Path | None = None) -> Path | None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(1, len(TASKS), figsize=(5 * len(TASKS), 3.8), squeeze=False)
+    drawn = False
+    for ax, (task, *_) in zip(axes[0], TASKS, strict=True):
+        curves = []
+        for f in curve_files(task, runs):
+            with np.load(f) as d:
+                curves.append((d["timesteps"], d["results"].mean(axis=1)))
+        ax.set_title(task)
+        ax.set_xlabel("environment steps (thousands)")
+        ax.set_ylabel("evaluation return")
+        if not curves:
+            continue
+        drawn = True
+        n = min(len(t) for t, _ in curves)
+        t = curves[0][0][:n] / 1e3
+        y = np.stack([c[1][:n] for c in curves])
+        ax.plot(t, y.mean(axis=0), color="C0", label=f"PPO residual (mean of {len(curves)} seeds)")
+        ax.fill_between(t, y.min(axis=0), y.max(axis=0), color="C0", alpha=0.25, label="min-max over seeds")
+        for i, (b, v) in enumerate(episodes_cache[task].items()):
+            ax.axhline(v, color=f"C{i + 1}", ls="--", lw=1, label=b)
+        ax.legend(fontsize=7, loc="lower right")
+        ax.grid(alpha=0.3)
+    if not drawn:
+        plt.close(fig)
+        return None
+    fig.tight_layout()
+    out.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(out, dpi=110)
+    plt.close(fig)
+    return out
+
+
+def curve_baselines(task: str, env: str, baselines: tuple[str, ...]) -> dict[str, float]:
+    """The baselines' mean return on the periodic evaluation's own episodes (the train config's eval seeds)."""
+    cfg = yaml.safe_load((ROOT / "configs" / "train" / f"{task}.yaml").read_text())
+    n, s = int(cfg["eval"]["episodes"]), int(cfg["eval"]["seed"])
+    ev = evaluate(env, list(baselines), episodes=n, seed=s, progress=False)
+    return {r["policy"]: float(r["return_mean"]) for r in ev.rows}
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--episodes", type=int, default=32, help="held-out episodes per policy (default: %(default)s)")
+    ap.add_argument("--seed", type=int, default=200_000, help="first held-out seed (default: %(default)s)")
+    ap.add_argument("--figure", type=Path, default=ROOT / "docs" / "learning_curves.png",
+                    help="learning-curve figure (default: docs/learning_curves.png)")
+    ap.add_argument("--task", action="append", choices=[t for t, *_ in TASKS], help="only these tasks")
+    ap.add_argument("--runs", type=Path, help="draw the curves from the training run folders DIR/<task>_seed<k> "
+                    "(default: the logs shipped beside the models)")
+    ap.add_argument("--no-tables", action="store_true", help="only the learning curves")
+    args = ap.parse_args()
+    tasks = [t for t in TASKS if not args.task or t[0] in args.task]
+    for task, env, baselines in [] if args.no_tables else tasks:
+        print("\n".join(task_table(task, env, baselines, args.episodes, args.seed)) + "\n", flush=True)
+    cache = {task: curve_baselines(task, env, baselines) for task, env, baselines in TASKS
+             if curve_files(task, args.runs)}
+    fig = learning_curves(args.figure, cache, args.runs)
+    print(f"learning curves: {fig}" if fig else "learning curves: no shipped evaluation logs")
+
+
+if __name__ == "__main__":
+    main()
