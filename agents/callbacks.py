@@ -122,8 +122,8 @@ class SeededEvalCallback(EvalCallback):
 
 class CriticWarmup(BaseCallback):
     """Train only the critic in the updates on the first ``steps`` timesteps (PPO's value function, SAC's and
-    TD3's Q networks): the policy's parameters are frozen until then, so a policy that starts at a good controller (a residual on its base) is not moved by
-    the advantages of a critic that has not learnt anything yet."""
+    TD3's Q networks): the policy's parameters are frozen until then, so a policy that starts at a good
+    controller (a residual on its base) is not moved by a critic that has not learnt anything yet."""
 
     def __init__(self, steps: int) -> None:
         super().__init__()

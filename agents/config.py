@@ -16,7 +16,7 @@ from typing import Any
 
 from suspension_env.config_files import build_section, load_mapping
 
-ALGORITHMS: tuple[str, ...] = ("PPO", "SAC", "TD3")
+ALGORITHMS: tuple[str, ...] = ("PPO", "SAC", "TD3", "ARS")  # ARS: sb3-contrib's augmented random search
 OFF_POLICY: frozenset[str] = frozenset({"SAC", "TD3"})
 ACTIVATIONS: tuple[str, ...] = ("tanh", "relu", "elu", "leaky_relu")
 CONFIG_DIR = Path(__file__).resolve().parents[1] / "configs" / "train"
@@ -115,8 +115,8 @@ class TrainConfig:
         object.__setattr__(self, "net_arch", arch)
         if self.log_std_init is not None:
             _check_float("log_std_init", self.log_std_init, positive=False)
-            if self.algorithm == "TD3":
-                raise ValueError("log_std_init applies to the stochastic policies of PPO and SAC, not TD3")
+            if self.algorithm in ("TD3", "ARS"):
+                raise ValueError(f"log_std_init applies to the stochastic policies of PPO and SAC, not {self.algorithm}")
         _check_int("num_envs", self.num_envs)
         _check_int("timesteps", self.timesteps)
         _check_int("seed", self.seed, 0)
@@ -149,9 +149,9 @@ _RESERVED = {"policy", "env", "seed", "policy_kwargs", "tensorboard_log", "verbo
 
 def check_hyperparameters(algorithm: str, hyper: dict[str, Any]) -> None:
     """Reject hyperparameters the algorithm does not take, or that the config sets elsewhere."""
-    from stable_baselines3 import PPO, SAC, TD3
+    from .factory import algorithm_class
 
-    cls = {"PPO": PPO, "SAC": SAC, "TD3": TD3}[algorithm]
+    cls = algorithm_class(algorithm)
     valid = set(inspect.signature(cls).parameters) - _RESERVED
     bad = sorted(set(hyper) - valid)
     if bad:

@@ -16,6 +16,10 @@ _ACTIVATION = {"tanh": "Tanh", "relu": "ReLU", "elu": "ELU", "leaky_relu": "Leak
 def algorithm_class(name: str) -> type[BaseAlgorithm]:
     import stable_baselines3 as sb3
 
+    if name == "ARS":
+        from sb3_contrib import ARS
+
+        return ARS  # type: ignore[no-any-return]
     return {"PPO": sb3.PPO, "SAC": sb3.SAC, "TD3": sb3.TD3}[name]  # type: ignore[return-value]
 
 
@@ -56,6 +60,8 @@ def make_model(config: TrainConfig, env: VecEnv, tensorboard_log: str | None) ->
     cls = algorithm_class(config.algorithm)
     activation = getattr(torch.nn, _ACTIVATION[config.activation])
     policy_kwargs: dict[str, Any] = {"net_arch": list(config.net_arch), "activation_fn": activation}
+    if config.algorithm == "ARS" and config.policy == "LinearPolicy":
+        policy_kwargs = {}  # a linear map of the (normalized) observation: no layers
     if config.log_std_init is not None:
         policy_kwargs["log_std_init"] = config.log_std_init
     extra: dict[str, Any] = {}

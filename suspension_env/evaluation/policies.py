@@ -33,7 +33,7 @@ NEEDS_PREVIEW: frozenset[str] = frozenset(n for n, c in CONTROLLERS.items() if c
 NEEDS_SPEED: frozenset[str] = frozenset(n for n, c in CONTROLLERS.items() if c.needs_speed)
 #: preview distance given to the preview LQR when the env observes none, m
 DEFAULT_PREVIEW = 2.0
-SB3_ALGORITHMS: tuple[str, ...] = ("PPO", "SAC", "TD3")
+SB3_ALGORITHMS: tuple[str, ...] = ("PPO", "SAC", "TD3", "ARS")  # ARS from sb3-contrib
 PRETRAINED_DIR = Path(__file__).resolve().parents[1] / "pretrained"
 NORMALIZATION_SUFFIX = "_normalization.npz"
 
@@ -147,7 +147,12 @@ def load_model(path: str, env: Any) -> Any:
     errors = []
     for algo in SB3_ALGORITHMS:
         try:
-            model = getattr(sb3, algo).load(path, device="cpu")
+            if algo == "ARS":
+                from sb3_contrib import ARS  # noqa: PLC0415
+
+                model = ARS.load(path, device="cpu")
+            else:
+                model = getattr(sb3, algo).load(path, device="cpu")
             break
         except Exception as exc:  # noqa: BLE001 - any failure means "not this algorithm"
             errors.append(f"{algo}: {type(exc).__name__}: {exc}")

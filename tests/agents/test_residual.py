@@ -95,3 +95,33 @@ def test_reward_over_base_is_zero_for_a_zero_residual_and_the_difference_otherwi
 def test_reward_over_base_needs_a_base():
     with pytest.raises(ValueError, match="reward_over_base needs a policy_base"):
         train_config({"reward_over_base": True})
+
+
+def test_an_ars_linear_residual_starts_at_its_base_trains_and_is_evaluated(tmp_path):
+    """sb3-contrib's ARS with a linear policy (zero_policy: the residual starts at exactly zero) on the LQR."""
+    env = {**TINY_ENV, **STATE}
+    cfg = {"env_id": "suspension_env/QuarterCar-v0", "env": env, "algorithm": "ARS", "policy": "LinearPolicy",
+           "policy_base": "lqr", "reward_over_base": True,
+           "hyperparameters": {"n_delta": 2, "n_top": 2, "n_eval_episodes": 1, "zero_policy": True},
+           "num_envs": 1, "timesteps": 600, "seed": 2, "normalize": {"observation": True, "reward": False},
+           "eval": {"frequency": 200, "episodes": 2, "seed": 50, "final_policies": ["passive"], "final_episodes": 0},
+           "checkpoint_frequency": 200}
+    path = tmp_path / "ars.yaml"
+    path.write_text(yaml.safe_dump(cfg))
+    run = tmp_path / "run"
+    res = run_train("--config", str(path), "--run-dir", str(run))
+    assert res.returncode == 0, res.stderr
+    from sb3_contrib import ARS
+
+    weights = ARS.load(str(run / "final" / "model.zip"), device="cpu").policy.parameters_to_vector()
+    assert np.any(weights != 0.0)  # it learnt something: the candidates' returns differ
+    from suspension_env.controllers.residual import ResidualPolicy
+    from suspension_env.evaluation import evaluate
+    from suspension_env.evaluation.policies import make_policy
+
+    venv = gym.make_vec("suspension_env/QuarterCar-v0", num_envs=2, vectorization_mode="vector_entry_point", **env)
+    assert isinstance(make_policy(str(run / "final" / "model.zip"), venv), ResidualPolicy)
+    venv.close()
+    ev = evaluate("suspension_env/QuarterCar-v0", ["lqr", str(run / "final" / "model.zip")], episodes=2, seed=9,
+                  env_kwargs=env, progress=False)
+    assert len(ev.rows) == 3  # passive, lqr and the ARS residual
