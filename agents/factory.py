@@ -69,7 +69,7 @@ def make_model(config: TrainConfig, env: VecEnv, tensorboard_log: str | None) ->
         import numpy as np
         from stable_baselines3.common.noise import NormalActionNoise
 
-        n = int(np.prod(env.action_space.shape))
+        n = int(np.prod(env.action_space.shape or (1,)))
         extra["action_noise"] = NormalActionNoise(np.zeros(n), np.full(n, config.action_noise))
     model = cls(config.policy, env, seed=config.seed, policy_kwargs=policy_kwargs, tensorboard_log=tensorboard_log,
                 verbose=0, device="cpu", **extra, **config.hyperparameters)

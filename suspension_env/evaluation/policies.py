@@ -145,6 +145,7 @@ def load_model(path: str, env: Any) -> Any:
     except ImportError:
         raise ValueError("--policy: loading a .zip needs stable-baselines3 (pip install 'suspension-env[train]')") from None
     errors = []
+    model: Any = None
     for algo in SB3_ALGORITHMS:
         try:
             if algo == "ARS":
