@@ -35,7 +35,13 @@ def package(run_dir: str | Path, name: str, config_name: str | None = None) -> P
     if not model.is_file():
         raise ValueError(f"{str(run)!r} has no best/best_model.zip (train it first)")
     cfg = yaml.safe_load((run / "config.yaml").read_text())
-    status = json.loads((run / "status.json").read_text())
+    status_file = run / "status.json"
+    if status_file.is_file():
+        status = json.loads(status_file.read_text())
+    else:  # a run stopped from outside (killed): its newest checkpoint says how far it got
+        from .run import latest_checkpoint
+
+        status = {"status": "stopped", "timesteps": latest_checkpoint(run)[1], "seconds": None}
     PRETRAINED_DIR.mkdir(parents=True, exist_ok=True)
     dest = PRETRAINED_DIR / f"{name}.zip"
     shutil.copyfile(model, dest)
@@ -56,6 +62,7 @@ def package(run_dir: str | Path, name: str, config_name: str | None = None) -> P
         "algorithm": cfg["algorithm"],
         "policy_base": cfg.get("policy_base"),
         "timesteps": status["timesteps"],
+        "status": status.get("status", "completed"),
         "best_model_timesteps": best_timesteps(run),
         "training_seconds": status.get("seconds"),
         "retrain": f"python train.py --config configs/train/{config_name}.yaml --seed {cfg['seed']} "

@@ -61,7 +61,10 @@ def task_table(task: str, env: str, baselines: tuple[str, ...], episodes: int, s
         def pct(key: str, row: dict = r) -> str:
             v = row[f"{key}_change_pct"]
             return "-" if v is None or row["policy"] == "passive" else f"{v:+.1f} %"
-        pol = r["policy"].replace("pretrained:", "PPO residual ") if r["policy"].startswith("pretrained:") else r["policy"]
+        pol = r["policy"]
+        if pol.startswith("pretrained:"):
+            card = yaml.safe_load((PRETRAINED_DIR / f"{pol.split(':', 1)[1]}.yaml").read_text())
+            pol = f"{card['algorithm']} residual on {card.get('policy_base') or 'nothing'}: {pol.split(':', 1)[1]}"
         lines.append(f"| {pol} | {r['weighted_rms_mean']:.3f} [{r['weighted_rms_ci_low']:.3f}, "
                      f"{r['weighted_rms_ci_high']:.3f}] | {pct('weighted_rms')} | {pct('tire_load')} | "
                      f"{pct('rms_travel')} | {r['airborne_mean']:.2f} | {r['return_mean']:.0f} "
@@ -122,6 +125,14 @@ def learning_curves(out: Path, episodes_cache: dict[str, dict[str, float]], runs
     import matplotlib.pyplot as plt
 
     fig, axes = plt.subplots(1, len(TASKS), figsize=(5 * len(TASKS), 3.8), squeeze=False)
+    algorithms = {}
+    for task, *_ in TASKS:
+        files = curve_files(task, runs)
+        cfg = files[0].parents[1] / "config.yaml" if files else None
+        if cfg is not None and cfg.is_file():
+            algorithms[task] = yaml.safe_load(cfg.read_text())["algorithm"]
+        elif seed_names(task):
+            algorithms[task] = yaml.safe_load((PRETRAINED_DIR / f"{seed_names(task)[0]}.yaml").read_text())["algorithm"]
     drawn = False
     for ax, (task, *_) in zip(axes[0], TASKS, strict=True):
         curves = []
@@ -137,7 +148,8 @@ def learning_curves(out: Path, episodes_cache: dict[str, dict[str, float]], runs
         n = min(len(t) for t, _ in curves)
         t = curves[0][0][:n] / 1e3
         y = np.stack([c[1][:n] for c in curves])
-        ax.plot(t, y.mean(axis=0), color="C0", label=f"PPO residual (mean of {len(curves)} seeds)")
+        label = f"{algorithms.get(task, 'trained')} residual (mean of {len(curves)} seeds)"
+        ax.plot(t, y.mean(axis=0), color="C0", label=label)
         ax.fill_between(t, y.min(axis=0), y.max(axis=0), color="C0", alpha=0.25, label="min-max over seeds")
         for i, (b, v) in enumerate(episodes_cache[task].items()):
             ax.axhline(v, color=f"C{i + 1}", ls="--", lw=1, label=b)
