@@ -1,0 +1,13 @@
+name: quarter_course_seed2
+env_id: suspension_env/QuarterCar-v0
+env:
+  config: quarter_course
+algorithm: ARS
+policy_base: passive
+timesteps: 311296
+status: stopped
+best_model_timesteps: 81920
+training_seconds: null
+retrain: python train.py --config configs/train/quarter_course_ars.yaml --seed 2 --run-dir
+  runs/pretrain/quarter_course_seed2 && python -m agents.pretrained runs/pretrain/quarter_course_seed2
+  quarter_course_seed2
