@@ -86,6 +86,3 @@ class ResidualVecEnv(VecEnvWrapper):
         if self.shadow is not None:
             self.shadow.close()
         self.venv.close()
-
-    def env_method(self, method_name: str, *method_args: Any, indices: Any = None, **method_kwargs: Any) -> list[Any]:
-        return self.venv.env_method(method_name, *method_args, indices=indices, **method_kwargs)

@@ -144,6 +144,12 @@ class SignalReader:
             self._state_idx = (car, road, filt)
         self._preview_idx = [[L.index(f"preview{s}_{d:g}m") for d in L.preview] for s in L.suffixes] if L.preview else []
 
+    @property
+    def state_columns(self) -> tuple[list[int], list[int], list[int]] | None:
+        """Observation columns of ``(car states, road height under each wheel, comfort-filter states)`` in the
+        augmented model's order (observation mode ``"state"``), or ``None`` in the other modes."""
+        return self._state_idx
+
     def physical(self, obs: np.ndarray) -> np.ndarray:
         return np.asarray(obs, dtype=float) * self.layout.scales
 

@@ -84,7 +84,7 @@ class PolicyInput:
     """
 
     def __init__(self, layout: EnvLayout, reader: SignalReader) -> None:
-        self.idx = reader._state_idx
+        self.idx = reader.state_columns
         self.scales = layout.scales
         if self.idx is not None:
             car, road, filt = self.idx
