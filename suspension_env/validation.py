@@ -12,6 +12,10 @@ from typing import Any
 
 import numpy as np
 
+# The one physical speed limit of every input (env config, reset options, CLI flags, the app): 300 km/h, above
+# any road vehicle this package models; it also bounds the road lengths an episode synthesises.
+MAX_SPEED = 300.0 / 3.6  # m/s
+
 
 def check_real(name: str, value: Any) -> float:
     """``value`` as a finite float (bools are refused)."""
