@@ -1,10 +1,13 @@
-"""Training callbacks: atomic checkpoints (model, normalization, replay buffer), saving on SIGINT or
-SIGTERM, and the normalization statistics of each new best model."""
+"""Training callbacks: atomic checkpoints (model, normalization, replay buffer) recorded in the checkpoint
+manifest, by steps and by wall time, saving on SIGINT or SIGTERM; a stop when the policy goes non-finite; and
+the normalization statistics of each new best model."""
 
 from __future__ import annotations
 
+import math
 import os
 import signal
+import time
 from pathlib import Path
 from typing import Any
 
@@ -13,6 +16,19 @@ from stable_baselines3.common.vec_env import VecNormalize
 
 from suspension_env.controllers.residual import save_base
 from suspension_env.evaluation.policies import save_normalization
+
+from . import manifest
+
+
+class NonFiniteTraining(RuntimeError):
+    """The policy's parameters (or what it computed from them) became NaN or infinite."""
+
+
+def finite_parameters(model: Any) -> bool:
+    """Whether every parameter of the model's policy is finite."""
+    import torch
+
+    return all(bool(torch.isfinite(p).all()) for p in model.policy.parameters())
 
 
 def _atomic(path: Path, write: Any) -> None:
@@ -34,51 +50,79 @@ def policy_base(model: Any) -> str | None:
 
 def save_checkpoint(model: Any, folder: Path, stem: str, replay_buffer: bool) -> Path:
     """Write ``<stem>.zip``, its VecNormalize state and observation statistics (and replay buffer, and the
-    base controller of a residual policy), each atomically (a crash leaves the previous files intact)."""
+    base controller of a residual policy), each atomically (a crash leaves the previous files intact), then
+    record them with their sizes and SHA-256 in the folder's manifest (:mod:`agents.manifest`).
+
+    A policy with a non-finite parameter is never saved: :class:`NonFiniteTraining` is raised instead, so
+    the last checkpoint on disk stays the last good one."""
+    if not finite_parameters(model):
+        raise NonFiniteTraining(f"the policy has non-finite parameters at {model.num_timesteps} timesteps")
     folder.mkdir(parents=True, exist_ok=True)
     zip_path = folder / f"{stem}.zip"
+    written = []
     base = policy_base(model)
     if base is not None:
-        save_base(zip_path, base)
+        written.append(save_base(zip_path, base))
     venv = model.get_vec_normalize_env()
     if venv is not None:
         _atomic(folder / f"{stem}_vecnormalize.pkl", lambda p: venv.save(str(p)))
         stats = venv.obs_rms
-        save_normalization(zip_path, stats.mean, stats.var, venv.epsilon, venv.clip_obs)  # type: ignore[union-attr,attr-defined]
+        written += [folder / f"{stem}_vecnormalize.pkl",
+                    save_normalization(zip_path, stats.mean, stats.var, venv.epsilon,  # type: ignore[union-attr,attr-defined]
+                                       venv.clip_obs)]  # type: ignore[attr-defined]
     if replay_buffer:
         _atomic(folder / f"{stem}_replay_buffer.pkl", lambda p: model.save_replay_buffer(str(p)))
+        written.append(folder / f"{stem}_replay_buffer.pkl")
     _atomic(zip_path, lambda p: model.save(str(p)))  # the model last: its presence marks a complete checkpoint
+    manifest.record(folder, stem, model.num_timesteps, [zip_path, *written])
     return zip_path
 
 
 class CheckpointCallback(BaseCallback):
-    """Checkpoint every ``frequency`` timesteps, and once more (then stop) on SIGINT or SIGTERM."""
+    """Checkpoint every ``frequency`` timesteps and at least every ``minutes`` of wall time (a kill loses at
+    most that much), and once more (then stop) on SIGINT or SIGTERM. After every rollout the policy's
+    parameters are checked: a non-finite one raises :class:`NonFiniteTraining` before anything is saved."""
 
-    def __init__(self, folder: Path, frequency: int, replay_buffer: bool) -> None:
+    def __init__(self, folder: Path, frequency: int, replay_buffer: bool, minutes: float = math.inf) -> None:
         super().__init__()
         self.folder = folder
         self.frequency = frequency
+        self.seconds = 60.0 * minutes
         self.replay_buffer = replay_buffer
         self.interrupted: str | None = None
+        self.saved: list[int] = []  # the timesteps of the checkpoints this run wrote
         self._next = 0
+        self._last = 0.0
         self._old: dict[int, Any] = {}
 
     def _on_training_start(self) -> None:
         self._next = (self.num_timesteps // self.frequency + 1) * self.frequency
+        self._last = time.monotonic()
         for sig in (signal.SIGINT, signal.SIGTERM):
             self._old[sig] = signal.signal(sig, self._handle)
 
     def _handle(self, signum: int, frame: Any) -> None:
         self.interrupted = signal.Signals(signum).name
 
+    def _save(self) -> None:
+        save_checkpoint(self.model, self.folder, f"model_{self.num_timesteps}", self.replay_buffer)
+        self.saved.append(self.num_timesteps)
+        self._last = time.monotonic()
+
     def _on_step(self) -> bool:
         if self.interrupted:
-            save_checkpoint(self.model, self.folder, f"model_{self.num_timesteps}", self.replay_buffer)
+            self._save()
             return False
         if self.num_timesteps >= self._next:
-            save_checkpoint(self.model, self.folder, f"model_{self.num_timesteps}", self.replay_buffer)
-            self._next += self.frequency
+            self._save()
+            self._next = (self.num_timesteps // self.frequency + 1) * self.frequency
+        elif time.monotonic() - self._last >= self.seconds:
+            self._save()
         return True
+
+    def _on_rollout_end(self) -> None:
+        if not finite_parameters(self.model):
+            raise NonFiniteTraining(f"the policy's parameters became non-finite by {self.num_timesteps} timesteps")
 
     def _on_training_end(self) -> None:
         for sig, old in self._old.items():

@@ -17,6 +17,9 @@ from typing import Any
 from suspension_env.config_files import build_section, load_mapping
 
 ALGORITHMS: tuple[str, ...] = ("PPO", "SAC", "TD3", "ARS")  # ARS: sb3-contrib's augmented random search
+#: the policy classes each algorithm takes for the envs' Box observations
+POLICIES: dict[str, tuple[str, ...]] = {"PPO": ("MlpPolicy",), "SAC": ("MlpPolicy",), "TD3": ("MlpPolicy",),
+                                        "ARS": ("LinearPolicy", "MlpPolicy")}
 OFF_POLICY: frozenset[str] = frozenset({"SAC", "TD3"})
 ACTIVATIONS: tuple[str, ...] = ("tanh", "relu", "elu", "leaky_relu")
 CONFIG_DIR = Path(__file__).resolve().parents[1] / "configs" / "train"
@@ -72,6 +75,13 @@ class EvalConfig:
         _check_int("eval.final_seed", self.final_seed, 0)
         if not all(isinstance(p, str) for p in self.final_policies):
             raise ValueError(f"eval.final_policies must be a list of policy names, got {self.final_policies!r}")
+        from suspension_env.evaluation.policies import check_spec
+
+        for spec in self.final_policies:
+            try:
+                check_spec(spec)
+            except ValueError as exc:
+                raise ValueError(f"eval.final_policies: {str(exc).removeprefix('--policy: ')}") from None
 
 
 @dataclass(frozen=True)
@@ -92,6 +102,7 @@ class TrainConfig:
     normalize: NormalizeConfig = field(default_factory=NormalizeConfig)
     eval: EvalConfig = field(default_factory=EvalConfig)
     checkpoint_frequency: int = 20_000  # timesteps between checkpoints
+    checkpoint_minutes: float = 5.0  # and at most this much wall time between checkpoints, min
     torch_threads: int = 1
     policy_base: str | None = None  # residual policy on this controller: action = base + policy (None: plain)
     reward_over_base: bool = False  # train on reward minus the base's on the same road (agents.residual)
@@ -99,10 +110,18 @@ class TrainConfig:
     action_noise: float | None = None  # TD3: std of the Gaussian exploration noise, in action units
 
     def __post_init__(self) -> None:
-        if not isinstance(self.env_id, str) or not self.env_id:
-            raise ValueError(f"env_id must be a registered env id, got {self.env_id!r}")
+        from gymnasium import registry
+
+        import suspension_env.envs  # noqa: F401 - registers the env ids
+
+        ids = sorted(k for k in registry if k.startswith("suspension_env/"))
+        if not isinstance(self.env_id, str) or self.env_id not in ids:
+            raise ValueError(f"env_id must be one of the package's env ids {ids}, got {self.env_id!r}")
         if self.algorithm not in ALGORITHMS:
             raise ValueError(f"algorithm must be one of {ALGORITHMS}, got {self.algorithm!r}")
+        if self.policy not in POLICIES[self.algorithm]:
+            raise ValueError(f"policy: {self.algorithm} on these envs takes {list(POLICIES[self.algorithm])}, "
+                             f"got {self.policy!r}")
         if not isinstance(self.env, dict):
             raise ValueError(f"env must be a mapping of env config keys, got {self.env!r}")
         if not isinstance(self.hyperparameters, dict):
@@ -121,6 +140,7 @@ class TrainConfig:
         _check_int("timesteps", self.timesteps)
         _check_int("seed", self.seed, 0)
         _check_int("checkpoint_frequency", self.checkpoint_frequency)
+        _check_float("checkpoint_minutes", self.checkpoint_minutes)
         _check_int("torch_threads", self.torch_threads)
         check_hyperparameters(self.algorithm, self.hyperparameters)
         if self.policy_base is not None:
@@ -159,6 +179,26 @@ def check_hyperparameters(algorithm: str, hyper: dict[str, Any]) -> None:
     for k, v in hyper.items():
         if isinstance(v, str) and k not in ("target_policy_noise", "train_freq"):
             raise ValueError(f"hyperparameters.{k} must be a number, list or bool (no strings are evaluated), got {v!r}")
+        if k in _INTEGERS:
+            _check_int(f"hyperparameters.{k}", v, _INTEGERS[k])
+        elif k in _REALS and not (v is None and k in ("target_kl", "clip_range_vf")):
+            lo, hi, closed_low = _REALS[k]
+            x = _check_float(f"hyperparameters.{k}", v, positive=False)
+            if not ((x >= lo if closed_low else x > lo) and x <= hi):
+                raise ValueError(f"hyperparameters.{k} must be in {'[' if closed_low else '('}{lo}, {hi}], got {v!r}")
+
+
+#: integer hyperparameters and their least value (SB3 asserts these deep inside the constructor otherwise)
+_INTEGERS: dict[str, int] = {"n_steps": 2, "batch_size": 2, "n_epochs": 1, "buffer_size": 1, "learning_starts": 0,
+                             "policy_delay": 1, "target_update_interval": 1, "n_delta": 1, "n_top": 1,
+                             "n_eval_episodes": 1, "stats_window_size": 1}
+#: real hyperparameters: (low, high, low included)
+_REALS: dict[str, tuple[float, float, bool]] = {
+    "learning_rate": (0.0, math.inf, False), "gamma": (0.0, 1.0, False), "gae_lambda": (0.0, 1.0, True),
+    "clip_range": (0.0, math.inf, False), "clip_range_vf": (0.0, math.inf, False), "vf_coef": (0.0, math.inf, True),
+    "max_grad_norm": (0.0, math.inf, False), "target_kl": (0.0, math.inf, False), "tau": (0.0, 1.0, False),
+    "delta_std": (0.0, math.inf, False), "target_noise_clip": (0.0, math.inf, True),
+}
 
 
 def train_config(source: str | Path | dict[str, Any] | TrainConfig | None = None, **overrides: Any) -> TrainConfig:

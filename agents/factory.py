@@ -54,8 +54,31 @@ def make_env(config: TrainConfig, num_envs: int, seed: int, training: bool,
     return vn
 
 
+#: the most memory a replay buffer may take (a sixth of this 24 GiB machine: the envs and torch need the rest)
+MAX_REPLAY_BYTES = 4 << 30
+
+
+def check_replay_memory(config: TrainConfig, env: VecEnv) -> None:
+    """Refuse a ``buffer_size`` whose replay buffer would not fit :data:`MAX_REPLAY_BYTES` (SB3 allocates it
+    at once: observations, next observations, actions, rewards, dones and timeouts, float32)."""
+    if config.algorithm not in ("SAC", "TD3"):
+        return
+    import numpy as np
+
+    size = int(config.hyperparameters.get("buffer_size", 1_000_000))
+    obs = int(np.prod(env.observation_space.shape or (1,)))
+    act = int(np.prod(env.action_space.shape or (1,)))
+    need = size * (2 * obs + act + 3) * 4
+    if need > MAX_REPLAY_BYTES:
+        raise ValueError(f"hyperparameters.buffer_size: {size} transitions x (2 x {obs} observations + {act} actions "
+                         f"+ 3) x 4 B = {need / 2**30:.1f} GiB, more than the {MAX_REPLAY_BYTES / 2**30:.0f} GiB a "
+                         f"replay buffer may take; at most {MAX_REPLAY_BYTES // ((2 * obs + act + 3) * 4)}")
+
+
 def make_model(config: TrainConfig, env: VecEnv, tensorboard_log: str | None) -> BaseAlgorithm:
     import torch
+
+    check_replay_memory(config, env)
 
     cls = algorithm_class(config.algorithm)
     activation = getattr(torch.nn, _ACTIVATION[config.activation])

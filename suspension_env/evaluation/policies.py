@@ -1,7 +1,7 @@
 """Policies by name: the baseline controllers, or a Stable-Baselines3 model file.
 
-A policy spec is one of :data:`BASELINES`, the path of an SB3 model ``.zip`` (loaded with PPO,
-SAC or TD3, whichever reads it), or ``pretrained:<name>`` for a model shipped in
+A policy spec is one of :data:`BASELINES`, the path of an SB3 model ``.zip`` (PPO, SAC, TD3 or
+sb3-contrib's ARS, read from the zip's metadata), or ``pretrained:<name>`` for a model shipped in
 ``suspension_env/pretrained/`` (only those files). A model trained with observation normalization has
 its statistics beside it (``<model>_normalization.npz``, plain arrays, no pickle); they are applied
 before the model sees an observation. A residual policy (trained with ``policy_base``) has its base
@@ -137,28 +137,59 @@ def observation_for(spec: str, observation: Any, speed: float | None, period: fl
     return obs if changed else None
 
 
-def load_model(path: str, env: Any) -> Any:
-    """An SB3 model from ``path`` (PPO, SAC or TD3), checked against the env's spaces."""
-    warnings.warn(f"loading {path!r} runs pickled code stored in it; only load model files you trust", stacklevel=2)
-    try:
-        import stable_baselines3 as sb3  # noqa: PLC0415
-    except ImportError:
-        raise ValueError("--policy: loading a .zip needs stable-baselines3 (pip install 'suspension-env[train]')") from None
-    errors = []
-    model: Any = None
-    for algo in SB3_ALGORITHMS:
-        try:
-            if algo == "ARS":
-                from sb3_contrib import ARS  # noqa: PLC0415
+#: the hyperparameters an SB3 zip's ``data`` record stores that only one algorithm has (read as JSON, no pickle)
+_SIGNATURE_KEYS: dict[str, frozenset[str]] = {
+    "PPO": frozenset({"n_epochs", "clip_range", "gae_lambda"}),
+    "SAC": frozenset({"target_entropy", "ent_coef", "target_update_interval"}),
+    "TD3": frozenset({"policy_delay", "target_policy_noise", "target_noise_clip"}),
+    "ARS": frozenset({"n_delta", "n_top", "delta_std_schedule"}),
+}
+_MAX_DATA_BYTES = 64 << 20  # an SB3 model's JSON record is tens of kB; refuse to read a larger one
 
-                model = ARS.load(path, device="cpu")
-            else:
-                model = getattr(sb3, algo).load(path, device="cpu")
-            break
-        except Exception as exc:  # noqa: BLE001 - any failure means "not this algorithm"
-            errors.append(f"{algo}: {type(exc).__name__}: {exc}")
-    else:
-        raise ValueError(f"--policy: {path!r} is not a PPO, SAC or TD3 model ({'; '.join(errors)})")
+
+def model_algorithm(path: str) -> str:
+    """Which of :data:`SB3_ALGORITHMS` saved the model zip ``path``, read from the zip's JSON ``data`` record
+    (its stored hyperparameter names), without unpickling anything. ``ValueError`` naming the file if it is
+    not an SB3 model zip of one of them."""
+    import json  # noqa: PLC0415
+    import zipfile  # noqa: PLC0415
+
+    try:
+        with zipfile.ZipFile(path) as zf:
+            info = zf.getinfo("data")
+            if info.file_size > _MAX_DATA_BYTES:
+                raise ValueError(f"--policy: {path!r}: its 'data' record has {info.file_size} bytes, more than an "
+                                 f"SB3 model's ({_MAX_DATA_BYTES} bytes at most are read)")
+            data = json.loads(zf.read(info).decode("utf-8"))
+    except (zipfile.BadZipFile, KeyError, OSError, UnicodeDecodeError, json.JSONDecodeError) as exc:
+        raise ValueError(f"--policy: {path!r} is not a Stable-Baselines3 model zip ({type(exc).__name__}: {exc})") \
+            from None
+    if not isinstance(data, dict):
+        raise ValueError(f"--policy: {path!r} is not a Stable-Baselines3 model zip (its 'data' is not a record)")
+    found = [algo for algo, keys in _SIGNATURE_KEYS.items() if keys <= data.keys()]
+    if len(found) != 1:
+        raise ValueError(f"--policy: {path!r} is not a model of one of {', '.join(SB3_ALGORITHMS)} "
+                         f"(its stored hyperparameters match {found or 'none of them'})")
+    return found[0]
+
+
+def load_model(path: str, env: Any) -> Any:
+    """An SB3 model from ``path``, checked against the env's spaces. The algorithm is read from the zip's
+    metadata first (:func:`model_algorithm`), so the file's pickled objects are loaded once, by that one."""
+    algo = model_algorithm(path)
+    warnings.warn(f"loading {path!r} runs pickled code stored in it; only load model files you trust", stacklevel=2)
+    import importlib  # noqa: PLC0415
+
+    try:
+        cls: Any = getattr(importlib.import_module("sb3_contrib" if algo == "ARS" else "stable_baselines3"), algo)
+    except ImportError:
+        raise ValueError(f"--policy: loading a {algo} .zip needs stable-baselines3 and sb3-contrib "
+                         "(pip install 'suspension-env[train]')") from None
+    try:
+        model: Any = cls.load(path, device="cpu")
+    except Exception as exc:  # noqa: BLE001 - a damaged file: name it and say what failed
+        raise ValueError(f"--policy: {path!r} could not be loaded as a {algo} model ({type(exc).__name__}: {exc})") \
+            from None
     want = tuple(env.single_observation_space.shape)
     got = tuple(model.observation_space.shape)
     if got != want:
