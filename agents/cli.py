@@ -24,16 +24,21 @@ def add_train_flags(p: argparse.ArgumentParser) -> None:
 
 
 def cmd_train(args: argparse.Namespace) -> int:
-    from .run import train
+    from .run import TrainingStopped, train
 
     if args.resume and args.config:
         raise ValueError("--resume continues a run with its own config.yaml; do not give --config too")
     if args.resume and args.run_dir:
         raise ValueError("--resume continues the run in its own folder; do not give --run-dir too")
-    result = train(
-        args.config or "quarter_active", run_dir=args.run_dir, resume=args.resume, progress_bar=not args.no_progress,
-        evaluate_at_end=not args.no_evaluation, timesteps=args.timesteps, seed=args.seed,
-    )
+    try:
+        result = train(
+            args.config or "quarter_active", run_dir=args.run_dir, resume=args.resume,
+            progress_bar=not args.no_progress, evaluate_at_end=not args.no_evaluation, timesteps=args.timesteps,
+            seed=args.seed,
+        )
+    except TrainingStopped as exc:
+        print(f"train: stopped: {exc}", file=sys.stderr)
+        return 1
     print(f"{result.status}: {result.timesteps} timesteps in {result.seconds:.0f} s; run folder {result.run_dir}")
     if result.evaluation is not None:
         print(result.evaluation.table())
@@ -51,13 +56,8 @@ def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="train.py", description="Train a suspension control policy.")
     add_train_flags(parser)
     args = parser.parse_args(argv)
-    from .run import TrainingStopped
-
     try:
         return cmd_train(args)
     except (TypeError, ValueError) as exc:
         print(f"train.py: error: {exc}", file=sys.stderr)
         return 2
-    except TrainingStopped as exc:
-        print(f"train.py: stopped: {exc}", file=sys.stderr)
-        return 1
