@@ -7,6 +7,7 @@ from __future__ import annotations
 import math
 import os
 import signal
+import threading
 import time
 from pathlib import Path
 from typing import Any
@@ -98,8 +99,9 @@ class CheckpointCallback(BaseCallback):
     def _on_training_start(self) -> None:
         self._next = (self.num_timesteps // self.frequency + 1) * self.frequency
         self._last = time.monotonic()
-        for sig in (signal.SIGINT, signal.SIGTERM):
-            self._old[sig] = signal.signal(sig, self._handle)
+        if threading.current_thread() is threading.main_thread():  # Python delivers signals to it only (a Ray
+            for sig in (signal.SIGINT, signal.SIGTERM):              # trial runs in a thread: Ray stops it)
+                self._old[sig] = signal.signal(sig, self._handle)
 
     def _handle(self, signum: int, frame: Any) -> None:
         self.interrupted = signal.Signals(signum).name

@@ -148,12 +148,15 @@ def train(
     progress_bar: bool = True,
     evaluate_at_end: bool = True,
     command: list[str] | None = None,
+    after_evaluation: Any = None,
     **overrides: Any,
 ) -> RunResult:
     """Train (or resume) a policy; see the module docstring for what the run folder holds.
 
     ``overrides`` (``timesteps``, ``seed``) replace config keys; with ``resume`` the run's own
     ``config.yaml`` is used and training continues from its last checkpoint to the configured total.
+    ``after_evaluation``: an SB3 callback run after every periodic evaluation (its ``parent`` is SB3's
+    ``EvalCallback``, holding ``last_mean_reward``): how a sweep reports to Ray Tune.
     """
     import torch
 
@@ -220,7 +223,7 @@ def train(
         eval_env, seed=cfg.eval.seed, n_eval_episodes=cfg.eval.episodes,
         eval_freq=max(1, cfg.eval.frequency // cfg.num_envs),
         best_model_save_path=str(best_dir), log_path=str(best_dir), deterministic=True, verbose=0,
-        callback_on_new_best=SaveBestNormalization(best_dir),
+        callback_on_new_best=SaveBestNormalization(best_dir), callback_after_eval=after_evaluation,
     )
     if resume is not None:
         restored = restore_evaluations(evaluation_cb, best_dir / "evaluations.npz", ckpt.timesteps)
