@@ -16,10 +16,12 @@ from typing import Any
 
 from suspension_env.config_files import build_section, load_mapping
 
-ALGORITHMS: tuple[str, ...] = ("PPO", "SAC", "TD3", "ARS")  # ARS: sb3-contrib's augmented random search
+ALGORITHMS: tuple[str, ...] = ("PPO", "SAC", "TD3", "ARS", "rllib_ppo")  # ARS: sb3-contrib's augmented random
+# search; rllib_ppo: RLlib's PPO on the new API stack (agents.rllib, the ray extra)
+RLLIB_ALGORITHMS: frozenset[str] = frozenset({"rllib_ppo"})
 #: the policy classes each algorithm takes for the envs' Box observations
 POLICIES: dict[str, tuple[str, ...]] = {"PPO": ("MlpPolicy",), "SAC": ("MlpPolicy",), "TD3": ("MlpPolicy",),
-                                        "ARS": ("LinearPolicy", "MlpPolicy")}
+                                        "ARS": ("LinearPolicy", "MlpPolicy"), "rllib_ppo": ("MlpPolicy",)}
 OFF_POLICY: frozenset[str] = frozenset({"SAC", "TD3"})
 ACTIVATIONS: tuple[str, ...] = ("tanh", "relu", "elu", "leaky_relu")
 CONFIG_DIR = Path(__file__).resolve().parents[1] / "configs" / "train"
@@ -108,6 +110,7 @@ class TrainConfig:
     reward_over_base: bool = False  # train on reward minus the base's on the same road (agents.residual)
     critic_warmup: int = 0  # timesteps during which only the critic learns (the policy is frozen)
     action_noise: float | None = None  # TD3: std of the Gaussian exploration noise, in action units
+    num_env_runners: int = 0  # rllib_ppo: RLlib env runners (processes) stepping num_envs / runners envs each
 
     def __post_init__(self) -> None:
         from gymnasium import registry
@@ -154,6 +157,14 @@ class TrainConfig:
             _check_float("action_noise", self.action_noise)
             if self.algorithm != "TD3":
                 raise ValueError(f"action_noise (Gaussian exploration std) applies to TD3, not {self.algorithm}")
+        _check_int("num_env_runners", self.num_env_runners, 0)
+        if self.algorithm in RLLIB_ALGORITHMS:
+            unsupported = [k for k, v in (("policy_base", self.policy_base), ("log_std_init", self.log_std_init),
+                                          ("critic_warmup", self.critic_warmup or None)) if v is not None]
+            if unsupported:
+                raise ValueError(f"{unsupported[0]} is an SB3 option; {self.algorithm} does not take it")
+        elif self.num_env_runners:
+            raise ValueError(f"num_env_runners applies to the RLlib engine (rllib_ppo), not {self.algorithm}")
         if self.reward_over_base and self.policy_base is None:
             raise ValueError("reward_over_base needs a policy_base (the controller whose reward is subtracted)")
 
@@ -169,10 +180,14 @@ _RESERVED = {"policy", "env", "seed", "policy_kwargs", "tensorboard_log", "verbo
 
 def check_hyperparameters(algorithm: str, hyper: dict[str, Any]) -> None:
     """Reject hyperparameters the algorithm does not take, or that the config sets elsewhere."""
-    from .factory import algorithm_class
+    if algorithm in RLLIB_ALGORITHMS:
+        from .rllib import HYPERPARAMETERS
 
-    cls = algorithm_class(algorithm)
-    valid = set(inspect.signature(cls).parameters) - _RESERVED
+        valid = set(HYPERPARAMETERS)  # the SB3 names, mapped to RLlib's
+    else:
+        from .factory import algorithm_class
+
+        valid = set(inspect.signature(algorithm_class(algorithm)).parameters) - _RESERVED
     bad = sorted(set(hyper) - valid)
     if bad:
         raise ValueError(f"hyperparameters: unknown key(s) {bad} for {algorithm}; valid: {sorted(valid)}")

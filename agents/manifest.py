@@ -42,10 +42,12 @@ def read_manifest(folder: Path) -> dict[str, Any]:
 
 
 def record(folder: Path, stem: str, timesteps: int, files: list[Path]) -> None:
-    """Add checkpoint ``stem`` (its ``files``, already written) to the manifest, atomically."""
+    """Add checkpoint ``stem`` (its ``files``, already written, inside ``folder``; recorded by their paths
+    relative to it) to the manifest, atomically."""
     data = read_manifest(folder)
     data[stem] = {"timesteps": int(timesteps),
-                  "files": {p.name: {"bytes": p.stat().st_size, "sha256": sha256(p)} for p in files}}
+                  "files": {p.relative_to(folder).as_posix(): {"bytes": p.stat().st_size, "sha256": sha256(p)}
+                            for p in files}}
     tmp = folder / (MANIFEST + ".tmp")
     tmp.write_text(json.dumps(data, indent=1, sort_keys=True), encoding="utf-8")
     os.replace(tmp, folder / MANIFEST)

@@ -48,7 +48,7 @@ from .callbacks import (
     finite_parameters,
     save_checkpoint,
 )
-from .config import OFF_POLICY, TrainConfig, train_config
+from .config import OFF_POLICY, RLLIB_ALGORITHMS, TrainConfig, train_config
 from .factory import algorithm_class, make_env, make_model
 from .logs import configure_logger, restore_evaluations
 
@@ -165,6 +165,8 @@ def train(
     if resume is not None:
         run = Path(resume)
         cfg, changes = resume_config(run, overrides)
+        if cfg.algorithm in RLLIB_ALGORITHMS:
+            return _rllib(cfg, run, True, changes, evaluate_at_end, command, after_evaluation)
         ckpt, skipped = manifest.newest_intact(run / "checkpoints", needed_companions(cfg))
         for line in skipped:
             _say(f"skipped checkpoint {line}")
@@ -182,6 +184,8 @@ def train(
         run = Path(run_dir) if run_dir is not None else default_run_dir(cfg)
         if (run / "checkpoints").exists() and any((run / "checkpoints").iterdir()):
             raise ValueError(f"--run-dir: {str(run)!r} already holds a run; use --resume to continue it")
+        if cfg.algorithm in RLLIB_ALGORITHMS:
+            return _rllib(cfg, run, False, changes, evaluate_at_end, command, after_evaluation)
     torch.set_num_threads(cfg.torch_threads)
     off_policy = cfg.algorithm in OFF_POLICY
     ckpt_dir, best_dir = run / "checkpoints", run / "best"
@@ -259,6 +263,22 @@ def train(
     result.seconds = time.perf_counter() - t0
     (run / "status.json").write_text(json.dumps(
         {"status": status, "timesteps": result.timesteps, "seconds": round(result.seconds, 1)}, indent=2))
+    return result
+
+
+def _rllib(cfg: TrainConfig, run: Path, resumed: bool, changes: dict[str, list[Any]], evaluate_at_end: bool,
+           command: list[str] | None, after_evaluation: Any) -> RunResult:
+    """The RLlib engine (``algorithm: rllib_ppo``) on the same run folder (:mod:`agents.rllib`)."""
+    try:
+        from .rllib import train_rllib
+    except ImportError as exc:  # pragma: no cover - the ray extra missing
+        raise ValueError(f"algorithm {cfg.algorithm} needs RLlib (pip install 'suspension-env[ray]'): {exc}") from None
+    if after_evaluation is not None:
+        raise ValueError(f"after_evaluation is an SB3 callback; {cfg.algorithm} runs do not take one")
+    if resumed and "timesteps" in changes:
+        _say(f"the run's total becomes {cfg.timesteps} timesteps")
+    result: RunResult = train_rllib(cfg, run, resumed, changes, evaluate_at_end,
+                                    command if command is not None else sys.argv)
     return result
 
 

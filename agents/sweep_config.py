@@ -210,6 +210,9 @@ def sweep_config(source: str | Path | dict[str, Any], timesteps: int | None = No
         timesteps=None if merged["timesteps"] is None else _int("timesteps", merged["timesteps"], 1),
     )
     trial = cfg.trial_config({d.key: d.first() for d in dims})  # validates the space's keys and values
+    if trial.algorithm == "rllib_ppo":
+        raise ValueError("base: sweeps run the SB3 engine; a rllib_ppo base is not supported (RLlib's own "
+                         "Tune integration would be the way)")
     notes = []
     if cfg.timesteps is not None and trial.eval.frequency > cfg.timesteps:
         # a trial reports to Tune at its periodic evaluations: at least one must happen within the budget

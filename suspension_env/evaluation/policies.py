@@ -45,7 +45,7 @@ def pretrained_names() -> tuple[str, ...]:
 
 def policy_name(spec: str) -> str:
     """The policy's name in the evaluation table and its files (a model file: its stem)."""
-    return Path(spec).stem if spec.endswith(".zip") else spec
+    return Path(spec).stem if spec.endswith((".zip", RLLIB_SUFFIX)) else spec
 
 
 def fixed_speed(config: Any, options: dict[str, Any], specs: list[str]) -> float | None:
@@ -98,6 +98,53 @@ def is_model_path(spec: str) -> bool:
     return spec.endswith(".zip") or Path(spec).suffix == ".zip"
 
 
+#: an RLModule exported by the RLlib engine (agents.rllib): a folder ``<name>.rllib`` with rllib_policy.json
+RLLIB_SUFFIX = ".rllib"
+
+
+class RLlibPolicy:
+    """An RLModule trained by RLlib's PPO (``agents.rllib``), acting through SB3's ``predict`` signature:
+    deterministic actions are the Gaussian's mean, squashed into the action space as RLlib's
+    ``normalize_actions`` does (clipped to [-1, 1], then mapped onto [low, high])."""
+
+    def __init__(self, path: str) -> None:
+        import json  # noqa: PLC0415
+
+        folder = Path(path)
+        try:
+            self.meta = json.loads((folder / "rllib_policy.json").read_text(encoding="utf-8"))
+        except (OSError, ValueError) as exc:
+            raise ValueError(f"--policy: {path!r} is not an exported RLlib policy (rllib_policy.json: {exc})") from None
+        try:
+            from ray.rllib.core.rl_module.rl_module import RLModule  # noqa: PLC0415
+        except ImportError:
+            raise ValueError(f"--policy: {path!r} is an RLlib policy; loading it needs Ray RLlib "
+                             "(pip install 'suspension-env[ray]')") from None
+        warnings.warn(f"loading {path!r} runs pickled code stored in it; only load model files you trust", stacklevel=2)
+        self.module = RLModule.from_checkpoint(str(folder / "module"))
+        self.low = np.asarray(self.meta["action_low"], dtype=np.float32)
+        self.high = np.asarray(self.meta["action_high"], dtype=np.float32)
+        self.observation_shape = tuple(self.meta["observation_shape"])
+        self._rng = np.random.default_rng(0)  # stochastic actions (deterministic=False) only
+
+    def predict(self, observation: Any, state: Any = None, episode_start: Any = None,
+                deterministic: bool = True) -> tuple[np.ndarray, Any]:
+        import torch  # noqa: PLC0415
+
+        obs = np.asarray(observation, dtype=np.float32)
+        single = obs.ndim == len(self.observation_shape)
+        batch = obs[None] if single else obs
+        with torch.no_grad():
+            out = self.module.forward_inference({"obs": torch.as_tensor(batch)})
+        inputs = out["action_dist_inputs"].numpy()
+        n = self.low.size
+        mean, log_std = inputs[:, :n], inputs[:, n:]
+        raw = mean if deterministic else mean + np.exp(log_std) * self._rng.standard_normal(mean.shape)
+        action = self.low + (np.clip(raw, -1.0, 1.0) + 1.0) * 0.5 * (self.high - self.low)
+        action = action.astype(np.float32)
+        return (action[0] if single else action), state
+
+
 def check_spec(spec: str) -> str:
     """Validate a policy spec (a baseline name or an existing ``.zip``); returns it stripped."""
     spec = spec.strip()
@@ -112,8 +159,12 @@ def check_spec(spec: str) -> str:
         if not Path(spec).is_file():
             raise ValueError(f"--policy: model file {spec!r} does not exist")
         return spec
+    if spec.endswith(RLLIB_SUFFIX):
+        if not (Path(spec) / "rllib_policy.json").is_file():
+            raise ValueError(f"--policy: {spec!r} is not an exported RLlib policy (a folder with rllib_policy.json)")
+        return spec
     raise ValueError(f"--policy: unknown policy {spec!r}; baselines: {', '.join(BASELINES)}, or the path of an "
-                     "SB3 model .zip")
+                     "SB3 model .zip or of an RLlib policy folder <name>.rllib")
 
 
 def observation_for(spec: str, observation: Any, speed: float | None, period: float) -> dict[str, Any] | None:
@@ -203,6 +254,12 @@ def make_policy(spec: str, env: Any, speed: float | None = None) -> Any:
     if spec in BASELINES:
         kwargs = {"speed": speed} if spec in NEEDS_SPEED and speed is not None else {}
         return make_controller(spec, env, **kwargs)
+    if spec.endswith(RLLIB_SUFFIX):
+        rl = RLlibPolicy(spec)
+        want = tuple(env.single_observation_space.shape)
+        if rl.observation_shape != want:
+            raise ValueError(f"--policy: RLlib policy {spec!r} observes shape {rl.observation_shape}, the env {want}")
+        return rl
     path = str(PRETRAINED_DIR / f"{spec.split(':', 1)[1]}.zip") if spec.startswith("pretrained:") else spec
     model = load_model(path, env)
     stats = normalization_path(path)

@@ -1,0 +1,289 @@
+"""RLlib's PPO (new API stack) as a training engine: ``algorithm: rllib_ppo`` in a training config.
+
+The same config schema and run folder as the SB3 runs (:mod:`agents.run`): the env is registered with
+``ray.tune.registry.register_env`` from the config's env section, and each env runner steps the package's
+native vector env (``gym_env_vectorize_mode="vector_entry_point"``, ``num_envs`` per runner);
+``num_env_runners`` (0: sample in the driver) sets the parallelism. The SB3 names of the PPO
+hyperparameters are mapped to RLlib's (:data:`HYPERPARAMETERS`) so that one config trains either engine.
+
+Run folder: ``checkpoints/rllib_<steps>/`` (``Algorithm.save_to_path``, recorded file by file in the
+checkpoint manifest), ``logs/progress.csv``, ``best/model.rllib`` and ``best/evaluations.npz`` from the
+periodic evaluation (the package's own :func:`suspension_env.evaluation.evaluate` on the held-out seeds),
+``final/model.rllib``: the trained RLModule exported with ``rllib_policy.json``, which ``suspension-env
+evaluate --policy run/final/model.rllib`` loads (:class:`suspension_env.evaluation.policies.RLlibPolicy`).
+Observations and rewards are not normalized by this engine (RLlib has no VecNormalize), whatever the
+config's ``normalize`` section says: the run says so when it starts.
+"""
+
+from __future__ import annotations
+
+import csv
+import json
+import math
+import os
+import shlex
+import shutil
+import signal
+import sys
+import threading
+import time
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import yaml
+
+from . import manifest
+from .config import TrainConfig
+
+ENV_NAME = "suspension_env_rllib"
+STEP = "time/total_timesteps"
+#: SB3 PPO hyperparameter -> RLlib PPOConfig.training() argument
+HYPERPARAMETERS: dict[str, str] = {
+    "learning_rate": "lr", "gamma": "gamma", "gae_lambda": "lambda_", "clip_range": "clip_param",
+    "ent_coef": "entropy_coeff", "vf_coef": "vf_loss_coeff", "max_grad_norm": "grad_clip", "n_epochs": "num_epochs",
+    "batch_size": "minibatch_size", "n_steps": "rollout_fragment_length",
+}
+_ACTIVATION = {"tanh": "tanh", "relu": "relu", "elu": "elu", "leaky_relu": "leaky_relu"}
+
+
+def _creator(ctx: Any) -> Any:
+    """RLlib's env creator: the package's env (``num_envs`` given: its native vector env)."""
+    import gymnasium as gym
+
+    import suspension_env  # noqa: F401 - registers the env ids in this (worker) process
+
+    kwargs = dict(ctx)
+    env_id = kwargs.pop("env_id")
+    n = kwargs.pop("num_envs", None)
+    if n is None:
+        return gym.make(env_id, **kwargs)
+    return gym.make_vec(env_id, num_envs=int(n), vectorization_mode="vector_entry_point", **kwargs)
+
+
+def algorithm_config(cfg: TrainConfig) -> Any:
+    """RLlib's ``PPOConfig`` for ``cfg`` (the env registered under :data:`ENV_NAME`)."""
+    from ray.rllib.algorithms.ppo import PPOConfig
+    from ray.rllib.core.rl_module.default_model_config import DefaultModelConfig
+    from ray.tune.registry import register_env
+
+    register_env(ENV_NAME, _creator)
+    h = dict(cfg.hyperparameters)
+    n_steps = int(h.get("n_steps", 2048))
+    runners = max(1, cfg.num_env_runners)
+    training = {HYPERPARAMETERS[k]: v for k, v in h.items() if k in HYPERPARAMETERS and k != "n_steps"}
+    # SB3 collects n_steps per env per update: the same batch, spread over the runners
+    batch = n_steps * cfg.num_envs
+    per_runner = max(1, cfg.num_envs // runners)
+    return (
+        PPOConfig()
+        .environment(ENV_NAME, env_config={"env_id": cfg.env_id, **dict(cfg.env)})
+        .env_runners(num_env_runners=cfg.num_env_runners, num_envs_per_env_runner=per_runner,
+                     gym_env_vectorize_mode="vector_entry_point", rollout_fragment_length=n_steps)
+        .training(train_batch_size_per_learner=batch, **training)
+        .rl_module(model_config=DefaultModelConfig(fcnet_hiddens=list(cfg.net_arch),
+                                                   fcnet_activation=_ACTIVATION[cfg.activation]))
+        .learners(num_learners=0)
+        .debugging(seed=cfg.seed, log_level="ERROR")
+    )
+
+
+def start_ray(cfg: TrainConfig) -> bool:
+    """An embedded Ray sized for the run unless one is running (or ``RAY_ADDRESS`` names a cluster);
+    returns whether this call started it."""
+    import ray
+
+    if ray.is_initialized():
+        return False
+    kwargs: dict[str, Any] = {"include_dashboard": False, "log_to_driver": False}
+    if not os.environ.get("RAY_ADDRESS"):
+        kwargs["num_cpus"] = max(2, cfg.num_env_runners + 1)
+    root = str(Path(__file__).resolve().parents[1])
+    kwargs["runtime_env"] = {"env_vars": {"PYTHONPATH": os.pathsep.join(
+        [root, *filter(None, [os.environ.get("PYTHONPATH")])])}}
+    ray.init(**kwargs)
+    return True
+
+
+def export_module(algo: Any, folder: Path) -> Path:
+    """Write the trained RLModule and the ``rllib_policy.json`` that tells the evaluation tool how to act."""
+    tmp = folder.with_name(folder.name + ".tmp")
+    if tmp.exists():
+        shutil.rmtree(tmp)
+    module = algo.get_module()
+    module.save_to_path(str(tmp / "module"))
+    space = module.action_space
+    (tmp / "rllib_policy.json").write_text(json.dumps({
+        "engine": "rllib", "algorithm": "PPO", "distribution": "diagonal Gaussian (mean, log std)",
+        "normalize_actions": True, "action_low": np.asarray(space.low).tolist(),
+        "action_high": np.asarray(space.high).tolist(), "observation_shape": list(module.observation_space.shape),
+    }, indent=2))
+    if folder.exists():
+        shutil.rmtree(folder)
+    os.replace(tmp, folder)
+    return folder
+
+
+def _checkpoint(algo: Any, folder: Path, steps: int) -> Path:
+    path = folder / f"rllib_{steps}"
+    algo.save_to_path(str(path))
+    files = [p for p in path.rglob("*") if p.is_file()]
+    manifest.record(folder, path.name, steps, files)
+    return path
+
+
+def newest_checkpoint(folder: Path) -> tuple[Path, int, list[str]]:
+    """The newest RLlib checkpoint whose files match the manifest, and the newer ones skipped (why)."""
+    data = manifest.read_manifest(folder)
+    skipped = []
+    for stem, entry in sorted(data.items(), key=lambda kv: int(kv[1].get("timesteps", -1)), reverse=True):
+        if not stem.startswith("rllib_"):
+            continue
+        bad = manifest.problems(folder, stem, entry, ())
+        if bad:
+            skipped.append(f"{stem}: " + "; ".join(bad[:3]) + (" ..." if len(bad) > 3 else ""))
+            continue
+        return folder / stem, int(entry["timesteps"]), skipped
+    raise ValueError(f"--resume: no intact RLlib checkpoint in {str(folder)!r}" +
+                     (": " + " | ".join(skipped) if skipped else ""))
+
+
+def _say(message: str) -> None:
+    print(f"train: {message}", file=sys.stderr, flush=True)
+
+
+def _progress(path: Path, resume_from: int | None) -> tuple[Any, Any]:
+    from .logs import kept_rows
+
+    columns = [STEP, "rollout/ep_rew_mean", "time/iterations", "time/fps", "time/time_elapsed"]
+    rows = kept_rows(path, resume_from)[1] if resume_from is not None else []
+    fh = open(path, "w", newline="", encoding="utf-8")  # noqa: SIM115 - closed by the caller
+    writer = csv.writer(fh, lineterminator="\n")
+    writer.writerow(columns)
+    writer.writerows(rows)
+    fh.flush()
+    return fh, writer
+
+
+def train_rllib(cfg: TrainConfig, run: Path, resumed: bool, changes: dict[str, list[Any]], evaluate_at_end: bool,
+                command: list[str], after_evaluation: Any = None) -> Any:
+    """Train ``cfg`` with RLlib's PPO into the run folder ``run`` (or continue it); see the module docstring."""
+    from suspension_env.evaluation import evaluate
+
+    from .run import RunResult, record_resume, versions
+
+    t0 = time.perf_counter()
+    ckpt_dir, best_dir = run / "checkpoints", run / "best"
+    if resumed:
+        ckpt, steps, skipped = newest_checkpoint(ckpt_dir)
+        for line in skipped:
+            _say(f"skipped checkpoint {line}")
+        _say(f"resuming from {ckpt.name} ({steps} timesteps; its files match the run's manifest)")
+    config = algorithm_config(cfg)
+    if cfg.normalize.observation or cfg.normalize.reward:
+        _say("rllib_ppo does not normalize observations or rewards (the config's normalize section is not applied)")
+    started = start_ray(cfg)
+    algo = config.build_algo()
+    try:
+        if resumed:
+            algo.restore_from_path(str(ckpt))
+        else:
+            steps = 0
+        run.mkdir(parents=True, exist_ok=True)
+        if not resumed or changes:
+            (run / "config.yaml").write_text(yaml.safe_dump(cfg.to_dict(), sort_keys=False))
+        with open(run / "command.txt", "a", encoding="utf-8") as fh:
+            fh.write(shlex.join(command) + "\n")
+        (run / "versions.json").write_text(json.dumps({**versions(), "ray": _version("ray")}, indent=2))
+        (run / "logs").mkdir(parents=True, exist_ok=True)
+        best_dir.mkdir(parents=True, exist_ok=True)
+        ckpt_dir.mkdir(parents=True, exist_ok=True)
+        evals = {"timesteps": [], "results": [], "ep_lengths": []}
+        best_mean = -math.inf
+        if resumed:
+            record_resume(run, {"time": time.strftime("%Y-%m-%dT%H:%M:%S%z"), "checkpoint": ckpt.name,
+                                "timesteps": steps, "verified": True, "skipped": skipped, "changes": changes})
+            if (best_dir / "evaluations.npz").is_file():
+                with np.load(best_dir / "evaluations.npz") as d:
+                    keep = d["timesteps"] <= steps
+                    evals = {k: list(d[k][keep]) for k in evals}
+                best_mean = max((float(np.mean(r)) for r in evals["results"]), default=-math.inf)
+        fh, writer = _progress(run / "logs" / "progress.csv", steps if resumed else None)
+        interrupted: list[str] = []
+        old: dict[int, Any] = {}
+        if threading.current_thread() is threading.main_thread():
+            for sig in (signal.SIGINT, signal.SIGTERM):
+                old[sig] = signal.signal(sig, lambda s, _f: interrupted.append(signal.Signals(s).name))
+        next_ckpt = (steps // cfg.checkpoint_frequency + 1) * cfg.checkpoint_frequency
+        next_eval = (steps // cfg.eval.frequency + 1) * cfg.eval.frequency
+        last_save, iteration = time.monotonic(), 0
+        try:
+            while steps < cfg.timesteps and not interrupted:
+                t_iter = time.perf_counter()
+                result = algo.train()
+                runners = result.get("env_runners", {})
+                new_steps = int(runners.get("num_env_steps_sampled_lifetime", steps))
+                iteration += 1
+                fps = (new_steps - steps) / max(time.perf_counter() - t_iter, 1e-9)
+                steps = new_steps
+                writer.writerow([steps, runners.get("episode_return_mean", ""), iteration, round(fps, 1),
+                                 round(time.perf_counter() - t0, 2)])
+                fh.flush()
+                if steps >= next_eval:
+                    next_eval = (steps // cfg.eval.frequency + 1) * cfg.eval.frequency
+                    candidate = export_module(algo, best_dir / "candidate.rllib")
+                    ev = evaluate(cfg.env_id, [str(candidate)], episodes=cfg.eval.episodes, seed=cfg.eval.seed,
+                                  env_kwargs=dict(cfg.env), progress=False)
+                    returns = [float(x) for x in next(iter(ev.results.values())).returns]
+                    evals["timesteps"].append(steps)
+                    evals["results"].append(returns)
+                    evals["ep_lengths"].append([0] * len(returns))
+                    np.savez(best_dir / "evaluations.npz", **{k: np.asarray(v) for k, v in evals.items()})
+                    if float(np.mean(returns)) > best_mean:
+                        best_mean = float(np.mean(returns))
+                        if (best_dir / "model.rllib").exists():
+                            shutil.rmtree(best_dir / "model.rllib")
+                        os.replace(candidate, best_dir / "model.rllib")
+                    else:
+                        shutil.rmtree(candidate)
+                    if after_evaluation is not None:
+                        after_evaluation(steps, float(np.mean(returns)), best_mean)
+                if steps >= next_ckpt or time.monotonic() - last_save >= 60 * cfg.checkpoint_minutes:
+                    _checkpoint(algo, ckpt_dir, steps)
+                    next_ckpt = (steps // cfg.checkpoint_frequency + 1) * cfg.checkpoint_frequency
+                    last_save = time.monotonic()
+            if interrupted:
+                _checkpoint(algo, ckpt_dir, steps)
+        finally:
+            fh.close()
+            for sig, handler in old.items():
+                signal.signal(sig, handler)
+        status = f"interrupted by {interrupted[0]}" if interrupted else "completed"
+        final = export_module(algo, run / "final" / "model.rllib")
+    finally:
+        algo.stop()
+    result_ = RunResult(run, status, steps, final)
+    if evaluate_at_end and not interrupted and cfg.eval.final_episodes > 0:
+        chosen = best_dir / "model.rllib"
+        chosen = chosen if chosen.is_dir() else final
+        result_.evaluation = evaluate(
+            cfg.env_id, [*cfg.eval.final_policies, str(chosen)], episodes=cfg.eval.final_episodes,
+            seed=cfg.eval.final_seed, env_kwargs=dict(cfg.env), out_dir=run / "evaluation", progress=False,
+        )
+    if started:
+        import ray
+
+        ray.shutdown()
+    result_.seconds = time.perf_counter() - t0
+    (run / "status.json").write_text(json.dumps(
+        {"status": status, "timesteps": steps, "seconds": round(result_.seconds, 1), "engine": "rllib"}, indent=2))
+    return result_
+
+
+def _version(pkg: str) -> str | None:
+    from importlib import metadata
+
+    try:
+        return metadata.version(pkg)
+    except metadata.PackageNotFoundError:
+        return None

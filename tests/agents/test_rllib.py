@@ -1,0 +1,110 @@
+"""RLlib's PPO as a training engine (``algorithm: rllib_ppo``): one iteration trains, checkpoints (verified by
+the manifest), resumes, and is evaluated by ``suspension-env evaluate``; the exported policy acts as RLlib's
+own action pipeline does."""
+
+from __future__ import annotations
+
+import csv
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+import yaml
+
+from agents.config import train_config
+
+ROOT = Path(__file__).resolve().parents[2]
+ENV = {"episode_duration": 0.5, "warmup": 0.1}
+CONFIG = {
+    "env_id": "suspension_env/QuarterCar-v0", "env": ENV, "algorithm": "rllib_ppo",
+    "hyperparameters": {"n_steps": 16, "batch_size": 32, "n_epochs": 1, "learning_rate": 3e-4},
+    "net_arch": [8], "num_envs": 4, "num_env_runners": 0, "timesteps": 64, "seed": 1,
+    "normalize": {"observation": False, "reward": False}, "checkpoint_frequency": 64,
+    "eval": {"frequency": 64, "episodes": 2, "seed": 50, "final_policies": ["passive"], "final_episodes": 2,
+             "final_seed": 900},
+}
+
+
+def cli(*args: str, timeout: float = 300) -> subprocess.CompletedProcess:
+    return subprocess.run([sys.executable, *args], cwd=ROOT, capture_output=True, text=True, timeout=timeout)
+
+
+@pytest.fixture(scope="module")
+def run(tmp_path_factory) -> Path:
+    tmp = tmp_path_factory.mktemp("rllib")
+    path = tmp / "rllib.yaml"
+    path.write_text(yaml.safe_dump(CONFIG))
+    out = tmp / "run"
+    res = cli(str(ROOT / "train.py"), "--config", str(path), "--run-dir", str(out), "--no-progress", "--no-evaluation")
+    assert res.returncode == 0, res.stderr[-3000:]
+    return out
+
+
+def steps(run: Path) -> list[int]:
+    with open(run / "logs" / "progress.csv", newline="") as fh:
+        return [int(r["time/total_timesteps"]) for r in csv.DictReader(fh)]
+
+
+def test_one_iteration_trains_checkpoints_and_is_evaluated_by_the_evaluation_tool(run):
+    status = json.loads((run / "status.json").read_text())
+    # one iteration: n_steps (16) x num_envs (4) environment steps
+    assert status == {**status, "status": "completed", "timesteps": 64, "engine": "rllib"}
+    manifest = json.loads((run / "checkpoints" / "manifest.json").read_text())
+    assert list(manifest) == ["rllib_64"] and manifest["rllib_64"]["files"]
+    assert (run / "final" / "model.rllib" / "rllib_policy.json").is_file()
+    evals = np.load(run / "best" / "evaluations.npz")
+    assert evals["timesteps"].tolist() == [64] and evals["results"].shape == (1, 2)
+    res = cli("-m", "suspension_env.cli", "evaluate", "--env", "suspension_env/QuarterCar-v0", "--policy",
+              f"passive,{run / 'final' / 'model.rllib'}", "--episodes", "2", "--out", str(run / "evaluated"))
+    assert res.returncode == 0, res.stderr[-3000:]
+    summary = json.loads((run / "evaluated" / "evaluation.json").read_text())["summary"]
+    assert [r["policy"] for r in summary] == ["passive", "model"] and summary[1]["episodes"] == 2
+
+
+def test_a_resumed_run_continues_its_steps_log_and_checkpoints(run, tmp_path):
+    import shutil
+
+    copy = tmp_path / "run"
+    shutil.copytree(run, copy)
+    res = cli(str(ROOT / "train.py"), "--resume", str(copy), "--timesteps", "128", "--no-progress", "--no-evaluation")
+    assert res.returncode == 0, res.stderr[-3000:]
+    assert "resuming from rllib_64" in res.stderr
+    assert steps(copy) == [64, 128]
+    assert json.loads((copy / "status.json").read_text())["timesteps"] == 128
+    assert json.loads((copy / "resumes.json").read_text())[-1]["changes"] == {"timesteps": [64, 128]}
+
+
+def test_the_exported_policy_acts_as_rllibs_own_action_pipeline(run):
+    import gymnasium as gym
+    import torch
+    from ray.rllib.core.rl_module.rl_module import RLModule
+    from ray.rllib.models.torch.torch_distributions import TorchDiagGaussian
+    from ray.rllib.utils.spaces.space_utils import unsquash_action
+
+    from suspension_env.evaluation.policies import RLlibPolicy
+
+    folder = run / "final" / "model.rllib"
+    with pytest.warns(UserWarning, match="pickled code"):
+        policy = RLlibPolicy(str(folder))
+    env = gym.make("suspension_env/QuarterCar-v0", **ENV)
+    obs = np.stack([env.observation_space.sample() * 0.1 for _ in range(5)]).astype(np.float32)
+    ours, _ = policy.predict(obs, deterministic=True)
+    module = RLModule.from_checkpoint(str(folder / "module"))
+    with torch.no_grad():
+        inputs = module.forward_inference({"obs": torch.as_tensor(obs)})["action_dist_inputs"]
+    mean = TorchDiagGaussian.from_logits(inputs).to_deterministic().sample().numpy()
+    theirs = np.stack([unsquash_action(np.clip(m, -1, 1), env.action_space) for m in mean])
+    np.testing.assert_allclose(ours, theirs, rtol=1e-6, atol=1e-7)
+
+
+@pytest.mark.parametrize("change, needle", [
+    ({"hyperparameters": {"n_stepz": 16}}, "n_stepz"),
+    ({"policy_base": "lqr"}, "policy_base"),
+    ({"algorithm": "PPO", "num_env_runners": 2}, "num_env_runners"),
+])
+def test_rllib_config_errors_name_the_key(change, needle):
+    with pytest.raises(ValueError, match=needle):
+        train_config({**CONFIG, **change})
