@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import logging
 from typing import Any
 
 from ..cli_types import int_at_least
@@ -23,9 +24,11 @@ def add_app_parser(subparsers: Any) -> None:
                     "'app' extra (pip install 'suspension-env[app]').",
     )
     p.add_argument("--host", default="127.0.0.1",
-                   help="address to listen on (default: %(default)s, this machine only)")
+                   help="address to listen on (default: %(default)s, this machine only; the page has no "
+                        "authentication, so any other address lets anyone who reaches it use this machine's CPU)")
     p.add_argument("--port", type=_port, default=8050, help="TCP port (default: %(default)s)")
-    p.add_argument("--debug", action="store_true", help="Dash debug mode (reloader, error pop-ups in the page)")
+    p.add_argument("--debug", action="store_true",
+                   help="Dash debug mode (its development server: reloader, error pop-ups in the page)")
     p.set_defaults(func=cmd_app)
 
 
@@ -33,8 +36,11 @@ def cmd_app(args: argparse.Namespace) -> int:
     try:
         from .server import serve  # noqa: PLC0415
     except ImportError as exc:
-        raise ValueError(f"the app needs Dash and Plotly ({exc}); install them with "
+        raise ValueError(f"the app needs Dash, Plotly and waitress ({exc}); install them with "
                          "pip install 'suspension-env[app]'") from None
-    print(f"suspension-env app: serving on http://{args.host}:{args.port}/ (Ctrl+C to stop)", flush=True)
+    logging.basicConfig(format="%(asctime)s %(name)s %(levelname)s: %(message)s")
+    logging.getLogger("suspension_env.app").setLevel(logging.INFO)  # one line per analysis computed
+    # waitress warns of every request that waits for a thread; the app's own bound keeps those waits short
+    logging.getLogger("waitress.queue").setLevel(logging.ERROR)
     serve(args.host, args.port, args.debug)
     return 0

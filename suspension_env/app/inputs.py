@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import dataclasses
 import inspect
+import json
 import math
 import typing
 from dataclasses import dataclass, field
@@ -32,6 +33,18 @@ from ..envs.config import EnvConfig, ObservationConfig, env_config
 from ..envs.registration import ENV_CLASSES, MAX_EPISODE_STEPS, env_id_for
 from ..models import Vehicle, VehicleParams, describe, load_vehicle, preset_names, vehicle_kind
 from ..roads import ROAD_CLASSES, ROADS, SIDES, canonical, event_names
+from ..validation import MAX_SPEED
+
+#: the longest text a typed field or a choice may hold (a number or a name is far shorter); a longer value is
+#: refused naming the field, and messages show at most :data:`SHOWN_CHARS` characters of what was sent
+MAX_TEXT = 200
+SHOWN_CHARS = 40
+
+
+def shown(raw: Any) -> str:
+    """``repr(raw)``, cut to :data:`SHOWN_CHARS` characters: messages never echo a long value whole."""
+    text = "true" if raw is True else "false" if raw is False else repr(raw)
+    return text if len(text) <= SHOWN_CHARS else f"{text[:SHOWN_CHARS]}... ({len(text)} characters)"
 
 
 @dataclass(frozen=True)
@@ -45,6 +58,9 @@ class Field:
     minimum: float  # typed units; the value must be > minimum (or >= when inclusive)
     inclusive: bool = False
     maximum: float | None = None  # typed units, inclusive
+    #: typed value = SI value * from_si, when that factor is exact and 1 / to_si is not (km/h: 3.6), so that the
+    #: largest typed value becomes exactly the SI limit it was made from (300 km/h -> MAX_SPEED)
+    from_si: float | None = None
 
     @property
     def title(self) -> str:
@@ -52,28 +68,38 @@ class Field:
         return f"{self.label} ({self.unit})" if self.unit else self.label
 
     def parse(self, raw: Any) -> float:
-        """The SI value of a typed ``raw`` value, or :class:`InputError`."""
+        """The SI value of a typed ``raw`` value, or :class:`InputError`.
+
+        ``raw`` is what the form sends: text, or a number; anything else (a JSON ``true``, a list, an
+        object) is refused, as is text longer than :data:`MAX_TEXT` characters.
+        """
         what = self.title
         if raw is None or (isinstance(raw, str) and not raw.strip()):
             raise InputError(self.key, f"{what}: enter a number")
+        if isinstance(raw, bool) or not isinstance(raw, (str, int, float)):
+            raise InputError(self.key, f"{what}: {shown(raw)} is not a number")
+        if isinstance(raw, str) and len(raw) > MAX_TEXT:
+            raise InputError(self.key, f"{what}: at most {MAX_TEXT} characters, got {len(raw)} "
+                                       f"(starting {raw[:SHOWN_CHARS]!r})")
         try:
             value = float(raw)
-        except (TypeError, ValueError):
+        except (TypeError, ValueError, OverflowError):
             hint = " (use a decimal point)" if isinstance(raw, str) and "," in raw else ""
-            raise InputError(self.key, f"{what}: {raw!r} is not a number{hint}") from None
+            raise InputError(self.key, f"{what}: {shown(raw)} is not a number{hint}") from None
         if not math.isfinite(value):
-            raise InputError(self.key, f"{what}: must be a finite number, got {raw!r}")
+            raise InputError(self.key, f"{what}: must be a finite number, got {shown(raw)}")
         low_ok = value >= self.minimum if self.inclusive else value > self.minimum
         if not low_ok:
             sign = ">=" if self.inclusive else ">"
             raise InputError(self.key, f"{what}: must be {sign} {self.minimum:g}, got {value:g}")
         if self.maximum is not None and value > self.maximum:
             raise InputError(self.key, f"{what}: must be <= {self.maximum:g}, got {value:g}")
-        return value * self.to_si
+        return value / self.from_si if self.from_si else value * self.to_si
 
     def display(self, si_value: float) -> float:
         """The typed-units value of an SI value (rounded for the form)."""
-        return float(f"{si_value / self.to_si:.6g}")
+        typed = si_value * self.from_si if self.from_si else si_value / self.to_si
+        return float(f"{typed:.6g}")
 
 
 class InputError(ValueError):
@@ -180,7 +206,7 @@ MODELS: tuple[str, ...] = tuple(TABS)
 
 def _tab(model: Any) -> Tab:
     if model not in TABS:
-        raise InputError("model", f"model must be one of {MODELS}, got {model!r}")
+        raise InputError("model", f"model must be one of {MODELS}, got {shown(model)}")
     return TABS[model]
 
 
@@ -204,8 +230,9 @@ def tab_presets(model: str) -> tuple[str, ...]:
     return (tab.preset, *others)
 
 
+@cache
 def tab_fields(model: str) -> tuple[Field, ...]:
-    """The vehicle fields of the tab (see :func:`vehicle_fields`)."""
+    """The vehicle fields of the tab (see :func:`vehicle_fields`; read once a process)."""
     return vehicle_fields(type(tab_params(model)))
 
 
@@ -248,7 +275,8 @@ ROAD_TYPES: dict[str, str] = {name: ROAD_LABELS.get(name, name) for name in (*ev
 #: road and run settings, typed units
 HEIGHT = Field("height", "Height, depth or amplitude", "mm", 1e-3, 0.0, maximum=500.0)
 LENGTH = Field("length", "Bump or pothole length, sine wavelength", "m", 1.0, 0.0, maximum=1000.0)
-SPEED = Field("speed", "Vehicle speed V", "km/h", 1 / 3.6, 0.0, maximum=300.0)
+# the package's one speed limit (suspension_env.validation.MAX_SPEED, m/s), typed in km/h
+SPEED = Field("speed", "Vehicle speed V", "km/h", 1 / 3.6, 0.0, maximum=round(MAX_SPEED * 3.6, 9), from_si=3.6)
 # at most the envs' time limit, so that the controllers drive the whole run
 DURATION = Field("duration", "Duration", "s", 1.0, 0.1, inclusive=True,
                  maximum=MAX_EPISODE_STEPS * EnvConfig.control_period)
@@ -264,12 +292,14 @@ EVENT_START = 2.0  # m ahead of the leading wheel at t = 0, where bumps, pothole
 
 def road_name(road_type: Any) -> str:
     """The registry's canonical name of a road type (aliases such as ``bump`` accepted), or InputError."""
-    try:
-        name = canonical(road_type)
-    except (TypeError, ValueError):
-        name = None
+    name = None
+    if isinstance(road_type, str) and len(road_type) <= MAX_TEXT:
+        try:
+            name = canonical(road_type)
+        except (TypeError, ValueError):
+            name = None
     if name not in ROAD_TYPES:
-        raise InputError("road_type", f"road type must be one of {tuple(ROAD_TYPES)}, got {road_type!r}")
+        raise InputError("road_type", f"road type must be one of {tuple(ROAD_TYPES)}, got {shown(road_type)}")
     return name
 
 
@@ -306,15 +336,24 @@ CONTROLLERS: tuple[str, ...] = (*BASELINE_CONTROLLERS, PRETRAINED)
 
 
 def pretrained_metadata() -> dict[str, dict[str, Any]]:
-    """Name -> the metadata file (env id, algorithm, ...) of every shipped pretrained policy."""
+    """Name -> the metadata file (env id, algorithm, ...) of every shipped pretrained policy.
+
+    The files are read once a process (every analysis request asks which policies a tab offers); the
+    mappings returned are copies.
+    """
+    return {name: dict(meta) for name, meta in _shipped_metadata()}
+
+
+@cache
+def _shipped_metadata() -> tuple[tuple[str, dict[str, Any]], ...]:
     from ..evaluation.policies import PRETRAINED_DIR, pretrained_names  # noqa: PLC0415
 
-    out = {}
+    out = []
     for name in pretrained_names():
         path = PRETRAINED_DIR / f"{name}.yaml"
         meta = yaml.safe_load(path.read_text(encoding="utf-8")) if path.is_file() else None
-        out[name] = meta if isinstance(meta, dict) else {}
-    return out
+        out.append((name, meta if isinstance(meta, dict) else {}))
+    return tuple(out)
 
 
 def env_for(model: str) -> tuple[str, Any]:
@@ -335,21 +374,26 @@ def pretrained_models(model: str) -> tuple[str, ...]:
     randomization: quarter_severe's bump stops are another car), with the page's actuator mode and observation
     (an observation with road preview, or a semi-active damper command, means another interface)."""
     env_id = env_for(model)[0]
-    page = ObservationConfig()
     out = []
     for name, meta in pretrained_metadata().items():
-        if meta.get("env_id") != env_id:
-            continue
-        kwargs = dict(meta.get("env") or {})
-        try:
-            trained = env_config(kwargs.pop("config", None), defaults=env_defaults(model), **kwargs)
-        except (TypeError, ValueError):
-            continue
-        same_car = not trained.vehicle_overrides and not trained.randomization  # the preset the page starts from
-        if same_car and trained.actuator.mode == ACTUATOR_MODE and (
-                trained.observation.mode, trained.observation.preview) == (page.mode, page.preview):
+        if meta.get("env_id") == env_id and _drives(model, json.dumps(meta.get("env") or {}, sort_keys=True, default=str)):
             out.append(name)
     return tuple(out)
+
+
+@cache
+def _drives(model: str, env_kwargs: str) -> bool:
+    """Whether a policy trained on the env of ``env_kwargs`` (its metadata's ``env``, as JSON) can drive the tab's
+    env as the page configures it (see :func:`pretrained_models`; decided once a process, as it reads config files)."""
+    page = ObservationConfig()
+    kwargs = json.loads(env_kwargs)
+    try:
+        trained = env_config(kwargs.pop("config", None), defaults=env_defaults(model), **kwargs)
+    except (TypeError, ValueError):
+        return False
+    same_car = not trained.vehicle_overrides and not trained.randomization  # the preset the page starts from
+    return same_car and trained.actuator.mode == ACTUATOR_MODE and (
+        trained.observation.mode, trained.observation.preview) == (page.mode, page.preview)
 
 
 def controller_choices(model: str) -> tuple[str, ...]:
@@ -393,15 +437,21 @@ class Scenario:
 
 
 def _check_preset(model: str, preset: Any) -> None:
-    if preset not in tab_presets(model):
-        raise InputError("preset", f"preset must be one of {tab_presets(model)}, got {preset!r}")
+    if not isinstance(preset, str) or preset not in tab_presets(model):
+        raise InputError("preset", f"preset must be one of {tab_presets(model)}, got {shown(preset)}")
+
+
+@cache
+def _preset_params(preset: str) -> VehicleParams:
+    """A shipped preset's parameters (frozen), read once a process: every request starts from one."""
+    return load_vehicle(preset)
 
 
 def preset_values(model: str, preset: str) -> dict[str, float]:
     """The form values (typed units) of a shipped preset."""
     _tab(model)
     _check_preset(model, preset)
-    params = load_vehicle(preset)
+    params = _preset_params(preset)
     return {f.key: f.display(getattr(params, f.key)) for f in tab_fields(model)}
 
 
@@ -411,7 +461,7 @@ def parse_vehicle(model: str, preset: str, values: dict[str, Any]) -> VehiclePar
     _check_preset(model, preset)
     overrides = {f.key: f.parse(values.get(f.key)) for f in tab_fields(model)}
     try:
-        params = load_vehicle(load_vehicle(preset), overrides)
+        params = load_vehicle(_preset_params(preset), overrides)
     except ValueError as exc:  # the params' own checks name the field
         raise InputError("vehicle", f"vehicle: {exc}") from None
     fastest = max(m.natural_frequency for m in modes(params))
@@ -453,10 +503,11 @@ def parse_scenario(form: dict[str, Any]) -> Scenario:
     seed = 0
     events: tuple[dict[str, Any], ...] = ()
     if name == ISO_ROAD:
-        road_class = str(form.get("road_class") or "").strip().upper()
+        raw_class = form.get("road_class")
+        road_class = raw_class.strip().upper() if isinstance(raw_class, str) and len(raw_class) <= MAX_TEXT else ""
         if road_class not in ROAD_CLASSES:
             raise InputError("road_class", f"ISO 8608 class: must be one of {', '.join(ROAD_CLASSES)}, "
-                                           f"got {form.get('road_class')!r}")
+                                           f"got {shown(raw_class)}")
         seed_value = SEED.parse(form.get("seed"))
         if seed_value != int(seed_value):
             raise InputError("seed", f"Road seed: must be a whole number, got {seed_value:g}")
@@ -475,18 +526,22 @@ def parse_scenario(form: dict[str, Any]) -> Scenario:
                                          f"{1e3 * SHORTEST_EVENT:g} ms (ten 1 ms samples) the analysis needs; give at "
                                          f"least {speed * SHORTEST_EVENT:.3g} m")
         side = form.get("side") or "both"
-        if side not in SIDES:
-            raise InputError("side", f"{SIDE_LABEL}: must be one of {', '.join(SIDES)}, got {side!r}")
+        if not isinstance(side, str) or side not in SIDES:
+            raise InputError("side", f"{SIDE_LABEL}: must be one of {', '.join(SIDES)}, got {shown(side)}")
         if side != "both" and not two_track(vehicle):
             raise InputError("side", f"{SIDE_LABEL}: this vehicle's wheels run on one track; only 'both' applies, "
-                                     f"got {side!r}")
+                                     f"got {shown(side)}")
         events = road_events(name, height, length, side)
     point = parse_seat(model, params, form)
-    chosen = tuple(form.get("controllers") or ())
     offered = controller_choices(model)
+    raw = form.get("controllers")
+    raw = [] if raw is None else raw
+    if not isinstance(raw, (list, tuple)) or not all(isinstance(c, str) for c in raw):
+        raise InputError("controllers", f"controllers must be a list of names among {offered}, got {shown(raw)}")
+    chosen = tuple(raw)
     bad = [c for c in chosen if c not in offered]
     if bad:
-        raise InputError("controllers", f"controllers must be among {offered}, got {bad}")
+        raise InputError("controllers", f"controllers must be among {offered}, got {shown(bad)}")
     controllers = tuple(c for c in offered if c in chosen)  # a fixed order, whatever the clicks
     max_force = MAX_FORCE.parse(form.get("max_force", 2500.0))
     return Scenario(model, params, name, events, road_class, seed, speed, duration, point, controllers, max_force)

@@ -1,20 +1,26 @@
 """The Dash application: the layout of :mod:`.layout`, and callbacks that call :func:`.compute.analyze`.
 
 An input the package cannot use shows its message above the results and leaves the last valid results
-in place; nothing on the page is computed in the browser.
+in place; nothing on the page is computed in the browser. The analyses run in an
+:class:`~.service.AnalysisService` (workers, a cache by scenario, a bound on waiting requests), and
+:func:`serve` serves the page with waitress (see its docstring).
 """
 
 from __future__ import annotations
 
-import logging
-import traceback
+import signal
+import sys
+import threading
+from types import FrameType
 from typing import Any
 
 import dash
-from dash import Input, Output, State, html, no_update
+from dash import Input, Output, State, no_update
 
-from .compute import analyze
-from .figures import ANIMATION_FPS, animation_figure, comparison_figure, response_figure, transmissibility_figure
+from .answer import decode, outputs
+from .callbacks import MAX_BODY, install
+from .figures import ANIMATION_FPS
+from .hosts import exposure_warning
 from .inputs import (
     HEIGHT,
     ISO_ROAD,
@@ -23,20 +29,24 @@ from .inputs import (
     SEED,
     InputError,
     choice_keys,
-    parse_scenario,
     preset_values,
     road_fields,
     road_name,
     tab_fields,
-    tab_vehicle,
     text_fields,
 )
 from .layout import page
-from .results import comparison_rows, mode_rows, panel_row_specs, panel_rows
-
-log = logging.getLogger(__name__)
+from .service import AnalysisService
 
 _HIDDEN, _SHOWN = {"display": "none"}, {"display": "block"}
+SPARE_THREADS = 4  # server threads beyond the admitted analysis requests: the page, its assets, cached answers
+CONNECTION_LIMIT = 100  # open connections; further ones wait in the listen backlog
+BACKLOG = 1024
+CHANNEL_TIMEOUT = 60  # s an idle connection stays open
+OUTBUF_OVERFLOW = 4 << 20  # bytes of a response kept in memory while sent (an analysis answer is about 1 MB)
+
+_default_service: AnalysisService | None = None
+_default_lock = threading.Lock()
 
 
 def _keys(model: str) -> list[str]:
@@ -44,31 +54,24 @@ def _keys(model: str) -> list[str]:
     return [*choice_keys(model), *(f.key for f in text_fields(model))]
 
 
-def update(model: str, preset: str, values: dict[str, Any]) -> tuple[Any, ...]:
-    """Everything a tab shows for one form (``values``: input key -> raw value):
-    (error, panel cells..., modes, figures, table, notes)."""
-    n_out = 1 + len(panel_row_specs(tab_vehicle(model))) + 7  # error, panel cells, modes, 4 figures, table, notes
-    form = {"model": model, "preset": preset, **values, "controllers": values.get("controllers") or []}
-    try:
-        a = analyze(parse_scenario(form))
-        figures = (animation_figure(a), response_figure(a), transmissibility_figure(a), comparison_figure(a))
-    except InputError as exc:
-        return (str(exc),) + (no_update,) * (n_out - 1)
-    except ValueError as exc:  # the package's own checks (they name the parameter)
-        return (f"Cannot compute this case: {exc}",) + (no_update,) * (n_out - 1)
-    except Exception as exc:  # noqa: BLE001 - the page must show a message, never a blank plot
-        log.error("analysis failed:\n%s", traceback.format_exc())
-        return (f"Internal error ({type(exc).__name__}: {exc}); the results shown are for the last valid inputs",) \
-            + (no_update,) * (n_out - 1)
-    cells = [text for _, _, text in panel_rows(a.panel.values, a.vehicle)]
-    modes = [html.Tr([html.Th(h) for h in ("mode", "fn", "fd", "ζ")])] + \
-            [html.Tr([html.Td(c) for c in row]) for row in mode_rows(a.panel.values)]
-    table = [html.Tr([html.Td(c) for c in row]) for row in comparison_rows(a.comparison.get("rows", []))]
-    notes = [html.Li(n) for n in a.notes]
-    return ("", *cells, modes, *figures, table, notes)
+def _service() -> AnalysisService:
+    global _default_service  # noqa: PLW0603 - one in-process service for update() calls without an app
+    with _default_lock:
+        if _default_service is None:
+            _default_service = AnalysisService()
+        return _default_service
 
 
-def _register(app: dash.Dash, model: str) -> None:
+def update(model: str, preset: str, values: dict[str, Any], service: AnalysisService | None = None) -> tuple[Any, ...]:
+    """Everything a tab shows for one form (``values``: input key -> raw value), as the page receives it:
+    (error, panel cells..., modes, figures, table, notes); ``no_update`` where the answer leaves the page as it is
+    (everything but the message, when there is one)."""
+    answer = (service or _service()).answer(model, preset, values)
+    got = decode(model, answer)
+    return tuple(got.get(name, no_update) for name in outputs(model))
+
+
+def _register(app: dash.Dash, model: str, service: AnalysisService) -> None:
     keys = _keys(model)
     fields = [f.key for f in tab_fields(model)]
 
@@ -95,12 +98,7 @@ def _register(app: dash.Dash, model: str) -> None:
                  "side": not iso}
         return [_SHOWN if shown[k] else _HIDDEN for k in rows]
 
-    outputs = [Output(f"{model}-error", "children")]
-    outputs += [Output(f"{model}-value-{key}", "children") for key, _ in panel_row_specs(tab_vehicle(model))]
-    outputs += [Output(f"{model}-modes", "children"), Output(f"{model}-animation", "figure"),
-                Output(f"{model}-response", "figure"), Output(f"{model}-transmissibility", "figure"),
-                Output(f"{model}-comparison", "figure"), Output(f"{model}-comparison-table", "children"),
-                Output(f"{model}-notes", "children")]
+    outs = [Output(cid, prop) for cid, prop in outputs(model)]
     inputs = [Input(f"{model}-{k}", "value") for k in keys]
 
     # play the bump animation once whenever it is redrawn (playback of the frames computed above)
@@ -128,21 +126,68 @@ def _register(app: dash.Dash, model: str) -> None:
         prevent_initial_call=True,
     )
 
-    @app.callback(outputs, inputs, State(f"{model}-preset", "value"))
+    # answered by the service through the callback route's guard (.callbacks), which sends its stored JSON;
+    # Dash calls this only for a request that bypasses the guard
+    @app.callback(outs, inputs, State(f"{model}-preset", "value"))
     def _update(*values: Any) -> tuple[Any, ...]:
         *vals, preset = values
-        return update(model, preset, dict(zip(keys, vals, strict=True)))
+        return update(model, preset, dict(zip(keys, vals, strict=True)), service)
 
 
-def create_app() -> dash.Dash:
-    """The Dash app (not started): ``create_app().run(host=..., port=...)``."""
+def create_app(service: AnalysisService | None = None) -> dash.Dash:
+    """The Dash app (not started), its analyses answered by ``service`` (default: an in-process
+    :class:`~.service.AnalysisService` with threads). :func:`serve` starts it."""
+    service = service or AnalysisService()
     app = dash.Dash(__name__, title="suspension-env analysis")
     app.layout = page()
     for model in MODELS:
-        _register(app, model)
+        _register(app, model, service)
+    install(app, service, MODELS)
     return app
 
 
-def serve(host: str = "127.0.0.1", port: int = 8050, debug: bool = False) -> None:
-    """Serve the page on ``http://host:port/`` until interrupted."""
-    create_app().run(host=host, port=port, debug=debug)
+def _stop_on_sigterm() -> None:
+    """``kill`` (SIGTERM) stops the server as Ctrl+C does: waitress returns, the workers are stopped."""
+    def stop(signum: int, frame: FrameType | None) -> None:
+        raise SystemExit(0)
+
+    if threading.current_thread() is threading.main_thread():
+        signal.signal(signal.SIGTERM, stop)
+
+
+def serve(host: str = "127.0.0.1", port: int = 8050, debug: bool = False, workers: int | None = None,
+          waiting: int | None = None, following: int | None = None) -> None:
+    """Serve the page on ``http://host:port/`` until interrupted (Ctrl+C or SIGTERM).
+
+    The server is waitress with a thread for each request the analyses may hold plus ``SPARE_THREADS``; the
+    analyses run in ``workers`` processes (default: one per CPU) at a lower priority, at most ``waiting`` more
+    wait for a worker (default ``2 * workers``) and ``following`` requests for an identical request's analysis
+    (default ``8 * workers``); further ones are answered "busy, try again in a few seconds" at once, and answers
+    are cached by scenario (:mod:`.service`). So the page and cached answers never wait behind analyses.
+    Request bodies are bounded (:data:`~.callbacks.MAX_BODY`, HTTP 413). A ``host`` other than a loopback
+    address prints a warning first: the page has no authentication. ``debug`` runs Dash's development server
+    instead (reloader, error pop-ups; one request at a time).
+    """
+    warning = exposure_warning(host, port)
+    if warning:
+        print(warning, file=sys.stderr, flush=True)
+    service = AnalysisService(workers, waiting, following, processes=True)
+    app = create_app(service)
+    try:
+        if debug:
+            app.run(host=host, port=port, debug=True)
+            return
+        from waitress import create_server  # noqa: PLC0415
+
+        server = create_server(app.server, host=host, port=port, threads=service.admission.limit + SPARE_THREADS,
+                               connection_limit=CONNECTION_LIMIT, backlog=BACKLOG, channel_timeout=CHANNEL_TIMEOUT,
+                               max_request_body_size=MAX_BODY, outbuf_overflow=OUTBUF_OVERFLOW,
+                               ident="suspension-env")
+        service.start()
+        _stop_on_sigterm()
+        print(f"suspension-env app: serving on http://{host}:{port}/ ({service.workers} analysis workers, "
+              f"{service.admission.waiting} more analyses and {service.admission.following} requests may wait; "
+              "Ctrl+C to stop)", flush=True)
+        server.run()
+    finally:
+        service.close()
