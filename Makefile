@@ -16,8 +16,18 @@ $(STAMP): pyproject.toml
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install --quiet --upgrade pip
 	$(BIN)/python -m pip install --quiet "$(TORCH)"
-	$(BIN)/python -m pip install --quiet -e ".[train,app,video,dev]" "$(TORCH)"
+	$(BIN)/python -m pip install --quiet -e ".[train,app,video,ray,zoo,dev]" "$(TORCH)"
 	touch $(STAMP)
+
+# The newest Gymnasium beside it: the full install resolves to gymnasium 1.2.2 (Ray's RLlib pins it), so the
+# envs, models and the SB3 adapter are also tested on a venv without Ray, which takes the newest release.
+NEWEST := .venv-newest
+$(NEWEST)/.installed: pyproject.toml
+	test -x $(NEWEST)/bin/python || $(PYTHON) -m venv $(NEWEST)
+	$(NEWEST)/bin/python -m pip install --quiet --upgrade pip
+	$(NEWEST)/bin/python -m pip install --quiet "$(TORCH)"
+	$(NEWEST)/bin/python -m pip install --quiet --upgrade -e ".[train,dev]" "$(TORCH)" gymnasium
+	touch $(NEWEST)/.installed
 
 # The app's end-to-end test drives Debian's Chromium (Playwright, installed with the dev extra, uses
 # the system browser, never a download of its own). As root with apt-get (CI), install it when missing;
@@ -30,9 +40,16 @@ browser:
 	else echo "note: chromium is not installed (Debian: apt-get install chromium): the app's browser test will skip"; fi
 
 # pytest exits 5 when it collects no test: report it and do not fail on it.
-test: install browser
+test: install browser $(NEWEST)/.installed
+	@$(BIN)/python -c "import gymnasium, ray; print('full suite: gymnasium', gymnasium.__version__, '(ray', ray.__version__ + ')')"
 	@$(BIN)/python -m pytest -q; rc=$$?; \
-	if [ $$rc -eq 5 ]; then echo "pytest collected no tests"; rc=0; fi; exit $$rc
+	if [ $$rc -eq 5 ]; then echo "pytest collected no tests"; rc=0; fi; [ $$rc -eq 0 ] || exit $$rc; \
+	$(NEWEST)/bin/python -c "import gymnasium; print('newest gymnasium', gymnasium.__version__)"; \
+	$(NEWEST)/bin/python -m pytest -q -p no:cacheprovider $(NEWEST_TESTS)
+
+# what the newest-Gymnasium venv runs: everything that touches Gymnasium's API without Ray
+NEWEST_TESTS := tests/envs tests/models tests/roads tests/iso2631 tests/controllers tests/agents/test_vec_env.py \
+	tests/agents/test_callbacks.py tests/reliability/test_env_inputs.py
 
 app: install
 	$(BIN)/suspension-env app
@@ -48,4 +65,4 @@ lint: install
 	$(BIN)/mypy suspension_env agents
 
 clean:
-	rm -rf $(VENV) runs .pytest_cache
+	rm -rf $(VENV) $(NEWEST) runs sweeps .pytest_cache

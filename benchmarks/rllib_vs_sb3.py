@@ -1,0 +1,82 @@
+"""RLlib's PPO against SB3's PPO on ``quarter_active``, side by side in one run: env-steps per second and
+the wall time to the same periodic-evaluation return.
+
+Both engines run the package's training pipeline (:func:`agents.run.train`) on the shipped
+``configs/train/quarter_active.yaml`` (same env, network, PPO hyperparameters, rollout size, periodic
+evaluation on the held-out seeds 10000.. every 40960 steps), for ``--timesteps`` each, one after the
+other in this process: SB3 with its one process (16 native vector envs, VecNormalize), RLlib with
+``--runners`` env runners (16 / runners envs each; no observation or reward normalization: RLlib has no
+VecNormalize). The target return is the lower of the two engines' best periodic evaluations, so both
+reach it; the time to it is read from each run's own logs (``progress.csv`` elapsed time at the
+evaluation's step).
+
+Run: ``.venv/bin/python benchmarks/rllib_vs_sb3.py [--timesteps 163840] [--runners 2]`` (about 6 minutes on
+2 cores). Prints a table and writes ``runs/bench-rllib-vs-sb3/summary.json``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import json
+import shutil
+import time
+from pathlib import Path
+
+import numpy as np
+
+from agents.config import train_config
+from agents.run import train
+
+OUT = Path("runs/bench-rllib-vs-sb3")
+
+
+def curve(run: Path) -> list[tuple[int, float, float]]:
+    """(timesteps, elapsed s, mean return) at each periodic evaluation of a run."""
+    with np.load(run / "best" / "evaluations.npz") as d:
+        evals = [(int(t), float(np.mean(r))) for t, r in zip(d["timesteps"], d["results"], strict=True)]
+    with open(run / "logs" / "progress.csv", newline="") as fh:
+        rows = [(int(float(r["time/total_timesteps"])), float(r["time/time_elapsed"])) for r in csv.DictReader(fh)
+                if r.get("time/time_elapsed")]
+    out = []
+    for steps, ret in evals:
+        after = [e for s, e in rows if s >= steps]
+        out.append((steps, after[0] if after else rows[-1][1], ret))
+    return out
+
+
+def main() -> None:
+    p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    p.add_argument("--timesteps", type=int, default=163_840, help="environment steps per engine")
+    p.add_argument("--runners", type=int, default=2, help="RLlib env runners")
+    args = p.parse_args()
+    if OUT.exists():
+        shutil.rmtree(OUT)
+    base = train_config("quarter_active", timesteps=args.timesteps).to_dict()
+    results = {}
+    for engine, cfg in (("SB3 PPO", base),
+                        ("RLlib PPO", {**base, "algorithm": "rllib_ppo", "num_env_runners": args.runners})):
+        t0 = time.perf_counter()
+        r = train(cfg, run_dir=OUT / engine.split()[0].lower(), progress_bar=False, evaluate_at_end=False,
+                  command=["benchmarks/rllib_vs_sb3.py"])
+        wall = time.perf_counter() - t0
+        results[engine] = {"run": str(r.run_dir), "timesteps": r.timesteps, "wall_s": wall,
+                           "steps_per_s": r.timesteps / wall, "curve": curve(r.run_dir)}
+    target = min(max(c[2] for c in v["curve"]) for v in results.values())
+    for v in results.values():
+        hit = [c for c in v["curve"] if c[2] >= target]
+        v["to_target_s"], v["to_target_steps"] = (hit[0][1], hit[0][0]) if hit else (None, None)
+    sb3 = results["SB3 PPO"]
+    print(f"quarter_active, {args.timesteps} steps per engine; RLlib with {args.runners} env runners; target return "
+          f"{target:.1f} (the lower of the two best periodic evaluations)")
+    print(f"{'engine':10s} {'env-steps/s':>12s} {'x SB3':>6s} {'wall s':>8s} {'to target s':>12s} {'at steps':>9s} "
+          f"{'best return':>12s}")
+    for name, v in results.items():
+        best = max(c[2] for c in v["curve"])
+        print(f"{name:10s} {v['steps_per_s']:12.0f} {v['steps_per_s'] / sb3['steps_per_s']:6.2f} {v['wall_s']:8.1f} "
+              f"{v['to_target_s'] or float('nan'):12.1f} {v['to_target_steps'] or 0:9d} {best:12.1f}")
+    (OUT / "summary.json").write_text(json.dumps({"target": target, **results}, indent=2))
+
+
+if __name__ == "__main__":
+    main()
