@@ -107,6 +107,7 @@ def start_ray(cfg: TrainConfig) -> bool:
 
 def export_module(algo: Any, folder: Path) -> Path:
     """Write the trained RLModule and the ``rllib_policy.json`` that tells the evaluation tool how to act."""
+    folder = folder.resolve()  # RLlib's storage layer (pyarrow) takes absolute paths only
     tmp = folder.with_name(folder.name + ".tmp")
     if tmp.exists():
         shutil.rmtree(tmp)
@@ -125,10 +126,10 @@ def export_module(algo: Any, folder: Path) -> Path:
 
 
 def _checkpoint(algo: Any, folder: Path, steps: int) -> Path:
-    path = folder / f"rllib_{steps}"
+    path = (folder / f"rllib_{steps}").resolve()
     algo.save_to_path(str(path))
     files = [p for p in path.rglob("*") if p.is_file()]
-    manifest.record(folder, path.name, steps, files)
+    manifest.record(folder.resolve(), path.name, steps, files)
     return path
 
 
@@ -186,7 +187,7 @@ def train_rllib(cfg: TrainConfig, run: Path, resumed: bool, changes: dict[str, l
     algo = config.build_algo()
     try:
         if resumed:
-            algo.restore_from_path(str(ckpt))
+            algo.restore_from_path(str(ckpt.resolve()))
         else:
             steps = 0
         run.mkdir(parents=True, exist_ok=True)

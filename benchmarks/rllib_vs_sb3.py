@@ -8,9 +8,10 @@ other in this process: SB3 with its one process (16 native vector envs, VecNorma
 ``--runners`` env runners (16 / runners envs each; no observation or reward normalization: RLlib has no
 VecNormalize). The target return is the lower of the two engines' best periodic evaluations, so both
 reach it; the time to it is read from each run's own logs (``progress.csv`` elapsed time at the
-evaluation's step).
+evaluation's step). Passive and the LQR on the same evaluation episodes are printed as anchors, with the
+time at which each engine's periodic evaluation first beats passive.
 
-Run: ``.venv/bin/python benchmarks/rllib_vs_sb3.py [--timesteps 163840] [--runners 2]`` (about 6 minutes on
+Run: ``.venv/bin/python benchmarks/rllib_vs_sb3.py [--timesteps 655360] [--runners 2]`` (about 8 minutes on
 2 cores). Prints a table and writes ``runs/bench-rllib-vs-sb3/summary.json``.
 """
 
@@ -47,7 +48,7 @@ def curve(run: Path) -> list[tuple[int, float, float]]:
 
 def main() -> None:
     p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    p.add_argument("--timesteps", type=int, default=163_840, help="environment steps per engine")
+    p.add_argument("--timesteps", type=int, default=655_360, help="environment steps per engine")
     p.add_argument("--runners", type=int, default=2, help="RLlib env runners")
     args = p.parse_args()
     if OUT.exists():
@@ -62,6 +63,15 @@ def main() -> None:
         wall = time.perf_counter() - t0
         results[engine] = {"run": str(r.run_dir), "timesteps": r.timesteps, "wall_s": wall,
                            "steps_per_s": r.timesteps / wall, "curve": curve(r.run_dir)}
+    from suspension_env.evaluation import evaluate
+
+    cfg = train_config("quarter_active")
+    anchors = evaluate(cfg.env_id, ["passive", "lqr"], episodes=cfg.eval.episodes, seed=cfg.eval.seed,
+                       env_kwargs=dict(cfg.env), progress=False)
+    passive, lqr = (float(anchors.row(n)["return_mean"]) for n in ("passive", "lqr"))
+    for v in results.values():
+        above = [c for c in v["curve"] if c[2] > passive]
+        v["beats_passive_at_s"], v["beats_passive_at_steps"] = (above[0][1], above[0][0]) if above else (None, None)
     target = min(max(c[2] for c in v["curve"]) for v in results.values())
     for v in results.values():
         hit = [c for c in v["curve"] if c[2] >= target]
@@ -69,13 +79,17 @@ def main() -> None:
     sb3 = results["SB3 PPO"]
     print(f"quarter_active, {args.timesteps} steps per engine; RLlib with {args.runners} env runners; target return "
           f"{target:.1f} (the lower of the two best periodic evaluations)")
+    print(f"on the same evaluation episodes: passive {passive:.1f}, LQR {lqr:.1f}")
     print(f"{'engine':10s} {'env-steps/s':>12s} {'x SB3':>6s} {'wall s':>8s} {'to target s':>12s} {'at steps':>9s} "
-          f"{'best return':>12s}")
+          f"{'beats passive s':>16s} {'best return':>12s}")
     for name, v in results.items():
         best = max(c[2] for c in v["curve"])
+        bp = v["beats_passive_at_s"]
         print(f"{name:10s} {v['steps_per_s']:12.0f} {v['steps_per_s'] / sb3['steps_per_s']:6.2f} {v['wall_s']:8.1f} "
-              f"{v['to_target_s'] or float('nan'):12.1f} {v['to_target_steps'] or 0:9d} {best:12.1f}")
-    (OUT / "summary.json").write_text(json.dumps({"target": target, **results}, indent=2))
+              f"{v['to_target_s'] or float('nan'):12.1f} {v['to_target_steps'] or 0:9d} "
+              f"{'never' if bp is None else f'{bp:.1f}':>16s} {best:12.1f}")
+    (OUT / "summary.json").write_text(json.dumps({"target": target, "passive": passive, "lqr": lqr, **results},
+                                                 indent=2))
 
 
 if __name__ == "__main__":

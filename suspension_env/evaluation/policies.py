@@ -121,7 +121,7 @@ class RLlibPolicy:
             raise ValueError(f"--policy: {path!r} is an RLlib policy; loading it needs Ray RLlib "
                              "(pip install 'suspension-env[ray]')") from None
         warnings.warn(f"loading {path!r} runs pickled code stored in it; only load model files you trust", stacklevel=2)
-        self.module = RLModule.from_checkpoint(str(folder / "module"))
+        self.module = RLModule.from_checkpoint(str((folder / "module").resolve()))
         self.low = np.asarray(self.meta["action_low"], dtype=np.float32)
         self.high = np.asarray(self.meta["action_high"], dtype=np.float32)
         self.observation_shape = tuple(self.meta["observation_shape"])
