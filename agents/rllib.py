@@ -199,7 +199,7 @@ def train_rllib(cfg: TrainConfig, run: Path, resumed: bool, changes: dict[str, l
         (run / "logs").mkdir(parents=True, exist_ok=True)
         best_dir.mkdir(parents=True, exist_ok=True)
         ckpt_dir.mkdir(parents=True, exist_ok=True)
-        evals = {"timesteps": [], "results": [], "ep_lengths": []}
+        evals: dict[str, list[Any]] = {"timesteps": [], "results": [], "ep_lengths": []}
         best_mean = -math.inf
         if resumed:
             record_resume(run, {"time": time.strftime("%Y-%m-%dT%H:%M:%S%z"), "checkpoint": ckpt.name,
@@ -211,7 +211,7 @@ def train_rllib(cfg: TrainConfig, run: Path, resumed: bool, changes: dict[str, l
                 best_mean = max((float(np.mean(r)) for r in evals["results"]), default=-math.inf)
         fh, writer = _progress(run / "logs" / "progress.csv", steps if resumed else None)
         interrupted: list[str] = []
-        old: dict[int, Any] = {}
+        old: dict[signal.Signals, Any] = {}
         if threading.current_thread() is threading.main_thread():
             for sig in (signal.SIGINT, signal.SIGTERM):
                 old[sig] = signal.signal(sig, lambda s, _f: interrupted.append(signal.Signals(s).name))
@@ -239,7 +239,8 @@ def train_rllib(cfg: TrainConfig, run: Path, resumed: bool, changes: dict[str, l
                     evals["timesteps"].append(steps)
                     evals["results"].append(returns)
                     evals["ep_lengths"].append([0] * len(returns))
-                    np.savez(best_dir / "evaluations.npz", **{k: np.asarray(v) for k, v in evals.items()})
+                    np.savez(best_dir / "evaluations.npz", timesteps=np.asarray(evals["timesteps"]),
+                             results=np.asarray(evals["results"]), ep_lengths=np.asarray(evals["ep_lengths"]))
                     if float(np.mean(returns)) > best_mean:
                         best_mean = float(np.mean(returns))
                         if (best_dir / "model.rllib").exists():

@@ -247,7 +247,7 @@ def sweep(config: str | Path, out: str | Path, *, resume: bool = False, address:
         len(cfg.grid.values if cfg.grid is not None else ())
     # every trial the sweep asks for exists, ended (completed, stopped early or errored), and ran
     result.finished = (len(grid) >= expected and grid.num_terminated + grid.num_errors == len(grid)
-                       and all(r["status"] != "no run" for r in result.rows))
+                       and all(r["status"] != "no run" for r in result.rows))  # ended: completed, stopped, error
     return result
 
 

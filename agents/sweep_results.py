@@ -42,7 +42,12 @@ def trial_rows(cfg: SweepConfig, grid: Any, out: Path) -> list[dict[str, Any]]:
         best = (max(series) if cfg.mode == "max" else min(series)) if series else math.nan
         run = out / RUNS / str(trial_id)
         status_file = run / "status.json"
-        status = json.loads(status_file.read_text()).get("status", "?") if status_file.is_file() else "no run"
+        if status_file.is_file():
+            status = json.loads(status_file.read_text()).get("status", "?")
+        elif run.is_dir():  # Tune ended it before the training did: the scheduler's early stop (or a stop)
+            status = "stopped early"
+        else:
+            status = "no run"
         if result.error is not None:
             status = f"error: {type(result.error).__name__}"
         resumes_file = run / "resumes.json"

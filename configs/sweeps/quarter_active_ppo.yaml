@@ -11,7 +11,8 @@ search_space:
 metric: eval_return          # the periodic evaluation's mean return on held-out seeds (10000, 10001, ...)
 mode: max
 search: optuna               # TPE through ray.tune.search.optuna.OptunaSearch
-scheduler: {asha: {grace_period: 2, reduction_factor: 2, max_t: 3}}   # time in periodic evaluations
+scheduler: {asha: {grace_period: 2, reduction_factor: 2}}   # time in periodic evaluations: stop the
+                             # worse half of the trials after their second one
 num_samples: 4               # configurations (x 3 seeds = 12 trials)
 max_concurrent: 2
 cpus_per_trial: 1
