@@ -17,7 +17,10 @@ from typing import Any
 
 import numpy as np
 
+from .cli_types import check_output_dir, check_output_file
+from .iso2631 import MIN_FS
 from .roads.registry import ALIASES, ROADS
+from .validation import MAX_SPEED, check_int, check_speed
 
 #: The ``--road`` choices: the road registry's aliases (today's CLI spellings) and canonical names.
 ROAD_KINDS: tuple[str, ...] = tuple(dict.fromkeys([*ALIASES, *ROADS]))
@@ -37,9 +40,14 @@ def _parse_set(items: list[str]) -> dict[str, float]:
     return out
 
 
-def _positive(name: str, value: float) -> float:
+#: The largest physics step of a run (ms): the metrics' ISO 2631-1 Wk filter needs >= 260 Hz.
+MAX_DT_MS = 1e3 / MIN_FS["Wk"]
+DEFAULT_DEMO_OUT = Path("runs/demo")
+
+
+def _positive(name: str, value: float, unit: str) -> float:
     if not math.isfinite(value) or value <= 0:
-        raise ValueError(f"{name} must be a finite number > 0, got {value!r}")
+        raise ValueError(f"{name} must be a finite number > 0 ({unit}), got {value!r}")
     return value
 
 
@@ -91,6 +99,9 @@ def build_road(args: argparse.Namespace, vehicle: Any = None) -> Any:
     if kind == "iso8608":
         behind = vehicle.wheelbase if vehicle is not None else 0.0  # the trailing wheels start behind x = 0
         length = args.speed / 3.6 * args.duration + 20.0 + behind
+        roads.check_synthesis_size(length, n_roads=2 if two_track else 1,
+                                   what=f"road length (--speed {args.speed:g} km/h x --duration {args.duration:g} s "
+                                        f"+ {20.0 + behind:g} m) / dx", remedy="shorten --duration or lower --speed")
         if two_track:
             return roads.ISO8608Pair(args.road_class, length=length, track_width=vehicle.track_width,
                                      seed=args.seed, start=-behind, coherence=getattr(args, "tracks", "isotropic"))
@@ -125,13 +136,17 @@ def _add_run_flags(p: argparse.ArgumentParser) -> None:
     p.add_argument("--wavelength", type=float, default=None, help="sine road: wavelength in m")
     p.add_argument("--frequency", type=float, default=None, help="sine road: excitation frequency in Hz at --speed")
     p.add_argument("--road-class", default="C", help="ISO 8608 road class A-H (default: %(default)s)")
-    p.add_argument("--seed", type=int, default=0, help="ISO 8608 road seed (default: %(default)s)")
+    p.add_argument("--seed", type=int, default=0, help="ISO 8608 road seed, >= 0 (default: %(default)s)")
     p.add_argument("--tracks", default="isotropic", choices=COHERENCE_MODELS,
                    help="ISO 8608 road under a vehicle with left and right wheels: how the two tracks are "
                         "related (default: %(default)s)")
-    p.add_argument("--speed", type=float, default=36.0, help="vehicle speed in km/h (default: %(default)s)")
-    p.add_argument("--duration", type=float, default=4.0, help="simulated time in s (default: %(default)s)")
-    p.add_argument("--dt", type=float, default=1.0, help="physics step in ms (default: %(default)s)")
+    p.add_argument("--speed", type=float, default=36.0,
+                   help=f"vehicle speed in km/h, at most {MAX_SPEED * 3.6:g} (default: %(default)s)")
+    p.add_argument("--duration", type=float, default=4.0,
+                   help="simulated time in s; --duration / --dt is bounded by the memory of the run "
+                        "(default: %(default)s)")
+    p.add_argument("--dt", type=float, default=1.0,
+                   help=f"physics step in ms, at most {MAX_DT_MS:.4g} (default: %(default)s)")
     p.add_argument("--contact", default="one_sided", choices=("one_sided", "linear"),
                    help="tire contact: one_sided (tires can lift off) or linear (default: %(default)s)")
     p.add_argument("--point", type=float, default=0.0,
@@ -141,16 +156,19 @@ def _add_run_flags(p: argparse.ArgumentParser) -> None:
 
 
 def _run(args: argparse.Namespace) -> Any:
-    from .analysis.panel import results_panel
-    from .models import load_vehicle
+    from .analysis.panel import check_metrics_dt, results_panel
+    from .analysis.simulate import check_simulation_size
+    from .models import describe, load_vehicle
 
-    for name in ("speed", "duration", "dt"):
-        _positive(f"--{name}", getattr(args, name))
-    for name in ("length",):
-        _positive(f"--{name}", getattr(args, name))
-    from .models import describe
-
+    check_speed("--speed", args.speed, unit="km/h")
+    _positive("--duration", args.duration, "s")
+    check_metrics_dt(args.dt, name="--dt", unit="ms")
+    _positive("--length", args.length, "m")
+    check_int("--seed", args.seed, minimum=0)
     params = load_vehicle(args.vehicle, _parse_set(args.set))
+    check_simulation_size(params, args.duration, args.dt / 1e3,
+                          what=f"--duration {args.duration:g} s / --dt {args.dt:g} ms",
+                          remedy="shorten --duration or raise --dt")
     road = build_road(args, describe(params))
     point = (args.point, args.point_y) if args.point_y else args.point
     return results_panel(params, road, args.speed / 3.6, args.duration, dt=args.dt / 1e3,
@@ -170,6 +188,8 @@ def _jsonable(obj: Any) -> Any:
 
 
 def cmd_analyze(args: argparse.Namespace) -> int:
+    if args.plot is not None:  # before the run, not after it
+        check_output_file("--plot", args.plot)
     panel = _run(args)
     if args.json:
         print(json.dumps(_jsonable(panel.values), indent=2))
@@ -187,10 +207,10 @@ def cmd_analyze(args: argparse.Namespace) -> int:
 
 
 def cmd_simulate(args: argparse.Namespace) -> int:
+    check_output_file("--csv", args.csv)  # before the run, not after it
     panel = _run(args)
     cols = panel.result.to_columns()
-    path = Path(args.csv)
-    path.parent.mkdir(parents=True, exist_ok=True)
+    path = Path(args.csv)  # its folder exists (checked when the flags were parsed)
     with open(path, "w", newline="", encoding="utf-8") as fh:
         w = csv.writer(fh)
         w.writerow(cols.keys())
@@ -203,6 +223,8 @@ def cmd_demo(args: argparse.Namespace) -> int:
     """The main job: train the default agent, compare it with passive, skyhook and LQR, and the passive
     analysis of the default vehicles, with plots."""
     out = Path(args.out)
+    if out != DEFAULT_DEMO_OUT:  # the default folder is created with its parents; a typed one needs its parent
+        check_output_dir("--out", out)
     out.mkdir(parents=True, exist_ok=True)
     try:
         from agents.run import train
@@ -239,6 +261,8 @@ def cmd_demo(args: argparse.Namespace) -> int:
     summary = {}
     from .analysis.plots import plot_analysis
 
+    analysis.mkdir(exist_ok=True)
+
     for name, argv in jobs:
         a = parser.parse_args(argv)
         panel = _run(a)
@@ -269,11 +293,13 @@ def build_parser() -> argparse.ArgumentParser:
                                    "--set takes SI units and every --json key names its unit.")
     _add_run_flags(p)
     p.add_argument("--json", action="store_true", help="print the panel as JSON")
-    p.add_argument("--plot", default=None, metavar="FILE", help="write the bump response and transmissibility PNG")
+    p.add_argument("--plot", default=None, metavar="FILE",
+                   help="write the bump response and transmissibility PNG (its folder must exist)")
     p.set_defaults(func=cmd_analyze)
     p = sub.add_parser("simulate", help="simulate a passive vehicle and write the time series as CSV")
     _add_run_flags(p)
-    p.add_argument("--csv", required=True, metavar="FILE", help="CSV file for the time series (SI units)")
+    p.add_argument("--csv", required=True, metavar="FILE",
+                   help="CSV file for the time series (SI units; its folder must exist)")
     p.set_defaults(func=cmd_simulate)
     from .app.cli import add_app_parser
     from .evaluation.cli import add_evaluate_parser
@@ -288,9 +314,13 @@ def build_parser() -> argparse.ArgumentParser:
         pass
     else:
         add_train_parser(sub)
+        from agents.sweep_cli import add_sweep_parser  # Ray itself is imported when a sweep runs
+
+        add_sweep_parser(sub)
     p = sub.add_parser("demo", help="the main job: train the default agent, compare it with passive, skyhook and "
                                     "LQR, and analyse the passive vehicles")
-    p.add_argument("--out", default="runs/demo", help="output folder (default: %(default)s)")
+    p.add_argument("--out", default=str(DEFAULT_DEMO_OUT),
+                   help="output folder, created if missing; its parent folder must exist (default: %(default)s)")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
     p.set_defaults(func=cmd_demo)
     return parser

@@ -23,11 +23,38 @@ def load_mapping(source: str | Path, config_dir: Path, what: str) -> dict[str, A
         path = config_dir / f"{source}.yaml"
     if not path.is_file():
         raise ValueError(f"{what} file {str(path)!r} does not exist")
-    with open(path, encoding="utf-8") as fh:
-        loaded = yaml.safe_load(fh) or {}
+    try:
+        with open(path, encoding="utf-8") as fh:
+            loaded = yaml.safe_load(fh)
+    except yaml.YAMLError as exc:  # malformed YAML, or a tag safe_load refuses (!!python/object, ...)
+        raise ValueError(f"{what} file {str(path)!r} is not valid YAML{_where(exc)}: {_problem(exc)} "
+                         "(plain YAML mappings, lists, strings and numbers only; no tags)") from None
+    except UnicodeDecodeError as exc:
+        raise ValueError(f"{what} file {str(path)!r} is not UTF-8 text: {exc.reason} at byte {exc.start}") from None
+    except OSError as exc:
+        raise ValueError(f"{what} file {str(path)!r} cannot be read: {exc.strerror or exc}") from None
+    if loaded is None:
+        loaded = {}
     if not isinstance(loaded, dict):
-        raise ValueError(f"{what} file {str(path)!r} must hold a mapping")
+        raise ValueError(f"{what} file {str(path)!r} must hold a mapping (key: value lines), "
+                         f"got a {type(loaded).__name__}")
     return loaded
+
+
+def _where(exc: yaml.YAMLError) -> str:
+    """`` at line L, column C`` where yaml marks the problem (1-based), else nothing."""
+    mark = getattr(exc, "problem_mark", None) or getattr(exc, "context_mark", None)
+    if mark is None:
+        return ""
+    return f" at line {mark.line + 1}, column {mark.column + 1}"
+
+
+def _problem(exc: yaml.YAMLError) -> str:
+    problem = getattr(exc, "problem", None)
+    context = getattr(exc, "context", None)
+    if problem:
+        return f"{context}: {problem}" if context else str(problem)
+    return str(exc).splitlines()[0] if str(exc) else type(exc).__name__
 
 
 def check_keys(value: dict[str, Any], cls: type, name: str) -> None:

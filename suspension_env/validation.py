@@ -40,3 +40,57 @@ def check_sequence(name: str, value: Any, length: tuple[int, int]) -> Sequence[A
         allowed = f"{lo}" if lo == hi else f"{lo} to {hi}"
         raise ValueError(f"{name} must have {allowed} items, got {len(value)}: {value!r}")
     return value
+
+# The memory one input may make the package allocate at once (an episode's arrays, an analysis run, a road):
+# 1 GB, well inside any machine this package runs on, so that a mistyped size is refused before it allocates
+# instead of filling the machine's memory.
+MAX_BYTES = 1e9  # B
+FLOAT_BYTES = 8  # B per float64 value
+
+
+def check_int(name: str, value: Any, minimum: int | None = None) -> int:
+    """``value`` as an int (bools and floats are refused), ``>= minimum`` when given."""
+    if isinstance(value, bool) or not isinstance(value, (int, np.integer)):
+        allowed = "an integer" if minimum is None else f"an integer >= {minimum}"
+        raise TypeError(f"{name} must be {allowed}, got {type(value).__name__} {value!r}")
+    out = int(value)
+    if minimum is not None and out < minimum:
+        raise ValueError(f"{name} must be an integer >= {minimum}, got {value!r}")
+    return out
+
+
+def check_speed(name: str, value: Any, unit: str = "m/s") -> float:
+    """A speed > 0 and at most :data:`MAX_SPEED`; ``unit`` is ``"m/s"`` (the API) or ``"km/h"`` (the CLI flags),
+    the unit ``value`` is in and the message speaks."""
+    if isinstance(value, bool) or not isinstance(value, (Real, np.floating, np.integer)):
+        raise TypeError(f"{name} must be a real number (a speed in {unit}), got {type(value).__name__} {value!r}")
+    v = float(value)
+    limit = MAX_SPEED if unit == "m/s" else MAX_SPEED * 3.6
+    if not 0 < v <= limit * (1 + 1e-12):  # NaN fails too
+        other = f" ({MAX_SPEED * 3.6:g} km/h)" if unit == "m/s" else ""
+        raise ValueError(f"{name} must be a speed > 0 and <= {limit:.4g} {unit}{other} (validation.MAX_SPEED, above "
+                         f"any road vehicle), got {value!r}")
+    return v
+
+
+def _gb(nbytes: float) -> str:
+    return f"{nbytes / 1e9:.3g} GB"
+
+
+def check_memory(terms: Sequence[tuple[str, float, str, float]], remedy: str = "") -> float:
+    """Refuse, before anything is allocated, a size whose float64 arrays would exceed :data:`MAX_BYTES`.
+
+    ``terms`` are ``(expression, count, items, values per item)``: e.g. ``("duration / dt", 4e6, "samples", 30)``
+    reads "duration / dt = 4,000,000 samples x 30 values"; the message gives each term, the total in GB and
+    the bound. Returns the bytes the terms imply.
+    """
+    parts, total = [], 0.0
+    for expression, count, items, per in terms:
+        count, per = float(count), float(per)
+        total += count * per * FLOAT_BYTES
+        parts.append(f"{expression} = {count:,.0f} {items} x {per:g} values")
+    if not math.isfinite(total) or total > MAX_BYTES:
+        what = parts[0] if len(parts) == 1 else "(" + ") + (".join(parts) + ")"
+        raise ValueError(f"{what} x {FLOAT_BYTES} B = {_gb(total)} > the {_gb(MAX_BYTES)} bound on the memory one "
+                         f"input may take (validation.MAX_BYTES)" + (f"; {remedy}" if remedy else ""))
+    return total

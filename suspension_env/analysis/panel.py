@@ -15,8 +15,10 @@ from typing import Any
 
 import numpy as np
 
+from .. import iso2631
 from ..models import ContactMode, VehicleParams
 from ..roads import Road, RoadPair
+from ._common import positive
 from .modes import approximate_frequencies, bounce_mode, mode_names, modes
 from .simulate import SimulationResult, simulate
 from .step_response import step_response
@@ -85,6 +87,18 @@ def _approximations(params: VehicleParams) -> dict[str, float]:
     return out
 
 
+def check_metrics_dt(dt: Any, weighting: str = "Wk", name: str = "dt", unit: str = "s") -> float:
+    """``dt`` (in ``unit``, ``"s"`` or ``"ms"``) if the metrics' ISO 2631-1 ``weighting`` filter can run at
+    ``1 / dt``: ``ValueError`` naming ``name`` and the largest step otherwise."""
+    scale = 1e-3 if unit == "ms" else 1.0
+    value = positive(name, dt, unit)
+    fs_min = iso2631.MIN_FS[iso2631.canonical_name(weighting)] if isinstance(weighting, str) else None
+    if fs_min is not None and value * scale > (1 + 1e-12) / fs_min:
+        raise ValueError(f"{name} must be > 0 and <= 1/{fs_min:g} s = {1 / fs_min / scale:.4g} {unit}: the metrics' "
+                         f"ISO 2631-1 {weighting} filter needs a sampling rate >= {fs_min:g} Hz, got {dt!r}")
+    return value
+
+
 def results_panel(
     params: VehicleParams,
     road: Road | RoadPair,
@@ -105,6 +119,7 @@ def results_panel(
     units their keys name; per-corner lists are in corner order (``values["corners"]`` names them
     for a vehicle with several corners).
     """
+    check_metrics_dt(dt, weighting)
     result = simulate(params, road, speed, duration, dt=dt, contact=contact, x_start=x_start, point=point)
     m = result.metrics(weighting=weighting, settle=settle)
     vehicle = result.vehicle

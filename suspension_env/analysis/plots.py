@@ -25,6 +25,9 @@ def plot_analysis(panel: Panel, path: str | Path) -> Path:
     with rotational body dofs a third row with the body angles over time and, for a two-track
     vehicle, the roll response to a road that is ``+Z`` on the left track and ``-Z`` on the right.
     """
+    path = Path(path)
+    if not path.parent.is_dir():  # a mistyped folder is an error, not a new folder
+        raise ValueError(f"path {str(path)!r}: the folder {str(path.parent)!r} does not exist; create it first")
     import matplotlib
 
     matplotlib.use("Agg")
@@ -92,8 +95,6 @@ def plot_analysis(panel: Panel, path: str | Path) -> Path:
             a.loglog(f, P, "m", label="|theta / Z|")
             a.set(xlabel="frequency [Hz]", ylabel="pitch [rad/m]", title="Pitch response")
         a.legend(fontsize=8)
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(path, dpi=110)
     plt.close(fig)
     return path

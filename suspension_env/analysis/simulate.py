@@ -18,9 +18,9 @@ from typing import Any
 import numpy as np
 
 from .. import iso2631
-from ..models import ContactMode, Point, Stepper, Vehicle, VehicleParams
+from ..models import ContactMode, Point, Stepper, Vehicle, VehicleParams, build_model
 from ..roads import Road, RoadPair, wheel_heights
-from ..validation import check_real
+from ..validation import check_memory, check_real, check_speed
 from ._common import check_road, positive, vehicle_at
 from .step_response import step_response
 
@@ -281,6 +281,24 @@ class SimulationResult:
         return cols
 
 
+def simulation_values(params: VehicleParams) -> int:
+    """float64 values per sample at the peak of :func:`simulate`: the kept states and their derivatives
+    (``n_states`` each), road height, road rate and tire force per corner, time and contact pattern
+    (``2 n_states + 3 n_c + 2``), plus the temporaries of the final derivative (``3 n_states + 4 n_c + 1``);
+    measured with ``tracemalloc``: 30 for the quarter car, 56 the half car, 100 the full car."""
+    model = build_model(params)
+    return 5 * model.n_states + 7 * model.n_corners + 3
+
+
+def check_simulation_size(params: VehicleParams, duration: float, dt: float, what: str = "duration / dt",
+                          remedy: str = "shorten duration or raise dt") -> int:
+    """The samples of a run of ``duration`` (s) at ``dt`` (s); ``ValueError`` before anything is allocated
+    when its arrays would exceed ``validation.MAX_BYTES`` (``what`` names the two in the message)."""
+    n = duration / dt + 1.0
+    check_memory([(what, n, "samples", simulation_values(params))], remedy=remedy)
+    return int(round(duration / dt))
+
+
 def simulate(
     params: VehicleParams,
     road: Road | RoadPair,
@@ -318,18 +336,20 @@ def simulate(
     TypeError
         If ``road`` is not a Road or RoadPair, or a number is not a number.
     ValueError
-        For a non-positive ``speed``, ``duration`` or ``dt``, or a ``point`` outside the footprint.
+        For a non-positive ``speed``, ``duration`` or ``dt``, a ``speed`` above ``validation.MAX_SPEED``, a
+        ``duration / dt`` whose arrays would exceed ``validation.MAX_BYTES``
+        (:func:`check_simulation_size`), or a ``point`` outside the footprint.
 
     The vehicle starts at rest in static equilibrium with the road under its wheels.
     """
-    speed = positive("speed", speed, "m/s")
+    speed = check_speed("speed", speed)
     duration = positive("duration", duration, "s")
     dt = positive("dt", dt, "s")
     road = check_road(road)
     x_start = check_real("x_start", x_start)
     vehicle = vehicle_at(params, point)
+    n = check_simulation_size(params, duration, dt)
     stepper = Stepper(params, dt=dt, contact=contact)
-    n = int(round(duration / dt))
     t = np.arange(n + 1) * dt
     zr = wheel_heights(road, vehicle.tracks, x_start + speed * t[:, None] + vehicle.wheel_offsets)  # (T, nc)
     dzr = np.vstack([np.zeros((1, zr.shape[1])), np.diff(zr, axis=0) / dt])

@@ -9,6 +9,8 @@ from functools import lru_cache
 import numpy as np
 
 from ..models import Stepper, VehicleParams, describe
+from ..validation import check_memory
+from ._common import positive
 from .modes import bounce_mode
 
 
@@ -38,11 +40,13 @@ def step_response(params: VehicleParams, height: float = 0.01, dt: float = 1e-3,
 
     The duration is ten body-mode time constants (at least 5 s); the step is ramped over one ``dt``.
     """
-    if not math.isfinite(height) or height <= 0:
-        raise ValueError(f"height must be a finite step height > 0 in m, got {height!r}")
+    height = positive("height", height, "m")
+    dt = positive("dt", dt, "s")
     body = bounce_mode(params)
     tau = 1.0 / max(body.damping_ratio * body.natural_frequency * 2 * math.pi, 1e-6)
     duration = min(max(5.0, 10.0 * tau), 60.0)
+    # the heave and time series, the samples outside the band and their comparison: 4 values per sample
+    check_memory([(f"duration {duration:g} s / dt", duration / dt + 1, "samples", 4)], remedy="raise dt")
     stepper = Stepper(params, dt=dt, contact="linear")
     heave = describe(params).dof_index("heave")
     n = int(round(duration / dt))

@@ -9,7 +9,7 @@ import numpy as np
 from gymnasium import spaces
 
 from .config import EnvConfig, env_config
-from .core import SuspensionCore
+from .core import SuspensionCore, check_action_type
 
 
 def scalar_info(signals: dict[str, Any], row: int = 0) -> dict[str, Any]:
@@ -79,11 +79,12 @@ class SuspensionEnv(ObservationLayout, gym.Env[np.ndarray, np.ndarray]):
     def step(self, action: np.ndarray) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
         if not self._ready:
             raise RuntimeError("call reset() before step()")
-        if np.shape(action) != self.action_space.shape:
-            raise ValueError(f"action must have shape {self.action_space.shape}, got {np.shape(action)}")
-        obs, reward, info_arrays = self.core.step(np.reshape(action, (1, -1)))
+        a = check_action_type(action)
+        if a.shape != self.action_space.shape:
+            raise ValueError(f"action must have shape {self.action_space.shape}, got {a.shape}")
+        obs, reward, info_arrays = self.core.step(a.reshape(1, -1))
         info = scalar_info(info_arrays)
-        # the time limit truncates (registered max_episode_steps); so does the end of the episode's road
+        # the episode's own time limit: its road ends after episode_duration (config.n_steps control steps)
         truncated = bool(self.core.k[0] >= self.core.n_ctrl)
         if truncated:
             info["episode_metrics"] = self.core.episode_metrics(0)

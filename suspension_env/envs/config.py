@@ -8,16 +8,17 @@ with an error that names the key and lists the valid ones.
 from __future__ import annotations
 
 import dataclasses
-import math
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from ..config_files import build_section, load_mapping
+from ..iso2631 import MIN_FS
 from ..models import VEHICLE_BUILDERS
 from ..roads import ROAD_CLASSES
 from ..roads.registry import build_event, event_names
 from ..roads.tracks import COHERENCE_MODELS
+from ..validation import check_real, check_speed
 from .reward import REWARD_TABLE
 
 CONFIG_DIR = Path(__file__).resolve().parents[2] / "configs" / "envs"
@@ -27,9 +28,13 @@ ROAD_KINDS = ("iso8608", "events")
 EVENT_TYPES = event_names()
 
 
+#: The largest physics step: the episode metrics weight the seat acceleration with ISO 2631-1's Wk filter,
+#: whose digital design needs a sampling rate of at least MIN_FS["Wk"] = 260 Hz.
+MAX_PHYSICS_DT = 1.0 / MIN_FS["Wk"]  # s
+
+
 def _finite(name: str, value: Any, positive: bool = False, non_negative: bool = False) -> float:
-    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
-        raise ValueError(f"{name} must be a finite number, got {value!r}")
+    value = check_real(name, value)  # TypeError for a non-number, ValueError for NaN or inf
     if positive and value <= 0:
         raise ValueError(f"{name} must be > 0, got {value!r}")
     if non_negative and value < 0:
@@ -72,12 +77,16 @@ class RoadConfig:
                 f"road.classes must be a non-empty list of ISO 8608 classes {ROAD_CLASSES}, got {self.classes!r}"
             )
         object.__setattr__(self, "classes", classes)
-        if len(self.speed_range) != 2:
+        if isinstance(self.speed_range, (str, bytes, dict)) or not hasattr(self.speed_range, "__len__") \
+                or len(self.speed_range) != 2:
             raise ValueError(f"road.speed_range must be [min, max] in m/s, got {self.speed_range!r}")
-        lo, hi = (_finite("road.speed_range", v, positive=True) for v in self.speed_range)
+        lo, hi = (check_speed(f"road.speed_range[{i}]", v) for i, v in enumerate(self.speed_range))
         if hi < lo:
             raise ValueError(f"road.speed_range must have min <= max, got {self.speed_range!r}")
         object.__setattr__(self, "speed_range", (lo, hi))
+        if isinstance(self.events, (str, bytes, dict)) or not isinstance(self.events, (list, tuple)):
+            raise TypeError(f"road.events must be a list of event mappings, got {type(self.events).__name__} "
+                            f"{self.events!r}")
         if self.kind == "events" and not self.events:
             raise ValueError("road.events must list at least one event when road.kind is 'events'")
         for i, ev in enumerate(self.events):
@@ -139,7 +148,10 @@ class ObservationConfig:
     def __post_init__(self) -> None:
         if self.mode not in OBSERVATION_MODES:
             raise ValueError(f"observation.mode must be one of {OBSERVATION_MODES}, got {self.mode!r}")
-        prev = tuple(_finite("observation.preview", d, non_negative=True) for d in self.preview)
+        if isinstance(self.preview, (str, bytes, dict)) or not isinstance(self.preview, (list, tuple)):
+            raise TypeError(f"observation.preview must be a list of distances in m, got {type(self.preview).__name__} "
+                            f"{self.preview!r}")
+        prev = tuple(_finite(f"observation.preview[{i}]", d, non_negative=True) for i, d in enumerate(self.preview))
         object.__setattr__(self, "preview", prev)
         _finite("observation.noise", self.noise, non_negative=True)
 
@@ -189,7 +201,7 @@ class EnvConfig:
     reward: RewardConfig = field(default_factory=RewardConfig)
     control_period: float = 0.01  # s
     physics_dt: float = 0.001  # s
-    episode_duration: float = 10.0  # s of road realized per episode (>= max_episode_steps * control_period)
+    episode_duration: float = 10.0  # s per episode: the env truncates after episode_duration / control_period steps
     warmup: float = 2.0  # s of passive driving before the episode starts (state and filters settle)
     seat: Any = 0.0  # m ahead of the CG, or [x, y] (m ahead, m left of the CG): where comfort is measured
     travel_limit: float = 0.1  # m, normalizes the travel term
@@ -198,12 +210,27 @@ class EnvConfig:
 
     def __post_init__(self) -> None:
         dt = _finite("physics_dt", self.physics_dt, positive=True)
+        if dt > MAX_PHYSICS_DT * (1 + 1e-12):
+            raise ValueError(
+                f"physics_dt must be > 0 and <= 1/{MIN_FS['Wk']:g} s = {1e3 * MAX_PHYSICS_DT:.4g} ms (the episode "
+                f"metrics' ISO 2631-1 Wk filter needs a sampling rate >= {MIN_FS['Wk']:g} Hz), got {self.physics_dt!r}"
+            )
         cp = _finite("control_period", self.control_period, positive=True)
         ratio = cp / dt
         if abs(ratio - round(ratio)) > 1e-9 or round(ratio) < 1:
             raise ValueError(f"control_period must be a whole multiple of physics_dt, got {cp} and {dt}")
-        _finite("episode_duration", self.episode_duration, positive=True)
+        duration = _finite("episode_duration", self.episode_duration, positive=True)
+        if round(duration / cp) < 1:
+            raise ValueError(f"episode_duration must be at least one control_period ({cp:g} s), "
+                             f"got {self.episode_duration!r}")
         _finite("warmup", self.warmup, non_negative=True)
+        for name in ("vehicle_overrides", "randomization"):
+            value = getattr(self, name)
+            if not isinstance(value, dict):
+                what = "field -> value (SI)" if name == "vehicle_overrides" else "field -> [low, high] (SI)"
+                raise TypeError(f"{name} must be a mapping of vehicle {what}, e.g. "
+                                f"{{'ks': {'18000.0' if name == 'vehicle_overrides' else '[15000.0, 25000.0]'}}}, "
+                                f"got {type(value).__name__} {value!r}")
         if isinstance(self.seat, (list, tuple)):
             if not 1 <= len(self.seat) <= 2:
                 raise ValueError(f"seat must be x or [x, y] in m, got {self.seat!r}")
@@ -226,6 +253,11 @@ class EnvConfig:
     @property
     def n_sub(self) -> int:
         return int(round(self.control_period / self.physics_dt))
+
+    @property
+    def n_steps(self) -> int:
+        """Control steps of an episode: ``episode_duration / control_period`` (the episode's own time limit)."""
+        return int(round(self.episode_duration / self.control_period))
 
 
 _SECTIONS = {"road": RoadConfig, "actuator": ActuatorConfig, "observation": ObservationConfig, "reward": RewardConfig}

@@ -14,12 +14,17 @@ from typing import Any
 import numpy as np
 
 from ..models import Physics, VehicleParams, build_model, describe, load_vehicle, physics_for
+from ..roads import ISO8608
+from ..validation import check_int, check_memory
 from .config import EnvConfig
 from .metrics import EpisodeRecorder
 from .observation import ObservationBuilder
 from .outputs import OutputLayout, actuator_samples, fast_matrix, sample_outputs
 from .reward import COST_TERMS, REWARD_TERMS, weight_vector
-from .scenario import realize
+from .scenario import check_road_size, iso_road_length, iso_road_tracks, realize
+
+#: The reset options: ISO 8608 class, road seed, speed (m/s) and vehicle field overrides (SI).
+RESET_OPTIONS = ("road_class", "road_seed", "speed", "vehicle")
 
 
 class SuspensionCore:
@@ -32,8 +37,7 @@ class SuspensionCore:
     """
 
     def __init__(self, config: EnvConfig, num_envs: int) -> None:
-        if not isinstance(num_envs, (int, np.integer)) or num_envs < 1:
-            raise ValueError(f"num_envs must be an integer >= 1, got {num_envs!r}")
+        num_envs = check_int("num_envs", num_envs, minimum=1)
         self.config = config
         self.num_envs = int(num_envs)
         vehicle = _from_mapping(config.vehicle) if isinstance(config.vehicle, dict) else config.vehicle
@@ -52,8 +56,9 @@ class SuspensionCore:
         self.K = config.n_sub
         self.dt = config.physics_dt
         self.n_warm = int(round(config.warmup / config.physics_dt / self.K)) * self.K
-        self.n_ctrl = int(round(config.episode_duration / config.control_period))
+        self.n_ctrl = config.n_steps
         self.n_samples = self.n_warm + self.n_ctrl * self.K
+        self._check_sizes()
         self.semi_active = config.actuator.mode == "semi_active"
         n_filter = self._physics(self.base_params).model.n_states - build_model(self.base_params).n_states
         self.obs = ObservationBuilder(config, self.vehicle, n_filter)
@@ -110,8 +115,48 @@ class SuspensionCore:
         self._obs = np.zeros((N, self.obs.size), dtype=np.float32)
 
     # ---- set-up ---------------------------------------------------------------------------------
+    def _check_sizes(self) -> None:
+        """Refuse, before anything is allocated, an episode whose arrays exceed ``validation.MAX_BYTES``: per
+        env the road under each wheel and the seat acceleration at every physics sample, the preview heights at
+        every control step and the ISO 8608 road's grid (x, height, slope per track); once, the temporaries of
+        realizing one env's road (positions and heights under each wheel; about 7 values per sample for the
+        episode metrics' Wk filter) and of synthesising the road."""
+        cfg, N, nc = self.config, self.num_envs, self.nc
+        S = self.n_samples + 1
+        envs = f"num_envs {N} x " if N > 1 else ""
+        samples = "(warmup + episode_duration) / physics_dt"
+        terms: list[tuple[str, float, str, float]] = [(f"{envs}{samples}", N * S, "samples", nc + 1)]
+        n_preview = len(cfg.observation.preview)
+        if n_preview:
+            terms.append((f"{envs}episode_duration / control_period x {n_preview} preview distances",
+                          N * (self.n_ctrl + 1) * n_preview, "preview points", nc))
+        v_max = cfg.road.speed_range[1]
+        if cfg.road.kind == "iso8608":
+            tracks = iso_road_tracks(cfg, self.vehicle)
+            dx = float(ISO8608.dx)  # the grid spacing of the episode's ISO 8608 road (the class default)
+            points = iso_road_length(cfg, self.vehicle, v_max, self.n_samples) / dx + 1
+            margin = self.vehicle.wheelbase + 2.0
+            terms.append((f"{envs}road length (road.speed_range[1] x (warmup + episode_duration) + "
+                          f"max(observation.preview) + {margin:g} m) / dx {dx:g} m", N * points, "road grid points",
+                          3 * tracks))
+        terms.append((samples, S, "samples", max(3 * nc + 4, 7)))
+        check_memory(terms, remedy="shorten episode_duration or warmup, raise physics_dt, or use fewer envs "
+                                   "or preview distances")
+        check_road_size(cfg, self.vehicle, v_max, self.n_samples, "road.speed_range[1]")
+
     def _physics(self, params: VehicleParams) -> Physics:
         return physics_for(params, self.dt, self.K, self.config.contact, self.config.seat)
+
+    def _check_overrides(self, overrides: Any) -> dict[str, float]:
+        """The ``vehicle`` reset option: a mapping of vehicle fields to values in SI units."""
+        fields = sorted(f.name for f in dataclasses.fields(self.base_params))
+        if not isinstance(overrides, dict):
+            raise TypeError(f"options['vehicle'] must be a mapping of vehicle field overrides in SI units, e.g. "
+                            f"{{'ks': 18000.0}} (fields: {fields}), got {type(overrides).__name__} {overrides!r}")
+        bad = sorted(str(k) for k in set(overrides) - set(fields))
+        if bad:
+            raise ValueError(f"options['vehicle']: unknown field(s) {bad}; valid fields: {fields}")
+        return dict(overrides)
 
     def _draw_params(self, rng: np.random.Generator, overrides: dict[str, float] | None) -> VehicleParams:
         p = self.base_params
@@ -128,11 +173,15 @@ class SuspensionCore:
         self, idx: np.ndarray, rngs: list[np.random.Generator], options: dict[str, Any] | None = None
     ) -> None:
         """Start new episodes for the envs ``idx`` (warm-up included), env ``idx[j]`` drawing from ``rngs[j]``."""
+        if options is not None and not isinstance(options, dict):
+            raise TypeError(f"options must be a dict of reset options (keys {list(RESET_OPTIONS)}) or None, "
+                            f"got {type(options).__name__} {options!r}")
         opts = dict(options or {})
-        allowed = {"road_class", "road_seed", "speed", "vehicle"}
-        bad = sorted(set(opts) - allowed)
+        bad = sorted(str(k) for k in set(opts) - set(RESET_OPTIONS))
         if bad:
-            raise ValueError(f"unknown reset option(s) {bad}; valid options: {sorted(allowed)}")
+            raise ValueError(f"unknown reset option(s) {bad}; valid options: {list(RESET_OPTIONS)}")
+        if opts.get("vehicle") is not None:
+            opts["vehicle"] = self._check_overrides(opts["vehicle"])
         for i, rng in zip(idx, rngs, strict=True):
             self.rngs[int(i)] = rng
             params = self._draw_params(rng, opts.get("vehicle"))
@@ -188,10 +237,7 @@ class SuspensionCore:
     # ---- stepping --------------------------------------------------------------------------------
     def check_action(self, action: Any, n: int) -> tuple[np.ndarray, np.ndarray]:
         """Validate an (n, nc) action in [-1, 1]; return (clipped, clipped amount)."""
-        try:
-            a = np.asarray(action, dtype=np.float64)
-        except (TypeError, ValueError):
-            raise ValueError(f"action must be numeric, got {action!r}") from None
+        a = np.asarray(check_action_type(action), dtype=np.float64)
         if a.shape != (n, self.nc):
             raise ValueError(f"action must have shape {(n, self.nc)}, got {np.shape(action)}")
         if not np.isfinite(a.sum()):  # any NaN or inf makes the sum non-finite
@@ -423,3 +469,16 @@ def _from_mapping(data: dict[str, Any]) -> VehicleParams:
     from ..models import params_from_dict
 
     return params_from_dict(data, "vehicle")
+
+
+def check_action_type(action: Any, name: str = "action") -> np.ndarray:
+    """``action`` as an array of real numbers: bools, complex numbers, strings and objects are refused
+    (``TypeError`` naming ``name``) rather than cast."""
+    try:
+        a = np.asarray(action)
+    except (TypeError, ValueError):
+        raise TypeError(f"{name} must be an array of real numbers in [-1, 1], got {action!r}") from None
+    if a.dtype.kind not in "iuf":
+        what = {"b": "bool", "c": "complex"}.get(a.dtype.kind, str(a.dtype))
+        raise TypeError(f"{name} must be an array of real numbers in [-1, 1], got {what} values {action!r}")
+    return a

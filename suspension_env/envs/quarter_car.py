@@ -63,9 +63,10 @@ class QuarterCarEnv(SuspensionEnv):
 
     ## Episode End
 
-    Truncation only: by the registered time limit, or where the episode's road ends (``episode_duration``),
-    whichever comes first (default ``max_episode_steps`` = ``episode_duration /
-    control_period``, default 1000 steps = 10 s). The step that ends the episode carries
+    Truncation only, where the episode ends: after ``episode_duration / control_period`` control steps
+    (default 1000 steps = 10 s; the registration sets no other time limit, so the episode's length follows
+    its config). ``gym.make(..., max_episode_steps=N)`` adds Gymnasium's ``TimeLimit``, whose truncations
+    before the episode's end carry no metrics: shorten ``episode_duration`` instead. The step that ends the episode carries
     ``info["episode_metrics"]``: weighted RMS, MTVV, VDV, peak acceleration, RMS dynamic tire load
     ratio, max travel, min tire force, airborne fraction, mean actuator power. A non-finite state raises
     ``FloatingPointError`` naming the step and the parameters.

@@ -1,10 +1,21 @@
-"""Gymnasium registration of the suspension environments (one place)."""
+"""Gymnasium registration of the suspension environments (one place).
+
+The envs are registered without a fixed ``max_episode_steps``: an episode's length is part of its config
+(``episode_duration / control_period`` control steps, :attr:`~suspension_env.envs.EnvConfig.n_steps`), and
+the env truncates it there itself, with ``info["episode_metrics"]``. A fixed registered limit would cut
+every episode that is longer than it (``control_period=0.005``, ``episode_duration=20``) without its
+metrics. ``gym.make(..., max_episode_steps=N)`` still adds Gymnasium's ``TimeLimit``, which knows nothing of
+the metrics: to end episodes earlier with their metrics, set ``episode_duration`` instead (for the native
+vector env, ``max_episode_steps`` is the env's own argument and its truncations carry the metrics).
+"""
 
 from __future__ import annotations
 
 import importlib
 
 from gymnasium.envs.registration import register, registry
+
+from .config import EnvConfig
 
 #: env id -> (single env class, native vector env class), in suspension_env.envs
 ENV_CLASSES: dict[str, tuple[str, str]] = {
@@ -13,11 +24,13 @@ ENV_CLASSES: dict[str, tuple[str, str]] = {
     "suspension_env/FullCar-v0": ("FullCarEnv", "FullCarVectorEnv"),
 }
 ENV_IDS: tuple[str, ...] = tuple(ENV_CLASSES)
-MAX_EPISODE_STEPS = 1000  # default episode_duration 10 s / control_period 10 ms
+#: Control steps of an episode of the default config (episode_duration 10 s / control_period 10 ms = 1000);
+#: an env's own episode length is its config's ``n_steps``.
+MAX_EPISODE_STEPS = EnvConfig().n_steps
 
 
 def register_envs() -> None:
-    """Register every env with a time limit and a native vector entry point (idempotent)."""
+    """Register every env, with a native vector entry point and its episode's own time limit (idempotent)."""
     for env_id, (single, vector) in ENV_CLASSES.items():
         if env_id in registry:
             continue
@@ -25,7 +38,7 @@ def register_envs() -> None:
             id=env_id,
             entry_point=f"suspension_env.envs:{single}",
             vector_entry_point=f"suspension_env.envs:{vector}",
-            max_episode_steps=MAX_EPISODE_STEPS,
+            max_episode_steps=None,  # the env truncates at the end of its episode (episode_duration)
         )
 
 

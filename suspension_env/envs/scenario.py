@@ -16,6 +16,7 @@ from .. import roads
 from ..models import Vehicle
 from ..roads.registry import events_pair
 from ..roads.tracks import ISO8608Pair, RoadPair, wheel_heights
+from ..validation import check_int, check_speed
 from .config import EnvConfig
 
 ISO_START_MARGIN = 1.0  # m between the road's start (zero height, fade-in) and the rear wheel at t = 0
@@ -28,6 +29,32 @@ def events_road(events: tuple[dict[str, Any], ...], shift: float = 0.0) -> roads
     if shift:
         events = tuple({**e, "start": float(e.get("start", 0.0)) + shift} for e in events)
     return events_pair(events, "road.events")
+
+
+def iso_road_length(config: EnvConfig, vehicle: Vehicle, speed: float, n_samples: int) -> float:
+    """Length (m) of the ISO 8608 road an episode at ``speed`` (m/s) synthesises: from the road's start to the
+    leading wheel's last position plus the longest preview and 1 m."""
+    reach = max(config.observation.preview, default=0.0)
+    x0 = vehicle.wheelbase + ISO_START_MARGIN
+    return max(x0 + speed * n_samples * config.physics_dt + reach + 1.0, 2 * roads.FADE_IN_DEFAULT)
+
+
+def iso_road_tracks(config: EnvConfig, vehicle: Vehicle) -> int:
+    """Tracks an ISO 8608 episode road synthesises: 2 for a two-track vehicle (unless ``identical``), else 1."""
+    two_track = any(t != "center" for t in vehicle.tracks)
+    return 2 if two_track and config.road.tracks != "identical" else 1
+
+
+def check_road_size(config: EnvConfig, vehicle: Vehicle, speed: float, n_samples: int, speed_name: str) -> None:
+    """Refuse an ISO 8608 episode road whose synthesis exceeds ``validation.MAX_BYTES`` (``speed_name`` names
+    where the speed comes from in the message)."""
+    if config.road.kind != "iso8608":
+        return
+    length = iso_road_length(config, vehicle, speed, n_samples)
+    what = (f"road length ({speed_name} {speed:g} m/s x (warmup + episode_duration) "
+            f"{n_samples * config.physics_dt:g} s + max(observation.preview) + {vehicle.wheelbase + 2:g} m) / dx")
+    roads.check_synthesis_size(length, n_roads=iso_road_tracks(config, vehicle), what=what,
+                               remedy="shorten episode_duration, warmup or observation.preview, or lower the speed")
 
 
 @dataclass(frozen=True)
@@ -60,27 +87,31 @@ def realize(
     if speed is None:
         lo, hi = rc.speed_range
         speed = float(rng.uniform(lo, hi)) if hi > lo else lo
-    elif isinstance(speed, bool) or not isinstance(speed, (int, float)) or not np.isfinite(speed) or speed <= 0:
-        raise ValueError(f"options['speed'] must be a speed in m/s > 0, got {speed!r}")
+    else:
+        speed = check_speed("options['speed']", speed)
+        check_road_size(config, vehicle, speed, n_samples, "options['speed']")
     speed = float(speed)
     dt = config.physics_dt
     offsets = vehicle.wheel_offsets
     wheelbase = vehicle.wheelbase
-    two_track = any(t != "center" for t in vehicle.tracks)
     road_class = None
     if rc.kind == "iso8608":
         road_class = opts.get("road_class")
         if road_class is None:
             road_class = rc.classes[int(rng.integers(len(rc.classes)))] if len(rc.classes) > 1 else rc.classes[0]
+        elif not isinstance(road_class, str) or road_class.strip().upper() not in roads.ROAD_CLASSES:
+            raise ValueError(f"options['road_class'] must be an ISO 8608 class letter {', '.join(roads.ROAD_CLASSES)}, "
+                             f"got {road_class!r}")
+        else:
+            road_class = road_class.strip().upper()
         seed = opts.get("road_seed")
-        if seed is not None and (isinstance(seed, bool) or not isinstance(seed, (int, np.integer))):
-            raise ValueError(f"options['road_seed'] must be an integer, got {seed!r}")
-        road_rng = np.random.default_rng(int(seed)) if seed is not None else rng
+        if seed is not None:
+            seed = check_int("options['road_seed']", seed, minimum=0)
+        road_rng = np.random.default_rng(seed) if seed is not None else rng
         x0 = wheelbase + ISO_START_MARGIN
-        reach = max(config.observation.preview, default=0.0)
-        length = max(x0 + speed * n_samples * dt + reach + 1.0, 2 * roads.FADE_IN_DEFAULT)
+        length = iso_road_length(config, vehicle, speed, n_samples)
         road: roads.Road | RoadPair
-        if two_track and rc.tracks != "identical":
+        if iso_road_tracks(config, vehicle) == 2:
             road = ISO8608Pair(road_class, length=length, track_width=vehicle.track_width, rng=road_rng,
                                gd_n0=rc.gd_n0, start=0.0, coherence=rc.tracks)
         else:

@@ -17,9 +17,10 @@ from gymnasium.utils import seeding
 from gymnasium.vector import AutoresetMode, VectorEnv
 from gymnasium.vector.utils import batch_space
 
+from ..validation import check_int
 from .base import ObservationLayout, scalar_info
 from .config import EnvConfig, env_config
-from .core import SuspensionCore
+from .core import SuspensionCore, check_action_type
 from .half_car import HALF_CAR_DEFAULTS
 
 
@@ -35,6 +36,7 @@ class SuspensionVectorEnv(ObservationLayout, VectorEnv):
                  max_episode_steps: int | None = None, render_mode: str | None = None, **kwargs: Any) -> None:
         if render_mode is not None:
             raise ValueError(f"render_mode must be None for the vector env, got {render_mode!r}")
+        num_envs = check_int("num_envs", num_envs, minimum=1)
         self.config = env_config(config, defaults={"vehicle": self.default_vehicle, **self.default_config}, **kwargs)
         self.core = SuspensionCore(self.config, num_envs)
         if self.core.vehicle.kind != self.vehicle_kind:
@@ -43,9 +45,7 @@ class SuspensionVectorEnv(ObservationLayout, VectorEnv):
         self.num_envs = self.core.num_envs
         if max_episode_steps is None:
             max_episode_steps = self.core.n_ctrl
-        if isinstance(max_episode_steps, bool) or not isinstance(max_episode_steps, (int, np.integer)) \
-                or max_episode_steps < 1:
-            raise ValueError(f"max_episode_steps must be an integer >= 1, got {max_episode_steps!r}")
+        max_episode_steps = check_int("max_episode_steps", max_episode_steps, minimum=1)
         # an episode ends at the time limit or where its road ends (episode_duration), whichever is first
         max_episode_steps = min(int(max_episode_steps), self.core.n_ctrl)
         self.max_episode_steps = int(max_episode_steps)
@@ -64,19 +64,35 @@ class SuspensionVectorEnv(ObservationLayout, VectorEnv):
         self, *, seed: int | list[int] | None = None, options: dict[str, Any] | None = None
     ) -> tuple[np.ndarray, dict[str, Any]]:
         if seed is not None:
-            seeds = list(seed) if isinstance(seed, (list, tuple)) else [int(seed) + i for i in range(self.num_envs)]
-            if len(seeds) != self.num_envs:
-                raise ValueError(f"seed must be an int or a list of {self.num_envs} ints, got {seed!r}")
-            self._rngs = [seeding.np_random(s)[0] for s in seeds]
+            self._rngs = [seeding.np_random(s)[0] for s in self._seeds(seed)]
         self.core.reset(self._all, self._rngs, options)
         self._done[:] = False
         self._ready = True
         return self.core._obs.copy(), {"speed": self.core.speed.copy()}
 
+    def _seeds(self, seed: Any) -> list[int]:
+        """One seed per env from ``seed``: an int ``s`` (env ``i`` gets ``s + i``) or a list/array of
+        ``num_envs`` ints, each >= 0."""
+        allowed = f"an integer >= 0 or a list of {self.num_envs} integers >= 0"
+        if isinstance(seed, (list, tuple, np.ndarray)):
+            items = np.asarray(seed, dtype=object).ravel().tolist() if isinstance(seed, np.ndarray) else list(seed)
+            if isinstance(seed, np.ndarray) and seed.ndim != 1:
+                raise ValueError(f"seed must be {allowed}, got an array of shape {seed.shape}")
+            if len(items) != self.num_envs:
+                raise ValueError(f"seed must be {allowed}, got {len(items)} seeds: {seed!r}")
+            try:
+                return [check_int(f"seed[{i}]", s, minimum=0) for i, s in enumerate(items)]
+            except TypeError:
+                raise TypeError(f"seed must be {allowed}, got {seed!r}") from None
+        if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)):
+            raise TypeError(f"seed must be {allowed} or None, got {type(seed).__name__} {seed!r}")
+        first = check_int("seed", seed, minimum=0)
+        return [first + i for i in range(self.num_envs)]
+
     def step(self, actions: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, dict[str, Any]]:
         if not self._ready:
             raise RuntimeError("call reset() before step()")
-        a = np.asarray(actions)
+        a = check_action_type(actions, "actions")
         if a.shape != self.action_space.shape:
             raise ValueError(f"actions must have shape {self.action_space.shape}, got {a.shape}")
         N = self.num_envs

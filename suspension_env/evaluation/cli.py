@@ -7,20 +7,22 @@ from __future__ import annotations
 
 import argparse
 import sys
+from pathlib import Path
 from typing import Any
 
-from ..cli_types import int_at_least, positive_float
+from ..cli_types import check_output_dir, int_at_least, output_dir, positive_float, speed_kmh
 from ..controllers import CONTROLLERS
 from ..envs.registration import ENV_IDS
 from .video import DEFAULT_SECONDS as DEFAULT_VIDEO_SECONDS
 from .video import check_seconds, check_video_dir, record_videos, require_moviepy
 
 DEFAULT_POLICIES = "passive,skyhook,lqr"
+DEFAULT_OUT = Path("runs/evaluate")  # created with its parents; a typed --out needs its parent folder
 
 
 _episodes = int_at_least(1)
 _seed = int_at_least(0)
-_speed = positive_float("km/h")
+_speed = speed_kmh
 _seconds = positive_float("s")
 
 
@@ -57,11 +59,12 @@ def add_evaluate_parser(subparsers: Any) -> None:
     p.add_argument("--road", type=_road, default=None, metavar="CLASS",
                    help="ISO 8608 road class letter A-H for every episode (default: the env's road)")
     p.add_argument("--speed", type=_speed, default=None, metavar="KMH",
-                   help="vehicle speed in km/h for every episode (default: the env's speed range)")
+                   help="vehicle speed in km/h for every episode, at most 300 (default: the env's speed range)")
     p.add_argument("--num-envs", type=_episodes, default=None, metavar="N",
                    help="number of envs stepped together (default: min(episodes, 16))")
-    p.add_argument("--out", default="runs/evaluate", metavar="DIR",
-                   help="output folder for evaluation.csv, evaluation.json and the plots (default: %(default)s)")
+    p.add_argument("--out", type=output_dir, default=DEFAULT_OUT, metavar="DIR",
+                   help="output folder for evaluation.csv, evaluation.json and the plots, created if missing; its "
+                        "parent folder must exist (default: %(default)s)")
     p.add_argument("--no-plots", action="store_true", help="do not write the plots")
     p.add_argument("--no-progress", action="store_true", help="do not show the progress bar")
     p.add_argument("--video", default=None, metavar="DIR",
@@ -83,6 +86,7 @@ def cmd_evaluate(args: argparse.Namespace) -> int:
     if video is not None:  # fail before the evaluation, not after it
         require_moviepy()
         check_video_dir(video)
+        check_output_dir("--video", video)  # its parent folder exists: a mistyped folder is an error
         check_seconds(video_seconds)
     elif video_seconds is not None:
         raise ValueError("--video-seconds applies to the videos: give --video DIR too")
@@ -90,6 +94,7 @@ def cmd_evaluate(args: argparse.Namespace) -> int:
         args.env, policies, args.episodes, args.seed, road_class=args.road,
         speed=None if args.speed is None else args.speed / 3.6, num_envs=args.num_envs, out_dir=args.out,
         plots=not args.no_plots, progress=not args.no_progress and sys.stderr.isatty(),
+        create_parents=Path(args.out) == DEFAULT_OUT,
     )
     opts = ", ".join(f"{k}={v:g} m/s ({3.6 * v:g} km/h)" if k == "speed" else f"{k}={v}" for k, v in ev.options.items())
     print(f"{ev.env_id}, {ev.episodes} episodes from seed {ev.seed}" + (f", {opts}" if opts else ""))

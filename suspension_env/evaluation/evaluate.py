@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import dataclasses
-import math
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -15,11 +14,13 @@ from ..envs.config import EnvConfig, env_config
 from ..envs.registration import ENV_IDS, env_id_for
 from ..models import load_vehicle, params_from_dict, vehicle_kind
 from ..roads import ROAD_CLASSES
+from ..validation import check_memory, check_speed
 from .policies import check_spec, fixed_speed, make_policy, observation_for, policy_name
 from .report import format_table, summarize, write_csv, write_json
 from .rollout import Progress, RolloutResult, episode_steps, rollout
 
 REFERENCE = "passive"
+EPISODE_RECORD_VALUES = 200  # float64-equivalents (8 B) one episode's records take per policy (measured 1.4 kB)
 
 
 @dataclass
@@ -60,7 +61,7 @@ def resolve_env(env: str | EnvConfig | Path, env_kwargs: dict[str, Any] | None =
         return env, kwargs
     try:
         cfg = env_config(env, **kwargs)
-    except ValueError as exc:
+    except (TypeError, ValueError) as exc:  # a wrong type in a config file is a config error too
         raise ValueError(f"--env: {str(env)!r} is neither a registered env id ({', '.join(ENV_IDS)}) nor a valid env "
                          f"config: {exc}") from None
     v = cfg.vehicle
@@ -88,6 +89,7 @@ def evaluate(
     plots: bool = True,
     progress: bool = True,
     record: int = 1,
+    create_parents: bool = False,
 ) -> Evaluation:
     """Roll out every policy on the same seeded episodes and tabulate the metrics.
 
@@ -101,7 +103,9 @@ def evaluate(
     speed : speed for every episode, **m/s** (reset option; the CLI takes km/h)
     num_envs : vector env size (default ``min(episodes, 16)``)
     env_kwargs : keyword arguments for ``gym.make_vec`` (env config overrides)
-    out_dir : where to write ``evaluation.csv``, ``evaluation.json`` and the plots (none when ``None``)
+    out_dir : where to write ``evaluation.csv``, ``evaluation.json`` and the plots (none when ``None``); created if
+        missing, but its parent folder must exist (``ValueError`` naming ``--out``) unless ``create_parents``
+    create_parents : create the missing parent folders of ``out_dir`` too (the CLI's default ``runs/evaluate``)
     plots : write the plots (time histories, PSD, metric bars) to ``out_dir``
     progress : show a progress bar (stderr)
     record : episodes of the first batch whose time histories are kept
@@ -122,9 +126,7 @@ def evaluate(
             raise ValueError(f"--road must be an ISO 8608 class letter {', '.join(ROAD_CLASSES)}, got {road_class!r}")
         options["road_class"] = rc
     if speed is not None:
-        if isinstance(speed, bool) or not isinstance(speed, (int, float)) or not math.isfinite(speed) or speed <= 0:
-            raise ValueError(f"--speed must be a speed > 0, got {speed!r}")
-        options["speed"] = float(speed)
+        options["speed"] = check_speed("speed", speed)
     specs = [check_spec(p) for p in policies]
     if not specs:
         raise ValueError("--policy: give at least one policy")
@@ -138,6 +140,17 @@ def evaluate(
                          "rename one of them")
     if REFERENCE not in specs:
         specs.insert(0, REFERENCE)
+    # the per-episode records every policy keeps (the metrics dict, ~1.4 kB, the return and the table row)
+    check_memory([(f"--episodes {int(episodes)} x {len(specs)} policies", int(episodes) * len(specs),
+                   "episode records", EPISODE_RECORD_VALUES)], remedy="evaluate fewer episodes")
+    out: Path | None = None
+    if out_dir is not None:  # a mistyped folder fails now, not after the roll-outs
+        out = Path(out_dir)
+        if out.exists() and not out.is_dir():
+            raise ValueError(f"--out: {str(out)!r} exists and is not a folder")
+        if not create_parents and not out.parent.is_dir():
+            raise ValueError(f"--out: the folder {str(out.parent)!r} of {str(out)!r} does not exist; create it first "
+                             "(missing folders are not created)")
     env_id, kwargs = resolve_env(env, env_kwargs)
     base = _make(env_id, num_envs, kwargs)
     cfg = base.unwrapped.config
@@ -153,6 +166,9 @@ def evaluate(
             envs[key] = _make(env_id, num_envs, {**kwargs, "observation": obs})
         plan.append((spec, envs[key]))
     steps = episode_steps(base)
+    # the first batch's seat acceleration at every physics sample, kept per policy for the PSD plot
+    check_memory([(f"--num-envs {num_envs} x {steps} steps x {cfg.n_sub} samples x {len(plan)} policies",
+                   num_envs * steps * cfg.n_sub * len(plan), "samples", 1)], remedy="use fewer --num-envs")
     batches = -(-int(episodes) // num_envs)
     bar = Progress(len(plan) * batches * steps, "evaluate", enabled=progress)
     results: dict[str, RolloutResult] = {}
@@ -176,9 +192,8 @@ def evaluate(
             "control_period": cfg.control_period, "episode_steps": steps,
             "timing": {n: r.extras["timing"] for n, r in results.items() if "timing" in r.extras}}
     files: dict[str, Path] = {}
-    if out_dir is not None:
-        out = Path(out_dir)
-        out.mkdir(parents=True, exist_ok=True)
+    if out is not None:
+        out.mkdir(parents=create_parents, exist_ok=True)
         files["csv"] = write_csv(rows, out / "evaluation.csv")
         files["json"] = write_json(rows, results, meta, out / "evaluation.json")
         if plots:

@@ -6,7 +6,7 @@ from .params import BumpStops, DamperCurve, FullCarParams, G, HalfCarParams, Qua
 from .physics import Physics, augmented_model, physics_for
 from .presets import load_vehicle, params_from_dict, preset_names
 from .stepper import CONTACT_MODES, ContactMode, Stepper, discrete_tables
-from .vehicle import ComfortChannel, Point, Vehicle
+from .vehicle import ComfortChannel, Point, Vehicle, seat_point
 
 __all__ = [
     "BODY_DOFS",
@@ -21,6 +21,7 @@ __all__ = [
     "describe",
     "physics_for",
     "point_row",
+    "seat_point",
     "vehicle_kind",
     "G",
     "BumpStops",

@@ -31,6 +31,7 @@ from numpy.typing import ArrayLike
 
 from suspension_env.roads._validation import as_nonnegative, as_positive, as_real
 from suspension_env.roads.base import Road
+from suspension_env.validation import check_memory
 
 #: ISO 8608 road classes, smoothest first.
 ROAD_CLASSES: tuple[str, ...] = ("A", "B", "C", "D", "E", "F", "G", "H")
@@ -178,6 +179,31 @@ def _check_band(n_min: object, n_max: object) -> tuple[float, float]:
     return lo, hi
 
 
+def synthesis_values(n_roads: int = 1) -> int:
+    """float64 values per grid point at the peak of synthesising ``n_roads`` profiles: per road the spectrum,
+    the inverse FFT and the phases and amplitudes; once the fade-in, the grid, the kept heights and cell slopes
+    (measured with ``tracemalloc``: 6 for one road, 10 for a left/right pair)."""
+    return 4 * int(n_roads) + 2
+
+
+def check_synthesis_size(length: float, dx: float = 0.05, n_min: float = N_MIN_DEFAULT, n_roads: int = 1,
+                         what: str = "length / dx", remedy: str = "") -> None:
+    """Refuse, before anything is allocated, a synthesis whose arrays exceed ``validation.MAX_BYTES``.
+
+    The synthesis allocates ``max(length / dx + 1, 16 / (n_min dx))`` grid points (the FFT period covers the
+    road and 16 periods of its longest wavelength) of :func:`synthesis_values` each. ``what`` names the length
+    in the message (e.g. the flags or config keys it comes from).
+    """
+    by_length = float(length) / float(dx) + 1.0
+    by_band = _MIN_PERIODS / (float(n_min) * float(dx))
+    if by_band > by_length:
+        what, count = f"{_MIN_PERIODS} / (n_min * dx) = {_MIN_PERIODS} / ({n_min:g} * {dx:g} m)", by_band
+        remedy = "raise n_min or dx"
+    else:
+        what, count = f"{what} = {float(length):,.6g} m / {dx:g} m", by_length
+    check_memory([(what, count, "road grid points", synthesis_values(n_roads))], remedy or "shorten the road or raise dx")
+
+
 def _grid_intervals(length: float, dx: float) -> int:
     """Number of grid intervals so that the grid covers at least ``length``."""
     n = max(1, math.ceil(length / dx - 1e-9))
@@ -248,7 +274,7 @@ def iso8608_profiles(
     if isinstance(n_roads, bool) or not isinstance(n_roads, (int, np.integer)) or n_roads < 1:
         raise ValueError(f"n_roads must be an integer >= 1, got {n_roads!r}")
     n_roads = int(n_roads)
-    length_m, dx_m, w, lo, hi, fade = _check_synthesis(length, dx, waviness, n_min, n_max, fade_in)
+    length_m, dx_m, w, lo, hi, fade = _check_synthesis(length, dx, waviness, n_min, n_max, fade_in, n_roads)
     gd = np.asarray(gd_n0, dtype=np.float64)
     if gd.ndim == 0:
         gd = np.full(n_roads, float(gd))
@@ -264,7 +290,7 @@ def iso8608_profiles(
 
 
 def _check_synthesis(
-    length: object, dx: object, waviness: object, n_min: object, n_max: object, fade_in: object
+    length: object, dx: object, waviness: object, n_min: object, n_max: object, fade_in: object, n_roads: int = 1
 ) -> tuple[float, float, float, float, float, float]:
     """Validate the grid and band arguments shared by the synthesis functions.
 
@@ -286,6 +312,7 @@ def _check_synthesis(
     fade = as_nonnegative("fade_in", fade_in, "m")
     if fade > length_m:
         raise ValueError(f"fade_in must not exceed length, got fade_in={fade!r} m > length={length_m!r} m")
+    check_synthesis_size(length_m, dx_m, lo, n_roads)
     return length_m, dx_m, w, lo, hi, fade
 
 

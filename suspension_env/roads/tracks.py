@@ -394,7 +394,7 @@ def iso8608_track_pair(
     """
     if not isinstance(rng, np.random.Generator):
         raise ValueError(f"rng must be a numpy.random.Generator, got {rng!r}")
-    length_m, dx_m, w, lo, hi, fade = _check_synthesis(length, dx, waviness, n_min, n_max, fade_in)
+    length_m, dx_m, w, lo, hi, fade = _check_synthesis(length, dx, waviness, n_min, n_max, fade_in, 2)
     width = as_positive("track_width", track_width, "m")
     gd = as_positive("gd_n0", gd_n0, "m^3")
     model = _check_coherence(coherence)
