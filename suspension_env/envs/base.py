@@ -90,7 +90,7 @@ class SuspensionEnv(ObservationLayout, gym.Env[np.ndarray, np.ndarray]):
             info["episode_metrics"] = self.core.episode_metrics(0)
         return obs[0].copy(), float(reward[0]), False, truncated, info
 
-    def render(self) -> np.ndarray | None:
+    def render(self) -> np.ndarray | None:  # type: ignore[override,unused-ignore]  # gymnasium 1.2 types it RenderFrame
         """A side view of the car on the road (``rgb_array``: an (H, W, 3) uint8 frame; ``human``: a window)."""
         if self.render_mode is None:
             gym.logger.warn("render() called without a render_mode; give render_mode='rgb_array' or 'human'")

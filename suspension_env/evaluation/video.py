@@ -167,8 +167,8 @@ def record_videos(
         single = gym.make(env_id, render_mode="rgb_array", **kw)
         with warnings.catch_warnings():  # the folder is shared by the policies: that is intended
             warnings.filterwarnings("ignore", message=".*Overwriting existing videos")
-            rec = RecordVideo(single, video_folder=str(folder), episode_trigger=lambda e: e == 0,
-                              name_prefix=prefix, fps=fps, disable_logger=True)  # type: ignore[arg-type]
+            rec: Any = RecordVideo(single, video_folder=str(folder), episode_trigger=lambda e: e == 0,
+                                   name_prefix=prefix, fps=fps, disable_logger=True)  # type: ignore[arg-type,unused-ignore]
         try:
             run_episode(rec, policy, seed, options or None, max_steps)
         finally:
