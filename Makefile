@@ -48,8 +48,7 @@ test: install browser $(NEWEST)/.installed
 	$(NEWEST)/bin/python -m pytest -q -p no:cacheprovider $(NEWEST_TESTS)
 
 # what the newest-Gymnasium venv runs: everything that touches Gymnasium's API without Ray
-NEWEST_TESTS := tests/envs tests/models tests/roads tests/iso2631 tests/controllers tests/agents/test_vec_env.py \
-	tests/agents/test_callbacks.py tests/reliability/test_env_inputs.py
+NEWEST_TESTS := tests/envs tests/agents/test_vec_env.py tests/agents/test_callbacks.py tests/reliability/test_env_inputs.py
 
 app: install
 	$(BIN)/suspension-env app

@@ -229,21 +229,29 @@ BAD_CONFIGS = [
 ]
 
 
+def train_main(capsys, *args: str) -> tuple[int, str]:
+    """``train.py``'s own ``main`` in this process (what the command runs, without starting Python again)."""
+    from agents.cli import main
+
+    code = main([*args, "--no-progress"])
+    return code, capsys.readouterr().err
+
+
 @pytest.mark.parametrize("change, needle", BAD_CONFIGS, ids=[n for _, n in BAD_CONFIGS])
-def test_a_bad_config_is_refused_by_name_before_a_run_folder_exists(tmp_path, change, needle):
+def test_a_bad_config_is_refused_by_name_before_a_run_folder_exists(tmp_path, capsys, change, needle):
     run = tmp_path / "run"
-    res = train_py("--config", str(tiny(tmp_path, **change)), "--run-dir", str(run), timeout=120)
-    assert res.returncode == 2, res.stderr
-    assert needle in res.stderr and "Traceback" not in res.stderr
+    code, err = train_main(capsys, "--config", str(tiny(tmp_path, **change)), "--run-dir", str(run))
+    assert code == 2, err
+    assert needle in err and err.startswith("train.py: error:")
     assert not run.exists()
 
 
 @pytest.mark.parametrize("text", ["env_id: [unclosed\n", "env: !!python/object/apply:os.system ['true']\n"],
                          ids=["malformed", "yaml tag"])
-def test_malformed_yaml_is_refused_naming_the_file(tmp_path, text):
+def test_malformed_yaml_is_refused_naming_the_file(tmp_path, capsys, text):
     path = tmp_path / "bad.yaml"
     path.write_text(text)
     run = tmp_path / "run"
-    res = train_py("--config", str(path), "--run-dir", str(run), timeout=120)
-    assert res.returncode == 2 and str(path) in res.stderr and "Traceback" not in res.stderr
+    code, err = train_main(capsys, "--config", str(path), "--run-dir", str(run))
+    assert code == 2 and str(path) in err and err.startswith("train.py: error:")
     assert not run.exists()
