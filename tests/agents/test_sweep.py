@@ -9,7 +9,6 @@ import os
 import signal
 import subprocess
 import sys
-import time
 from pathlib import Path
 
 import numpy as np
@@ -17,6 +16,7 @@ import pytest
 import yaml
 
 from agents.sweep_config import sweep_config
+from tests.support import wait_for
 
 ROOT = Path(__file__).resolve().parents[2]
 BASE = {
@@ -99,15 +99,6 @@ def test_a_two_trial_sweep_writes_its_table_and_a_best_config_that_trains(tmp_pa
                              timeout=240)
     assert trained.returncode == 0, trained.stderr
     assert json.loads((run / "status.json").read_text())["status"] == "completed"
-
-
-def wait_for(predicate, timeout: float = 180.0) -> None:
-    deadline = time.time() + timeout
-    while time.time() < deadline:
-        if predicate():
-            return
-        time.sleep(0.2)
-    raise AssertionError("timed out waiting")
 
 
 def test_a_trial_whose_worker_is_killed_is_retried_from_its_last_checkpoint(tmp_path):

@@ -17,23 +17,10 @@ pytest.importorskip("dash", reason="the app extra (dash, plotly, waitress) is no
 
 from suspension_env.app.hosts import exposure_warning, is_loopback  # noqa: E402
 from suspension_env.app.server import create_app  # noqa: E402
+from tests.app.test_server import _layout_values  # noqa: E402 - the layout walker the app tests use
 
 ROUTE = "/_dash-update-component"
 KB = 1024
-
-
-def _layout_values(node: object, out: dict[str, object]) -> dict[str, object]:
-    """id -> value of every input in a serialized Dash layout."""
-    if isinstance(node, list):
-        for n in node:
-            _layout_values(n, out)
-    elif isinstance(node, dict):
-        props = node.get("props", {})
-        if "id" in props and "value" in props:
-            out[props["id"]] = props["value"]
-        for v in props.values():
-            _layout_values(v, out)
-    return out
 
 
 def callback_body(layout: Any, dependencies: list[dict[str, Any]], model: str,

@@ -11,12 +11,13 @@ import shutil
 import signal
 import subprocess
 import sys
-import time
 from pathlib import Path
 
 import numpy as np
 import pytest
 import yaml
+
+from tests.support import wait_for
 
 ROOT = Path(__file__).resolve().parents[2]
 TINY_ENV = {"episode_duration": 0.5, "warmup": 0.1}
@@ -54,15 +55,6 @@ def start(*args: str) -> subprocess.Popen:
 def checkpoints(run: Path) -> list[int]:
     return sorted(int(p.stem.split("_")[1]) for p in (run / "checkpoints").glob("model_*.zip")
                   if p.stem.split("_")[1].isdigit())
-
-
-def wait_for(predicate, timeout: float = 120.0) -> None:
-    deadline = time.time() + timeout
-    while time.time() < deadline:
-        if predicate():
-            return
-        time.sleep(0.2)
-    raise AssertionError("timed out waiting")
 
 
 def progress_steps(run: Path) -> list[int]:
