@@ -82,8 +82,8 @@ class SuspensionEnv(ObservationLayout, gym.Env[np.ndarray, np.ndarray]):
         a = check_action_type(action)
         if a.shape != self.action_space.shape:
             raise ValueError(f"action must have shape {self.action_space.shape}, got {a.shape}")
-        obs, reward, info_arrays = self.core.step(a.reshape(1, -1))
-        info = scalar_info(info_arrays)
+        obs, reward, _ = self.core.step(a.reshape(1, -1), arrays=False)
+        info = self.core.scalar_info(0)
         # the episode's own time limit: its road ends after episode_duration (config.n_steps control steps)
         truncated = bool(self.core.k[0] >= self.core.n_ctrl)
         if truncated:

@@ -16,6 +16,7 @@ import numpy as np
 from ..models import Physics, VehicleParams, build_model, describe, load_vehicle, physics_for
 from ..roads import ISO8608
 from ..validation import check_int, check_memory
+from . import kernels
 from .config import EnvConfig
 from .metrics import EpisodeRecorder
 from .observation import ObservationBuilder
@@ -25,6 +26,8 @@ from .scenario import check_road_size, iso_road_length, iso_road_tracks, realize
 
 #: The reset options: ISO 8608 class, road seed, speed (m/s) and vehicle field overrides (SI).
 RESET_OPTIONS = ("road_class", "road_seed", "speed", "vehicle")
+#: The per-corner info signals, in the order of the compact info rows (after the scalar signals).
+_CORNER_SIGNALS = ("wheel_acceleration", "tire_force", "travel", "travel_rate", "actuator_force", "contact")
 
 
 class SuspensionCore:
@@ -100,19 +103,92 @@ class SuspensionCore:
         self.fast_path = True  # one matrix product per control period where the model is linear
         self._stops = any(c.bump_stops is not None for c in build_model(self.base_params).corners) or any(
             k.startswith("bump_stops") for k in config.randomization)
-        self._ones = np.ones((N, 1))
-        self._all = np.arange(N)
-        # the fast path's input rows [z, F, f_prev, zr_0..zr_K, 1]; state and actuator force live in it
-        ns = self.z.shape[1]
-        self._v = np.ones((N, ns + 2 * nc + (self.K + 1) * nc + 1))
-        self._v[:, : ns + 2 * nc] = 0.0
-        self.z = self._v[:, :ns]
-        self.force = self._v[:, ns + nc : ns + 2 * nc]
-        self._v_target = self._v[:, ns : ns + nc]
-        self._v_road = self._v[:, ns + 2 * nc : -1]
-        self._all_full = True  # every tire of every env on the road at the end of the last period
+        self._all = np.arange(N, dtype=np.int64)
+        self._all_full = True  # kept for callers; the kernels check the contact pattern of every env
         self._last_Y = np.zeros((N, self.layout.size))
         self._obs = np.zeros((N, self.obs.size), dtype=np.float32)
+        self._setup_kernels()
+
+    def _setup_kernels(self) -> None:
+        """The integer and float parameters of the compiled kernels, and the per-parameter-set tables."""
+        L, cfg, nc, K = self.layout, self.config, self.nc, self.K
+        ip = np.zeros(kernels.N_IP, dtype=np.int64)
+        act = cfg.actuator
+        ip[kernels.I_MODE] = kernels.MODE_SEMI if self.semi_active else (
+            kernels.MODE_RATE if act.rate_limit is not None else kernels.MODE_ACTIVE)
+        nch = len(self.vehicle.comfort)
+        values = {
+            kernels.I_K: K, kernels.I_NS: L.n_state, kernels.I_NC: nc, kernels.I_NWARM: self.n_warm,
+            kernels.I_STOPS: int(self._stops), kernels.I_FAST: 1, kernels.I_NCTRL: self.n_ctrl,
+            kernels.I_Z: L.z.start, kernels.I_FEND: L.force_end.start, kernels.I_OBS: L.obs.start,
+            kernels.I_NOBS: L.n_obs, kernels.I_ACC: L.acc.start, kernels.I_AW: L.aw.start,
+            kernels.I_SQ0: L.squared.start, kernels.I_SQ1: L.squared.stop, kernels.I_MAX: L.maxima.start,
+            kernels.I_CHK0: L.check.start, kernels.I_CHK1: L.check.stop, kernels.I_TRAVEL: L.travel.start,
+            kernels.I_RATIO: L.ratio.start, kernels.I_RATE: L.rate.start, kernels.I_FORCE: L.force.start,
+            kernels.I_AIR: L.air.start, kernels.I_WACC: L.wheel_acc.start, kernels.I_SIZE: L.size,
+            kernels.I_NCH: nch, kernels.I_NT: len(REWARD_TERMS), kernels.I_NPREV: len(cfg.observation.preview),
+        }
+        for key, val in values.items():
+            ip[key] = val
+        self._ip = ip
+        fp = np.zeros(kernels.N_FP)
+        fp[kernels.F_MAXF] = act.max_force
+        fp[kernels.F_RSTEP] = act.rate_limit * cfg.control_period if act.rate_limit is not None else 0.0
+        if self.semi_active:
+            fp[kernels.F_CMIN], fp[kernels.F_CMAX] = act.c_min, act.c_max
+        self._fp = fp
+        nt = len(REWARD_TERMS)
+        self._info_at = (nt, nt + 3 + K, nt + 3 + K + nch - 1)
+        self._n_info = self._info_at[2] + len(_CORNER_SIGNALS) * nc
+        self._rot_keys = tuple(f"{ch.signal}_acceleration" for ch in self.vehicle.comfort[1:])
+        n_prev = nc * len(cfg.observation.preview)
+        self._prev_inv = self.obs._inv[len(self.obs._inv) - n_prev :].copy()
+        self._noise = cfg.observation.noise > 0
+        self._avg = np.ascontiguousarray(self._avg)
+        self._ar = np.arange(K + 1)
+        self._info = np.zeros((self.num_envs, self._n_info))
+        self._signal_dict: dict[str, Any] | None = None
+        self._clipped = np.zeros((self.num_envs, nc))
+        self._scratch: dict[int, tuple[np.ndarray, np.ndarray, np.ndarray]] = {}
+        self.kernel_rows = 0  # env-periods taken by the compiled one-matrix path (the rest: exact steps)
+        self._gphys: list[Physics] = []
+        self._group = np.zeros(self.num_envs, dtype=np.int64)
+        self._refresh_groups()
+
+    def _refresh_groups(self) -> None:
+        """Index the distinct parameter sets of the batch and stack their kernel tables."""
+        pos: dict[int, int] = {}
+        uniq: list[Physics] = []
+        for ph in self.phys:
+            if id(ph) not in pos:
+                pos[id(ph)] = len(uniq)
+                uniq.append(ph)
+        if len(uniq) == 1:
+            self._group[:] = 0
+        else:
+            self._group[:] = [pos[id(ph)] for ph in self.phys]
+        if len(uniq) == len(self._gphys) and all(p is q for p, q in zip(uniq, self._gphys, strict=True)):
+            return
+        G, L, nc = len(uniq), self.layout, self.nc
+        ns = L.n_state
+        m_in = ns + 2 * nc + (self.K + 1) * nc + 1
+        Ms = np.zeros((G, m_in, L.size))
+        T = np.zeros((G, nc, ns))
+        lo, hi, statics = np.empty((G, nc)), np.empty((G, nc)), np.empty((G, nc))
+        full = np.empty(G, dtype=np.int64)
+        fastok = np.zeros(G, dtype=np.bool_)
+        for g, ph in enumerate(uniq):
+            tm = ph.model.car.travel_map
+            T[g, :, : tm.shape[1]] = tm
+            lo[g], hi[g] = ph.travel_lo[:nc], ph.travel_hi[:nc]
+            statics[g] = ph.model.static_loads
+            full[g] = ph.model.full_contact
+            if not (self.semi_active or ph.damper_curve):
+                fastok[g] = True
+                Ms[g] = self._fast_matrix(ph)
+        self._gphys = uniq
+        self._Ms, self._T, self._lo, self._hi, self._statics, self._full, self._fastok = \
+            Ms, T, lo, hi, statics, full, fastok
 
     # ---- set-up ---------------------------------------------------------------------------------
     def _check_sizes(self) -> None:
@@ -196,9 +272,9 @@ class SuspensionCore:
             self.preview[i] = ep.preview
             self.z[i] = self.phys[i].model.static_state(ep.zr[0])
             self.pattern[i] = self.phys[i].model.full_contact
-        idx = np.asarray(idx)
+        idx = np.asarray(idx, dtype=np.int64)
         self._one_physics = all(ph is self.phys[0] for ph in self.phys)
-        self._all_full = self._one_physics and bool((self.pattern == self.phys[0].model.full_contact).all())
+        self._refresh_groups()
         self.force[idx] = np.stack([self.phys[i].c_nominal for i in idx]) if self.semi_active else 0.0
         self.command[idx] = 0.0
         self.last_action[idx] = 0.0
@@ -208,8 +284,7 @@ class SuspensionCore:
         self.k[idx] += 1
         if self.n_warm:
             passive = self._passive_action(idx)
-            while np.any(self.k[idx] < 0):  # warm-up: the passive car on the episode's road
-                self._advance(idx, passive)
+            self._advance(idx, passive, repeat=self.n_warm // self.K)  # warm-up: the passive car on its road
         self.k[idx] = 0
         self.recorder.reset(idx, self.signals["body_acceleration"])
         self._update_observation(idx)
@@ -245,37 +320,25 @@ class SuspensionCore:
         c = np.clip(a, -1.0, 1.0)
         return c, a - c
 
-    def step(self, action: np.ndarray, idx: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray, dict[str, Any]]:
+    def step(self, action: np.ndarray, idx: np.ndarray | None = None, arrays: bool = True
+             ) -> tuple[np.ndarray, np.ndarray, dict[str, Any] | None]:
         """Advance envs ``idx`` (default all) one control period.
 
-        Returns the observations of all envs, and the rewards and info arrays of ``idx``.
+        Returns the observations of all envs, and the rewards and info arrays of ``idx`` (``arrays=False``:
+        no info dict; :meth:`scalar_info` builds one env's).
         """
-        idx = self._all if idx is None else np.asarray(idx)
-        a, clipped = self.check_action(action, len(idx))
-        if self.k[idx].max() >= self.n_ctrl:
-            raise RuntimeError(
-                f"env(s) {idx[self.k[idx] >= self.n_ctrl].tolist()} stepped past the episode's road "
-                f"({self.n_ctrl} control steps = episode_duration {self.config.episode_duration} s); reset first "
-                "or raise episode_duration"
-            )
-        reward = self._advance(idx, a)
-        self._update_observation(idx)
+        idx = self._all if idx is None else np.asarray(idx, dtype=np.int64)
+        a = np.asarray(check_action_type(action), dtype=np.float64)
+        if a.shape != (len(idx), self.nc):
+            raise ValueError(f"action must have shape {(len(idx), self.nc)}, got {np.shape(action)}")
+        reward = self._advance(idx, a, action)
+        if self._noise:
+            self._update_observation(idx)
+        if not arrays:
+            return self._obs, reward, None
         info = dict(self.signals)
-        info["clipped_action"] = clipped
+        info["clipped_action"] = self._clipped
         return self._obs, reward, info
-
-    def _command(self, idx: np.ndarray, a: np.ndarray) -> np.ndarray:
-        """Commanded force (N, active) or damping coefficient (N*s/m, semi-active), (n, nc)."""
-        cfg = self.config.actuator
-        self.last_action[idx] = a
-        if self.semi_active:
-            return cfg.c_min + (a + 1.0) * 0.5 * (cfg.c_max - cfg.c_min)
-        target = a * cfg.max_force
-        if cfg.rate_limit is not None:
-            step = cfg.rate_limit * self.config.control_period
-            target = np.clip(target, self.command[idx] - step, self.command[idx] + step)
-            self.command[idx] = target
-        return target
 
     def _fast_matrix(self, phys: Physics) -> np.ndarray:
         M = phys.fast_cache.get(self._fast_key)
@@ -283,84 +346,86 @@ class SuspensionCore:
             M = phys.fast_cache[self._fast_key] = fast_matrix(phys, self._decay, **self._out_kw)  # type: ignore[arg-type]
         return M
 
-    def _advance(self, idx: np.ndarray, a: np.ndarray) -> np.ndarray:
-        """One control period for envs ``idx``: state, signals, records; returns the rewards."""
-        K, L = self.K, self.layout
-        n = len(idx)
-        if idx is self._all and self._all_full and self._one_physics and self.fast_path and not self.semi_active \
-                and not self.phys[0].damper_curve:
-            # the common case, without fancy indexing: the whole batch, one parameter set, linear
-            k0 = int(self.k[0])
-            if (self.k == k0).all():
-                self._v_target[:] = self._command(idx, a)
-                b = self.n_warm + k0 * K
-                self._v_road[:] = self.zr[:, b : b + K + 1].reshape(n, -1)
-                Yfast = self._v @ self._fast_matrix(self.phys[0])
-                # every tire stays on the road (a NaN also fails here and takes the physics steps)
-                ok = Yfast[:, L.check].min(axis=1) > 0.0
-                if self._stops:  # and no bump stop is touched
-                    ok &= self._inside_stops(self.phys[0], Yfast, self.z)
-                if not ok.all():
-                    slow = np.flatnonzero(~ok)
-                    prev = self._v[:, self.z.shape[1] + self.nc : self.z.shape[1] + 2 * self.nc]
-                    zr = self.zr[:, b : b + K + 1]
-                    Yfast[slow] = self._slow(self.phys[0], slow, slow, self._v_target, prev, zr)
-                    if not np.isfinite(Yfast[slow][:, L.z]).all():
-                        bad = slow[~np.isfinite(Yfast[slow][:, L.z]).all(axis=1)]
-                        raise FloatingPointError(
-                            f"non-finite state at control step {k0} of env(s) {bad.tolist()} "
-                            f"with parameters {self.params[int(bad[0])]!r}"
-                        )
-                    self._all_full = bool((self.pattern == self.phys[0].model.full_contact).all())
-                self.z[:] = Yfast[:, L.z]
-                self.force[:] = Yfast[:, L.force_end]
-                reward = self._signals(idx, Yfast)
-                self.k += 1
-                return reward
-        target = self._command(idx, a)
-        prev = self.force[idx].copy()
-        k0 = self.k[idx[0]]
-        if np.all(self.k[idx] == k0):
-            b = self.n_warm + int(k0) * K
-            zr = self.zr[idx, b : b + K + 1]  # (n, K+1, nc)
-        else:
-            base = self.n_warm + self.k[idx] * K
-            zr = self.zr[idx[:, None], base[:, None] + self._ar]
-        Y: np.ndarray | None = None
-        for phys, rows in self._groups(idx):
-            ii = idx[rows]
-            slow = rows
-            if self.fast_path and not (self.semi_active or phys.damper_curve):
-                v = np.concatenate([self.z[ii], target[rows], prev[rows], zr[rows].reshape(len(rows), -1),
-                                    self._ones[: len(rows)]], axis=1)
-                Yg = v @ self._fast_matrix(phys)
-                ok = (self.pattern[ii] == phys.model.full_contact) & (Yg[:, L.check].min(axis=1) > 0.0)
-                if self._stops:
-                    ok &= self._inside_stops(phys, Yg, self.z[ii])
-                if len(rows) == n:
-                    Y = Yg
-                else:
-                    if Y is None:
-                        Y = np.empty((n, L.size))
-                    Y[rows] = Yg
-                slow = rows[~ok]
-            if Y is None:
-                Y = np.empty((n, L.size))
-            if slow.size:
-                Y[slow] = self._slow(phys, idx[slow], slow, target, prev, zr)
-            self.z[ii] = Y[rows, L.z]
-        assert Y is not None
-        if not np.isfinite(Y[:, L.z]).all():
-            bad = idx[~np.all(np.isfinite(Y[:, L.z]), axis=1)]
-            raise FloatingPointError(
-                f"non-finite state at control step {self.k[bad].tolist()} of env(s) {bad.tolist()} "
-                f"with parameters {self.params[int(bad[0])]!r}"
+    def _advance(self, idx: np.ndarray, a: np.ndarray, action: Any = None, repeat: int = 1) -> np.ndarray:
+        """One control period for envs ``idx``: state, signals, records; returns the rewards.
+
+        ``action`` (the caller's, for messages) given: the step's checks (finite actions, inside the road).
+        One compiled call (:func:`.kernels.begin`) commands the actuators and takes the one-matrix path
+        where every tire stays on the road and no bump stop is touched; the other envs take the exact
+        physics steps (:meth:`_slow`); :func:`.kernels.finish` then computes rewards, signals and records.
+        ``repeat`` periods with the same action ``a`` (the warm-up) returns the last period's rewards.
+        """
+        K, nc, n = self.K, self.nc, len(idx)
+        scratch = self._scratch.get(n)
+        if scratch is None:
+            scratch = self._scratch[n] = (np.empty(n, dtype=np.bool_), np.empty((n, nc)), np.empty((n, nc)))
+        ok, target, prev = scratch
+        Y = np.empty((n, self.layout.size))
+        out = np.empty((n, nc + self._n_info + self._avg.shape[1] + 1))  # clipped, info, means, reward
+        clipped, info = out[:, :nc], out[:, nc : nc + self._n_info]
+        means, reward = out[:, nc + self._n_info : -1], out[:, -1]
+        self._ip[kernels.I_FAST] = 1 if self.fast_path else 0
+        if not a.flags.c_contiguous:
+            a = np.ascontiguousarray(a)
+        flags = kernels.WRITE_STATE | kernels.INC_K | (0 if self._noise else kernels.WRITE_OBS)
+        rec = self.recorder
+        code = kernels.period(idx, a, self._ip, self._fp, self.z, self.force, self.command, self.last_action,
+                              self.zr, self.k, self.pattern, self._group, self._Ms, self._T, self._lo, self._hi,
+                              self._full, self._fastok, Y, ok, target, prev, clipped, action is not None,
+                              self._avg, self._weights, self._statics, rec.seat, rec.means, rec.maxima, rec.power,
+                              rec.steps, info, means, reward, self._obs, self.preview, self._prev_inv, flags,
+                              repeat)
+        if code == kernels.PAST_ROAD:
+            raise RuntimeError(
+                f"env(s) {idx[self.k[idx] >= self.n_ctrl].tolist()} stepped past the episode's road "
+                f"({self.n_ctrl} control steps = episode_duration {self.config.episode_duration} s); reset first "
+                "or raise episode_duration"
             )
-        self.force[idx] = Y[:, L.force_end]
-        self._all_full = bool((self.pattern == self.phys[0].model.full_contact).all()) if self._one_physics else False
-        reward = self._signals(idx, Y)
-        self.k[idx] += 1
+        if code == kernels.BAD_ACTION:
+            raise ValueError(f"action must be finite, got {action!r}")
+        self._clipped = clipped
+        if code == kernels.NON_FINITE:
+            self._raise_non_finite(idx, Y)
+        done = int(self._ip[kernels.I_DONE])
+        self.kernel_rows += n * done
+        if code == kernels.OK_DONE:
+            self._info, self._signal_dict, self._last_Y = info, None, Y
+            return reward
+        self.kernel_rows += n - code
+        bad = np.flatnonzero(~ok)
+        ii = idx[bad]
+        zr = self.zr[ii[:, None], (self.n_warm + self.k[ii] * K)[:, None] + self._ar]  # (n_bad, K+1, nc)
+        tb, pb = target[bad], prev[bad]
+        for phys, rows in self._groups(ii):
+            Y[bad[rows]] = self._slow(phys, ii[rows], rows, tb, pb, zr)
+        reward = self._finish(idx, Y, flags)
+        if repeat > done + 1:
+            return self._advance(idx, a, action, repeat - done - 1)
         return reward
+
+    def _finish(self, idx: np.ndarray, Y: np.ndarray, flags: int) -> np.ndarray:
+        n = len(idx)
+        info = np.empty((n, self._n_info))
+        means = np.empty((n, self._avg.shape[1]))
+        reward = np.empty(n)
+        rec = self.recorder
+        if not kernels.finish(idx, Y, self._ip, self._avg, self._weights, self._group, self._statics, self._lo,
+                              self._hi, self.z, self.force, self.k, rec.seat, rec.means, rec.maxima, rec.power,
+                              rec.steps, info, means, reward, self._obs, self.last_action, self.preview,
+                              self._prev_inv, flags):
+            self._raise_non_finite(idx, Y)
+        self._info = info
+        self._signal_dict = None
+        self._last_Y = Y
+        return reward
+
+    def _raise_non_finite(self, idx: np.ndarray, Y: np.ndarray) -> None:
+        bad = idx[~np.all(np.isfinite(Y[:, self.layout.z]), axis=1)]
+        steps = self.k[bad].tolist()
+        raise FloatingPointError(
+            f"non-finite state at control step {steps[0] if len(set(steps)) == 1 else steps} of env(s) "
+            f"{bad.tolist()} with parameters {self.params[int(bad[0])]!r}"
+        )
 
     def _slow(self, phys: Physics, ii: np.ndarray, rows: np.ndarray, target, prev, zr) -> np.ndarray:  # type: ignore[no-untyped-def]
         """The general path: physics steps with contact events and state-dependent forces."""
@@ -389,70 +454,59 @@ class SuspensionCore:
         return [(ph, np.asarray(js)) for ph, js in out.values()]
 
     def _signals(self, idx: np.ndarray, Y: np.ndarray) -> np.ndarray:
-        """Reward terms, info signals and records from the output rows of one control period."""
-        L, nc = self.layout, self.nc
-        nt = len(REWARD_TERMS)
-        means = (Y[:, L.squared] ** 2) @ self._avg  # the reward terms, then per-corner load^2 and travel^2
-        reward = -(means[:, :nt] @ self._weights)
-        statics = self.phys[0].model.static_loads if self._one_physics else \
-            np.stack([self.phys[int(i)].model.static_loads for i in idx])
-        cols = list(REWARD_TERMS)
-        last = slice(L.travel.stop - nc, L.travel.stop)
-        cost = {name: means[:, cols.index(name)] for name in COST_TERMS}
-        cost["bump_stop"] = self._bump_stop_fraction(idx, Y)
-        self.signals = {
-            "reward_terms": {name: means[:, j] for j, name in enumerate(cols)},
-            "cost": cost,
-            "body_acceleration": Y[:, L.seat.stop - 1],
-            "body_acceleration_samples": Y[:, L.seat],  # at every physics sample of the step
-            "weighted_acceleration": Y[:, L.channel(L.aw, 0).stop - 1],
+        """Reward terms, info signals and records from the output rows of one control period (state,
+        step counter and observation untouched)."""
+        return self._finish(idx, Y, 0)
+
+    @property
+    def signals(self) -> dict[str, Any]:
+        """The info arrays of the envs of the last step (built on first use from the compact info rows)."""
+        if self._signal_dict is None:
+            info, (nt, o_rot, o_blk) = self._info, self._info_at
+            K, nc = self.K, self.nc
+            terms = {name: info[:, j] for j, name in enumerate(REWARD_TERMS)}
+            d: dict[str, Any] = {
+                "reward_terms": terms,
+                "cost": {**{name: terms[name] for name in COST_TERMS}, "bump_stop": info[:, nt]},
+                "body_acceleration": info[:, nt + 1],
+                "body_acceleration_samples": info[:, nt + 2 : nt + 2 + K],
+                "weighted_acceleration": info[:, nt + 2 + K],
+            }
+            for j, ch in enumerate(self.vehicle.comfort[1:]):
+                d[f"{ch.signal}_acceleration"] = info[:, o_rot + j]
+            for j, key in enumerate(_CORNER_SIGNALS):
+                d[key] = info[:, o_blk + j * nc : o_blk + (j + 1) * nc]
+            d["contact"] = d["contact"] > 0.5
+            self._signal_dict = d
+        return self._signal_dict
+
+    @signals.setter
+    def signals(self, value: dict[str, Any]) -> None:
+        self._signal_dict = value
+
+    def scalar_info(self, row: int = 0) -> dict[str, Any]:
+        """The info dict of env ``row`` of the last step (floats, and small arrays per corner), built from
+        its compact info row without the intermediate arrays (the arrays are views of that row, which is
+        new at every step)."""
+        info = self._info[row]
+        v = info.tolist()
+        nt, o_rot, o_blk = self._info_at
+        K, nc = self.K, self.nc
+        terms = dict(zip(REWARD_TERMS, v[:nt], strict=True))
+        out: dict[str, Any] = {
+            "reward_terms": terms,
+            "cost": {**{name: terms[name] for name in COST_TERMS}, "bump_stop": v[nt]},
+            "body_acceleration": v[nt + 1],
+            "body_acceleration_samples": info[nt + 2 : nt + 2 + K],
+            "weighted_acceleration": v[nt + 2 + K],
         }
-        for j, ch in enumerate(self.vehicle.comfort[1:], start=1):  # the rotational comfort channels
-            self.signals[f"{ch.signal}_acceleration"] = Y[:, L.channel(L.acc, j).stop - 1]
-        self.signals.update({
-            "wheel_acceleration": Y[:, L.wheel_acc],
-            "tire_force": statics * Y[:, L.ratio.stop - nc : L.ratio.stop],
-            "travel": Y[:, last],
-            "travel_rate": Y[:, L.rate.stop - nc : L.rate.stop],
-            "actuator_force": Y[:, L.force.stop - nc : L.force.stop],
-            "contact": Y[:, L.air.stop - nc : L.air.stop] < 0.5,
-        })
-        if idx is self._all and self.k[0] >= 0 and self._k_uniform():
-            self.recorder.record_all(int(self.k[0]), Y, L, means)
-        elif self.k[idx].min() >= 0:
-            self.recorder.record(idx, self.k[idx], Y, L, means)
-        elif self.k[idx].max() >= 0:
-            live = self.k[idx] >= 0
-            self.recorder.record(idx[live], self.k[idx][live], Y[live], L, means[live])
-            self.recorder.record_seat(idx[~live], self.k[idx][~live], Y[~live], L)
-        else:  # warm-up: only the seat acceleration is kept (the comfort filter runs through it)
-            self.recorder.record_seat(idx, self.k[idx], Y, L)
-        self._last_Y = Y
-        return reward
-
-    def _inside_stops(self, phys: Physics, Y: np.ndarray, z0: np.ndarray) -> np.ndarray:
-        """Rows whose travel stays within the bump stops at the start and at every sample of the period
-        (then the stop force is zero throughout and the linear core holds)."""
-        t = Y[:, self.layout.travel]
-        s0 = phys.model.travel(z0)
-        nc = self.nc
-        inside0 = ((s0 > phys.travel_lo[:nc]) & (s0 < phys.travel_hi[:nc])).all(axis=1)
-        return np.asarray(inside0 & ((t > phys.travel_lo) & (t < phys.travel_hi)).all(axis=1))
-
-    def _k_uniform(self) -> bool:
-        return bool((self.k == self.k[0]).all())
-
-    def _bump_stop_fraction(self, idx: np.ndarray, Y: np.ndarray) -> np.ndarray:
-        if not self._stops:
-            return np.zeros(len(idx))
-        travel = Y[:, self.layout.travel].reshape(len(idx), self.K, self.nc)
-        hit = np.zeros(travel.shape[:2], dtype=bool)
-        for j, i in enumerate(idx):
-            for c, corner in enumerate(self.phys[int(i)].model.car.corners):
-                if corner.bump_stops is not None:
-                    s = travel[j, :, c]
-                    hit[j] |= (s > corner.bump_stops.extension) | (s < -corner.bump_stops.compression)
-        return hit.mean(axis=1)
+        for j, name in enumerate(self._rot_keys):
+            out[name] = v[o_rot + j]
+        for j, key in enumerate(_CORNER_SIGNALS[:-1]):
+            out[key] = info[o_blk + j * nc : o_blk + (j + 1) * nc]
+        out["contact"] = info[o_blk + 5 * nc : o_blk + 6 * nc] > 0.5
+        out["clipped_action"] = self._clipped[row]
+        return out
 
     def _update_observation(self, idx: np.ndarray) -> None:
         preview = None

@@ -104,6 +104,7 @@ class SuspensionVectorEnv(ObservationLayout, VectorEnv):
         if live.size:
             _, r, arrays = self.core.step(a, None) if live.size == N else self.core.step(a[live], live)
             reward[live] = r
+            assert arrays is not None
             info = arrays if live.size == N else _scatter(arrays, live, N)
             ended = live[self.core.k[live] >= self.max_episode_steps]
             truncated[ended] = True

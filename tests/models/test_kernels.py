@@ -1,0 +1,78 @@
+"""The compiled control-period kernels against the exact NumPy physics steps."""
+
+from __future__ import annotations
+
+import gymnasium as gym
+import numpy as np
+import pytest
+
+import suspension_env  # noqa: F401  (registers the envs)
+
+IDS = ("suspension_env/QuarterCar-v0", "suspension_env/HalfCar-v0", "suspension_env/FullCar-v0")
+
+
+def _pair(env_id: str, **kw):  # type: ignore[no-untyped-def]
+    envs = [gym.make(env_id, episode_duration=3.0, **kw) for _ in range(2)]
+    envs[1].unwrapped.core.fast_path = False  # the reference: exact physics steps only
+    for e in envs:
+        e.reset(seed=7)
+    return envs
+
+
+@pytest.mark.parametrize("env_id", IDS)
+def test_kernel_equals_exact_steps_over_a_random_road_episode(env_id):
+    fast, ref = _pair(env_id)
+    rng = np.random.default_rng(0)
+    n = fast.action_space.shape[0]
+    done = False
+    while not done:
+        a = rng.uniform(-1, 1, n).astype(np.float32)
+        o0, r0, _, done, i0 = fast.step(a)
+        o1, r1, _, _, i1 = ref.step(a)
+        assert np.isfinite(o0).all() and np.isfinite(r0)
+        np.testing.assert_allclose(o0, o1, rtol=1e-5, atol=1e-6)
+        assert r0 == pytest.approx(r1, rel=1e-10, abs=1e-12)
+        for key in ("tire_force", "travel", "actuator_force", "wheel_acceleration"):
+            np.testing.assert_allclose(i0[key], i1[key], rtol=1e-10, atol=1e-9)
+    np.testing.assert_allclose(fast.unwrapped.core.z, ref.unwrapped.core.z, rtol=1e-10, atol=1e-12)
+    m0, m1 = i0["episode_metrics"], i1["episode_metrics"]
+    assert m0["weighted_rms"] == pytest.approx(m1["weighted_rms"], rel=1e-10)
+    assert fast.unwrapped.core.kernel_rows > 0 and ref.unwrapped.core.kernel_rows == 0
+
+
+def test_kernel_path_is_taken_in_the_default_config():
+    env = gym.make("suspension_env/QuarterCar-v0")
+    env.reset(seed=0)
+    core = env.unwrapped.core
+    before = core.kernel_rows
+    for _ in range(100):
+        env.step(np.zeros(1, dtype=np.float32))
+    assert core.kernel_rows - before == 100  # class C road, small actions: every period on the one-matrix path
+
+
+def test_vector_kernel_rows_equal_single_envs():
+    n = 4
+    vec = gym.make_vec(IDS[1], num_envs=n, vectorization_mode="vector_entry_point", episode_duration=0.5)
+    singles = [gym.make(IDS[1], episode_duration=0.5) for _ in range(n)]
+    vo, _ = vec.reset(seed=3)
+    so = [e.reset(seed=3 + i)[0] for i, e in enumerate(singles)]
+    np.testing.assert_allclose(vo, np.stack(so), rtol=1e-6, atol=1e-6)
+    rng = np.random.default_rng(1)
+    for _ in range(40):
+        a = rng.uniform(-1, 1, (n, 2)).astype(np.float32)
+        vo, vr, _, _, _ = vec.step(a)
+        for i, e in enumerate(singles):
+            o, r, *_ = e.step(a[i])
+            np.testing.assert_allclose(vo[i], o, rtol=1e-6, atol=1e-6)
+            assert vr[i] == pytest.approx(r, rel=1e-9, abs=1e-12)
+
+
+def test_non_finite_action_changes_nothing():
+    env = gym.make(IDS[0])
+    env.reset(seed=0)
+    core = env.unwrapped.core
+    z, k = core.z.copy(), core.k.copy()
+    with pytest.raises(ValueError, match="finite"):
+        env.step(np.array([np.nan], dtype=np.float32))
+    np.testing.assert_array_equal(core.z, z)
+    np.testing.assert_array_equal(core.k, k)
