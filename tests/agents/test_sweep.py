@@ -1,6 +1,7 @@
 """Sweeps on Ray Tune (embedded, 2 CPUs): the config is validated before Ray starts, a 2-trial sweep writes
 its table and a best.yaml that train.py runs, a trial whose worker is killed is retried from its last
-checkpoint, and an interrupted sweep resumes without rerunning its finished trials."""
+checkpoint, and an interrupted sweep resumes without rerunning its finished trials (one sweep for both
+faults, to keep the suite short)."""
 
 from __future__ import annotations
 
@@ -101,27 +102,10 @@ def test_a_two_trial_sweep_writes_its_table_and_a_best_config_that_trains(tmp_pa
     assert json.loads((run / "status.json").read_text())["status"] == "completed"
 
 
-def test_a_trial_whose_worker_is_killed_is_retried_from_its_last_checkpoint(tmp_path):
-    out = tmp_path / "out"
-    path = write_sweep(tmp_path, timesteps=3072, search_space={"hyperparameters.learning_rate": {"choice": [3e-4]}})
-    proc = subprocess.Popen(sweep_cmd("--config", str(path), "--out", str(out)), cwd=ROOT, stdout=subprocess.PIPE,
-                            stderr=subprocess.STDOUT, text=True)
-    try:
-        wait_for(lambda: len(list(out.glob("runs/*/checkpoints/model_*.zip"))) >= 3 and list(out.glob("runs/*.pid")))
-        (pid_file,) = out.glob("runs/*.pid")
-        os.kill(int(pid_file.read_text()), signal.SIGKILL)
-        log, _ = proc.communicate(timeout=240)
-    finally:
-        if proc.poll() is None:
-            proc.kill()
-    assert proc.returncode == 0, log[-3000:]
-    (trial,) = json.loads((out / "results.json").read_text())["trials"]
-    assert trial["status"] == "completed" and trial["timesteps"] >= 3072
-    resumes = json.loads((Path(trial["run"]) / "resumes.json").read_text())
-    assert len(resumes) >= 1 and resumes[0]["timesteps"] > 0 and resumes[0]["verified"]
-
-
-def test_an_interrupted_sweep_resumes_without_rerunning_finished_trials(tmp_path):
+def test_a_killed_worker_is_retried_and_an_interrupted_sweep_resumes_without_rerunning_finished_trials(tmp_path):
+    """One sweep of 3 trials, one at a time: the first trial's worker is killed (SIGKILL) after its third
+    checkpoint, and retried from it; once a trial has finished the sweep gets SIGTERM; ``--resume`` then
+    runs the rest without running the finished trials again."""
     out = tmp_path / "out"
     path = write_sweep(tmp_path, timesteps=1536, num_samples=3, max_concurrent=1)
     proc = subprocess.Popen(sweep_cmd("--config", str(path), "--out", str(out)), cwd=ROOT, stdout=subprocess.PIPE,
@@ -132,6 +116,10 @@ def test_an_interrupted_sweep_resumes_without_rerunning_finished_trials(tmp_path
                 if json.loads(p.read_text())["status"] == "completed"]
 
     try:
+        wait_for(lambda: len(list(out.glob("runs/*/checkpoints/model_*.zip"))) >= 3 and list(out.glob("runs/*.pid")))
+        (pid_file,) = out.glob("runs/*.pid")
+        killed = pid_file.stem
+        os.kill(int(pid_file.read_text()), signal.SIGKILL)
         wait_for(lambda: len(finished()) >= 1)
         proc.send_signal(signal.SIGTERM)
         log, _ = proc.communicate(timeout=120)
@@ -142,10 +130,14 @@ def test_an_interrupted_sweep_resumes_without_rerunning_finished_trials(tmp_path
     assert "--resume" in log
     done = finished()
     stamps = {p.name: (p / "status.json").stat().st_mtime_ns for p in done}
+    commands = {p.name: (p / "command.txt").read_text() for p in done}
     res = run_sweep("--config", str(path), "--resume", str(out))
     assert res.returncode == 0, res.stderr[-3000:]
-    trials = json.loads((out / "results.json").read_text())["trials"]
-    assert len(trials) == 3 and all(t["status"] == "completed" for t in trials)
+    trials = {t["trial_id"]: t for t in json.loads((out / "results.json").read_text())["trials"]}
+    assert len(trials) == 3 and all(t["status"] == "completed" and t["timesteps"] >= 1536 for t in trials.values())
+    # the killed trial was retried from its own verified checkpoint, not started over
+    resumes = json.loads((out / "runs" / killed / "resumes.json").read_text())
+    assert resumes[0]["timesteps"] > 0 and resumes[0]["verified"] and trials[killed]["resumes"] >= 1
     for p in done:  # the trials finished before the interruption were not run again
         assert (p / "status.json").stat().st_mtime_ns == stamps[p.name]
-        assert len((p / "command.txt").read_text().splitlines()) == 1
+        assert (p / "command.txt").read_text() == commands[p.name]

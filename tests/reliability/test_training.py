@@ -4,14 +4,17 @@ and a bad config is refused before a run folder exists (issue 14)."""
 
 from __future__ import annotations
 
+import contextlib
 import csv
 import hashlib
+import io
 import json
 import shutil
 import signal
 import subprocess
 import sys
 from pathlib import Path
+from types import SimpleNamespace
 
 import numpy as np
 import pytest
@@ -40,11 +43,6 @@ def tiny(tmp_path: Path, name: str = "cfg", **extra) -> Path:
     path = tmp_path / f"{name}.yaml"
     path.write_text(yaml.safe_dump(cfg))
     return path
-
-
-def train_py(*args: str, timeout: float = 240) -> subprocess.CompletedProcess:
-    return subprocess.run([sys.executable, str(ROOT / "train.py"), *args, "--no-progress"], cwd=ROOT,
-                          capture_output=True, text=True, timeout=timeout)
 
 
 def start(*args: str) -> subprocess.Popen:
@@ -87,8 +85,19 @@ def copy(run: Path, tmp_path: Path) -> Path:
     return out
 
 
-def extend(run: Path, total: int) -> subprocess.CompletedProcess:
-    return train_py("--resume", str(run), "--timesteps", str(total), "--no-evaluation")
+def in_process(*args: str) -> SimpleNamespace:
+    """``train.py``'s ``main`` run in this process (its exit code and what it wrote to stderr): the same code
+    path as the command, without the seconds a new Python takes to import torch and SB3."""
+    from agents.cli import main
+
+    err = io.StringIO()
+    with contextlib.redirect_stderr(err):
+        code = main([*args, "--no-progress"])
+    return SimpleNamespace(returncode=code, stderr=err.getvalue())
+
+
+def extend(run: Path, total: int) -> SimpleNamespace:
+    return in_process("--resume", str(run), "--timesteps", str(total), "--no-evaluation")
 
 
 def test_the_manifest_records_each_checkpoint_file_with_its_size_and_sha256(interrupted):
@@ -126,9 +135,9 @@ def test_resume_keeps_every_progress_row_and_evaluation_and_continues_them(inter
 def test_a_resume_that_would_change_the_seed_is_refused_and_changes_nothing(interrupted, tmp_path):
     run = copy(interrupted, tmp_path)
     config = (run / "config.yaml").read_bytes()
-    res = train_py("--resume", str(run), "--seed", "5")
+    res = in_process("--resume", str(run), "--seed", "5")
     assert res.returncode == 2 and "--seed" in res.stderr and "Traceback" not in res.stderr
-    res = train_py("--resume", str(run), "--timesteps", str(checkpoints(run)[-1] - 64))
+    res = in_process("--resume", str(run), "--timesteps", str(checkpoints(run)[-1] - 64))
     assert res.returncode == 2 and "--timesteps" in res.stderr
     assert (run / "config.yaml").read_bytes() == config
     assert not (run / "resumes.json").exists()
@@ -192,7 +201,7 @@ def test_wall_time_checkpoints_save_a_run_whose_step_checkpoints_never_come(tmp_
 
 def test_a_training_that_goes_non_finite_stops_with_its_last_good_checkpoint(tmp_path):
     run = tmp_path / "run"
-    res = train_py("--config", str(tiny(tmp_path, log_std_init=50.0, checkpoint_frequency=64, timesteps=4000)),
+    res = in_process("--config", str(tiny(tmp_path, log_std_init=50.0, checkpoint_frequency=64, timesteps=4000)),
                    "--run-dir", str(run))
     assert res.returncode == 1, res.stderr
     assert "non-finite" in res.stderr and "log_std_init: 50" in res.stderr and "Traceback" not in res.stderr
