@@ -55,6 +55,7 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--repeats", type=int, default=5, help="interleaved repetitions (default: %(default)s)")
     ap.add_argument("--steps", type=int, default=3000, help="single-env steps per run (default: %(default)s)")
+    ap.add_argument("--sizes", default="1,64,1024", help="vector env sizes N, comma-separated (default: %(default)s)")
     args = ap.parse_args()
     ids = (CARTPOLE, *suspension_env.ENV_IDS)
     runs: dict[str, list[float]] = {i: [] for i in ids}
@@ -69,7 +70,7 @@ def main() -> None:
         print(f"{env_id:<32s} {med:10.0f} {med / base:11.2f}")
     print("\nnative vector envs (median env-steps/s)")
     print(f"{'N':>5s} " + " ".join(f"{i:>30s}" for i in ids) + "   ratios to CartPole")
-    for n in (1, 64, 1024):
+    for n in (int(x) for x in args.sizes.split(",")):
         steps = max(200, 20000 // n) if n > 1 else 1000
         vr: dict[str, list[float]] = {i: [] for i in ids}
         for _ in range(args.repeats):
