@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import csv
 import io
+import math
 import os
 from pathlib import Path
 from typing import Any
@@ -72,18 +73,32 @@ def configure_logger(folder: Path, resume_from: int | None) -> tuple[Logger, int
     return Logger(str(folder), [writer, TensorBoardOutputFormat(str(folder))]), dropped
 
 
+def read_evaluations(path: Path, upto: int) -> dict[str, list[Any]]:
+    """The periodic evaluations in ``path`` (SB3's ``evaluations.npz`` layout) made at or before ``upto``
+    timesteps: ``timesteps``, ``results`` (returns per episode) and ``ep_lengths`` as lists."""
+    out: dict[str, list[Any]] = {"timesteps": [], "results": [], "ep_lengths": []}
+    if not path.is_file():
+        return out
+    with np.load(path) as data:
+        keep = np.asarray(data["timesteps"]) <= upto
+        out["timesteps"] = [int(s) for s in np.asarray(data["timesteps"])[keep]]
+        out["results"] = [list(r) for r in np.asarray(data["results"])[keep]]
+        out["ep_lengths"] = [list(n) for n in np.asarray(data["ep_lengths"])[keep]]
+    return out
+
+
+def best_mean(evaluations: dict[str, list[Any]]) -> float:
+    """The best mean return of the evaluations (-inf when there are none)."""
+    return max((float(np.mean(r)) for r in evaluations["results"]), default=-math.inf)
+
+
 def restore_evaluations(callback: Any, path: Path, upto: int) -> int:
     """Give SB3's ``EvalCallback`` the evaluations of ``path`` made at or before ``upto`` timesteps (so it
     appends to them, and a new best must beat the best so far); returns how many were restored."""
-    if not path.is_file():
-        return 0
-    with np.load(path) as data:
-        steps = np.asarray(data["timesteps"])
-        keep = steps <= upto
-        results, lengths = np.asarray(data["results"])[keep], np.asarray(data["ep_lengths"])[keep]
-    callback.evaluations_timesteps = [int(s) for s in steps[keep]]
-    callback.evaluations_results = [list(r) for r in results]
-    callback.evaluations_length = [list(n) for n in lengths]
-    if len(results):
-        callback.best_mean_reward = float(np.max(np.mean(results, axis=1)))
-    return int(keep.sum())
+    evals = read_evaluations(path, upto)
+    callback.evaluations_timesteps = evals["timesteps"]
+    callback.evaluations_results = evals["results"]
+    callback.evaluations_length = evals["ep_lengths"]
+    if evals["results"]:
+        callback.best_mean_reward = best_mean(evals)
+    return len(evals["timesteps"])

@@ -82,6 +82,19 @@ def problems(folder: Path, stem: str, entry: dict[str, Any], needs: tuple[str, .
     return out
 
 
+def newest_verified(folder: Path, manifest: dict[str, Any], prefix: str, needs: tuple[str, ...],
+                    skipped: list[str]) -> tuple[str, int] | None:
+    """``(stem, timesteps)`` of the newest checkpoint named ``<prefix>...`` in ``manifest`` whose files all
+    match it (``None``: none); a line saying why is appended to ``skipped`` for each newer one."""
+    entries = [(stem, e) for stem, e in manifest.items() if stem.startswith(prefix)]
+    for stem, entry in sorted(entries, key=lambda kv: int(kv[1].get("timesteps", -1)), reverse=True):
+        bad = problems(folder, stem, entry, needs)
+        if not bad:
+            return stem, int(entry["timesteps"])
+        skipped.append(f"{stem}: " + "; ".join(bad[:3]) + (f" (and {len(bad) - 3} more)" if len(bad) > 3 else ""))
+    return None
+
+
 def newest_intact(folder: Path, needs: tuple[str, ...]) -> tuple[Checkpoint, list[str]]:
     """The newest intact checkpoint in ``folder`` and a line for each newer one skipped (why).
 
@@ -95,12 +108,9 @@ def newest_intact(folder: Path, needs: tuple[str, ...]) -> tuple[Checkpoint, lis
                    if (m := _STEM.fullmatch(p.stem)) is not None}
         for stem in sorted(set(on_disk) - set(manifest), key=on_disk.__getitem__, reverse=True):
             skipped.append(f"{stem}.zip is not in the manifest (a checkpoint interrupted while being written)")
-        for stem, entry in sorted(manifest.items(), key=lambda kv: int(kv[1].get("timesteps", -1)), reverse=True):
-            bad = problems(folder, stem, entry, needs)
-            if bad:
-                skipped.append(f"{stem}: " + "; ".join(bad))
-                continue
-            return _checkpoint(folder, stem, int(entry["timesteps"]), needs, True), skipped
+        found = newest_verified(folder, manifest, "model_", needs, skipped)
+        if found is not None:
+            return _checkpoint(folder, found[0], found[1], needs, True), skipped
         raise ValueError(f"--resume: no intact checkpoint in {str(folder)!r}: " + " | ".join(skipped))
     candidates = sorted(((int(m.group(1)), m.group(0)) for p in folder.glob("model_*.zip")
                          if (m := _STEM.fullmatch(p.stem)) is not None), reverse=True)

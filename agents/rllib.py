@@ -17,7 +17,6 @@ config's ``normalize`` section says: the run says so when it starts.
 
 from __future__ import annotations
 
-import csv
 import json
 import math
 import os
@@ -32,9 +31,12 @@ from typing import Any
 
 import numpy as np
 import yaml
+from stable_baselines3.common.logger import CSVOutputFormat
 
 from . import manifest
 from .config import TrainConfig
+from .logs import ContinuedCSV, best_mean, read_evaluations
+from .ray_session import start_ray
 
 ENV_NAME = "suspension_env_rllib"
 STEP = "time/total_timesteps"
@@ -88,23 +90,6 @@ def algorithm_config(cfg: TrainConfig) -> Any:
     )
 
 
-def start_ray(cfg: TrainConfig) -> bool:
-    """An embedded Ray sized for the run unless one is running (or ``RAY_ADDRESS`` names a cluster);
-    returns whether this call started it."""
-    import ray
-
-    if ray.is_initialized():
-        return False
-    kwargs: dict[str, Any] = {"include_dashboard": False, "log_to_driver": False}
-    if not os.environ.get("RAY_ADDRESS"):
-        kwargs["num_cpus"] = max(2, cfg.num_env_runners + 1)
-    root = str(Path(__file__).resolve().parents[1])
-    kwargs["runtime_env"] = {"env_vars": {"PYTHONPATH": os.pathsep.join(
-        [root, *filter(None, [os.environ.get("PYTHONPATH")])])}}
-    ray.init(**kwargs)
-    return True
-
-
 def export_module(algo: Any, folder: Path) -> Path:
     """Write the trained RLModule and the ``rllib_policy.json`` that tells the evaluation tool how to act."""
     folder = folder.resolve()  # RLlib's storage layer (pyarrow) takes absolute paths only
@@ -135,35 +120,16 @@ def _checkpoint(algo: Any, folder: Path, steps: int) -> Path:
 
 def newest_checkpoint(folder: Path) -> tuple[Path, int, list[str]]:
     """The newest RLlib checkpoint whose files match the manifest, and the newer ones skipped (why)."""
-    data = manifest.read_manifest(folder)
-    skipped = []
-    for stem, entry in sorted(data.items(), key=lambda kv: int(kv[1].get("timesteps", -1)), reverse=True):
-        if not stem.startswith("rllib_"):
-            continue
-        bad = manifest.problems(folder, stem, entry, ())
-        if bad:
-            skipped.append(f"{stem}: " + "; ".join(bad[:3]) + (" ..." if len(bad) > 3 else ""))
-            continue
-        return folder / stem, int(entry["timesteps"]), skipped
+    skipped: list[str] = []
+    found = manifest.newest_verified(folder, manifest.read_manifest(folder), "rllib_", (), skipped)
+    if found is not None:
+        return folder / found[0], found[1], skipped
     raise ValueError(f"--resume: no intact RLlib checkpoint in {str(folder)!r}" +
                      (": " + " | ".join(skipped) if skipped else ""))
 
 
 def _say(message: str) -> None:
     print(f"train: {message}", file=sys.stderr, flush=True)
-
-
-def _progress(path: Path, resume_from: int | None) -> tuple[Any, Any]:
-    from .logs import kept_rows
-
-    columns = [STEP, "rollout/ep_rew_mean", "time/iterations", "time/fps", "time/time_elapsed"]
-    rows = kept_rows(path, resume_from)[1] if resume_from is not None else []
-    fh = open(path, "w", newline="", encoding="utf-8")  # noqa: SIM115 - closed by the caller
-    writer = csv.writer(fh, lineterminator="\n")
-    writer.writerow(columns)
-    writer.writerows(rows)
-    fh.flush()
-    return fh, writer
 
 
 def train_rllib(cfg: TrainConfig, run: Path, resumed: bool, changes: dict[str, list[Any]], evaluate_at_end: bool,
@@ -183,7 +149,7 @@ def train_rllib(cfg: TrainConfig, run: Path, resumed: bool, changes: dict[str, l
     config = algorithm_config(cfg)
     if cfg.normalize.observation or cfg.normalize.reward:
         _say("rllib_ppo does not normalize observations or rewards (the config's normalize section is not applied)")
-    started = start_ray(cfg)
+    started = start_ray(num_cpus=max(2, cfg.num_env_runners + 1), log_to_driver=False)
     algo = config.build_algo()
     try:
         if resumed:
@@ -195,21 +161,17 @@ def train_rllib(cfg: TrainConfig, run: Path, resumed: bool, changes: dict[str, l
             (run / "config.yaml").write_text(yaml.safe_dump(cfg.to_dict(), sort_keys=False))
         with open(run / "command.txt", "a", encoding="utf-8") as fh:
             fh.write(shlex.join(command) + "\n")
-        (run / "versions.json").write_text(json.dumps({**versions(), "ray": _version("ray")}, indent=2))
+        (run / "versions.json").write_text(json.dumps(versions(), indent=2))
         (run / "logs").mkdir(parents=True, exist_ok=True)
         best_dir.mkdir(parents=True, exist_ok=True)
         ckpt_dir.mkdir(parents=True, exist_ok=True)
-        evals: dict[str, list[Any]] = {"timesteps": [], "results": [], "ep_lengths": []}
-        best_mean = -math.inf
+        evals = read_evaluations(best_dir / "evaluations.npz", steps)
+        best = best_mean(evals)
         if resumed:
             record_resume(run, {"time": time.strftime("%Y-%m-%dT%H:%M:%S%z"), "checkpoint": ckpt.name,
                                 "timesteps": steps, "verified": True, "skipped": skipped, "changes": changes})
-            if (best_dir / "evaluations.npz").is_file():
-                with np.load(best_dir / "evaluations.npz") as d:
-                    keep = d["timesteps"] <= steps
-                    evals = {k: list(d[k][keep]) for k in evals}
-                best_mean = max((float(np.mean(r)) for r in evals["results"]), default=-math.inf)
-        fh, writer = _progress(run / "logs" / "progress.csv", steps if resumed else None)
+        csv_path = str(run / "logs" / "progress.csv")  # continued across resumes, as the SB3 engine's
+        writer = ContinuedCSV(csv_path, steps) if resumed else CSVOutputFormat(csv_path)
         interrupted: list[str] = []
         old: dict[signal.Signals, Any] = {}
         if threading.current_thread() is threading.main_thread():
@@ -227,9 +189,9 @@ def train_rllib(cfg: TrainConfig, run: Path, resumed: bool, changes: dict[str, l
                 iteration += 1
                 fps = (new_steps - steps) / max(time.perf_counter() - t_iter, 1e-9)
                 steps = new_steps
-                writer.writerow([steps, runners.get("episode_return_mean", ""), iteration, round(fps, 1),
-                                 round(time.perf_counter() - t0, 2)])
-                fh.flush()
+                writer.write({STEP: steps, "rollout/ep_rew_mean": runners.get("episode_return_mean", math.nan),
+                              "time/iterations": iteration, "time/fps": round(fps, 1),
+                              "time/time_elapsed": round(time.perf_counter() - t0, 2)}, {}, steps)
                 if steps >= next_eval:
                     next_eval = (steps // cfg.eval.frequency + 1) * cfg.eval.frequency
                     candidate = export_module(algo, best_dir / "candidate.rllib")
@@ -241,15 +203,15 @@ def train_rllib(cfg: TrainConfig, run: Path, resumed: bool, changes: dict[str, l
                     evals["ep_lengths"].append([0] * len(returns))
                     np.savez(best_dir / "evaluations.npz", timesteps=np.asarray(evals["timesteps"]),
                              results=np.asarray(evals["results"]), ep_lengths=np.asarray(evals["ep_lengths"]))
-                    if float(np.mean(returns)) > best_mean:
-                        best_mean = float(np.mean(returns))
+                    if float(np.mean(returns)) > best:
+                        best = float(np.mean(returns))
                         if (best_dir / "model.rllib").exists():
                             shutil.rmtree(best_dir / "model.rllib")
                         os.replace(candidate, best_dir / "model.rllib")
                     else:
                         shutil.rmtree(candidate)
                     if after_evaluation is not None:
-                        after_evaluation(steps, float(np.mean(returns)), best_mean)
+                        after_evaluation(steps, float(np.mean(returns)), best)
                 if steps >= next_ckpt or time.monotonic() - last_save >= 60 * cfg.checkpoint_minutes:
                     _checkpoint(algo, ckpt_dir, steps)
                     next_ckpt = (steps // cfg.checkpoint_frequency + 1) * cfg.checkpoint_frequency
@@ -257,7 +219,7 @@ def train_rllib(cfg: TrainConfig, run: Path, resumed: bool, changes: dict[str, l
             if interrupted:
                 _checkpoint(algo, ckpt_dir, steps)
         finally:
-            fh.close()
+            writer.close()
             for sig, handler in old.items():
                 signal.signal(sig, handler)
         status = f"interrupted by {interrupted[0]}" if interrupted else "completed"
@@ -280,12 +242,3 @@ def train_rllib(cfg: TrainConfig, run: Path, resumed: bool, changes: dict[str, l
     (run / "status.json").write_text(json.dumps(
         {"status": status, "timesteps": steps, "seconds": round(result_.seconds, 1), "engine": "rllib"}, indent=2))
     return result_
-
-
-def _version(pkg: str) -> str | None:
-    from importlib import metadata
-
-    try:
-        return metadata.version(pkg)
-    except metadata.PackageNotFoundError:
-        return None

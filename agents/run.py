@@ -65,7 +65,7 @@ class RunResult:
 
 def versions() -> dict[str, Any]:
     out: dict[str, Any] = {"python": platform.python_version(), "platform": platform.platform()}
-    for pkg in ("suspension-env", "numpy", "scipy", "gymnasium", "stable-baselines3", "torch"):
+    for pkg in ("suspension-env", "numpy", "scipy", "numba", "gymnasium", "stable-baselines3", "torch", "ray"):
         try:
             out[pkg] = metadata.version(pkg)
         except metadata.PackageNotFoundError:

@@ -29,6 +29,7 @@ from typing import Any
 
 import yaml
 
+from .ray_session import start_ray
 from .sweep_config import SweepConfig
 
 EXPERIMENT = "tune"
@@ -178,24 +179,6 @@ def _tuner_parts(cfg: SweepConfig, config_path: str, out: Path) -> tuple[Any, di
     return trainable, space, tune_config, run_config
 
 
-def _start_ray(address: str | None, num_cpus: int | None) -> None:
-    import ray
-
-    if ray.is_initialized():
-        return
-    os.environ.setdefault("RAY_DEDUP_LOGS", "0")
-    kwargs: dict[str, Any] = {"include_dashboard": False, "log_to_driver": True}
-    if address is None:
-        kwargs["num_cpus"] = num_cpus or os.cpu_count() or 1
-    else:
-        kwargs["address"] = address
-    # the workers import the package from where this driver imports it
-    root = str(Path(__file__).resolve().parents[1])
-    kwargs["runtime_env"] = {"env_vars": {"PYTHONPATH": os.pathsep.join(
-        [root, *filter(None, [os.environ.get("PYTHONPATH")])])}}
-    ray.init(**kwargs)
-
-
 def sweep(config: str | Path, out: str | Path, *, resume: bool = False, address: str | None = None,
           num_cpus: int | None = None, timesteps: int | None = None, num_samples: int | None = None,
           max_concurrent: int | None = None) -> SweepResult:
@@ -229,7 +212,8 @@ def sweep(config: str | Path, out: str | Path, *, resume: bool = False, address:
             print(f"sweep: {note}", flush=True)
         out.mkdir(parents=True, exist_ok=True)
         spec_path.write_text(yaml.safe_dump(stored, sort_keys=False))
-    _start_ray(address, num_cpus)
+    os.environ.setdefault("RAY_DEDUP_LOGS", "0")
+    start_ray(address, num_cpus)
     trainable, space, tune_config, run_config = _tuner_parts(cfg, str(spec_path), out)
     old_term = signal.getsignal(signal.SIGTERM)
     signal.signal(signal.SIGTERM, lambda *_: os.kill(os.getpid(), signal.SIGINT))  # SIGTERM stops like Ctrl-C

@@ -35,7 +35,7 @@ from typing import Any
 
 from suspension_env.config_files import load_mapping
 
-from .config import CONFIG_DIR, TrainConfig, train_config
+from .config import CONFIG_DIR, TrainConfig, _check_int, train_config
 
 SWEEP_DIR = Path(__file__).resolve().parents[1] / "configs" / "sweeps"
 DISTRIBUTIONS: tuple[str, ...] = ("choice", "uniform", "loguniform", "randint", "grid")
@@ -107,12 +107,6 @@ def set_dotted(data: dict[str, Any], key: str, value: Any) -> None:
             raise ValueError(f"search_space.{key}: {part!r} is not a section of the training config")
         node = nxt
     node[last] = list(value) if isinstance(value, tuple) else value
-
-
-def _int(name: str, value: Any, minimum: int) -> int:
-    if isinstance(value, bool) or not isinstance(value, int) or value < minimum:
-        raise ValueError(f"{name} must be an integer >= {minimum}, got {value!r}")
-    return value
 
 
 def _number(value: Any) -> bool:
@@ -193,8 +187,8 @@ def sweep_config(source: str | Path | dict[str, Any], timesteps: int | None = No
             raise ValueError(f"unknown key(s) {['scheduler.asha.' + b for b in bad]}; valid: grace_period, "
                              "reduction_factor, max_t")
         scheduler = Scheduler(**args)
-        _int("scheduler.asha.grace_period", scheduler.grace_period, 1)
-        _int("scheduler.asha.max_t", scheduler.max_t, scheduler.grace_period)
+        _check_int("scheduler.asha.grace_period", scheduler.grace_period, 1)
+        _check_int("scheduler.asha.max_t", scheduler.max_t, scheduler.grace_period)
         if not _number(scheduler.reduction_factor) or scheduler.reduction_factor <= 1:
             raise ValueError(f"scheduler.asha.reduction_factor must be > 1, got {scheduler.reduction_factor!r}")
     given = {"timesteps": timesteps, "num_samples": num_samples, "max_concurrent": max_concurrent}
@@ -202,12 +196,12 @@ def sweep_config(source: str | Path | dict[str, Any], timesteps: int | None = No
     cfg = SweepConfig(
         base=base, base_name=base_name, dimensions=dims, metric=metric, mode=mode, search=search,
         scheduler=scheduler,
-        num_samples=_int("num_samples", merged["num_samples"] if merged["num_samples"] is not None else 1, 1),
-        max_concurrent=_int("max_concurrent", merged["max_concurrent"] if merged["max_concurrent"] is not None
+        num_samples=_check_int("num_samples", merged["num_samples"] if merged["num_samples"] is not None else 1, 1),
+        max_concurrent=_check_int("max_concurrent", merged["max_concurrent"] if merged["max_concurrent"] is not None
                             else 1, 1),
-        cpus_per_trial=_int("cpus_per_trial", data.get("cpus_per_trial", 1), 1),
-        max_failures=_int("max_failures", data.get("max_failures", 2), 0),
-        timesteps=None if merged["timesteps"] is None else _int("timesteps", merged["timesteps"], 1),
+        cpus_per_trial=_check_int("cpus_per_trial", data.get("cpus_per_trial", 1), 1),
+        max_failures=_check_int("max_failures", data.get("max_failures", 2), 0),
+        timesteps=None if merged["timesteps"] is None else _check_int("timesteps", merged["timesteps"], 1),
     )
     trial = cfg.trial_config({d.key: d.first() for d in dims})  # validates the space's keys and values
     if trial.algorithm == "rllib_ppo":

@@ -310,16 +310,6 @@ class SuspensionCore:
         return np.clip(2 * (c - a.c_min) / (a.c_max - a.c_min) - 1, -1.0, 1.0)
 
     # ---- stepping --------------------------------------------------------------------------------
-    def check_action(self, action: Any, n: int) -> tuple[np.ndarray, np.ndarray]:
-        """Validate an (n, nc) action in [-1, 1]; return (clipped, clipped amount)."""
-        a = np.asarray(check_action_type(action), dtype=np.float64)
-        if a.shape != (n, self.nc):
-            raise ValueError(f"action must have shape {(n, self.nc)}, got {np.shape(action)}")
-        if not np.isfinite(a.sum()):  # any NaN or inf makes the sum non-finite
-            raise ValueError(f"action must be finite, got {action!r}")
-        c = np.clip(a, -1.0, 1.0)
-        return c, a - c
-
     def step(self, action: np.ndarray, idx: np.ndarray | None = None, arrays: bool = True
              ) -> tuple[np.ndarray, np.ndarray, dict[str, Any] | None]:
         """Advance envs ``idx`` (default all) one control period.
