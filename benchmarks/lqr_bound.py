@@ -49,7 +49,8 @@ def env_kwargs(period: float, preview: bool) -> dict[str, Any]:
 
 
 def measure(env_id: str, kwargs: dict[str, Any], factory: Any, episodes: int, n_envs: int) -> dict[str, float]:
-    env = gym.make_vec(env_id, num_envs=min(n_envs, episodes), vectorization_mode="vector_entry_point", **kwargs)
+    env = gym.make_vec(env_id, num_envs=min(n_envs, episodes), vectorization_mode="vector_entry_point",
+                       info_signals=True, **kwargs)
     try:
         res = rollout(env, factory(env), episodes, seed=0)
     finally:

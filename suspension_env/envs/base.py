@@ -9,7 +9,7 @@ import numpy as np
 from gymnasium import spaces
 
 from .config import EnvConfig, env_config
-from .core import SuspensionCore, check_action_type
+from .core import SuspensionCore
 
 
 def scalar_info(signals: dict[str, Any], row: int = 0) -> dict[str, Any]:
@@ -79,16 +79,11 @@ class SuspensionEnv(ObservationLayout, gym.Env[np.ndarray, np.ndarray]):
     def step(self, action: np.ndarray) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
         if not self._ready:
             raise RuntimeError("call reset() before step()")
-        a = check_action_type(action)
-        if a.shape != self.action_space.shape:
-            raise ValueError(f"action must have shape {self.action_space.shape}, got {a.shape}")
-        obs, reward, _ = self.core.step(a.reshape(1, -1), arrays=False)
-        info = self.core.scalar_info(0)
+        obs, reward, truncated, info = self.core.step_one(action)
         # the episode's own time limit: its road ends after episode_duration (config.n_steps control steps)
-        truncated = bool(self.core.k[0] >= self.core.n_ctrl)
         if truncated:
             info["episode_metrics"] = self.core.episode_metrics(0)
-        return obs[0].copy(), float(reward[0]), False, truncated, info
+        return obs, reward, False, truncated, info
 
     def render(self) -> np.ndarray | None:  # type: ignore[override,unused-ignore]  # gymnasium 1.2 types it RenderFrame
         """A side view of the car on the road (``rgb_array``: an (H, W, 3) uint8 frame; ``human``: a window)."""

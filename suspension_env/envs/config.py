@@ -207,6 +207,9 @@ class EnvConfig:
     travel_limit: float = 0.1  # m, normalizes the travel term
     contact: str = "one_sided"
     randomization: dict[str, tuple[float, float]] = field(default_factory=dict)  # field -> [lo, hi], SI
+    # the per-step signal arrays in the step's info (samples, per-corner forces and travel, contact, clipped
+    # action) besides the reward terms, the cost and the body accelerations; evaluation and the app turn it on
+    info_signals: bool = False
 
     def __post_init__(self) -> None:
         dt = _finite("physics_dt", self.physics_dt, positive=True)
@@ -238,6 +241,9 @@ class EnvConfig:
         else:
             _finite("seat", self.seat)
         _finite("travel_limit", self.travel_limit, positive=True)
+        if not isinstance(self.info_signals, bool):
+            raise TypeError(f"info_signals must be true or false, got {type(self.info_signals).__name__} "
+                            f"{self.info_signals!r}")
         if self.contact not in ("one_sided", "linear"):
             raise ValueError(f"contact must be 'one_sided' or 'linear', got {self.contact!r}")
         rnd = {}

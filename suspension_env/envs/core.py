@@ -9,6 +9,7 @@ delegates the physics to :mod:`suspension_env.models`, the road to :mod:`.scenar
 from __future__ import annotations
 
 import dataclasses
+import operator
 from typing import Any
 
 import numpy as np
@@ -100,12 +101,10 @@ class SuspensionCore:
                           self.layout.n_channels, self.layout.n_rot)
         self._weights = weight_vector(config.reward)
         self._one_physics = True
-        self.fast_path = True  # one matrix product per control period where the model is linear
         self._stops = any(c.bump_stops is not None for c in build_model(self.base_params).corners) or any(
             k.startswith("bump_stops") for k in config.randomization)
         self._all = np.arange(N, dtype=np.int64)
         self._all_full = True  # kept for callers; the kernels check the contact pattern of every env
-        self._last_Y = np.zeros((N, self.layout.size))
         self._obs = np.zeros((N, self.obs.size), dtype=np.float32)
         self._setup_kernels()
 
@@ -130,29 +129,71 @@ class SuspensionCore:
         }
         for key, val in values.items():
             ip[key] = val
-        self._ip = ip
+        N, rec = self.num_envs, self.recorder
+        sq_row, sq_col, sq_val = kernels.sparse_table(np.ascontiguousarray(self._avg))
+        self._I, iv, io = kernels.pack([("ip", ip), ("k", self.k), ("pattern", self.pattern),
+                                        ("group", np.zeros(N, dtype=np.int64)), ("steps", rec.steps),
+                                        ("src", np.zeros(L.size, dtype=np.int64)), ("sq_row", sq_row),
+                                        ("sq_col", sq_col)], np.int64)
+        self._ip, self.k, self.pattern, self._group, rec.steps = iv["ip"], iv["k"], iv["pattern"], iv["group"], iv["steps"]
+        self._src = iv["src"]
+        ip = self._ip
+        ip[kernels.O_SRC], ip[kernels.O_SQROW], ip[kernels.O_SQCOL] = io["src"], io["sq_row"], io["sq_col"]
+        ip[kernels.I_NNZ] = len(sq_row)
+        self._F, fv, fo = kernels.pack([("z", self.z), ("force", self.force), ("command", self.command),
+                                        ("last", self.last_action), ("zr", self.zr), ("preview", self.preview),
+                                        ("seat", rec.seat), ("means", rec.means), ("maxima", rec.maxima),
+                                        ("power", rec.power)])
+        self.z, self.force, self.command, self.last_action = fv["z"], fv["force"], fv["command"], fv["last"]
+        self.zr, self.preview = fv["zr"], fv["preview"]
+        rec.seat, rec.means, rec.maxima, rec.power = fv["seat"], fv["means"], fv["maxima"], fv["power"]
+        for key, name in ((kernels.O_Z, "z"), (kernels.O_FORCE, "force"), (kernels.O_COMMAND, "command"),
+                          (kernels.O_LAST, "last"), (kernels.O_ZR, "zr"), (kernels.O_PREVIEW, "preview"),
+                          (kernels.O_SEAT, "seat"), (kernels.O_RMEANS, "means"), (kernels.O_RMAX, "maxima"),
+                          (kernels.O_RPOWER, "power")):
+            ip[key] = fo[name]
+        ip[kernels.I_N], ip[kernels.I_NZR], ip[kernels.I_NSEAT] = N, self.zr.shape[1], rec.seat.shape[1]
+        ip[kernels.I_NPVS], ip[kernels.I_NM] = self.preview.shape[1], self._avg.shape[1]
+        ip[kernels.I_MIN] = L.n_state + 2 * nc + (K + 1) * nc + 1
+        ip[kernels.I_NSQ] = self._avg.shape[0]
         fp = np.zeros(kernels.N_FP)
         fp[kernels.F_MAXF] = act.max_force
         fp[kernels.F_RSTEP] = act.rate_limit * cfg.control_period if act.rate_limit is not None else 0.0
         if self.semi_active:
             fp[kernels.F_CMIN], fp[kernels.F_CMAX] = act.c_min, act.c_max
-        self._fp = fp
         nt = len(REWARD_TERMS)
         self._info_at = (nt, nt + 3 + K, nt + 3 + K + nch - 1)
-        self._n_info = self._info_at[2] + len(_CORNER_SIGNALS) * nc
+        self._n_info = ip[kernels.I_NINFO] = self._info_at[2] + len(_CORNER_SIGNALS) * nc
         self._rot_keys = tuple(f"{ch.signal}_acceleration" for ch in self.vehicle.comfort[1:])
         n_prev = nc * len(cfg.observation.preview)
-        self._prev_inv = self.obs._inv[len(self.obs._inv) - n_prev :].copy()
+        prev_inv = self.obs._inv[len(self.obs._inv) - n_prev :].copy()
+        self._C, _, co = kernels.pack([("fp", fp), ("weights", self._weights), ("prev_inv", prev_inv),
+                                       ("sq_val", sq_val)])
+        ip[kernels.O_FP], ip[kernels.O_WEIGHTS] = co["fp"], co["weights"]
+        ip[kernels.O_PREVINV], ip[kernels.O_SQVAL] = co["prev_inv"], co["sq_val"]
         self._noise = cfg.observation.noise > 0
-        self._avg = np.ascontiguousarray(self._avg)
         self._ar = np.arange(K + 1)
-        self._info = np.zeros((self.num_envs, self._n_info))
+        self._widths = {"Y": L.size, "target": nc, "prev": nc, "clipped": nc, "ok": 1, "info": self._n_info,
+                        "means": self._avg.shape[1], "reward": 1, "prim": L.size}
+        self._offsets: dict[int, dict[str, tuple[int, int]]] = {}
+        self._cost_at = tuple((name, REWARD_TERMS.index(name)) for name in COST_TERMS)
         self._signal_dict: dict[str, Any] | None = None
-        self._clipped = np.zeros((self.num_envs, nc))
-        self._scratch: dict[int, tuple[np.ndarray, np.ndarray, np.ndarray]] = {}
-        self.kernel_rows = 0  # env-periods taken by the compiled one-matrix path (the rest: exact steps)
+        # the settings of an ordinary step (the warm-up and the exact path change them for their call only)
+        self._flags = kernels.WRITE_STATE | kernels.INC_K | (0 if self._noise else kernels.WRITE_OBS)
+        ip[kernels.I_FAST], ip[kernels.I_CHECK], ip[kernels.I_REPEAT] = 1, 1, 1
+        ip[kernels.I_FLAGS] = self._flags
         self._gphys: list[Physics] = []
-        self._group = np.zeros(self.num_envs, dtype=np.int64)
+        self._commit(np.zeros_like(self._new_out(self.num_envs)), self.num_envs)  # the last step's output
+        # a core of one (the single env): its action buffer, output size, the span of its info row to its
+        # reward in the output buffer, its observation row and its step counter (k[0] as a Python int)
+        o1 = self._offsets[self.num_envs]
+        self._shape1, self._a1, self._size1 = (nc,), np.zeros((1, nc)), o1["end"][0]
+        self._span1 = (o1["info"][0], o1["reward"][0] + 1) if self.num_envs == 1 else (0, 0)
+        self._obs0 = self._obs[0]
+        self._k1 = 0
+        self._info_signals = self.config.info_signals
+        self._cost_keys = (*COST_TERMS, "bump_stop")
+        self._cost_get = operator.itemgetter(*(REWARD_TERMS.index(name) for name in COST_TERMS), nt)
         self._refresh_groups()
 
     def _refresh_groups(self) -> None:
@@ -187,8 +228,22 @@ class SuspensionCore:
                 fastok[g] = True
                 Ms[g] = self._fast_matrix(ph)
         self._gphys = uniq
-        self._Ms, self._T, self._lo, self._hi, self._statics, self._full, self._fastok = \
-            Ms, T, lo, hi, statics, full, fastok
+        if fastok.any():
+            prim, src, alpha, beta = kernels.column_basis(Ms[fastok])
+        else:  # no parameter set takes the one-matrix path
+            prim, src, alpha, beta = np.zeros(0, dtype=np.int64), np.zeros(L.size, dtype=np.int64), \
+                np.zeros(L.size), np.zeros(L.size)
+        self._src[:] = src
+        self._G, gv, go = kernels.pack([("Ms", np.ascontiguousarray(Ms[:, :, prim])), ("T", T), ("lo", lo),
+                                        ("hi", hi), ("statics", statics), ("full", full), ("fastok", fastok),
+                                        ("alpha", alpha), ("beta", beta)])
+        self._lo, self._hi, self._statics = gv["lo"], gv["hi"], gv["statics"]
+        ip = self._ip
+        ip[kernels.I_G], ip[kernels.I_NPRIM] = G, len(prim)
+        ip[kernels.O_ALPHA], ip[kernels.O_BETA] = go["alpha"], go["beta"]
+        for key, name in ((kernels.O_MS, "Ms"), (kernels.O_T, "T"), (kernels.O_LO, "lo"), (kernels.O_HI, "hi"),
+                          (kernels.O_STATICS, "statics"), (kernels.O_FULL, "full"), (kernels.O_FASTOK, "fastok")):
+            ip[key] = go[name]
 
     # ---- set-up ---------------------------------------------------------------------------------
     def _check_sizes(self) -> None:
@@ -270,7 +325,7 @@ class SuspensionCore:
             self.roads[i], self.x0[i] = ep.road, ep.x0
             self.zr[i] = ep.zr
             self.preview[i] = ep.preview
-            self.z[i] = self.phys[i].model.static_state(ep.zr[0])
+            self.z[i] = ep.zr[0] @ self._static_map(phys)
             self.pattern[i] = self.phys[i].model.full_contact
         idx = np.asarray(idx, dtype=np.int64)
         self._one_physics = all(ph is self.phys[0] for ph in self.phys)
@@ -286,13 +341,16 @@ class SuspensionCore:
             passive = self._passive_action(idx)
             self._advance(idx, passive, repeat=self.n_warm // self.K)  # warm-up: the passive car on its road
         self.k[idx] = 0
+        self._k1 = 0
         self.recorder.reset(idx, self.signals["body_acceleration"])
         self._update_observation(idx)
 
     def _rest_signals(self, idx: np.ndarray) -> None:
         """Signals of vehicles at rest in static equilibrium (episode start without warm-up)."""
         L, n = self.layout, len(idx)
-        Y = np.zeros((n, L.size))
+        self._commit(self._new_out(n), n)
+        Y = self._view("Y")
+        Y[:] = 0.0
         Y[:, L.z] = self.z[idx]
         Y[:, L.ratio] = 1.0
         if self.obs.mode == "state":
@@ -300,7 +358,7 @@ class SuspensionCore:
             nx = self.phys[0].model.n_car
             measured = np.concatenate([self.z[idx, :nx], zr0, self.z[idx, nx:]], axis=1)
             Y[:, L.obs] = measured / self.obs.scales[: self.obs.n_noisy]
-        self._signals(idx, Y)
+        self._finish(idx, 0)
 
     def _passive_action(self, idx: np.ndarray) -> np.ndarray:
         if not self.semi_active:
@@ -318,17 +376,31 @@ class SuspensionCore:
         no info dict; :meth:`scalar_info` builds one env's).
         """
         idx = self._all if idx is None else np.asarray(idx, dtype=np.int64)
-        a = np.asarray(check_action_type(action), dtype=np.float64)
+        a = check_action_type(action)
         if a.shape != (len(idx), self.nc):
             raise ValueError(f"action must have shape {(len(idx), self.nc)}, got {np.shape(action)}")
-        reward = self._advance(idx, a, action)
+        if a.dtype != np.float64:
+            a = a.astype(np.float64)
+        self._advance(idx, a, action)
+        reward = self._view("reward")
         if self._noise:
             self._update_observation(idx)
         if not arrays:
             return self._obs, reward, None
+        if not self.config.info_signals:
+            return self._obs, reward, self.compact_signals()
         info = dict(self.signals)
-        info["clipped_action"] = self._clipped
+        info["clipped_action"] = self._view("clipped")
         return self._obs, reward, info
+
+    @staticmethod
+    def _static_map(phys: Physics) -> np.ndarray:
+        """``(nc, n_states)``: the state at rest in static equilibrium per unit road height under each wheel
+        (the model's ``static_state``, which is linear in the heights; computed once per parameter set)."""
+        G = phys.fast_cache.get("static_map")
+        if G is None:
+            G = phys.fast_cache["static_map"] = phys.model.static_state(np.eye(phys.model.car.n_corners))
+        return G
 
     def _fast_matrix(self, phys: Physics) -> np.ndarray:
         M = phys.fast_cache.get(self._fast_key)
@@ -336,35 +408,69 @@ class SuspensionCore:
             M = phys.fast_cache[self._fast_key] = fast_matrix(phys, self._decay, **self._out_kw)  # type: ignore[arg-type]
         return M
 
-    def _advance(self, idx: np.ndarray, a: np.ndarray, action: Any = None, repeat: int = 1) -> np.ndarray:
-        """One control period for envs ``idx``: state, signals, records; returns the rewards.
+    @property
+    def fast_path(self) -> bool:
+        """Whether the one-matrix path is taken where it applies (False: exact physics steps everywhere)."""
+        return bool(self._ip[kernels.I_FAST])
+
+    @fast_path.setter
+    def fast_path(self, value: bool) -> None:
+        self._ip[kernels.I_FAST] = 1 if value else 0
+
+    @property
+    def kernel_rows(self) -> int:
+        """Env-periods taken by the compiled one-matrix path (the rest took the exact physics steps)."""
+        return int(self._ip[kernels.I_KROWS])
+
+    def _new_out(self, n: int) -> np.ndarray:
+        """A fresh output buffer for a call on ``n`` envs (its blocks: :data:`.kernels.OUT_BLOCKS`); a new
+        one at every step, so that the info arrays handed out at a step stay as they were."""
+        offsets = self._offsets.get(n)
+        if offsets is None:
+            offsets = self._offsets[n] = kernels.out_offsets(n, self._widths)
+        return np.empty(offsets["end"][0])
+
+    def _commit(self, out: np.ndarray, n: int) -> None:
+        """Make ``out`` (a call on ``n`` envs) the last step's output: its info, signals and rows."""
+        self._out, self._out_n, self._signal_dict = out, n, None
+
+    def _view(self, name: str) -> np.ndarray:
+        """Block ``name`` of the last step's output buffer: (n, width), or (n,) for ``ok`` and ``reward``."""
+        n = self._out_n
+        start, width = self._offsets[n][name]
+        v = self._out[start : start + n * width]
+        return v if name in ("ok", "reward") else v.reshape(n, width)
+
+    def _advance(self, idx: np.ndarray, a: np.ndarray, action: Any = None, repeat: int = 1) -> None:
+        """One control period for envs ``idx``: state, signals, records (the rewards: ``_view("reward")``).
 
         ``action`` (the caller's, for messages) given: the step's checks (finite actions, inside the road).
-        One compiled call (:func:`.kernels.begin`) commands the actuators and takes the one-matrix path
-        where every tire stays on the road and no bump stop is touched; the other envs take the exact
-        physics steps (:meth:`_slow`); :func:`.kernels.finish` then computes rewards, signals and records.
-        ``repeat`` periods with the same action ``a`` (the warm-up) returns the last period's rewards.
+        One compiled call (:func:`.kernels.run`) commands the actuators and takes the one-matrix path
+        where every tire stays on the road and no bump stop is touched, and then computes rewards, signals
+        and records; the other envs take the exact physics steps (:meth:`_slow`), then :func:`.kernels.finish`
+        runs on all rows. ``repeat`` periods with the same action ``a`` (the warm-up) leave the last period's
+        output.
         """
-        K, nc, n = self.K, self.nc, len(idx)
-        scratch = self._scratch.get(n)
-        if scratch is None:
-            scratch = self._scratch[n] = (np.empty(n, dtype=np.bool_), np.empty((n, nc)), np.empty((n, nc)))
-        ok, target, prev = scratch
-        Y = np.empty((n, self.layout.size))
-        out = np.empty((n, nc + self._n_info + self._avg.shape[1] + 1))  # clipped, info, means, reward
-        clipped, info = out[:, :nc], out[:, nc : nc + self._n_info]
-        means, reward = out[:, nc + self._n_info : -1], out[:, -1]
-        self._ip[kernels.I_FAST] = 1 if self.fast_path else 0
+        n = len(idx)
+        out = self._new_out(n)
         if not a.flags.c_contiguous:
             a = np.ascontiguousarray(a)
-        flags = kernels.WRITE_STATE | kernels.INC_K | (0 if self._noise else kernels.WRITE_OBS)
-        rec = self.recorder
-        code = kernels.period(idx, a, self._ip, self._fp, self.z, self.force, self.command, self.last_action,
-                              self.zr, self.k, self.pattern, self._group, self._Ms, self._T, self._lo, self._hi,
-                              self._full, self._fastok, Y, ok, target, prev, clipped, action is not None,
-                              self._avg, self._weights, self._statics, rec.seat, rec.means, rec.maxima, rec.power,
-                              rec.steps, info, means, reward, self._obs, self.preview, self._prev_inv, flags,
-                              repeat)
+        if action is None or repeat != 1:
+            ip = self._ip
+            ip[kernels.I_CHECK], ip[kernels.I_REPEAT] = action is not None, repeat
+            try:
+                code = kernels.run(idx, a, self._I, self._F, self._G, self._C, out, self._obs)
+            finally:
+                ip[kernels.I_CHECK], ip[kernels.I_REPEAT] = 1, 1
+        else:
+            code = kernels.run(idx, a, self._I, self._F, self._G, self._C, out, self._obs)
+        if code:
+            self._after(code, idx, a, action, repeat, out)
+        else:
+            self._out, self._out_n, self._signal_dict = out, n, None
+
+    def _after(self, code: int, idx: np.ndarray, a: np.ndarray, action: Any, repeat: int, out: np.ndarray) -> None:
+        """A period that did not complete on the one-matrix path: an error, or rows for the exact steps."""
         if code == kernels.PAST_ROAD:
             raise RuntimeError(
                 f"env(s) {idx[self.k[idx] >= self.n_ctrl].tolist()} stepped past the episode's road "
@@ -373,44 +479,36 @@ class SuspensionCore:
             )
         if code == kernels.BAD_ACTION:
             raise ValueError(f"action must be finite, got {action!r}")
-        self._clipped = clipped
+        self._commit(out, len(idx))
         if code == kernels.NON_FINITE:
-            self._raise_non_finite(idx, Y)
+            self._raise_non_finite(idx)
         done = int(self._ip[kernels.I_DONE])
-        self.kernel_rows += n * done
-        if code == kernels.OK_DONE:
-            self._info, self._signal_dict, self._last_Y = info, None, Y
-            return reward
-        self.kernel_rows += n - code
-        bad = np.flatnonzero(~ok)
+        K = self.K
+        Y, ok, target, prev = self._view("Y"), self._view("ok"), self._view("target"), self._view("prev")
+        bad = np.flatnonzero(ok == 0.0)
         ii = idx[bad]
         zr = self.zr[ii[:, None], (self.n_warm + self.k[ii] * K)[:, None] + self._ar]  # (n_bad, K+1, nc)
         tb, pb = target[bad], prev[bad]
         for phys, rows in self._groups(ii):
             Y[bad[rows]] = self._slow(phys, ii[rows], rows, tb, pb, zr)
-        reward = self._finish(idx, Y, flags)
+        self._finish(idx, self._flags)
         if repeat > done + 1:
-            return self._advance(idx, a, action, repeat - done - 1)
-        return reward
+            self._advance(idx, a, action, repeat - done - 1)
 
-    def _finish(self, idx: np.ndarray, Y: np.ndarray, flags: int) -> np.ndarray:
-        n = len(idx)
-        info = np.empty((n, self._n_info))
-        means = np.empty((n, self._avg.shape[1]))
-        reward = np.empty(n)
-        rec = self.recorder
-        if not kernels.finish(idx, Y, self._ip, self._avg, self._weights, self._group, self._statics, self._lo,
-                              self._hi, self.z, self.force, self.k, rec.seat, rec.means, rec.maxima, rec.power,
-                              rec.steps, info, means, reward, self._obs, self.last_action, self.preview,
-                              self._prev_inv, flags):
-            self._raise_non_finite(idx, Y)
-        self._info = info
+    def _finish(self, idx: np.ndarray, flags: int) -> None:
+        """:func:`.kernels.finish` on the output rows of the last call (rewards, signals, records)."""
+        ip = self._ip
+        ip[kernels.I_FLAGS] = flags
+        try:
+            good = kernels.run_finish(idx, self._I, self._F, self._G, self._C, self._out, self._obs)
+        finally:
+            ip[kernels.I_FLAGS] = self._flags
+        if not good:
+            self._raise_non_finite(idx)
         self._signal_dict = None
-        self._last_Y = Y
-        return reward
 
-    def _raise_non_finite(self, idx: np.ndarray, Y: np.ndarray) -> None:
-        bad = idx[~np.all(np.isfinite(Y[:, self.layout.z]), axis=1)]
+    def _raise_non_finite(self, idx: np.ndarray) -> None:
+        bad = idx[~np.all(np.isfinite(self._view("Y")[:, self.layout.z]), axis=1)]
         steps = self.k[bad].tolist()
         raise FloatingPointError(
             f"non-finite state at control step {steps[0] if len(set(steps)) == 1 else steps} of env(s) "
@@ -443,16 +541,11 @@ class SuspensionCore:
             out.setdefault(id(ph), (ph, []))[1].append(j)
         return [(ph, np.asarray(js)) for ph, js in out.values()]
 
-    def _signals(self, idx: np.ndarray, Y: np.ndarray) -> np.ndarray:
-        """Reward terms, info signals and records from the output rows of one control period (state,
-        step counter and observation untouched)."""
-        return self._finish(idx, Y, 0)
-
     @property
     def signals(self) -> dict[str, Any]:
         """The info arrays of the envs of the last step (built on first use from the compact info rows)."""
         if self._signal_dict is None:
-            info, (nt, o_rot, o_blk) = self._info, self._info_at
+            info, (nt, o_rot, o_blk) = self._view("info"), self._info_at
             K, nc = self.K, self.nc
             terms = {name: info[:, j] for j, name in enumerate(REWARD_TERMS)}
             d: dict[str, Any] = {
@@ -474,36 +567,89 @@ class SuspensionCore:
     def signals(self, value: dict[str, Any]) -> None:
         self._signal_dict = value
 
-    def scalar_info(self, row: int = 0) -> dict[str, Any]:
-        """The info dict of env ``row`` of the last step (floats, and small arrays per corner), built from
-        its compact info row without the intermediate arrays (the arrays are views of that row, which is
-        new at every step)."""
-        info = self._info[row]
-        v = info.tolist()
-        nt, o_rot, o_blk = self._info_at
-        K, nc = self.K, self.nc
-        terms = dict(zip(REWARD_TERMS, v[:nt], strict=True))
-        out: dict[str, Any] = {
-            "reward_terms": terms,
-            "cost": {**{name: terms[name] for name in COST_TERMS}, "bump_stop": v[nt]},
-            "body_acceleration": v[nt + 1],
-            "body_acceleration_samples": info[nt + 2 : nt + 2 + K],
-            "weighted_acceleration": v[nt + 2 + K],
-        }
-        for j, name in enumerate(self._rot_keys):
-            out[name] = v[o_rot + j]
-        for j, key in enumerate(_CORNER_SIGNALS[:-1]):
-            out[key] = info[o_blk + j * nc : o_blk + (j + 1) * nc]
-        out["contact"] = info[o_blk + 5 * nc : o_blk + 6 * nc] > 0.5
-        out["clipped_action"] = self._clipped[row]
+    def compact_signals(self) -> dict[str, Any]:
+        """The info arrays without the per-step signal arrays (``info_signals`` off): the reward terms, the
+        cost and the body accelerations of the envs of the last step (views of the compact info rows)."""
+        if self._signal_dict is not None:
+            sig = self._signal_dict
+            out = {key: sig[key] for key in ("reward_terms", "cost", "body_acceleration", "weighted_acceleration")}
+            for key in self._rot_keys:
+                out[key] = sig[key]
+            return out
+        info, (nt, o_rot, _) = self._view("info"), self._info_at
+        terms = {name: info[:, j] for j, name in enumerate(REWARD_TERMS)}
+        out = {"reward_terms": terms, "cost": {**{name: terms[name] for name in COST_TERMS}, "bump_stop": info[:, nt]},
+               "body_acceleration": info[:, nt + 1], "weighted_acceleration": info[:, nt + 2 + self.K]}
+        for j, key in enumerate(self._rot_keys):
+            out[key] = info[:, o_rot + j]
         return out
+
+    def scalar_info(self, row: int = 0) -> dict[str, Any]:
+        """The info dict of env ``row`` of the last step (floats; with ``info_signals`` also small arrays per
+        corner), built from its compact info row without the intermediate arrays (the arrays are views of
+        the step's output buffer, which is new at every step)."""
+        offsets, out = self._offsets[self._out_n], self._out
+        start, width = offsets["info"]
+        start += row * width
+        v = out[start : start + width].tolist()
+        nt, o_rot, o_blk = self._info_at
+        terms = dict(zip(REWARD_TERMS, v, strict=False))  # the first nt values
+        cost = {name: v[j] for name, j in self._cost_at}
+        cost["bump_stop"] = v[nt]
+        res: dict[str, Any] = {"reward_terms": terms, "cost": cost, "body_acceleration": v[nt + 1],
+                               "weighted_acceleration": v[nt + 2 + self.K]}
+        for j, name in enumerate(self._rot_keys):
+            res[name] = v[o_rot + j]
+        if not self.config.info_signals:
+            return res
+        info = out[start : start + width]
+        res["body_acceleration_samples"] = info[nt + 2 : nt + 2 + self.K]
+        corners = list(info[o_blk:].reshape(len(_CORNER_SIGNALS), self.nc))
+        res.update(zip(_CORNER_SIGNALS, corners, strict=True))
+        res["contact"] = corners[-1] > 0.5
+        cs = offsets["clipped"][0] + row * self.nc
+        res["clipped_action"] = out[cs : cs + self.nc]
+        return res
+
+    def step_one(self, action: Any) -> tuple[np.ndarray, float, bool, dict[str, Any]]:
+        """The single env's step (a core of one): ``(observation, reward, truncated, info)``.
+
+        The same checks and the same compiled call as :meth:`step`, without the batch's generality: the
+        reward and the compact info come out of the step's output buffer in one ``tolist``."""
+        a = np.asarray(action)
+        if a.dtype.kind not in "iuf":
+            check_action_type(action)  # raises, naming the type
+        if a.shape != self._shape1:
+            raise ValueError(f"action must have shape {self._shape1}, got {a.shape}")
+        a1 = self._a1
+        a1[0] = a  # float64 (1, nc); the kernel checks that it is finite
+        out = np.empty(self._size1)
+        code = kernels.run(self._all, a1, self._I, self._F, self._G, self._C, out, self._obs)
+        if code:
+            self._after(code, self._all, a1, action, 1, out)
+        else:
+            self._out, self._signal_dict = out, None
+        if self._noise:
+            self._update_observation(self._all)
+        self._k1 = k = self._k1 + 1
+        if self._info_signals:
+            return self._obs0.copy(), float(out[self._span1[1] - 1]), k >= self.n_ctrl, self.scalar_info(0)
+        v = out[self._span1[0] : self._span1[1]].tolist()  # the info row, the means, the reward
+        nt = self._info_at[0]
+        info = {"reward_terms": dict(zip(REWARD_TERMS, v, strict=False)),
+                "cost": dict(zip(self._cost_keys, self._cost_get(v), strict=True)),
+                "body_acceleration": v[nt + 1], "weighted_acceleration": v[nt + 2 + self.K]}
+        if self._rot_keys:
+            info.update(zip(self._rot_keys, v[self._info_at[1] : self._info_at[1] + len(self._rot_keys)],
+                            strict=True))
+        return self._obs0.copy(), v[-1], k >= self.n_ctrl, info
 
     def _update_observation(self, idx: np.ndarray) -> None:
         preview = None
         if self.config.observation.preview:
             preview = self.preview[idx, np.minimum(self.k[idx], self.preview.shape[1] - 1)]
         rngs = [self.rngs[int(i)] for i in idx] if self.config.observation.noise > 0 else None
-        self._obs[idx] = self.obs.build(self._last_Y[:, self.layout.obs], self.last_action[idx], preview, rngs)
+        self._obs[idx] = self.obs.build(self._view("Y")[:, self.layout.obs], self.last_action[idx], preview, rngs)
 
     def episode_metrics(self, i: int) -> dict[str, Any]:
         return self.recorder.metrics(i, int(self.k[i]) * self.K, self.phys[i].model.static_loads)

@@ -17,14 +17,134 @@ With ``NUMBA_DISABLE_JIT=1`` they run as plain Python (slow, for debugging).
 
 from __future__ import annotations
 
+import warnings
+from collections.abc import Callable
+from typing import Any
+
 import numpy as np
 from numba import njit
 
-# integer parameters (``ip``) of the kernels, by index
+_UNCACHED: list[str] = []  # the kernels compiled without the cache (warned once)
+
+
+def _jit(**options: Any) -> Callable[[Callable[..., Any]], Any]:
+    """``njit(nogil=True)`` with Numba's on-disk cache (``cache=True``: compiled once per machine, in the
+    package's ``__pycache__`` or, on a read-only install, the user's cache directory); where neither is
+    writable and ``NUMBA_CACHE_DIR`` is not set, without the cache (a warning says so: every process compiles)."""
+    def wrap(f: Callable[..., Any]) -> Any:
+        try:
+            return njit(cache=True, nogil=True, **options)(f)
+        except RuntimeError as exc:  # Numba: "cannot cache function ...: no locator available for file ..."
+            if "no locator available" not in str(exc):
+                raise
+            if not _UNCACHED:
+                _UNCACHED.append(f.__name__)
+                warnings.warn(f"suspension_env: no writable cache directory for the compiled kernels ({exc}); they "
+                              "compile in every process: set NUMBA_CACHE_DIR to a writable folder", stacklevel=2)
+            return njit(nogil=True, **options)(f)
+    return wrap
+
+
+def pack(arrays: list[tuple[str, np.ndarray]], dtype: type = np.float64) -> tuple[np.ndarray, dict[str, np.ndarray],
+                                                                                    dict[str, int]]:
+    """One contiguous buffer holding copies of ``arrays``: (buffer, views of it by name, offsets by name).
+
+    The kernels take a handful of such buffers instead of forty arrays: Numba's call overhead is per argument
+    (about 85 ns each), which at one car is as much as the physics."""
+    offsets, o = {}, 0
+    for name, arr in arrays:
+        offsets[name] = o
+        o += arr.size
+    buf: np.ndarray = np.zeros(o, dtype=dtype)
+    views: dict[str, np.ndarray] = {}
+    for name, arr in arrays:
+        v = buf[offsets[name] : offsets[name] + arr.size].reshape(arr.shape)
+        v[...] = arr
+        views[name] = v
+    return buf, views, offsets
+
+
+def out_offsets(n: int, widths: dict[str, int]) -> dict[str, tuple[int, int]]:
+    """(start, width) of each block of :data:`OUT_BLOCKS` in the output buffer of a call on ``n`` envs."""
+    out, o = {}, 0
+    for name in OUT_BLOCKS:
+        out[name] = (o, widths[name])
+        o += n * widths[name]
+    out["end"] = (o, 0)
+    return out
+
+
+def column_basis(Ms: np.ndarray, rtol: float = 1e-13) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """The independent columns of the fast matrices ``Ms (G, m_in, size)`` (the last input row is the
+    constant 1) and how every column follows from them: ``Y[:, c] = alpha[c] * Y[:, prim[src[c]]] + beta[c]``.
+
+    Many outputs are scaled copies of others (travel / travel_limit, -travel, the load ratio minus one, the
+    corner-major copies the records read) or constant where every tire is on the road (the airborne flags);
+    found from the matrices themselves, they are filled by one gather instead of a product. A column is a
+    copy only if it is one in every parameter set, with the same ``alpha`` and ``beta``, to ``rtol`` of its size.
+    Returns (prim, src, alpha, beta)."""
+    G, m_in, size = Ms.shape
+    A = Ms[:, :-1, :].reshape(G * (m_in - 1), size)  # the non-constant rows of every parameter set
+    c = Ms[:, -1, :]  # (G, size) the constant row
+    scale = np.maximum(np.abs(A).max(axis=0), np.abs(c).max(axis=0))
+    prim: list[int] = []
+    pivot: list[int] = []
+    src = np.zeros(size, dtype=np.int64)
+    alpha = np.ones(size)
+    beta = np.zeros(size)
+    for d in range(size):
+        tol = rtol * max(scale[d], 1e-300)
+        if np.abs(A[:, d]).max() <= tol and np.ptp(c[:, d]) <= tol:  # a constant
+            src[d], alpha[d], beta[d] = 0, 0.0, float(c[0, d])
+            continue
+        found = False
+        if prim:
+            P = A[:, prim]
+            al = A[pivot, d] / P[pivot, np.arange(len(prim))]
+            resid = np.abs(A[:, d : d + 1] - P * al).max(axis=0)
+            be = c[:, d : d + 1] - c[:, prim] * al
+            good = np.flatnonzero((resid <= tol) & (np.ptp(be, axis=0) <= tol))
+            if good.size:
+                j = int(good[0])
+                src[d], alpha[d], beta[d] = j, float(al[j]), float(be[0, j])
+                found = True
+        if not found:
+            src[d] = len(prim)
+            prim.append(d)
+            pivot.append(int(np.argmax(np.abs(A[:, d]))))
+    return np.asarray(prim, dtype=np.int64), src, alpha, beta
+
+
+def sparse_table(avg: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The non-zeros of the averaging table ``avg (rows, means)``, row by row: (rows, columns, values)."""
+    rows, cols = np.nonzero(avg)
+    return rows.astype(np.int64), cols.astype(np.int64), avg[rows, cols].astype(np.float64)
+
+# integer parameters (``ip``) of the kernels, by index: the layout of the output row, the sizes, the
+# per-call settings, and the offsets of the arrays packed in the arenas (see :func:`pack` and :func:`run`)
 (I_MODE, I_K, I_NS, I_NC, I_NWARM, I_STOPS, I_FAST, I_NCTRL, I_Z, I_FEND, I_OBS, I_NOBS, I_ACC, I_AW, I_SQ0,
  I_SQ1, I_MAX, I_CHK0, I_CHK1, I_TRAVEL, I_RATIO, I_RATE, I_FORCE, I_AIR, I_WACC, I_SIZE, I_NCH, I_NT,
- I_NPREV, I_DONE, I_AIRBORNE) = range(31)
-N_IP = 31
+ I_NPREV, I_DONE, I_AIRBORNE,
+ # sizes: batch, road samples per env, seat samples per env, preview steps, per-step means, info row,
+ # rows of the fast matrix, parameter sets, rows of the averaging table
+ I_N, I_NZR, I_NSEAT, I_NPVS, I_NM, I_NINFO, I_MIN, I_G, I_NSQ,
+ # per call: the action checks, the flags of :func:`finish`, the number of periods
+ I_CHECK, I_FLAGS, I_REPEAT,
+ # offsets in the state arena F
+ O_Z, O_FORCE, O_COMMAND, O_LAST, O_ZR, O_PREVIEW, O_SEAT, O_RMEANS, O_RMAX, O_RPOWER,
+ # offsets in the table arena G (per parameter set)
+ O_MS, O_T, O_LO, O_HI, O_STATICS, O_FULL, O_FASTOK,
+ # offsets in the constant arena C
+ O_FP, O_WEIGHTS, O_PREVINV, O_AVG,
+ # the independent columns of the fast matrix (see :func:`column_basis`) and the averaging table's non-zeros
+ I_NPRIM, O_SRC, O_ALPHA, O_BETA, I_NNZ, O_SQROW, O_SQCOL, O_SQVAL,
+ # counter: env-periods taken by the one-matrix path
+ I_KROWS) = range(73)
+N_IP = 73
+#: the per-env integer arrays after ``ip`` in the integer arena, in order
+INT_ARRAYS = ("k", "pattern", "group", "steps", "src", "sq_row", "sq_col")
+#: the blocks of a call's output buffer ``O`` (each ``n`` rows), in order; see :func:`out_offsets`
+OUT_BLOCKS = ("Y", "target", "prev", "clipped", "ok", "info", "means", "reward", "prim")
 # float parameters (``fp``)
 F_MAXF, F_RSTEP, F_CMIN, F_CMAX = range(4)
 N_FP = 4
@@ -35,9 +155,9 @@ OK_DONE, BAD_ACTION, PAST_ROAD, NON_FINITE = 0, -1, -2, -3
 WRITE_STATE, INC_K, WRITE_OBS = 1, 2, 4
 
 
-@njit(cache=True, nogil=True)
-def begin(idx, a, ip, fp, z, force, command, last_action, zr, k, pattern, group, Ms, T, lo, hi, full,
-          fastok, Y, ok, target, prev, clipped, check):  # pragma: no cover - compiled
+@_jit(inline="always")
+def begin(idx, a, ip, fp, z, force, command, last_action, zr, k, pattern, group, Mp, T, lo, hi, full,
+          fastok, Y, ok, target, prev, clipped, check, P, src, alpha, beta):  # pragma: no cover - compiled
     """Validate and clip the actions ``a (n, nc)`` of envs ``idx``, command the actuators and compute the
     one-matrix output rows ``Y (n, size)`` with their ``ok`` flags (every tire in contact, no bump stop
     touched). Returns the number of rows that need the exact physics steps, or ``BAD_ACTION`` (a
@@ -78,9 +198,9 @@ def begin(idx, a, ip, fp, z, force, command, last_action, zr, k, pattern, group,
             ok[r] = False
             n_bad += 1
             continue
-        M = Ms[g]
-        yr = Y[r]
-        for s in range(size):
+        M = Mp[g]  # the independent columns: yp = v @ Mp, then Y = alpha * yp[src] + beta
+        yr = P[r]
+        for s in range(yr.shape[0]):
             yr[s] = 0.0
         j = 0
         for q in range(ns):
@@ -98,6 +218,10 @@ def begin(idx, a, ip, fp, z, force, command, last_action, zr, k, pattern, group,
                 _axpy(yr, zr[i, b + s, c], M[j])
                 j += 1
         _axpy(yr, 1.0, M[j])
+        yp = yr
+        yr = Y[r]
+        for s in range(size):
+            yr[s] = alpha[s] * yp[src[s]] + beta[s]
         good = pattern[i] == full[g]
         if good:
             for s in range(ip[I_CHK0], ip[I_CHK1]):
@@ -123,16 +247,17 @@ def begin(idx, a, ip, fp, z, force, command, last_action, zr, k, pattern, group,
     return n_bad
 
 
-@njit(cache=True, nogil=True, inline="always")
+@_jit(inline="always")
 def _axpy(y, a, x):  # pragma: no cover - compiled
     if a != 0.0:
         for s in range(y.shape[0]):
             y[s] += a * x[s]
 
 
-@njit(cache=True, nogil=True)
-def finish(idx, Y, ip, avg, weights, group, statics, lo, hi, z, force, k, seat, rec_means, rec_max, rec_power,
-           rec_steps, info, means, reward, obs, last_action, preview, prev_inv, flags):  # pragma: no cover
+@_jit(inline="always")
+def finish(idx, Y, ip, sq_row, sq_col, sq_val, weights, group, statics, lo, hi, z, force, k, seat, rec_means,
+           rec_max, rec_power, rec_steps, info, means, reward, obs, last_action, preview, prev_inv,
+           flags):  # pragma: no cover
     """From the output rows ``Y`` of envs ``idx``: the new state and actuator force, the per-step means,
     the rewards, the compact info rows, the episode records (the seat acceleration during the warm-up,
     ``k < 0``); with the ``flags`` ``WRITE_STATE`` the new state, ``INC_K`` the step counter ``k += 1``,
@@ -145,8 +270,8 @@ def finish(idx, Y, ip, avg, weights, group, statics, lo, hi, z, force, k, seat, 
         for q in range(ns):
             if not np.isfinite(Y[r, z0 + q]):
                 return False
-    sq0, sq1 = ip[I_SQ0], ip[I_SQ1]
-    nm = avg.shape[1]
+    sq0 = ip[I_SQ0]
+    nm = ip[I_NM]
     acc, aw = ip[I_ACC], ip[I_AW]
     n_warm = ip[I_NWARM]
     stops = ip[I_STOPS] != 0
@@ -161,12 +286,9 @@ def finish(idx, Y, ip, avg, weights, group, statics, lo, hi, z, force, k, seat, 
                 force[i, c] = yr[fe + c]
         for m in range(nm):
             means[r, m] = 0.0
-        for s in range(sq0, sq1):
-            y2 = yr[s] * yr[s]
-            row = avg[s - sq0]
-            for m in range(nm):
-                if row[m] != 0.0:
-                    means[r, m] += y2 * row[m]
+        for e in range(sq_row.shape[0]):  # the non-zeros of the averaging table, row by row
+            y = yr[sq0 + sq_row[e]]
+            means[r, sq_col[e]] += y * y * sq_val[e]
         rw = 0.0
         for m in range(nt):
             rw += means[r, m] * weights[m]
@@ -246,22 +368,102 @@ def finish(idx, Y, ip, avg, weights, group, statics, lo, hi, z, force, k, seat, 
     return True
 
 
-@njit(cache=True, nogil=True)
-def period(idx, a, ip, fp, z, force, command, last_action, zr, k, pattern, group, Ms, T, lo, hi, full, fastok, Y,
-           ok, target, prev, clipped, check, avg, weights, statics, seat, rec_means, rec_max, rec_power, rec_steps,
-           info, means, reward, obs, preview, prev_inv, flags, repeat):  # pragma: no cover - compiled
-    """``repeat`` control periods with the same action: :func:`begin`, then :func:`finish` while every row
-    takes the one-matrix path (one call per control period, or per warm-up, in the common case). Returns
-    :func:`begin`'s code of the period that stopped (``ip[I_DONE]`` periods were completed before it), or
-    ``NON_FINITE``."""
+@_jit(inline="always")
+def _arenas(idx, ints, state, tables, consts, out):  # pragma: no cover - compiled
+    """The kernels' arrays as views of the packed buffers (offsets and sizes in ``ip = ints[:N_IP]``)."""
+    ip = ints[:N_IP]
+    N, nc, ns, nm, size, npr = ip[I_N], ip[I_NC], ip[I_NS], ip[I_NM], ip[I_SIZE], ip[I_NPRIM]
+    k = ints[N_IP : N_IP + N]
+    pattern = ints[N_IP + N : N_IP + 2 * N]
+    group = ints[N_IP + 2 * N : N_IP + 3 * N]
+    steps = ints[N_IP + 3 * N : N_IP + 4 * N]
+    src = ints[ip[O_SRC] : ip[O_SRC] + size]
+    sq_row = ints[ip[O_SQROW] : ip[O_SQROW] + ip[I_NNZ]]
+    sq_col = ints[ip[O_SQCOL] : ip[O_SQCOL] + ip[I_NNZ]]
+    z = state[ip[O_Z] : ip[O_Z] + N * ns].reshape((N, ns))
+    force = state[ip[O_FORCE] : ip[O_FORCE] + N * nc].reshape((N, nc))
+    command = state[ip[O_COMMAND] : ip[O_COMMAND] + N * nc].reshape((N, nc))
+    last = state[ip[O_LAST] : ip[O_LAST] + N * nc].reshape((N, nc))
+    nzr, npv, nps = ip[I_NZR], ip[I_NPREV], ip[I_NPVS]
+    zr = state[ip[O_ZR] : ip[O_ZR] + N * nzr * nc].reshape((N, nzr, nc))
+    preview = state[ip[O_PREVIEW] : ip[O_PREVIEW] + N * nps * nc * npv].reshape((N, nps, nc, npv))
+    seat = state[ip[O_SEAT] : ip[O_SEAT] + N * ip[I_NSEAT]].reshape((N, ip[I_NSEAT]))
+    rmeans = state[ip[O_RMEANS] : ip[O_RMEANS] + N * nm].reshape((N, nm))
+    rmax = state[ip[O_RMAX] : ip[O_RMAX] + N * 3 * nc].reshape((N, 3, nc))
+    rpower = state[ip[O_RPOWER] : ip[O_RPOWER] + N]
+    ng, m_in = ip[I_G], ip[I_MIN]
+    Mp = tables[ip[O_MS] : ip[O_MS] + ng * m_in * npr].reshape((ng, m_in, npr))
+    T = tables[ip[O_T] : ip[O_T] + ng * nc * ns].reshape((ng, nc, ns))
+    lo = tables[ip[O_LO] : ip[O_LO] + ng * nc].reshape((ng, nc))
+    hi = tables[ip[O_HI] : ip[O_HI] + ng * nc].reshape((ng, nc))
+    statics = tables[ip[O_STATICS] : ip[O_STATICS] + ng * nc].reshape((ng, nc))
+    full = tables[ip[O_FULL] : ip[O_FULL] + ng]
+    fastok = tables[ip[O_FASTOK] : ip[O_FASTOK] + ng]
+    alpha = tables[ip[O_ALPHA] : ip[O_ALPHA] + size]
+    beta = tables[ip[O_BETA] : ip[O_BETA] + size]
+    fp = consts[ip[O_FP] : ip[O_FP] + N_FP]
+    weights = consts[ip[O_WEIGHTS] : ip[O_WEIGHTS] + ip[I_NT]]
+    prev_inv = consts[ip[O_PREVINV] : ip[O_PREVINV] + nc * npv]
+    sq_val = consts[ip[O_SQVAL] : ip[O_SQVAL] + ip[I_NNZ]]
+    n = idx.shape[0]
+    o = 0  # the blocks of OUT_BLOCKS, in order
+    Y = out[o : o + n * size].reshape((n, size))
+    o += n * size
+    target = out[o : o + n * nc].reshape((n, nc))
+    o += n * nc
+    prev = out[o : o + n * nc].reshape((n, nc))
+    o += n * nc
+    clipped = out[o : o + n * nc].reshape((n, nc))
+    o += n * nc
+    ok = out[o : o + n]
+    o += n
+    info = out[o : o + n * ip[I_NINFO]].reshape((n, ip[I_NINFO]))
+    o += n * ip[I_NINFO]
+    means = out[o : o + n * nm].reshape((n, nm))
+    o += n * nm
+    reward = out[o : o + n]
+    o += n
+    P = out[o : o + n * npr].reshape((n, npr))
+    return (ip, k, pattern, group, steps, src, sq_row, sq_col, z, force, command, last, zr, preview, seat, rmeans, rmax,
+            rpower, Mp, T, lo, hi, statics, full, fastok, alpha, beta, fp, weights, prev_inv, sq_val, Y, target, prev,
+            clipped, ok, info, means, reward, P)
+
+
+@_jit()
+def run(idx, a, ints, state, tables, consts, out, obs):  # pragma: no cover - compiled
+    """``ip[I_REPEAT]`` control periods of envs ``idx`` with the actions ``a``, on the packed buffers: the
+    integer arena ``ints`` (``ip`` and the per-env integers), the state arena ``state``, the parameter-set
+    tables ``tables``, the constants ``consts``, the call's output buffer ``out`` and the observations
+    (``ip[I_CHECK]`` and ``ip[I_FLAGS]`` are the call's other settings). Each period is :func:`begin`, then
+    :func:`finish` while every row takes the one-matrix path (one call per control period, or per warm-up, in
+    the common case; both inlined here: a call between compiled functions costs about 20 ns per array).
+    Returns :func:`begin`'s code of the period that stopped (``ip[I_DONE]`` periods were completed before it),
+    or ``NON_FINITE``."""
+    (ip, k, pattern, group, steps, src, sq_row, sq_col, z, force, command, last, zr, preview, seat, rmeans, rmax,
+     rpower, Mp, T, lo, hi, statics, full, fastok, alpha, beta, fp, weights, prev_inv, sq_val, Y, target, prev,
+     clipped, ok, info, means, reward, P) = _arenas(idx, ints, state, tables, consts, out)
+    check, flags, repeat = ip[I_CHECK] != 0, ip[I_FLAGS], ip[I_REPEAT]
     for it in range(repeat):
         ip[I_DONE] = it
-        n_bad = begin(idx, a, ip, fp, z, force, command, last_action, zr, k, pattern, group, Ms, T, lo, hi, full,
-                      fastok, Y, ok, target, prev, clipped, check)
+        n_bad = begin(idx, a, ip, fp, z, force, command, last, zr, k, pattern, group, Mp, T, lo, hi, full, fastok, Y,
+                      ok, target, prev, clipped, check, P, src, alpha, beta)
         if n_bad != 0:
+            if n_bad > 0:
+                ip[I_KROWS] += idx.shape[0] - n_bad
             return n_bad
-        if not finish(idx, Y, ip, avg, weights, group, statics, lo, hi, z, force, k, seat, rec_means, rec_max,
-                      rec_power, rec_steps, info, means, reward, obs, last_action, preview, prev_inv, flags):
+        ip[I_KROWS] += idx.shape[0]
+        if not finish(idx, Y, ip, sq_row, sq_col, sq_val, weights, group, statics, lo, hi, z, force, k, seat, rmeans,
+                      rmax, rpower, steps, info, means, reward, obs, last, preview, prev_inv, flags):
             return NON_FINITE
     ip[I_DONE] = repeat
     return OK_DONE
+
+
+@_jit()
+def run_finish(idx, ints, state, tables, consts, out, obs):  # pragma: no cover - compiled
+    """:func:`finish` on the packed buffers, from the output rows ``Y`` already in ``out``."""
+    (ip, k, pattern, group, steps, src, sq_row, sq_col, z, force, command, last, zr, preview, seat, rmeans, rmax,
+     rpower, Mp, T, lo, hi, statics, full, fastok, alpha, beta, fp, weights, prev_inv, sq_val, Y, target, prev,
+     clipped, ok, info, means, reward, P) = _arenas(idx, ints, state, tables, consts, out)
+    return finish(idx, Y, ip, sq_row, sq_col, sq_val, weights, group, statics, lo, hi, z, force, k, seat, rmeans,
+                  rmax, rpower, steps, info, means, reward, obs, last, preview, prev_inv, ip[I_FLAGS])

@@ -57,6 +57,7 @@ class SuspensionVectorEnv(ObservationLayout, VectorEnv):
         self.render_mode = None
         self._rngs = [seeding.np_random(None)[0] for _ in range(self.num_envs)]
         self._done = np.zeros(self.num_envs, dtype=bool)
+        self._any_done = False
         self._all = np.arange(self.num_envs)
         self._ready = False
 
@@ -67,6 +68,7 @@ class SuspensionVectorEnv(ObservationLayout, VectorEnv):
             self._rngs = [seeding.np_random(s)[0] for s in self._seeds(seed)]
         self.core.reset(self._all, self._rngs, options)
         self._done[:] = False
+        self._any_done = False
         self._ready = True
         return self.core._obs.copy(), {"speed": self.core.speed.copy()}
 
@@ -96,11 +98,20 @@ class SuspensionVectorEnv(ObservationLayout, VectorEnv):
         if a.shape != self.action_space.shape:
             raise ValueError(f"actions must have shape {self.action_space.shape}, got {a.shape}")
         N = self.num_envs
-        reward = np.zeros(N)
         terminated = np.zeros(N, dtype=bool)
+        if not self._any_done:  # every env steps (the common case: no autoreset due)
+            _, reward, info = self.core.step(a, None)
+            assert info is not None
+            truncated = self.core.k >= self.max_episode_steps
+            if truncated.any():
+                self._episode_ends(info, np.flatnonzero(truncated), truncated)
+            self._done = truncated.copy()
+            self._any_done = bool(truncated.any())
+            return self.core._obs.copy(), reward, terminated, truncated, info
+        reward = np.zeros(N)
         truncated = np.zeros(N, dtype=bool)
         live = np.flatnonzero(~self._done)
-        info: dict[str, Any] = {}
+        info = {}
         if live.size:
             _, r, arrays = self.core.step(a, None) if live.size == N else self.core.step(a[live], live)
             reward[live] = r
@@ -109,16 +120,21 @@ class SuspensionVectorEnv(ObservationLayout, VectorEnv):
             ended = live[self.core.k[live] >= self.max_episode_steps]
             truncated[ended] = True
             if ended.size:
-                metrics = np.full(N, None, dtype=object)
-                for i in ended:
-                    metrics[i] = self.core.episode_metrics(int(i))
-                info["episode_metrics"] = metrics
-                info["_episode_metrics"] = truncated.copy()
+                self._episode_ends(info, ended, truncated)
         resetting = np.flatnonzero(self._done)
         if resetting.size:
             self.core.reset(resetting, [self._rngs[i] for i in resetting])
         self._done = truncated | terminated
+        self._any_done = bool(self._done.any())
         return self.core._obs.copy(), reward, terminated, truncated, info
+
+    def _episode_ends(self, info: dict[str, Any], ended: np.ndarray, truncated: np.ndarray) -> None:
+        """The episode metrics of the envs ``ended`` on this step, in ``info`` (Gymnasium's ``_key`` mask)."""
+        metrics = np.full(self.num_envs, None, dtype=object)
+        for i in ended:
+            metrics[i] = self.core.episode_metrics(int(i))
+        info["episode_metrics"] = metrics
+        info["_episode_metrics"] = truncated.copy()
 
     def reset_now(self, idx: np.ndarray) -> np.ndarray:
         """Reset envs ``idx`` at once (same-step autoreset, as SB3's ``VecEnv`` expects) instead of on the
@@ -127,6 +143,7 @@ class SuspensionVectorEnv(ObservationLayout, VectorEnv):
         if idx.size:
             self.core.reset(idx, [self._rngs[i] for i in idx])
             self._done[idx] = False
+            self._any_done = bool(self._done.any())
         return self.core._obs.copy()
 
     def episode_metrics(self, i: int) -> dict[str, Any]:

@@ -72,7 +72,9 @@ def resolve_env(env: str | EnvConfig | Path, env_kwargs: dict[str, Any] | None =
 
 
 def _make(env_id: str, num_envs: int, kwargs: dict[str, Any]) -> Any:
-    return gym.make_vec(env_id, num_envs=num_envs, vectorization_mode="vector_entry_point", **kwargs)
+    # the rollouts record the per-step signals (histories, the seat acceleration at every physics sample)
+    return gym.make_vec(env_id, num_envs=num_envs, vectorization_mode="vector_entry_point",
+                        **{"info_signals": True, **kwargs})
 
 
 def evaluate(

@@ -104,7 +104,8 @@ def rollout(
 
     Parameters
     ----------
-    env : a native vector env (``gym.make_vec(..., vectorization_mode="vector_entry_point")``)
+    env : a native vector env (``gym.make_vec(..., vectorization_mode="vector_entry_point")``) made with
+        ``info_signals=True`` (the rollout records the per-step signals)
     policy : ``predict(obs, state=None, episode_start=None, deterministic=True) -> (actions, state)``
     episodes : number of episodes (run in batches of ``env.num_envs``)
     seed : episode ``e`` is seeded ``seed + e``
@@ -114,6 +115,9 @@ def rollout(
     """
     if isinstance(episodes, bool) or not isinstance(episodes, (int, np.integer)) or episodes < 1:
         raise ValueError(f"episodes must be an integer >= 1, got {episodes!r}")
+    if not env.unwrapped.config.info_signals:
+        raise ValueError("rollout records the per-step signals: make the env with info_signals=True, e.g. "
+                         "gym.make_vec(env_id, num_envs, vectorization_mode='vector_entry_point', info_signals=True)")
     N = int(env.num_envs)
     steps = episode_steps(env)
     dt = float(env.unwrapped.config.control_period)

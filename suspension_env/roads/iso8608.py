@@ -21,6 +21,7 @@ correlated tracks (a full car's left and right wheels) are in
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import KW_ONLY, dataclass, field
 from typing import ClassVar
@@ -324,6 +325,16 @@ def _harmonics(
     ``gd`` holds Gd(n0) (m^3) per road, shape ``(n_roads,)``; the amplitudes have shape
     ``(n_roads, n_bins)``. The spatial frequency of bin ``k`` is ``k / (n_fft dx)``.
     """
+    n_fft, k, shape, bandwidth = _bins(n_points, dx, w, lo, hi)
+    psd = gd[:, None] * shape  # m^3, (n_roads, n_bins)
+    amplitude = np.sqrt(2.0 * psd * bandwidth)  # m
+    return n_fft, k, amplitude
+
+
+@functools.lru_cache(maxsize=64)
+def _bins(n_points: int, dx: float, w: float, lo: float, hi: float) -> tuple[int, np.ndarray, np.ndarray, np.ndarray]:
+    """FFT length, bin indices, PSD shape ``(n_k / n0)^-w`` and bandwidths (cycles/m) of the synthesis
+    (the same for every road of a grid: computed once, read-only)."""
     n_fft = scipy.fft.next_fast_len(max(n_points, math.ceil(_MIN_PERIODS / (lo * dx))), real=True)
     dn = 1.0 / (n_fft * dx)  # cycles/m
     k = np.arange(1, (n_fft - 1) // 2 + 1)  # strictly below Nyquist
@@ -331,10 +342,10 @@ def _harmonics(
     bandwidth = np.minimum(n_k + 0.5 * dn, hi) - np.maximum(n_k - 0.5 * dn, lo)
     keep = bandwidth > 0.0
     k, n_k, bandwidth = k[keep], n_k[keep], bandwidth[keep]
-
-    psd = gd[:, None] * (n_k / N0_REFERENCE) ** (-w)  # m^3, (n_roads, n_bins)
-    amplitude = np.sqrt(2.0 * psd * bandwidth)  # m
-    return n_fft, k, amplitude
+    shape = (n_k / N0_REFERENCE) ** (-w)
+    for arr in (k, shape, bandwidth):
+        arr.setflags(write=False)
+    return n_fft, k, shape, bandwidth
 
 
 def _synthesise(
@@ -352,10 +363,17 @@ def _synthesise(
     profiles = scipy.fft.irfft(spectrum, n=n_fft, axis=-1)[:, :n_points]
 
     if fade > 0.0:
-        s = dx * np.arange(n_points)
-        taper = np.where(s < fade, 0.5 * (1.0 - np.cos(np.pi * np.minimum(s, fade) / fade)), 1.0)
-        profiles *= taper
+        profiles *= _taper(n_points, dx, fade)
     return np.ascontiguousarray(profiles)
+
+
+@functools.lru_cache(maxsize=64)
+def _taper(n_points: int, dx: float, fade: float) -> np.ndarray:
+    """The raised-cosine fade-in over the first ``fade`` m of a grid of ``n_points`` (computed once, read-only)."""
+    s = dx * np.arange(n_points)
+    taper = np.where(s < fade, 0.5 * (1.0 - np.cos(np.pi * np.minimum(s, fade) / fade)), 1.0)
+    taper.setflags(write=False)
+    return taper
 
 
 def _generator(seed: object, rng: object) -> np.random.Generator:

@@ -156,7 +156,8 @@ def test_reset_options_for_all_envs():
 
 
 def test_info_keys_and_batched_info():
-    venv = make_vec_env(ENV_ID, 3, seed=0, env_kwargs=KWARGS, info_keys=("tire_force", "body_acceleration"))
+    venv = make_vec_env(ENV_ID, 3, seed=0, env_kwargs={**KWARGS, "info_signals": True},
+                        info_keys=("tire_force", "body_acceleration"))
     venv.reset()
     _, _, _, infos = venv.step(np.zeros((3, 1), np.float32))
     for i, info in enumerate(infos):

@@ -103,8 +103,8 @@ def test_semi_active_laws_only_request_dissipative_forces(cls, law):
 
 
 def test_semi_active_device_never_delivers_power_in_the_env():
-    env = gym.make_vec(QC, num_envs=2, vectorization_mode="vector_entry_point", actuator={"mode": "semi_active"},
-                       road={"classes": ["D"]}, warmup=0.5, episode_duration=2.0)
+    env = gym.make_vec(QC, info_signals=True, num_envs=2, vectorization_mode="vector_entry_point",
+                       actuator={"mode": "semi_active"}, road={"classes": ["D"]}, warmup=0.5, episode_duration=2.0)
     ctrl = Skyhook(env, law="on_off")
     obs, _ = env.reset(seed=0)
     for _ in range(200):
@@ -157,7 +157,7 @@ def test_missing_signals_name_the_observation_that_has_them():
 
 
 def _metrics(env_id, factory, seed=100, episodes=4, **kw):
-    env = gym.make_vec(env_id, num_envs=episodes, vectorization_mode="vector_entry_point", warmup=2.0,
+    env = gym.make_vec(env_id, info_signals=True, num_envs=episodes, vectorization_mode="vector_entry_point", warmup=2.0,
                        episode_duration=5.0, road={"classes": ["C"], "speed_range": [20.0, 20.0]}, **kw)
     res = rollout(env, factory(env), episodes, seed=seed)
     m = res.metrics

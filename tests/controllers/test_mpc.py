@@ -19,7 +19,7 @@ PREVIEW = [0.25 * i for i in range(1, 9)]  # m
 
 def batch_obs(env_id, n=4, seed=0, **kw):
     """Observations of ``n`` envs on class C roads after their warm-up (small states: nothing binds)."""
-    env = gym.make_vec(env_id, num_envs=n, vectorization_mode="vector_entry_point", **kw)
+    env = gym.make_vec(env_id, info_signals=True, num_envs=n, vectorization_mode="vector_entry_point", **kw)
     obs, _ = env.reset(seed=seed)
     return env, obs
 
@@ -28,7 +28,7 @@ def bump_env(height, length, speed, preview=True, **kw):
     road = {"kind": "events", "events": [{"type": "half_sine_bump", "height": height, "length": length, "start": 3.0}],
             "speed_range": [speed, speed]}
     obs = {"mode": "state", "preview": PREVIEW} if preview else {"mode": "state"}
-    return gym.make(QC, road=road, observation=obs, warmup=0.5, episode_duration=1.2, **kw)
+    return gym.make(QC, info_signals=True, road=road, observation=obs, warmup=0.5, episode_duration=1.2, **kw)
 
 
 def drive(env, ctrl, steps=100):

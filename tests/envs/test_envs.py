@@ -96,7 +96,7 @@ def test_reward_is_the_weighted_sum_of_its_terms():
 
 def test_constant_actuator_force_on_flat_road_gives_static_travel_offset():
     """F pushes body and wheel apart: at rest the spring carries it, travel = F / ks; tire load unchanged."""
-    env = gym.make("suspension_env/QuarterCar-v0", road=FAR_POTHOLE, warmup=0.0, episode_duration=8.0)
+    env = gym.make("suspension_env/QuarterCar-v0", info_signals=True, road=FAR_POTHOLE, warmup=0.0, episode_duration=8.0)
     env.reset(seed=0)
     for _ in range(700):
         _, _, _, _, info = env.step(np.array([0.4], dtype=np.float32))
@@ -107,7 +107,7 @@ def test_constant_actuator_force_on_flat_road_gives_static_travel_offset():
 
 def test_actuator_lag_is_first_order():
     tau = 0.05
-    env = gym.make("suspension_env/QuarterCar-v0", road=FAR_POTHOLE, warmup=0.0, actuator={"lag": tau})
+    env = gym.make("suspension_env/QuarterCar-v0", info_signals=True, road=FAR_POTHOLE, warmup=0.0, actuator={"lag": tau})
     env.reset(seed=0)
     for k in range(1, 11):
         _, _, _, _, info = env.step(np.array([1.0], dtype=np.float32))
@@ -115,7 +115,7 @@ def test_actuator_lag_is_first_order():
 
 
 def test_semi_active_device_only_dissipates():
-    env = gym.make("suspension_env/QuarterCar-v0", actuator={"mode": "semi_active"})
+    env = gym.make("suspension_env/QuarterCar-v0", info_signals=True, actuator={"mode": "semi_active"})
     env.reset(seed=2)
     rng = np.random.default_rng(0)
     for _ in range(100):
@@ -124,7 +124,7 @@ def test_semi_active_device_only_dissipates():
 
 
 def test_bad_actions_raise_or_are_clipped():
-    env = gym.make("suspension_env/QuarterCar-v0")
+    env = gym.make("suspension_env/QuarterCar-v0", info_signals=True)
     env.reset(seed=0)
     with pytest.raises(ValueError, match="finite"):
         env.step(np.array([np.nan], dtype=np.float32))
@@ -164,7 +164,7 @@ def test_reset_options_fix_the_scenario():
 def test_fast_path_equals_physics_steps(env_id):
     """The one-matrix control period (where the car is linear) equals K exact physics steps."""
     kw = dict(road={"classes": ["D"]}, actuator={"lag": 0.02}, observation={"mode": "state"})
-    envs = [gym.make(env_id, **kw) for _ in range(2)]
+    envs = [gym.make(env_id, info_signals=True, **kw) for _ in range(2)]
     envs[1].unwrapped.core.fast_path = False
     o0, o1 = (e.reset(seed=4)[0] for e in envs)
     np.testing.assert_allclose(o0, o1, rtol=1e-6)
@@ -213,7 +213,8 @@ def test_domain_randomization_draws_within_ranges():
 
 
 def test_rate_limit_bounds_the_force_change():
-    env = gym.make("suspension_env/QuarterCar-v0", road=FAR_POTHOLE, warmup=0.0, actuator={"rate_limit": 50_000.0})
+    env = gym.make("suspension_env/QuarterCar-v0", info_signals=True, road=FAR_POTHOLE, warmup=0.0,
+                   actuator={"rate_limit": 50_000.0})
     env.reset(seed=0)
     for k in range(1, 6):
         _, _, _, _, info = env.step(np.array([1.0], dtype=np.float32))
@@ -294,3 +295,32 @@ def test_episode_comfort_is_measured_with_the_filter_settled_by_the_warm_up():
     assert abs(cold - m["weighted_rms"]) > 1e-3 * m["weighted_rms"]
     # the reward's streaming (analogue, settled) Wk filter agrees with the digital filter of the metrics
     assert m["weighted_rms_streaming"] == pytest.approx(m["weighted_rms"], rel=0.01)
+
+
+def test_the_signal_arrays_are_in_the_info_only_with_info_signals():
+    """The step info has the reward terms, the cost and the body accelerations; ``info_signals`` adds the
+    per-step arrays; the episode is the same either way (single and vector env)."""
+    compact = {"reward_terms", "cost", "body_acceleration", "weighted_acceleration"}
+    arrays = {"body_acceleration_samples", "wheel_acceleration", "tire_force", "travel", "travel_rate",
+              "actuator_force", "contact", "clipped_action"}
+    lean, full = gym.make("suspension_env/QuarterCar-v0"), gym.make("suspension_env/QuarterCar-v0", info_signals=True)
+    for e in (lean, full):
+        e.reset(seed=0)
+    for a in (0.3, -1.5):
+        o0, r0, _, _, i0 = lean.step(np.array([a], dtype=np.float32))
+        o1, r1, _, _, i1 = full.step(np.array([a], dtype=np.float32))
+        assert set(i0) == compact and set(i1) == compact | arrays
+        np.testing.assert_array_equal(o0, o1)
+        assert r0 == r1 and all(i0[k] == i1[k] for k in compact)
+    assert i1["clipped_action"][0] == pytest.approx(-0.5)
+    kw = {"num_envs": 2, "vectorization_mode": "vector_entry_point"}
+    vl = gym.make_vec("suspension_env/HalfCar-v0", **kw)
+    vf = gym.make_vec("suspension_env/HalfCar-v0", info_signals=True, **kw)
+    for v in (vl, vf):
+        v.reset(seed=0)
+    _, r0, _, _, i0 = vl.step(np.zeros((2, 2), dtype=np.float32))
+    _, r1, _, _, i1 = vf.step(np.zeros((2, 2), dtype=np.float32))
+    assert set(i0) == compact | {"pitch_acceleration"} and set(i1) == set(i0) | arrays
+    np.testing.assert_array_equal(r0, r1)
+    with pytest.raises(TypeError, match="info_signals must be true or false"):
+        gym.make("suspension_env/QuarterCar-v0", info_signals="yes")

@@ -73,8 +73,9 @@ def test_symmetric_full_car_equals_the_half_car_with_axle_summed_parameters(road
     f = load_vehicle("sedan_full")
     h = HalfCarParams(ms=f.ms, iy=f.iy, muf=2 * f.muf, mur=2 * f.mur, kf=2 * f.kf, kr=2 * f.kr, cf=2 * f.cf,
                       cr=2 * f.cr, ktf=2 * f.ktf, ktr=2 * f.ktr, ctf=2 * f.ctf, ctr=2 * f.ctr, lf=f.lf, lr=f.lr)
-    full = gym.make("suspension_env/FullCar-v0", road=road)
-    half = gym.make("suspension_env/HalfCar-v0", vehicle=h, road={k: v for k, v in road.items() if k != "tracks"},
+    full = gym.make("suspension_env/FullCar-v0", info_signals=True, road=road)
+    half = gym.make("suspension_env/HalfCar-v0", info_signals=True, vehicle=h,
+                    road={k: v for k, v in road.items() if k != "tracks"},
                     reward=dataclasses.asdict(full.unwrapped.config.reward))
     a = _run(full, 300)
     b = _run(half, 300)

@@ -59,7 +59,7 @@ def test_rgb_array_frames(env_id):
 
 def test_airborne_tire_is_drawn_red():
     drop = {"kind": "events", "events": [{"type": "step", "height": -0.3, "start": 1.0}], "speed_range": [10.0, 10.0]}
-    env = gym.make("suspension_env/QuarterCar-v0", render_mode="rgb_array", road=drop, warmup=0.0)
+    env = gym.make("suspension_env/QuarterCar-v0", info_signals=True, render_mode="rgb_array", road=drop, warmup=0.0)
     env.reset(seed=0)
     before = red(env.render())
     airborne = False

@@ -53,7 +53,7 @@ def test_summary_changes_against_passive():
 
 def test_episodes_are_the_same_whatever_the_batch_size():
     def run(n):
-        env = gym.make_vec(QC, num_envs=n, vectorization_mode="vector_entry_point", **SHORT)
+        env = gym.make_vec(QC, info_signals=True, num_envs=n, vectorization_mode="vector_entry_point", **SHORT)
         return [m["weighted_rms"] for m in rollout(env, Passive(env), 3, seed=5).metrics]
 
     np.testing.assert_allclose(run(1), run(3), rtol=1e-12)
@@ -62,7 +62,7 @@ def test_episodes_are_the_same_whatever_the_batch_size():
 def test_observation_mode_and_preview_do_not_change_the_episodes():
     # evaluate gives the LQRs a 'state' (+ preview) observation: the roads must stay the same
     def run(**kw):
-        env = gym.make_vec(QC, num_envs=2, vectorization_mode="vector_entry_point", **SHORT, **kw)
+        env = gym.make_vec(QC, info_signals=True, num_envs=2, vectorization_mode="vector_entry_point", **SHORT, **kw)
         return [m["weighted_rms"] for m in rollout(env, Passive(env), 2, seed=1).metrics]
 
     np.testing.assert_allclose(run(), run(observation={"mode": "state", "preview": [0.5, 1.0, 2.0]}), rtol=1e-12)

@@ -21,7 +21,7 @@ def _pair(env_id: str, **kw):  # type: ignore[no-untyped-def]
 
 @pytest.mark.parametrize("env_id", IDS)
 def test_kernel_equals_exact_steps_over_a_random_road_episode(env_id):
-    fast, ref = _pair(env_id)
+    fast, ref = _pair(env_id, info_signals=True)
     rng = np.random.default_rng(0)
     n = fast.action_space.shape[0]
     done = False
@@ -76,3 +76,37 @@ def test_non_finite_action_changes_nothing():
         env.step(np.array([np.nan], dtype=np.float32))
     np.testing.assert_array_equal(core.z, z)
     np.testing.assert_array_equal(core.k, k)
+
+
+def test_column_basis_rebuilds_every_column_of_the_fast_matrix():
+    """Invariant: each column of the one-matrix map is alpha * (an independent column) + beta * (the constant
+    input), for every parameter set, and the independent columns are fewer than all of them."""
+    from suspension_env.envs import kernels
+
+    for env_id in IDS:
+        env = gym.make(env_id, randomization={"ks": [15000.0, 30000.0]} if env_id == IDS[0] else {})
+        env.reset(seed=1)
+        core = env.unwrapped.core
+        M = np.stack([core._fast_matrix(ph) for ph in core._gphys])
+        prim, src, alpha, beta = kernels.column_basis(M)
+        rebuilt = alpha * M[:, :, prim[src]]
+        rebuilt[:, -1, :] += beta
+        scale = np.abs(M).max(axis=(0, 1))
+        assert np.all(np.abs(rebuilt - M) <= 1e-12 * scale + 1e-300)
+        assert len(prim) < M.shape[2]
+
+
+def test_column_basis_keeps_independent_columns():
+    from suspension_env.envs import kernels
+
+    rng = np.random.default_rng(0)
+    M = rng.normal(size=(2, 6, 5))
+    M = np.concatenate([M, 3.0 * M[:, :, 1:2], M[:, :, 2:3] * 0.0 + 1.0], axis=2)  # a scaled copy, a constant
+    M[:, -1, 6] = 2.5
+    M[:, :-1, 6] = 0.0
+    prim, src, alpha, beta = kernels.column_basis(M)
+    assert prim.tolist() == [0, 1, 2, 3, 4]
+    assert src[5] == 1 and alpha[5] == pytest.approx(3.0) and beta[5] == pytest.approx(0.0, abs=1e-12)
+    assert alpha[6] == 0.0 and beta[6] == 2.5
+    M[1, 0, 5] += 1.0  # a copy in one parameter set only is not a copy
+    assert 5 in kernels.column_basis(M)[0].tolist()

@@ -188,7 +188,7 @@ def test_non_real_actions_are_type_errors(action):
 
 
 def test_integer_actions_are_real_numbers():
-    env = QuarterCarEnv()
+    env = QuarterCarEnv(info_signals=True)
     env.reset(seed=0)
     _, _, _, _, info = env.step(np.array([1]))
     assert info["actuator_force"] == pytest.approx(2500.0)  # a = 1: the full default max_force
