@@ -9,7 +9,7 @@ delegates the physics to :mod:`suspension_env.models`, the road to :mod:`.scenar
 from __future__ import annotations
 
 import dataclasses
-import operator
+from collections.abc import Callable
 from typing import Any
 
 import numpy as np
@@ -192,8 +192,8 @@ class SuspensionCore:
         self._obs0 = self._obs[0]
         self._k1 = 0
         self._info_signals = self.config.info_signals
-        self._cost_keys = (*COST_TERMS, "bump_stop")
-        self._cost_get = operator.itemgetter(*(REWARD_TERMS.index(name) for name in COST_TERMS), nt)
+        self._out1 = np.zeros(self._size1)
+        self._compact_info = _info_builder(self._info_at, self.K, self._rot_keys)
         self._refresh_groups()
 
     def _refresh_groups(self) -> None:
@@ -623,7 +623,9 @@ class SuspensionCore:
             raise ValueError(f"action must have shape {self._shape1}, got {a.shape}")
         a1 = self._a1
         a1[0] = a  # float64 (1, nc); the kernel checks that it is finite
-        out = np.empty(self._size1)
+        # the info of a compact step holds floats only: its output buffer can be reused (core.signals, built
+        # from it on demand, then lasts until the next step); with info_signals the arrays are views of it
+        out = np.empty(self._size1) if self._info_signals else self._out1
         code = kernels.run(self._all, a1, self._I, self._F, self._G, self._C, out, self._obs)
         if code:
             self._after(code, self._all, a1, action, 1, out)
@@ -635,14 +637,7 @@ class SuspensionCore:
         if self._info_signals:
             return self._obs0.copy(), float(out[self._span1[1] - 1]), k >= self.n_ctrl, self.scalar_info(0)
         v = out[self._span1[0] : self._span1[1]].tolist()  # the info row, the means, the reward
-        nt = self._info_at[0]
-        info = {"reward_terms": dict(zip(REWARD_TERMS, v, strict=False)),
-                "cost": dict(zip(self._cost_keys, self._cost_get(v), strict=True)),
-                "body_acceleration": v[nt + 1], "weighted_acceleration": v[nt + 2 + self.K]}
-        if self._rot_keys:
-            info.update(zip(self._rot_keys, v[self._info_at[1] : self._info_at[1] + len(self._rot_keys)],
-                            strict=True))
-        return self._obs0.copy(), v[-1], k >= self.n_ctrl, info
+        return self._obs0.copy(), v[-1], k >= self.n_ctrl, self._compact_info(v)
 
     def _update_observation(self, idx: np.ndarray) -> None:
         preview = None
@@ -653,6 +648,23 @@ class SuspensionCore:
 
     def episode_metrics(self, i: int) -> dict[str, Any]:
         return self.recorder.metrics(i, int(self.k[i]) * self.K, self.phys[i].model.static_loads)
+
+
+def _info_builder(info_at: tuple[int, int, int], K: int, rot_keys: tuple[str, ...]
+                  ) -> Callable[[list[float]], dict[str, Any]]:
+    """A function from an env's compact info row (a list of floats) to its step info: the reward terms, the
+    cost (the cost terms and the bump-stop fraction) and the body accelerations.
+
+    Generated once per layout as a single dict display (as :mod:`dataclasses` generates its methods): with
+    constant keys it is about half the time of building the same dicts with ``dict(zip(...))`` (measured), and
+    the single env builds one per step."""
+    nt, o_rot, _ = info_at
+    terms = ", ".join(f"{name!r}: v[{j}]" for j, name in enumerate(REWARD_TERMS))
+    cost = ", ".join([*(f"{name!r}: v[{REWARD_TERMS.index(name)}]" for name in COST_TERMS), f"'bump_stop': v[{nt}]"])
+    rot = "".join(f", {key!r}: v[{o_rot + j}]" for j, key in enumerate(rot_keys))
+    src = (f"lambda v: {{'reward_terms': {{{terms}}}, 'cost': {{{cost}}}, 'body_acceleration': v[{nt + 1}], "
+           f"'weighted_acceleration': v[{nt + 2 + K}]{rot}}}")
+    return eval(src, {})  # type: ignore[no-any-return]  # noqa: S307  (keys are the package's own names)
 
 
 def _from_mapping(data: dict[str, Any]) -> VehicleParams:

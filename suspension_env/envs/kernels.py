@@ -249,9 +249,8 @@ def begin(idx, a, ip, fp, z, force, command, last_action, zr, k, pattern, group,
 
 @_jit(inline="always")
 def _axpy(y, a, x):  # pragma: no cover - compiled
-    if a != 0.0:
-        for s in range(y.shape[0]):
-            y[s] += a * x[s]
+    for s in range(y.shape[0]):  # no test for a == 0: the branch costs more than the zeros (measured)
+        y[s] += a * x[s]
 
 
 @_jit(inline="always")

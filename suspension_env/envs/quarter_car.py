@@ -21,7 +21,7 @@ class QuarterCarEnv(SuspensionEnv):
     ``Box(-1, 1, (1,), float32)``. ``actuator.mode="active"``: force ``a * max_force`` (N, default 2.5 kN)
     added to the passive spring and damper; 0 is the passive car. ``"semi_active"``: damper coefficient
     ``c_min + (a + 1)/2 * (c_max - c_min)`` replacing the passive damper (it can only dissipate).
-    Out-of-range actions are clipped (``info["clipped_action"]`` reports the amount); NaN, infinite or
+    Out-of-range actions are clipped (with ``info_signals``, ``info["clipped_action"]`` reports the amount); NaN, infinite or
     wrongly shaped actions raise ``ValueError``.
 
     ## Observation Space
@@ -51,7 +51,11 @@ class QuarterCarEnv(SuspensionEnv):
     squared, from the analogue ISO 2631-1 filter integrated with the car), ``tire_load`` (squared dynamic
     tire load / static load), ``travel`` (squared travel / ``travel_limit``), ``effort`` (squared force /
     max force), ``airborne`` (fraction of samples off the road). Every term is in ``info["reward_terms"]``;
-    constraint violations (airborne, bump-stop contact fractions) are in ``info["cost"]``.
+    constraint violations (airborne, bump-stop contact fractions) are in ``info["cost"]``; the body and
+    Wk-weighted accelerations are ``info["body_acceleration"]`` and ``info["weighted_acceleration"]``.
+    ``info_signals=True`` adds the per-step arrays: ``body_acceleration_samples`` (every physics sample)
+    and, per corner, ``wheel_acceleration``, ``tire_force``, ``travel``, ``travel_rate``,
+    ``actuator_force``, ``contact``, ``clipped_action`` (off by default: they cost as much as the step).
 
     ## Starting State
 
@@ -78,7 +82,8 @@ class QuarterCarEnv(SuspensionEnv):
     keyword arguments override its keys: ``vehicle`` (preset, YAML, mapping or params),
     ``vehicle_overrides``, ``road``, ``actuator``, ``observation``, ``reward``, ``control_period`` (s),
     ``physics_dt`` (s), ``episode_duration`` (s), ``warmup`` (s), ``travel_limit`` (m), ``contact``
-    (``"one_sided"`` or ``"linear"``), ``randomization`` (vehicle field -> [low, high], drawn per reset).
+    (``"one_sided"`` or ``"linear"``), ``randomization`` (vehicle field -> [low, high], drawn per reset),
+    ``info_signals`` (the per-step arrays in ``info``).
     Unknown keys raise ``ValueError`` naming them.
 
     ## Rendering

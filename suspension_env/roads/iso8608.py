@@ -182,9 +182,10 @@ def _check_band(n_min: object, n_max: object) -> tuple[float, float]:
 
 def synthesis_values(n_roads: int = 1) -> int:
     """float64 values per grid point at the peak of synthesising ``n_roads`` profiles: per road the spectrum,
-    the inverse FFT and the phases and amplitudes; once the fade-in, the grid, the kept heights and cell slopes
-    (measured with ``tracemalloc``: 6 for one road, 10 for a left/right pair)."""
-    return 4 * int(n_roads) + 2
+    the inverse FFT, the phases and amplitudes, the grid, the kept heights and cell slopes (the fade-in only
+    touches the first ``fade_in`` metres; measured with ``tracemalloc``: 4.4 for one road, 9.0 for a
+    left/right pair)."""
+    return 5 * int(n_roads)
 
 
 def check_synthesis_size(length: float, dx: float = 0.05, n_min: float = N_MIN_DEFAULT, n_roads: int = 1,
@@ -331,7 +332,7 @@ def _harmonics(
     return n_fft, k, amplitude
 
 
-@functools.lru_cache(maxsize=64)
+@functools.lru_cache(maxsize=8)
 def _bins(n_points: int, dx: float, w: float, lo: float, hi: float) -> tuple[int, np.ndarray, np.ndarray, np.ndarray]:
     """FFT length, bin indices, PSD shape ``(n_k / n0)^-w`` and bandwidths (cycles/m) of the synthesis
     (the same for every road of a grid: computed once, read-only)."""
@@ -363,14 +364,17 @@ def _synthesise(
     profiles = scipy.fft.irfft(spectrum, n=n_fft, axis=-1)[:, :n_points]
 
     if fade > 0.0:
-        profiles *= _taper(n_points, dx, fade)
+        taper = _taper(n_points, dx, fade)
+        profiles[:, : taper.size] *= taper
     return np.ascontiguousarray(profiles)
 
 
-@functools.lru_cache(maxsize=64)
+@functools.lru_cache(maxsize=16)
 def _taper(n_points: int, dx: float, fade: float) -> np.ndarray:
-    """The raised-cosine fade-in over the first ``fade`` m of a grid of ``n_points`` (computed once, read-only)."""
-    s = dx * np.arange(n_points)
+    """The raised-cosine fade-in over the first ``fade`` m of a grid of ``n_points``: its values up to the
+    first grid point at or beyond ``fade`` (1 from there on), computed once, read-only."""
+    m = min(n_points, math.ceil(fade / dx) + 2)
+    s = dx * np.arange(m)
     taper = np.where(s < fade, 0.5 * (1.0 - np.cos(np.pi * np.minimum(s, fade) / fade)), 1.0)
     taper.setflags(write=False)
     return taper

@@ -120,7 +120,7 @@ def test_a_short_fast_episode_is_accepted():
 
 # ---- roads ---------------------------------------------------------------------------------------------------
 @pytest.mark.parametrize(("kwargs", "needle"), [
-    ({"length": 1e9}, "length / dx = 1e+09 m / 0.05 m = 20,000,000,001 road grid points x 6 values"),
+    ({"length": 1e9}, "length / dx = 1e+09 m / 0.05 m = 20,000,000,001 road grid points x 5 values"),
     ({"length": 100.0, "dx": 1e-9, "n_max": 2.83}, "16 / (n_min * dx)"),
     ({"length": 100.0, "n_min": 1e-12}, "16 / (n_min * dx) = 16 / (1e-12 * 0.05 m) = 320,000,000,000,000"),
 ])
