@@ -22,8 +22,8 @@ import suspension_env
 CARTPOLE = "CartPole-v1"
 
 
-def single_rate(env_id: str, steps: int) -> float:
-    env = gym.make(env_id)
+def single_rate(env_id: str, steps: int, **kwargs: object) -> float:
+    env = gym.make(env_id, **kwargs)
     env.reset(seed=0)
     if env_id == CARTPOLE:
         actions = [0, 1] * (steps // 2 + 1)
@@ -51,23 +51,44 @@ def vector_rate(env_id: str, n: int, steps: int) -> float:
     return n * steps / (time.perf_counter() - t)
 
 
+def reset_seconds(env_id: str, n: int) -> float:
+    """Wall time of one ``reset(seed)`` of the native vector env of ``n`` cars (new roads, warm-up)."""
+    env = gym.make_vec(env_id, num_envs=n, vectorization_mode="vector_entry_point")
+    env.reset(seed=0)
+    t = time.perf_counter()
+    env.reset(seed=1)
+    return time.perf_counter() - t
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--repeats", type=int, default=5, help="interleaved repetitions (default: %(default)s)")
     ap.add_argument("--steps", type=int, default=3000, help="single-env steps per run (default: %(default)s)")
     ap.add_argument("--sizes", default="1,64,1024", help="vector env sizes N, comma-separated (default: %(default)s)")
+    ap.add_argument("--reset-size", type=int, default=1024, help="cars of the timed vector reset; 0 skips it "
+                    "(default: %(default)s)")
     args = ap.parse_args()
+    if args.repeats < 1 or args.steps < 1 or args.reset_size < 0:
+        ap.error("--repeats and --steps must be >= 1 and --reset-size >= 0")
     ids = (CARTPOLE, *suspension_env.ENV_IDS)
     runs: dict[str, list[float]] = {i: [] for i in ids}
     for _ in range(args.repeats):
         for env_id in ids:
             runs[env_id].append(single_rate(env_id, args.steps))
+    full: dict[str, list[float]] = {i: [] for i in suspension_env.ENV_IDS}  # with the per-step arrays in info
+    for _ in range(args.repeats):
+        runs[CARTPOLE].append(single_rate(CARTPOLE, args.steps))
+        for env_id in full:
+            full[env_id].append(single_rate(env_id, args.steps, info_signals=True))
     base = statistics.median(runs[CARTPOLE])
-    print(f"single env through gym.make (median steps/s of {args.repeats} runs)")
-    print(f"{'env':<32s} {'steps/s':>10s} {'x CartPole':>11s}")
+    print(f"single env through gym.make (median steps/s of {len(runs[CARTPOLE])} runs; episodes of 1000 steps, "
+          "resets included)")
+    print(f"{'env':<32s} {'steps/s':>10s} {'x CartPole':>11s}   {'info_signals=True':>17s} {'x CartPole':>11s}")
     for env_id in ids:
         med = statistics.median(runs[env_id])
-        print(f"{env_id:<32s} {med:10.0f} {med / base:11.2f}")
+        extra = f"   {statistics.median(full[env_id]):17.0f} {statistics.median(full[env_id]) / base:11.2f}" \
+            if env_id in full else ""
+        print(f"{env_id:<32s} {med:10.0f} {med / base:11.2f}{extra}")
     print("\nnative vector envs (median env-steps/s)")
     print(f"{'N':>5s} " + " ".join(f"{i:>30s}" for i in ids) + "   ratios to CartPole")
     for n in (int(x) for x in args.sizes.split(",")):
@@ -79,6 +100,12 @@ def main() -> None:
         meds = {i: statistics.median(v) for i, v in vr.items()}
         ratios = " ".join(f"{meds[i] / meds[CARTPOLE]:.2f}" for i in ids[1:])
         print(f"{n:5d} " + " ".join(f"{meds[i]:30.0f}" for i in ids) + f"   {ratios}")
+    if args.reset_size:
+        n = args.reset_size
+        print(f"\nreset of the native vector env, N = {n} (new ISO 8608 roads, 2 s warm-up; median of {args.repeats})")
+        for env_id in suspension_env.ENV_IDS:
+            sec = statistics.median(reset_seconds(env_id, n) for _ in range(args.repeats))
+            print(f"{env_id:<32s} {1e3 * sec:8.0f} ms   {1e6 * sec / n:6.0f} us a car")
     print("\nNote: a suspension step is one 10 ms control period = 10 exact 1 ms physics steps with ISO 2631 "
           "filtering, reward terms and episode records; a CartPole step is one Euler step of 4 states.")
 
