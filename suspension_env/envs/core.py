@@ -155,7 +155,6 @@ class SuspensionCore:
         ip[kernels.I_N], ip[kernels.I_NZR], ip[kernels.I_NSEAT] = N, self.zr.shape[1], rec.seat.shape[1]
         ip[kernels.I_NPVS], ip[kernels.I_NM] = self.preview.shape[1], self._avg.shape[1]
         ip[kernels.I_MIN] = L.n_state + 2 * nc + (K + 1) * nc + 1
-        ip[kernels.I_NSQ] = self._avg.shape[0]
         fp = np.zeros(kernels.N_FP)
         fp[kernels.F_MAXF] = act.max_force
         fp[kernels.F_RSTEP] = act.rate_limit * cfg.control_period if act.rate_limit is not None else 0.0

@@ -126,8 +126,8 @@ def sparse_table(avg: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
  I_SQ1, I_MAX, I_CHK0, I_CHK1, I_TRAVEL, I_RATIO, I_RATE, I_FORCE, I_AIR, I_WACC, I_SIZE, I_NCH, I_NT,
  I_NPREV, I_DONE, I_AIRBORNE,
  # sizes: batch, road samples per env, seat samples per env, preview steps, per-step means, info row,
- # rows of the fast matrix, parameter sets, rows of the averaging table
- I_N, I_NZR, I_NSEAT, I_NPVS, I_NM, I_NINFO, I_MIN, I_G, I_NSQ,
+ # rows of the fast matrix, parameter sets
+ I_N, I_NZR, I_NSEAT, I_NPVS, I_NM, I_NINFO, I_MIN, I_G,
  # per call: the action checks, the flags of :func:`finish`, the number of periods
  I_CHECK, I_FLAGS, I_REPEAT,
  # offsets in the state arena F
@@ -135,14 +135,14 @@ def sparse_table(avg: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
  # offsets in the table arena G (per parameter set)
  O_MS, O_T, O_LO, O_HI, O_STATICS, O_FULL, O_FASTOK,
  # offsets in the constant arena C
- O_FP, O_WEIGHTS, O_PREVINV, O_AVG,
+ O_FP, O_WEIGHTS, O_PREVINV,
  # the independent columns of the fast matrix (see :func:`column_basis`) and the averaging table's non-zeros
  I_NPRIM, O_SRC, O_ALPHA, O_BETA, I_NNZ, O_SQROW, O_SQCOL, O_SQVAL,
  # counter: env-periods taken by the one-matrix path
- I_KROWS) = range(73)
-N_IP = 73
-#: the per-env integer arrays after ``ip`` in the integer arena, in order
-INT_ARRAYS = ("k", "pattern", "group", "steps", "src", "sq_row", "sq_col")
+ I_KROWS) = range(71)
+N_IP = 71
+# the integer arena: ``ip``, then k, pattern, group and steps (N each, in that order), then the arrays whose
+# offsets ``ip`` holds (src, sq_row, sq_col)
 #: the blocks of a call's output buffer ``O`` (each ``n`` rows), in order; see :func:`out_offsets`
 OUT_BLOCKS = ("Y", "target", "prev", "clipped", "ok", "info", "means", "reward", "prim")
 # float parameters (``fp``)
