@@ -100,10 +100,11 @@ def column_basis(Ms: np.ndarray, rtol: float = 1e-13) -> tuple[np.ndarray, np.nd
         found = False
         if prim:
             P = A[:, prim]
-            al = A[pivot, d] / P[pivot, np.arange(len(prim))]
-            resid = np.abs(A[:, d : d + 1] - P * al).max(axis=0)
-            be = c[:, d : d + 1] - c[:, prim] * al
-            good = np.flatnonzero((resid <= tol) & (np.ptp(be, axis=0) <= tol))
+            with np.errstate(divide="ignore", invalid="ignore"):  # a pivot of 0 (a constant per set) gives no match
+                al = A[pivot, d] / P[pivot, np.arange(len(prim))]
+                resid = np.abs(A[:, d : d + 1] - P * al).max(axis=0)
+                be = c[:, d : d + 1] - c[:, prim] * al
+                good = np.flatnonzero((resid <= tol) & (np.ptp(be, axis=0) <= tol))
             if good.size:
                 j = int(good[0])
                 src[d], alpha[d], beta[d] = j, float(al[j]), float(be[0, j])

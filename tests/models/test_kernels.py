@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import warnings
+
 import gymnasium as gym
 import numpy as np
 import pytest
@@ -110,3 +112,20 @@ def test_column_basis_keeps_independent_columns():
     assert alpha[6] == 0.0 and beta[6] == 2.5
     M[1, 0, 5] += 1.0  # a copy in one parameter set only is not a copy
     assert 5 in kernels.column_basis(M)[0].tolist()
+
+
+def test_column_basis_keeps_a_constant_that_differs_between_parameter_sets():
+    from suspension_env.envs import kernels
+
+    rng = np.random.default_rng(1)
+    M = rng.normal(size=(2, 4, 3))
+    M[:, :-1, 2] = 0.0  # column 2: the constant input only, another value in each parameter set
+    M[:, -1, 2] = [1.0, 2.0]
+    M = np.concatenate([M, 2.0 * M[:, :, 2:3]], axis=2)  # column 3: twice column 2 in both sets
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        prim, src, alpha, beta = kernels.column_basis(M)
+    assert 2 in prim.tolist()
+    rebuilt = alpha * M[:, :, prim[src]]
+    rebuilt[:, -1, :] += beta
+    np.testing.assert_allclose(rebuilt, M, rtol=0, atol=1e-12)
