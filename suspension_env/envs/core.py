@@ -104,7 +104,6 @@ class SuspensionCore:
         self._stops = any(c.bump_stops is not None for c in build_model(self.base_params).corners) or any(
             k.startswith("bump_stops") for k in config.randomization)
         self._all = np.arange(N, dtype=np.int64)
-        self._all_full = True  # kept for callers; the kernels check the contact pattern of every env
         self._obs = np.zeros((N, self.obs.size), dtype=np.float32)
         self._setup_kernels()
 
@@ -121,7 +120,7 @@ class SuspensionCore:
             kernels.I_STOPS: int(self._stops), kernels.I_FAST: 1, kernels.I_NCTRL: self.n_ctrl,
             kernels.I_Z: L.z.start, kernels.I_FEND: L.force_end.start, kernels.I_OBS: L.obs.start,
             kernels.I_NOBS: L.n_obs, kernels.I_ACC: L.acc.start, kernels.I_AW: L.aw.start,
-            kernels.I_SQ0: L.squared.start, kernels.I_SQ1: L.squared.stop, kernels.I_MAX: L.maxima.start,
+            kernels.I_SQ0: L.squared.start, kernels.I_MAX: L.maxima.start,
             kernels.I_CHK0: L.check.start, kernels.I_CHK1: L.check.stop, kernels.I_TRAVEL: L.travel.start,
             kernels.I_RATIO: L.ratio.start, kernels.I_RATE: L.rate.start, kernels.I_FORCE: L.force.start,
             kernels.I_AIR: L.air.start, kernels.I_WACC: L.wheel_acc.start, kernels.I_SIZE: L.size,
@@ -175,7 +174,6 @@ class SuspensionCore:
         self._widths = {"Y": L.size, "target": nc, "prev": nc, "clipped": nc, "ok": 1, "info": self._n_info,
                         "means": self._avg.shape[1], "reward": 1, "prim": L.size}
         self._offsets: dict[int, dict[str, tuple[int, int]]] = {}
-        self._cost_at = tuple((name, REWARD_TERMS.index(name)) for name in COST_TERMS)
         self._signal_dict: dict[str, Any] | None = None
         # the settings of an ordinary step (the warm-up and the exact path change them for their call only)
         self._flags = kernels.WRITE_STATE | kernels.INC_K | (0 if self._noise else kernels.WRITE_OBS)
@@ -233,10 +231,9 @@ class SuspensionCore:
             prim, src, alpha, beta = np.zeros(0, dtype=np.int64), np.zeros(L.size, dtype=np.int64), \
                 np.zeros(L.size), np.zeros(L.size)
         self._src[:] = src
-        self._G, gv, go = kernels.pack([("Ms", np.ascontiguousarray(Ms[:, :, prim])), ("T", T), ("lo", lo),
+        self._G, _, go = kernels.pack([("Ms", np.ascontiguousarray(Ms[:, :, prim])), ("T", T), ("lo", lo),
                                         ("hi", hi), ("statics", statics), ("full", full), ("fastok", fastok),
                                         ("alpha", alpha), ("beta", beta)])
-        self._lo, self._hi, self._statics = gv["lo"], gv["hi"], gv["statics"]
         ip = self._ip
         ip[kernels.I_G], ip[kernels.I_NPRIM] = G, len(prim)
         ip[kernels.O_ALPHA], ip[kernels.O_BETA] = go["alpha"], go["beta"]
@@ -542,20 +539,12 @@ class SuspensionCore:
 
     @property
     def signals(self) -> dict[str, Any]:
-        """The info arrays of the envs of the last step (built on first use from the compact info rows)."""
+        """The info arrays of the envs of the last step (built on first use from the compact info rows): those
+        of :meth:`compact_signals` and the per-step signal arrays."""
         if self._signal_dict is None:
-            info, (nt, o_rot, o_blk) = self._view("info"), self._info_at
-            K, nc = self.K, self.nc
-            terms = {name: info[:, j] for j, name in enumerate(REWARD_TERMS)}
-            d: dict[str, Any] = {
-                "reward_terms": terms,
-                "cost": {**{name: terms[name] for name in COST_TERMS}, "bump_stop": info[:, nt]},
-                "body_acceleration": info[:, nt + 1],
-                "body_acceleration_samples": info[:, nt + 2 : nt + 2 + K],
-                "weighted_acceleration": info[:, nt + 2 + K],
-            }
-            for j, ch in enumerate(self.vehicle.comfort[1:]):
-                d[f"{ch.signal}_acceleration"] = info[:, o_rot + j]
+            info, o_blk, K, nc = self._view("info"), self._info_at[2], self.K, self.nc
+            d = self.compact_signals()
+            d["body_acceleration_samples"] = info[:, self._info_at[0] + 2 : self._info_at[0] + 2 + K]
             for j, key in enumerate(_CORNER_SIGNALS):
                 d[key] = info[:, o_blk + j * nc : o_blk + (j + 1) * nc]
             d["contact"] = d["contact"] > 0.5
@@ -569,12 +558,6 @@ class SuspensionCore:
     def compact_signals(self) -> dict[str, Any]:
         """The info arrays without the per-step signal arrays (``info_signals`` off): the reward terms, the
         cost and the body accelerations of the envs of the last step (views of the compact info rows)."""
-        if self._signal_dict is not None:
-            sig = self._signal_dict
-            out = {key: sig[key] for key in ("reward_terms", "cost", "body_acceleration", "weighted_acceleration")}
-            for key in self._rot_keys:
-                out[key] = sig[key]
-            return out
         info, (nt, o_rot, _) = self._view("info"), self._info_at
         terms = {name: info[:, j] for j, name in enumerate(REWARD_TERMS)}
         out = {"reward_terms": terms, "cost": {**{name: terms[name] for name in COST_TERMS}, "bump_stop": info[:, nt]},
@@ -590,15 +573,8 @@ class SuspensionCore:
         offsets, out = self._offsets[self._out_n], self._out
         start, width = offsets["info"]
         start += row * width
-        v = out[start : start + width].tolist()
-        nt, o_rot, o_blk = self._info_at
-        terms = dict(zip(REWARD_TERMS, v, strict=False))  # the first nt values
-        cost = {name: v[j] for name, j in self._cost_at}
-        cost["bump_stop"] = v[nt]
-        res: dict[str, Any] = {"reward_terms": terms, "cost": cost, "body_acceleration": v[nt + 1],
-                               "weighted_acceleration": v[nt + 2 + self.K]}
-        for j, name in enumerate(self._rot_keys):
-            res[name] = v[o_rot + j]
+        res = self._compact_info(out[start : start + width].tolist())
+        nt, o_blk = self._info_at[0], self._info_at[2]
         if not self.config.info_signals:
             return res
         info = out[start : start + width]

@@ -124,7 +124,7 @@ def sparse_table(avg: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
 # integer parameters (``ip``) of the kernels, by index: the layout of the output row, the sizes, the
 # per-call settings, and the offsets of the arrays packed in the arenas (see :func:`pack` and :func:`run`)
 (I_MODE, I_K, I_NS, I_NC, I_NWARM, I_STOPS, I_FAST, I_NCTRL, I_Z, I_FEND, I_OBS, I_NOBS, I_ACC, I_AW, I_SQ0,
- I_SQ1, I_MAX, I_CHK0, I_CHK1, I_TRAVEL, I_RATIO, I_RATE, I_FORCE, I_AIR, I_WACC, I_SIZE, I_NCH, I_NT,
+ I_MAX, I_CHK0, I_CHK1, I_TRAVEL, I_RATIO, I_RATE, I_FORCE, I_AIR, I_WACC, I_SIZE, I_NCH, I_NT,
  I_NPREV, I_DONE, I_AIRBORNE,
  # sizes: batch, road samples per env, seat samples per env, preview steps, per-step means, info row,
  # rows of the fast matrix, parameter sets
@@ -140,8 +140,8 @@ def sparse_table(avg: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
  # the independent columns of the fast matrix (see :func:`column_basis`) and the averaging table's non-zeros
  I_NPRIM, O_SRC, O_ALPHA, O_BETA, I_NNZ, O_SQROW, O_SQCOL, O_SQVAL,
  # counter: env-periods taken by the one-matrix path
- I_KROWS) = range(71)
-N_IP = 71
+ I_KROWS) = range(70)
+N_IP = 70
 # the integer arena: ``ip``, then k, pattern, group and steps (N each, in that order), then the arrays whose
 # offsets ``ip`` holds (src, sq_row, sq_col)
 #: the blocks of a call's output buffer ``O`` (each ``n`` rows), in order; see :func:`out_offsets`
