@@ -513,18 +513,15 @@ class SuspensionCore:
 
     def _slow(self, phys: Physics, ii: np.ndarray, rows: np.ndarray, target, prev, zr) -> np.ndarray:  # type: ignore[no-untyped-def]
         """The general path: physics steps with contact events and state-dependent forces."""
-        K, nc = self.K, self.nc
+        K = self.K
         act = actuator_samples(target[rows], prev[rows], self._decay)
-        z, p = self.z[ii], self.pattern[ii]
-        Z = np.empty((len(ii), K, z.shape[1]))
-        P = np.empty((len(ii), K), dtype=np.int64)
-        forces = np.zeros((len(ii), K + 1, nc)) if self.semi_active else act
         zrr = zr[rows]
-        for i in range(K):
-            damping = (act[:, i] - phys.c_nominal) if self.semi_active else None
-            z, p = phys.stepper.step(z, p, zrr[:, i], zrr[:, i + 1], forces[:, i], forces[:, i + 1], damping)
-            Z[:, i], P[:, i] = z, p
-        self.pattern[ii] = p
+        if self.semi_active:  # the device's damping of each step, held at its value at the step's start
+            Z, P = phys.stepper.steps_unchecked(self.z[ii], self.pattern[ii], zrr, np.zeros_like(zrr),
+                                                np.ascontiguousarray(act[:, :K] - phys.c_nominal))
+        else:
+            Z, P = phys.stepper.steps_unchecked(self.z[ii], self.pattern[ii], zrr, act, None)
+        self.pattern[ii] = P[:, -1]
         return sample_outputs(phys, Z, P, act, zrr, semi_active=self.semi_active, **self._out_kw)  # type: ignore[arg-type]
 
     def _groups(self, idx: np.ndarray) -> list[tuple[Physics, np.ndarray]]:

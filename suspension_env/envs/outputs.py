@@ -14,6 +14,9 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from ..jit import jit
+from ..models.exact import _state_force
+
 if TYPE_CHECKING:
     from ..models import Physics
 
@@ -142,64 +145,178 @@ def sample_outputs(
     """Output rows ``(n, layout.size)`` from states ``Z (n, K, n_state)`` after each physics step,
     patterns ``P (n, K)``, actuator samples ``act (n, K+1, nc)`` (force in N, or the semi-active
     damping coefficient in N*s/m) and road samples ``zr (n, K+1, nc)``. ``linear=True``: the linear
-    core alone (bump stops not engaged), as the fast path assumes."""
-    m, st = phys.model, phys.stepper
-    n, K, ns = Z.shape
-    nc = layout.nc
-    L = layout
-    Zf, Pf = Z.reshape(-1, ns), P.reshape(-1)
-    zs = zr[:, 1:].reshape(-1, nc)
-    dzs = (np.diff(zr, axis=1) / dt).reshape(-1, nc)
-    if semi_active:
-        force, damping = np.zeros_like(zs), (act[:, 1:] - phys.c_nominal).reshape(-1, nc)
-    else:
-        force, damping = act[:, 1:].reshape(-1, nc), None
-    xdot = st.derivative(Zf, Pf, force, zs, dzs, damping, nonlinear=not linear)[:, : m.n_car]
-    car = m.car
-    nd, nb = car.n_dof, len(car.body_dofs)
-    Y = np.zeros((n, L.size))
-    Y[:, L.z] = Z[:, -1]
-    Y[:, L.force_end] = act[:, -1]
-    w = m.weighted(Zf, xdot)
-    for j in range(len(m.channels)):
-        Y[:, L.channel(L.acc, j)] = (xdot @ m.signal_row(j)).reshape(n, K)
-        Y[:, L.channel(L.aw, j)] = w[:, j].reshape(n, K)
-    on = ((Pf[:, None] >> np.arange(nc)) & 1).astype(bool)
-    tire = np.where(on, m.tire_force_if_contact(Zf, zs, dzs), 0.0)
-    if clip_tire:
-        tire = np.maximum(tire, 0.0)
-    ratio = (tire / m.static_loads).reshape(n, -1)
-    Y[:, L.ratio] = ratio
-    Y[:, L.load] = ratio - 1.0
-    Y[:, L.negload] = corner_major(1.0 - ratio, K, nc)
-    Y[:, L.pen] = m.tire_penetration(Zf, zs).reshape(n, -1)
-    travel = m.travel(Zf).reshape(n, -1)
-    rate = m.travel_rate(Zf).reshape(n, -1)
-    Y[:, L.travel] = travel
-    Y[:, L.ext] = corner_major(travel, K, nc)
-    Y[:, L.comp] = -Y[:, L.ext]
-    Y[:, L.travel_n] = travel / travel_limit
-    Y[:, L.rate] = rate
-    device = -act[:, 1:].reshape(n, -1) * rate if semi_active else act[:, 1:].reshape(n, -1)
-    Y[:, L.force] = device
-    if not semi_active:
-        Y[:, L.effort] = device / max_force
-    air = (~on).reshape(n, K, nc)
-    Y[:, L.air] = air.reshape(n, -1)
-    Y[:, L.airany] = air.any(axis=2)
-    last = xdot.reshape(n, K, -1)[:, -1]
-    Y[:, L.wheel_acc] = last[:, nd + nb :]
-    bp = car.travel_map[:, :nb]  # body-point coefficients of each corner
-    Y[:, L.bp_acc] = last[:, nd : nd + nb] @ bp.T
-    Y[:, L.bp_vel] = Z[:, -1, nd : nd + nb] @ bp.T
-    rot = [nd + car.body_dofs.index(d) for d in phys.vehicle.rotational_dofs]
-    Y[:, L.rot_rate] = Z[:, -1, rot]
-    if obs_mode == "sensors":
-        parts = [Y[:, L.bp_acc], Y[:, L.bp_vel], travel[:, -nc:], rate[:, -nc:], Y[:, L.wheel_acc], Y[:, L.rot_rate]]
-    else:
-        parts = [Z[:, -1, : m.n_car], zr[:, -1], Z[:, -1, m.n_car :]]  # car, road under the wheels, filters
-    Y[:, L.obs] = np.concatenate(parts, axis=1) * obs_inv_scale
+    core alone (bump stops not engaged), as the fast path assumes. One compiled call
+    (:func:`_outputs`) on the model's tables (:func:`_output_tables`, built once per model and layout)."""
+    if obs_mode not in ("sensors", "state"):
+        raise ValueError(f"obs_mode must be 'sensors' or 'state', got {obs_mode!r}")
+    key = ("outputs", layout.n_state, layout.K, layout.nc, layout.n_obs, layout.n_channels, layout.n_rot, obs_mode,
+           np.asarray(obs_inv_scale, dtype=float).tobytes())
+    tables = phys.fast_cache.get(key)
+    if tables is None:
+        tables = phys.fast_cache[key] = _output_tables(phys, layout, obs_mode, obs_inv_scale)
+    Y = np.zeros((Z.shape[0], layout.size))
+    _outputs(np.ascontiguousarray(Z, dtype=float), np.ascontiguousarray(P, dtype=np.int64),
+             np.ascontiguousarray(act, dtype=float), np.ascontiguousarray(zr, dtype=float), float(dt),
+             bool(semi_active), bool(clip_tire), bool(linear), float(max_force), float(travel_limit), *tables, Y)
     return Y
+
+
+#: The blocks of :class:`OutputLayout` whose start :func:`_outputs` reads, in the order of its ``lay`` argument.
+_BLOCKS = ("z", "force_end", "obs", "acc", "aw", "load", "travel_n", "effort", "airany", "ext", "comp", "negload",
+           "travel", "ratio", "pen", "rate", "force", "air", "wheel_acc", "bp_acc", "bp_vel", "rot_rate")
+
+
+def _output_tables(phys: Physics, layout: OutputLayout, obs_mode: str, obs_inv_scale: np.ndarray) -> tuple[object, ...]:
+    """What :func:`_outputs` reads of the model: the car rows of ``A_p, B_p`` per contact pattern, the comfort
+    channels (signal rows, filter slices, ``C_w``, ``D_w``), the corner data and the layout's block starts."""
+    m = phys.model
+    car = m.car
+    n_car, ns, nch = m.n_car, m.n_states, len(m.channels)
+    Ac = np.zeros((m.n_patterns, n_car, ns))
+    Bc = np.zeros((m.n_patterns, n_car, m.n_inputs))
+    for p in range(m.n_patterns):
+        A, B = m.continuous(p)
+        Ac[p], Bc[p] = A[:n_car], B[:n_car]
+    sig = np.array([m.signal_row(k) for k in range(nch)]).reshape(nch, n_car)
+    fsl = np.array([[sl.start, sl.stop] for sl in m.filter_slices], dtype=np.int64).reshape(nch, 2)
+    width = max([1] + [b - a for a, b in fsl])
+    Cw, Dw = np.zeros((nch, width)), np.zeros(nch)
+    for k, ch in enumerate(m.channels):
+        _, _, C, D = m._filter_ss(ch.weighting)
+        Cw[k, : C.shape[1]], Dw[k] = C[0], D[0, 0]
+    rot = np.array([car.n_dof + car.body_dofs.index(d) for d in phys.vehicle.rotational_dofs], dtype=np.int64)
+    lay = np.array([getattr(layout, b).start for b in _BLOCKS], dtype=np.int64)
+    nb, nd, static, kt, ct, S, c_lin, dmp_on, dv, df, dn, stop_on, stops = phys.stepper._car
+    return (Ac, Bc, sig, fsl, Cw, Dw, rot, lay, obs_mode == "sensors", np.ascontiguousarray(obs_inv_scale, dtype=float),
+            nb, nd, static, kt, ct, S, c_lin, phys.c_nominal, dmp_on, dv, df, dn, stop_on, stops)
+
+
+@jit()
+def _outputs(Z, P, act, zr, dt, semi, clip_tire, linear, max_force, travel_limit, Ac, Bc, sig, fsl, Cw, Dw, rot, lay,
+             sensors, inv_scale, nb, nd, static, kt, ct, S, c_lin, c_nom, dmp_on, dv, df, dn, stop_on, stops, Y
+             ):  # type: ignore[no-untyped-def]  # pragma: no cover - compiled
+    """The output rows ``Y`` (zeroed, ``(n, size)``) of :func:`sample_outputs`; ``lay`` holds the block starts
+    in the order of :data:`_BLOCKS`. The car's state derivative at each sample is ``A_p z + B_p u`` with
+    ``u = [f, z_r, z_r', 1]``, ``f`` the actuator force plus (unless ``linear``) the state-dependent force."""
+    n, K, ns = Z.shape
+    nc = zr.shape[2]
+    n_car, nch, nrot = Ac.shape[1], sig.shape[0], rot.shape[0]
+    o_z, o_fe, o_obs, o_acc, o_aw, o_load, o_tn, o_eff, o_any, o_ext, o_comp, o_neg, o_tr, o_ratio, o_pen, o_rate, \
+        o_force, o_air, o_wacc, o_bpa, o_bpv, o_rot = (lay[0], lay[1], lay[2], lay[3], lay[4], lay[5], lay[6], lay[7],
+                                                         lay[8], lay[9], lay[10], lay[11], lay[12], lay[13], lay[14],
+                                                         lay[15], lay[16], lay[17], lay[18], lay[19], lay[20], lay[21])
+    no_curve = np.zeros(nc, dtype=np.bool_)
+    f = np.empty(nc)
+    fs = np.empty(nc)
+    d = np.zeros(nc)
+    u = np.empty(3 * nc + 1)
+    xd = np.empty(n_car)
+    tr = np.empty(nc)
+    rt = np.empty(nc)
+    for r in range(n):
+        y = Y[r]
+        for i in range(K):
+            z = Z[r, i]
+            p = P[r, i]
+            for c in range(nc):
+                a = act[r, i + 1, c]
+                if semi:
+                    d[c] = a - c_nom[c]
+                    f[c] = 0.0
+                else:
+                    f[c] = a
+            # the state-dependent force (the stepper's own law), then u = [f, z_r, z_r', 1]
+            if linear:
+                _state_force(z, fs, d, semi, S, nd, c_lin, no_curve, dv, df, dn, no_curve, stops)
+            else:
+                _state_force(z, fs, d, semi, S, nd, c_lin, dmp_on, dv, df, dn, stop_on, stops)
+            for c in range(nc):
+                u[c] = f[c] + fs[c]
+                u[nc + c] = zr[r, i + 1, c]
+                u[2 * nc + c] = (zr[r, i + 1, c] - zr[r, i, c]) / dt
+            u[3 * nc] = 1.0
+            A, B = Ac[p], Bc[p]
+            for q in range(n_car):
+                acc = 0.0
+                for j in range(ns):
+                    acc += A[q, j] * z[j]
+                for j in range(3 * nc + 1):
+                    acc += B[q, j] * u[j]
+                xd[q] = acc
+            for k in range(nch):
+                a = 0.0
+                for q in range(n_car):
+                    a += sig[k, q] * xd[q]
+                w = Dw[k] * a
+                for q in range(fsl[k, 1] - fsl[k, 0]):
+                    w += Cw[k, q] * z[fsl[k, 0] + q]
+                y[o_acc + k * K + i] = a
+                y[o_aw + k * K + i] = w
+            airany = 0.0
+            for c in range(nc):
+                s, v = 0.0, 0.0
+                for q in range(nd):
+                    s += S[c, q] * z[q]
+                    v += S[c, q] * z[nd + q]
+                tr[c], rt[c] = s, v
+                zw, vw = z[nb + c], z[nd + nb + c]
+                on = (p >> c) & 1
+                tire = static[c] + kt[c] * (u[nc + c] - zw) + ct[c] * (u[2 * nc + c] - vw) if on else 0.0
+                if clip_tire:
+                    tire = max(tire, 0.0)
+                ratio = tire / static[c]
+                e = i * nc + c  # sample-major
+                cm = c * K + i  # corner-major
+                y[o_ratio + e] = ratio
+                y[o_load + e] = ratio - 1.0
+                y[o_neg + cm] = 1.0 - ratio
+                y[o_pen + e] = static[c] / kt[c] + u[nc + c] - zw
+                y[o_tr + e] = s
+                y[o_ext + cm] = s
+                y[o_comp + cm] = -s
+                y[o_tn + e] = s / travel_limit
+                y[o_rate + e] = v
+                dev = -act[r, i + 1, c] * v if semi else act[r, i + 1, c]
+                y[o_force + e] = dev
+                if not semi:
+                    y[o_eff + e] = dev / max_force
+                if not on:
+                    y[o_air + e] = 1.0
+                    airany = 1.0
+            y[o_any + i] = airany
+        zl = Z[r, K - 1]
+        for q in range(ns):
+            y[o_z + q] = zl[q]
+        for c in range(nc):
+            y[o_fe + c] = act[r, K, c]
+            y[o_wacc + c] = xd[nd + nb + c]
+            ba, bv = 0.0, 0.0
+            for b in range(nb):
+                ba += xd[nd + b] * S[c, b]
+                bv += zl[nd + b] * S[c, b]
+            y[o_bpa + c] = ba
+            y[o_bpv + c] = bv
+        for j in range(nrot):
+            y[o_rot + j] = zl[rot[j]]
+        o = o_obs
+        if sensors:
+            for c in range(nc):
+                y[o + c] = y[o_bpa + c]
+                y[o + nc + c] = y[o_bpv + c]
+                y[o + 2 * nc + c] = tr[c]
+                y[o + 3 * nc + c] = rt[c]
+                y[o + 4 * nc + c] = y[o_wacc + c]
+            for j in range(nrot):
+                y[o + 5 * nc + j] = y[o_rot + j]
+        else:
+            for q in range(n_car):
+                y[o + q] = zl[q]
+            for c in range(nc):
+                y[o + n_car + c] = zr[r, K, c]
+            for q in range(ns - n_car):
+                y[o + n_car + nc + q] = zl[n_car + q]
+        for q in range(inv_scale.shape[0]):
+            y[o + q] *= inv_scale[q]
 
 
 def fast_matrix(phys: Physics, decay: np.ndarray, *, layout: OutputLayout, **kw: object) -> np.ndarray:

@@ -27,6 +27,8 @@ from typing import Any
 
 import numpy as np
 
+from .exact import bump_stop_forces, damper_forces
+
 G = 9.80665  # standard gravity, m/s^2
 
 
@@ -103,21 +105,22 @@ class DamperCurve:
         return cls(bump=((1.0, float(c)),), rebound=((1.0, float(c)),))
 
     def force(self, v: np.ndarray) -> np.ndarray:
-        """Damper force ``F_d(v)`` (N) resisting extension rate ``v`` (m/s), vectorized."""
+        """Damper force ``F_d(v)`` (N) resisting extension rate ``v`` (m/s), vectorized (the compiled law
+        :func:`suspension_env.models.exact.damper_force`, which the exact physics steps use)."""
         v = np.asarray(v, dtype=float)
-        out = np.empty_like(v)
-        pos = v >= 0
-        out[pos] = self._branch(self.rebound, v[pos])
-        out[~pos] = -self._branch(self.bump, -v[~pos])
-        return out
+        return damper_forces(np.ascontiguousarray(v).reshape(-1), *self.tables()).reshape(v.shape)
 
-    @staticmethod
-    def _branch(points: tuple[tuple[float, float], ...], speed: np.ndarray) -> np.ndarray:
-        vs = np.concatenate([[0.0], [p[0] for p in points]])
-        fs = np.concatenate([[0.0], [p[1] for p in points]])
-        slope_last = (fs[-1] - fs[-2]) / (vs[-1] - vs[-2])
-        inside = np.interp(speed, vs, fs)
-        return np.where(speed > vs[-1], fs[-1] + slope_last * (speed - vs[-1]), inside)
+    def tables(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """The curve as the compiled law reads it: velocities and forces ``(2, m)`` (row 0 rebound, row 1
+        bump, each from ``(0, 0)``, zero-padded to the longer branch) and the point counts ``(2,)``."""
+        m = 1 + max(len(self.rebound), len(self.bump))
+        v, f = np.zeros((2, m)), np.zeros((2, m))
+        n = np.zeros(2, dtype=np.int64)
+        for row, pts in enumerate((self.rebound, self.bump)):
+            n[row] = 1 + len(pts)
+            v[row, 1 : n[row]] = [p[0] for p in pts]
+            f[row, 1 : n[row]] = [p[1] for p in pts]
+        return v, f, n
 
 
 @dataclass(frozen=True)
@@ -140,9 +143,9 @@ class BumpStops:
     def force(self, s: np.ndarray) -> np.ndarray:
         """Bump-stop force (N, positive = pushes body and wheel apart) at travel ``s`` (m)."""
         s = np.asarray(s, dtype=float)
-        over = np.maximum(s - self.extension, 0.0)
-        under = np.maximum(-self.compression - s, 0.0)
-        return self.stiffness * (under - over)
+        out = bump_stop_forces(np.ascontiguousarray(s).reshape(-1), float(self.compression), float(self.extension),
+                               float(self.stiffness))
+        return out.reshape(s.shape)
 
 
 def _validate(obj: Any, positive: tuple[str, ...], non_negative: tuple[str, ...]) -> None:

@@ -33,7 +33,7 @@ class Physics:
     damper_curve: bool  # a non-linear damper: never the one-matrix path
     travel_lo: np.ndarray  # (K*nc,) sample-major: bump-stop compression limits (-inf without stops), m
     travel_hi: np.ndarray  # (K*nc,) extension limits (+inf without stops), m
-    fast_cache: dict[Any, np.ndarray] = field(default_factory=dict)  # one-matrix maps, per env output layout
+    fast_cache: dict[Any, Any] = field(default_factory=dict)  # one-matrix maps and output tables, per env layout
 
 
 def augmented_model(params: VehicleParams, seat: Any = 0.0) -> AugmentedModel:

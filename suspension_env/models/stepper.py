@@ -24,6 +24,7 @@ from typing import Literal
 import numpy as np
 from scipy.linalg import expm
 
+from . import exact
 from .augmented import AugmentedModel
 from .build import build_model
 from .linear import LinearModel, patterns_from_contact
@@ -33,7 +34,7 @@ System = LinearModel | AugmentedModel
 
 ContactMode = Literal["one_sided", "linear"]
 CONTACT_MODES: tuple[str, ...] = ("one_sided", "linear")
-MAX_SWITCHES_PER_STEP = 4
+MAX_SWITCHES_PER_STEP = exact.MAX_SWITCHES_PER_STEP
 
 
 @dataclass(frozen=True, eq=False)
@@ -126,6 +127,11 @@ class Stepper:
             np.concatenate([t.phi[p, j], t.gf0[p, j], t.gf1[p, j], t.gr0[p, j], t.gr1[p, j], t.gc[p, j][:, None]], axis=1)
             for p in range(self.model.n_patterns)
         ])
+        self._car = _car_data(self.model)
+        self._kernel_args = (self._combined, t.phi, t.gf0, t.gf1, t.gr0, t.gr1, t.gc, *self._car)
+        self._no_damping = np.zeros((1, 1, self.model.n_corners))
+        self._nonlinear = bool(self.model.nonlinear)
+        self._linear_contact = contact == "linear"
 
     # ---- helpers --------------------------------------------------------------------------------
     @property
@@ -218,95 +224,100 @@ class Stepper:
         (x1, pattern1)
         """
         nc = self.n_corners
-        if force0 is None:
-            force0 = np.zeros((x.shape[0], nc))
-        if force1 is None:
-            force1 = force0
         for name, arr in (("zr0", zr0), ("zr1", zr1), ("force0", force0), ("force1", force1)):
-            if not np.all(np.isfinite(arr)):
+            if arr is not None and not np.all(np.isfinite(arr)):
                 raise ValueError(f"{name} must be finite; got non-finite values")
-        if not self.model.nonlinear and damping is None:
-            return self._advance(x, pattern, zr0, zr1, force0, force1)
-        fnl0 = self.state_force(x, damping)
-        xp, _ = self._advance(x, pattern, zr0, zr1, force0 + fnl0, force1 + fnl0)
-        fnl1 = self.state_force(xp, damping)
-        return self._advance(x, pattern, zr0, zr1, force0 + fnl0, force1 + fnl1)
+        zr = np.stack([np.asarray(zr0, dtype=float), np.asarray(zr1, dtype=float)], axis=1)
+        force = None
+        if force0 is not None:
+            f0 = np.asarray(force0, dtype=float)
+            force = np.stack([f0, f0 if force1 is None else np.asarray(force1, dtype=float)], axis=1)
+        elif force1 is not None:
+            force = np.stack([np.zeros((zr.shape[0], nc)), np.asarray(force1, dtype=float)], axis=1)
+        Z, P = self.steps(x, pattern, zr, force, None if damping is None else np.asarray(damping, dtype=float)[:, None])
+        return Z[:, 0], P[:, 0]
 
-    def _full_step(self, x, pattern, zr0, zr1, f0, f1):  # type: ignore[no-untyped-def]
-        u = np.concatenate([x, f0, f1, zr0, zr1, np.ones((x.shape[0], 1))], axis=1)
-        p0 = int(pattern[0])
-        if np.all(pattern == p0):  # the common case: one contact pattern for the whole batch
-            return u @ self._combined[p0].T
-        x1 = np.empty_like(x)
-        for p in np.unique(pattern):
-            sel = pattern == p
-            x1[sel] = u[sel] @ self._combined[int(p)].T
-        return x1
+    def steps(
+        self,
+        x: np.ndarray,
+        pattern: np.ndarray,
+        zr: np.ndarray,
+        force: np.ndarray | None = None,
+        damping: np.ndarray | None = None,
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """``K`` physics steps in one compiled call (:func:`.exact.steps`): the states and patterns after each.
 
-    def _advance(self, x, pattern, zr0, zr1, f0, f1):  # type: ignore[no-untyped-def]
-        x1 = self._full_step(x, pattern, zr0, zr1, f0, f1)
-        if self.contact == "linear":
-            return x1, pattern
-        dzr = (zr1 - zr0) / self.dt
-        p1 = patterns_from_contact(self.model.in_contact(x1, zr1, dzr))
-        changed = np.flatnonzero(p1 != pattern)
-        if changed.size:
-            xe, pe = self._resolve_events(
-                x[changed], pattern[changed], zr0[changed], zr1[changed], f0[changed], f1[changed]
-            )
-            x1[changed] = xe
-            p1[changed] = pe
-        return x1, p1
+        Parameters
+        ----------
+        x : (N, n_states) state at the start
+        pattern : (N,) contact pattern at the start
+        zr : (N, K+1, n_corners) road height under each wheel at the K+1 sample times, m
+        force : (N, K+1, n_corners) actuator force at the sample times (first-order held between them), N;
+            default zero
+        damping : (N, K, n_corners) damping added between body and wheel during each step, N*s/m (as in
+            :meth:`step`); default none
 
-    def _sub_step(self, x, p, j, t0, zr0, zr1, f0, f1):  # type: ignore[no-untyped-def]
-        """Sub-step of ``2**j`` time units from integer time ``t0`` (units of dt/2^levels)."""
-        T = float(1 << self.levels)
-        a = (t0 / T)[:, None]
-        b = ((t0 + (1 << j)) / T)[:, None]
-        za, zb = zr0 + (zr1 - zr0) * a, zr0 + (zr1 - zr0) * b
-        fa, fb = f0 + (f1 - f0) * a, f0 + (f1 - f0) * b
-        t = self.tables
-        return (
-            np.einsum("eij,ej->ei", t.phi[p, j], x)
-            + np.einsum("eij,ej->ei", t.gf0[p, j], fa)
-            + np.einsum("eij,ej->ei", t.gf1[p, j], fb)
-            + np.einsum("eij,ej->ei", t.gr0[p, j], za)
-            + np.einsum("eij,ej->ei", t.gr1[p, j], zb)
-            + t.gc[p, j]
-        ), zb
+        Returns
+        -------
+        (Z, P) : the states ``(N, K, n_states)`` and patterns ``(N, K)`` after each step
+        """
+        x = np.ascontiguousarray(x, dtype=float)
+        zr = np.ascontiguousarray(zr, dtype=float)
+        N, n, nc = x.shape[0], self.n_states, self.n_corners
+        if x.ndim != 2 or x.shape[1] != n:
+            raise ValueError(f"x must have shape (N, {n}) (N cars, n_states), got {x.shape}")
+        if zr.ndim != 3 or zr.shape[0] != N or zr.shape[1] < 2 or zr.shape[2] != nc:
+            raise ValueError(f"zr must have shape ({N}, K+1, {nc}) with K >= 1 (road heights at the samples, m), "
+                             f"got {zr.shape}")
+        K = zr.shape[1] - 1
+        if not np.all(np.isfinite(zr)):
+            raise ValueError("zr must be finite; got non-finite values")
+        if force is None:
+            force = np.zeros_like(zr)
+        force = np.ascontiguousarray(force, dtype=float)
+        if force.shape != zr.shape:
+            raise ValueError(f"force must have the shape of zr {zr.shape} (N, K+1, n_corners), got {force.shape}")
+        if not np.all(np.isfinite(force)):
+            raise ValueError("force must be finite; got non-finite values")
+        damped = damping is not None
+        d = np.ascontiguousarray(damping, dtype=float) if damped else np.zeros((1, 1, nc))
+        if damped and d.shape != (N, K, nc):
+            raise ValueError(f"damping must have shape ({N}, {K}, {nc}) (N*s/m per step and corner), got {d.shape}")
+        p = np.ascontiguousarray(pattern, dtype=np.int64)
+        if p.shape != (N,):
+            raise ValueError(f"pattern must have shape ({N},), got {p.shape}")
+        return self.steps_unchecked(x, p, zr, force, d if damped else None)
 
-    def _resolve_events(self, x, p, zr0, zr1, f0, f1):  # type: ignore[no-untyped-def]
-        """Re-step the vehicles whose contact pattern changes within the step."""
-        T = 1 << self.levels
-        dzr = (zr1 - zr0) / self.dt
-        t = np.zeros(x.shape[0], dtype=np.int64)
-        x = x.copy()
-        p = p.copy()
-        for _ in range(MAX_SWITCHES_PER_STEP):
-            # largest time in [t, T] up to which the pattern still holds (binary search)
-            for j in range(self.levels - 1, -1, -1):
-                can = t + (1 << j) <= T
-                if not np.any(can):
-                    continue
-                idx = np.flatnonzero(can)
-                xt, zb = self._sub_step(x[idx], p[idx], j, t[idx], zr0[idx], zr1[idx], f0[idx], f1[idx])
-                same = patterns_from_contact(self.model.in_contact(xt, zb, dzr[idx])) == p[idx]
-                ok = idx[same]
-                x[ok] = xt[same]
-                t[ok] += 1 << j
-            running = t < T
-            if not np.any(running):
-                break
-            idx = np.flatnonzero(running)
-            # one smallest sub-step across the switch, then change pattern
-            xt, zb = self._sub_step(x[idx], p[idx], 0, t[idx], zr0[idx], zr1[idx], f0[idx], f1[idx])
-            x[idx] = xt
-            t[idx] += 1
-            p[idx] = patterns_from_contact(self.model.in_contact(xt, zb, dzr[idx]))
-        # more switches than MAX_SWITCHES_PER_STEP (chatter): finish the step in the current pattern
-        for j in range(self.levels - 1, -1, -1):
-            sel = np.flatnonzero(t + (1 << j) <= T)
-            if sel.size:
-                x[sel], _ = self._sub_step(x[sel], p[sel], j, t[sel], zr0[sel], zr1[sel], f0[sel], f1[sel])
-                t[sel] += 1 << j
-        return x, p
+    def steps_unchecked(self, x: np.ndarray, pattern: np.ndarray, zr: np.ndarray, force: np.ndarray,
+                        damping: np.ndarray | None) -> tuple[np.ndarray, np.ndarray]:
+        """:meth:`steps` for callers whose arrays are already what it checks (C-contiguous float64 of the
+        right shapes, finite; ``pattern`` int64): the env's control period."""
+        N, K = zr.shape[0], zr.shape[1] - 1
+        Z = np.empty((N, K, self.n_states))
+        P = np.empty((N, K), dtype=np.int64)
+        damped = damping is not None
+        exact.steps(x, pattern, zr, force, damping if damped else self._no_damping, damped,
+                    damped or self._nonlinear, self._linear_contact, self.levels, self.dt, *self._kernel_args, Z, P)
+        return Z, P
+
+
+def _car_data(model: System) -> tuple[object, ...]:
+    """What the compiled steps read of the car (the arguments ``nb ... stops`` of :func:`.exact.steps`)."""
+    car: LinearModel = model.car if isinstance(model, AugmentedModel) else model
+    nc = car.n_corners
+    curves = [c.damper.tables() if c.damper is not None else None for c in car.corners]
+    m = max([2] + [v.shape[1] for v, _, _ in filter(None, curves)])
+    dv, df = np.zeros((nc, 2, m)), np.zeros((nc, 2, m))
+    dn = np.full((nc, 2), 2, dtype=np.int64)
+    stops = np.zeros((nc, 3))
+    for i, (corner, curve) in enumerate(zip(car.corners, curves, strict=True)):
+        if curve is not None:
+            v, f, n = curve
+            dv[i, :, : v.shape[1]], df[i, :, : v.shape[1]], dn[i] = v, f, n
+        if corner.bump_stops is not None:
+            b = corner.bump_stops
+            stops[i] = (b.compression, b.extension, b.stiffness)
+    dmp_on = np.array([c is not None for c in curves])
+    stop_on = np.array([c.bump_stops is not None for c in car.corners])
+    return (len(car.body_dofs), car.n_dof, car.static_loads, car.kt, car.ct, np.ascontiguousarray(car.travel_map),
+            car.c_susp, dmp_on, dv, df, dn, stop_on, stops)
