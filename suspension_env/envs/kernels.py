@@ -1,14 +1,16 @@
 """Compiled (Numba) kernels of one control period for a batch of envs.
 
-The kernels read the same precomputed one-matrix maps as the NumPy formulation
+The kernels read the precomputed one-matrix maps
 (:func:`~suspension_env.envs.outputs.fast_matrix`: the linear sub-steps, comfort filters and every
 output multiplied out, derived from the stepper's exact discretization tables); they do not derive the
 dynamics a second time. One call per control period does, for every env of the batch: the action
 checks and clipping, the actuator command (rate limit), the output row ``Y = v @ M``, the contact and
 bump-stop checks (the dispatch between the one-matrix path and the exact physics steps), and, where
 every row took the one-matrix path, the reward terms, the info signals, the episode records and the
-observation (:func:`finish`). Rows that fail the checks are stepped by the exact NumPy path
-(:meth:`SuspensionCore._slow`), then :func:`finish` runs on all rows.
+observation (:func:`finish`). Rows that fail the checks take the exact physics steps and their output rows,
+compiled too (:meth:`SuspensionCore._slow`: :meth:`Stepper.steps <suspension_env.models.stepper.Stepper.steps>`
+and :func:`~suspension_env.envs.outputs.sample_outputs`, one call each for all those rows), then :func:`finish`
+runs on all rows.
 
 Loops are batch-major (one env's row at a time, contiguous), compiled once per machine (``cache=True``;
 Numba falls back to a user cache directory on a read-only install) and release the GIL; they use no BLAS.

@@ -78,6 +78,20 @@ def _pattern(x, zr, dzr, nb, nd, static, kt, ct):  # type: ignore[no-untyped-def
 
 
 @jit(inline="always")
+def _curve(v, f, n, c, rate):  # type: ignore[no-untyped-def]  # pragma: no cover
+    """:func:`damper_force` of corner ``c``'s curve in the tables ``v, f (nc, 2, m)``, ``n (nc, 2)``."""
+    b = 0 if rate >= 0.0 else 1
+    speed = abs(rate)
+    m = n[c, b]
+    out = f[c, b, m - 1] + (f[c, b, m - 1] - f[c, b, m - 2]) / (v[c, b, m - 1] - v[c, b, m - 2]) * (speed - v[c, b, m - 1])
+    for i in range(1, m):
+        if speed <= v[c, b, i]:
+            out = f[c, b, i - 1] + (f[c, b, i] - f[c, b, i - 1]) * ((speed - v[c, b, i - 1]) / (v[c, b, i] - v[c, b, i - 1]))
+            break
+    return out if b == 0 else -out
+
+
+@jit(inline="always")
 def _state_force(x, out, d, damped, S, nd, c_lin, dmp_on, dmp_v, dmp_f, dmp_n, stop_on, stops
                  ):  # type: ignore[no-untyped-def]  # pragma: no cover
     """The state-dependent force between body and wheel of each corner (N) into ``out``: the damper curve
@@ -89,7 +103,7 @@ def _state_force(x, out, d, damped, S, nd, c_lin, dmp_on, dmp_v, dmp_f, dmp_n, s
             v += S[c, q] * x[nd + q]
         f = 0.0
         if dmp_on[c]:
-            f -= damper_force(v, dmp_v[c], dmp_f[c], dmp_n[c]) - c_lin[c] * v
+            f -= _curve(dmp_v, dmp_f, dmp_n, c, v) - c_lin[c] * v
         if stop_on[c]:
             f += bump_stop_force(s, stops[c, 0], stops[c, 1], stops[c, 2])
         if damped:
@@ -99,17 +113,16 @@ def _state_force(x, out, d, damped, S, nd, c_lin, dmp_on, dmp_v, dmp_f, dmp_n, s
 
 @jit(inline="always")
 def _full(x, p, za, zb, f0, f1, combined, out):  # type: ignore[no-untyped-def]  # pragma: no cover
-    """``out = combined[p] @ [x, f0, f1, za, zb, 1]``: one whole physics step in pattern ``p``."""
-    M = combined[p]
+    """``out = combined[p] @ [x, f0, f1, za, zb, 1]``: one whole physics step in pattern ``p`` (indexed, no
+    views: a view per row costs more than the row's arithmetic)."""
     n, nc = x.shape[0], za.shape[0]
     for i in range(n):
-        row = M[i]
-        acc = row[n + 4 * nc]
+        acc = combined[p, i, n + 4 * nc]
         for j in range(n):
-            acc += row[j] * x[j]
+            acc += combined[p, i, j] * x[j]
         for c in range(nc):
-            acc += (row[n + c] * f0[c] + row[n + nc + c] * f1[c] + row[n + 2 * nc + c] * za[c]
-                    + row[n + 3 * nc + c] * zb[c])
+            acc += (combined[p, i, n + c] * f0[c] + combined[p, i, n + nc + c] * f1[c]
+                    + combined[p, i, n + 2 * nc + c] * za[c] + combined[p, i, n + 3 * nc + c] * zb[c])
         out[i] = acc
 
 
@@ -120,17 +133,16 @@ def _sub(x, p, j, t0, T, za, zb, f0, f1, phi, gf0, gf1, gr0, gr1, gc, out, zend
     ``out``; the road height at its end into ``zend``."""
     a = t0 / T
     b = (t0 + (1 << j)) / T
-    P0, G0, G1, R0, R1, C0 = phi[p, j], gf0[p, j], gf1[p, j], gr0[p, j], gr1[p, j], gc[p, j]
     n, nc = x.shape[0], za.shape[0]
     for c in range(nc):
         zend[c] = za[c] + (zb[c] - za[c]) * b
     for i in range(n):
-        acc = C0[i]
+        acc = gc[p, j, i]
         for q in range(n):
-            acc += P0[i, q] * x[q]
+            acc += phi[p, j, i, q] * x[q]
         for c in range(nc):
-            acc += (G0[i, c] * (f0[c] + (f1[c] - f0[c]) * a) + G1[i, c] * (f0[c] + (f1[c] - f0[c]) * b)
-                    + R0[i, c] * (za[c] + (zb[c] - za[c]) * a) + R1[i, c] * zend[c])
+            acc += (gf0[p, j, i, c] * (f0[c] + (f1[c] - f0[c]) * a) + gf1[p, j, i, c] * (f0[c] + (f1[c] - f0[c]) * b)
+                    + gr0[p, j, i, c] * (za[c] + (zb[c] - za[c]) * a) + gr1[p, j, i, c] * zend[c])
         out[i] = acc
 
 
@@ -145,7 +157,7 @@ def _advance(x, p, za, zb, f0, f1, out, w, tabs, car, levels, dt, linear_contact
     _full(x, p, za, zb, f0, f1, combined, out)
     if linear_contact:
         return p
-    dz, xt, zend = w[0], w[1], w[2]
+    dz, xt, zend = w
     nc = za.shape[0]
     for c in range(nc):
         dz[c] = (zb[c] - za[c]) / dt
@@ -202,33 +214,38 @@ def steps(x0, p0, zr, force, damping, damped, state_forces, linear_contact, leve
     x = np.empty(n)
     xp = np.empty(n)
     xn = np.empty(n)
-    w = np.empty((3, max(n, nc)))
+    w = (np.empty(nc), np.empty(n), np.empty(nc))
     fa = np.empty(nc)
     fb = np.empty(nc)
     fnl = np.empty(nc)
     d = np.zeros(nc)
+    za = np.empty(nc)
+    zb = np.empty(nc)
+    f0 = np.empty(nc)
+    f1 = np.empty(nc)
     for r in range(N):
         for q in range(n):
             x[q] = x0[r, q]
         p = p0[r]
         for i in range(K):
-            za, zb = zr[r, i], zr[r, i + 1]
+            for c in range(nc):
+                za[c], zb[c] = zr[r, i, c], zr[r, i + 1, c]
+                f0[c], f1[c] = force[r, i, c], force[r, i + 1, c]
             if state_forces:
                 if damped:
                     for c in range(nc):
                         d[c] = damping[r, i, c]
                 _state_force(x, fnl, d, damped, S, nd, c_lin, dmp_on, dmp_v, dmp_f, dmp_n, stop_on, stops)
                 for c in range(nc):
-                    fa[c] = force[r, i, c] + fnl[c]
-                    fb[c] = force[r, i + 1, c] + fnl[c]
+                    fa[c] = f0[c] + fnl[c]
+                    fb[c] = f1[c] + fnl[c]
                 _advance(x, p, za, zb, fa, fb, xp, w, tabs, car, levels, dt, linear_contact)  # predictor
                 _state_force(xp, fnl, d, damped, S, nd, c_lin, dmp_on, dmp_v, dmp_f, dmp_n, stop_on, stops)
                 for c in range(nc):
-                    fb[c] = force[r, i + 1, c] + fnl[c]
+                    fb[c] = f1[c] + fnl[c]
                 p = _advance(x, p, za, zb, fa, fb, xn, w, tabs, car, levels, dt, linear_contact)
             else:
-                p = _advance(x, p, za, zb, force[r, i], force[r, i + 1], xn, w, tabs, car, levels, dt,
-                             linear_contact)
+                p = _advance(x, p, za, zb, f0, f1, xn, w, tabs, car, levels, dt, linear_contact)
             for q in range(n):
                 x[q] = xn[q]
                 Z[r, i, q] = xn[q]

@@ -13,6 +13,9 @@ search with the precomputed sub-steps locates the switch to ``dt/2^levels`` and 
 is taken in the new pattern (several switches per step are handled). Non-linear suspension forces
 (damper curve, bump stops) enter as a force between body and wheel with a predictor-corrector
 (trapezoidal) hold.
+
+The tables are built here (NumPy, SciPy); the stepping itself is compiled (:mod:`.exact`, Numba), one car
+at a time and all the samples of a :meth:`Stepper.steps` call in one loop.
 """
 
 from __future__ import annotations
