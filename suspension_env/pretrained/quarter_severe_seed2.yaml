@@ -4,10 +4,10 @@ env:
   config: quarter_severe
 algorithm: ARS
 policy_base: lqr
-timesteps: 262144
-status: stopped
-best_model_timesteps: 131072
-training_seconds: null
+timesteps: 1024000
+status: completed
+best_model_timesteps: 278528
+training_seconds: 499.4
 retrain: python train.py --config configs/train/quarter_severe_ars.yaml --seed 2 --run-dir
   runs/pretrain/quarter_severe_seed2 && python -m agents.pretrained runs/pretrain/quarter_severe_seed2
   quarter_severe_seed2
