@@ -358,10 +358,8 @@ def simulate(
     pat = np.empty(n + 1, dtype=np.int64)
     x[0] = model.static_state(zr[0])
     pat[0] = stepper.pattern(x[:1], zr[:1], dzr[:1])[0]
-    xk, pk = x[:1], pat[:1]
-    for k in range(n):
-        xk, pk = stepper.step(xk, pk, zr[k : k + 1], zr[k + 1 : k + 2])
-        x[k + 1], pat[k + 1] = xk[0], pk[0]
+    Z, P = stepper.steps(x[:1], pat[:1], zr[None])  # the whole run in one compiled call
+    x[1:], pat[1:] = Z[0], P[0]
     if not np.all(np.isfinite(x)):
         raise FloatingPointError(f"simulation produced non-finite states for {params!r}")
     zeros = np.zeros_like(zr)

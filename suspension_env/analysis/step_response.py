@@ -54,10 +54,10 @@ def step_response(params: VehicleParams, height: float = 0.01, dt: float = 1e-3,
     x, pat = stepper.equilibrium(1)
     zs = np.empty(n + 1)
     zs[0] = 0.0
-    z0, z1 = np.zeros((1, nc)), np.full((1, nc), height)
-    for k in range(n):
-        x, pat = stepper.step(x, pat, z0 if k == 0 else z1, z1)
-        zs[k + 1] = x[0, heave]
+    zr = np.full((1, n + 1, nc), float(height))  # the road steps up by height at t = 0 (first-order held)
+    zr[0, 0] = 0.0
+    Z, _ = stepper.steps(x, pat, zr)
+    zs[1:] = Z[0, :, heave]
     t = np.arange(n + 1) * dt
     overshoot = max(0.0, (zs.max() - height) / height * 100.0)
     outside = np.flatnonzero(np.abs(zs - height) > band * height)

@@ -286,6 +286,8 @@ class Stepper:
         d = np.ascontiguousarray(damping, dtype=float) if damped else np.zeros((1, 1, nc))
         if damped and d.shape != (N, K, nc):
             raise ValueError(f"damping must have shape ({N}, {K}, {nc}) (N*s/m per step and corner), got {d.shape}")
+        if damped and not np.all(np.isfinite(d)):
+            raise ValueError("damping must be finite (N*s/m); got non-finite values")
         p = np.ascontiguousarray(pattern, dtype=np.int64)
         if p.shape != (N,):
             raise ValueError(f"pattern must have shape ({N},), got {p.shape}")

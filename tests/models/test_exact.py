@@ -162,5 +162,7 @@ def test_steps_names_its_bad_inputs(sedan):
         s.steps(x, p, np.zeros((2, 3, 1)), np.zeros((2, 2, 1)))
     with pytest.raises(ValueError, match="damping must have shape"):
         s.steps(x, p, np.zeros((2, 3, 1)), None, np.zeros((2, 3, 1)))
+    with pytest.raises(ValueError, match="damping must be finite"):
+        s.steps(x, p, np.zeros((2, 3, 1)), None, np.full((2, 2, 1), np.inf))
     with pytest.raises(ValueError, match="x must have shape"):
         s.steps(np.zeros((2, 5)), p, np.zeros((2, 3, 1)))
