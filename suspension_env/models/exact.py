@@ -231,7 +231,9 @@ def steps(x0, p0, zr, force, damping, damped, state_forces, linear_contact, leve
             for c in range(nc):
                 za[c], zb[c] = zr[r, i, c], zr[r, i + 1, c]
                 f0[c], f1[c] = force[r, i, c], force[r, i + 1, c]
-            if state_forces:
+            stages = 1
+            if state_forces:  # the predictor's step, then the corrector's (one call site: one inlined copy)
+                stages = 2
                 if damped:
                     for c in range(nc):
                         d[c] = damping[r, i, c]
@@ -239,13 +241,17 @@ def steps(x0, p0, zr, force, damping, damped, state_forces, linear_contact, leve
                 for c in range(nc):
                     fa[c] = f0[c] + fnl[c]
                     fb[c] = f1[c] + fnl[c]
-                _advance(x, p, za, zb, fa, fb, xp, w, tabs, car, levels, dt, linear_contact)  # predictor
-                _state_force(xp, fnl, d, damped, S, nd, c_lin, dmp_on, dmp_v, dmp_f, dmp_n, stop_on, stops)
-                for c in range(nc):
-                    fb[c] = f1[c] + fnl[c]
-                p = _advance(x, p, za, zb, fa, fb, xn, w, tabs, car, levels, dt, linear_contact)
             else:
-                p = _advance(x, p, za, zb, f0, f1, xn, w, tabs, car, levels, dt, linear_contact)
+                for c in range(nc):
+                    fa[c], fb[c] = f0[c], f1[c]
+            for stage in range(stages):
+                last = stage == stages - 1
+                p1 = _advance(x, p, za, zb, fa, fb, xn if last else xp, w, tabs, car, levels, dt, linear_contact)
+                if not last:  # the force at the predicted end, held first-order with the one at the start
+                    _state_force(xp, fnl, d, damped, S, nd, c_lin, dmp_on, dmp_v, dmp_f, dmp_n, stop_on, stops)
+                    for c in range(nc):
+                        fb[c] = f1[c] + fnl[c]
+            p = p1
             for q in range(n):
                 x[q] = xn[q]
                 Z[r, i, q] = xn[q]
