@@ -360,6 +360,7 @@ def simulate(
     pat[0] = stepper.pattern(x[:1], zr[:1], dzr[:1])[0]
     Z, P = stepper.steps(x[:1], pat[:1], zr[None])  # the whole run in one compiled call
     x[1:], pat[1:] = Z[0], P[0]
+    del Z, P  # before the derivative's temporaries: the peak stays that of simulation_values
     if not np.all(np.isfinite(x)):
         raise FloatingPointError(f"simulation produced non-finite states for {params!r}")
     zeros = np.zeros_like(zr)

@@ -54,10 +54,15 @@ def step_response(params: VehicleParams, height: float = 0.01, dt: float = 1e-3,
     x, pat = stepper.equilibrium(1)
     zs = np.empty(n + 1)
     zs[0] = 0.0
-    zr = np.full((1, n + 1, nc), float(height))  # the road steps up by height at t = 0 (first-order held)
-    zr[0, 0] = 0.0
-    Z, _ = stepper.steps(x, pat, zr)
-    zs[1:] = Z[0, :, heave]
+    chunk = 4096  # samples a compiled call; its temporaries stay a fixed size, not per sample of the run
+    for k0 in range(0, n, chunk):
+        m = min(chunk, n - k0)
+        zr = np.full((1, m + 1, nc), float(height))  # the road steps up by height at t = 0 (first-order held)
+        if k0 == 0:
+            zr[0, 0] = 0.0
+        Z, P = stepper.steps(x, pat, zr)
+        zs[k0 + 1 : k0 + m + 1] = Z[0, :, heave]
+        x, pat = Z[:, -1], P[:, -1]
     t = np.arange(n + 1) * dt
     overshoot = max(0.0, (zs.max() - height) / height * 100.0)
     outside = np.flatnonzero(np.abs(zs - height) > band * height)
