@@ -29,30 +29,28 @@ def bump_stop_force(s: float, compression: float, extension: float, stiffness: f
 
 
 @jit(inline="always")
-def damper_branch(v: np.ndarray, f: np.ndarray, n: int, speed: float) -> float:  # pragma: no cover
-    """One branch of a damper curve at ``speed >= 0`` (m/s): linear between the ``n`` points ``(v, f)``
-    (``v[0] = f[0] = 0``), extrapolated with the last segment's slope."""
-    for i in range(1, n):
-        if speed <= v[i]:
-            return f[i - 1] + (f[i] - f[i - 1]) * ((speed - v[i - 1]) / (v[i] - v[i - 1]))
-    return f[n - 1] + (f[n - 1] - f[n - 2]) / (v[n - 1] - v[n - 2]) * (speed - v[n - 1])
-
-
-@jit(inline="always")
-def damper_force(rate: float, v: np.ndarray, f: np.ndarray, n: np.ndarray) -> float:  # pragma: no cover
-    """Damper force (N) resisting the extension rate ``rate`` (m/s): branch 0 of the tables (``v, f``
-    ``(2, m)``, ``n (2,)`` points) in rebound (``rate >= 0``), branch 1 in bump, as a negative force."""
-    if rate >= 0.0:
-        return damper_branch(v[0], f[0], n[0], rate)
-    return -damper_branch(v[1], f[1], n[1], -rate)
+def damper_force(v: np.ndarray, f: np.ndarray, n: np.ndarray, c: int, rate: float) -> float:  # pragma: no cover
+    """Damper force (N) of curve ``c`` of the tables ``v, f (curves, 2, m)``, ``n (curves, 2)`` resisting the
+    extension rate ``rate`` (m/s): branch 0 (rebound) for ``rate >= 0``, branch 1 (bump) as a negative force;
+    each branch is linear between its ``n`` points ``(v, f)`` from ``(0, 0)`` and extrapolated with the last
+    segment's slope."""
+    b = 0 if rate >= 0.0 else 1
+    speed = abs(rate)
+    m = n[c, b]
+    out = f[c, b, m - 1] + (f[c, b, m - 1] - f[c, b, m - 2]) / (v[c, b, m - 1] - v[c, b, m - 2]) * (speed - v[c, b, m - 1])
+    for i in range(1, m):
+        if speed <= v[c, b, i]:
+            out = f[c, b, i - 1] + (f[c, b, i] - f[c, b, i - 1]) * ((speed - v[c, b, i - 1]) / (v[c, b, i] - v[c, b, i - 1]))
+            break
+    return out if b == 0 else -out
 
 
 @jit()
 def damper_forces(rate: np.ndarray, v: np.ndarray, f: np.ndarray, n: np.ndarray) -> np.ndarray:  # pragma: no cover
-    """:func:`damper_force` of every value of the 1-D array ``rate``."""
+    """:func:`damper_force` of curve 0 of the tables at every value of the 1-D array ``rate``."""
     out = np.empty_like(rate)
     for i in range(rate.shape[0]):
-        out[i] = damper_force(rate[i], v, f, n)
+        out[i] = damper_force(v, f, n, 0, rate[i])
     return out
 
 
@@ -78,20 +76,6 @@ def _pattern(x, zr, dzr, nb, nd, static, kt, ct):  # type: ignore[no-untyped-def
 
 
 @jit(inline="always")
-def _curve(v, f, n, c, rate):  # type: ignore[no-untyped-def]  # pragma: no cover
-    """:func:`damper_force` of corner ``c``'s curve in the tables ``v, f (nc, 2, m)``, ``n (nc, 2)``."""
-    b = 0 if rate >= 0.0 else 1
-    speed = abs(rate)
-    m = n[c, b]
-    out = f[c, b, m - 1] + (f[c, b, m - 1] - f[c, b, m - 2]) / (v[c, b, m - 1] - v[c, b, m - 2]) * (speed - v[c, b, m - 1])
-    for i in range(1, m):
-        if speed <= v[c, b, i]:
-            out = f[c, b, i - 1] + (f[c, b, i] - f[c, b, i - 1]) * ((speed - v[c, b, i - 1]) / (v[c, b, i] - v[c, b, i - 1]))
-            break
-    return out if b == 0 else -out
-
-
-@jit(inline="always")
 def _state_force(x, out, d, damped, S, nd, c_lin, dmp_on, dmp_v, dmp_f, dmp_n, stop_on, stops
                  ):  # type: ignore[no-untyped-def]  # pragma: no cover
     """The state-dependent force between body and wheel of each corner (N) into ``out``: the damper curve
@@ -103,7 +87,7 @@ def _state_force(x, out, d, damped, S, nd, c_lin, dmp_on, dmp_v, dmp_f, dmp_n, s
             v += S[c, q] * x[nd + q]
         f = 0.0
         if dmp_on[c]:
-            f -= _curve(dmp_v, dmp_f, dmp_n, c, v) - c_lin[c] * v
+            f -= damper_force(dmp_v, dmp_f, dmp_n, c, v) - c_lin[c] * v
         if stop_on[c]:
             f += bump_stop_force(s, stops[c, 0], stops[c, 1], stops[c, 2])
         if damped:

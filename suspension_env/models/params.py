@@ -108,7 +108,8 @@ class DamperCurve:
         """Damper force ``F_d(v)`` (N) resisting extension rate ``v`` (m/s), vectorized (the compiled law
         :func:`suspension_env.models.exact.damper_force`, which the exact physics steps use)."""
         v = np.asarray(v, dtype=float)
-        return damper_forces(np.ascontiguousarray(v).reshape(-1), *self.tables()).reshape(v.shape)
+        vt, ft, nt = self.tables()
+        return damper_forces(np.ascontiguousarray(v).reshape(-1), vt[None], ft[None], nt[None]).reshape(v.shape)
 
     def tables(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """The curve as the compiled law reads it: velocities and forces ``(2, m)`` (row 0 rebound, row 1
