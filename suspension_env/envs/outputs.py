@@ -15,7 +15,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from ..jit import jit
-from ..models.exact import _state_force
+from ..models.exact import state_force, tire_force, tire_penetration
 
 if TYPE_CHECKING:
     from ..models import Physics
@@ -186,7 +186,7 @@ def _output_tables(phys: Physics, layout: OutputLayout, obs_mode: str, obs_inv_s
         Cw[k, : C.shape[1]], Dw[k] = C[0], D[0, 0]
     rot = np.array([car.n_dof + car.body_dofs.index(d) for d in phys.vehicle.rotational_dofs], dtype=np.int64)
     lay = np.array([getattr(layout, b).start for b in _BLOCKS], dtype=np.int64)
-    nb, nd, static, kt, ct, S, c_lin, dmp_on, dv, df, dn, stop_on, stops = phys.stepper._car
+    nb, nd, static, kt, ct, S, c_lin, dmp_on, dv, df, dn, stop_on, stops = phys.stepper.car_data
     return (Ac, Bc, sig, fsl, Cw, Dw, rot, lay, obs_mode == "sensors", np.ascontiguousarray(obs_inv_scale, dtype=float),
             nb, nd, static, kt, ct, S, c_lin, phys.c_nominal, dmp_on, dv, df, dn, stop_on, stops)
 
@@ -205,7 +205,9 @@ def _outputs(Z, P, act, zr, dt, semi, clip_tire, linear, max_force, travel_limit
         o_force, o_air, o_wacc, o_bpa, o_bpv, o_rot = (lay[0], lay[1], lay[2], lay[3], lay[4], lay[5], lay[6], lay[7],
                                                          lay[8], lay[9], lay[10], lay[11], lay[12], lay[13], lay[14],
                                                          lay[15], lay[16], lay[17], lay[18], lay[19], lay[20], lay[21])
-    no_curve = np.zeros(nc, dtype=np.bool_)
+    off = np.zeros(nc, dtype=np.bool_)
+    curves = off if linear else dmp_on  # the linear core alone: no damper curve, no bump stop
+    stopped = off if linear else stop_on
     f = np.empty(nc)
     fs = np.empty(nc)
     d = np.zeros(nc)
@@ -226,10 +228,7 @@ def _outputs(Z, P, act, zr, dt, semi, clip_tire, linear, max_force, travel_limit
                 else:
                     f[c] = a
             # the state-dependent force (the stepper's own law), then u = [f, z_r, z_r', 1]
-            if linear:
-                _state_force(z, fs, d, semi, S, nd, c_lin, no_curve, dv, df, dn, no_curve, stops)
-            else:
-                _state_force(z, fs, d, semi, S, nd, c_lin, dmp_on, dv, df, dn, stop_on, stops)
+            state_force(z, fs, d, semi, S, nd, c_lin, curves, dv, df, dn, stopped, stops)
             for c in range(nc):
                 u[c] = f[c] + fs[c]
                 u[nc + c] = zr[r, i + 1, c]
@@ -261,7 +260,7 @@ def _outputs(Z, P, act, zr, dt, semi, clip_tire, linear, max_force, travel_limit
                 tr[c], rt[c] = s, v
                 zw, vw = z[nb + c], z[nd + nb + c]
                 on = (p >> c) & 1
-                tire = static[c] + kt[c] * (u[nc + c] - zw) + ct[c] * (u[2 * nc + c] - vw) if on else 0.0
+                tire = tire_force(static[c], kt[c], ct[c], u[nc + c], u[2 * nc + c], zw, vw) if on else 0.0
                 if clip_tire:
                     tire = max(tire, 0.0)
                 ratio = tire / static[c]
@@ -270,7 +269,7 @@ def _outputs(Z, P, act, zr, dt, semi, clip_tire, linear, max_force, travel_limit
                 y[o_ratio + e] = ratio
                 y[o_load + e] = ratio - 1.0
                 y[o_neg + cm] = 1.0 - ratio
-                y[o_pen + e] = static[c] / kt[c] + u[nc + c] - zw
+                y[o_pen + e] = tire_penetration(static[c], kt[c], u[nc + c], zw)
                 y[o_tr + e] = s
                 y[o_ext + cm] = s
                 y[o_comp + cm] = -s

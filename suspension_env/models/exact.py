@@ -65,18 +65,34 @@ def bump_stop_forces(s: np.ndarray, compression: float, extension: float, stiffn
 
 
 @jit(inline="always")
+def tire_penetration(static: float, kt: float, zr: float, zw: float) -> float:  # pragma: no cover
+    """Geometric tire compression (m) of a corner: static deflection ``static / kt`` plus road ``zr`` minus
+    wheel ``zw``; > 0 touches."""
+    return static / kt + zr - zw
+
+
+@jit(inline="always")
+def tire_force(static: float, kt: float, ct: float, zr: float, dzr: float, zw: float, vw: float
+               ) -> float:  # pragma: no cover
+    """Total tire force (N) a tire in contact carries: static load plus ``kt`` on the deflection and ``ct``
+    on its rate (road rate ``dzr`` minus wheel velocity ``vw``)."""
+    return static + kt * (zr - zw) + ct * (dzr - vw)
+
+
+@jit(inline="always")
 def _pattern(x, zr, dzr, nb, nd, static, kt, ct):  # type: ignore[no-untyped-def]  # pragma: no cover
     """Contact pattern (bit c: corner c's tire touches the road and pushes on it) of the car state ``x``."""
     p = 0
     for c in range(static.shape[0]):
         zw, vw = x[nb + c], x[nd + nb + c]
-        if static[c] / kt[c] + zr[c] - zw > 0.0 and static[c] + kt[c] * (zr[c] - zw) + ct[c] * (dzr[c] - vw) > 0.0:
+        if (tire_penetration(static[c], kt[c], zr[c], zw) > 0.0
+                and tire_force(static[c], kt[c], ct[c], zr[c], dzr[c], zw, vw) > 0.0):
             p |= 1 << c
     return p
 
 
 @jit(inline="always")
-def _state_force(x, out, d, damped, S, nd, c_lin, dmp_on, dmp_v, dmp_f, dmp_n, stop_on, stops
+def state_force(x, out, d, damped, S, nd, c_lin, dmp_on, dmp_v, dmp_f, dmp_n, stop_on, stops
                  ):  # type: ignore[no-untyped-def]  # pragma: no cover
     """The state-dependent force between body and wheel of each corner (N) into ``out``: the damper curve
     minus its linear part, the bump stop, ``-d * rate`` for an added damping ``d`` (N*s/m; ``damped``)."""
@@ -221,7 +237,7 @@ def steps(x0, p0, zr, force, damping, damped, state_forces, linear_contact, leve
                 if damped:
                     for c in range(nc):
                         d[c] = damping[r, i, c]
-                _state_force(x, fnl, d, damped, S, nd, c_lin, dmp_on, dmp_v, dmp_f, dmp_n, stop_on, stops)
+                state_force(x, fnl, d, damped, S, nd, c_lin, dmp_on, dmp_v, dmp_f, dmp_n, stop_on, stops)
                 for c in range(nc):
                     fa[c] = f0[c] + fnl[c]
                     fb[c] = f1[c] + fnl[c]
@@ -232,7 +248,7 @@ def steps(x0, p0, zr, force, damping, damped, state_forces, linear_contact, leve
                 last = stage == stages - 1
                 p1 = _advance(x, p, za, zb, fa, fb, xn if last else xp, w, tabs, car, levels, dt, linear_contact)
                 if not last:  # the force at the predicted end, held first-order with the one at the start
-                    _state_force(xp, fnl, d, damped, S, nd, c_lin, dmp_on, dmp_v, dmp_f, dmp_n, stop_on, stops)
+                    state_force(xp, fnl, d, damped, S, nd, c_lin, dmp_on, dmp_v, dmp_f, dmp_n, stop_on, stops)
                     for c in range(nc):
                         fb[c] = f1[c] + fnl[c]
             p = p1

@@ -130,8 +130,9 @@ class Stepper:
             np.concatenate([t.phi[p, j], t.gf0[p, j], t.gf1[p, j], t.gr0[p, j], t.gr1[p, j], t.gc[p, j][:, None]], axis=1)
             for p in range(self.model.n_patterns)
         ])
-        self._car = _car_data(self.model)
-        self._kernel_args = (self._combined, t.phi, t.gf0, t.gf1, t.gr0, t.gr1, t.gc, *self._car)
+        #: what the compiled steps and outputs read of the car (the arguments ``nb ... stops`` of :func:`.exact.steps`)
+        self.car_data = _car_data(self.model)
+        self._kernel_args = (self._combined, t.phi, t.gf0, t.gf1, t.gr0, t.gr1, t.gc, *self.car_data)
         self._no_damping = np.zeros((1, 1, self.model.n_corners))
         self._nonlinear = bool(self.model.nonlinear)
         self._linear_contact = contact == "linear"
@@ -266,9 +267,10 @@ class Stepper:
         """
         x = np.ascontiguousarray(x, dtype=float)
         zr = np.ascontiguousarray(zr, dtype=float)
-        N, n, nc = x.shape[0], self.n_states, self.n_corners
+        n, nc = self.n_states, self.n_corners
         if x.ndim != 2 or x.shape[1] != n:
             raise ValueError(f"x must have shape (N, {n}) (N cars, n_states), got {x.shape}")
+        N = x.shape[0]
         if zr.ndim != 3 or zr.shape[0] != N or zr.shape[1] < 2 or zr.shape[2] != nc:
             raise ValueError(f"zr must have shape ({N}, K+1, {nc}) with K >= 1 (road heights at the samples, m), "
                              f"got {zr.shape}")
