@@ -67,7 +67,8 @@ def package(run_dir: str | Path, name: str, config_name: str | None = None) -> P
         "training_seconds": status.get("seconds"),
         "retrain": f"python train.py --config configs/train/{config_name}.yaml --seed {cfg['seed']} "
                    f"--run-dir runs/pretrain/{name} && "
-                   f"python -m agents.pretrained runs/pretrain/{name} {name}",
+                   f"python -m agents.pretrained runs/pretrain/{name} {name}"
+                   + (f" {config_name}" if config_name != name else ""),
     }
     (PRETRAINED_DIR / f"{name}.yaml").write_text(yaml.safe_dump(card, sort_keys=False))
     return dest

@@ -10,4 +10,4 @@ best_model_timesteps: 262144
 training_seconds: null
 retrain: python train.py --config configs/train/quarter_course_ars.yaml --seed 0 --run-dir
   runs/pretrain/quarter_course && python -m agents.pretrained runs/pretrain/quarter_course
-  quarter_course
+  quarter_course quarter_course_ars

@@ -10,4 +10,4 @@ best_model_timesteps: 81920
 training_seconds: null
 retrain: python train.py --config configs/train/quarter_course_ars.yaml --seed 2 --run-dir
   runs/pretrain/quarter_course_seed2 && python -m agents.pretrained runs/pretrain/quarter_course_seed2
-  quarter_course_seed2
+  quarter_course_seed2 quarter_course_ars

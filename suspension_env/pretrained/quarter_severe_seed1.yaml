@@ -10,4 +10,4 @@ best_model_timesteps: 458752
 training_seconds: 553.6
 retrain: python train.py --config configs/train/quarter_severe_ars.yaml --seed 1 --run-dir
   runs/pretrain/quarter_severe_seed1 && python -m agents.pretrained runs/pretrain/quarter_severe_seed1
-  quarter_severe_seed1
+  quarter_severe_seed1 quarter_severe_ars
