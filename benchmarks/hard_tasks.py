@@ -27,7 +27,7 @@ import numpy as np
 import yaml
 
 from suspension_env.evaluation import evaluate
-from suspension_env.evaluation.policies import PRETRAINED_DIR, pretrained_names
+from suspension_env.evaluation.policies import PRETRAINED_DIR, training_seeds
 from suspension_env.evaluation.report import confidence_interval
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -37,13 +37,15 @@ TASKS: tuple[tuple[str, str, tuple[str, ...]], ...] = (
     ("quarter_semi_active", "quarter_semi_active", ("passive", "skyhook", "lqr", "mpc")),
     ("quarter_course", "quarter_course", ("passive", "skyhook", "lqr", "mpc")),
 )
-SEED_SUFFIXES: tuple[str, ...] = ("", "_seed1", "_seed2")
+#: a bound on what any policy can reach on a task: the LQR of the same cost on the same car and roads with the
+#: constraint removed (task -> (label, env config overrides)). A semi-active damper's force is one an active
+#: actuator could apply, so the unconstrained active LQR at the same control period bounds every damper policy
+#: (but for the damper force's variation within a period, which a force held over the period does not have).
+BOUNDS: dict[str, tuple[str, dict[str, dict[str, float | str]]]] = {
+    "quarter_semi_active": ("bound: unconstrained active LQR (+-100 kN, no effort cost)",
+                            {"actuator": {"mode": "active", "max_force": 1.0e5}, "reward": {"effort": 1.0e-6}}),
+}
 CHECKED = ("weighted_rms", "tire_load", "rms_travel", "airborne")
-
-
-def seed_names(task: str) -> list[str]:
-    shipped = set(pretrained_names())
-    return [task + s for s in SEED_SUFFIXES if task + s in shipped]
 
 
 def paired(a: np.ndarray, b: np.ndarray) -> tuple[float, float, float]:
@@ -51,7 +53,7 @@ def paired(a: np.ndarray, b: np.ndarray) -> tuple[float, float, float]:
 
 
 def task_table(task: str, env: str, baselines: tuple[str, ...], episodes: int, seed: int) -> list[str]:
-    names = seed_names(task)
+    names = training_seeds(task)
     ev = evaluate(env, [*baselines, *(f"pretrained:{n}" for n in names)], episodes=episodes, seed=seed,
                   progress=False)
     lines = [f"#### {task} (`configs/envs/{env}.yaml`), {episodes} held-out episodes, seeds {seed}..{seed + episodes - 1}",
@@ -69,6 +71,21 @@ def task_table(task: str, env: str, baselines: tuple[str, ...], episodes: int, s
                      f"{r['weighted_rms_ci_high']:.3f}] | {pct('weighted_rms')} | {pct('tire_load')} | "
                      f"{pct('rms_travel')} | {r['airborne_mean']:.2f} | {r['return_mean']:.0f} "
                      f"[{r['return_ci_low']:.0f}, {r['return_ci_high']:.0f}] |")
+    bound = None
+    if task in BOUNDS:
+        label, overrides = BOUNDS[task]
+        bev = evaluate(env, ["passive", "lqr"], episodes=episodes, seed=seed, env_kwargs=overrides, progress=False)
+        # the same roads give the same passive car; a passive damper held by a semi-active device is integrated
+        # by the predictor-corrector, which differs from the exact linear step by about 1e-9 of the return
+        if not np.allclose(bev.results["passive"].returns, ev.results["passive"].returns, rtol=1e-6, atol=0.0):
+            raise RuntimeError(f"{task}: the bound's env does not drive the same roads as the task's")
+        bound = bev.results["lqr"].returns
+        b = bev.row("lqr")
+        lines.append(f"| {label} | {b['weighted_rms_mean']:.3f} [{b['weighted_rms_ci_low']:.3f}, "
+                     f"{b['weighted_rms_ci_high']:.3f}] | {b['weighted_rms_change_pct']:+.1f} % | "
+                     f"{b['tire_load_change_pct']:+.1f} % | {b['rms_travel_change_pct']:+.1f} % | "
+                     f"{b['airborne_mean']:.2f} | {b['return_mean']:.0f} [{b['return_ci_low']:.0f}, "
+                     f"{b['return_ci_high']:.0f}] |")
     timing = getattr(ev.results.get("mpc"), "extras", {}).get("timing") if "mpc" in ev.results else None
     if timing:
         lines.append("")
@@ -81,6 +98,11 @@ def task_table(task: str, env: str, baselines: tuple[str, ...], episodes: int, s
         return lines
     R = {name: ev.results[name].returns for name in ev.results}
     pas = R["passive"]
+    if bound is not None:
+        m, lo, hi = paired(bound, R["lqr"])
+        share = float(np.mean(R["lqr"] - pas)) / float(np.mean(bound - pas))
+        lines += ["", f"Headroom from the task's LQR (`lqr`) up to the bound: {m:+.0f} [{lo:+.0f}, {hi:+.0f}] in "
+                  f"return; the task's LQR has {100 * share:.0f} % of the bound's gain over passive."]
     pols = [f"pretrained:{n}" for n in names]
     means = [float(np.mean(R[p])) for p in pols]
     lines += ["", f"Trained policy over {len(pols)} training seeds: return {np.mean(means):.0f} (seeds "
@@ -115,7 +137,7 @@ def curve_files(task: str, runs: Path | None) -> list[Path]:
     when given (the policies that were not shipped included), else the ones shipped beside the models."""
     if runs is not None:
         return sorted(p for p in runs.glob(f"{task}_seed*/best/evaluations.npz"))
-    return [f for f in (PRETRAINED_DIR / f"{n}_evaluations.npz" for n in seed_names(task)) if f.is_file()]
+    return [f for f in (PRETRAINED_DIR / f"{n}_evaluations.npz" for n in training_seeds(task)) if f.is_file()]
 
 
 def learning_curves(out: Path, episodes_cache: dict[str, dict[str, float]], runs: Path | None = None) -> Path | None:
@@ -131,8 +153,8 @@ def learning_curves(out: Path, episodes_cache: dict[str, dict[str, float]], runs
         cfg = files[0].parents[1] / "config.yaml" if files else None
         if cfg is not None and cfg.is_file():
             algorithms[task] = yaml.safe_load(cfg.read_text())["algorithm"]
-        elif seed_names(task):
-            algorithms[task] = yaml.safe_load((PRETRAINED_DIR / f"{seed_names(task)[0]}.yaml").read_text())["algorithm"]
+        elif training_seeds(task):
+            algorithms[task] = yaml.safe_load((PRETRAINED_DIR / f"{training_seeds(task)[0]}.yaml").read_text())["algorithm"]
     drawn = False
     for ax, (task, *_) in zip(axes[0], TASKS, strict=True):
         curves = []

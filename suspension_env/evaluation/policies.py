@@ -43,6 +43,16 @@ def pretrained_names() -> tuple[str, ...]:
     return tuple(sorted(p.stem for p in PRETRAINED_DIR.glob("*.zip")))
 
 
+#: how the shipped models of one task's further training seeds are named: ``<task>``, ``<task>_seed1``, ...
+SEED_SUFFIXES: tuple[str, ...] = ("", "_seed1", "_seed2")
+
+
+def training_seeds(task: str) -> list[str]:
+    """The shipped models of ``task``, one per training seed (``<task>``, ``<task>_seed1``, ``<task>_seed2``)."""
+    shipped = set(pretrained_names())
+    return [task + s for s in SEED_SUFFIXES if task + s in shipped]
+
+
 def policy_name(spec: str) -> str:
     """The policy's name in the evaluation table and its files (a model file: its stem)."""
     return Path(spec).stem if spec.endswith((".zip", RLLIB_SUFFIX)) else spec
