@@ -80,12 +80,12 @@ def task_table(task: str, env: str, baselines: tuple[str, ...], episodes: int, s
         if not np.allclose(bev.results["passive"].returns, ev.results["passive"].returns, rtol=1e-6, atol=0.0):
             raise RuntimeError(f"{task}: the bound's env does not drive the same roads as the task's")
         bound = bev.results["lqr"].returns
-        b = bev.row("lqr")
-        lines.append(f"| {label} | {b['weighted_rms_mean']:.3f} [{b['weighted_rms_ci_low']:.3f}, "
-                     f"{b['weighted_rms_ci_high']:.3f}] | {b['weighted_rms_change_pct']:+.1f} % | "
-                     f"{b['tire_load_change_pct']:+.1f} % | {b['rms_travel_change_pct']:+.1f} % | "
-                     f"{b['airborne_mean']:.2f} | {b['return_mean']:.0f} [{b['return_ci_low']:.0f}, "
-                     f"{b['return_ci_high']:.0f}] |")
+        brow = bev.row("lqr")
+        lines.append(f"| {label} | {brow['weighted_rms_mean']:.3f} [{brow['weighted_rms_ci_low']:.3f}, "
+                     f"{brow['weighted_rms_ci_high']:.3f}] | {brow['weighted_rms_change_pct']:+.1f} % | "
+                     f"{brow['tire_load_change_pct']:+.1f} % | {brow['rms_travel_change_pct']:+.1f} % | "
+                     f"{brow['airborne_mean']:.2f} | {brow['return_mean']:.0f} [{brow['return_ci_low']:.0f}, "
+                     f"{brow['return_ci_high']:.0f}] |")
     timing = getattr(ev.results.get("mpc"), "extras", {}).get("timing") if "mpc" in ev.results else None
     if timing:
         lines.append("")
