@@ -45,6 +45,10 @@ BOUNDS: dict[str, tuple[str, dict[str, dict[str, float | str]]]] = {
     "quarter_semi_active": ("bound: unconstrained active LQR (+-100 kN, no effort cost)",
                             {"actuator": {"mode": "active", "max_force": 1.0e5}, "reward": {"effort": 1.0e-6}}),
 }
+#: the learning curves also show the linear task's state-observation policy, shipped with three seeds for
+#: issue 11's travel target (its table is benchmarks/pretrained_table.py's)
+CURVES: tuple[tuple[str, str, tuple[str, ...]], ...] = (
+    *TASKS, ("quarter_active_state", "quarter_class_c_state", ("passive", "skyhook", "lqr")))
 CHECKED = ("weighted_rms", "tire_load", "rms_travel", "airborne")
 
 
@@ -146,17 +150,20 @@ def learning_curves(out: Path, episodes_cache: dict[str, dict[str, float]], runs
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    fig, axes = plt.subplots(1, len(TASKS), figsize=(5 * len(TASKS), 3.8), squeeze=False)
+    fig, axes = plt.subplots(1, len(CURVES), figsize=(4.5 * len(CURVES), 3.8), squeeze=False)
     algorithms = {}
-    for task, *_ in TASKS:
+    for task, *_ in CURVES:
         files = curve_files(task, runs)
         cfg = files[0].parents[1] / "config.yaml" if files else None
         if cfg is not None and cfg.is_file():
-            algorithms[task] = yaml.safe_load(cfg.read_text())["algorithm"]
+            card = yaml.safe_load(cfg.read_text())
         elif training_seeds(task):
-            algorithms[task] = yaml.safe_load((PRETRAINED_DIR / f"{training_seeds(task)[0]}.yaml").read_text())["algorithm"]
+            card = yaml.safe_load((PRETRAINED_DIR / f"{training_seeds(task)[0]}.yaml").read_text())
+        else:
+            continue
+        algorithms[task] = card["algorithm"] + (" residual" if card.get("policy_base") else "")
     drawn = False
-    for ax, (task, *_) in zip(axes[0], TASKS, strict=True):
+    for ax, (task, *_) in zip(axes[0], CURVES, strict=True):
         curves = []
         for f in curve_files(task, runs):
             with np.load(f) as d:
@@ -170,7 +177,7 @@ def learning_curves(out: Path, episodes_cache: dict[str, dict[str, float]], runs
         n = min(len(t) for t, _ in curves)
         t = curves[0][0][:n] / 1e3
         y = np.stack([c[1][:n] for c in curves])
-        label = f"{algorithms.get(task, 'trained')} residual (mean of {len(curves)} seeds)"
+        label = f"{algorithms.get(task, 'trained')} (mean of {len(curves)} seeds)"
         ax.plot(t, y.mean(axis=0), color="C0", label=label)
         ax.fill_between(t, y.min(axis=0), y.max(axis=0), color="C0", alpha=0.25, label="min-max over seeds")
         for i, (b, v) in enumerate(episodes_cache[task].items()):
@@ -209,7 +216,7 @@ def main() -> None:
     tasks = [t for t in TASKS if not args.task or t[0] in args.task]
     for task, env, baselines in [] if args.no_tables else tasks:
         print("\n".join(task_table(task, env, baselines, args.episodes, args.seed)) + "\n", flush=True)
-    cache = {task: curve_baselines(task, env, baselines) for task, env, baselines in TASKS
+    cache = {task: curve_baselines(task, env, baselines) for task, env, baselines in CURVES
              if curve_files(task, args.runs)}
     fig = learning_curves(args.figure, cache, args.runs)
     print(f"learning curves: {fig}" if fig else "learning curves: no shipped evaluation logs")
