@@ -267,6 +267,18 @@ class EnvConfig:
 
 
 _SECTIONS = {"road": RoadConfig, "actuator": ActuatorConfig, "observation": ObservationConfig, "reward": RewardConfig}
+#: the actuator keys that apply to one mode only (the other mode would ignore them)
+_MODE_KEYS = {"active": ("max_force", "rate_limit"), "semi_active": ("c_min", "c_max")}
+
+
+def _check_mode_keys(section: dict[str, Any], mode: Any) -> None:
+    """Refuse, in one actuator mapping as written, a key of the other mode than ``mode`` (the mapping's own
+    ``mode``, else the mode of the section it is merged into): that key would be ignored."""
+    for other, keys in _MODE_KEYS.items():
+        bad = [k for k in keys if k in section]
+        if other != mode and bad and mode in _MODE_KEYS:
+            raise ValueError(f"actuator.{bad[0]} applies to actuator.mode {other!r}, not {mode!r}; remove it "
+                             f"(keys of mode {mode!r}: {', '.join(_MODE_KEYS[mode])}, lag)")
 
 
 def env_config(
@@ -291,6 +303,13 @@ def env_config(
         data = load_mapping(config, CONFIG_DIR, "env config")
     for k, v in (defaults or {}).items():
         data.setdefault(k, v)
+    base_actuator = data.get("actuator")
+    if isinstance(base_actuator, dict):
+        _check_mode_keys(base_actuator, base_actuator.get("mode", ActuatorConfig.mode))
+    if isinstance(overrides.get("actuator"), dict):
+        base_mode = (base_actuator.get("mode", ActuatorConfig.mode) if isinstance(base_actuator, dict)
+                     else getattr(base_actuator, "mode", ActuatorConfig.mode))
+        _check_mode_keys(overrides["actuator"], overrides["actuator"].get("mode", base_mode))
     for k, v in overrides.items():
         if k in _SECTIONS and isinstance(v, dict) and isinstance(data.get(k), (dict, *_SECTIONS.values())):
             base = data[k]

@@ -144,6 +144,16 @@ def test_config_errors_name_the_key():
         gym.make("suspension_env/QuarterCar-v0", actuator={"mode": "magnetic"})
     with pytest.raises(ValueError, match="road.classes"):
         gym.make("suspension_env/QuarterCar-v0", road={"classes": ["Q"]})
+    # a key of the other actuator mode would be ignored: refused, in the mapping as written or as an override
+    with pytest.raises(ValueError, match="actuator.c_min applies to actuator.mode 'semi_active', not 'active'"):
+        gym.make("suspension_env/QuarterCar-v0", actuator={"c_min": 300.0})
+    with pytest.raises(ValueError, match="actuator.max_force applies to actuator.mode 'active', not 'semi_active'"):
+        gym.make("suspension_env/QuarterCar-v0", config="quarter_semi_active", actuator={"max_force": 1000.0})
+    with pytest.raises(ValueError, match="actuator.rate_limit applies"):
+        gym.make("suspension_env/QuarterCar-v0", actuator={"mode": "semi_active", "rate_limit": 1e4})
+    # changing the mode of a config file by an override leaves the file's keys of the old mode unused
+    assert gym.make("suspension_env/QuarterCar-v0", config="quarter_semi_active",
+                    actuator={"mode": "active", "max_force": 1000.0}).unwrapped.config.actuator.max_force == 1000.0
     with pytest.raises(ValueError, match="half car"):
         gym.make("suspension_env/HalfCar-v0", vehicle="sedan_quarter")
     env = gym.make("suspension_env/QuarterCar-v0")
