@@ -8,12 +8,15 @@ in training or its periodic evaluation) in one evaluation run. Printed as Markdo
 - the trained policy over its seeds: mean and spread (min .. max) of the return, and, per seed, the
   paired difference of return against each baseline with its 95 % confidence interval (Student t over
   the same episodes) and the fraction of the MPC's improvement over passive that it reaches;
-- the checks of issue 11 per seed.
+- the checks of issue 11 per seed;
+- for the tasks in ``BOUNDS`` (the semi-active one), a bound row on the same episodes: the LQR of the same
+  cost with the constraint removed, and the headroom from the task's LQR up to it.
 
 The learning curves (return of the periodic evaluation, which re-seeds its episodes every time,
 against environment steps; mean and min-max band over the seeds) are drawn from the evaluation logs
 shipped beside the models (``<name>_evaluations.npz``), with the baselines' returns on the same
-evaluation episodes as horizontal lines, to ``docs/learning_curves.png``.
+evaluation episodes as horizontal lines, to ``docs/learning_curves.png``; ``CURVES`` adds the linear
+task's state-observation policy, shipped with three seeds too.
 
 Run: ``.venv/bin/python benchmarks/hard_tasks.py`` (some minutes: the MPC solves one QP per car and step).
 """
@@ -63,18 +66,13 @@ def task_table(task: str, env: str, baselines: tuple[str, ...], episodes: int, s
     lines = [f"#### {task} (`configs/envs/{env}.yaml`), {episodes} held-out episodes, seeds {seed}..{seed + episodes - 1}",
              "", "| policy | a_w RMS m/s^2 [95 % CI] | a_w | tire load | RMS travel | airborne % | return [95 % CI] |",
              "|---|---|---|---|---|---|---|"]
+    rows: list[tuple[str, dict]] = []
     for r in ev.rows:
-        def pct(key: str, row: dict = r) -> str:
-            v = row[f"{key}_change_pct"]
-            return "-" if v is None or row["policy"] == "passive" else f"{v:+.1f} %"
         pol = r["policy"]
         if pol.startswith("pretrained:"):
             card = yaml.safe_load((PRETRAINED_DIR / f"{pol.split(':', 1)[1]}.yaml").read_text())
             pol = f"{card['algorithm']} residual on {card.get('policy_base') or 'nothing'}: {pol.split(':', 1)[1]}"
-        lines.append(f"| {pol} | {r['weighted_rms_mean']:.3f} [{r['weighted_rms_ci_low']:.3f}, "
-                     f"{r['weighted_rms_ci_high']:.3f}] | {pct('weighted_rms')} | {pct('tire_load')} | "
-                     f"{pct('rms_travel')} | {r['airborne_mean']:.2f} | {r['return_mean']:.0f} "
-                     f"[{r['return_ci_low']:.0f}, {r['return_ci_high']:.0f}] |")
+        rows.append((pol, r))
     bound = None
     if task in BOUNDS:
         label, overrides = BOUNDS[task]
@@ -84,12 +82,15 @@ def task_table(task: str, env: str, baselines: tuple[str, ...], episodes: int, s
         if not np.allclose(bev.results["passive"].returns, ev.results["passive"].returns, rtol=1e-6, atol=0.0):
             raise RuntimeError(f"{task}: the bound's env does not drive the same roads as the task's")
         bound = bev.results["lqr"].returns
-        brow = bev.row("lqr")
-        lines.append(f"| {label} | {brow['weighted_rms_mean']:.3f} [{brow['weighted_rms_ci_low']:.3f}, "
-                     f"{brow['weighted_rms_ci_high']:.3f}] | {brow['weighted_rms_change_pct']:+.1f} % | "
-                     f"{brow['tire_load_change_pct']:+.1f} % | {brow['rms_travel_change_pct']:+.1f} % | "
-                     f"{brow['airborne_mean']:.2f} | {brow['return_mean']:.0f} [{brow['return_ci_low']:.0f}, "
-                     f"{brow['return_ci_high']:.0f}] |")
+        rows.append((label, bev.row("lqr")))
+    for pol, r in rows:
+        def pct(key: str, row: dict = r) -> str:
+            v = row[f"{key}_change_pct"]
+            return "-" if v is None or row["policy"] == "passive" else f"{v:+.1f} %"
+        lines.append(f"| {pol} | {r['weighted_rms_mean']:.3f} [{r['weighted_rms_ci_low']:.3f}, "
+                     f"{r['weighted_rms_ci_high']:.3f}] | {pct('weighted_rms')} | {pct('tire_load')} | "
+                     f"{pct('rms_travel')} | {r['airborne_mean']:.2f} | {r['return_mean']:.0f} "
+                     f"[{r['return_ci_low']:.0f}, {r['return_ci_high']:.0f}] |")
     timing = getattr(ev.results.get("mpc"), "extras", {}).get("timing") if "mpc" in ev.results else None
     if timing:
         lines.append("")

@@ -271,9 +271,13 @@ _SECTIONS = {"road": RoadConfig, "actuator": ActuatorConfig, "observation": Obse
 _MODE_KEYS = {"active": ("max_force", "rate_limit"), "semi_active": ("c_min", "c_max")}
 
 
-def _check_mode_keys(section: dict[str, Any], mode: Any) -> None:
-    """Refuse, in one actuator mapping as written, a key of the other mode than ``mode`` (the mapping's own
-    ``mode``, else the mode of the section it is merged into): that key would be ignored."""
+def _check_mode_keys(section: Any, merged_into: Any = None) -> None:
+    """Refuse, in one actuator mapping as written, a key of another mode than its own ``mode`` (else the mode
+    of the section ``merged_into``, a mapping or an ActuatorConfig, else the default): it would be ignored."""
+    if not isinstance(section, dict):
+        return
+    base = merged_into.get("mode") if isinstance(merged_into, dict) else getattr(merged_into, "mode", None)
+    mode = section.get("mode", base or ActuatorConfig.mode)
     for other, keys in _MODE_KEYS.items():
         bad = [k for k in keys if k in section]
         if other != mode and bad and mode in _MODE_KEYS:
@@ -303,13 +307,8 @@ def env_config(
         data = load_mapping(config, CONFIG_DIR, "env config")
     for k, v in (defaults or {}).items():
         data.setdefault(k, v)
-    base_actuator = data.get("actuator")
-    if isinstance(base_actuator, dict):
-        _check_mode_keys(base_actuator, base_actuator.get("mode", ActuatorConfig.mode))
-    if isinstance(overrides.get("actuator"), dict):
-        base_mode = (base_actuator.get("mode", ActuatorConfig.mode) if isinstance(base_actuator, dict)
-                     else getattr(base_actuator, "mode", ActuatorConfig.mode))
-        _check_mode_keys(overrides["actuator"], overrides["actuator"].get("mode", base_mode))
+    _check_mode_keys(data.get("actuator"))
+    _check_mode_keys(overrides.get("actuator"), data.get("actuator"))
     for k, v in overrides.items():
         if k in _SECTIONS and isinstance(v, dict) and isinstance(data.get(k), (dict, *_SECTIONS.values())):
             base = data[k]
