@@ -309,22 +309,20 @@ class SuspensionCore:
             raise ValueError(f"unknown reset option(s) {bad}; valid options: {list(RESET_OPTIONS)}")
         if opts.get("vehicle") is not None:
             opts["vehicle"] = self._check_overrides(opts["vehicle"])
+        idx = np.asarray(idx, dtype=np.int64)
         for i, rng in zip(idx, rngs, strict=True):
             self.rngs[int(i)] = rng
-            params = self._draw_params(rng, opts.get("vehicle"))
-            phys = self._physics(params)
-            ep = realize(self.config, phys.vehicle, rng, self.n_samples, self.n_warm,
-                         {k: v for k, v in opts.items() if k != "vehicle"})
-            self.params[i] = params
-            self.phys[i] = phys
+            self.params[i] = params = self._draw_params(rng, opts.get("vehicle"))
+            self.phys[i] = self._physics(params)
+        episodes = realize(self.config, [self.phys[i].vehicle for i in idx], rngs, self.n_samples, self.n_warm,
+                           {k: v for k, v in opts.items() if k != "vehicle"}, self.zr, self.preview, idx)
+        for i, ep in zip(idx, episodes, strict=True):
             self.speed[i], self.road_class[i] = ep.speed, ep.road_class
             self.roads[i], self.x0[i] = ep.road, ep.x0
-            self.zr[i] = ep.zr
-            self.preview[i] = ep.preview
-            self.z[i] = ep.zr[0] @ self._static_map(phys)
             self.pattern[i] = self.phys[i].model.full_contact
-        idx = np.asarray(idx, dtype=np.int64)
         self._one_physics = all(ph is self.phys[0] for ph in self.phys)
+        for phys, rows in self._groups(idx):  # at rest in static equilibrium on the road under the wheels
+            self.z[idx[rows]] = self.zr[idx[rows], 0] @ self._static_map(phys)
         self._refresh_groups()
         self.force[idx] = np.stack([self.phys[i].c_nominal for i in idx]) if self.semi_active else 0.0
         self.command[idx] = 0.0

@@ -14,6 +14,8 @@ import numpy as np
 
 from .. import roads
 from ..models import Vehicle
+from ..roads.interpolation import heights_moving
+from ..roads.iso8608 import _UniformGridRoad, iso8608_roads
 from ..roads.registry import events_pair
 from ..roads.tracks import ISO8608Pair, RoadPair, wheel_heights
 from ..validation import check_int, check_speed
@@ -59,80 +61,101 @@ def check_road_size(config: EnvConfig, vehicle: Vehicle, speed: float, n_samples
 
 @dataclass(frozen=True)
 class Episode:
-    """The realized road of one episode."""
+    """The realized road of one episode (its heights under the wheels are written by :func:`realize`)."""
 
     road: roads.Road | RoadPair  # one profile for every track, or a left/right pair
     speed: float  # m/s
     road_class: str | None
     x0: float  # m, position of the leading wheel at the start of the warm-up
-    zr: np.ndarray  # (n_samples, nc) road height under each wheel at every physics sample, m
-    preview: np.ndarray  # (n_control + 1, nc, n_preview) road height ahead of each wheel, m
 
 
 def realize(
     config: EnvConfig,
-    vehicle: Vehicle,
-    rng: np.random.Generator,
+    vehicles: list[Vehicle],
+    rngs: list[np.random.Generator],
     n_samples: int,
     n_warm: int,
-    options: dict[str, Any] | None = None,
-) -> Episode:
-    """Draw and sample the road of one episode.
+    options: dict[str, Any] | None,
+    zr: np.ndarray,
+    preview: np.ndarray,
+    rows: np.ndarray,
+) -> list[Episode]:
+    """Draw the roads of a batch of episodes and sample them under every wheel.
 
-    ``options`` (evaluation): ``road_class`` (A-H), ``road_seed`` (int), ``speed`` (m/s).
+    Episode ``j`` draws from ``rngs[j]`` (its speed, its road class, its road's phases, in that order) and
+    gets ``vehicles[j]``; its road heights go to ``zr[rows[j]]`` (``(n_samples + 1, nc)``: at every physics
+    sample) and ``preview[rows[j]]`` (``(n_control + 1, nc, n_preview)``: ahead of each wheel at every control
+    step). The ISO 8608 roads of single-track cars are synthesised together
+    (:func:`~suspension_env.roads.iso8608.iso8608_roads`) and sampled by the compiled interpolation of the
+    grid road (:func:`~suspension_env.roads.interpolation.heights_moving`); a road pair or a road with
+    events is sampled through :func:`~suspension_env.roads.tracks.wheel_heights`. The roads are the same
+    to the bit as one episode at a time makes them.
+
+    ``options`` (evaluation): ``road_class`` (A-H), ``road_seed`` (int), ``speed`` (m/s), for every episode.
     """
     opts = dict(options or {})
     rc = config.road
-    speed = opts.get("speed")
-    if speed is None:
-        lo, hi = rc.speed_range
-        speed = float(rng.uniform(lo, hi)) if hi > lo else lo
-    else:
-        speed = check_speed("options['speed']", speed)
-        check_road_size(config, vehicle, speed, n_samples, "options['speed']")
-    speed = float(speed)
-    dt = config.physics_dt
-    offsets = vehicle.wheel_offsets
-    wheelbase = vehicle.wheelbase
-    road_class = None
+    speed_opt = opts.get("speed")
+    if speed_opt is not None:
+        speed_opt = check_speed("options['speed']", speed_opt)
+        check_road_size(config, vehicles[0], speed_opt, n_samples, "options['speed']")
+    class_opt, seed = None, None
     if rc.kind == "iso8608":
-        road_class = opts.get("road_class")
-        if road_class is None:
-            road_class = rc.classes[int(rng.integers(len(rc.classes)))] if len(rc.classes) > 1 else rc.classes[0]
-        elif not isinstance(road_class, str) or road_class.strip().upper() not in roads.ROAD_CLASSES:
-            raise ValueError(f"options['road_class'] must be an ISO 8608 class letter {', '.join(roads.ROAD_CLASSES)}, "
-                             f"got {road_class!r}")
-        else:
-            road_class = road_class.strip().upper()
-        seed = opts.get("road_seed")
-        if seed is not None:
-            seed = check_int("options['road_seed']", seed, minimum=0)
-        road_rng = np.random.default_rng(seed) if seed is not None else rng
-        x0 = wheelbase + ISO_START_MARGIN
-        length = iso_road_length(config, vehicle, speed, n_samples)
-        road: roads.Road | RoadPair
-        if iso_road_tracks(config, vehicle) == 2:
-            road = ISO8608Pair(road_class, length=length, track_width=vehicle.track_width, rng=road_rng,
-                               gd_n0=rc.gd_n0, start=0.0, coherence=rc.tracks)
-        else:
-            road = roads.ISO8608(road_class, length=length, rng=road_rng, gd_n0=rc.gd_n0, start=0.0)
-        if rc.events:  # an event course on top of the random road, placed from the leading wheel at episode start
-            road = road + events_road(rc.events, shift=x0 + speed * n_warm * dt)
+        class_opt = opts.get("road_class")
+        if class_opt is not None:
+            if not isinstance(class_opt, str) or class_opt.strip().upper() not in roads.ROAD_CLASSES:
+                raise ValueError(f"options['road_class'] must be an ISO 8608 class letter "
+                                 f"{', '.join(roads.ROAD_CLASSES)}, got {class_opt!r}")
+            class_opt = class_opt.strip().upper()
+        if opts.get("road_seed") is not None:
+            seed = check_int("options['road_seed']", opts["road_seed"], minimum=0)
     else:
         for key in ("road_class", "road_seed"):
             if key in opts:
                 raise ValueError(f"options[{key!r}] applies to ISO 8608 roads; this env's road.kind is 'events'")
-        road = events_road(rc.events)
-        x0 = -speed * n_warm * dt  # the events' positions are measured from the leading wheel at episode start
-    t = np.arange(n_samples + 1) * dt
-    zr = wheel_heights(road, vehicle.tracks, x0 + speed * t[:, None] + offsets)  # (samples, nc)
-    n_sub = config.n_sub
-    prev = np.asarray(config.observation.preview)
-    if prev.size:
-        tc = (n_warm + np.arange((n_samples - n_warm) // n_sub + 1) * n_sub) * dt
-        pos = x0 + speed * tc[:, None, None] + offsets[None, :, None] + prev[None, None, :]
-        preview = wheel_heights(road, vehicle.tracks, pos, axis=1)  # (steps, nc, n_preview)
+    dt = config.physics_dt
+    lo, hi = rc.speed_range
+    speeds, classes, road_rngs = [], [], []
+    for rng in rngs:
+        speeds.append(float(speed_opt if speed_opt is not None else (rng.uniform(lo, hi) if hi > lo else lo)))
+        if rc.kind == "iso8608":
+            classes.append(class_opt if class_opt is not None else (
+                rc.classes[int(rng.integers(len(rc.classes)))] if len(rc.classes) > 1 else rc.classes[0]))
+            road_rngs.append(np.random.default_rng(seed) if seed is not None else rng)
+    x0s = [v.wheelbase + ISO_START_MARGIN if rc.kind == "iso8608" else -speed * n_warm * dt
+           for v, speed in zip(vehicles, speeds, strict=True)]  # events: measured from the leading wheel at t = 0
+    episode_roads: list[roads.Road | RoadPair]
+    if rc.kind == "iso8608":
+        lengths = [iso_road_length(config, v, speed, n_samples) for v, speed in zip(vehicles, speeds, strict=True)]
+        if iso_road_tracks(config, vehicles[0]) == 2:
+            episode_roads = [ISO8608Pair(c, length=length, track_width=v.track_width, rng=g, gd_n0=rc.gd_n0,
+                                         start=0.0, coherence=rc.tracks)
+                             for c, length, v, g in zip(classes, lengths, vehicles, road_rngs, strict=True)]
+        else:
+            episode_roads = list(iso8608_roads(classes, lengths, road_rngs, gd_n0=rc.gd_n0, start=0.0))
+        if rc.events:  # an event course on top of the random road, placed from the leading wheel at episode start
+            episode_roads = [road + events_road(rc.events, shift=x0 + speed * n_warm * dt)
+                             for road, x0, speed in zip(episode_roads, x0s, speeds, strict=True)]
     else:
-        preview = np.zeros(((n_samples - n_warm) // n_sub + 1, len(offsets), 0))
-    return Episode(road=road, speed=speed, road_class=road_class, x0=x0, zr=zr, preview=preview)
-
+        episode_roads = [events_road(rc.events)] * len(rngs)
+    t = np.arange(n_samples + 1) * dt
+    prev = np.asarray(config.observation.preview, dtype=np.float64)
+    tc = (n_warm + np.arange((n_samples - n_warm) // config.n_sub + 1) * config.n_sub) * dt
+    no_extra = np.zeros(1)
+    for i, road, vehicle, speed, x0 in zip(rows, episode_roads, vehicles, speeds, x0s, strict=True):
+        offsets, zr_i, preview_i = vehicle.wheel_offsets, zr[i], preview[i]
+        if isinstance(road, _UniformGridRoad):
+            h, slopes, start = road.heights, road._cell_slopes, float(road.x_grid[0])
+            args = (h, slopes, start, road.dx, x0, speed)
+            bad = heights_moving(*args, t, offsets, no_extra, zr_i.reshape(*zr_i.shape, 1))
+            if bad < 0 and prev.size:
+                bad = heights_moving(*args, tc, offsets, prev, preview_i)
+            if bad < 0:
+                continue
+            # a position off the road: the road's own check raises, naming the position and the road's range
+        zr_i[:] = wheel_heights(road, vehicle.tracks, x0 + speed * t[:, None] + offsets)
+        if prev.size:
+            pos = x0 + speed * tc[:, None, None] + offsets[None, :, None] + prev[None, None, :]
+            preview_i[:] = wheel_heights(road, vehicle.tracks, pos, axis=1)
+    return [Episode(road=road, speed=speed, road_class=c, x0=x0) for road, speed, c, x0 in
+            zip(episode_roads, speeds, classes or [None] * len(rngs), x0s, strict=True)]

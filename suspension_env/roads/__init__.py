@@ -25,6 +25,7 @@ from suspension_env.roads.iso8608 import (
     gd_n0_for_class,
     iso8608_profiles,
     iso8608_psd,
+    iso8608_roads,
     iso8608_variance,
     synthesis_values,
 )
@@ -87,6 +88,7 @@ __all__ = [
     "events_pair",
     "gd_n0_for_class",
     "iso8608_profiles",
+    "iso8608_roads",
     "iso8608_psd",
     "iso8608_track_pair",
     "iso8608_variance",

@@ -23,7 +23,8 @@ from __future__ import annotations
 
 import functools
 import math
-from dataclasses import KW_ONLY, dataclass, field
+from collections.abc import Sequence
+from dataclasses import KW_ONLY, dataclass, field, fields
 from typing import ClassVar
 
 import numpy as np
@@ -32,6 +33,7 @@ from numpy.typing import ArrayLike
 
 from suspension_env.roads._validation import as_nonnegative, as_positive, as_real
 from suspension_env.roads.base import Road
+from suspension_env.roads.interpolation import heights_at
 from suspension_env.validation import check_memory
 
 #: ISO 8608 road classes, smoothest first.
@@ -215,7 +217,7 @@ def _grid_intervals(length: float, dx: float) -> int:
 
 
 def iso8608_profiles(
-    rng: np.random.Generator,
+    rng: np.random.Generator | Sequence[np.random.Generator],
     n_roads: int,
     length: float,
     dx: float = 0.05,
@@ -242,8 +244,10 @@ def iso8608_profiles(
 
     Parameters
     ----------
-    rng : numpy.random.Generator
-        Source of the random phases (the only randomness used).
+    rng : numpy.random.Generator or sequence of them
+        Source of the random phases (the only randomness used): one generator for all roads, or one per
+        road (``n_roads`` of them; road ``j`` draws its phases from ``rng[j]``, the same draws as
+        ``iso8608_profiles(rng[j], 1, ...)`` makes, so the road is the same to the bit).
     n_roads : int
         Number of profiles, >= 1.
     length : float
@@ -271,11 +275,14 @@ def iso8608_profiles(
     ValueError
         For any argument outside the ranges above.
     """
-    if not isinstance(rng, np.random.Generator):
-        raise ValueError(f"rng must be a numpy.random.Generator, got {rng!r}")
     if isinstance(n_roads, bool) or not isinstance(n_roads, (int, np.integer)) or n_roads < 1:
         raise ValueError(f"n_roads must be an integer >= 1, got {n_roads!r}")
     n_roads = int(n_roads)
+    if not isinstance(rng, np.random.Generator):
+        if not (isinstance(rng, (list, tuple)) and len(rng) == n_roads
+                and all(isinstance(g, np.random.Generator) for g in rng)):
+            raise ValueError(f"rng must be a numpy.random.Generator or a list of n_roads = {n_roads} of them, "
+                             f"got {rng!r}")
     length_m, dx_m, w, lo, hi, fade = _check_synthesis(length, dx, waviness, n_min, n_max, fade_in, n_roads)
     gd = np.asarray(gd_n0, dtype=np.float64)
     if gd.ndim == 0:
@@ -287,8 +294,11 @@ def iso8608_profiles(
 
     n_points = _grid_intervals(length_m, dx_m) + 1
     n_fft, k, amplitude = _harmonics(n_points, dx_m, gd, w, lo, hi)
-    phase = rng.uniform(0.0, 2.0 * np.pi, size=amplitude.shape)  # rad
-    return _synthesise(n_fft, k, amplitude, np.exp(1j * phase), n_points, dx_m, fade)
+    if isinstance(rng, np.random.Generator):
+        phase = rng.uniform(0.0, 2.0 * np.pi, size=amplitude.shape)  # rad
+    else:
+        phase = np.stack([g.uniform(0.0, 2.0 * np.pi, size=amplitude.shape[1]) for g in rng])
+    return _synthesise(n_fft, k, amplitude, phase, n_points, dx_m, fade)
 
 
 def _check_synthesis(
@@ -341,7 +351,7 @@ def _bins(n_points: int, dx: float, w: float, lo: float, hi: float) -> tuple[int
     k = np.arange(1, (n_fft - 1) // 2 + 1)  # strictly below Nyquist
     n_k = k * dn
     bandwidth = np.minimum(n_k + 0.5 * dn, hi) - np.maximum(n_k - 0.5 * dn, lo)
-    keep = bandwidth > 0.0
+    keep = bandwidth > 0.0  # an interval of consecutive bins (the synthesis writes them as one slice)
     k, n_k, bandwidth = k[keep], n_k[keep], bandwidth[keep]
     shape = (n_k / N0_REFERENCE) ** (-w)
     for arr in (k, shape, bandwidth):
@@ -350,17 +360,21 @@ def _bins(n_points: int, dx: float, w: float, lo: float, hi: float) -> tuple[int
 
 
 def _synthesise(
-    n_fft: int, k: np.ndarray, amplitude: np.ndarray, phasor: np.ndarray, n_points: int, dx: float, fade: float
+    n_fft: int, k: np.ndarray, amplitude: np.ndarray, phase: np.ndarray, n_points: int, dx: float, fade: float
 ) -> np.ndarray:
-    """Profiles (m) from the cosine amplitudes (m) and unit phasors ``exp(i phi)`` at the bins ``k``.
+    """Profiles (m) from the cosine amplitudes (m) and phases (rad) at the bins ``k`` (consecutive).
 
     Both arrays have shape ``(n_roads, n_bins)``. Returns the first ``n_points`` samples
     of each profile, faded in over ``fade`` m.
     """
     spectrum = np.zeros((amplitude.shape[0], n_fft // 2 + 1), dtype=np.complex128)
     # irfft(X)[m] = (1/N) sum_k X_k exp(2 pi i k m / N): a cosine of amplitude a and
-    # phase phi needs X_k = N a exp(i phi) / 2.
-    spectrum[:, k] = 0.5 * n_fft * amplitude * phasor
+    # phase phi needs X_k = N a exp(i phi) / 2, whose parts are (N a / 2) cos(phi) and (N a / 2) sin(phi)
+    # (written in place: a complex exp costs twice a cosine and a sine).
+    bins = spectrum[:, k[0] : k[-1] + 1]
+    scale = 0.5 * n_fft * amplitude
+    np.multiply(scale, np.cos(phase), out=bins.real)
+    np.multiply(scale, np.sin(phase), out=bins.imag)
     profiles = scipy.fft.irfft(spectrum, n=n_fft, axis=-1)[:, :n_points]
 
     if fade > 0.0:
@@ -459,16 +473,11 @@ class _UniformGridRoad(Road):
 
     def _height(self, x: np.ndarray) -> np.ndarray:
         self._check_range(x)
-        # Linear interpolation on the uniform grid (same result as numpy.interp up to
-        # rounding, but several times faster for unsorted queries). The height is
-        # continuous, so a cell index off by one at a grid point does not matter.
-        t = (x.reshape(-1) - self._x_grid[0]) / self.dx  # position in cells
-        cell = t.astype(np.intp)
-        out = np.take(self._cell_slopes, cell, mode="clip")
-        t -= np.clip(cell, 0, self._cell_slopes.size - 1)
-        out *= t
-        out *= self.dx
-        out += np.take(self._heights[:-1], cell, mode="clip")
+        # Linear interpolation on the uniform grid (same result as numpy.interp up to rounding, and much
+        # faster for unsorted queries): the compiled formula that the env's reset samples the road with.
+        flat = np.ascontiguousarray(x, dtype=np.float64).reshape(-1)
+        out = np.empty(flat.size)
+        heights_at(self._heights, self._cell_slopes, float(self._x_grid[0]), float(self.dx), flat, out)
         return out.reshape(x.shape)
 
     def _slope(self, x: np.ndarray) -> np.ndarray:
@@ -589,6 +598,12 @@ class ISO8608(_UniformGridRoad):
     _remedy: ClassVar[str] = "construct the road with a larger length"
 
     def __post_init__(self) -> None:
+        self._normalise()
+        heights = iso8608_profiles(_generator(self.seed, self.rng), 1, self.length, **self._synthesis_args())[0]
+        self._store_grid(self.start, self.dx, heights)
+
+    def _normalise(self) -> None:
+        """Check the fields and store them normalised (the class upper case, numbers as floats)."""
         setattr_ = object.__setattr__
         setattr_(self, "road_class", _normalize_class(self.road_class))
         setattr_(self, "length", as_positive("length", self.length, "m"))
@@ -597,19 +612,11 @@ class ISO8608(_UniformGridRoad):
             setattr_(self, "gd_n0", as_positive("gd_n0", self.gd_n0, "m^3"))
         setattr_(self, "waviness", as_positive("waviness", self.waviness))
         setattr_(self, "start", as_real("start", self.start))
-        rng = _generator(self.seed, self.rng)
-        heights = iso8608_profiles(
-            rng,
-            1,
-            self.length,
-            dx=self.dx,
-            gd_n0=self.effective_gd_n0,
-            waviness=self.waviness,
-            n_min=self.n_min,
-            n_max=self.n_max,
-            fade_in=self.fade_in,
-        )[0]
-        self._store_grid(self.start, self.dx, heights)
+
+    def _synthesis_args(self) -> dict[str, float]:
+        """The arguments of :func:`iso8608_profiles` besides the generator, the count and the length."""
+        return dict(dx=self.dx, gd_n0=self.effective_gd_n0, waviness=self.waviness, n_min=self.n_min,
+                    n_max=self.n_max, fade_in=self.fade_in)
 
     @property
     def effective_gd_n0(self) -> float:
@@ -625,3 +632,81 @@ class ISO8608(_UniformGridRoad):
     def x_end(self) -> float:
         """Last covered position (m), >= start + length."""
         return float(self._x_grid[-1])
+
+
+def iso8608_roads(road_classes: Sequence[str], lengths: Sequence[float], rngs: Sequence[np.random.Generator], *,
+                  gd_n0: float | None = None, start: float = 0.0) -> list[ISO8608]:
+    """A batch of :class:`ISO8608` roads, synthesised together: one inverse FFT call for up to 64 of them.
+
+    Road ``j`` is ``ISO8608(road_classes[j], length=lengths[j], rng=rngs[j], gd_n0=gd_n0, start=start)`` to
+    the bit (the same draws from ``rngs[j]``, the same FFT length and bins), made without a Python-level
+    synthesis per road: up to 64 roads of one FFT length (all of them unless some are longer than 16 periods
+    of the longest wavelength, 1455 m) share one call of :func:`iso8608_profiles`, and each keeps the first
+    grid points of its row of the result (its heights are a read-only view of it).
+
+    Parameters
+    ----------
+    road_classes : sequence of str
+        ISO 8608 class of each road (``"A"`` ... ``"H"``).
+    lengths : sequence of float
+        Minimum length of each road (m), > 0.
+    rngs : sequence of numpy.random.Generator
+        The generator of each road (advanced by its synthesis).
+    gd_n0 : float, optional
+        Explicit degree of roughness Gd(n0) (m^3) for every road, overriding the class means.
+    start : float, default 0.0
+        Position of every road's first grid point (m).
+
+    Returns
+    -------
+    list of ISO8608
+        One road per class, length and generator, in their order.
+
+    Raises
+    ------
+    ValueError
+        If the three sequences differ in length, a generator is not a ``numpy.random.Generator``, or a
+        class, length or ``gd_n0`` is invalid (as for :class:`ISO8608`).
+    """
+    n = len(rngs)
+    if len(road_classes) != n or len(lengths) != n:
+        raise ValueError(f"road_classes, lengths and rngs must have one entry per road, got {len(road_classes)}, "
+                         f"{len(lengths)} and {n}")
+    if not all(isinstance(g, np.random.Generator) for g in rngs):
+        raise ValueError(f"rngs must hold numpy.random.Generator objects, got {rngs!r}")
+    out = []
+    for road_class, length, rng in zip(road_classes, lengths, rngs, strict=True):
+        road = object.__new__(ISO8608)
+        for f in _ROAD_FIELDS:
+            object.__setattr__(road, f.name, f.default)
+        for name, value in (("road_class", road_class), ("length", length), ("rng", rng), ("gd_n0", gd_n0),
+                            ("start", start)):
+            object.__setattr__(road, name, value)
+        road._normalise()
+        out.append(road)
+    if not out:
+        return out
+    first = out[0]
+    args = first._synthesis_args()
+    lo = float(first.n_min)
+    groups: dict[int, list[int]] = {}
+    points = [_grid_intervals(road.length, first.dx) + 1 for road in out]
+    for j, n_points in enumerate(points):
+        n_fft = _bins(n_points, first.dx, first.waviness, lo, float(first.n_max))[0]
+        groups.setdefault(n_fft, []).append(j)
+    for same_fft in groups.values():
+        for c in range(0, len(same_fft), _BATCH):  # chunks bound the spectra's memory (1.2 MB a road at 1455 m)
+            rows = same_fft[c : c + _BATCH]
+            longest = max(rows, key=lambda j: points[j])
+            args["gd_n0"] = np.array([out[j].effective_gd_n0 for j in rows])  # type: ignore[assignment]
+            heights = iso8608_profiles([rngs[j] for j in rows], len(rows), out[longest].length, **args)
+            for r, j in enumerate(rows):
+                out[j]._store_grid(out[j].start, first.dx, heights[r, : points[j]])
+    return out
+
+
+#: Roads per inverse-FFT call of :func:`iso8608_roads` (the FFT's speed per road is flat from about 16 on).
+_BATCH = 64
+
+
+_ROAD_FIELDS = tuple(f for f in fields(ISO8608) if f.init)

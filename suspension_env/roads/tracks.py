@@ -411,8 +411,7 @@ def iso8608_track_pair(
         spread = np.sqrt(-2.0 * np.log(np.maximum(rho, _RHO_FLOOR)))  # rad
         right_phase = phase + spread * rng.standard_normal(size=amplitude.shape)  # rad
     both_amplitude = np.concatenate([amplitude, amplitude])
-    phasor = np.exp(1j * np.concatenate([phase, right_phase]))
-    profiles = _synthesise(n_fft, k, both_amplitude, phasor, n_points, dx_m, fade)
+    profiles = _synthesise(n_fft, k, both_amplitude, np.concatenate([phase, right_phase]), n_points, dx_m, fade)
     return profiles[0], profiles[1]
 
 

@@ -54,3 +54,26 @@ def test_a_bad_event_on_an_iso_road_is_refused_by_name():
     with pytest.raises(ValueError, match=r"road\.events\[0\]"):
         gym.make("suspension_env/QuarterCar-v0",
                  road={"kind": "iso8608", "events": [{"type": "half_sine_bump", "height": 0.05, "length": -1.0}]})
+
+
+def test_a_batch_reset_samples_each_episode_road_under_each_wheel():
+    """Half car, four envs of random speeds, with preview: the heights the reset wrote are the episode road's
+    at the front wheel x0 + v t and the rear wheel a wheelbase behind (plus each preview distance)."""
+    preview = [0.5, 1.5]
+    vec = gym.make_vec("suspension_env/HalfCar-v0", num_envs=4, vectorization_mode="vector_entry_point",
+                       road={"classes": ["C", "E"], "speed_range": [8.0, 30.0]},
+                       observation={"mode": "sensors", "preview": preview})
+    vec.reset(seed=21)
+    core = vec.unwrapped.core if hasattr(vec.unwrapped, "core") else vec.core
+    wheelbase = core.vehicle.wheelbase
+    dt, K = core.config.physics_dt, core.K
+    t = np.arange(core.n_samples + 1) * dt
+    assert len(set(core.speed.tolist())) == 4
+    for i in range(4):
+        front = core.x0[i] + core.speed[i] * t
+        expected = np.stack([core.roads[i].height(front), core.roads[i].height(front - wheelbase)], axis=1)
+        np.testing.assert_allclose(core.zr[i], expected, rtol=0, atol=1e-15)
+        tc = t[core.n_warm :: K]
+        for p, d in enumerate(preview):
+            np.testing.assert_allclose(core.preview[i, :, 0, p], core.roads[i].height(core.x0[i] + core.speed[i] * tc + d),
+                                       rtol=0, atol=1e-15)

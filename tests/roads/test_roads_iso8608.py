@@ -16,6 +16,7 @@ from suspension_env.roads import (
     gd_n0_for_class,
     iso8608_profiles,
     iso8608_psd,
+    iso8608_roads,
     iso8608_variance,
 )
 
@@ -350,3 +351,48 @@ def test_validation(kwargs, name):
     args.update(kwargs)
     with pytest.raises(ValueError, match=name):
         ISO8608(**args)
+
+
+def test_batch_with_one_generator_per_road_is_each_road_alone():
+    rngs = [np.random.default_rng(s) for s in (5, 6, 7)]
+    batch = iso8608_profiles(rngs, 3, 80.0, gd_n0=np.array([1e-4, 2e-4, 4e-4]))
+    for s, gd, row in zip((5, 6, 7), (1e-4, 2e-4, 4e-4), batch, strict=True):
+        np.testing.assert_array_equal(row, iso8608_profiles(np.random.default_rng(s), 1, 80.0, gd_n0=gd)[0])
+    with pytest.raises(ValueError, match="n_roads = 3"):
+        iso8608_profiles(rngs[:2], 3, 80.0)
+
+
+def test_roads_made_together_are_the_roads_made_alone():
+    """iso8608_roads: 70 roads (two chunks of the FFT batch), of several classes and lengths, two of them longer
+    than 16 periods of the longest wavelength (1455 m: another FFT length), each the same to the bit as
+    ISO8608(...) with the same generator makes it, and each generator advanced as far."""
+    n = 70
+    classes = [ROAD_CLASSES[j % 5] for j in range(n)]
+    lengths = [30.0 + 17.5 * j for j in range(n)]
+    lengths[4], lengths[41] = 1600.0, 2100.0
+    rngs = [np.random.default_rng(100 + j) for j in range(n)]
+    roads = iso8608_roads(classes, lengths, rngs, start=-2.0)
+    for j, road in enumerate(roads):
+        alone_rng = np.random.default_rng(100 + j)
+        alone = ISO8608(classes[j], lengths[j], rng=alone_rng, start=-2.0)
+        np.testing.assert_array_equal(road.heights, alone.heights)
+        np.testing.assert_array_equal(road.x_grid, alone.x_grid)
+        assert (road.road_class, road.length, road.start) == (alone.road_class, alone.length, alone.start)
+        assert rngs[j].random() == alone_rng.random()
+    assert float(roads[0].height(10.0)) == float(ISO8608("A", 30.0, seed=100, start=-2.0).height(10.0))
+    explicit = iso8608_roads(["C"], [50.0], [np.random.default_rng(1)], gd_n0=1e-3)[0]
+    np.testing.assert_array_equal(explicit.heights, ISO8608("C", 50.0, seed=1, gd_n0=1e-3).heights)
+
+
+@pytest.mark.parametrize(
+    ("args", "message"),
+    [
+        ((["C", "D"], [50.0], [np.random.default_rng(0)] * 2), "one entry per road"),
+        ((["C"], [50.0], [0]), "rngs"),
+        ((["Q"], [50.0], [np.random.default_rng(0)]), "road_class"),
+        ((["C"], [-5.0], [np.random.default_rng(0)]), "length"),
+    ],
+)
+def test_roads_made_together_refuse_bad_input_by_name(args, message):
+    with pytest.raises(ValueError, match=message):
+        iso8608_roads(*args)
