@@ -17,7 +17,7 @@ from ..models import Vehicle
 from ..roads.interpolation import heights_moving
 from ..roads.iso8608 import _UniformGridRoad, iso8608_roads
 from ..roads.registry import events_pair
-from ..roads.tracks import ISO8608Pair, RoadPair, wheel_heights
+from ..roads.tracks import ISO8608Pair, RoadPair, track_road, wheel_heights
 from ..validation import check_int, check_speed
 from .config import EnvConfig
 
@@ -87,8 +87,8 @@ def realize(
     sample) and ``preview[rows[j]]`` (``(n_control + 1, nc, n_preview)``: ahead of each wheel at every control
     step). The ISO 8608 roads of single-track cars are synthesised together
     (:func:`~suspension_env.roads.iso8608.iso8608_roads`) and sampled by the compiled interpolation of the
-    grid road (:func:`~suspension_env.roads.interpolation.heights_moving`); a road pair or a road with
-    events is sampled through :func:`~suspension_env.roads.tracks.wheel_heights`. The roads are the same
+    grid road (:func:`~suspension_env.roads.interpolation.heights_moving`, for each wheel its track: an ISO 8608
+    pair too); a road with events is sampled through :func:`~suspension_env.roads.tracks.wheel_heights`. The roads are the same
     to the bit as one episode at a time makes them.
 
     ``options`` (evaluation): ``road_class`` (A-H), ``road_seed`` (int), ``speed`` (m/s), for every episode.
@@ -144,12 +144,14 @@ def realize(
     no_extra = np.zeros(1)
     for i, road, vehicle, speed, x0 in zip(rows, episode_roads, vehicles, speeds, x0s, strict=True):
         offsets, zr_i, preview_i = vehicle.wheel_offsets, zr[i], preview[i]
-        if isinstance(road, _UniformGridRoad):
-            h, slopes, start = road.heights, road._cell_slopes, float(road.x_grid[0])
-            args = (h, slopes, start, road.dx, x0, speed)
-            bad = heights_moving(*args, t, offsets, no_extra, zr_i.reshape(*zr_i.shape, 1))
-            if bad < 0 and prev.size:
-                bad = heights_moving(*args, tc, offsets, prev, preview_i)
+        grids = [track_road(road, track) for track in vehicle.tracks]  # the road under each wheel
+        if all(isinstance(g, _UniformGridRoad) for g in grids):
+            bad = -1
+            for c, g in enumerate(grids):
+                args = (g.heights, g._cell_slopes, float(g.x_grid[0]), g.dx, x0, speed)
+                bad = max(bad, heights_moving(*args, t, offsets[c : c + 1], no_extra, zr_i[:, c : c + 1, None]))
+                if prev.size:
+                    bad = max(bad, heights_moving(*args, tc, offsets[c : c + 1], prev, preview_i[:, c : c + 1]))
             if bad < 0:
                 continue
             # a position off the road: the road's own check raises, naming the position and the road's range

@@ -18,6 +18,7 @@ modelling", Journal of Sound and Vibration 57(1), 89-100, 1978.
 
 from __future__ import annotations
 
+import functools
 from dataclasses import KW_ONLY, dataclass, field
 
 import numpy as np
@@ -51,6 +52,19 @@ COHERENCE_MODELS: tuple[str, ...] = ("isotropic", "identical", "independent")
 # rho below this is treated as 0 when converting it to a phase spread (rad); the
 # wrapped normal with this spread has |E exp(i theta)| = 1e-300, i.e. no correlation.
 _RHO_FLOOR = 1e-300
+
+
+@functools.lru_cache(maxsize=8)
+def _phase_spread(n_fft: int, dx: float, width: float, waviness: float, k0: int, n_bins: int) -> np.ndarray:
+    """The right track's phase spread (rad) at the bins ``k0 .. k0 + n_bins - 1`` of an FFT of ``n_fft`` points
+    on a grid of ``dx`` m, for tracks ``width`` m apart: sqrt(-2 ln rho), so that the expected cosine of the
+    phase difference is the coherence rho. The same for every road pair of a grid: computed once, read-only
+    (the Bessel function of 4 000 bins costs about 1 ms, as much as the rest of the pair's synthesis)."""
+    k = np.arange(k0, k0 + n_bins)
+    rho = isotropic_rho(k / (n_fft * dx), width, waviness)
+    spread = np.sqrt(-2.0 * np.log(np.maximum(rho, _RHO_FLOOR)))
+    spread.setflags(write=False)
+    return spread
 
 
 def _check_track(track: object) -> str:
@@ -407,8 +421,7 @@ def iso8608_track_pair(
     elif model == "independent":
         right_phase = rng.uniform(0.0, 2.0 * np.pi, size=amplitude.shape)  # rad
     else:
-        rho = isotropic_rho(k / (n_fft * dx_m), width, w)
-        spread = np.sqrt(-2.0 * np.log(np.maximum(rho, _RHO_FLOOR)))  # rad
+        spread = _phase_spread(n_fft, dx_m, width, w, int(k[0]), k.size)  # rad
         right_phase = phase + spread * rng.standard_normal(size=amplitude.shape)  # rad
     both_amplitude = np.concatenate([amplitude, amplitude])
     profiles = _synthesise(n_fft, k, both_amplitude, np.concatenate([phase, right_phase]), n_points, dx_m, fade)
