@@ -22,6 +22,8 @@ actuator and the observation layout from it, and maps observations (one ``(n,)``
   no road sensor: the bound for policies without road preview on a car with a wheelbase).
 * :class:`MPC`: the LQR's model and cost over a horizon with the force, rate, bump-stop and tire lift-off
   limits (OSQP); :class:`PreviewMPC` adds road preview.
+* :class:`Lookahead`: one control period of the env's own step over a grid of actions plus the LQR's,
+  scored by the period's reward and the LQR's cost-to-go (observation mode ``"state"``).
 
 :func:`make_controller` builds one by name (the evaluation tool's policy names).
 """
@@ -32,6 +34,7 @@ from typing import Any
 
 from .base import Controller, EnvLayout, MissingSignalError, SignalReader
 from .classical import Groundhook, Hybrid, Passive, Skyhook
+from .lookahead import Lookahead
 from .lqr import LQR, LQRDesign, PreviewLQR, cost_outputs, discretize, lqr_continuous, lqr_design, lqr_discrete, van_loan
 from .mpc import MPC, PreviewMPC
 from .wheelbase import WheelbaseLQR
@@ -46,6 +49,7 @@ CONTROLLERS: dict[str, type[Controller]] = {
     "lqr_wheelbase": WheelbaseLQR,
     "mpc": MPC,
     "mpc_preview": PreviewMPC,
+    "lookahead": Lookahead,
 }
 
 
@@ -64,6 +68,7 @@ __all__ = [
     "Groundhook",
     "Hybrid",
     "LQRDesign",
+    "Lookahead",
     "MPC",
     "MissingSignalError",
     "Passive",
