@@ -88,8 +88,8 @@ def realize(
     step). The ISO 8608 roads of single-track cars are synthesised together
     (:func:`~suspension_env.roads.iso8608.iso8608_roads`) and sampled by the compiled interpolation of the
     grid road (:func:`~suspension_env.roads.interpolation.heights_moving`, for each wheel its track: an ISO 8608
-    pair too); a road with events is sampled through :func:`~suspension_env.roads.tracks.wheel_heights`. The roads are the same
-    to the bit as one episode at a time makes them.
+    pair too); a road with events is sampled through :func:`~suspension_env.roads.tracks.wheel_heights`. The
+    roads are the same to the bit as one episode at a time makes them.
 
     ``options`` (evaluation): ``road_class`` (A-H), ``road_seed`` (int), ``speed`` (m/s), for every episode.
     """
@@ -144,8 +144,9 @@ def realize(
     no_extra = np.zeros(1)
     for i, road, vehicle, speed, x0 in zip(rows, episode_roads, vehicles, speeds, x0s, strict=True):
         offsets, zr_i, preview_i = vehicle.wheel_offsets, zr[i], preview[i]
-        grids = [track_road(road, track) for track in vehicle.tracks]  # the road under each wheel
-        if all(isinstance(g, _UniformGridRoad) for g in grids):
+        tracks = [track_road(road, track) for track in vehicle.tracks]  # the road under each wheel
+        grids = [g for g in tracks if isinstance(g, _UniformGridRoad)]
+        if len(grids) == len(tracks):
             bad = -1
             for c, g in enumerate(grids):
                 args = (g.heights, g._cell_slopes, float(g.x_grid[0]), g.dx, x0, speed)
