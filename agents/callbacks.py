@@ -165,6 +165,16 @@ class SeededEvalCallback(EvalCallback):
             self.eval_env.seed(self.seed)
         return super()._on_step()
 
+    def evaluate_now(self) -> bool:
+        """One evaluation at once, at the model's current ``num_timesteps``, outside ``learn`` (the imitation
+        phase, :mod:`agents.imitation`): logged, recorded in the evaluations file and saved if a new best like
+        the periodic ones (the callback must have been initialized with ``init_callback(model)``)."""
+        calls, self.n_calls = self.n_calls, max(self.eval_freq, 1) - 1  # on_step counts the call: a multiple
+        try:
+            return self.on_step()
+        finally:
+            self.n_calls = calls
+
 
 class CriticWarmup(BaseCallback):
     """Train only the critic in the updates on the first ``steps`` timesteps (PPO's value function, SAC's and

@@ -87,6 +87,44 @@ class EvalConfig:
 
 
 @dataclass(frozen=True)
+class ImitationConfig:
+    """Behaviour cloning of a controller with DAgger (Ross et al. 2011) before PPO's ``learn`` (:mod:`agents.imitation`).
+
+    Iteration 0 drives the envs with the teacher; iteration ``i >= 1`` with the student (the PPO policy's
+    deterministic action), the teacher's action applied instead with probability ``beta / 2 ** (i - 1)``. Every
+    visited state is labelled with the teacher's action, the data are aggregated, and the policy's mean is
+    refitted (MSE) on all of them after every iteration; then it is evaluated like PPO's periodic evaluation.
+    """
+
+    teacher: str = "lookahead"  # a controller name of suspension_env.controllers.CONTROLLERS
+    iterations: int = 5  # collect-and-fit rounds (the first one with the teacher driving)
+    samples: int = 65_536  # states collected per iteration (a multiple of num_envs)
+    epochs: int = 20  # passes over the aggregated data after each iteration
+    batch_size: int = 512
+    learning_rate: float = 0.001  # Adam on the policy's mean (its own optimizer, not PPO's)
+    beta: float = 0.5  # probability of applying the teacher's action in iteration 1, halved every iteration after
+
+    def __post_init__(self) -> None:
+        from suspension_env.controllers import CONTROLLERS
+
+        if not isinstance(self.teacher, str) or self.teacher not in CONTROLLERS:
+            raise ValueError(f"imitation.teacher must be one of {sorted(CONTROLLERS)}, got {self.teacher!r}")
+        _check_int("imitation.iterations", self.iterations)
+        _check_int("imitation.samples", self.samples)
+        _check_int("imitation.epochs", self.epochs)
+        _check_int("imitation.batch_size", self.batch_size)
+        _check_float("imitation.learning_rate", self.learning_rate)
+        beta = _check_float("imitation.beta", self.beta, positive=False)
+        if not 0.0 <= beta <= 1.0:
+            raise ValueError(f"imitation.beta must be in [0, 1], got {self.beta!r}")
+
+    @property
+    def total_samples(self) -> int:
+        """The environment steps of the imitation phase."""
+        return self.iterations * self.samples
+
+
+@dataclass(frozen=True)
 class TrainConfig:
     """Everything a training run needs; written back, resolved, into every run folder."""
 
@@ -111,6 +149,7 @@ class TrainConfig:
     critic_warmup: int = 0  # timesteps during which only the critic learns (the policy is frozen)
     action_noise: float | None = None  # TD3: std of the Gaussian exploration noise, in action units
     num_env_runners: int = 0  # rllib_ppo: RLlib env runners (processes) stepping num_envs / runners envs each
+    imitation: ImitationConfig | None = None  # PPO: DAgger on a controller first (its steps count in timesteps)
 
     def __post_init__(self) -> None:
         from gymnasium import registry
@@ -167,6 +206,23 @@ class TrainConfig:
             raise ValueError(f"num_env_runners applies to the RLlib engine (rllib_ppo), not {self.algorithm}")
         if self.reward_over_base and self.policy_base is None:
             raise ValueError("reward_over_base needs a policy_base (the controller whose reward is subtracted)")
+        if self.imitation is not None:
+            self._check_imitation(self.imitation)
+
+    def _check_imitation(self, im: ImitationConfig) -> None:
+        if not isinstance(im, ImitationConfig):
+            raise ValueError(f"imitation must be a mapping of imitation keys, got {im!r}")
+        if self.algorithm != "PPO":
+            raise ValueError(f"imitation: the student is PPO's policy; algorithm must be PPO, got {self.algorithm!r}")
+        if self.policy_base is not None:
+            raise ValueError(f"imitation: the student is a plain policy; policy_base must be null, got "
+                             f"{self.policy_base!r}")
+        if im.samples % self.num_envs:
+            raise ValueError(f"imitation.samples must be a multiple of num_envs ({self.num_envs}), got {im.samples}")
+        if self.timesteps < im.total_samples:
+            raise ValueError(f"timesteps counts the imitation's environment steps too: it must be at least "
+                             f"imitation.iterations x imitation.samples = {im.total_samples} (more is PPO "
+                             f"fine-tuning), got {self.timesteps}")
 
     def to_dict(self) -> dict[str, Any]:
         out = dataclasses.asdict(self)
@@ -235,6 +291,8 @@ def train_config(source: str | Path | dict[str, Any] | TrainConfig | None = None
         data["normalize"] = build_section(NormalizeConfig, data["normalize"], "normalize")
     if "eval" in data:
         data["eval"] = build_section(EvalConfig, data["eval"], "eval")
+    if data.get("imitation") is not None:
+        data["imitation"] = build_section(ImitationConfig, data["imitation"], "imitation")
     if "net_arch" in data and isinstance(data["net_arch"], list):
         data["net_arch"] = tuple(data["net_arch"])
     try:

@@ -61,6 +61,7 @@ def package(run_dir: str | Path, name: str, config_name: str | None = None) -> P
         "env": cfg["env"],
         "algorithm": cfg["algorithm"],
         "policy_base": cfg.get("policy_base"),
+        "imitation": (cfg.get("imitation") or {}).get("teacher"),  # the controller a DAgger policy imitates
         "timesteps": status["timesteps"],
         "status": status.get("status", "completed"),
         "best_model_timesteps": best_timesteps(run),

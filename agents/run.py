@@ -170,6 +170,9 @@ def train(
         ckpt, skipped = manifest.newest_intact(run / "checkpoints", needed_companions(cfg))
         for line in skipped:
             _say(f"skipped checkpoint {line}")
+        if cfg.imitation is not None and ckpt.timesteps < cfg.imitation.total_samples:
+            raise ValueError(f"--resume: checkpoint {ckpt.model.name} is from before the end of the imitation phase "
+                             f"({cfg.imitation.total_samples} timesteps), which cannot be resumed; train it again")
         if "timesteps" in changes and cfg.timesteps <= ckpt.timesteps:
             raise ValueError(f"--timesteps {cfg.timesteps}: the run already has {ckpt.timesteps} timesteps "
                              f"(checkpoint {ckpt.model.name}); give a larger total")
@@ -234,12 +237,20 @@ def train(
         record_resume(run, {"time": time.strftime("%Y-%m-%dT%H:%M:%S%z"), "checkpoint": ckpt.model.name,
                             "timesteps": ckpt.timesteps, "verified": ckpt.verified, "skipped": skipped,
                             "changes": changes, "progress_rows_dropped": dropped, "evaluations_kept": restored})
+    imitated = False
+    if cfg.imitation is not None and resume is None:
+        from .imitation import imitate
+
+        evaluation_cb.init_callback(model)
+        imitate(model, cfg.imitation, evaluate=evaluation_cb.evaluate_now, say=_say, seed=cfg.seed)
+        save_checkpoint(model, ckpt_dir, f"model_{model.num_timesteps}", replay_buffer=False)
+        imitated = True
     remaining = max(0, cfg.timesteps - model.num_timesteps)
     if remaining:
         callbacks = [checkpoint, evaluation_cb] + ([CriticWarmup(cfg.critic_warmup)] if cfg.critic_warmup else [])
         try:
             model.learn(total_timesteps=remaining, callback=CallbackList(callbacks),
-                        reset_num_timesteps=resume is None, progress_bar=progress_bar)
+                        reset_num_timesteps=resume is None and not imitated, progress_bar=progress_bar)
         except Exception as exc:
             if isinstance(exc, NonFiniteTraining) or not finite_parameters(model):
                 env.close()

@@ -1,0 +1,146 @@
+"""Behaviour cloning of a controller with DAgger (Ross et al. 2011): the PPO policy as an amortised teacher.
+
+The train config's ``imitation`` section (:class:`agents.config.ImitationConfig`) runs before PPO's ``learn``:
+
+* iteration 0 drives the training envs with the teacher (a controller of :mod:`suspension_env.controllers`,
+  built on the training env) for ``samples`` states; the observation statistics of ``VecNormalize`` are set
+  from them (mean and variance of these states, then left to VecNormalize as usual);
+* iteration ``i >= 1`` drives them with the student (the policy's deterministic action), the teacher's action
+  applied instead, per env and step, with probability ``beta / 2 ** (i - 1)``;
+* every visited state is labelled with the teacher's action; the data are aggregated, and after every
+  iteration the policy's mean (PPO's actor network and action layer; not the value function, not the log std,
+  which stays at ``log_std_init``) is fitted to the labels by MSE (Adam, ``epochs`` passes over all data);
+* after every iteration the run's periodic evaluation (best model, ``best/evaluations.npz``, ``eval/`` in the
+  logs) records the student at ``num_timesteps`` = the states collected so far.
+
+The training envs keep stepping across iterations (episodes run on with the envs' own autoreset), and
+their rewards are not used. The imitation's environment steps count in the run's ``timesteps``; what is left
+of them afterwards is ordinary PPO from the imitated policy.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+from stable_baselines3.common.vec_env import VecEnv, VecNormalize
+
+from .config import ImitationConfig
+from .vec_env import SuspensionVecEnv
+
+
+@dataclass
+class ImitationResult:
+    samples: int  # states collected (environment steps)
+    losses: list[float]  # the fit's last-epoch MSE after every iteration
+    student_mse: list[float]  # the student's MSE to the teacher on each iteration's newly visited states (i >= 1)
+
+
+def _unwrap(env: VecEnv) -> tuple[VecNormalize | None, SuspensionVecEnv]:
+    norm = env if isinstance(env, VecNormalize) else None
+    inner: Any = norm.venv if norm is not None else env
+    if not isinstance(inner, SuspensionVecEnv):
+        raise TypeError(f"imitation needs the training env SuspensionVecEnv (optionally under VecNormalize), "
+                        f"got {type(inner).__name__}")
+    return norm, inner
+
+
+def actor_mean(policy: Any, x: Any) -> Any:
+    """The mean action of an SB3 ``ActorCriticPolicy`` for (normalized) observations ``x`` (a tensor)."""
+    features = policy.extract_features(x, policy.pi_features_extractor)
+    return policy.action_net(policy.mlp_extractor.forward_actor(features))
+
+
+def imitate(model: Any, cfg: ImitationConfig, evaluate: Callable[[], Any] | None = None,
+            say: Callable[[str], None] | None = None, seed: int = 0) -> ImitationResult:
+    """Fit ``model``'s policy (SB3 PPO on the package's training env) to ``cfg.teacher`` by DAgger.
+
+    ``evaluate`` is called after every iteration, with ``model.num_timesteps`` set to the states collected so
+    far (the run's ``SeededEvalCallback.evaluate_now``); ``seed`` seeds the beta-mixture's draws and the
+    minibatch order."""
+    import torch
+
+    from suspension_env.controllers import make_controller
+
+    norm, venv = _unwrap(model.get_env())
+    teacher = make_controller(cfg.teacher, venv.venv)
+    policy = model.policy
+    params = list(policy.mlp_extractor.policy_net.parameters()) + list(policy.action_net.parameters())
+    optimizer = torch.optim.Adam(params, lr=cfg.learning_rate)
+    rng = np.random.default_rng(seed)
+    gen = torch.Generator().manual_seed(seed)
+    N = venv.num_envs
+    steps = cfg.samples // N
+    space: Any = venv.action_space
+    low, high = space.low, space.high
+    act_shape = tuple(space.shape)
+
+    def normalize(obs: np.ndarray) -> np.ndarray:
+        return np.asarray(norm.normalize_obs(obs) if norm is not None and norm.norm_obs else obs, dtype=np.float32)
+
+    def student(obs: np.ndarray) -> np.ndarray:
+        with torch.no_grad():
+            out = actor_mean(policy, torch.as_tensor(normalize(obs), device=policy.device)).cpu().numpy()
+        return np.clip(out, low, high)
+
+    obs_data: list[np.ndarray] = []
+    act_data: list[np.ndarray] = []
+    result = ImitationResult(0, [], [])
+    obs = np.asarray(venv.reset())
+    for it in range(cfg.iterations):
+        beta = 1.0 if it == 0 else cfg.beta / 2.0 ** (it - 1)
+        states = np.empty((steps, *obs.shape), dtype=np.float32)
+        labels = np.empty((steps, N, *act_shape), dtype=np.float32)
+        own = np.empty_like(labels) if it > 0 else None  # the student's actions on the states it visits
+        for t in range(steps):
+            label = np.asarray(teacher.predict(obs, deterministic=True)[0], dtype=np.float32).reshape(labels[t].shape)
+            states[t], labels[t] = obs, np.clip(label, low, high)
+            action = labels[t]
+            if own is not None:
+                own[t] = student(obs)
+                applied = rng.random(N) < beta
+                action = np.where(applied[:, None], labels[t], own[t])
+            obs = np.asarray(venv.step(action)[0])
+        new_states, new_labels = states.reshape(steps * N, -1), labels.reshape(steps * N, -1)
+        if own is not None:
+            result.student_mse.append(float(np.mean((own.reshape(steps * N, -1) - new_labels) ** 2)))
+        obs_data.append(new_states)
+        act_data.append(new_labels)
+        result.samples += steps * N
+        if it == 0 and norm is not None and norm.norm_obs:
+            rms: Any = norm.obs_rms
+            rms.mean = new_states.mean(axis=0).astype(np.float64)
+            rms.var = new_states.var(axis=0).astype(np.float64)
+            rms.count = float(len(new_states))
+        X = torch.as_tensor(normalize(np.concatenate(obs_data)), device=policy.device)
+        Y = torch.as_tensor(np.concatenate(act_data), device=policy.device)
+        loss_sum = 0.0
+        for _ in range(cfg.epochs):
+            loss_sum = 0.0
+            for idx in torch.randperm(len(X), generator=gen).split(cfg.batch_size):
+                loss = torch.nn.functional.mse_loss(actor_mean(policy, X[idx]), Y[idx])
+                optimizer.zero_grad()
+                loss.backward()
+                optimizer.step()
+                loss_sum += loss.item() * len(idx)
+        result.losses.append(loss_sum / len(X))
+        model.num_timesteps = result.samples
+        model.logger.record("imitation/iteration", it)
+        model.logger.record("imitation/beta", beta)
+        model.logger.record("imitation/samples", len(X))
+        model.logger.record("imitation/loss", result.losses[-1])
+        if result.student_mse:
+            model.logger.record("imitation/student_mse", result.student_mse[-1])
+        if say is not None:
+            on_policy = f", student MSE on its states {result.student_mse[-1]:.4f}" if result.student_mse else ""
+            say(f"imitation iteration {it}: {len(X)} states, fit MSE {result.losses[-1]:.4f}{on_policy}")
+        if evaluate is not None:
+            evaluate()
+        else:
+            model.logger.dump(model.num_timesteps)
+    return result
+
+
+__all__ = ["ImitationResult", "actor_mean", "imitate"]

@@ -1,0 +1,116 @@
+"""Behaviour cloning with DAgger (the train config's ``imitation`` section, agents.imitation)."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import gymnasium as gym
+import numpy as np
+import pytest
+import yaml
+
+ROOT = Path(__file__).resolve().parents[2]
+ENV = {"config": "quarter_semi_active", "episode_duration": 1.0, "warmup": 0.1}
+IMITATION = {"teacher": "lookahead", "iterations": 2, "samples": 4096, "epochs": 20, "batch_size": 256,
+             "learning_rate": 0.003, "beta": 0.5}
+
+
+def dagger_config(**extra) -> dict:
+    return {
+        "env_id": "suspension_env/QuarterCar-v0", "env": ENV, "algorithm": "PPO", "imitation": dict(IMITATION),
+        "hyperparameters": {"n_steps": 16, "batch_size": 64, "n_epochs": 1}, "net_arch": [32, 32],
+        "log_std_init": -3.0, "num_envs": 8, "timesteps": 8192, "seed": 1,
+        "eval": {"frequency": 128, "episodes": 2, "seed": 50, "final_policies": ["passive"], "final_episodes": 0,
+                 "final_seed": 900},
+        "checkpoint_frequency": 4096, **extra,
+    }
+
+
+@pytest.mark.parametrize(
+    "change, needle",
+    [
+        ({"imitation": {"teachr": "lqr"}}, r"imitation\.teachr"),
+        ({"imitation": {"teacher": "oracle"}}, r"imitation\.teacher"),
+        ({"imitation": {"iterations": 0}}, r"imitation\.iterations"),
+        ({"imitation": {"samples": 4100}}, r"imitation\.samples must be a multiple of num_envs"),
+        ({"imitation": {"epochs": 1.5}}, r"imitation\.epochs"),
+        ({"imitation": {"batch_size": True}}, r"imitation\.batch_size"),
+        ({"imitation": {"learning_rate": -1e-3}}, r"imitation\.learning_rate"),
+        ({"imitation": {"beta": 1.5}}, r"imitation\.beta"),
+        ({"imitation": 5}, "imitation must be a mapping"),
+        ({"timesteps": 4096}, r"timesteps .* at least imitation\.iterations x imitation\.samples = 8192"),
+        ({"algorithm": "SAC", "hyperparameters": {}}, "algorithm must be PPO"),
+        ({"policy_base": "lqr"}, "policy_base must be null"),
+    ],
+)
+def test_imitation_config_errors_name_the_key(change, needle):
+    from agents.config import train_config
+
+    data = dagger_config()
+    for key, value in change.items():
+        data[key] = {**data[key], **value} if key == "imitation" and isinstance(value, dict) else value
+    with pytest.raises(ValueError, match=needle):
+        train_config(data)
+
+
+def test_imitation_config_round_trips_through_the_run_folder_yaml():
+    from agents.config import ImitationConfig, train_config
+
+    cfg = train_config(dagger_config())
+    assert isinstance(cfg.imitation, ImitationConfig) and cfg.imitation.total_samples == 8192
+    again = train_config(yaml.safe_load(yaml.safe_dump(cfg.to_dict())))
+    assert again == cfg
+    assert train_config({k: v for k, v in dagger_config().items() if k != "imitation"}).imitation is None
+
+
+def _mse_to_teacher(policy, teacher, env, steps: int = 100) -> float:
+    """Mean squared difference of the policy's and the teacher's actions on the states the policy drives to."""
+    obs, _ = env.reset(seed=777)
+    err = []
+    for _ in range(steps):
+        a, _ = policy.predict(obs, deterministic=True)
+        t, _ = teacher.predict(obs)
+        err.append((np.clip(np.asarray(a).reshape(t.shape), -1, 1) - t) ** 2)
+        obs = env.step(np.asarray(a, dtype=np.float32).reshape(t.shape))[0]
+    return float(np.mean(err))
+
+
+def test_short_dagger_run_tracks_the_teacher(tmp_path):
+    """Two DAgger iterations, then 1024 steps of PPO: a run folder whose best model (with its normalization, as
+    the evaluation tool loads it) follows the lookahead on fresh roads much better than the untrained policy,
+    and whose learning curve has the student after every iteration at the states collected so far."""
+    cfg_path = tmp_path / "dagger.yaml"
+    cfg_path.write_text(yaml.safe_dump(dagger_config(timesteps=8192 + 1024)))
+    run = tmp_path / "run"
+    res = subprocess.run([sys.executable, str(ROOT / "train.py"), "--config", str(cfg_path), "--run-dir", str(run),
+                          "--no-progress"], cwd=ROOT, capture_output=True, text=True, timeout=240)
+    assert res.returncode == 0, res.stderr
+    assert "imitation iteration 1" in res.stderr
+    assert json.loads((run / "status.json").read_text())["status"] == "completed"
+    with np.load(run / "best" / "evaluations.npz") as d:
+        steps = d["timesteps"].tolist()
+    assert steps[:2] == [4096, 8192] and steps[-1] > 8192  # the imitation's iterations, then PPO's evaluations
+    assert (run / "checkpoints" / "model_8192.zip").is_file()  # the checkpoint at the end of the imitation
+    progress = (run / "logs" / "progress.csv").read_text()
+    assert "imitation/loss" in progress and "imitation/student_mse" in progress
+
+    import suspension_env  # noqa: F401 - registers the env ids
+    from agents.config import train_config
+    from agents.factory import make_env, make_model
+    from suspension_env.controllers import make_controller
+    from suspension_env.evaluation.policies import NormalizedPolicy, make_policy, normalization_path
+
+    env = gym.make_vec("suspension_env/QuarterCar-v0", num_envs=8, vectorization_mode="vector_entry_point", **ENV)
+    teacher = make_controller("lookahead", env)
+    best = run / "best" / "best_model.zip"
+    with pytest.warns(UserWarning, match="pickled code"):
+        student = make_policy(str(best), env)
+    cfg = train_config(dagger_config())
+    untrained = NormalizedPolicy(make_model(cfg, make_env(cfg, 8, 5, training=True), None), normalization_path(best))
+    trained_mse = _mse_to_teacher(student, teacher, env)
+    untrained_mse = _mse_to_teacher(untrained, teacher, env)
+    print(f"MSE to the teacher: trained {trained_mse:.4f}, untrained {untrained_mse:.4f}")
+    assert trained_mse < 0.5 * untrained_mse, (trained_mse, untrained_mse)
