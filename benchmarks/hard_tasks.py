@@ -1,5 +1,6 @@
-"""The hard tasks' results: shipped residual policies (three training seeds each) against passive,
-skyhook, the saturated or clipped LQR and the constrained MPC, on held-out seeds; and the learning curves.
+"""The hard tasks' results: the shipped policies (three training seeds each; residual policies, and on the
+semi-active task a policy trained by DAgger on the lookahead) against passive, skyhook, the saturated or
+clipped LQR, the constrained MPC and (semi-active) the lookahead, on held-out seeds; and the learning curves.
 
 For each task every policy is rolled out on the same seeded episodes (seeds from ``--seed``, never used
 in training or its periodic evaluation) in one evaluation run. Printed as Markdown:
@@ -37,7 +38,7 @@ ROOT = Path(__file__).resolve().parents[1]
 #: (task = shipped policy name, env config, baselines)
 TASKS: tuple[tuple[str, str, tuple[str, ...]], ...] = (
     ("quarter_severe", "quarter_severe", ("passive", "skyhook", "lqr", "mpc")),
-    ("quarter_semi_active", "quarter_semi_active", ("passive", "skyhook", "lqr", "mpc")),
+    ("quarter_semi_active", "quarter_semi_active", ("passive", "skyhook", "lqr", "mpc", "lookahead")),
     ("quarter_course", "quarter_course", ("passive", "skyhook", "lqr", "mpc")),
 )
 #: a bound on what any policy can reach on a task: the LQR of the same cost on the same car and roads with the
@@ -53,6 +54,9 @@ BOUNDS: dict[str, tuple[str, dict[str, dict[str, float | str]]]] = {
 CURVES: tuple[tuple[str, str, tuple[str, ...]], ...] = (
     *TASKS, ("quarter_active_state", "quarter_class_c_state", ("passive", "skyhook", "lqr")))
 CHECKED = ("weighted_rms", "tire_load", "rms_travel", "airborne")
+#: the baselines a trained policy must beat (issue 11); the MPC and the lookahead are references it is measured
+#: against (the share of their gain over passive), not bars
+TO_BEAT = ("passive", "skyhook", "lqr")
 
 
 def paired(a: np.ndarray, b: np.ndarray) -> tuple[float, float, float]:
@@ -71,7 +75,9 @@ def task_table(task: str, env: str, baselines: tuple[str, ...], episodes: int, s
         pol = r["policy"]
         if pol.startswith("pretrained:"):
             card = yaml.safe_load((PRETRAINED_DIR / f"{pol.split(':', 1)[1]}.yaml").read_text())
-            pol = f"{card['algorithm']} residual on {card.get('policy_base') or 'nothing'}: {pol.split(':', 1)[1]}"
+            how = (f"DAgger on {card['imitation']}" if card.get("imitation")
+                   else f"residual on {card.get('policy_base') or 'nothing'}")
+            pol = f"{card['algorithm']} {how}: {pol.split(':', 1)[1]}"
         rows.append((pol, r))
     bound = None
     if task in BOUNDS:
@@ -120,7 +126,7 @@ def task_table(task: str, env: str, baselines: tuple[str, ...], episodes: int, s
         for b in baselines:
             m, lo, hi = paired(R[p], R[b])
             cells.append(f"{m:+.0f} [{lo:+.0f}, {hi:+.0f}]")
-            if b != "mpc":
+            if b in TO_BEAT:
                 ok.append(lo > 0)
         share = float("nan")
         if "mpc" in R:
@@ -130,8 +136,11 @@ def task_table(task: str, env: str, baselines: tuple[str, ...], episodes: int, s
         worse_all = all(row[f"{k}_change_pct"] > 0 for k in CHECKED if np.isfinite(row[f"{k}_change_pct"]))
         mpc_check = ("the MPC gains nothing over passive" if not np.isfinite(share)
                      else ">= 90 % of the MPC's gain" if share >= 0.9 else "< 90 % of the MPC's gain")
-        checks = ["beats every baseline" if all(ok) else "does NOT beat every baseline", mpc_check,
-                  "worse than passive on all four" if worse_all else "not worse than passive on all four"]
+        checks = ["beats passive, skyhook and the LQR" if all(ok) else "does NOT beat passive, skyhook and the LQR",
+                  mpc_check, "worse than passive on all four" if worse_all else "not worse than passive on all four"]
+        if "lookahead" in R:
+            checks.append(f"{100 * float(np.mean(R[p] - pas)) / float(np.mean(R['lookahead'] - pas)):.0f} % of the "
+                          "lookahead's gain")
         shown = f"{100 * share:.0f} %" if np.isfinite(share) else "-"
         lines.append(f"| {n} | " + " | ".join(cells) + f" | {shown} | {'; '.join(checks)} |")
     return lines
@@ -162,7 +171,8 @@ def learning_curves(out: Path, episodes_cache: dict[str, dict[str, float]], runs
             card = yaml.safe_load((PRETRAINED_DIR / f"{training_seeds(task)[0]}.yaml").read_text())
         else:
             continue
-        algorithms[task] = card["algorithm"] + (" residual" if card.get("policy_base") else "")
+        algorithms[task] = card["algorithm"] + (f" by DAgger on {card['imitation']}" if card.get("imitation")
+                                                else " residual" if card.get("policy_base") else "")
     drawn = False
     for ax, (task, *_) in zip(axes[0], CURVES, strict=True):
         curves = []
@@ -181,8 +191,19 @@ def learning_curves(out: Path, episodes_cache: dict[str, dict[str, float]], runs
         label = f"{algorithms.get(task, 'trained')} (mean of {len(curves)} seeds)"
         ax.plot(t, y.mean(axis=0), color="C0", label=label)
         ax.fill_between(t, y.min(axis=0), y.max(axis=0), color="C0", alpha=0.25, label="min-max over seeds")
-        for i, (b, v) in enumerate(episodes_cache[task].items()):
-            ax.axhline(v, color=f"C{i + 1}", ls="--", lw=1, label=b)
+        lines = episodes_cache[task]
+        # the scale: the curves, passive and the LQR; a baseline more than 3 times that span away is named, not drawn
+        kept = [float(y.min()), float(y.max()), *(v for b, v in lines.items() if b in ("passive", "lqr"))]
+        lo, hi = min(kept), max(kept)
+        span = max(hi - lo, 1.0)
+        for i, (b, v) in enumerate(lines.items()):
+            if lo - 3 * span <= v <= hi + 3 * span:
+                ax.axhline(v, color=f"C{i + 1}", ls="--", lw=1, label=b)
+                lo, hi = min(lo, v), max(hi, v)
+            else:
+                ax.plot([], [], " ", label=f"{b}: {v:.0f} (off the scale)")
+        pad = 0.08 * (hi - lo)
+        ax.set_ylim(lo - pad, hi + pad)
         ax.legend(fontsize=7, loc="lower right")
         ax.grid(alpha=0.3)
     if not drawn:
