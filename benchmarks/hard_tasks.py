@@ -49,10 +49,12 @@ BOUNDS: dict[str, tuple[str, dict[str, dict[str, float | str]]]] = {
     "quarter_semi_active": ("bound: unconstrained active LQR (+-100 kN, no effort cost)",
                             {"actuator": {"mode": "active", "max_force": 1.0e5}, "reward": {"effort": 1.0e-6}}),
 }
-#: the learning curves also show the linear task's state-observation policy, shipped with three seeds for
-#: issue 11's travel target (its table is benchmarks/pretrained_table.py's)
+#: the learning curves also show the linear task's state-observation policies (PPO, and PPO's network by DAgger
+#: on the LQR), shipped with three seeds each for issue 11's travel target (their table is
+#: benchmarks/pretrained_table.py's)
 CURVES: tuple[tuple[str, str, tuple[str, ...]], ...] = (
-    *TASKS, ("quarter_active_state", "quarter_class_c_state", ("passive", "skyhook", "lqr")))
+    *TASKS, ("quarter_active_state", "quarter_class_c_state", ("passive", "skyhook", "lqr")),
+    ("quarter_active_state_dagger", "quarter_class_c_state", ("passive", "skyhook", "lqr")))
 CHECKED = ("weighted_rms", "tire_load", "rms_travel", "airborne")
 #: the baselines a trained policy must beat (issue 11); the MPC and the lookahead are references it is measured
 #: against (the share of their gain over passive), not bars
