@@ -9,6 +9,7 @@ timesteps: 327680
 status: completed
 best_model_timesteps: 65536
 training_seconds: 56.9
-retrain: python train.py --config configs/train/quarter_active_state_dagger_seed1.yaml
-  --seed 1 --run-dir runs/pretrain/quarter_active_state_dagger_seed1 && python -m
-  agents.pretrained runs/pretrain/quarter_active_state_dagger_seed1 quarter_active_state_dagger_seed1
+retrain: python train.py --config configs/train/quarter_active_state_dagger.yaml --seed
+  1 --run-dir runs/pretrain/quarter_active_state_dagger_seed1 && python -m agents.pretrained
+  runs/pretrain/quarter_active_state_dagger_seed1 quarter_active_state_dagger_seed1
+  quarter_active_state_dagger

@@ -9,6 +9,7 @@ timesteps: 327680
 status: completed
 best_model_timesteps: 65536
 training_seconds: 47.1
-retrain: python train.py --config configs/train/quarter_active_state_dagger_seed2.yaml
-  --seed 2 --run-dir runs/pretrain/quarter_active_state_dagger_seed2 && python -m
-  agents.pretrained runs/pretrain/quarter_active_state_dagger_seed2 quarter_active_state_dagger_seed2
+retrain: python train.py --config configs/train/quarter_active_state_dagger.yaml --seed
+  2 --run-dir runs/pretrain/quarter_active_state_dagger_seed2 && python -m agents.pretrained
+  runs/pretrain/quarter_active_state_dagger_seed2 quarter_active_state_dagger_seed2
+  quarter_active_state_dagger
