@@ -107,7 +107,10 @@ class ImitationConfig:
     def __post_init__(self) -> None:
         from suspension_env.controllers import CONTROLLERS
 
-        if not isinstance(self.teacher, str) or self.teacher not in CONTROLLERS:
+        if not isinstance(self.teacher, str):
+            raise TypeError(f"imitation.teacher must be a controller name (one of {sorted(CONTROLLERS)}), got "
+                            f"{type(self.teacher).__name__} {self.teacher!r}")
+        if self.teacher not in CONTROLLERS:
             raise ValueError(f"imitation.teacher must be one of {sorted(CONTROLLERS)}, got {self.teacher!r}")
         _check_int("imitation.iterations", self.iterations)
         _check_int("imitation.samples", self.samples)

@@ -33,12 +33,15 @@ from .vec_env import SuspensionVecEnv
 
 @dataclass
 class ImitationResult:
+    """What :func:`imitate` did: the states it collected and the fit's errors after every iteration."""
+
     samples: int  # states collected (environment steps)
     losses: list[float]  # the fit's last-epoch MSE after every iteration
     student_mse: list[float]  # the student's MSE to the teacher on each iteration's newly visited states (i >= 1)
 
 
 def _unwrap(env: VecEnv) -> tuple[VecNormalize | None, SuspensionVecEnv]:
+    """The training env's VecNormalize (or None) and the package's vector env under it."""
     norm = env if isinstance(env, VecNormalize) else None
     inner: Any = norm.venv if norm is not None else env
     if not isinstance(inner, SuspensionVecEnv):

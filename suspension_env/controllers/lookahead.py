@@ -56,8 +56,8 @@ class Lookahead(Controller):
       minimum-variance prediction of a road of waviness 2). On a road whose height does not change over
       the period the prediction is the env's step exactly;
     * the nominal vehicle (domain randomization and reset-time vehicle overrides are not seen);
-    * the actuator's lag and rate limit start from the force commanded by the last action (the
-      observation's ``last_action``): exact without lag and rate limit.
+    * the actuator's force at the period's start is the one the last action commanded (the observation's
+      ``last_action``): exact without lag and rate limit, so an env with either is refused.
 
     The action is an argmin over a finite set, so it is discontinuous in the observation (a small change
     of the state can switch the candidate), and no finer than the grid except where the LQR's action wins.
@@ -75,6 +75,11 @@ class Lookahead(Controller):
     def __init__(self, env: Any, candidates: int = 9) -> None:
         super().__init__(env)
         self.reader.state(np.zeros((1, self.reader.n_obs)), "lookahead control")  # the LQR's clear error
+        act = self.layout.config.actuator
+        if act.lag > 0 or act.rate_limit is not None:
+            raise ValueError(f"lookahead control predicts the period from the last commanded force, exact only "
+                             f"without an actuator lag or rate limit; this env has actuator.lag = {act.lag} s and "
+                             f"actuator.rate_limit = {act.rate_limit} N/s (set lag 0 and rate_limit null)")
         candidates = check_int("candidates", candidates, minimum=2)
         if candidates > MAX_CANDIDATES:
             raise ValueError(f"candidates must be an integer from 2 to {MAX_CANDIDATES} (every candidate is one "
@@ -100,6 +105,7 @@ class Lookahead(Controller):
         self._probes: dict[int, SuspensionCore] = {}
 
     def _probe(self, rows: int) -> SuspensionCore:
+        """The probe core for ``rows`` env-candidates (one per batch size seen, kept for the controller's life)."""
         core = self._probes.get(rows)
         if core is None:
             core = self._probes[rows] = SuspensionCore(self._probe_config, rows)
@@ -147,10 +153,12 @@ class Lookahead(Controller):
         return cand, -reward + np.einsum("nmi,ij,nmj->nm", xt, self.P, xt) / self.period
 
     def act(self, phys: np.ndarray) -> np.ndarray:
+        """The candidate of least cost for each row of physical observations ``(N, n)``."""
         cand, J = self.scores(phys)
         return cand[np.arange(len(phys)), np.argmin(J, axis=1)]
 
     def describe(self) -> str:
+        """The grid and the LQR it scores with (for evaluation reports)."""
         return f"candidates={self.candidates} per corner + the LQR's action, {self.lqr.describe()}"
 
 

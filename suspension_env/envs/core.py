@@ -310,12 +310,13 @@ class SuspensionCore:
         if opts.get("vehicle") is not None:
             opts["vehicle"] = self._check_overrides(opts["vehicle"])
         idx = np.asarray(idx, dtype=np.int64)
-        for i, rng in zip(idx, rngs, strict=True):
-            self.rngs[int(i)] = rng
-            self.params[i] = params = self._draw_params(rng, opts.get("vehicle"))
-            self.phys[i] = self._physics(params)
-        episodes = realize(self.config, [self.phys[i].vehicle for i in idx], rngs, self.n_samples, self.n_warm,
+        params = [self._draw_params(rng, opts.get("vehicle")) for rng in rngs]
+        physics = [self._physics(p) for p in params]
+        # realize checks the options before it writes a road: a refused reset leaves the envs as they were
+        episodes = realize(self.config, [ph.vehicle for ph in physics], rngs, self.n_samples, self.n_warm,
                            {k: v for k, v in opts.items() if k != "vehicle"}, self.zr, self.preview, idx)
+        for i, rng, p, ph in zip(idx, rngs, params, physics, strict=True):
+            self.rngs[int(i)], self.params[i], self.phys[i] = rng, p, ph
         for i, ep in zip(idx, episodes, strict=True):
             self.speed[i], self.road_class[i] = ep.speed, ep.road_class
             self.roads[i], self.x0[i] = ep.road, ep.x0

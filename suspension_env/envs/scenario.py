@@ -98,7 +98,8 @@ def realize(
     speed_opt = opts.get("speed")
     if speed_opt is not None:
         speed_opt = check_speed("options['speed']", speed_opt)
-        check_road_size(config, vehicles[0], speed_opt, n_samples, "options['speed']")
+        longest = max(vehicles, key=lambda v: iso_road_length(config, v, speed_opt, n_samples))
+        check_road_size(config, longest, speed_opt, n_samples, "options['speed']")
     class_opt, seed = None, None
     if rc.kind == "iso8608":
         class_opt = opts.get("road_class")

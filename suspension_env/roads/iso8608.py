@@ -31,6 +31,7 @@ import numpy as np
 import scipy.fft
 from numpy.typing import ArrayLike
 
+from suspension_env import validation
 from suspension_env.roads._validation import as_nonnegative, as_positive, as_real
 from suspension_env.roads.base import Road
 from suspension_env.roads.interpolation import heights_at
@@ -311,8 +312,6 @@ def _check_synthesis(
     """
     length_m = as_positive("length", length, "m")
     dx_m = as_positive("dx", dx, "m")
-    if dx_m > length_m:
-        raise ValueError(f"dx must not exceed length, got dx={dx_m!r} m > length={length_m!r} m")
     w = as_positive("waviness", waviness)
     lo, hi = _check_band(n_min, n_max)
     nyquist = 0.5 / dx_m
@@ -322,10 +321,17 @@ def _check_synthesis(
             f"got n_max={hi!r}; use a smaller dx"
         )
     fade = as_nonnegative("fade_in", fade_in, "m")
-    if fade > length_m:
-        raise ValueError(f"fade_in must not exceed length, got fade_in={fade!r} m > length={length_m!r} m")
+    _check_length(length_m, dx_m, fade)
     check_synthesis_size(length_m, dx_m, lo, n_roads)
     return length_m, dx_m, w, lo, hi, fade
+
+
+def _check_length(length: float, dx: float, fade: float) -> None:
+    """A road of ``length`` m holds at least one grid interval of ``dx`` m and its fade-in of ``fade`` m."""
+    if dx > length:
+        raise ValueError(f"dx must not exceed length, got dx={dx!r} m > length={length!r} m")
+    if fade > length:
+        raise ValueError(f"fade_in must not exceed length, got fade_in={fade!r} m > length={length!r} m")
 
 
 def _harmonics(
@@ -664,16 +670,20 @@ def iso8608_roads(road_classes: Sequence[str], lengths: Sequence[float], rngs: S
 
     Raises
     ------
+    TypeError
+        If ``road_classes`` is not a list or tuple, or a generator is not a ``numpy.random.Generator``.
     ValueError
-        If the three sequences differ in length, a generator is not a ``numpy.random.Generator``, or a
-        class, length or ``gd_n0`` is invalid (as for :class:`ISO8608`).
+        If the three sequences differ in length, or a class, length or ``gd_n0`` is invalid (as for
+        :class:`ISO8608`).
     """
+    if isinstance(road_classes, str) or not isinstance(road_classes, (list, tuple)):
+        raise TypeError(f"road_classes must be a list of ISO 8608 class letters (one per road), got {road_classes!r}")
     n = len(rngs)
     if len(road_classes) != n or len(lengths) != n:
         raise ValueError(f"road_classes, lengths and rngs must have one entry per road, got {len(road_classes)}, "
                          f"{len(lengths)} and {n}")
     if not all(isinstance(g, np.random.Generator) for g in rngs):
-        raise ValueError(f"rngs must hold numpy.random.Generator objects, got {rngs!r}")
+        raise TypeError(f"rngs must hold numpy.random.Generator objects, got {rngs!r}")
     out = []
     for road_class, length, rng in zip(road_classes, lengths, rngs, strict=True):
         road = object.__new__(ISO8608)
@@ -683,6 +693,7 @@ def iso8608_roads(road_classes: Sequence[str], lengths: Sequence[float], rngs: S
                             ("start", start)):
             object.__setattr__(road, name, value)
         road._normalise()
+        _check_length(road.length, road.dx, road.fade_in)  # as the road's own synthesis checks it
         out.append(road)
     if not out:
         return out
@@ -695,8 +706,12 @@ def iso8608_roads(road_classes: Sequence[str], lengths: Sequence[float], rngs: S
         n_fft = _bins(n_points, first.dx, first.waviness, lo, float(first.n_max))[0]
         groups.setdefault(n_fft, []).append(j)
     for same_fft in groups.values():
-        for c in range(0, len(same_fft), _BATCH):  # chunks bound the spectra's memory (1.2 MB a road at 1455 m)
-            rows = same_fft[c : c + _BATCH]
+        # chunks bound the spectra's memory (1.2 MB a road at 1455 m): at most _BATCH roads, and no more than
+        # validation.MAX_BYTES holds, so that a batch synthesises whatever one road of it can
+        per_road = 8.0 * synthesis_values(1) * max(max(points[j] for j in same_fft), _MIN_PERIODS / (lo * first.dx))
+        batch = max(1, min(_BATCH, int(validation.MAX_BYTES // per_road)))
+        for c in range(0, len(same_fft), batch):
+            rows = same_fft[c : c + batch]
             longest = max(rows, key=lambda j: points[j])
             args["gd_n0"] = np.array([out[j].effective_gd_n0 for j in rows])  # type: ignore[assignment]
             heights = iso8608_profiles([rngs[j] for j in rows], len(rows), out[longest].length, **args)

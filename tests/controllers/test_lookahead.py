@@ -147,3 +147,11 @@ def test_sensors_observation_raises_like_the_lqr():
     with pytest.raises(MissingSignalError, match="observation mode 'state'") as err:
         Lookahead(sensors)
     assert str(err.value).replace("lookahead control", "LQR") == str(lqr_err.value)
+
+
+@pytest.mark.parametrize("actuator", [{"lag": 0.01}, {"rate_limit": 20000.0}])
+def test_an_actuator_lag_or_rate_limit_is_refused_by_name(actuator):
+    """The prediction starts from the last commanded force, which a lag or a rate limit would make wrong."""
+    env = gym.make("suspension_env/QuarterCar-v0", observation={"mode": "state"}, actuator=actuator)
+    with pytest.raises(ValueError, match="actuator.lag .* actuator.rate_limit"):
+        Lookahead(env)

@@ -77,3 +77,19 @@ def test_a_batch_reset_samples_each_episode_road_under_each_wheel():
         for p, d in enumerate(preview):
             np.testing.assert_allclose(core.preview[i, :, 0, p], core.roads[i].height(core.x0[i] + core.speed[i] * tc + d),
                                        rtol=0, atol=1e-15)
+
+
+def test_a_refused_reset_leaves_the_episode_as_it_was():
+    """A bad option after a valid one: the error names it, and the env steps on its old episode with its old
+    vehicle, exactly as an env that never saw the refused reset."""
+    env, twin = (gym.make("suspension_env/QuarterCar-v0") for _ in range(2))
+    for e in (env, twin):
+        e.reset(seed=4)
+        e.step(np.zeros(1, dtype=np.float32))
+    with pytest.raises(ValueError, match=r"options\['speed'\]"):
+        env.reset(options={"vehicle": {"ks": 30000.0}, "speed": -1.0})
+    core = env.unwrapped.core
+    assert core.params[0].ks == twin.unwrapped.core.params[0].ks != 30000.0
+    for _ in range(5):
+        a = np.full(1, 0.3, dtype=np.float32)
+        np.testing.assert_array_equal(env.step(a)[0], twin.step(a)[0])

@@ -385,14 +385,33 @@ def test_roads_made_together_are_the_roads_made_alone():
 
 
 @pytest.mark.parametrize(
-    ("args", "message"),
+    ("args", "error", "message"),
     [
-        ((["C", "D"], [50.0], [np.random.default_rng(0)] * 2), "one entry per road"),
-        ((["C"], [50.0], [0]), "rngs"),
-        ((["Q"], [50.0], [np.random.default_rng(0)]), "road_class"),
-        ((["C"], [-5.0], [np.random.default_rng(0)]), "length"),
+        ((["C", "D"], [50.0], [np.random.default_rng(0)] * 2), ValueError, "one entry per road"),
+        ((["C"], [50.0], [0]), TypeError, "rngs"),
+        (("CD", [50.0, 60.0], [np.random.default_rng(0)] * 2), TypeError, "road_classes"),
+        ((["Q"], [50.0], [np.random.default_rng(0)]), ValueError, "road_class"),
+        ((["C"], [-5.0], [np.random.default_rng(0)]), ValueError, "length"),
+        # a road shorter than its fade-in is refused as ISO8608 refuses it, even beside a long one
+        ((["C", "C"], [5.0, 500.0], [np.random.default_rng(0)] * 2), ValueError, "fade_in"),
     ],
 )
-def test_roads_made_together_refuse_bad_input_by_name(args, message):
-    with pytest.raises(ValueError, match=message):
+def test_roads_made_together_refuse_bad_input_by_name(args, error, message):
+    with pytest.raises(error, match=message):
         iso8608_roads(*args)
+    with pytest.raises(ValueError, match="fade_in"):
+        ISO8608("C", 5.0, seed=0)
+
+
+def test_roads_made_together_fit_the_memory_one_road_fits(monkeypatch):
+    """With a memory limit that holds two 20 km roads' synthesis but not four, four of them are still made
+    (in smaller batches), each the road made alone; one road beyond the limit is refused by name."""
+    from suspension_env import validation
+
+    per_road = 8 * 5 * (20_000.0 / 0.05 + 1)  # B: float64 x synthesis values x grid points
+    monkeypatch.setattr(validation, "MAX_BYTES", 2.5 * per_road)
+    rngs = [np.random.default_rng(s) for s in range(4)]
+    roads = iso8608_roads(["C"] * 4, [20_000.0] * 4, rngs)
+    np.testing.assert_array_equal(roads[3].heights, ISO8608("C", 20_000.0, seed=3).heights)
+    with pytest.raises(ValueError, match="length / dx"):
+        iso8608_roads(["C"], [60_000.0], [np.random.default_rng(0)])
