@@ -56,8 +56,8 @@ class Lookahead(Controller):
       minimum-variance prediction of a road of waviness 2). On a road whose height does not change over
       the period the prediction is the env's step exactly;
     * the nominal vehicle (domain randomization and reset-time vehicle overrides are not seen);
-    * the actuator's force at the period's start is the one the last action commanded (the observation's
-      ``last_action``): exact without lag and rate limit, so an env with either is refused.
+    * the period's actuator force follows from its action alone, which holds without lag and rate limit: an
+      env with either is refused.
 
     The action is an argmin over a finite set, so it is discontinuous in the observation (a small change
     of the state can switch the candidate), and no finer than the grid except where the LQR's action wins.
@@ -96,7 +96,6 @@ class Lookahead(Controller):
         # candidate j > 0 sets corner (j - 1) // candidates to grid[(j - 1) % candidates]
         self._corner = np.repeat(np.arange(nc), candidates)
         self._value = np.tile(self.grid, nc)
-        self._last = np.array([L.index("last_action" + s) for s in L.suffixes])
         cfg = L.config
         # the probe: the env's config (same vehicle, actuator, reward, physics) for one control period, no warm-up
         self._probe_config = dataclasses.replace(
@@ -131,15 +130,12 @@ class Lookahead(Controller):
             raise ValueError(f"actions must have shape ({len(phys)}, M, {self.nc}), got {actions.shape}")
         core = self._probe(N * M)
         ph = core.phys[0]
-        a = self.layout.actuator
-        last = np.clip(phys[:, self._last], -1.0, 1.0)  # the last command, as the env applied it
-        prev = a.c_min + (last + 1.0) * 0.5 * (a.c_max - a.c_min) if self.layout.semi_active else last * a.max_force
+        # without lag and rate limit (refused at construction) the period's force follows from its action
+        # alone: the previous force and command need no setting
         core.z[:] = np.repeat(x, M, axis=0)
         core.pattern[:] = np.repeat(ph.stepper.pattern(x, zr, np.zeros_like(zr)), M)
         core.k[:] = 0
         core.zr[:] = np.repeat(zr, M, axis=0)[:, None, :]  # the road held at its height over the period
-        core.force[:] = np.repeat(prev, M, axis=0)
-        core.command[:] = core.force
         _, reward, _ = core.step(actions.reshape(N * M, nc), arrays=False)
         return reward.reshape(N, M).copy(), core.z.reshape(N, M, -1).copy()
 

@@ -14,7 +14,6 @@ import numpy as np
 
 from .. import roads
 from ..models import Vehicle
-from ..roads.interpolation import heights_moving
 from ..roads.iso8608 import _UniformGridRoad, iso8608_roads
 from ..roads.registry import events_pair
 from ..roads.tracks import ISO8608Pair, RoadPair, track_road, wheel_heights
@@ -86,9 +85,9 @@ def realize(
     gets ``vehicles[j]``; its road heights go to ``zr[rows[j]]`` (``(n_samples + 1, nc)``: at every physics
     sample) and ``preview[rows[j]]`` (``(n_control + 1, nc, n_preview)``: ahead of each wheel at every control
     step). The ISO 8608 roads of single-track cars are synthesised together
-    (:func:`~suspension_env.roads.iso8608.iso8608_roads`) and sampled by the compiled interpolation of the
-    grid road (:func:`~suspension_env.roads.interpolation.heights_moving`, for each wheel its track: an ISO 8608
-    pair too); a road with events is sampled through :func:`~suspension_env.roads.tracks.wheel_heights`. The
+    (:func:`~suspension_env.roads.iso8608.iso8608_roads`) and sampled by the grid road's compiled
+    interpolation (``sample_moving``, for each wheel its track: an ISO 8608 pair too); a road with events is
+    sampled through :func:`~suspension_env.roads.tracks.wheel_heights`. The
     roads are the same to the bit as one episode at a time makes them.
 
     ``options`` (evaluation): ``road_class`` (A-H), ``road_seed`` (int), ``speed`` (m/s), for every episode.
@@ -148,13 +147,12 @@ def realize(
         tracks = [track_road(road, track) for track in vehicle.tracks]  # the road under each wheel
         grids = [g for g in tracks if isinstance(g, _UniformGridRoad)]
         if len(grids) == len(tracks):
-            bad = -1
+            on_road = True
             for c, g in enumerate(grids):
-                args = (g.heights, g._cell_slopes, float(g.x_grid[0]), g.dx, x0, speed)
-                bad = max(bad, heights_moving(*args, t, offsets[c : c + 1], no_extra, zr_i[:, c : c + 1, None]))
+                on_road &= g.sample_moving(x0, speed, t, offsets[c : c + 1], no_extra, zr_i[:, c : c + 1, None])
                 if prev.size:
-                    bad = max(bad, heights_moving(*args, tc, offsets[c : c + 1], prev, preview_i[:, c : c + 1]))
-            if bad < 0:
+                    on_road &= g.sample_moving(x0, speed, tc, offsets[c : c + 1], prev, preview_i[:, c : c + 1])
+            if on_road:
                 continue
             # a position off the road: the road's own check raises, naming the position and the road's range
         zr_i[:] = wheel_heights(road, vehicle.tracks, x0 + speed * t[:, None] + offsets)

@@ -34,7 +34,7 @@ from numpy.typing import ArrayLike
 from suspension_env import validation
 from suspension_env.roads._validation import as_nonnegative, as_positive, as_real
 from suspension_env.roads.base import Road
-from suspension_env.roads.interpolation import heights_at
+from suspension_env.roads.interpolation import heights_at, heights_moving
 from suspension_env.validation import check_memory
 
 #: ISO 8608 road classes, smoothest first.
@@ -485,6 +485,14 @@ class _UniformGridRoad(Road):
         out = np.empty(flat.size)
         heights_at(self._heights, self._cell_slopes, float(self._x_grid[0]), float(self.dx), flat, out)
         return out.reshape(x.shape)
+
+    def sample_moving(self, x0: float, speed: float, times: np.ndarray, offsets: np.ndarray, extra: np.ndarray,
+                      out: np.ndarray) -> bool:
+        """Heights (m) at ``x0 + speed * times[s] + offsets[c] + extra[e]`` into ``out[s, c, e]`` (m, m/s, s) by
+        the formula of :meth:`height`, without building the positions; False (nothing clipped, ``out`` partly
+        written) if a position lies off the grid, which :meth:`height` would refuse."""
+        return heights_moving(self._heights, self._cell_slopes, float(self._x_grid[0]), float(self.dx), x0, speed,
+                              times, offsets, extra, out) < 0
 
     def _slope(self, x: np.ndarray) -> np.ndarray:
         self._check_range(x)
