@@ -105,6 +105,7 @@ class SuspensionCore:
             k.startswith("bump_stops") for k in config.randomization)
         self._all = np.arange(N, dtype=np.int64)
         self._obs = np.zeros((N, self.obs.size), dtype=np.float32)
+        self._state_builder: ObservationBuilder | None = None  # state_observation's layout, built on first use
         self._setup_kernels()
 
     def _setup_kernels(self) -> None:
@@ -616,6 +617,27 @@ class SuspensionCore:
             preview = self.preview[idx, np.minimum(self.k[idx], self.preview.shape[1] - 1)]
         rngs = [self.rngs[int(i)] for i in idx] if self.config.observation.noise > 0 else None
         self._obs[idx] = self.obs.build(self._view("Y")[:, self.layout.obs], self.last_action[idx], preview, rngs)
+
+    def state_observation(self) -> np.ndarray:
+        """What an env of this config observing mode ``"state"`` would observe now, ``(N, n)`` float32.
+
+        The car state, the road height under each wheel and the comfort-filter states (noise-free), then the
+        last action and the preview heights where the config observes a preview: the layout of
+        :class:`~.observation.ObservationBuilder` in mode ``"state"``, whatever this env observes. This is
+        privileged information for a policy that observes the sensors: the teacher's input when such a policy
+        imitates a controller that needs the state (:mod:`agents.imitation`)."""
+        builder = self._state_builder
+        if builder is None:
+            obs = dataclasses.replace(self.config.observation, mode="state", noise=0.0)
+            n_filter = self.z.shape[1] - self.phys[0].model.n_car
+            builder = self._state_builder = ObservationBuilder(dataclasses.replace(self.config, observation=obs),
+                                                               self.vehicle, n_filter)
+        nx = self.phys[0].model.n_car
+        k = np.minimum(self.k, self.n_ctrl)
+        zr = self.zr[self._all, self.n_warm + k * self.K]
+        measured = np.concatenate([self.z[:, :nx], zr, self.z[:, nx:]], axis=1) / builder.scales[: builder.n_noisy]
+        preview = self.preview[self._all, np.minimum(k, self.preview.shape[1] - 1)] if self.preview.shape[-1] else None
+        return builder.build(measured, self.last_action, preview).astype(np.float32)
 
     def episode_metrics(self, i: int) -> dict[str, Any]:
         return self.recorder.metrics(i, int(self.k[i]) * self.K, self.phys[i].model.static_loads)
