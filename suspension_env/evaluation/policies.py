@@ -4,9 +4,10 @@ A policy spec is one of :data:`BASELINES`, the path of an SB3 model ``.zip`` (PP
 sb3-contrib's ARS, read from the zip's metadata), or ``pretrained:<name>`` for a model shipped in
 ``suspension_env/pretrained/`` (only those files). A model trained with observation normalization has
 its statistics beside it (``<model>_normalization.npz``, plain arrays, no pickle); they are applied
-before the model sees an observation. A residual policy (trained with ``policy_base``) has its base
-controller recorded beside it (``<model>_base.json``): its action is the base's plus the model's.
-Loading a ``.zip`` runs pickled code from it: load only files
+before the model sees an observation. A policy that observes the last few observations has their
+number beside it (``<model>_frames.json``, :mod:`.frames`): it is given the stack. A residual policy
+(trained with ``policy_base``) has its base controller recorded beside it (``<model>_base.json``): its
+action is the base's plus the model's. Loading a ``.zip`` runs pickled code from it: load only files
 you trust.
 """
 
@@ -22,6 +23,7 @@ import numpy as np
 
 from ..controllers import CONTROLLERS, make_controller
 from ..controllers.residual import ResidualPolicy, load_base
+from .frames import FrameStackPolicy, load_frame_stack
 
 #: baseline policy names (the controllers of :mod:`suspension_env.controllers`)
 BASELINES: tuple[str, ...] = tuple(CONTROLLERS)
@@ -234,9 +236,10 @@ def model_algorithm(path: str) -> str:
     return found[0]
 
 
-def load_model(path: str, env: Any) -> Any:
-    """An SB3 model from ``path``, checked against the env's spaces. The algorithm is read from the zip's
-    metadata first (:func:`model_algorithm`), so the file's pickled objects are loaded once, by that one."""
+def load_model(path: str, env: Any, frame_stack: int = 1) -> Any:
+    """An SB3 model from ``path``, checked against the env's spaces (``frame_stack`` observations at once).
+    The algorithm is read from the zip's metadata first (:func:`model_algorithm`), so the file's pickled
+    objects are loaded once, by that one."""
     algo = model_algorithm(path)
     warnings.warn(f"loading {path!r} runs pickled code stored in it; only load model files you trust", stacklevel=2)
     import importlib  # noqa: PLC0415
@@ -251,11 +254,13 @@ def load_model(path: str, env: Any) -> Any:
     except Exception as exc:  # noqa: BLE001 - a damaged file: name it and say what failed
         raise ValueError(f"--policy: {path!r} could not be loaded as a {algo} model ({type(exc).__name__}: {exc})") \
             from None
-    want = tuple(env.single_observation_space.shape)
+    one = tuple(env.single_observation_space.shape)
+    want = (frame_stack * one[0], *one[1:]) if one else one
     got = tuple(model.observation_space.shape)
     if got != want:
-        raise ValueError(f"--policy: model {path!r} observes shape {got}, the env {want}: evaluate it on the env "
-                         "(config, observation mode, preview) it was trained on")
+        stacked = f" ({frame_stack} stacked observations of {one})" if frame_stack > 1 else ""
+        raise ValueError(f"--policy: model {path!r} observes shape {got}, the env {want}{stacked}: evaluate it on "
+                         "the env (config, observation mode, preview) it was trained on")
     return model
 
 
@@ -271,8 +276,11 @@ def make_policy(spec: str, env: Any, speed: float | None = None) -> Any:
             raise ValueError(f"--policy: RLlib policy {spec!r} observes shape {rl.observation_shape}, the env {want}")
         return rl
     path = str(PRETRAINED_DIR / f"{spec.split(':', 1)[1]}.zip") if spec.startswith("pretrained:") else spec
-    model = load_model(path, env)
+    frames = load_frame_stack(path)
+    model = load_model(path, env, frames)
     stats = normalization_path(path)
     policy = NormalizedPolicy(model, stats) if stats.is_file() else model
+    if frames > 1:  # the stack of raw observations, then its normalization (as VecNormalize over VecFrameStack)
+        policy = FrameStackPolicy(policy, frames, int(env.single_observation_space.shape[0]))
     base = load_base(path)
     return policy if base is None else ResidualPolicy(make_controller(base, env), policy)
