@@ -13,9 +13,10 @@ from pathlib import Path
 from typing import Any
 
 from stable_baselines3.common.callbacks import BaseCallback, EvalCallback
-from stable_baselines3.common.vec_env import VecNormalize
+from stable_baselines3.common.vec_env import VecFrameStack, VecNormalize
 
 from suspension_env.controllers.residual import save_base
+from suspension_env.evaluation.frames import save_frame_stack
 from suspension_env.evaluation.policies import save_normalization
 
 from . import manifest
@@ -49,10 +50,21 @@ def policy_base(model: Any) -> str | None:
     return None
 
 
+def frame_stack(model: Any) -> int:
+    """The observations stacked by the model's training env (SB3 ``VecFrameStack``; 1: none)."""
+    env = model.get_env()
+    while env is not None:
+        if isinstance(env, VecFrameStack):
+            return int(env.stacked_obs.n_stack)
+        env = getattr(env, "venv", None)
+    return 1
+
+
 def save_checkpoint(model: Any, folder: Path, stem: str, replay_buffer: bool) -> Path:
-    """Write ``<stem>.zip``, its VecNormalize state and observation statistics (and replay buffer, and the
-    base controller of a residual policy), each atomically (a crash leaves the previous files intact), then
-    record them with their sizes and SHA-256 in the folder's manifest (:mod:`agents.manifest`).
+    """Write ``<stem>.zip``, its VecNormalize state and observation statistics (and replay buffer, the base
+    controller of a residual policy, the frame stack of a policy observing several observations), each
+    atomically (a crash leaves the previous files intact), then record them with their sizes and SHA-256 in
+    the folder's manifest (:mod:`agents.manifest`).
 
     A policy with a non-finite parameter is never saved: :class:`NonFiniteTraining` is raised instead, so
     the last checkpoint on disk stays the last good one."""
@@ -64,6 +76,9 @@ def save_checkpoint(model: Any, folder: Path, stem: str, replay_buffer: bool) ->
     base = policy_base(model)
     if base is not None:
         written.append(save_base(zip_path, base))
+    frames = frame_stack(model)
+    if frames > 1:
+        written.append(save_frame_stack(zip_path, frames))
     venv = model.get_vec_normalize_env()
     if venv is not None:
         _atomic(folder / f"{stem}_vecnormalize.pkl", lambda p: venv.save(str(p)))
@@ -142,6 +157,9 @@ class SaveBestNormalization(BaseCallback):
         base = policy_base(self.model)
         if base is not None:
             save_base(self.best_dir / "best_model.zip", base)
+        frames = frame_stack(self.model)
+        if frames > 1:
+            save_frame_stack(self.best_dir / "best_model.zip", frames)
         venv = self.model.get_vec_normalize_env()
         if isinstance(venv, VecNormalize):
             _atomic(self.best_dir / "best_model_vecnormalize.pkl", lambda p: venv.save(str(p)))

@@ -153,6 +153,7 @@ class TrainConfig:
     action_noise: float | None = None  # TD3: std of the Gaussian exploration noise, in action units
     num_env_runners: int = 0  # rllib_ppo: RLlib env runners (processes) stepping num_envs / runners envs each
     imitation: ImitationConfig | None = None  # PPO: DAgger on a controller first (its steps count in timesteps)
+    frame_stack: int = 1  # the policy observes the env's last frame_stack observations (SB3 VecFrameStack; 1: one)
 
     def __post_init__(self) -> None:
         from gymnasium import registry
@@ -200,9 +201,17 @@ class TrainConfig:
             if self.algorithm != "TD3":
                 raise ValueError(f"action_noise (Gaussian exploration std) applies to TD3, not {self.algorithm}")
         _check_int("num_env_runners", self.num_env_runners, 0)
+        from suspension_env.evaluation.frames import check_frame_stack
+
+        check_frame_stack(self.frame_stack)
+        if self.frame_stack > 1 and self.policy_base is not None:
+            raise ValueError(f"frame_stack: a residual policy (policy_base {self.policy_base!r}) observes one "
+                             f"observation; frame_stack must be 1 with a policy_base, got {self.frame_stack}")
         if self.algorithm in RLLIB_ALGORITHMS:
             unsupported = [k for k, v in (("policy_base", self.policy_base), ("log_std_init", self.log_std_init),
-                                          ("critic_warmup", self.critic_warmup or None)) if v is not None]
+                                          ("critic_warmup", self.critic_warmup or None),
+                                          ("frame_stack", self.frame_stack if self.frame_stack > 1 else None))
+                           if v is not None]
             if unsupported:
                 raise ValueError(f"{unsupported[0]} is an SB3 option; {self.algorithm} does not take it")
         elif self.num_env_runners:

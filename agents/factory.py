@@ -29,7 +29,9 @@ def make_env(config: TrainConfig, num_envs: int, seed: int, training: bool,
 
     Evaluation envs do not update the statistics and report raw rewards. With ``policy_base`` the
     actions are residuals on that controller (:class:`agents.residual.ResidualVecEnv`, under the
-    normalization, which sees the raw observations).
+    normalization, which sees the raw observations). With ``frame_stack > 1`` the policy observes the last
+    ``frame_stack`` observations (SB3's ``VecFrameStack``, under the normalization, which normalizes each
+    stacked channel).
     """
     from .vec_env import make_vec_env
 
@@ -40,6 +42,10 @@ def make_env(config: TrainConfig, num_envs: int, seed: int, training: bool,
         shadow = (make_vec_env(config.env_id, num_envs, seed=seed, env_kwargs=dict(config.env))
                   if training and config.reward_over_base else None)
         venv = ResidualVecEnv(venv, config.policy_base, shadow=shadow)  # type: ignore[arg-type]
+    if config.frame_stack > 1:
+        from stable_baselines3.common.vec_env import VecFrameStack
+
+        venv = VecFrameStack(venv, config.frame_stack)
     n = config.normalize
     if not (n.observation or n.reward):
         return venv

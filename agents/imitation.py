@@ -13,19 +13,24 @@ The train config's ``imitation`` section (:class:`agents.config.ImitationConfig`
 * after every iteration the run's periodic evaluation (best model, ``best/evaluations.npz``, ``eval/`` in the
   logs) records the student at ``num_timesteps`` = the states collected so far.
 
-The training envs keep stepping across iterations (episodes run on with the envs' own autoreset), and
+The student observes what the training env gives it (the env's observation, or its last few with
+``frame_stack``); the teacher reads its own input: the student's newest observation, or, for a teacher that
+needs the model state on an env that observes the sensors (the LQR), the state from the simulator
+(privileged information: the teacher's input only, never the student's; "learning by cheating", Chen et al.
+2019). The training envs keep stepping across iterations (episodes run on with the envs' own autoreset), and
 their rewards are not used. The imitation's environment steps count in the run's ``timesteps``; what is left
 of them afterwards is ordinary PPO from the imitated policy.
 """
 
 from __future__ import annotations
 
+import dataclasses
 from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
-from stable_baselines3.common.vec_env import VecEnv, VecNormalize
+from stable_baselines3.common.vec_env import VecEnv, VecFrameStack, VecNormalize
 
 from .config import ImitationConfig
 from .vec_env import SuspensionVecEnv
@@ -40,14 +45,37 @@ class ImitationResult:
     student_mse: list[float]  # the student's MSE to the teacher on each iteration's newly visited states (i >= 1)
 
 
-def _unwrap(env: VecEnv) -> tuple[VecNormalize | None, SuspensionVecEnv]:
-    """The training env's VecNormalize (or None) and the package's vector env under it."""
+def _unwrap(env: VecEnv) -> tuple[VecNormalize | None, VecEnv, SuspensionVecEnv]:
+    """The training env's VecNormalize (or None), the env the student steps (its VecFrameStack, or the package's
+    vector env) and the package's vector env."""
     norm = env if isinstance(env, VecNormalize) else None
-    inner: Any = norm.venv if norm is not None else env
+    student: Any = norm.venv if norm is not None else env
+    inner: Any = student.venv if isinstance(student, VecFrameStack) else student
     if not isinstance(inner, SuspensionVecEnv):
-        raise TypeError(f"imitation needs the training env SuspensionVecEnv (optionally under VecNormalize), "
-                        f"got {type(inner).__name__}")
-    return norm, inner
+        raise TypeError(f"imitation needs the training env SuspensionVecEnv (optionally under VecFrameStack and "
+                        f"VecNormalize), got {type(inner).__name__}")
+    return norm, student, inner
+
+
+def teacher_input(name: str, venv: SuspensionVecEnv) -> tuple[Any, Callable[[np.ndarray], np.ndarray]]:
+    """The teacher controller ``name`` and the function giving its observations from the student's.
+
+    A teacher that needs the model state the env does not observe (an LQR for a student on the sensors) is
+    built for the env's config in observation mode ``"state"`` and reads the state from the simulator
+    (:meth:`~suspension_env.envs.core.SuspensionCore.state_observation`): privileged information, used for
+    the labels only. Otherwise it reads the student's newest observation."""
+    from suspension_env.controllers import CONTROLLERS, make_controller
+
+    native = venv.venv
+    config = native.core.config
+    if CONTROLLERS[name].needs_state and config.observation.mode != "state":
+        obs = dataclasses.replace(config.observation, mode="state", noise=0.0)
+        twin = type(native)(num_envs=1, config=dataclasses.replace(config, observation=obs))
+        teacher = make_controller(name, twin)
+        twin.close()
+        return teacher, lambda _: native.core.state_observation()
+    n = int(venv.observation_space.shape[0])  # type: ignore[index]
+    return make_controller(name, native), lambda stacked: stacked[:, -n:]  # the newest observation is last
 
 
 def actor_mean(policy: Any, x: Any) -> Any:
@@ -65,10 +93,8 @@ def imitate(model: Any, cfg: ImitationConfig, evaluate: Callable[[], Any] | None
     minibatch order."""
     import torch
 
-    from suspension_env.controllers import make_controller
-
-    norm, venv = _unwrap(model.get_env())
-    teacher = make_controller(cfg.teacher, venv.venv)
+    norm, stepped, venv = _unwrap(model.get_env())
+    teacher, teacher_obs = teacher_input(cfg.teacher, venv)
     policy = model.policy
     params = list(policy.mlp_extractor.policy_net.parameters()) + list(policy.action_net.parameters())
     optimizer = torch.optim.Adam(params, lr=cfg.learning_rate)
@@ -91,21 +117,22 @@ def imitate(model: Any, cfg: ImitationConfig, evaluate: Callable[[], Any] | None
     obs_data: list[np.ndarray] = []
     act_data: list[np.ndarray] = []
     result = ImitationResult(0, [], [])
-    obs = np.asarray(venv.reset())
+    obs = np.asarray(stepped.reset())
     for it in range(cfg.iterations):
         beta = 1.0 if it == 0 else cfg.beta / 2.0 ** (it - 1)
         states = np.empty((steps, *obs.shape), dtype=np.float32)
         labels = np.empty((steps, N, *act_shape), dtype=np.float32)
         own = np.empty_like(labels) if it > 0 else None  # the student's actions on the states it visits
         for t in range(steps):
-            label = np.asarray(teacher.predict(obs, deterministic=True)[0], dtype=np.float32).reshape(labels[t].shape)
+            label = np.asarray(teacher.predict(teacher_obs(obs), deterministic=True)[0],
+                               dtype=np.float32).reshape(labels[t].shape)
             states[t], labels[t] = obs, np.clip(label, low, high)
             action = labels[t]
             if own is not None:
                 own[t] = student(obs)
                 applied = rng.random(N) < beta
                 action = np.where(applied[:, None], labels[t], own[t])
-            obs = np.asarray(venv.step(action)[0])
+            obs = np.asarray(stepped.step(action)[0])
         new_states, new_labels = states.reshape(steps * N, -1), labels.reshape(steps * N, -1)
         if own is not None:
             result.student_mse.append(float(np.mean((own.reshape(steps * N, -1) - new_labels) ** 2)))
@@ -137,8 +164,8 @@ def imitate(model: Any, cfg: ImitationConfig, evaluate: Callable[[], Any] | None
         if result.student_mse:
             model.logger.record("imitation/student_mse", result.student_mse[-1])
         if say is not None:
-            on_policy = f", student MSE on its states {result.student_mse[-1]:.4f}" if result.student_mse else ""
-            say(f"imitation iteration {it}: {len(X)} states, fit MSE {result.losses[-1]:.4f}{on_policy}")
+            on_policy = f", student MSE on its states {result.student_mse[-1]:.3g}" if result.student_mse else ""
+            say(f"imitation iteration {it}: {len(X)} states, fit MSE {result.losses[-1]:.3g}{on_policy}")
         if evaluate is not None:
             evaluate()
         else:

@@ -15,6 +15,7 @@ from pathlib import Path
 import yaml
 
 from suspension_env.controllers.residual import base_path
+from suspension_env.evaluation.frames import frames_path, load_frame_stack
 from suspension_env.evaluation.policies import PRETRAINED_DIR, normalization_path
 
 
@@ -48,9 +49,9 @@ def package(run_dir: str | Path, name: str, config_name: str | None = None) -> P
     stats = normalization_path(model)
     if stats.is_file():
         shutil.copyfile(stats, normalization_path(dest))
-    base = base_path(model)
-    if base.is_file():
-        shutil.copyfile(base, base_path(dest))
+    for sidecar in (base_path, frames_path):  # a residual policy's base, a frame-stacking policy's stack
+        if sidecar(model).is_file():
+            shutil.copyfile(sidecar(model), sidecar(dest))
     curve = run / "best" / "evaluations.npz"  # the periodic evaluation: the learning curve
     if curve.is_file():
         shutil.copyfile(curve, PRETRAINED_DIR / f"{name}_evaluations.npz")
@@ -62,6 +63,7 @@ def package(run_dir: str | Path, name: str, config_name: str | None = None) -> P
         "algorithm": cfg["algorithm"],
         "policy_base": cfg.get("policy_base"),
         "imitation": (cfg.get("imitation") or {}).get("teacher"),  # the controller a DAgger policy imitates
+        "frame_stack": load_frame_stack(model),  # the observations the policy sees at once
         "timesteps": status["timesteps"],
         "status": status.get("status", "completed"),
         "best_model_timesteps": best_timesteps(run),

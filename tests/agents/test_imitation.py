@@ -44,6 +44,8 @@ def dagger_config(**extra) -> dict:
         ({"timesteps": 4096}, r"timesteps .* at least imitation\.iterations x imitation\.samples = 8192"),
         ({"algorithm": "SAC", "hyperparameters": {}}, "algorithm must be PPO"),
         ({"policy_base": "lqr"}, "policy_base must be null"),
+        ({"frame_stack": 0}, r"frame_stack must be in \[1, 128\]"),
+        ({"frame_stack": 2.5}, "frame_stack must be an integer"),
     ],
 )
 def test_imitation_config_errors_name_the_key(change, needle):
@@ -114,3 +116,63 @@ def test_short_dagger_run_tracks_the_teacher(tmp_path):
     untrained_mse = _mse_to_teacher(untrained, teacher, env)
     print(f"MSE to the teacher: trained {trained_mse:.4f}, untrained {untrained_mse:.4f}")
     assert trained_mse < 0.5 * untrained_mse, (trained_mse, untrained_mse)
+
+
+def test_frame_stack_is_refused_with_a_residual_base_or_rllib():
+    from agents.config import train_config
+
+    data = {k: v for k, v in dagger_config().items() if k != "imitation"}
+    with pytest.raises(ValueError, match="frame_stack must be 1 with a policy_base"):
+        train_config({**data, "frame_stack": 2, "policy_base": "skyhook"})
+    with pytest.raises(ValueError, match="frame_stack is an SB3 option"):
+        train_config({**data, "algorithm": "rllib_ppo", "hyperparameters": {}, "log_std_init": None, "frame_stack": 2})
+
+
+def test_privileged_teacher_trains_a_frame_stacking_sensors_student(tmp_path):
+    """The LQR needs the model state; on the sensors env it labels from the simulator's state while the student
+    sees the last two sensor observations. The run's best model is recorded as stacking two frames, is given
+    them by the evaluation tool, and follows the LQR (run on the same cars with the state) far better than the
+    untrained policy does."""
+    env = {"config": "quarter_class_c", "episode_duration": 1.0, "warmup": 0.5}
+    im = {**IMITATION, "teacher": "lqr"}
+    cfg_path = tmp_path / "dagger.yaml"
+    cfg_path.write_text(yaml.safe_dump(dagger_config(env=env, imitation=im, frame_stack=2)))
+    run = tmp_path / "run"
+    res = subprocess.run([sys.executable, str(ROOT / "train.py"), "--config", str(cfg_path), "--run-dir", str(run),
+                          "--no-progress"], cwd=ROOT, capture_output=True, text=True, timeout=240)
+    assert res.returncode == 0, res.stderr
+    best = run / "best" / "best_model.zip"
+    assert json.loads((run / "best" / "best_model_frames.json").read_text()) == {"frame_stack": 2}
+    assert (run / "checkpoints" / "model_8192_frames.json").is_file()
+
+    import suspension_env  # noqa: F401 - registers the env ids
+    from suspension_env.controllers import make_controller
+    from suspension_env.evaluation.frames import FrameStackPolicy
+    from suspension_env.evaluation.policies import make_policy
+
+    kw = dict(num_envs=4, vectorization_mode="vector_entry_point", **env)
+    sensors = gym.make_vec("suspension_env/QuarterCar-v0", **kw)
+    state = gym.make_vec("suspension_env/QuarterCar-v0", observation={"mode": "state"}, **kw)
+    lqr = make_controller("lqr", state)
+    with pytest.warns(UserWarning, match="pickled code"):
+        student = make_policy(str(best), sensors)
+    assert isinstance(student, FrameStackPolicy) and student.n_stack == 2
+
+    def mse(policy) -> float:
+        obs, _ = sensors.reset(seed=777)
+        obs_state, _ = state.reset(seed=777)
+        memory, err = None, []
+        for t in range(90):
+            a, memory = policy.predict(obs, state=memory, episode_start=np.full(4, t == 0))
+            err.append((np.asarray(a).reshape(4, 1) - lqr.predict(obs_state)[0]) ** 2)
+            obs = sensors.step(a)[0]
+            obs_state = state.step(a)[0]
+        return float(np.mean(err))
+
+    class Untrained:  # the student's own network before training: its initial action layer gives ~0
+        def predict(self, obs, **_):
+            return np.zeros((len(obs), 1), np.float32), None
+
+    trained, untrained = mse(student), mse(FrameStackPolicy(Untrained(), 2, sensors.single_observation_space.shape[0]))
+    print(f"MSE to the LQR: trained {trained:.2e}, untrained (no force) {untrained:.2e}")
+    assert trained < 0.1 * untrained, (trained, untrained)
