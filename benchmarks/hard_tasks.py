@@ -17,7 +17,8 @@ The learning curves (return of the periodic evaluation, which re-seeds its episo
 against environment steps; mean and min-max band over the seeds) are drawn from the evaluation logs
 shipped beside the models (``<name>_evaluations.npz``), with the baselines' returns on the same
 evaluation episodes as horizontal lines, to ``docs/learning_curves.png``; ``CURVES`` adds the linear
-task's state-observation policy, shipped with three seeds too.
+task's policies shipped with three seeds for its travel target (state observation: PPO and DAgger on the
+LQR; sensors: DAgger on the LQR with the last 4 observations).
 
 Run: ``.venv/bin/python benchmarks/hard_tasks.py`` (some minutes: the MPC solves one QP per car and step).
 """
@@ -49,12 +50,13 @@ BOUNDS: dict[str, tuple[str, dict[str, dict[str, float | str]]]] = {
     "quarter_semi_active": ("bound: unconstrained active LQR (+-100 kN, no effort cost)",
                             {"actuator": {"mode": "active", "max_force": 1.0e5}, "reward": {"effort": 1.0e-6}}),
 }
-#: the learning curves also show the linear task's state-observation policies (PPO, and PPO's network by DAgger
-#: on the LQR), shipped with three seeds each for issue 11's travel target (their table is
-#: benchmarks/pretrained_table.py's)
+#: the learning curves also show the linear task's policies shipped with three seeds each for issue 11's travel
+#: target: PPO and PPO's network by DAgger on the LQR on the state observation, and PPO's network by DAgger on
+#: the LQR on the last 4 sensor observations (their table is benchmarks/pretrained_table.py's)
 CURVES: tuple[tuple[str, str, tuple[str, ...]], ...] = (
     *TASKS, ("quarter_active_state", "quarter_class_c_state", ("passive", "skyhook", "lqr")),
-    ("quarter_active_state_dagger", "quarter_class_c_state", ("passive", "skyhook", "lqr")))
+    ("quarter_active_state_dagger", "quarter_class_c_state", ("passive", "skyhook", "lqr")),
+    ("quarter_active_dagger", "quarter_class_c", ("passive", "skyhook", "lqr")))
 CHECKED = ("weighted_rms", "tire_load", "rms_travel", "airborne")
 #: the baselines a trained policy must beat (issue 11); the MPC and the lookahead are references it is measured
 #: against (the share of their gain over passive), not bars
@@ -173,8 +175,12 @@ def learning_curves(out: Path, episodes_cache: dict[str, dict[str, float]], runs
             card = yaml.safe_load((PRETRAINED_DIR / f"{training_seeds(task)[0]}.yaml").read_text())
         else:
             continue
-        algorithms[task] = card["algorithm"] + (f" by DAgger on {card['imitation']}" if card.get("imitation")
+        im = card.get("imitation")  # a card's teacher name, or a run config's imitation section
+        teacher = im.get("teacher") if isinstance(im, dict) else im
+        algorithms[task] = card["algorithm"] + (f" by DAgger on {teacher}" if teacher
                                                 else " residual" if card.get("policy_base") else "")
+        if card.get("frame_stack", 1) > 1:
+            algorithms[task] += f", last {card['frame_stack']} obs."
     drawn = False
     for ax, (task, *_) in zip(axes[0], CURVES, strict=True):
         curves = []

@@ -38,12 +38,14 @@ from suspension_env.evaluation.report import confidence_interval, episode_values
 TASKS: tuple[tuple[str, str, tuple[str, ...]], ...] = (
     ("quarter_active", "quarter_class_c", ("passive", "skyhook", "lqr")),
     ("quarter_active_state", "quarter_class_c_state", ("passive", "skyhook", "lqr")),
+    ("quarter_active_dagger", "quarter_class_c", ("passive", "skyhook", "lqr")),
     ("quarter_active_state_dagger", "quarter_class_c_state", ("passive", "skyhook", "lqr")),
     ("quarter_preview", "quarter_preview", ("passive", "lqr", "lqr_preview")),
     ("half_active", "half_class_c", ("passive", "skyhook", "lqr", "lqr_wheelbase")),
     ("full_active", "full_class_c", ("passive", "skyhook", "lqr", "lqr_wheelbase")),
 )
-TRAVEL_TARGET: tuple[str, ...] = ("quarter_active", "quarter_active_state", "quarter_active_state_dagger")
+TRAVEL_TARGET: tuple[str, ...] = ("quarter_active", "quarter_active_dagger", "quarter_active_state",
+                                   "quarter_active_state_dagger")
 EQUAL_COMFORT = 0.01  # a_w at most 1 % above the LQR's counts as equal comfort
 TRAVEL_LIMIT = 0.05  # RMS travel at most 5 % above the LQR's
 MATCH_TOL = 1e-3  # the matched LQR's a_w and tire load equal the policy's to 0.1 %
@@ -134,6 +136,8 @@ def main() -> None:
                 seed = pol.removeprefix(f"pretrained:{name}").removeprefix("_seed") or "0"
                 card = yaml.safe_load((PRETRAINED_DIR / f"{pol.removeprefix('pretrained:')}.yaml").read_text())
                 how = f"PPO by DAgger on {card['imitation']}" if card.get("imitation") else "PPO"
+                if card.get("frame_stack", 1) > 1:
+                    how += f", last {card['frame_stack']} observations"
                 pol = f"**{how} (pretrained)**" + (f", seed {seed}" if len(names) > 1 else "")
 
             def pct(key: str, row: dict = r) -> str:

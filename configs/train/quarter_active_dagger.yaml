@@ -1,0 +1,39 @@
+# The default task (configs/envs/quarter_class_c.yaml: the sensors observation), PPO's network trained by
+# behaviour cloning of the LQR with DAgger (agents/imitation.py), the policy seeing the last 4 observations
+# (frame_stack, SB3's VecFrameStack: 40 ms of the sensors). The LQR needs the model state, which the sensors
+# do not show: as the teacher it reads the state from the simulator (privileged information, for the labels
+# only); the student sees the sensors only. One observation does not hold the ISO 2631 filter's states; a
+# least-squares fit of the LQR's action on the last 1, 2 and 4 observations explains 82 %, 98 % and 99.9 %
+# of its variance (benchmarks/sensor_information.py). Iteration 0 drives the cars with the LQR; each later
+# one with the policy (the LQR's action applied instead with probability beta, halved every iteration).
+env_id: suspension_env/QuarterCar-v0
+env: {config: quarter_class_c}
+algorithm: PPO
+frame_stack: 4
+imitation:
+  teacher: lqr
+  iterations: 5
+  samples: 65536      # states per iteration (4096 control steps of the 16 envs, 4 episodes each)
+  epochs: 20          # passes over the aggregated data after every iteration
+  batch_size: 512
+  learning_rate: 0.001
+  beta: 0.5
+timesteps: 327680     # the imitation's 5 x 65536 states: no PPO fine-tuning
+hyperparameters:
+  n_steps: 256
+  batch_size: 512
+  n_epochs: 10
+  learning_rate: 0.0003
+  gamma: 0.99
+  gae_lambda: 0.95
+  ent_coef: 0.0
+  clip_range: 0.2
+net_arch: [64, 64]
+activation: tanh
+log_std_init: -3.0   # the stochastic policy's std (0.05 in action units): the imitation fits the mean only
+num_envs: 16
+seed: 0
+normalize: {observation: true, reward: true}
+eval: {frequency: 40960, episodes: 8, seed: 10000, final_policies: [passive, skyhook, lqr], final_episodes: 0, final_seed: 100000}
+checkpoint_frequency: 40960
+torch_threads: 1

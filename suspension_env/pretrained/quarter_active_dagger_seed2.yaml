@@ -1,0 +1,15 @@
+name: quarter_active_dagger_seed2
+env_id: suspension_env/QuarterCar-v0
+env:
+  config: quarter_class_c
+algorithm: PPO
+policy_base: null
+imitation: lqr
+frame_stack: 4
+timesteps: 327680
+status: completed
+best_model_timesteps: 262144
+training_seconds: 81.4
+retrain: python train.py --config configs/train/quarter_active_dagger.yaml --seed
+  2 --run-dir runs/pretrain/quarter_active_dagger_seed2 && python -m agents.pretrained
+  runs/pretrain/quarter_active_dagger_seed2 quarter_active_dagger_seed2 quarter_active_dagger
