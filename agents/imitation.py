@@ -17,9 +17,12 @@ The student observes what the training env gives it (the env's observation, or i
 ``frame_stack``); the teacher reads its own input: the student's newest observation, or, for a teacher that
 needs the model state on an env that observes the sensors (the LQR), the state from the simulator
 (privileged information: the teacher's input only, never the student's; "learning by cheating", Chen et al.
-2019). The training envs keep stepping across iterations (episodes run on with the envs' own autoreset), and
-their rewards are not used. The imitation's environment steps count in the run's ``timesteps``; what is left
-of them afterwards is ordinary PPO from the imitated policy.
+2019). A recurrent teacher (the wheelbase LQR's road memory) keeps its memory through the episodes and
+starts it at each new one; a memory of its own last command (the MPC under a rate limit) is of the command
+it would have given, not of the action applied when the student drives. The training envs keep stepping
+across iterations (episodes run on with the envs' own autoreset), and their rewards are not used. The
+imitation's environment steps count in the run's ``timesteps``; what is left of them afterwards is
+ordinary PPO from the imitated policy.
 """
 
 from __future__ import annotations
@@ -64,18 +67,25 @@ def teacher_input(name: str, venv: SuspensionVecEnv) -> tuple[Any, Callable[[np.
     built for the env's config in observation mode ``"state"`` and reads the state from the simulator
     (:meth:`~suspension_env.envs.core.SuspensionCore.state_observation`): privileged information, used for
     the labels only. Otherwise it reads the student's newest observation."""
-    from suspension_env.controllers import CONTROLLERS, make_controller
+    from suspension_env.controllers import CONTROLLERS, MissingSignalError, make_controller
 
     native = venv.venv
     config = native.core.config
-    if CONTROLLERS[name].needs_state and config.observation.mode != "state":
-        obs = dataclasses.replace(config.observation, mode="state", noise=0.0)
-        twin = type(native)(num_envs=1, config=dataclasses.replace(config, observation=obs))
-        teacher = make_controller(name, twin)
-        twin.close()
-        return teacher, lambda _: native.core.state_observation()
-    n = int(venv.observation_space.shape[0])  # type: ignore[index]
-    return make_controller(name, native), lambda stacked: stacked[:, -n:]  # the newest observation is last
+    try:
+        if CONTROLLERS[name].needs_state and config.observation.mode != "state":
+            obs = dataclasses.replace(config.observation, mode="state", noise=0.0)
+            twin = type(native)(num_envs=1, config=dataclasses.replace(config, observation=obs))
+            try:
+                teacher = make_controller(name, twin)
+            finally:
+                twin.close()
+            return teacher, lambda _: native.core.state_observation()
+        n = int(venv.observation_space.shape[0])  # type: ignore[index]
+        return make_controller(name, native), lambda stacked: stacked[:, -n:]  # the newest observation is last
+    except MissingSignalError as exc:
+        raise ValueError(f"imitation.teacher {name!r} cannot label this env: {exc}. The model state is read from "
+                         "the simulator when the env does not observe it; a road preview must be in the env's own "
+                         "observation (env: observation.preview)") from None
 
 
 def actor_mean(policy: Any, x: Any) -> Any:
@@ -118,21 +128,24 @@ def imitate(model: Any, cfg: ImitationConfig, evaluate: Callable[[], Any] | None
     act_data: list[np.ndarray] = []
     result = ImitationResult(0, [], [])
     obs = np.asarray(stepped.reset())
+    memory: Any = None  # a recurrent teacher's state (predict's), its episodes started where the envs' end
+    start = np.ones(N, dtype=bool)
     for it in range(cfg.iterations):
         beta = 1.0 if it == 0 else cfg.beta / 2.0 ** (it - 1)
         states = np.empty((steps, *obs.shape), dtype=np.float32)
         labels = np.empty((steps, N, *act_shape), dtype=np.float32)
         own = np.empty_like(labels) if it > 0 else None  # the student's actions on the states it visits
         for t in range(steps):
-            label = np.asarray(teacher.predict(teacher_obs(obs), deterministic=True)[0],
-                               dtype=np.float32).reshape(labels[t].shape)
+            out, memory = teacher.predict(teacher_obs(obs), state=memory, episode_start=start, deterministic=True)
+            label = np.asarray(out, dtype=np.float32).reshape(labels[t].shape)
             states[t], labels[t] = obs, np.clip(label, low, high)
             action = labels[t]
             if own is not None:
                 own[t] = student(obs)
                 applied = rng.random(N) < beta
                 action = np.where(applied[:, None], labels[t], own[t])
-            obs = np.asarray(stepped.step(action)[0])
+            step = stepped.step(action)
+            obs, start = np.asarray(step[0]), np.asarray(step[2], dtype=bool)
         new_states, new_labels = states.reshape(steps * N, -1), labels.reshape(steps * N, -1)
         if own is not None:
             result.student_mse.append(float(np.mean((own.reshape(steps * N, -1) - new_labels) ** 2)))

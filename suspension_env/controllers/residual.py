@@ -65,8 +65,8 @@ def load_base(model_path: str | Path) -> str | None:
     if not path.is_file():
         return None
     try:
-        data = json.loads(path.read_text())
-    except (OSError, json.JSONDecodeError) as exc:
+        data = json.loads(path.read_text(encoding="utf-8"))
+    except (OSError, UnicodeDecodeError, json.JSONDecodeError) as exc:
         raise ValueError(f"{str(path)!r}: not a residual-policy record ({exc})") from None
     if not isinstance(data, dict) or set(data) != {"policy_base"}:
         raise ValueError(f"{str(path)!r}: expected {{\"policy_base\": <controller>}}, got {data!r}")

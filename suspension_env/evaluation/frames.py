@@ -53,8 +53,8 @@ def load_frame_stack(model_path: str | Path) -> int:
     if not path.is_file():
         return 1
     try:
-        data = json.loads(path.read_text())
-    except (OSError, json.JSONDecodeError) as exc:
+        data = json.loads(path.read_text(encoding="utf-8"))
+    except (OSError, UnicodeDecodeError, json.JSONDecodeError) as exc:
         raise ValueError(f"{str(path)!r}: not a frame-stack record ({exc})") from None
     if not isinstance(data, dict) or set(data) != {"frame_stack"}:
         raise ValueError(f"{str(path)!r}: expected {{\"frame_stack\": <observations>}}, got {data!r}")
@@ -76,6 +76,8 @@ class FrameStackPolicy:
     def __init__(self, policy: Any, n_stack: int, n_obs: int) -> None:
         self.policy = policy
         self.n_stack = check_frame_stack(n_stack)
+        if isinstance(n_obs, bool) or not isinstance(n_obs, (int, np.integer)) or n_obs < 1:
+            raise ValueError(f"n_obs must be the number of observation channels (an integer >= 1), got {n_obs!r}")
         self.n_obs = int(n_obs)
 
     def stack(self, batch: np.ndarray, state: Any = None, episode_start: np.ndarray | None = None) -> np.ndarray:
@@ -90,7 +92,11 @@ class FrameStackPolicy:
         else:
             stack = np.roll(np.asarray(state, dtype=np.float32), -n, axis=1)
             if episode_start is not None:
-                stack[np.asarray(episode_start, dtype=bool).reshape(-1)] = 0.0
+                starts = np.asarray(episode_start, dtype=bool).reshape(-1)
+                if starts.shape != (len(batch),):
+                    raise ValueError(f"episode_start must have one flag per observation ({len(batch)}), got shape "
+                                     f"{np.shape(episode_start)}")
+                stack[starts] = 0.0
         stack[:, -n:] = batch
         return stack
 

@@ -23,7 +23,7 @@ import numpy as np
 
 from ..controllers import CONTROLLERS, make_controller
 from ..controllers.residual import ResidualPolicy, load_base
-from .frames import FrameStackPolicy, load_frame_stack
+from .frames import FrameStackPolicy, frames_path, load_frame_stack
 
 #: baseline policy names (the controllers of :mod:`suspension_env.controllers`)
 BASELINES: tuple[str, ...] = tuple(CONTROLLERS)
@@ -259,8 +259,13 @@ def load_model(path: str, env: Any, frame_stack: int = 1) -> Any:
     got = tuple(model.observation_space.shape)
     if got != want:
         stacked = f" ({frame_stack} stacked observations of {one})" if frame_stack > 1 else ""
+        hint = ""
+        if frame_stack == 1 and len(got) == 1 and len(one) == 1 and got[0] % one[0] == 0:
+            hint = (f"; if it observes the last {got[0] // one[0]} observations (frame stacking), its record "
+                    f"{frames_path(path).name} is missing beside it (frame stacks of the RL Zoo, which stacks the "
+                    "normalized observations, are not supported)")
         raise ValueError(f"--policy: model {path!r} observes shape {got}, the env {want}{stacked}: evaluate it on "
-                         "the env (config, observation mode, preview) it was trained on")
+                         f"the env (config, observation mode, preview) it was trained on{hint}")
     return model
 
 

@@ -176,3 +176,44 @@ def test_privileged_teacher_trains_a_frame_stacking_sensors_student(tmp_path):
     trained, untrained = mse(student), mse(FrameStackPolicy(Untrained(), 2, sensors.single_observation_space.shape[0]))
     print(f"MSE to the LQR: trained {trained:.2e}, untrained (no force) {untrained:.2e}")
     assert trained < 0.1 * untrained, (trained, untrained)
+
+
+def test_a_recurrent_teacher_keeps_its_memory_through_each_episode(monkeypatch):
+    """The teacher's predict gets back the state it returned, and episode_start exactly at each env's first step
+    (the start and after every autoreset), as the evaluation's rollout gives them."""
+    import suspension_env.controllers as controllers
+    from agents.config import train_config
+    from agents.factory import make_env, make_model
+    from agents.imitation import imitate
+
+    calls: list[tuple[object, np.ndarray]] = []
+
+    class Counting:  # its memory: the steps of the episode so far, per env
+        def predict(self, obs, state=None, episode_start=None, deterministic=True):
+            calls.append((None if state is None else state.copy(), np.array(episode_start)))
+            count = np.zeros(len(obs)) if state is None else np.where(episode_start, 0, state)
+            return np.zeros((len(obs), 1), np.float32), count + 1
+
+    monkeypatch.setattr(controllers, "make_controller", lambda name, env, **kw: Counting())
+    env = {**ENV, "episode_duration": 0.1}  # 10-step episodes
+    cfg = train_config(dagger_config(env=env, imitation={**IMITATION, "iterations": 1, "samples": 200}, num_envs=4,
+                                     timesteps=200))
+    from stable_baselines3.common.logger import configure
+
+    model = make_model(cfg, make_env(cfg, 4, 0, training=True), None)
+    model.set_logger(configure(None, []))
+    imitate(model, cfg.imitation)
+    assert len(calls) == 50
+    for t, (state, start) in enumerate(calls):
+        assert np.array_equal(start, np.full(4, t % 10 == 0)), t
+        if t:
+            assert np.array_equal(state, np.full(4, (t - 1) % 10 + 1)), t
+
+
+def test_a_teacher_needing_a_preview_the_env_lacks_is_refused_naming_the_key():
+    from agents.imitation import teacher_input
+    from agents.vec_env import make_vec_env
+
+    venv = make_vec_env("suspension_env/QuarterCar-v0", 2, seed=0, env_kwargs={"config": "quarter_class_c"})
+    with pytest.raises(ValueError, match=r"imitation\.teacher 'lqr_preview' cannot label this env.*observation\.preview"):
+        teacher_input("lqr_preview", venv)

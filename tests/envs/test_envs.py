@@ -336,16 +336,20 @@ def test_the_signal_arrays_are_in_the_info_only_with_info_signals():
         gym.make("suspension_env/QuarterCar-v0", info_signals="yes")
 
 
-@pytest.mark.parametrize("preview", [(), (0.5, 1.0)])
-def test_state_observation_is_what_a_state_env_observes(preview):
+@pytest.mark.parametrize("env_id, config, preview", [
+    ("suspension_env/QuarterCar-v0", "quarter_class_c", ()),
+    ("suspension_env/QuarterCar-v0", "quarter_class_c", (0.5, 1.0)),
+    ("suspension_env/HalfCar-v0", "half_class_c", ()),
+    ("suspension_env/FullCar-v0", "full_class_c", ()),
+])
+def test_state_observation_is_what_a_state_env_observes(env_id, config, preview):
     """A sensors env's core gives, at every step and across an autoreset, the observation an env of the same
     config observing mode "state" shows when driven by the same actions on the same seeds (to the bit)."""
     from suspension_env.controllers import make_controller
 
-    kw = dict(config="quarter_class_c", episode_duration=0.4, warmup=0.2, vectorization_mode="vector_entry_point")
-    sensors = gym.make_vec("suspension_env/QuarterCar-v0", num_envs=3, observation={"preview": list(preview)}, **kw)
-    state = gym.make_vec("suspension_env/QuarterCar-v0", num_envs=3,
-                         observation={"mode": "state", "preview": list(preview)}, **kw)
+    kw = dict(config=config, episode_duration=0.4, warmup=0.2, vectorization_mode="vector_entry_point")
+    sensors = gym.make_vec(env_id, num_envs=3, observation={"mode": "sensors", "preview": list(preview)}, **kw)
+    state = gym.make_vec(env_id, num_envs=3, observation={"mode": "state", "preview": list(preview)}, **kw)
     lqr = make_controller("lqr", state)
     obs_sensors, _ = sensors.reset(seed=8)
     obs, _ = state.reset(seed=8)

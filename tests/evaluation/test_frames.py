@@ -75,6 +75,28 @@ def test_single_observations_and_a_bad_state_are_handled():
         policy.predict(np.zeros(3), state=np.zeros((1, 5)))
     with pytest.raises(ValueError, match=r"observation must have shape \(3,\)"):
         policy.predict(np.zeros(4))
+    with pytest.raises(ValueError, match=r"episode_start must have one flag per observation \(1\)"):
+        policy.predict(np.zeros(3), state=s, episode_start=np.ones(2, dtype=bool))
+    with pytest.raises(ValueError, match="n_obs must be"):
+        FrameStackPolicy(rec, 2, 0)
+
+
+def test_a_stacked_model_without_its_record_is_refused_naming_the_record(tmp_path):
+    from stable_baselines3 import PPO
+    from stable_baselines3.common.vec_env import VecFrameStack
+
+    from agents.vec_env import make_vec_env
+    from suspension_env.evaluation.policies import load_model
+
+    stacked = VecFrameStack(make_vec_env("suspension_env/QuarterCar-v0", 1, seed=0, env_kwargs=ENV), 2)
+    PPO("MlpPolicy", stacked, n_steps=8, batch_size=8, device="cpu").save(tmp_path / "m.zip")
+    env = gym.make_vec("suspension_env/QuarterCar-v0", num_envs=1, vectorization_mode="vector_entry_point", **ENV)
+    with pytest.warns(UserWarning, match="pickled code"), \
+            pytest.raises(ValueError, match=r"observes shape \(12,\), the env \(6,\).*m_frames\.json is missing"):
+        load_model(str(tmp_path / "m.zip"), env)
+    save_frame_stack(tmp_path / "m.zip", 2)
+    with pytest.warns(UserWarning, match="pickled code"):
+        assert load_model(str(tmp_path / "m.zip"), env, frame_stack=2).observation_space.shape == (12,)
 
 
 def test_the_record_round_trips_and_bad_records_are_named(tmp_path):
