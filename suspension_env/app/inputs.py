@@ -372,10 +372,16 @@ def pretrained_models(model: str) -> tuple[str, ...]:
     """The shipped pretrained policies that can drive the tab's env as the page configures it (looked up, not
     listed): trained on the env that drives the tab's vehicle, on that vehicle as shipped (no field overrides, no
     randomization: quarter_severe's bump stops are another car), with the page's actuator mode and observation
-    (an observation with road preview, or a semi-active damper command, means another interface)."""
+    (an observation with road preview, or a semi-active damper command, means another interface). A task shipped
+    with several training seeds is offered once, by its first seed's model (``<task>``, not ``<task>_seed1``, ...)."""
+    from ..evaluation.policies import SEED_SUFFIXES  # noqa: PLC0415
+
     env_id = env_for(model)[0]
+    further = tuple(s for s in SEED_SUFFIXES if s)
     out = []
     for name, meta in pretrained_metadata().items():
+        if name.endswith(further):
+            continue
         if meta.get("env_id") == env_id and _drives(model, json.dumps(meta.get("env") or {}, sort_keys=True, default=str)):
             out.append(name)
     return tuple(out)

@@ -217,6 +217,7 @@ def test_pretrained_policies_of_another_interface_are_not_offered(monkeypatch: p
         "with_preview": {"env_id": quarter, "env": {"observation": {"preview": [0.2, 0.4]}}},
         "semi_active": {"env_id": quarter, "env": {"actuator": {"mode": "semi_active"}}},
         "full_state": {"env_id": quarter, "env": {"observation": {"mode": "state"}}},
+        "plain_seed1": {"env_id": quarter, "env": {}},  # a further training seed of "plain": offered once
     })
     # the page drives an active actuator and observes the env's default sensors, without preview
     assert inputs.pretrained_models("quarter") == ("plain", "rough_roads")
