@@ -1,8 +1,10 @@
-"""Reading YAML config files (``yaml.safe_load``): a shipped config by name, or a path."""
+"""Reading YAML config files (``yaml.safe_load``): a shipped config by name, or a path; and the one-key JSON
+records kept beside model files."""
 
 from __future__ import annotations
 
 import dataclasses
+import json
 import typing
 from pathlib import Path
 from typing import Any
@@ -39,6 +41,19 @@ def load_mapping(source: str | Path, config_dir: Path, what: str) -> dict[str, A
         raise ValueError(f"{what} file {str(path)!r} must hold a mapping (key: value lines), "
                          f"got a {type(loaded).__name__}")
     return loaded
+
+
+def read_record(path: Path, key: str, what: str, shape: str) -> Any:
+    """The value of the one-key JSON record ``{key: value}`` at ``path`` (a file beside a model: the base of a
+    residual policy, the frame stack of a policy). A file that is not such a record is a ValueError naming it,
+    ``what`` it should be and its ``shape``."""
+    try:
+        data = json.loads(path.read_text(encoding="utf-8"))
+    except (OSError, UnicodeDecodeError, json.JSONDecodeError) as exc:
+        raise ValueError(f"{str(path)!r}: not a {what} record ({exc})") from None
+    if not isinstance(data, dict) or set(data) != {key}:
+        raise ValueError(f"{str(path)!r}: expected {{\"{key}\": {shape}}}, got {data!r}")
+    return data[key]
 
 
 def _where(exc: yaml.YAMLError) -> str:

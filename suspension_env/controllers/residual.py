@@ -19,6 +19,7 @@ from typing import Any
 
 import numpy as np
 
+from ..config_files import read_record
 from .base import Controller, EnvLayout, SignalReader
 
 BASE_SUFFIX = "_base.json"
@@ -64,13 +65,7 @@ def load_base(model_path: str | Path) -> str | None:
     path = base_path(model_path)
     if not path.is_file():
         return None
-    try:
-        data = json.loads(path.read_text(encoding="utf-8"))
-    except (OSError, UnicodeDecodeError, json.JSONDecodeError) as exc:
-        raise ValueError(f"{str(path)!r}: not a residual-policy record ({exc})") from None
-    if not isinstance(data, dict) or set(data) != {"policy_base"}:
-        raise ValueError(f"{str(path)!r}: expected {{\"policy_base\": <controller>}}, got {data!r}")
-    return check_base(data["policy_base"], f"{path}: policy_base")
+    return check_base(read_record(path, "policy_base", "residual-policy", "<controller>"), f"{path}: policy_base")
 
 
 class PolicyInput:

@@ -17,6 +17,8 @@ from typing import Any
 
 import numpy as np
 
+from ..config_files import read_record
+
 FRAMES_SUFFIX = "_frames.json"
 #: the most observations a policy may stack (1.28 s at the default 10 ms control period)
 MAX_FRAME_STACK = 128
@@ -52,14 +54,9 @@ def load_frame_stack(model_path: str | Path) -> int:
     path = frames_path(model_path)
     if not path.is_file():
         return 1
+    value = read_record(path, "frame_stack", "frame-stack", "<observations>")
     try:
-        data = json.loads(path.read_text(encoding="utf-8"))
-    except (OSError, UnicodeDecodeError, json.JSONDecodeError) as exc:
-        raise ValueError(f"{str(path)!r}: not a frame-stack record ({exc})") from None
-    if not isinstance(data, dict) or set(data) != {"frame_stack"}:
-        raise ValueError(f"{str(path)!r}: expected {{\"frame_stack\": <observations>}}, got {data!r}")
-    try:
-        return check_frame_stack(data["frame_stack"], f"{path}: frame_stack")
+        return check_frame_stack(value, f"{path}: frame_stack")
     except TypeError as exc:
         raise ValueError(str(exc)) from None
 
