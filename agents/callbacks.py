@@ -60,6 +60,19 @@ def frame_stack(model: Any) -> int:
     return 1
 
 
+def save_records(model: Any, zip_path: Path) -> list[Path]:
+    """Write beside ``zip_path`` what the evaluation must know to run the model as trained: the base controller
+    of a residual policy, the frame stack of a policy observing several observations. Returns the files."""
+    written = []
+    base = policy_base(model)
+    if base is not None:
+        written.append(save_base(zip_path, base))
+    frames = frame_stack(model)
+    if frames > 1:
+        written.append(save_frame_stack(zip_path, frames))
+    return written
+
+
 def save_checkpoint(model: Any, folder: Path, stem: str, replay_buffer: bool) -> Path:
     """Write ``<stem>.zip``, its VecNormalize state and observation statistics (and replay buffer, the base
     controller of a residual policy, the frame stack of a policy observing several observations), each
@@ -72,13 +85,7 @@ def save_checkpoint(model: Any, folder: Path, stem: str, replay_buffer: bool) ->
         raise NonFiniteTraining(f"the policy has non-finite parameters at {model.num_timesteps} timesteps")
     folder.mkdir(parents=True, exist_ok=True)
     zip_path = folder / f"{stem}.zip"
-    written = []
-    base = policy_base(model)
-    if base is not None:
-        written.append(save_base(zip_path, base))
-    frames = frame_stack(model)
-    if frames > 1:
-        written.append(save_frame_stack(zip_path, frames))
+    written = save_records(model, zip_path)
     venv = model.get_vec_normalize_env()
     if venv is not None:
         _atomic(folder / f"{stem}_vecnormalize.pkl", lambda p: venv.save(str(p)))
@@ -154,12 +161,7 @@ class SaveBestNormalization(BaseCallback):
         self.best_dir = best_dir
 
     def _on_step(self) -> bool:
-        base = policy_base(self.model)
-        if base is not None:
-            save_base(self.best_dir / "best_model.zip", base)
-        frames = frame_stack(self.model)
-        if frames > 1:
-            save_frame_stack(self.best_dir / "best_model.zip", frames)
+        save_records(self.model, self.best_dir / "best_model.zip")
         venv = self.model.get_vec_normalize_env()
         if isinstance(venv, VecNormalize):
             _atomic(self.best_dir / "best_model_vecnormalize.pkl", lambda p: venv.save(str(p)))

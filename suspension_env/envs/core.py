@@ -350,10 +350,7 @@ class SuspensionCore:
         Y[:, L.z] = self.z[idx]
         Y[:, L.ratio] = 1.0
         if self.obs.mode == "state":
-            zr0 = self.zr[idx, self.n_warm]
-            nx = self.phys[0].model.n_car
-            measured = np.concatenate([self.z[idx, :nx], zr0, self.z[idx, nx:]], axis=1)
-            Y[:, L.obs] = measured / self.obs.scales[: self.obs.n_noisy]
+            Y[:, L.obs] = self._state_channels(idx, self.zr[idx, self.n_warm]) / self.obs.scales[: self.obs.n_noisy]
         self._finish(idx, 0)
 
     def _passive_action(self, idx: np.ndarray) -> np.ndarray:
@@ -611,10 +608,20 @@ class SuspensionCore:
         v = out[self._span1[0] : self._span1[1]].tolist()  # the info row, the means, the reward
         return self._obs0.copy(), v[-1], k >= self.n_ctrl, self._compact_info(v)
 
+    def _state_channels(self, idx: np.ndarray, zr: np.ndarray) -> np.ndarray:
+        """The state observation's measured channels of envs ``idx`` (SI, unscaled): car state, road height
+        ``zr`` under each wheel, comfort-filter states."""
+        nx = self.phys[0].model.n_car
+        return np.concatenate([self.z[idx, :nx], zr, self.z[idx, nx:]], axis=1)
+
+    def _preview_now(self, idx: np.ndarray) -> np.ndarray | None:
+        """The road heights ahead of each wheel of envs ``idx`` at their current control step (None: no preview)."""
+        if not self.config.observation.preview:
+            return None
+        return self.preview[idx, np.minimum(self.k[idx], self.preview.shape[1] - 1)]
+
     def _update_observation(self, idx: np.ndarray) -> None:
-        preview = None
-        if self.config.observation.preview:
-            preview = self.preview[idx, np.minimum(self.k[idx], self.preview.shape[1] - 1)]
+        preview = self._preview_now(idx)
         rngs = [self.rngs[int(i)] for i in idx] if self.config.observation.noise > 0 else None
         self._obs[idx] = self.obs.build(self._view("Y")[:, self.layout.obs], self.last_action[idx], preview, rngs)
 
@@ -632,12 +639,10 @@ class SuspensionCore:
             n_filter = self.z.shape[1] - self.phys[0].model.n_car
             builder = self._state_builder = ObservationBuilder(dataclasses.replace(self.config, observation=obs),
                                                                self.vehicle, n_filter)
-        nx = self.phys[0].model.n_car
-        k = np.minimum(self.k, self.n_ctrl)
-        zr = self.zr[self._all, self.n_warm + k * self.K]
-        measured = np.concatenate([self.z[:, :nx], zr, self.z[:, nx:]], axis=1) / builder.scales[: builder.n_noisy]
-        preview = self.preview[self._all, np.minimum(k, self.preview.shape[1] - 1)] if self.preview.shape[-1] else None
-        return builder.build(measured, self.last_action, preview).astype(np.float32)
+        idx = self._all
+        zr = self.zr[idx, self.n_warm + self.k * self.K]  # the road under the wheels at the current control step
+        measured = self._state_channels(idx, zr) / builder.scales[: builder.n_noisy]
+        return builder.build(measured, self.last_action, self._preview_now(idx)).astype(np.float32)
 
     def episode_metrics(self, i: int) -> dict[str, Any]:
         return self.recorder.metrics(i, int(self.k[i]) * self.K, self.phys[i].model.static_loads)
