@@ -15,6 +15,7 @@ from pathlib import Path
 from typing import Any
 
 from suspension_env.config_files import build_section, load_mapping
+from suspension_env.resources import data_dir
 
 ALGORITHMS: tuple[str, ...] = ("PPO", "SAC", "TD3", "ARS", "rllib_ppo")  # ARS: sb3-contrib's augmented random
 # search; rllib_ppo: RLlib's PPO on the new API stack (agents.rllib, the ray extra)
@@ -24,7 +25,7 @@ POLICIES: dict[str, tuple[str, ...]] = {"PPO": ("MlpPolicy",), "SAC": ("MlpPolic
                                         "ARS": ("LinearPolicy", "MlpPolicy"), "rllib_ppo": ("MlpPolicy",)}
 OFF_POLICY: frozenset[str] = frozenset({"SAC", "TD3"})
 ACTIVATIONS: tuple[str, ...] = ("tanh", "relu", "elu", "leaky_relu")
-CONFIG_DIR = Path(__file__).resolve().parents[1] / "configs" / "train"
+CONFIG_DIR = data_dir("configs", "train")
 
 
 def _check_int(name: str, value: Any, minimum: int = 1) -> int:

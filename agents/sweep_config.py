@@ -34,10 +34,11 @@ from pathlib import Path
 from typing import Any
 
 from suspension_env.config_files import load_mapping
+from suspension_env.resources import data_dir
 
 from .config import CONFIG_DIR, TrainConfig, _check_int, train_config
 
-SWEEP_DIR = Path(__file__).resolve().parents[1] / "configs" / "sweeps"
+SWEEP_DIR = data_dir("configs", "sweeps")
 DISTRIBUTIONS: tuple[str, ...] = ("choice", "uniform", "loguniform", "randint", "grid")
 METRICS: tuple[str, ...] = ("eval_return", "best_eval_return")
 SEARCHES: tuple[str, ...] = ("random", "optuna")

@@ -15,13 +15,14 @@ from typing import TYPE_CHECKING, Any
 from ..config_files import build_section, load_mapping
 from ..iso2631 import MIN_FS
 from ..models import VEHICLE_BUILDERS
+from ..resources import data_dir
 from ..roads import ROAD_CLASSES
 from ..roads.registry import build_event, event_names
 from ..roads.tracks import COHERENCE_MODELS
 from ..validation import check_real, check_speed
 from .reward import REWARD_TABLE
 
-CONFIG_DIR = Path(__file__).resolve().parents[2] / "configs" / "envs"
+CONFIG_DIR = data_dir("configs", "envs")
 ACTUATOR_MODES = ("active", "semi_active")
 OBSERVATION_MODES = ("sensors", "state")
 ROAD_KINDS = ("iso8608", "events")

@@ -23,6 +23,7 @@ import numpy as np
 
 from ..controllers import CONTROLLERS, make_controller
 from ..controllers.residual import ResidualPolicy, load_base
+from ..resources import data_dir
 from .frames import FrameStackPolicy, frames_path, load_frame_stack
 
 #: baseline policy names (the controllers of :mod:`suspension_env.controllers`)
@@ -36,7 +37,7 @@ NEEDS_SPEED: frozenset[str] = frozenset(n for n, c in CONTROLLERS.items() if c.n
 #: preview distance given to the preview LQR when the env observes none, m
 DEFAULT_PREVIEW = 2.0
 SB3_ALGORITHMS: tuple[str, ...] = ("PPO", "SAC", "TD3", "ARS")  # ARS from sb3-contrib
-PRETRAINED_DIR = Path(__file__).resolve().parents[1] / "pretrained"
+PRETRAINED_DIR = data_dir("pretrained")
 NORMALIZATION_SUFFIX = "_normalization.npz"
 
 

@@ -15,10 +15,11 @@ from typing import Any
 
 import yaml
 
+from ..resources import data_dir
 from .build import VEHICLE_BUILDERS
 from .params import VehicleParams
 
-PRESET_DIR = Path(__file__).resolve().parents[2] / "configs" / "vehicles"
+PRESET_DIR = data_dir("configs", "vehicles")
 _TYPES: dict[str, type] = {name: cls for cls, (name, _) in VEHICLE_BUILDERS.items()}
 _ALIASES = {"quarter_car": {"damping_ratio"}, "half_car": {"radius_of_gyration"}, "full_car": set()}
 
