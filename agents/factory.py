@@ -27,7 +27,9 @@ def make_env(config: TrainConfig, num_envs: int, seed: int, training: bool,
              normalize_from: Path | None = None) -> VecEnv:
     """The training (or evaluation) ``VecEnv``: the native vector env behind SB3's adapter, normalized.
 
-    Evaluation envs do not update the statistics and report raw rewards. With ``policy_base`` the
+    A training env's envs draw independent streams from ``seed`` (children of ``SeedSequence(seed)``,
+    :mod:`agents.seeding`); an evaluation env's env ``i`` is seeded ``seed + i``, so its episodes are the
+    evaluation tool's. Evaluation envs do not update the statistics and report raw rewards. With ``policy_base`` the
     actions are residuals on that controller (:class:`agents.residual.ResidualVecEnv`, under the
     normalization, which sees the raw observations). With ``frame_stack > 1`` the policy observes the last
     ``frame_stack`` observations (SB3's ``VecFrameStack``, under the normalization, which normalizes each
@@ -35,11 +37,12 @@ def make_env(config: TrainConfig, num_envs: int, seed: int, training: bool,
     """
     from .vec_env import make_vec_env
 
-    venv: VecEnv = make_vec_env(config.env_id, num_envs, seed=seed, env_kwargs=dict(config.env))
+    seeding = "independent" if training else "offset"
+    venv: VecEnv = make_vec_env(config.env_id, num_envs, seed=seed, env_kwargs=dict(config.env), seeding=seeding)
     if config.policy_base is not None:
         from .residual import ResidualVecEnv
 
-        shadow = (make_vec_env(config.env_id, num_envs, seed=seed, env_kwargs=dict(config.env))
+        shadow = (make_vec_env(config.env_id, num_envs, seed=seed, env_kwargs=dict(config.env), seeding=seeding)
                   if training and config.reward_over_base else None)
         venv = ResidualVecEnv(venv, config.policy_base, shadow=shadow)  # type: ignore[arg-type]
     if config.frame_stack > 1:

@@ -23,9 +23,12 @@ batched core) to SB3. One ``step`` is one batched physics step of all N cars; th
   and a generated dict display per env: the default ones cost about 0.5 us per env and step (about 35 us
   at N = 64, against 120-190 us for the batched physics step); ``info_keys=()`` leaves
   ``"TimeLimit.truncated"`` only.
-- **Seeding** per SB3: ``seed(s)`` stores ``s + i`` for env ``i``, used at the next ``reset()`` (the native
-  env seeds env ``i``'s generator with ``s + i`` too, so ``seed(s); reset()`` equals the native
-  ``reset(seed=s)``); ``reset()`` returns the observations only (the reset infos are in ``reset_infos``).
+- **Seeding.** ``seed(s)`` stores one seed per env, used at the next ``reset()``. With ``seeding="offset"``
+  (the default, SB3's convention) env ``i`` gets ``s + i``, as the native env seeds env ``i`` at
+  ``reset(seed=s)``: episode ``e`` of an evaluation is the env seeded ``seed + e``. With
+  ``seeding="independent"`` (every training env, :func:`agents.factory.make_env`) env ``i`` gets the ``i``-th
+  child of ``SeedSequence(s)`` (:mod:`agents.seeding`), so runs of different seeds share no env stream.
+  ``reset()`` returns the observations only (the reset infos are in ``reset_infos``).
 
 Spaces are the single-env spaces, as SB3 expects. ``render`` is not supported (the envs have no render
 modes).
@@ -44,8 +47,13 @@ from stable_baselines3.common.vec_env.base_vec_env import VecEnvIndices, VecEnvO
 
 import suspension_env  # noqa: F401  (registers the env ids)
 from suspension_env.envs.vector import SuspensionVectorEnv
+from suspension_env.validation import check_int
+
+from .seeding import independent_seeds
 
 DEFAULT_INFO_KEYS: tuple[str, ...] = ("reward_terms", "cost")
+#: how ``SuspensionVecEnv.seed(s)`` seeds env ``i``: ``s + i``, or the children of ``SeedSequence(s)``
+SEEDINGS: tuple[str, ...] = ("offset", "independent")
 _Layout = tuple[tuple[str, tuple[str, ...] | None], ...]  # per-env info layout: (key, its sub-keys or None)
 
 # SB3 asks a VecEnv for these under their single-env names
@@ -68,9 +76,15 @@ class SuspensionVecEnv(VecEnv):
     :param venv: the native vector env (as built by ``gym.make_vec(..., vectorization_mode="vector_entry_point")``;
         not wrapped: Gymnasium vector wrappers would be bypassed by the same-step reset).
     :param info_keys: keys of the native step info copied into every per-env info dict (see the module doc).
+    :param seeding: how ``seed(s)`` seeds the envs: ``"offset"`` (env ``i`` gets ``s + i``, SB3's convention) or
+        ``"independent"`` (children of ``numpy.random.SeedSequence(s)``, :mod:`agents.seeding`).
     """
 
-    def __init__(self, venv: SuspensionVectorEnv, info_keys: Sequence[str] = DEFAULT_INFO_KEYS) -> None:
+    def __init__(self, venv: SuspensionVectorEnv, info_keys: Sequence[str] = DEFAULT_INFO_KEYS,
+                 seeding: str = "offset") -> None:
+        if seeding not in SEEDINGS:
+            raise ValueError(f"seeding must be one of {list(SEEDINGS)}, got {seeding!r}")
+        self.seeding = seeding
         if not isinstance(venv, SuspensionVectorEnv):
             raise TypeError(
                 f"SuspensionVecEnv needs a native SuspensionVectorEnv (unwrapped), got {type(venv).__name__}; "
@@ -94,6 +108,17 @@ class SuspensionVecEnv(VecEnv):
     @property
     def spec(self) -> Any:
         return self.venv.spec
+
+    def seed(self, seed: int | None = None) -> Sequence[int | None]:
+        """Store one seed per env for the next ``reset()`` (see ``seeding``); ``None`` draws a random ``s``."""
+        if seed is None:
+            seed = int(np.random.default_rng().integers(np.iinfo(np.uint32).max))
+        seed = check_int("seed", seed, minimum=0)
+        if self.seeding == "independent":
+            self._seeds = list(independent_seeds(seed, self.num_envs))
+        else:
+            self._seeds = [seed + i for i in range(self.num_envs)]
+        return self._seeds
 
     # ---- reset and step ----------------------------------------------------------------------
     def reset(self) -> VecEnvObs:
@@ -255,17 +280,18 @@ def _row_builder(layout: _Layout) -> Callable[[list[list[Any]]], list[dict[str, 
 
 
 def make_vec_env(env_id: str, num_envs: int, seed: int | None = None, env_kwargs: dict[str, Any] | None = None,
-                 *, info_keys: Sequence[str] = DEFAULT_INFO_KEYS) -> SuspensionVecEnv:
+                 *, info_keys: Sequence[str] = DEFAULT_INFO_KEYS, seeding: str = "offset") -> SuspensionVecEnv:
     """The native vector env of ``env_id`` with ``num_envs`` cars as an SB3 ``VecEnv``.
 
     ``env_kwargs`` go to the env constructor (``config``, ``road``, ``max_episode_steps``, ...). With ``seed``,
-    env ``i`` is seeded ``seed + i`` at the first ``reset()`` (as SB3's own ``make_vec_env``).
+    env ``i`` is seeded at the first ``reset()`` by ``seeding`` (see :class:`SuspensionVecEnv`): ``seed + i``
+    (``"offset"``, as SB3's own ``make_vec_env``) or the ``i``-th child of ``SeedSequence(seed)``.
     """
     venv = gym.make_vec(env_id, num_envs=num_envs, vectorization_mode="vector_entry_point", **(env_kwargs or {}))
     if not isinstance(venv, SuspensionVectorEnv):
         venv.close()
         raise TypeError(f"{env_id!r} does not build a native SuspensionVectorEnv (got {type(venv).__name__})")
-    env = SuspensionVecEnv(venv, info_keys=info_keys)
+    env = SuspensionVecEnv(venv, info_keys=info_keys, seeding=seeding)
     if seed is not None:
         env.seed(seed)
     return env

@@ -80,8 +80,11 @@ def test_reward_over_base_is_zero_for_a_zero_residual_and_the_difference_otherwi
     env.close()
     push = np.full((2, 1), 0.3, dtype=np.float32)
     env = make_env(cfg, 2, 21, training=True)
-    plain = ResidualVecEnv(make_vec_env("suspension_env/QuarterCar-v0", 2, seed=21, env_kwargs=kw), "lqr")
-    base = ResidualVecEnv(make_vec_env("suspension_env/QuarterCar-v0", 2, seed=21, env_kwargs=kw), "lqr")
+    # the training env's cars draw the run's independent streams (agents.seeding): drive the same ones
+    plain = ResidualVecEnv(make_vec_env("suspension_env/QuarterCar-v0", 2, seed=21, env_kwargs=kw,
+                                        seeding="independent"), "lqr")
+    base = ResidualVecEnv(make_vec_env("suspension_env/QuarterCar-v0", 2, seed=21, env_kwargs=kw,
+                                       seeding="independent"), "lqr")
     env.reset(), plain.reset(), base.reset()
     for _ in range(20):
         _, r, _, _ = env.step(push)
