@@ -7,7 +7,7 @@ STAMP  := $(VENV)/.installed
 TORCH  := torch==2.13.0
 OUT    ?= runs/demo
 
-.PHONY: install browser test app demo bench lint clean
+.PHONY: install browser test test-wheel app demo bench lint clean
 
 install: $(STAMP)
 
@@ -39,8 +39,28 @@ browser:
 		apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq chromium >/dev/null; \
 	else echo "note: chromium is not installed (Debian: apt-get install chromium): the app's browser test will skip"; fi
 
+# The package as users install it: the wheel built from this checkout, installed with its core dependencies
+# only into a fresh venv outside the checkout, tested from a folder outside it (tests/installed); then the
+# train extra is added (torch first) and the tests that need it run.
+WHEEL_TMP ?= $(or $(TMPDIR),/tmp)/suspension-env-wheel-test
+WHEEL_PY  := $(WHEEL_TMP)/venv/bin/python
+WHEEL_RUN := cd $(WHEEL_TMP)/run && SUSPENSION_ENV_CHECKOUT=$(CURDIR) $(WHEEL_PY) -m pytest -q -p no:cacheprovider \
+             --noconftest --rootdir=$(WHEEL_TMP)/run -c $(CURDIR)/pyproject.toml --strict-markers $(CURDIR)/tests/installed
+test-wheel: install
+	rm -rf $(WHEEL_TMP) && mkdir -p $(WHEEL_TMP)/dist $(WHEEL_TMP)/run
+	$(BIN)/python -m pip wheel --quiet --no-deps -w $(WHEEL_TMP)/dist .
+	$(PYTHON) -m venv $(WHEEL_TMP)/venv
+	$(WHEEL_PY) -m pip install --quiet --upgrade pip
+	$(WHEEL_PY) -m pip install --quiet $(WHEEL_TMP)/dist/suspension_env-*.whl pytest
+	@echo "installed wheel, core dependencies only: $$(ls $(WHEEL_TMP)/dist)"
+	$(WHEEL_RUN) -m "not train_extra"
+	$(WHEEL_PY) -m pip install --quiet "$(TORCH)"
+	$(WHEEL_PY) -m pip install --quiet "suspension-env[train] @ file://$$(ls $(WHEEL_TMP)/dist/suspension_env-*.whl)" "$(TORCH)"
+	@echo "installed wheel with the train extra"
+	$(WHEEL_RUN) -m train_extra
+
 # pytest exits 5 when it collects no test: report it and do not fail on it.
-test: install browser $(NEWEST)/.installed
+test: install browser $(NEWEST)/.installed test-wheel
 	@$(BIN)/python -c "import gymnasium, ray; print('full suite: gymnasium', gymnasium.__version__, '(ray', ray.__version__ + ')')"
 	@$(BIN)/python -m pytest -q; rc=$$?; \
 	if [ $$rc -eq 5 ]; then echo "pytest collected no tests"; rc=0; fi; [ $$rc -eq 0 ] || exit $$rc; \

@@ -18,6 +18,7 @@ from typing import Any
 import numpy as np
 
 from .cli_types import check_output_dir, check_output_file
+from .extras import MissingExtra, require_extra
 from .iso2631 import MIN_FS
 from .roads.registry import ALIASES, ROADS
 from .validation import MAX_SPEED, check_int, check_speed
@@ -226,12 +227,9 @@ def cmd_demo(args: argparse.Namespace) -> int:
     if out != DEFAULT_DEMO_OUT:  # the default folder is created with its parents; a typed one needs its parent
         check_output_dir("--out", out)
     out.mkdir(parents=True, exist_ok=True)
-    try:
-        from agents.run import train
-    except ImportError as exc:
-        raise ValueError(
-            f"demo trains a policy and needs the train extra (pip install 'suspension-env[train]'): {exc}"
-        ) from None
+    require_extra("demo (it trains a policy)", "train")
+    from agents.run import train
+
     print("=== 1/2 training the default agent (configs/train/quarter_active.yaml) ===", flush=True)
     run_dir = out / f"train-{time.strftime('%Y%m%d-%H%M%S')}"
     result = train("quarter_active", run_dir=run_dir, progress_bar=not args.no_progress,
@@ -308,15 +306,12 @@ def build_parser() -> argparse.ArgumentParser:
     add_app_parser(sub)
     add_evaluate_parser(sub)
     add_reproduce_parser(sub)
-    try:
-        from agents.cli import add_train_parser
-    except ImportError:  # the train extra (stable-baselines3, torch) is not installed
-        pass
-    else:
-        add_train_parser(sub)
-        from agents.sweep_cli import add_sweep_parser  # Ray itself is imported when a sweep runs
+    # the train and sweep commands are always listed; each names the extra it needs when it is missing
+    from agents.cli import add_train_parser
+    from agents.sweep_cli import add_sweep_parser
 
-        add_sweep_parser(sub)
+    add_train_parser(sub)
+    add_sweep_parser(sub)
     p = sub.add_parser("demo", help="the main job: train the default agent, compare it with passive, skyhook and "
                                     "LQR, and analyse the passive vehicles")
     p.add_argument("--out", default=str(DEFAULT_DEMO_OUT),
@@ -331,7 +326,7 @@ def main(argv: list[str] | None = None) -> int:
     args = parser.parse_args(argv)
     try:
         return int(args.func(args))
-    except ValueError as exc:
+    except (ValueError, MissingExtra) as exc:
         print(f"suspension-env {args.command}: error: {exc}", file=sys.stderr)
         return 2
 

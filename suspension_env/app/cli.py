@@ -7,6 +7,7 @@ import logging
 from typing import Any
 
 from ..cli_types import int_at_least
+from ..extras import require_extra
 
 _port = int_at_least(1, 65535, "a TCP port number")
 
@@ -33,11 +34,9 @@ def add_app_parser(subparsers: Any) -> None:
 
 
 def cmd_app(args: argparse.Namespace) -> int:
-    try:
-        from .server import serve  # noqa: PLC0415
-    except ImportError as exc:
-        raise ValueError(f"the app needs Dash, Plotly and waitress ({exc}); install them with "
-                         "pip install 'suspension-env[app]'") from None
+    require_extra("the app", "app")
+    from .server import serve  # noqa: PLC0415
+
     logging.basicConfig(format="%(asctime)s %(name)s %(levelname)s: %(message)s")
     logging.getLogger("suspension_env.app").setLevel(logging.INFO)  # one line per analysis computed
     # waitress warns of every request that waits for a thread; the app's own bound keeps those waits short

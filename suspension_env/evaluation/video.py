@@ -28,21 +28,18 @@ import gymnasium as gym
 import numpy as np
 
 from ..envs.config import EnvConfig
+from ..extras import require_extra
 from .evaluate import resolve_env
 from .policies import check_spec, fixed_speed, make_policy, observation_for, policy_name
 
 #: seconds of driving recorded per policy by ``suspension-env evaluate --video`` (``--video-seconds``)
 DEFAULT_SECONDS = 5.0
-INSTALL_HINT = 'pip install "suspension-env[video]"'
 
 
 def require_moviepy() -> None:
-    """Raise a ``ValueError`` naming ``--video`` and the extra to install when moviepy is missing."""
-    try:
-        import moviepy  # noqa: F401, PLC0415
-    except ImportError as exc:
-        raise ValueError(f"--video writes MP4 files with moviepy, which is not importable ({exc}): "
-                         f"{INSTALL_HINT}") from None
+    """Raise :class:`~suspension_env.extras.MissingExtra` naming ``--video`` and the extra to install when moviepy
+    is missing."""
+    require_extra("--video (MP4 files written with moviepy)", "video")
 
 
 def check_video_dir(out_dir: str | Path) -> Path:

@@ -15,6 +15,7 @@ from suspension_env.cli import main
 from suspension_env.controllers import Skyhook
 from suspension_env.evaluation import evaluate
 from suspension_env.evaluation.video import record_videos, run_episode
+from suspension_env.extras import MissingExtra
 
 imageio_ffmpeg = pytest.importorskip("imageio_ffmpeg")
 pytest.importorskip("moviepy")
@@ -156,5 +157,5 @@ def test_missing_moviepy_names_the_flag_and_the_extra(tmp_path, capsys, monkeypa
     err = capsys.readouterr().err
     assert "--video" in err and 'pip install "suspension-env[video]"' in err
     assert not out.exists()
-    with pytest.raises(ValueError, match="suspension-env\\[video\\]"):
+    with pytest.raises(MissingExtra, match="suspension-env\\[video\\]"):
         record_videos(QC, ["passive"], tmp_path / "v", env_kwargs=SHORT)
