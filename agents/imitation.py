@@ -23,13 +23,21 @@ it would have given, not of the action applied when the student drives. The trai
 across iterations (episodes run on with the envs' own autoreset), and their rewards are not used. The
 imitation's environment steps count in the run's ``timesteps``; what is left of them afterwards is
 ordinary PPO from the imitated policy.
+
+A stop (SIGINT or SIGTERM: ``imitate``'s ``stop``) ends the phase at the next environment step; what the
+completed iterations made (their data, the Adam state, the random generators: :class:`ImitationProgress`) is
+returned, saved beside the checkpoint as ``model_<steps>_imitation.npz`` (arrays only, read without pickle),
+and a resume continues DAgger from the next iteration. The envs start again from a reset, as after any resume.
 """
 
 from __future__ import annotations
 
+import copy
 import dataclasses
+import json
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, field
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -40,12 +48,66 @@ from .vec_env import SuspensionVecEnv
 
 
 @dataclass
+class ImitationProgress:
+    """What the completed iterations of DAgger made, all a resume needs to go on from the next one: the
+    aggregated data, the fit's errors, the Adam state and the random generators' states after the last one."""
+
+    iterations: int = 0  # iterations completed
+    observations: list[np.ndarray] = field(default_factory=list)  # each iteration's states (as collected)
+    actions: list[np.ndarray] = field(default_factory=list)  # and the teacher's labels of them
+    losses: list[float] = field(default_factory=list)
+    student_mse: list[float] = field(default_factory=list)
+    rng: dict[str, Any] | None = None  # the beta mixture's NumPy bit generator state
+    generator: np.ndarray | None = None  # the minibatch order's torch.Generator state (uint8)
+    adam: list[dict[str, np.ndarray]] = field(default_factory=list)  # per parameter: step, exp_avg, exp_avg_sq
+
+    @property
+    def samples(self) -> int:
+        return int(sum(len(o) for o in self.observations))
+
+
+@dataclass
 class ImitationResult:
     """What :func:`imitate` did: the states it collected and the fit's errors after every iteration."""
 
     samples: int  # states collected (environment steps)
     losses: list[float]  # the fit's last-epoch MSE after every iteration
     student_mse: list[float]  # the student's MSE to the teacher on each iteration's newly visited states (i >= 1)
+    interrupted: bool = False  # a stop ended the phase before its last iteration
+    progress: ImitationProgress | None = None  # after the last completed iteration (what a resume continues)
+
+
+def save_progress(path: Path, progress: ImitationProgress) -> None:
+    """Write ``progress`` to ``path`` (an ``.npz`` of arrays and one JSON string: nothing pickled)."""
+    arrays: dict[str, np.ndarray] = {}
+    for i, (o, a) in enumerate(zip(progress.observations, progress.actions, strict=True)):
+        arrays[f"observations_{i}"], arrays[f"actions_{i}"] = o, a
+    for i, state in enumerate(progress.adam):
+        for key, value in state.items():
+            arrays[f"adam_{i}_{key}"] = value
+    if progress.generator is not None:
+        arrays["generator"] = progress.generator
+    meta = {"iterations": progress.iterations, "losses": progress.losses, "student_mse": progress.student_mse,
+            "rng": progress.rng, "adam": len(progress.adam)}
+    arrays["meta"] = np.array(json.dumps(meta))
+    with open(path, "wb") as fh:
+        np.savez(fh, **arrays)  # type: ignore[arg-type]
+
+
+def load_progress(path: Path) -> ImitationProgress:
+    """The :class:`ImitationProgress` in ``path``; ``ValueError`` naming it when it is not one."""
+    try:
+        with np.load(path, allow_pickle=False) as data:
+            meta = json.loads(str(data["meta"]))
+            n = int(meta["iterations"])
+            return ImitationProgress(
+                n, [data[f"observations_{i}"] for i in range(n)], [data[f"actions_{i}"] for i in range(n)],
+                [float(x) for x in meta["losses"]], [float(x) for x in meta["student_mse"]], meta["rng"],
+                data["generator"] if "generator" in data.files else None,
+                [{k: data[f"adam_{i}_{k}"] for k in ("step", "exp_avg", "exp_avg_sq")} for i in range(int(meta["adam"]))])
+    except Exception as exc:  # noqa: BLE001 - a damaged file: name it
+        raise ValueError(f"--resume: {str(path)!r} is not the imitation phase's state ({type(exc).__name__}: "
+                         f"{exc}); the imitation cannot be continued from this checkpoint: train the run again") from None
 
 
 def _unwrap(env: VecEnv) -> tuple[VecNormalize | None, VecEnv, SuspensionVecEnv]:
@@ -88,6 +150,38 @@ def teacher_input(name: str, venv: SuspensionVecEnv) -> tuple[Any, Callable[[np.
                          "observation (env: observation.preview)") from None
 
 
+def check_teacher(model: Any, cfg: ImitationConfig) -> None:
+    """Refuse (``ValueError`` naming ``imitation.teacher``) a teacher that cannot label ``model``'s training env,
+    before a run writes anything."""
+    _, _, venv = _unwrap(model.get_env())
+    teacher_input(cfg.teacher, venv)
+
+
+def _adam_state(optimizer: Any, params: list[Any]) -> list[dict[str, np.ndarray]]:
+    out = []
+    for p in params:
+        st = optimizer.state.get(p)
+        if not st:
+            return []  # no step taken yet
+        out.append({"step": np.asarray(float(st["step"])), "exp_avg": st["exp_avg"].detach().cpu().numpy().copy(),
+                    "exp_avg_sq": st["exp_avg_sq"].detach().cpu().numpy().copy()})
+    return out
+
+
+def _restore_adam(optimizer: Any, params: list[Any], states: list[dict[str, np.ndarray]]) -> None:
+    import torch
+
+    if not states:
+        return
+    if len(states) != len(params) or any(s["exp_avg"].shape != tuple(p.shape) for s, p in zip(states, params, strict=True)):
+        raise ValueError("--resume: the imitation phase's Adam state does not fit the policy's network; train the run "
+                         "again")
+    sd = optimizer.state_dict()
+    sd["state"] = {i: {"step": torch.tensor(float(s["step"])), "exp_avg": torch.as_tensor(s["exp_avg"]),
+                       "exp_avg_sq": torch.as_tensor(s["exp_avg_sq"])} for i, s in enumerate(states)}
+    optimizer.load_state_dict(sd)
+
+
 def actor_mean(policy: Any, x: Any) -> Any:
     """The mean action of an SB3 ``ActorCriticPolicy`` for (normalized) observations ``x`` (a tensor)."""
     features = policy.extract_features(x, policy.pi_features_extractor)
@@ -95,12 +189,15 @@ def actor_mean(policy: Any, x: Any) -> Any:
 
 
 def imitate(model: Any, cfg: ImitationConfig, evaluate: Callable[[], Any] | None = None,
-            say: Callable[[str], None] | None = None, seed: int = 0) -> ImitationResult:
+            say: Callable[[str], None] | None = None, seed: int = 0, stop: Callable[[], bool] | None = None,
+            progress: ImitationProgress | None = None) -> ImitationResult:
     """Fit ``model``'s policy (SB3 PPO on the package's training env) to ``cfg.teacher`` by DAgger.
 
     ``evaluate`` is called after every iteration, with ``model.num_timesteps`` set to the states collected so
     far (the run's ``SeededEvalCallback.evaluate_now``); ``seed`` seeds the beta-mixture's draws and the
-    minibatch order."""
+    minibatch order. ``stop`` is asked at every environment step: when true the phase ends there, the
+    iteration under way discarded, and the result holds the ``progress`` of the completed ones (``interrupted``).
+    ``progress`` (a resume): continue from the iteration after those it holds, with their data and states."""
     import torch
 
     norm, stepped, venv = _unwrap(model.get_env())
@@ -124,18 +221,36 @@ def imitate(model: Any, cfg: ImitationConfig, evaluate: Callable[[], Any] | None
             out = actor_mean(policy, torch.as_tensor(normalize(obs), device=policy.device)).cpu().numpy()
         return np.clip(out, low, high)
 
-    obs_data: list[np.ndarray] = []
-    act_data: list[np.ndarray] = []
-    result = ImitationResult(0, [], [])
+    done = progress if progress is not None else ImitationProgress()
+    if progress is not None:
+        if progress.rng is not None:
+            rng.bit_generator.state = progress.rng
+        if progress.generator is not None:
+            gen.set_state(torch.as_tensor(progress.generator, dtype=torch.uint8))
+        _restore_adam(optimizer, params, progress.adam)
+    obs_data: list[np.ndarray] = list(done.observations)
+    act_data: list[np.ndarray] = list(done.actions)
+    result = ImitationResult(done.samples, list(done.losses), list(done.student_mse))
+
+    def snapshot(iterations: int) -> ImitationProgress:
+        return ImitationProgress(iterations, list(obs_data), list(act_data), list(result.losses),
+                                 list(result.student_mse), copy.deepcopy(dict(rng.bit_generator.state)),
+                                 gen.get_state().numpy().copy(), _adam_state(optimizer, params))
+
+    result.progress = snapshot(done.iterations)
     obs = np.asarray(stepped.reset())
     memory: Any = None  # a recurrent teacher's state (predict's), its episodes started where the envs' end
     start = np.ones(N, dtype=bool)
-    for it in range(cfg.iterations):
+    for it in range(done.iterations, cfg.iterations):
         beta = 1.0 if it == 0 else cfg.beta / 2.0 ** (it - 1)
         states = np.empty((steps, *obs.shape), dtype=np.float32)
         labels = np.empty((steps, N, *act_shape), dtype=np.float32)
         own = np.empty_like(labels) if it > 0 else None  # the student's actions on the states it visits
         for t in range(steps):
+            if stop is not None and stop():
+                result.interrupted = True
+                model.num_timesteps = result.samples
+                return result
             out, memory = teacher.predict(teacher_obs(obs), state=memory, episode_start=start, deterministic=True)
             label = np.asarray(out, dtype=np.float32).reshape(labels[t].shape)
             states[t], labels[t] = obs, np.clip(label, low, high)
@@ -179,6 +294,7 @@ def imitate(model: Any, cfg: ImitationConfig, evaluate: Callable[[], Any] | None
         if say is not None:
             on_policy = f", student MSE on its states {result.student_mse[-1]:.3g}" if result.student_mse else ""
             say(f"imitation iteration {it}: {len(X)} states, fit MSE {result.losses[-1]:.3g}{on_policy}")
+        result.progress = snapshot(it + 1)
         if evaluate is not None:
             evaluate()
         else:
@@ -186,4 +302,5 @@ def imitate(model: Any, cfg: ImitationConfig, evaluate: Callable[[], Any] | None
     return result
 
 
-__all__ = ["ImitationResult", "actor_mean", "imitate"]
+__all__ = ["ImitationProgress", "ImitationResult", "actor_mean", "check_teacher", "imitate", "load_progress",
+           "save_progress"]

@@ -5,6 +5,9 @@ SB3's CSV writer opens its file with ``"w+"``, which empties it: a resumed run w
 before the interruption. :class:`ContinuedCSV` opens the existing file, keeps its rows up to the step the run
 resumes from (rows past it describe training that the resume discards, and would otherwise appear twice),
 and goes on with SB3's own writing (which rewrites the header when new columns appear).
+
+A resume checks both files before it writes anything (:func:`check_progress`, :func:`check_evaluations`): a
+damaged one is an error naming it and what to do, never a traceback in the middle of a run.
 """
 
 from __future__ import annotations
@@ -22,10 +25,31 @@ from stable_baselines3.common.logger import CSVOutputFormat, Logger, TensorBoard
 STEP_COLUMN = "time/total_timesteps"
 
 
+def _rows(path: Path) -> list[list[str]]:
+    """The CSV rows of ``path`` (none when it does not exist); ``ValueError`` naming it when it is not UTF-8
+    CSV text."""
+    if not path.exists():
+        return []
+    try:
+        return list(csv.reader(io.StringIO(path.read_text(encoding="utf-8"))))
+    except UnicodeDecodeError as exc:
+        problem = f"is not UTF-8 text (byte {exc.start})"
+    except csv.Error as exc:
+        problem = f"is not CSV ({exc})"
+    except OSError as exc:
+        problem = f"cannot be read ({exc.strerror or exc})"
+    raise ValueError(f"--resume: {str(path)!r} {problem}: the run's progress log is damaged; restore it, or move "
+                     "it aside to resume with a new progress.csv (its rows are then not continued)")
+
+
+def check_progress(path: Path) -> None:
+    """``ValueError`` naming ``path`` when the progress log a resume would continue cannot be read."""
+    _rows(path)
+
+
 def kept_rows(path: Path, upto: int) -> tuple[list[str], list[list[str]], int]:
     """The header and the rows of ``path`` whose step is at most ``upto``, and how many rows were dropped."""
-    text = path.read_text(encoding="utf-8") if path.is_file() else ""
-    rows = list(csv.reader(io.StringIO(text)))
+    rows = _rows(path)
     if not rows:
         return [], [], 0
     header, body = rows[0], [r for r in rows[1:] if r]
@@ -49,7 +73,7 @@ class ContinuedCSV(CSVOutputFormat):
     def __init__(self, filename: str, upto: int) -> None:  # noqa: D107 - SB3's __init__ would empty the file
         path = Path(filename)
         header, kept, self.dropped = kept_rows(path, upto)
-        tmp = path.with_name(path.name + ".tmp")
+        tmp = path.with_name(f"{path.name}.{os.getpid()}.tmp")  # this process's own temporary file
         with open(tmp, "w", encoding="utf-8", newline="") as fh:
             out = csv.writer(fh, lineterminator="\n")
             if header:
@@ -77,14 +101,32 @@ def read_evaluations(path: Path, upto: int) -> dict[str, list[Any]]:
     """The periodic evaluations in ``path`` (SB3's ``evaluations.npz`` layout) made at or before ``upto``
     timesteps: ``timesteps``, ``results`` (returns per episode) and ``ep_lengths`` as lists."""
     out: dict[str, list[Any]] = {"timesteps": [], "results": [], "ep_lengths": []}
-    if not path.is_file():
+    if not path.exists():
         return out
-    with np.load(path) as data:
-        keep = np.asarray(data["timesteps"]) <= upto
-        out["timesteps"] = [int(s) for s in np.asarray(data["timesteps"])[keep]]
-        out["results"] = [list(r) for r in np.asarray(data["results"])[keep]]
-        out["ep_lengths"] = [list(n) for n in np.asarray(data["ep_lengths"])[keep]]
-    return out
+    try:
+        with np.load(path, allow_pickle=False) as data:
+            steps, results, lengths = (np.asarray(data[k]) for k in ("timesteps", "results", "ep_lengths"))
+    except Exception as exc:  # noqa: BLE001 - whatever NumPy makes of a damaged file: name it
+        detail = "not an .npz archive of arrays" if "pickle" in str(exc).lower() else str(exc)[:200]
+        problem = f"cannot be read as the periodic evaluations ({type(exc).__name__}: {detail})"
+    else:
+        n = len(steps) if steps.ndim == 1 else -1
+        if n >= 0 and results.ndim == 2 and lengths.ndim == 2 and len(results) == len(lengths) == n \
+                and np.issubdtype(steps.dtype, np.number) and np.issubdtype(results.dtype, np.number):
+            keep = steps <= upto
+            out["timesteps"] = [int(s) for s in steps[keep]]
+            out["results"] = [list(r) for r in results[keep]]
+            out["ep_lengths"] = [list(n) for n in lengths[keep]]
+            return out
+        problem = (f"does not hold the periodic evaluations (timesteps {steps.shape}, results {results.shape}, "
+                   f"ep_lengths {lengths.shape})")
+    raise ValueError(f"--resume: {str(path)!r} {problem}: restore it, or move it aside to resume without the "
+                     "earlier evaluations (the learning curve and the best return so far then start again)")
+
+
+def check_evaluations(path: Path) -> None:
+    """``ValueError`` naming ``path`` when the periodic evaluations a resume would continue cannot be read."""
+    read_evaluations(path, 0)
 
 
 def best_mean(evaluations: dict[str, list[Any]]) -> float:

@@ -93,7 +93,7 @@ def test_sigint_saves_a_usable_checkpoint(tmp_path):
     finally:
         if proc.poll() is None:
             proc.kill()
-    assert proc.returncode == 0, err
+    assert proc.returncode == 128 + signal.SIGINT.value, err  # 130: the shell's code for a death by SIGINT
     status = json.loads((run / "status.json").read_text())
     assert status["status"] == "interrupted by SIGINT"
     from stable_baselines3 import PPO

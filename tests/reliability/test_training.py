@@ -74,7 +74,7 @@ def interrupted(tmp_path_factory) -> Path:
     finally:
         if proc.poll() is None:
             proc.kill()
-    assert proc.returncode == 0, err
+    assert proc.returncode == 128 + signal.SIGTERM.value, err  # 143: the shell's code for a death by SIGTERM
     assert json.loads((run / "status.json").read_text())["status"] == "interrupted by SIGTERM"
     return run
 
