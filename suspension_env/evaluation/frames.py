@@ -12,6 +12,7 @@ observation does not hold the comfort filter's states, the last few carry most o
 from __future__ import annotations
 
 import json
+import os
 from pathlib import Path
 from typing import Any
 
@@ -43,7 +44,7 @@ def frames_path(model_path: str | Path) -> Path:
 def save_frame_stack(model_path: str | Path, n_stack: int) -> Path:
     """Record beside a model file that it observes the last ``n_stack`` observations."""
     path = frames_path(model_path)
-    tmp = path.with_name(path.name + ".tmp")
+    tmp = path.with_name(f"{path.name}.{os.getpid()}.tmp")  # one writer's own temp file
     tmp.write_text(json.dumps({"frame_stack": check_frame_stack(n_stack)}) + "\n")
     tmp.replace(path)
     return path
