@@ -10,6 +10,7 @@ from __future__ import annotations
 import dataclasses
 import inspect
 import math
+import os
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -40,6 +41,72 @@ def _check_float(name: str, value: Any, positive: bool = True) -> float:
     if positive and value <= 0:
         raise ValueError(f"{name} must be > 0, got {value!r}")
     return float(value)
+
+
+def usable_cpus() -> int:
+    """The CPUs this process may run on (its affinity where the platform tells, else ``os.cpu_count()``)."""
+    try:
+        return max(1, len(os.sched_getaffinity(0)))
+    except (AttributeError, OSError):
+        return max(1, os.cpu_count() or 1)
+
+
+def check_net_arch(value: Any) -> tuple[int, ...]:
+    """``net_arch`` as a tuple of layer sizes: a non-empty list of integers >= 1 (``TypeError`` for another
+    type, ``ValueError`` for a bad size, both naming ``net_arch``)."""
+    if isinstance(value, (str, bytes, dict)) or not isinstance(value, (list, tuple)):
+        raise TypeError(f"net_arch must be a list of hidden layer sizes (positive integers), e.g. [64, 64], got "
+                        f"{type(value).__name__} {value!r}")
+    bad = [n for n in value if isinstance(n, bool) or not isinstance(n, int)]
+    if bad:
+        raise TypeError(f"net_arch must be a list of hidden layer sizes (positive integers), got {value!r} "
+                        f"({type(bad[0]).__name__} {bad[0]!r})")
+    if not value or any(n < 1 for n in value):
+        raise ValueError(f"net_arch must be a non-empty list of hidden layer sizes (positive integers), got {value!r}")
+    return tuple(value)
+
+
+#: The most memory the networks of a training run may take (float32 weights, their gradients and the optimizer's
+#: two Adam moments, of every network the algorithm builds): 1 GiB, beside the replay buffer's
+#: :data:`agents.factory.MAX_REPLAY_BYTES`; the shipped [64, 64] networks take well under 1 MB.
+MAX_NETWORK_BYTES = 1 << 30
+#: per algorithm: the networks it builds, as (input, output) in units of (observation, action) sizes with the
+#: number of such networks, and the float32 copies each parameter has (weights, gradients, Adam's two moments;
+#: a target network is weights only; ARS keeps 2 n_delta perturbed copies)
+_NETWORKS: dict[str, tuple[tuple[str, str, int, int], ...]] = {
+    "PPO": (("obs", "act", 1, 4), ("obs", "one", 1, 4)),  # policy and value networks
+    "rllib_ppo": (("obs", "act", 1, 4), ("obs", "one", 1, 4)),
+    "SAC": (("obs", "2act", 1, 4), ("obs+act", "one", 2, 4), ("obs+act", "one", 2, 1)),  # actor, 2 critics, targets
+    "TD3": (("obs", "act", 1, 4), ("obs", "act", 1, 1), ("obs+act", "one", 2, 4), ("obs+act", "one", 2, 1)),
+    "ARS": (("obs", "act", 1, 0),),  # copies: 2 x n_delta + 1, below
+}
+
+
+def network_parameters(arch: tuple[int, ...], n_in: int, n_out: int) -> int:
+    """Weights and biases of a fully connected network ``n_in -> arch -> n_out``."""
+    sizes = (n_in, *arch, n_out)
+    return sum((a + 1) * b for a, b in zip(sizes[:-1], sizes[1:], strict=False))
+
+
+def check_network_memory(algorithm: str, arch: tuple[int, ...], n_obs: int, n_act: int,
+                         hyperparameters: dict[str, Any], what: str) -> int:
+    """Refuse networks whose training memory would exceed :data:`MAX_NETWORK_BYTES` (``what`` says which sizes
+    were counted: with ``n_obs = n_act = 1`` the hidden layers alone, a bound below the real one). Returns the
+    bytes."""
+    dims = {"obs": n_obs, "act": n_act, "2act": 2 * n_act, "obs+act": n_obs + n_act, "one": 1}
+    delta = hyperparameters.get("n_delta", 8) if algorithm == "ARS" else 0
+    delta = delta if isinstance(delta, int) and not isinstance(delta, bool) and delta > 0 else 8
+    total = 0
+    for a, b, count, copies in _NETWORKS.get(algorithm, _NETWORKS["PPO"]):
+        copies = copies or 2 * delta + 1
+        total += count * copies * network_parameters(arch, dims[a], dims[b])
+    need = 4 * total
+    if need > MAX_NETWORK_BYTES:
+        raise ValueError(f"net_arch {list(arch)}: {algorithm}'s networks ({what}) hold {total:,} float32 values "
+                         f"(weights, gradients and optimizer state) = {need / 2**30:.3g} GiB, more than the "
+                         f"{MAX_NETWORK_BYTES / 2**30:g} GiB the networks may take (agents.config.MAX_NETWORK_BYTES); "
+                         f"use smaller layers")
+    return need
 
 
 @dataclass(frozen=True)
@@ -175,10 +242,7 @@ class TrainConfig:
             raise ValueError(f"hyperparameters must be a mapping, got {self.hyperparameters!r}")
         if self.activation not in ACTIVATIONS:
             raise ValueError(f"activation must be one of {ACTIVATIONS}, got {self.activation!r}")
-        arch = tuple(self.net_arch)
-        if not arch or not all(isinstance(n, int) and not isinstance(n, bool) and n > 0 for n in arch):
-            raise ValueError(f"net_arch must be a list of layer sizes (positive integers), got {self.net_arch!r}")
-        object.__setattr__(self, "net_arch", arch)
+        object.__setattr__(self, "net_arch", check_net_arch(self.net_arch))
         if self.log_std_init is not None:
             _check_float("log_std_init", self.log_std_init, positive=False)
             if self.algorithm in ("TD3", "ARS"):
@@ -189,6 +253,13 @@ class TrainConfig:
         _check_int("checkpoint_frequency", self.checkpoint_frequency)
         _check_float("checkpoint_minutes", self.checkpoint_minutes)
         _check_int("torch_threads", self.torch_threads)
+        cpus = usable_cpus()
+        if self.torch_threads > cpus:
+            raise ValueError(f"torch_threads must be an integer from 1 to the {cpus} CPUs this process may use "
+                             f"(more threads than CPUs only contend for them), got {self.torch_threads}")
+        if not (self.algorithm == "ARS" and self.policy == "LinearPolicy"):  # a linear policy has no layers
+            check_network_memory(self.algorithm, self.net_arch, 1, 1, self.hyperparameters,
+                                 "counting the hidden layers alone")
         check_hyperparameters(self.algorithm, self.hyperparameters)
         if self.policy_base is not None:
             from suspension_env.controllers.residual import check_base

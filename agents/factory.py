@@ -8,7 +8,7 @@ from typing import Any
 from stable_baselines3.common.base_class import BaseAlgorithm
 from stable_baselines3.common.vec_env import VecEnv, VecNormalize
 
-from .config import TrainConfig
+from .config import TrainConfig, check_network_memory
 
 _ACTIVATION = {"tanh": "Tanh", "relu": "ReLU", "elu": "ELU", "leaky_relu": "LeakyReLU"}
 
@@ -84,10 +84,25 @@ def check_replay_memory(config: TrainConfig, env: VecEnv) -> None:
                          f"replay buffer may take; at most {MAX_REPLAY_BYTES // ((2 * obs + act + 3) * 4)}")
 
 
+def check_networks(config: TrainConfig, env: VecEnv) -> None:
+    """Refuse networks whose training memory (weights, gradients, optimizer state of every network of the
+    algorithm, float32) exceeds :data:`agents.config.MAX_NETWORK_BYTES`, with the env's observation and action
+    sizes (the config checked the hidden layers alone)."""
+    if config.algorithm == "ARS" and config.policy == "LinearPolicy":
+        return
+    import numpy as np
+
+    obs = int(np.prod(env.observation_space.shape or (1,)))
+    act = int(np.prod(env.action_space.shape or (1,)))
+    check_network_memory(config.algorithm, config.net_arch, obs, act, config.hyperparameters,
+                         f"on this env's {obs} observations and {act} actions")
+
+
 def make_model(config: TrainConfig, env: VecEnv, tensorboard_log: str | None) -> BaseAlgorithm:
     import torch
 
     check_replay_memory(config, env)
+    check_networks(config, env)
 
     cls = algorithm_class(config.algorithm)
     activation = getattr(torch.nn, _ACTIVATION[config.activation])

@@ -21,7 +21,7 @@ from .cli_types import check_output_dir, check_output_file
 from .extras import MissingExtra, require_extra
 from .iso2631 import MIN_FS
 from .roads.registry import ALIASES, ROADS
-from .validation import MAX_SPEED, check_int, check_speed
+from .validation import MAX_EVENT_LENGTH, MAX_REACH, MAX_ROAD_HEIGHT, MAX_SPEED, check_int, check_speed
 
 #: The ``--road`` choices: the road registry's aliases (today's CLI spellings) and canonical names.
 ROAD_KINDS: tuple[str, ...] = tuple(dict.fromkeys([*ALIASES, *ROADS]))
@@ -71,6 +71,52 @@ def _event_arguments(name: str, args: argparse.Namespace) -> dict[str, Any]:
     return {key: value for key, value in flags.items() if key in accepted}
 
 
+#: the fewest samples of the run's --dt in one period of a sine road (a faster one is not resolved)
+SAMPLES_PER_PERIOD = 10
+
+
+def _check_event_flags(kind: str, args: argparse.Namespace) -> None:
+    """The flags of the event road ``kind``, against the events' physical limits and the run: ``--height`` at
+    most ``validation.MAX_ROAD_HEIGHT`` (in mm; a step may go down), ``--length`` and ``--wavelength`` at most
+    ``validation.MAX_EVENT_LENGTH``, a sine's excitation frequency (``--frequency``, or ``--speed /
+    --wavelength``) resolved by at least :data:`SAMPLES_PER_PERIOD` samples of ``--dt`` and its wavelength at
+    most the longest, and ``--start`` from 0 to ``validation.MAX_REACH`` (as the env's road events)."""
+    h_max = MAX_ROAD_HEIGHT * 1e3  # mm
+    h = args.height
+    if kind == "step":
+        if not (math.isfinite(h) and 0 < abs(h) <= h_max):
+            raise ValueError(f"--height (the step, mm; negative: a step down) must be non-zero and at most {h_max:g} "
+                             f"mm either way (validation.MAX_ROAD_HEIGHT), got {h!r}")
+    elif not (math.isfinite(h) and 0 < h <= h_max):
+        raise ValueError(f"--height must be > 0 and <= {h_max:g} mm (validation.MAX_ROAD_HEIGHT, above any kerb, hump "
+                         f"or pothole a road vehicle drives over), got {h!r}")
+    if kind in ("half_sine_bump", "cosine_bump", "pothole") and args.length > MAX_EVENT_LENGTH:
+        raise ValueError(f"--length must be at most {MAX_EVENT_LENGTH:g} m (validation.MAX_EVENT_LENGTH: a longer "
+                         f"undulation is the road's grade), got {args.length!r}")
+    v = args.speed / 3.6
+    if not (math.isfinite(args.start) and 0.0 <= args.start <= MAX_REACH):
+        raise ValueError(f"--start must be from 0 (the front wheel at t = 0; the run starts at rest on a level road) "
+                         f"to {MAX_REACH:.3g} m (validation.MAX_REACH, farther than any run drives), got "
+                         f"{args.start!r}")
+    if kind == "sine":
+        f_max = 1e3 / (SAMPLES_PER_PERIOD * args.dt)  # Hz
+        if args.frequency is not None:
+            f = args.frequency
+            f_min = v / MAX_EVENT_LENGTH
+            if not (math.isfinite(f) and f_min <= f <= f_max):
+                raise ValueError(f"--frequency must be from {f_min:.4g} Hz (a {MAX_EVENT_LENGTH:g} m wavelength at "
+                                 f"--speed {args.speed:g} km/h, validation.MAX_EVENT_LENGTH) to {f_max:.4g} Hz "
+                                 f"({SAMPLES_PER_PERIOD} samples a period at --dt {args.dt:g} ms), got {f!r}")
+        elif args.wavelength is not None:
+            lam = args.wavelength
+            lam_min = v / f_max
+            if not (math.isfinite(lam) and lam_min <= lam <= MAX_EVENT_LENGTH):
+                raise ValueError(f"--wavelength must be from {lam_min:.4g} m (at --speed {args.speed:g} km/h it "
+                                 f"excites {f_max:.4g} Hz, {SAMPLES_PER_PERIOD} samples a period at --dt "
+                                 f"{args.dt:g} ms) to {MAX_EVENT_LENGTH:g} m (validation.MAX_EVENT_LENGTH), got "
+                                 f"{lam!r}")
+
+
 def build_road(args: argparse.Namespace, vehicle: Any = None) -> Any:
     """The road described by the command-line flags (heights in mm, lengths in m, speed in km/h).
 
@@ -85,6 +131,12 @@ def build_road(args: argparse.Namespace, vehicle: Any = None) -> Any:
     kind = roads.canonical(args.road)
     side = getattr(args, "side", "both")
     two_track = vehicle is not None and all(t in ("left", "right") for t in vehicle.tracks)
+    tracks = getattr(args, "tracks", None)
+    if tracks is not None and not (kind == "iso8608" and two_track):
+        what = (f"--road {args.road} has no ISO 8608 tracks" if kind != "iso8608" else
+                f"this {vehicle.kind.replace('_', ' ') if vehicle is not None else 'vehicle'} runs on one track")
+        raise ValueError(f"--tracks sets how the left and right ISO 8608 tracks under a vehicle with left and right "
+                         f"wheels relate; {what} (remove --tracks), got {tracks!r}")
     if side != "both":
         if kind not in roads.event_names():
             raise ValueError(f"--side {side} applies to event roads {roads.event_names()}, not to --road {args.road}")
@@ -93,6 +145,8 @@ def build_road(args: argparse.Namespace, vehicle: Any = None) -> Any:
             raise ValueError(f"--side {side} needs a vehicle with left and right wheel tracks; {what} runs on one "
                              "track (use --side both)")
     if kind in roads.event_names():
+        if hasattr(args, "duration") and hasattr(args, "dt"):
+            _check_event_flags(kind, args)
         event = roads.build_event({"type": kind, **_event_arguments(kind, args)}, where=f"--road {args.road}")
         if side == "both":
             return event
@@ -105,7 +159,7 @@ def build_road(args: argparse.Namespace, vehicle: Any = None) -> Any:
                                         f"+ {20.0 + behind:g} m) / dx", remedy="shorten --duration or lower --speed")
         if two_track:
             return roads.ISO8608Pair(args.road_class, length=length, track_width=vehicle.track_width,
-                                     seed=args.seed, start=-behind, coherence=getattr(args, "tracks", "isotropic"))
+                                     seed=args.seed, start=-behind, coherence=tracks or "isotropic")
         return roads.ISO8608(road_class=args.road_class, length=length, seed=args.seed, start=-behind)
     if kind == "flat":
         return roads.Flat()
@@ -130,17 +184,22 @@ def _add_run_flags(p: argparse.ArgumentParser) -> None:
                    help="event roads: which wheel track the event is on, both or one side only "
                         "(left/right need a vehicle with left and right wheels; default: %(default)s)")
     p.add_argument("--height", type=float, default=50.0,
-                   help="bump height / step height / pothole depth / sine amplitude in mm (default: %(default)s)")
-    p.add_argument("--length", type=float, default=1.0, help="bump or pothole length in m (default: %(default)s)")
+                   help=f"bump height / step height / pothole depth / sine amplitude in mm, at most "
+                        f"{MAX_ROAD_HEIGHT * 1e3:g} (default: %(default)s)")
+    p.add_argument("--length", type=float, default=1.0,
+                   help=f"bump or pothole length in m, at most {MAX_EVENT_LENGTH:g} (default: %(default)s)")
     p.add_argument("--start", type=float, default=2.0,
-                   help="distance from the front wheel to the event's leading edge at t = 0, m (default: %(default)s)")
+                   help="distance from the front wheel to the event's leading edge at t = 0, m, >= 0 "
+                        "(default: %(default)s)")
     p.add_argument("--wavelength", type=float, default=None, help="sine road: wavelength in m")
-    p.add_argument("--frequency", type=float, default=None, help="sine road: excitation frequency in Hz at --speed")
+    p.add_argument("--frequency", type=float, default=None,
+                   help=f"sine road: excitation frequency in Hz at --speed, resolved by at least {SAMPLES_PER_PERIOD} "
+                        "samples of --dt (at most 100 Hz at 1 ms)")
     p.add_argument("--road-class", default="C", help="ISO 8608 road class A-H (default: %(default)s)")
     p.add_argument("--seed", type=int, default=0, help="ISO 8608 road seed, >= 0 (default: %(default)s)")
-    p.add_argument("--tracks", default="isotropic", choices=COHERENCE_MODELS,
+    p.add_argument("--tracks", default=None, choices=COHERENCE_MODELS,
                    help="ISO 8608 road under a vehicle with left and right wheels: how the two tracks are "
-                        "related (default: %(default)s)")
+                        "related (default: isotropic; refused where there are no such tracks)")
     p.add_argument("--speed", type=float, default=36.0,
                    help=f"vehicle speed in km/h, at most {MAX_SPEED * 3.6:g} (default: %(default)s)")
     p.add_argument("--duration", type=float, default=4.0,
@@ -300,10 +359,12 @@ def build_parser() -> argparse.ArgumentParser:
                    help="CSV file for the time series (SI units; its folder must exist)")
     p.set_defaults(func=cmd_simulate)
     from .app.cli import add_app_parser
+    from .benchmark.cli import add_benchmark_parser
     from .evaluation.cli import add_evaluate_parser
     from .reproduction.cli import add_reproduce_parser
 
     add_app_parser(sub)
+    add_benchmark_parser(sub)
     add_evaluate_parser(sub)
     add_reproduce_parser(sub)
     # the train and sweep commands are always listed; each names the extra it needs when it is missing

@@ -1,5 +1,5 @@
-"""Reading YAML config files (``yaml.safe_load``): a shipped config by name, or a path; and the one-key JSON
-records kept beside model files."""
+"""Reading YAML config files (``yaml.safe_load``, refusing duplicate keys: :func:`safe_load`): a shipped config by
+name, or a path; and the one-key JSON records kept beside model files."""
 
 from __future__ import annotations
 
@@ -10,6 +10,39 @@ from pathlib import Path
 from typing import Any
 
 import yaml
+
+
+class UniqueKeyLoader(yaml.SafeLoader):
+    """``yaml.SafeLoader`` that refuses a key written twice in one mapping (``safe_load`` keeps the last one
+    silently): a ``ConstructorError`` marking the second occurrence, naming the key and the line of the first.
+    Keys merged in with ``<<`` may still be overridden, as YAML intends."""
+
+
+def _unique_mapping(loader: UniqueKeyLoader, node: yaml.MappingNode, deep: bool = False) -> dict[Any, Any]:
+    seen: dict[Any, int] = {}
+    for key_node, _ in node.value:
+        if key_node.tag == "tag:yaml.org,2002:merge":
+            continue
+        key = loader.construct_object(key_node, deep=True)  # type: ignore[no-untyped-call]
+        try:
+            first = seen.get(key)
+        except TypeError:  # an unhashable key: construct_mapping refuses it below
+            continue
+        if first is not None:
+            raise yaml.constructor.ConstructorError(
+                "while reading a mapping", node.start_mark,
+                f"duplicate key {key!r} (first given at line {first}); a key may appear once", key_node.start_mark)
+        seen[key] = key_node.start_mark.line + 1
+    return yaml.SafeLoader.construct_mapping(loader, node, deep=deep)
+
+
+UniqueKeyLoader.add_constructor(yaml.resolver.BaseResolver.DEFAULT_MAPPING_TAG, _unique_mapping)
+
+
+def safe_load(stream: Any) -> Any:
+    """``yaml.safe_load`` (plain mappings, lists, strings and numbers; no tags) refusing duplicate keys
+    (:class:`UniqueKeyLoader`)."""
+    return yaml.load(stream, Loader=UniqueKeyLoader)  # noqa: S506 - a SafeLoader
 
 
 def load_mapping(source: str | Path, config_dir: Path, what: str) -> dict[str, Any]:
@@ -27,10 +60,11 @@ def load_mapping(source: str | Path, config_dir: Path, what: str) -> dict[str, A
         raise ValueError(f"{what} file {str(path)!r} does not exist")
     try:
         with open(path, encoding="utf-8") as fh:
-            loaded = yaml.safe_load(fh)
-    except yaml.YAMLError as exc:  # malformed YAML, or a tag safe_load refuses (!!python/object, ...)
-        raise ValueError(f"{what} file {str(path)!r} is not valid YAML{_where(exc)}: {_problem(exc)} "
-                         "(plain YAML mappings, lists, strings and numbers only; no tags)") from None
+            loaded = safe_load(fh)
+    except yaml.YAMLError as exc:  # malformed YAML, a tag safe_load refuses (!!python/object, ...), a duplicate key
+        problem = _problem(exc)
+        hint = "" if "duplicate key" in problem else " (plain YAML mappings, lists, strings and numbers only; no tags)"
+        raise ValueError(f"{what} file {str(path)!r} is not valid YAML{_where(exc)}: {problem}{hint}") from None
     except UnicodeDecodeError as exc:
         raise ValueError(f"{what} file {str(path)!r} is not UTF-8 text: {exc.reason} at byte {exc.start}") from None
     except OSError as exc:

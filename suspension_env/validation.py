@@ -16,6 +16,14 @@ import numpy as np
 # any road vehicle this package models; it also bounds the road lengths an episode synthesises.
 MAX_SPEED = 300.0 / 3.6  # m/s
 
+# The physical bounds of a road event built from a mapping (env config, CLI flags, the app: roads.check_event_size):
+# its height, depth or amplitude at most 0.5 m, above any kerb, speed hump or pothole a road vehicle drives over
+# (0.1 to 0.3 m) and several times the suspension travel of every preset;
+MAX_ROAD_HEIGHT = 0.5  # m
+# its length (a bump, a pothole, a ramp, a sweep) and a sine's wavelength at most 100 m, above ISO 8608's longest
+# wavelength (its band ends at 0.011 cycles/m, 91 m): a longer undulation is the road's grade, not its unevenness.
+MAX_EVENT_LENGTH = 100.0  # m
+
 
 def check_real(name: str, value: Any) -> float:
     """``value`` as a finite float (bools are refused)."""
@@ -46,6 +54,10 @@ def check_sequence(name: str, value: Any, length: tuple[int, int]) -> Sequence[A
 # instead of filling the machine's memory.
 MAX_BYTES = 1e9  # B
 FLOAT_BYTES = 8  # B per float64 value
+# The farthest any episode drives: its road under each wheel and the seat at every sample take at least 2 values
+# per sample (one corner), so MAX_BYTES allows at most 6.25e7 samples; at the largest physics step (1/260 s, the
+# Wk filter's rate) and MAX_SPEED that is 2.0e7 m (20 000 km). A road event placed farther is never met.
+MAX_REACH = MAX_SPEED * (MAX_BYTES / (2 * FLOAT_BYTES)) / 260.0  # m
 
 
 def check_int(name: str, value: Any, minimum: int | None = None) -> int:
@@ -94,3 +106,35 @@ def check_memory(terms: Sequence[tuple[str, float, str, float]], remedy: str = "
         raise ValueError(f"{what} x {FLOAT_BYTES} B = {_gb(total)} > the {_gb(MAX_BYTES)} bound on the memory one "
                          f"input may take (validation.MAX_BYTES)" + (f"; {remedy}" if remedy else ""))
     return total
+
+
+def check_overrides(name: str, value: Any, structured: Sequence[str] = ()) -> dict[str, Any]:
+    """A mapping of vehicle field overrides in SI units: every value a finite real number (strings and bools are
+    refused, as in every other section), except the fields named in ``structured`` (a damper curve, bump stops:
+    a mapping, an object or ``None``, which the parameter classes check)."""
+    if not isinstance(value, dict):
+        raise TypeError(f"{name} must be a mapping of vehicle field -> value (SI), e.g. {{'ks': 18000.0}}, got "
+                        f"{type(value).__name__} {value!r}")
+    out: dict[str, Any] = {}
+    for key, v in value.items():
+        if not isinstance(key, str):
+            raise TypeError(f"{name} keys must be vehicle field names (strings), got {type(key).__name__} {key!r}")
+        if key in structured:
+            out[key] = v
+            continue
+        if isinstance(v, str):
+            raise TypeError(f"{name}.{key} must be a real number, got the string {v!r} (numbers are not read from "
+                            f"strings; in YAML write 2.0e4, not 2e4, which YAML 1.1 reads as a string)")
+        out[key] = check_real(f"{name}.{key}", v)
+    return out
+
+
+def check_finite_array(name: str, value: np.ndarray) -> np.ndarray:
+    """``value`` unchanged if every entry is finite, else a ValueError naming ``name`` and the first bad entry."""
+    bad = ~np.isfinite(value)
+    if bad.any():
+        where = tuple(int(i) for i in np.argwhere(bad)[0])
+        index = where[0] if len(where) == 1 else where
+        raise ValueError(f"{name} must be finite: {int(bad.sum())} of its {value.size} entries are NaN or infinite "
+                         f"(the first at index {index}: {float(value[where])!r})")
+    return value

@@ -25,15 +25,14 @@ from dataclasses import dataclass, field
 from functools import cache
 from typing import Any
 
-import yaml
-
 from .. import envs
 from ..analysis.modes import modes
+from ..config_files import safe_load
 from ..envs.config import EnvConfig, ObservationConfig, env_config
 from ..envs.registration import ENV_CLASSES, MAX_EPISODE_STEPS, env_id_for
 from ..models import Vehicle, VehicleParams, describe, load_vehicle, preset_names, vehicle_kind
 from ..roads import ROAD_CLASSES, ROADS, SIDES, canonical, event_names
-from ..validation import MAX_SPEED
+from ..validation import MAX_EVENT_LENGTH, MAX_ROAD_HEIGHT, MAX_SPEED
 
 #: the longest text a typed field or a choice may hold (a number or a name is far shorter); a longer value is
 #: refused naming the field, and messages show at most :data:`SHOWN_CHARS` characters of what was sent
@@ -273,8 +272,9 @@ ROAD_LABELS: dict[str, str] = {
 ROAD_TYPES: dict[str, str] = {name: ROAD_LABELS.get(name, name) for name in (*event_names(), ISO_ROAD)}
 
 #: road and run settings, typed units
-HEIGHT = Field("height", "Height, depth or amplitude", "mm", 1e-3, 0.0, maximum=500.0)
-LENGTH = Field("length", "Bump or pothole length, sine wavelength", "m", 1.0, 0.0, maximum=1000.0)
+# the road events' physical limits (suspension_env.validation): heights to 0.5 m, lengths and wavelengths to 100 m
+HEIGHT = Field("height", "Height, depth or amplitude", "mm", 1e-3, 0.0, maximum=MAX_ROAD_HEIGHT * 1e3)
+LENGTH = Field("length", "Bump or pothole length, sine wavelength", "m", 1.0, 0.0, maximum=MAX_EVENT_LENGTH)
 # the package's one speed limit (suspension_env.validation.MAX_SPEED, m/s), typed in km/h
 SPEED = Field("speed", "Vehicle speed V", "km/h", 1 / 3.6, 0.0, maximum=round(MAX_SPEED * 3.6, 9), from_si=3.6)
 # at most the envs' time limit, so that the controllers drive the whole run
@@ -351,7 +351,7 @@ def _shipped_metadata() -> tuple[tuple[str, dict[str, Any]], ...]:
     out = []
     for name in pretrained_names():
         path = PRETRAINED_DIR / f"{name}.yaml"
-        meta = yaml.safe_load(path.read_text(encoding="utf-8")) if path.is_file() else None
+        meta = safe_load(path.read_text(encoding="utf-8")) if path.is_file() else None
         out.append((name, meta if isinstance(meta, dict) else {}))
     return tuple(out)
 

@@ -21,6 +21,7 @@ import numpy as np
 
 from ..models import BODY_DOFS, LinearModel, Vehicle, VehicleParams, augmented_model, build_model
 from ..models.augmented import AugmentedModel
+from ..validation import check_finite_array
 
 
 class MissingSignalError(ValueError):
@@ -219,6 +220,7 @@ class Controller:
         self.layout = EnvLayout.from_env(env)
         self.reader = SignalReader(self.layout)
         self.nc = self.layout.nc
+        self._core = _unwrap(env).core  # the env's speeds, for the controllers built for one speed
 
     # ---- action scaling ---------------------------------------------------------------------------
     def force_action(self, force: np.ndarray) -> np.ndarray:
@@ -260,12 +262,35 @@ class Controller:
         return (action[0] if single else action), state
 
     def physical_batch(self, observation: np.ndarray) -> tuple[bool, np.ndarray]:
-        """``(single, phys)``: whether one observation was given, and the physical batch ``(N, n)``."""
+        """``(single, phys)``: whether one observation was given, and the physical batch ``(N, n)``.
+
+        A non-finite observation is refused (an action computed from it would be NaN), and so is, for a
+        controller built for one speed (``needs_speed``), an env that drives at another one."""
         obs = np.asarray(observation, dtype=float)
         if obs.ndim not in (1, 2) or obs.shape[-1] != self.reader.n_obs:
             raise ValueError(f"observation must have shape ({self.reader.n_obs},) or (N, {self.reader.n_obs}), "
                              f"got {obs.shape}")
-        return obs.ndim == 1, self.reader.physical(obs[None] if obs.ndim == 1 else obs)
+        check_finite_array("observation", obs)
+        phys = self.reader.physical(obs[None] if obs.ndim == 1 else obs)
+        if self.needs_speed:
+            self.check_env_speed(len(phys))
+        return obs.ndim == 1, phys
+
+    def check_env_speed(self, n: int) -> None:
+        """Refuse to act for a batch of ``n`` observations of the env this controller was built from while that
+        env drives at another speed than the controller's ``speed`` (its preview or wheelbase delay is spaced
+        for that one speed). Envs not yet reset (speed 0) and batches of another size are not checked."""
+        speed = getattr(self, "speed", None)
+        core = self._core
+        if speed is None or int(getattr(core, "num_envs", -1)) != n:
+            return
+        driven = np.asarray(core.speed, dtype=float)
+        bad = (driven > 0) & (np.abs(driven - speed) > 1e-9 * speed)
+        if bad.any():
+            v = float(driven[bad][0])
+            raise ValueError(f"{type(self).__name__} was built for episodes at speed {speed:g} m/s ({speed * 3.6:g} "
+                             f"km/h), but its env drives at {v:g} m/s ({v * 3.6:g} km/h): build it with "
+                             f"speed={v:g}, or reset the env at {speed:g} m/s")
 
     def __repr__(self) -> str:
         return f"{type(self).__name__}({self.describe()})"

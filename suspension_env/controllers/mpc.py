@@ -37,7 +37,8 @@ Constraints
 
 Semi-active actuator: the force is the one on top of the nominal damper, as for the LQR, with no hard
 bound; the first move is realized with the clipped-force projection (``dissipative_coefficient``, the
-clipped LQR's realization), not the convex relaxation. The actuator lag is not modelled (nor by the LQR).
+clipped LQR's realization), not the convex relaxation. The actuator lag is not modelled (nor by the LQR): an
+env with ``actuator.lag > 0`` is refused.
 
 Solver
 ------
@@ -105,6 +106,7 @@ import scipy.sparse as sp
 import scipy.sparse.linalg
 
 from ..envs.config import RewardConfig
+from ..validation import FLOAT_BYTES, MAX_BYTES
 from .base import Controller
 from .lqr import LQR, LQRDesign, PreviewLQR
 
@@ -337,6 +339,45 @@ def qp_template(design: LQRDesign, H: int, limits: Limits, formulation: str = FO
                       bounds, wb.shift(), rows.blocks.shift())
 
 
+def qp_values(design: LQRDesign, H: int, limits: Limits, formulation: str = FORMULATIONS[0]) -> float:
+    """An upper bound on the float64 values :func:`qp_template` allocates for a horizon of ``H`` periods: every
+    dense array of the build (the prediction ``Phi``, ``Gam``, the rows and the cost before they are made
+    sparse, with their temporaries), counted as if all were alive at once. It grows as ``H^2``; the peaks
+    measured (tracemalloc; the quarter, the quarter with bump stops and rate limit and the full car, every
+    formulation, ``H`` = 100 and 200) are 0.5 to 0.7 of it, and OSQP's own memory is small beside it."""
+    n, nc = design.A.shape[0], design.Bf.shape[1]
+    nD = design.preview_steps * nc
+    nZ = n + nD + nc
+    nz, Hm, nf = nZ + nc, H * nc, len(limits.soft)
+    ns = H * nf
+    sides = sum(int(np.isfinite(lo)) + int(np.isfinite(hi)) for _, lo, hi in limits.soft)
+    hard = (limits.max_force is not None) + (limits.max_step is not None)
+    R = hard * Hm + H * sides + H * nf  # constraint rows over the forces
+    pred = 2 * (H + 1) * nZ * nZ + (H + 1) * nZ * Hm + 3 * Hm * Hm + 2 * Hm * nZ  # Phi, Gam, Uv (and its parts), Uz
+    soft = 3 * nf * H * Hm + 2 * nf * H * nz  # the soft rows over v and over z
+    if formulation == "sparse":
+        nw = H * n + Hm + ns
+        Rs = H * n + R
+        return float(pred + (H + 1) * nZ * nZ + 5 * nw * nw + 2 * nw * nz + 3 * nf * H * (H * n + Hm)
+                     + 2 * Rs * (nw + nz) + 3 * Rs * nw + 4 * Hm * nw)
+    rows = 2 * R * (Hm + ns + nz) + 2 * Hm * Hm + nf * H * (Hm + 2 * ns) + 2 * Hm * ns  # parts and stack
+    cost = 3 * Hm * Hm + 3 * (Hm + ns) ** 2  # Pv, the block-diagonal cost dense before it is made sparse
+    A = 3 * R * (Hm + ns) + Hm * (Hm + ns)  # the rows dense before they are made sparse, WU
+    extra = 4 * Hm * Hm + 2 * R * Hm + 2 * R * nz if formulation == "condensed" else 0  # Ti, Pu, A Ti
+    return float(pred + soft + rows + cost + A + extra)
+
+
+def largest_horizon(design: LQRDesign, limits: Limits, formulation: str, nbytes: float) -> int:
+    """The largest horizon whose :func:`qp_values` fit ``nbytes`` (0 if none does)."""
+    lo, hi = 0, 1
+    while qp_values(design, hi, limits, formulation) * FLOAT_BYTES <= nbytes:
+        lo, hi = hi, 2 * hi
+    while hi - lo > 1:  # qp_values(lo) fits, qp_values(hi) does not
+        mid = (lo + hi) // 2
+        lo, hi = (mid, hi) if qp_values(design, mid, limits, formulation) * FLOAT_BYTES <= nbytes else (lo, mid)
+    return lo
+
+
 def _sparse_template(design: LQRDesign, pr: dict[str, Any], H: int, limits: Limits, cs: float, Pe: np.ndarray,
                      qe: np.ndarray) -> QPTemplate:
     """States ``x~_1..x~_H``, forces (kN) and slacks as variables, the dynamics as equality rows; the road
@@ -452,6 +493,72 @@ def _flag(name: str, value: Any) -> bool:
     return bool(value)
 
 
+#: OSQP's settings (OSQP 1.x, ``validate_settings``): name -> (kind, what is allowed); the kinds are ``flag``
+#: (True/False), ``int`` (an integer in ``[lo, hi]``), ``real`` (a finite number in the interval), ``choice``
+_OSQP_SETTINGS: dict[str, tuple[str, Any]] = {
+    "verbose": ("flag", None), "warm_starting": ("flag", None), "polishing": ("flag", None),
+    "scaled_termination": ("flag", None), "check_dualgap": ("flag", None), "rho_is_vec": ("flag", None),
+    "scaling": ("int", (0, None)), "adaptive_rho": ("choice", (False, True, 0, 1, 2, 3)),
+    "adaptive_rho_interval": ("int", (0, None)), "adaptive_rho_fraction": ("real", ("(", 0.0, None)),
+    "adaptive_rho_tolerance": ("real", ("[", 1.0, None)), "rho": ("real", ("(", 0.0, None)),
+    "sigma": ("real", ("(", 0.0, None)), "alpha": ("real", ("(", 0.0, 2.0)), "max_iter": ("int", (1, None)),
+    "eps_abs": ("real", ("[", 0.0, None)), "eps_rel": ("real", ("[", 0.0, None)),
+    "eps_prim_inf": ("real", ("(", 0.0, None)), "eps_dual_inf": ("real", ("(", 0.0, None)),
+    "check_termination": ("int", (0, None)), "time_limit": ("real", ("(", 0.0, None)),
+    "delta": ("real", ("(", 0.0, None)), "polish_refine_iter": ("int", (0, None)),
+    "cg_max_iter": ("int", (1, None)), "cg_tol_reduction": ("int", (1, None)),
+    "cg_tol_fraction": ("real", ("(", 0.0, 1.0)), "device": ("int", (0, None)),
+    "solver_type": ("choice", ("direct", "indirect")), "cg_preconditioner": ("choice", (None, "diagonal")),
+}
+#: OSQP's older names, and the settings the Python interface sets through another name
+_OSQP_RENAMED = {"polish": "polishing", "warm_start": "warm_starting", "linsys_solver": "solver_type",
+                 "cg_precond": "cg_preconditioner"}
+
+
+def check_solver_settings(settings: Any) -> dict[str, Any]:
+    """``solver_settings`` checked against OSQP's settings: each name one of OSQP's (:data:`_OSQP_SETTINGS`),
+    each value of its type and range (``TypeError`` / ``ValueError`` naming ``solver_settings[<key>]``)."""
+    if settings is None:
+        return {}
+    if not isinstance(settings, dict):
+        raise TypeError(f"solver_settings must be a mapping of OSQP settings (e.g. {{'time_limit': 0.008}}), got "
+                        f"{type(settings).__name__} {settings!r}")
+    out: dict[str, Any] = {}
+    for key, value in settings.items():
+        name = f"solver_settings[{key!r}]"
+        if key in _OSQP_RENAMED:
+            raise ValueError(f"{name}: OSQP names this setting {_OSQP_RENAMED[key]!r}; use that name")
+        if key not in _OSQP_SETTINGS:
+            raise ValueError(f"{name}: not an OSQP setting; OSQP's settings are {sorted(_OSQP_SETTINGS)}")
+        kind, allowed = _OSQP_SETTINGS[key]
+        if kind == "flag":
+            if not isinstance(value, (bool, np.bool_)):
+                raise TypeError(f"{name} must be True or False, got {type(value).__name__} {value!r}")
+            value = bool(value)
+        elif kind == "int":
+            lo, hi = allowed
+            if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, np.integer)):
+                raise TypeError(f"{name} must be an integer >= {lo}, got {type(value).__name__} {value!r}")
+            if value < lo or (hi is not None and value > hi):
+                raise ValueError(f"{name} must be an integer >= {lo}, got {value!r}")
+            value = int(value)
+        elif kind == "real":
+            bracket, lo, hi = allowed
+            text = (f"a number {'>' if bracket == '(' else '>='} {lo:g}" if hi is None
+                    else f"a number strictly between {lo:g} and {hi:g}")
+            if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, float, np.integer, np.floating)):
+                raise TypeError(f"{name} must be {text}, got {type(value).__name__} {value!r}")
+            x = float(value)
+            ok = np.isfinite(x) and (x > lo if bracket == "(" else x >= lo) and (hi is None or x < hi)
+            if not ok:
+                raise ValueError(f"{name} must be {text}, got {value!r}")
+            value = x
+        elif value not in allowed or isinstance(value, float):
+            raise ValueError(f"{name} must be one of {allowed}, got {value!r}")
+        out[key] = value
+    return out
+
+
 def _require(env: Any, preview: bool) -> None:
     """The signals the MPC reads (a :class:`~.base.MissingSignalError` naming the observation that has them)."""
     reader = Controller(env).reader
@@ -486,7 +593,11 @@ class MPC(Controller):
     refine : first solve at ``10 eps`` with polishing, continued at ``eps`` where polishing fails (default
         True; False: one solve at ``eps``, no polishing)
     formulation : one of :data:`FORMULATIONS` (default ``"prestabilized"``; see the module)
-    solver_settings : further OSQP settings, overriding the controller's (e.g. ``{"time_limit": 0.008}``)
+    solver_settings : further OSQP settings, overriding the controller's (e.g. ``{"time_limit": 0.008}``);
+        names and values are checked against OSQP's (:func:`check_solver_settings`)
+
+    The horizon is bounded by the memory of building its QP (:func:`qp_values`, ``validation.MAX_BYTES``); an
+    env with an actuator lag is refused (the prediction has none).
     """
 
     residual_base = False  # one QP per car and step: too slow under a training loop
@@ -516,10 +627,14 @@ class MPC(Controller):
         self.refine = _flag("refine", refine)
         if formulation not in FORMULATIONS:
             raise ValueError(f"formulation must be one of {FORMULATIONS}, got {formulation!r}")
-        if solver_settings is not None and not isinstance(solver_settings, dict):
-            raise TypeError(f"solver_settings must be a mapping of OSQP settings, got {solver_settings!r}")
+        extra = check_solver_settings(solver_settings)
+        lag = float(lqr.layout.actuator.lag)
+        if lag > 0:
+            raise ValueError(f"the MPC predicts the actuator force as commanded (its model has no actuator lag); "
+                             f"this env has actuator.lag = {lag:g} s: set actuator.lag 0, or use a controller "
+                             "that does not predict the force")
         self.lqr = lqr
-        self.layout, self.reader, self.nc = lqr.layout, lqr.reader, lqr.nc
+        self.layout, self.reader, self.nc, self._core = lqr.layout, lqr.reader, lqr.nc, lqr._core
         self.reward, self.design = lqr.reward, lqr.design
         L = self.layout
         active = not L.semi_active
@@ -528,6 +643,13 @@ class MPC(Controller):
         self.max_step = float(rate) * L.period if active and rate is not None else None
         self.recurrent = self.max_step is not None
         self.limits = Limits(self.max_force, self.max_step, self._soft_rows(), self.penalty, L2_RATIO * self.penalty)
+        need = qp_values(self.design, self.horizon, self.limits, formulation) * FLOAT_BYTES
+        if need > MAX_BYTES:
+            most = largest_horizon(self.design, self.limits, formulation, MAX_BYTES)
+            raise ValueError(f"horizon must be at most {most} periods for this env and formulation {formulation!r}: "
+                             f"the QP of horizon {self.horizon} takes about {need / 1e9:.3g} GB to build (dense "
+                             f"prediction and constraint rows, growing as horizon^2), more than the "
+                             f"{MAX_BYTES / 1e9:g} GB bound on the memory one input may take (validation.MAX_BYTES)")
         qp = self.qp = qp_template(self.design, self.horizon, self.limits, formulation)
         self._screen_map = qp.screen
         self._plan_unc = qp.WU @ qp.Wunc + qp.WUz  # the unconstrained plan (kN) as a map of z
@@ -537,10 +659,16 @@ class MPC(Controller):
             "verbose": False, "eps_abs": self._eps_first, "eps_rel": self._eps_first, "max_iter": self.max_iter,
             "polishing": self.refine, "rho": RHO, "adaptive_rho": True, "adaptive_rho_interval": 25,
             "warm_starting": True, "check_termination": 5, "scaling": 10}
-        settings.update(solver_settings or {})
+        settings.update(extra)
+        if settings["eps_abs"] == 0 and settings["eps_rel"] == 0:
+            raise ValueError("solver_settings: at least one of 'eps_abs' and 'eps_rel' must be > 0 (OSQP's rule)")
         self.rho = float(settings["rho"])
         self.solver = osqp.OSQP()
-        self.solver.setup(qp.P, qp.q0, qp.A, np.maximum(qp.lo, -INF), np.minimum(qp.hi, INF), **settings)
+        try:
+            self.solver.setup(qp.P, qp.q0, qp.A, np.maximum(qp.lo, -INF), np.minimum(qp.hi, INF), **settings)
+        except Exception as exc:  # noqa: BLE001 - a setting OSQP refuses that the checks above let through
+            raise ValueError(f"solver_settings {extra!r}: OSQP refused its settings ({type(exc).__name__} "
+                             f"{exc})") from None
         self._rho_changed = False
         self._memory: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None  # per env: primal, dual, valid
         self.last_plan = np.zeros((0, self.horizon, self.nc))
@@ -764,4 +892,5 @@ class PreviewMPC(MPC):
         return f"{super().describe()}, {self.preview_lqr.describe()}"
 
 
-__all__ = ["FORMULATIONS", "MPC", "Limits", "PreviewMPC", "QPTemplate", "prediction", "qp_template"]
+__all__ = ["FORMULATIONS", "MPC", "Limits", "PreviewMPC", "QPTemplate", "check_solver_settings", "largest_horizon",
+           "prediction", "qp_template", "qp_values"]

@@ -19,7 +19,7 @@ from ..resources import data_dir
 from ..roads import ROAD_CLASSES
 from ..roads.registry import build_event, event_names
 from ..roads.tracks import COHERENCE_MODELS
-from ..validation import check_real, check_speed
+from ..validation import MAX_REACH, check_overrides, check_real, check_speed
 from .reward import REWARD_TABLE
 
 CONFIG_DIR = data_dir("configs", "envs")
@@ -27,6 +27,8 @@ ACTUATOR_MODES = ("active", "semi_active")
 OBSERVATION_MODES = ("sensors", "state")
 ROAD_KINDS = ("iso8608", "events")
 EVENT_TYPES = event_names()
+#: the vehicle fields that take a structure (a damper curve, bump stops), not a number
+STRUCTURED_FIELDS = ("damper", "damper_front", "damper_rear", "bump_stops", "bump_stops_front", "bump_stops_rear")
 
 
 #: The largest physics step: the episode metrics weight the seat acceleration with ISO 2631-1's Wk filter,
@@ -58,7 +60,12 @@ class RoadConfig:
     placed the same way.
     ``tracks``: how the left and right ISO 8608 tracks of a two-track vehicle (the full car) relate:
     ``isotropic`` (Kamash and Robson's coherence of an isotropic surface at the vehicle's track
-    width), ``identical`` or ``independent``. Single-track vehicles ignore it.
+    width; the default, ``null``), ``identical`` or ``independent``. A road without ISO 8608 tracks
+    (``kind="events"``) or a single-track vehicle has nothing it could set: giving it there is an error.
+
+    An event's ``start`` is from 0 (the leading wheel at the start of the episode; the road of the warm-up is
+    behind it) to ``validation.MAX_REACH`` (farther than any episode drives); heights and lengths are bounded
+    by the road events' physical limits (``validation.MAX_ROAD_HEIGHT``, ``validation.MAX_EVENT_LENGTH``).
     """
 
     kind: str = "iso8608"
@@ -66,7 +73,7 @@ class RoadConfig:
     speed_range: tuple[float, float] = (20.0, 20.0)  # m/s (72 km/h)
     events: tuple[dict[str, Any], ...] = ()
     gd_n0: float | None = None  # m^3, overrides the class geometric mean when given
-    tracks: str = "isotropic"  # left/right ISO tracks of a two-track vehicle: isotropic, identical, independent
+    tracks: str | None = None  # left/right ISO tracks of a two-track vehicle: isotropic (None), identical, independent
 
     def __post_init__(self) -> None:
         if self.kind not in ROAD_KINDS:
@@ -97,8 +104,16 @@ class RoadConfig:
         object.__setattr__(self, "events", tuple(dict(e) for e in self.events))
         if self.gd_n0 is not None:
             _finite("road.gd_n0", self.gd_n0, positive=True)
-        if self.tracks not in COHERENCE_MODELS:
-            raise ValueError(f"road.tracks must be one of {COHERENCE_MODELS}, got {self.tracks!r}")
+        if self.tracks is not None and self.tracks not in COHERENCE_MODELS:
+            raise ValueError(f"road.tracks must be one of {COHERENCE_MODELS} (or null: isotropic), got {self.tracks!r}")
+        if self.tracks is not None and self.kind != "iso8608":
+            raise ValueError(f"road.tracks sets how the ISO 8608 tracks of a two-track vehicle relate; road.kind "
+                             f"{self.kind!r} has no ISO 8608 tracks (remove road.tracks), got {self.tracks!r}")
+
+    @property
+    def coherence(self) -> str:
+        """The relation of the left and right ISO 8608 tracks: ``tracks``, or ``isotropic`` when not given."""
+        return self.tracks or "isotropic"
 
 
 @dataclass(frozen=True)
@@ -228,16 +243,16 @@ class EnvConfig:
             raise ValueError(f"episode_duration must be at least one control_period ({cp:g} s), "
                              f"got {self.episode_duration!r}")
         _finite("warmup", self.warmup, non_negative=True)
-        for name in ("vehicle_overrides", "randomization"):
-            value = getattr(self, name)
-            if not isinstance(value, dict):
-                what = "field -> value (SI)" if name == "vehicle_overrides" else "field -> [low, high] (SI)"
-                raise TypeError(f"{name} must be a mapping of vehicle {what}, e.g. "
-                                f"{{'ks': {'18000.0' if name == 'vehicle_overrides' else '[15000.0, 25000.0]'}}}, "
-                                f"got {type(value).__name__} {value!r}")
+        if not isinstance(self.randomization, dict):
+            raise TypeError(f"randomization must be a mapping of vehicle field -> [low, high] (SI), e.g. "
+                            f"{{'ks': [15000.0, 25000.0]}}, got {type(self.randomization).__name__} "
+                            f"{self.randomization!r}")
+        object.__setattr__(self, "vehicle_overrides",
+                           check_overrides("vehicle_overrides", self.vehicle_overrides, STRUCTURED_FIELDS))
         if isinstance(self.seat, (list, tuple)):
-            if not 1 <= len(self.seat) <= 2:
-                raise ValueError(f"seat must be x or [x, y] in m, got {self.seat!r}")
+            if len(self.seat) != 2:  # one item would be read as [x, 0]: on a two-track car a silent y
+                raise ValueError(f"seat must be x (a number, m ahead of the CG) or [x, y] (m ahead, m left of the "
+                                 f"CG), got a list of {len(self.seat)}: {self.seat!r}")
             object.__setattr__(self, "seat", tuple(_finite(f"seat[{i}]", v) for i, v in enumerate(self.seat)))
         else:
             _finite("seat", self.seat)
@@ -256,6 +271,22 @@ class EnvConfig:
                 raise ValueError(f"randomization.{k} must have low <= high, got {v!r}")
             rnd[k] = (lo, hi)
         object.__setattr__(self, "randomization", rnd)
+        self._check_event_starts()
+
+    def _check_event_starts(self) -> None:
+        """Every road event's ``start`` (from the leading wheel at the start of the episode) is >= 0, since an
+        event behind is driven over in the warm-up or never, and at most ``validation.MAX_REACH`` (20 000 km,
+        farther than any episode the memory bound allows drives): one beyond is never met."""
+        road = self.road
+        if not isinstance(road, RoadConfig) or not road.events:
+            return
+        for i, ev in enumerate(road.events):
+            start = float(ev.get("start", 0.0))
+            if not 0.0 <= start <= MAX_REACH:
+                raise ValueError(
+                    f"road.events[{i}].start must be from 0 (the leading wheel at the start of the episode; the "
+                    f"warm-up's road is behind it) to {MAX_REACH:.3g} m (validation.MAX_REACH, farther than any "
+                    f"episode drives), got {start:g} m")
 
     @property
     def n_sub(self) -> int:

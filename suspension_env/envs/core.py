@@ -14,11 +14,12 @@ from typing import Any
 
 import numpy as np
 
-from ..models import Physics, VehicleParams, build_model, describe, load_vehicle, physics_for
+from ..models import Physics, VehicleParams, augmented_model, build_model, describe, load_vehicle, physics_for
+from ..models.physics import _physics as _physics_cache
 from ..roads import ISO8608
-from ..validation import check_int, check_memory
+from ..validation import check_int, check_memory, check_overrides
 from . import kernels
-from .config import EnvConfig
+from .config import STRUCTURED_FIELDS, EnvConfig
 from .metrics import EpisodeRecorder
 from .observation import ObservationBuilder
 from .outputs import OutputLayout, actuator_samples, fast_matrix, sample_outputs
@@ -50,7 +51,12 @@ class SuspensionCore:
         bad = sorted(set(config.randomization) - fields)
         if bad:
             raise ValueError(f"randomization: unknown vehicle field(s) {bad}; valid fields: {sorted(fields)}")
+        self._check_randomization()
         self.vehicle = describe(self.base_params, config.seat)  # checks the seat against the corners
+        if config.road.tracks is not None and not any(t != "center" for t in self.vehicle.tracks):
+            raise ValueError(f"road.tracks sets how the left and right ISO 8608 tracks of a two-track vehicle "
+                             f"relate; this {self.vehicle.kind.replace('_', ' ')} runs on one track (remove "
+                             f"road.tracks), got {config.road.tracks!r}")
         allowed = ["both", *sorted({t for t in self.vehicle.tracks if t != "center"})]
         for i, ev in enumerate(config.road.events):  # a one-sided event needs a car with left and right tracks
             if ev.get("side", "both") not in allowed:
@@ -64,8 +70,11 @@ class SuspensionCore:
         self.n_samples = self.n_warm + self.n_ctrl * self.K
         self._check_sizes()
         self.semi_active = config.actuator.mode == "semi_active"
-        n_filter = self._physics(self.base_params).model.n_states - build_model(self.base_params).n_states
-        self.obs = ObservationBuilder(config, self.vehicle, n_filter)
+        n_state = augmented_model(self.base_params, config.seat).n_states
+        self.obs = ObservationBuilder(config, self.vehicle, n_state - build_model(self.base_params).n_states)
+        self.layout = OutputLayout(n_state, self.K, self.nc, self.obs.n_noisy, len(self.vehicle.comfort),
+                                   len(self.vehicle.rotational_dofs))
+        self._check_tables(self.num_envs if config.randomization else 1)  # before the physics of the step is built
         N, nc = self.num_envs, self.nc
         self.params: list[VehicleParams] = [self.base_params] * N
         self.phys: list[Physics] = [self._physics(self.base_params)] * N
@@ -89,8 +98,6 @@ class SuspensionCore:
         lag = config.actuator.lag
         self._decay = np.exp(-np.arange(self.K + 1) * self.dt / lag) if lag > 0 else np.zeros(self.K + 1)
         self._ar = np.arange(self.K + 1)
-        self.layout = OutputLayout(self.phys[0].model.n_states, self.K, nc, self.obs.n_noisy,
-                                   len(self.vehicle.comfort), len(self.vehicle.rotational_dofs))
         self._avg = self.layout.averaging(tuple(ch.term for ch in self.vehicle.comfort))
         self._out_kw: dict[str, Any] = dict(dt=self.dt, layout=self.layout, obs_mode=self.obs.mode,
                             obs_inv_scale=1.0 / self.obs.scales[: self.obs.n_noisy],
@@ -272,6 +279,49 @@ class SuspensionCore:
                                    "or preview distances")
         check_road_size(cfg, self.vehicle, v_max, self.n_samples, "road.speed_range[1]")
 
+    def _check_randomization(self) -> None:
+        """Every vehicle a reset may draw is a valid one, checked now rather than at a reset: each range's ends
+        with the other fields nominal, and all the lower and all the upper ends together."""
+        rnd = self.config.randomization
+        if not rnd:
+            return
+        trials = [({k: v[j]}, f"randomization.{k}: its {end} end {v[j]!r}") for k, v in rnd.items()
+                  for j, end in ((0, "lower"), (1, "upper"))]
+        if len(rnd) > 1:
+            trials += [({k: v[j] for k, v in rnd.items()}, f"randomization: every range at its {end} end")
+                       for j, end in ((0, "lower"), (1, "upper"))]
+        for changes, what in trials:
+            try:
+                p = dataclasses.replace(self.base_params, **changes)  # type: ignore[arg-type]
+                build_model(p)
+            except (TypeError, ValueError) as exc:
+                raise ValueError(f"{what} gives an invalid vehicle ({exc}); every value of a range must give a "
+                                 f"valid vehicle") from None
+
+    def _check_tables(self, sets: int) -> None:
+        """Refuse, before it is built, a one-matrix map of the control period (:func:`~.outputs.fast_matrix`:
+        ``inputs x outputs`` per parameter set, both growing with ``control_period / physics_dt``) whose
+        building exceeds ``validation.MAX_BYTES``: the stacked maps of ``sets`` parameter sets with their
+        working copy, about four maps of temporaries while one is built (measured: 5 to 7 maps of peak memory
+        for one set) and, with ``randomization``, the maps the physics cache keeps of the vehicles of earlier
+        episodes (one per parameter set, up to its size)."""
+        if self.semi_active:
+            return  # the semi-active car takes the exact steps only: no map is built
+        L, K, nc = self.layout, self.K, self.nc
+        m_in = L.n_state + 2 * nc + (K + 1) * nc + 1
+        inputs = (f"(state {L.n_state} + (control_period / physics_dt {K} + 3) x {nc} corners + 1) inputs"
+                  f" x {L.size} outputs")
+        stack = f"{sets} parameter sets x " if sets > 1 else ""
+        terms = [(f"the one-matrix map of a control period: {stack}{inputs}, and a working copy", sets * m_in,
+                  "inputs", 2 * L.size),
+                 ("its temporaries while one is built (4 maps)", m_in, "inputs", 4 * L.size)]
+        if self.config.randomization:
+            kept = int(_physics_cache.cache_info().maxsize or 0)
+            terms.append((f"randomization: the maps of the last {kept} vehicles drawn, kept by the physics cache",
+                          kept * m_in, "inputs", L.size))
+        check_memory(terms, remedy=f"raise physics_dt (now {self.config.physics_dt:g} s) or lower control_period"
+                                   + (", or drop randomization" if self.config.randomization else ""))
+
     def _physics(self, params: VehicleParams) -> Physics:
         return physics_for(params, self.dt, self.K, self.config.contact, self.config.seat)
 
@@ -284,7 +334,7 @@ class SuspensionCore:
         bad = sorted(str(k) for k in set(overrides) - set(fields))
         if bad:
             raise ValueError(f"options['vehicle']: unknown field(s) {bad}; valid fields: {fields}")
-        return dict(overrides)
+        return check_overrides("options['vehicle']", overrides, STRUCTURED_FIELDS)
 
     def _draw_params(self, rng: np.random.Generator, overrides: dict[str, float] | None) -> VehicleParams:
         p = self.base_params
@@ -313,6 +363,11 @@ class SuspensionCore:
         idx = np.asarray(idx, dtype=np.int64)
         params = [self._draw_params(rng, opts.get("vehicle")) for rng in rngs]
         physics = [self._physics(p) for p in params]
+        ids = [id(ph) for ph in self.phys]
+        for i, ph in zip(idx, physics, strict=True):
+            ids[int(i)] = id(ph)
+        if len(set(ids)) > len(self._gphys):  # more parameter sets than the tables hold: their memory first
+            self._check_tables(len(set(ids)))
         # realize checks the options before it writes a road: a refused reset leaves the envs as they were
         episodes = realize(self.config, [ph.vehicle for ph in physics], rngs, self.n_samples, self.n_warm,
                            {k: v for k, v in opts.items() if k != "vehicle"}, self.zr, self.preview, idx)

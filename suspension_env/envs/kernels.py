@@ -60,39 +60,72 @@ def column_basis(Ms: np.ndarray, rtol: float = 1e-13) -> tuple[np.ndarray, np.nd
     Many outputs are scaled copies of others (travel / travel_limit, -travel, the load ratio minus one, the
     corner-major copies the records read) or constant where every tire is on the road (the airborne flags);
     found from the matrices themselves, they are filled by one gather instead of a product. A column is a
-    copy only if it is one in every parameter set, with the same ``alpha`` and ``beta``, to ``rtol`` of its size.
-    Returns (prim, src, alpha, beta)."""
+    copy only if it is one in every parameter set, with the same ``alpha`` and ``beta``, to ``rtol`` of its size;
+    of several independent columns it copies, the first one found. Returns (prim, src, alpha, beta).
+
+    Columns are taken in order; column ``d`` is tested (``alpha`` from the row where the candidate is largest,
+    the residual of every row and the spread of ``beta`` over the parameter sets within ``rtol`` of its size)
+    against the independent columns found before it that may be its copy: those whose scale-free signature
+    ``s = r . (a / |a|)^2`` (``a`` the column's non-constant rows, ``r`` fixed weights in [0, 1)) is within
+    ``w = 8 sqrt(m) tol / |a_d| + 1e-11`` of its own, where ``m`` is the number of rows and ``tol`` the
+    allowed residual. A copy within ``tol`` has a signature within half of ``w`` of its source's
+    (``|s_d - s_p| <= 2 |a_d/|a_d| - a_p/|a_p|| <= 4 |e| / |a_d| <= 4 sqrt(m) tol / |a_d|``), so no copy is missed,
+    and the test on the few candidates is the full one: the cost grows as ``size x m``, not ``size x m x
+    columns found``, which at fine physics steps (thousands of columns) was minutes."""
     G, m_in, size = Ms.shape
-    A = Ms[:, :-1, :].reshape(G * (m_in - 1), size)  # the non-constant rows of every parameter set
+    # the non-constant rows of every parameter set, column by column (one copy: contiguous columns)
+    At = np.ascontiguousarray(Ms[:, :-1, :].transpose(2, 0, 1)).reshape(size, G * (m_in - 1))
     c = Ms[:, -1, :]  # (G, size) the constant row
-    scale = np.maximum(np.abs(A).max(axis=0), np.abs(c).max(axis=0))
-    prim: list[int] = []
-    pivot: list[int] = []
+    m = At.shape[1]
+    absmax = np.abs(At).max(axis=1) if m else np.zeros(size)
+    scale = np.maximum(absmax, np.abs(c).max(axis=0))
+    tol = rtol * np.maximum(scale, 1e-300)
+    weights = np.random.default_rng(0).random(m)
+    norm = np.sqrt(np.einsum("ij,ij->i", At, At))
+    with np.errstate(divide="ignore", invalid="ignore"):
+        sig = np.einsum("ij,ij,j->i", At, At, weights) / norm**2  # NaN for a zero column
+        window = 8.0 * np.sqrt(m) * tol / norm + 1e-11
+    narrow = np.isfinite(sig) & (window < 1.0)  # else every independent column is a candidate
+    key = np.where(np.isfinite(sig), sig, np.inf)
+    order = np.argsort(key, kind="stable")
+    ssorted = key[order]
+    pos = np.full(size, -1, dtype=np.int64)  # a column's index in prim, -1 for a copy or a constant
+    prim = np.zeros(size, dtype=np.int64)  # the independent columns (the first n_prim), their largest rows
+    pivot = np.zeros(size, dtype=np.int64)
+    n_prim = 0
     src = np.zeros(size, dtype=np.int64)
     alpha = np.ones(size)
     beta = np.zeros(size)
     for d in range(size):
-        tol = rtol * max(scale[d], 1e-300)
-        if np.abs(A[:, d]).max() <= tol and np.ptp(c[:, d]) <= tol:  # a constant
+        if absmax[d] <= tol[d] and np.ptp(c[:, d]) <= tol[d]:  # a constant
             src[d], alpha[d], beta[d] = 0, 0.0, float(c[0, d])
             continue
         found = False
-        if prim:
-            P = A[:, prim]
-            with np.errstate(divide="ignore", invalid="ignore"):  # a pivot of 0 (a constant per set) gives no match
-                al = A[pivot, d] / P[pivot, np.arange(len(prim))]
-                resid = np.abs(A[:, d : d + 1] - P * al).max(axis=0)
-                be = c[:, d : d + 1] - c[:, prim] * al
-                good = np.flatnonzero((resid <= tol) & (np.ptp(be, axis=0) <= tol))
-            if good.size:
-                j = int(good[0])
-                src[d], alpha[d], beta[d] = j, float(al[j]), float(be[0, j])
-                found = True
+        if n_prim:
+            if narrow[d]:
+                lo = np.searchsorted(ssorted, sig[d] - window[d], side="left")
+                hi = np.searchsorted(ssorted, sig[d] + window[d], side="right")
+                cand = pos[order[lo:hi]]
+                cand = np.sort(cand[cand >= 0])
+            else:
+                cand = np.arange(n_prim)
+            if cand.size:
+                cols, piv = prim[cand], pivot[cand]
+                P = At[cols]
+                with np.errstate(divide="ignore", invalid="ignore"):  # a pivot of 0 (a constant per set): no match
+                    al = At[d, piv] / P[np.arange(len(cand)), piv]
+                    resid = np.abs(At[d] - P * al[:, None]).max(axis=1)
+                    be = c[:, d : d + 1] - c[:, cols] * al
+                    good = np.flatnonzero((resid <= tol[d]) & (np.ptp(be, axis=0) <= tol[d]))
+                if good.size:
+                    j = int(good[0])
+                    src[d], alpha[d], beta[d] = int(cand[j]), float(al[j]), float(be[0, j])
+                    found = True
         if not found:
-            src[d] = len(prim)
-            prim.append(d)
-            pivot.append(int(np.argmax(np.abs(A[:, d]))))
-    return np.asarray(prim, dtype=np.int64), src, alpha, beta
+            src[d] = pos[d] = n_prim
+            prim[n_prim], pivot[n_prim] = d, int(np.argmax(np.abs(At[d])))
+            n_prim += 1
+    return prim[:n_prim].copy(), src, alpha, beta
 
 
 def sparse_table(avg: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:

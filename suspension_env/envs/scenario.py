@@ -129,7 +129,7 @@ def realize(
         lengths = [iso_road_length(config, v, speed, n_samples) for v, speed in zip(vehicles, speeds, strict=True)]
         if iso_road_tracks(config, vehicles[0]) == 2:
             episode_roads = [ISO8608Pair(c, length=length, track_width=v.track_width, rng=g, gd_n0=rc.gd_n0,
-                                         start=0.0, coherence=rc.tracks)
+                                         start=0.0, coherence=rc.coherence)
                              for c, length, v, g in zip(classes, lengths, vehicles, road_rngs, strict=True)]
         else:
             episode_roads = list(iso8608_roads(classes, lengths, road_rngs, gd_n0=rc.gd_n0, start=0.0))

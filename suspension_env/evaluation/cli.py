@@ -13,6 +13,7 @@ from typing import Any
 from ..cli_types import check_output_dir, int_at_least, output_dir, positive_float, speed_kmh
 from ..controllers import CONTROLLERS
 from ..envs.registration import ENV_IDS
+from .evaluate import MAX_EPISODES
 from .video import DEFAULT_SECONDS as DEFAULT_VIDEO_SECONDS
 from .video import check_seconds, check_video_dir, record_videos, require_moviepy
 
@@ -20,7 +21,8 @@ DEFAULT_POLICIES = "passive,skyhook,lqr"
 DEFAULT_OUT = Path("runs/evaluate")  # created with its parents; a typed --out needs its parent folder
 
 
-_episodes = int_at_least(1)
+_episodes = int_at_least(1, MAX_EPISODES)
+_num_envs = int_at_least(1)
 _seed = int_at_least(0)
 _speed = speed_kmh
 _seconds = positive_float("s")
@@ -53,14 +55,15 @@ def add_evaluate_parser(subparsers: Any) -> None:
                    help=f"comma-separated policies: {', '.join(CONTROLLERS)}, pretrained:<name>, or the path "
                         "of a Stable-Baselines3 PPO/SAC/TD3 model .zip (default: %(default)s; passive, the reference, "
                         "is added when missing)")
-    p.add_argument("--episodes", type=_episodes, default=10, help="episodes per policy (default: %(default)s)")
+    p.add_argument("--episodes", type=_episodes, default=10,
+                   help=f"episodes per policy, at most {MAX_EPISODES} (default: %(default)s)")
     p.add_argument("--seed", type=_seed, default=0,
                    help="episode e is seeded SEED + e, the same for every policy (default: %(default)s)")
     p.add_argument("--road", type=_road, default=None, metavar="CLASS",
                    help="ISO 8608 road class letter A-H for every episode (default: the env's road)")
     p.add_argument("--speed", type=_speed, default=None, metavar="KMH",
                    help="vehicle speed in km/h for every episode, at most 300 (default: the env's speed range)")
-    p.add_argument("--num-envs", type=_episodes, default=None, metavar="N",
+    p.add_argument("--num-envs", type=_num_envs, default=None, metavar="N",
                    help="number of envs stepped together (default: min(episodes, 16))")
     p.add_argument("--out", type=output_dir, default=DEFAULT_OUT, metavar="DIR",
                    help="output folder for evaluation.csv, evaluation.json and the plots, created if missing; its "

@@ -15,11 +15,15 @@ from ..envs.registration import ENV_IDS, env_id_for
 from ..models import load_vehicle, params_from_dict, vehicle_kind
 from ..roads import ROAD_CLASSES
 from ..validation import check_memory, check_speed
-from .policies import check_spec, fixed_speed, make_policy, observation_for, policy_name
+from .policies import check_spec, fixed_speed, make_policy, observation_for, policy_names
 from .report import format_table, summarize, write_csv, write_json
 from .rollout import Progress, RolloutResult, episode_steps, rollout
 
 REFERENCE = "passive"
+#: The most episodes one evaluation runs per policy: 10 000, far beyond what the table needs (the confidence
+#: intervals of the shipped tables come from 32 episodes) and already some 28 hours of driving per policy at the
+#: default 10 s episodes; a larger count is a typo, refused before anything runs.
+MAX_EPISODES = 10_000
 EPISODE_RECORD_VALUES = 200  # float64-equivalents (8 B) one episode's records take per policy (measured 1.4 kB)
 
 
@@ -100,7 +104,7 @@ def evaluate(
     env : registered env id, shipped env config name, YAML path or EnvConfig
     policies : baseline names (:data:`~suspension_env.evaluation.policies.BASELINES`) or SB3 model ``.zip`` paths;
         ``passive`` (the reference of the changes in %) is added first when missing
-    episodes : episodes per policy; episode ``e`` is seeded ``seed + e`` for every policy
+    episodes : episodes per policy, 1 to :data:`MAX_EPISODES`; episode ``e`` is seeded ``seed + e`` for every policy
     road_class : ISO 8608 class for every episode (reset option), e.g. ``"C"``
     speed : speed for every episode, **m/s** (reset option; the CLI takes km/h)
     num_envs : vector env size (default ``min(episodes, 16)``)
@@ -112,8 +116,12 @@ def evaluate(
     progress : show a progress bar (stderr)
     record : episodes of the first batch whose time histories are kept
     """
-    if isinstance(episodes, bool) or not isinstance(episodes, (int, np.integer)) or episodes < 1:
-        raise ValueError(f"--episodes must be an integer >= 1, got {episodes!r}")
+    if isinstance(episodes, bool) or not isinstance(episodes, (int, np.integer)):
+        raise TypeError(f"--episodes must be an integer from 1 to {MAX_EPISODES}, got {type(episodes).__name__} "
+                        f"{episodes!r}")
+    if not 1 <= episodes <= MAX_EPISODES:
+        raise ValueError(f"--episodes must be an integer from 1 to {MAX_EPISODES} (evaluate.MAX_EPISODES, some 28 "
+                         f"hours of driving per policy at 10 s episodes), got {episodes!r}")
     if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
         raise ValueError(f"--seed must be an integer >= 0, got {seed!r}")
     if num_envs is None:
@@ -135,13 +143,9 @@ def evaluate(
     dup = sorted({s for s in specs if specs.count(s) > 1})
     if dup:
         raise ValueError(f"--policy: listed more than once: {dup}")
-    names = [policy_name(s) for s in specs]
-    same = sorted({n for n in names if names.count(n) > 1})
-    if same:
-        raise ValueError(f"--policy: model files with the same name {same} would share one row of the table; "
-                         "rename one of them")
     if REFERENCE not in specs:
         specs.insert(0, REFERENCE)
+    row = dict(zip(specs, policy_names(specs), strict=True))  # distinct rows: colliding model names get their folders
     # the per-episode records every policy keeps (the metrics dict, ~1.4 kB, the return and the table row)
     check_memory([(f"--episodes {int(episodes)} x {len(specs)} policies", int(episodes) * len(specs),
                    "episode records", EPISODE_RECORD_VALUES)], remedy="evaluate fewer episodes")
@@ -177,7 +181,7 @@ def evaluate(
     try:
         for spec, venv in plan:
             policy = make_policy(spec, venv, episode_speed)
-            name = policy_name(spec)
+            name = row[spec]
             bar.set_description(name)
             results[name] = rollout(venv, policy, int(episodes), int(seed), options or None, record, bar)
             if callable(getattr(policy, "timing", None)):  # an optimizing controller: its solve times

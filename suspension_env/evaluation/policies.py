@@ -61,6 +61,28 @@ def policy_name(spec: str) -> str:
     return Path(spec).stem if spec.endswith((".zip", RLLIB_SUFFIX)) else spec
 
 
+def policy_names(specs: list[str]) -> list[str]:
+    """The row names of ``specs`` in one evaluation table: each :func:`policy_name`, except that model files
+    whose names collide with another row's are told apart by their folders, as many as it takes (a run's
+    ``final/model.zip`` and ``best/model.zip`` are ``final/model`` and ``best/model``). ``ValueError`` naming
+    ``--policy`` if two rows still share a name."""
+    names = [policy_name(s) for s in specs]
+    folders = [Path(s).resolve().parent.parts if policy_name(s) != s else () for s in specs]
+    depth = [0] * len(specs)
+    while True:
+        grow = [i for i, n in enumerate(names) if names.count(n) > 1 and depth[i] < len(folders[i])]
+        if not grow:
+            break
+        for i in grow:
+            depth[i] += 1
+            names[i] = "/".join((*folders[i][len(folders[i]) - depth[i]:], policy_name(specs[i])))
+    same = sorted({n for n in names if names.count(n) > 1})
+    if same:
+        raise ValueError(f"--policy: policies with the same name {same} would share one row of the table (the same "
+                         "file given twice?)")
+    return names
+
+
 def fixed_speed(config: Any, options: dict[str, Any], specs: list[str]) -> float | None:
     """The one speed of every episode (m/s; the ``speed`` option or a one-point speed range), or ``None``.
 
@@ -90,13 +112,75 @@ def save_normalization(model_path: str | Path, mean: np.ndarray, var: np.ndarray
     return path
 
 
+#: the arrays of a normalization record: the observation mean and variance (one value per observation channel),
+#: and the scalars epsilon and clip of SB3's VecNormalize
+NORMALIZATION_KEYS = ("mean", "var", "epsilon", "clip")
+_MAX_NORMALIZATION_BYTES = 64 << 20  # a record holds two rows of observation statistics: kB, not MB
+
+
+def load_normalization(path: str | Path, shape: tuple[int, ...]) -> tuple[np.ndarray, np.ndarray, float, float]:
+    """``(mean, var, epsilon, clip)`` of the normalization record at ``path`` (:func:`save_normalization`) for
+    observations of ``shape``. A file that is not such a record is one ``ValueError`` naming it and what is
+    wrong: not an ``.npz`` archive, a damaged one, a missing or unknown array, an array of another shape or not
+    of numbers, a non-finite value, a negative variance, an ``epsilon`` or ``clip`` that is not a number > 0."""
+    name = repr(str(path))
+    what = f"a normalization record ({', '.join(NORMALIZATION_KEYS)}: an .npz archive of plain arrays)"
+    try:
+        with open(path, "rb") as fh:
+            head = fh.read(4)
+            size = fh.seek(0, os.SEEK_END)
+    except OSError as exc:
+        raise ValueError(f"{name}: cannot be read ({exc.strerror or exc})") from None
+    if head != b"PK\x03\x04":
+        raise ValueError(f"{name} is not {what}: it is not a zip (.npz) archive")
+    if size > _MAX_NORMALIZATION_BYTES:
+        raise ValueError(f"{name} has {size} bytes, more than {what} holds (at most {_MAX_NORMALIZATION_BYTES} are read)")
+    try:
+        archive = np.load(path, allow_pickle=False)
+    except Exception as exc:  # noqa: BLE001 - a damaged archive (BadZipFile, EOFError, ...)
+        raise ValueError(f"{name} is not {what}: a damaged archive ({type(exc).__name__}: {exc})") from None
+    arrays: dict[str, np.ndarray] = {}
+    with archive as d:
+        keys = set(d.files)
+        missing = [k for k in NORMALIZATION_KEYS if k not in keys]
+        unknown = sorted(keys - set(NORMALIZATION_KEYS))
+        if missing or unknown:
+            problem = f"missing {missing}" if missing else f"unknown array(s) {unknown}"
+            raise ValueError(f"{name} is not {what}: {problem} (it holds {sorted(keys)})")
+        for key in NORMALIZATION_KEYS:
+            try:
+                arrays[key] = np.asarray(d[key])
+            except Exception as exc:  # noqa: BLE001 - a damaged member (zlib, header, an object array)
+                raise ValueError(f"{name}: its array {key!r} cannot be read ({type(exc).__name__}: {exc})") from None
+    for key in NORMALIZATION_KEYS:
+        a = arrays[key]
+        if a.dtype.kind not in "fiu":
+            raise ValueError(f"{name}: {key!r} must hold numbers, got dtype {a.dtype}")
+        if not np.all(np.isfinite(a)):
+            raise ValueError(f"{name}: {key!r} must be finite, got {int(np.sum(~np.isfinite(a)))} NaN or infinite value(s)")
+    mean, var = arrays["mean"].astype(np.float64), arrays["var"].astype(np.float64)
+    for key, a in (("mean", mean), ("var", var)):
+        if a.shape != tuple(shape):
+            raise ValueError(f"{name}: {key!r} must have the model's observation shape {tuple(shape)}, got {a.shape} "
+                             "(the record of another model?)")
+    if np.any(var < 0):
+        raise ValueError(f"{name}: 'var' must be >= 0 (a variance), got {float(var.min()):g} at index "
+                         f"{int(np.argmin(var))}")
+    scalars = []
+    for key in ("epsilon", "clip"):
+        a = arrays[key]
+        if a.shape != () or not float(a) > 0:
+            raise ValueError(f"{name}: {key!r} must be one number > 0, got {a.tolist()!r}")
+        scalars.append(float(a))
+    return mean, var, scalars[0], scalars[1]
+
+
 class NormalizedPolicy:
     """A model that sees observations normalized as in training: ``clip((obs - mean) / sqrt(var + eps))``."""
 
     def __init__(self, model: Any, stats_path: Path) -> None:
-        with np.load(stats_path) as d:
-            self.mean, self.var = d["mean"], d["var"]
-            self.epsilon, self.clip = float(d["epsilon"]), float(d["clip"])
+        shape = tuple(model.observation_space.shape)
+        self.mean, self.var, self.epsilon, self.clip = load_normalization(stats_path, shape)
         self.model = model
         self.observation_space = model.observation_space
 

@@ -30,7 +30,7 @@ import numpy as np
 from ..envs.config import EnvConfig
 from ..extras import require_extra
 from .evaluate import resolve_env
-from .policies import check_spec, fixed_speed, make_policy, observation_for, policy_name
+from .policies import check_spec, fixed_speed, make_policy, observation_for, policy_names
 
 #: seconds of driving recorded per policy by ``suspension-env evaluate --video`` (``--video-seconds``)
 DEFAULT_SECONDS = 5.0
@@ -129,7 +129,7 @@ def record_videos(
     specs = [check_spec(p) for p in policies]
     if not specs:
         raise ValueError("--policy: give at least one policy")
-    names = [policy_name(s) for s in specs]
+    names = policy_names(specs)  # a run's final/model and best/model are told apart by their folders
     prefixes = [file_prefix(n) for n in names]
     clash = sorted({p for p in prefixes if prefixes.count(p) > 1})
     if clash:

@@ -18,6 +18,7 @@ import inspect
 from collections.abc import Mapping, Sequence
 from typing import Any
 
+from suspension_env.roads._validation import as_event_height, as_event_length
 from suspension_env.roads.base import Road
 from suspension_env.roads.composite import CompositeRoad
 from suspension_env.roads.events import CosineBump, HalfSineBump, Pothole, Sine, Step
@@ -159,8 +160,9 @@ def build_event(spec: Mapping[str, Any], where: str = "event") -> Road:
         If ``spec`` is not a mapping, or ``type`` / ``side`` is not a str.
     ValueError
         If ``type`` is missing, unknown or not an event road; an argument is unknown
-        (the message names it and lists the valid ones); or the class rejects the
-        arguments (missing or bad values; the message starts with ``where``).
+        (the message names it and lists the valid ones); the class rejects the
+        arguments (missing or bad values; the message starts with ``where``); or a size
+        is beyond the physical limits of :func:`check_event_size`.
     """
     _, kwargs = split_side(spec, where)
     if "type" not in kwargs:
@@ -190,9 +192,33 @@ def build_event(spec: Mapping[str, Any], where: str = "event") -> Road:
     if required:
         raise ValueError(f"{where} ({name}): missing argument(s) {required}; valid: {valid}")
     try:
-        return cls(**kwargs)
+        event = cls(**kwargs)
     except (TypeError, ValueError) as exc:
         raise ValueError(f"{where} ({name}): {exc}") from exc
+    return check_event_size(event, f"{where} ({name})")
+
+
+#: an event's size attributes: the height-like ones (attribute, argument) and the length-like ones
+_HEIGHTS = (("peak_height", "height"), ("step_height", "height"), ("depth", "depth"), ("amplitude", "amplitude"))
+_LENGTHS = (("length", "length"), ("ramp_length", "ramp_length"))
+
+
+def check_event_size(event: Road, where: str = "event") -> Road:
+    """``event`` unchanged if its sizes are within the physical limits of a road event, else a ``ValueError``
+    naming ``where`` and the argument: a height, depth or amplitude of magnitude at most
+    ``validation.MAX_ROAD_HEIGHT`` (0.5 m), a length, ramp or sine wavelength at most
+    ``validation.MAX_EVENT_LENGTH`` (100 m). The event classes themselves take any size (they are profiles);
+    every event built from a mapping (env config, command line, app) is checked here."""
+    for attr, arg in _HEIGHTS:
+        if hasattr(event, attr):
+            as_event_height(f"{where}: {arg}", getattr(event, attr), nonzero=attr == "step_height")
+    for attr, arg in _LENGTHS:
+        if hasattr(event, attr):
+            as_event_length(f"{where}: {arg}", getattr(event, attr), zero_allowed=attr == "ramp_length")
+    if isinstance(event, Sine):
+        arg = "wavelength" if event.wavelength is not None else "wavelength (speed / frequency)"
+        as_event_length(f"{where}: {arg}", event.effective_wavelength)
+    return event
 
 
 def _total(parts: list[Road]) -> Road:

@@ -150,14 +150,15 @@ def test_sb3_model_zip_is_evaluated_like_a_baseline(tmp_path):
     assert math.isfinite(ev.row("ppo")["weighted_rms_mean"])
 
 
-def test_two_models_with_one_name_are_refused(tmp_path, capsys):
-    for d in ("a", "b"):
-        (tmp_path / d).mkdir()
-        (tmp_path / d / "m.zip").write_bytes(b"")
-    argv = ["evaluate", "--policy", f"{tmp_path / 'a' / 'm.zip'},{tmp_path / 'b' / 'm.zip'}", "--no-progress",
-            "--out", str(tmp_path / "out")]
-    assert main(argv) == 2
-    assert "model files with the same name ['m'] would share one row" in capsys.readouterr().err
+def test_two_models_with_one_name_get_their_folders_in_the_row_names(tmp_path):
+    """A run's final/model.zip and best/model.zip can be compared in one call: the rows are told apart by the
+    folders (as many as it takes)."""
+    from suspension_env.evaluation.policies import policy_names
+
+    specs = [str(tmp_path / "run" / "final" / "model.zip"), str(tmp_path / "run" / "best" / "model.zip"), "lqr"]
+    assert policy_names(specs) == ["final/model", "best/model", "lqr"]
+    deep = [str(tmp_path / "a" / "x" / "m.zip"), str(tmp_path / "b" / "x" / "m.zip")]
+    assert policy_names(deep) == ["a/x/m", "b/x/m"]
 
 
 def test_rotational_comfort_columns_follow_the_vehicle():

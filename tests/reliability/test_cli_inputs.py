@@ -59,9 +59,10 @@ def test_evaluate_speed_in_kmh(capsys):
     refused(["evaluate", "--speed", "100000"], capsys, "--speed", "300 km/h")
 
 
-def test_evaluate_episodes(capsys, tmp_path):
-    refused(["evaluate", "--episodes", "100000000", "--out", str(tmp_path), "--no-progress"], capsys,
-            "--episodes", "GB > the 1 GB bound")
+@pytest.mark.parametrize("episodes", ["100000000", "100000"])
+def test_evaluate_episodes(episodes, capsys, tmp_path):  # issue 28: the documented maximum, 10 000
+    refused(["evaluate", "--episodes", episodes, "--out", str(tmp_path), "--no-progress"], capsys,
+            "--episodes", "1-10000")
 
 
 def test_negative_road_seed(capsys):

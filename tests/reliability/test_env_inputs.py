@@ -205,7 +205,7 @@ def test_no_nan_leaves_a_step():
 
 
 # ---- the seat: one rule, models.seat_point ----------------------------------------------------------------
-@pytest.mark.parametrize("seat", [0.3, [0.0, 0.2], (-0.1,)])
+@pytest.mark.parametrize("seat", [0.3, [0.0, 0.2], (-0.1, 0.0)])  # a one-item list is refused itself (issue 28)
 def test_quarter_car_has_no_seat_off_its_corner(seat):
     with pytest.raises(ValueError, match=r"seat must lie within the quarter car's corners.*\[0, 0\]"):
         QuarterCarEnv(seat=seat)

@@ -181,9 +181,9 @@ def test_results_panel_dt_beyond_the_wk_rate():
 
 
 # ---- evaluation ----------------------------------------------------------------------------------------------
-def test_evaluate_episodes():
+def test_evaluate_episodes():  # issue 28: a documented maximum, 10 000, below the memory bound's 625 000
     msg = refused(lambda: evaluate(episodes=10**8, policies=["passive"], progress=False, plots=False))
-    assert "--episodes 100000000 x 1 policies = 100,000,000 episode records" in msg
+    assert "--episodes must be an integer from 1 to 10000" in msg
 
 
 def test_accepted_sizes_still_run():
