@@ -143,6 +143,11 @@ class EvalConfig:
         _check_int("eval.seed", self.seed, 0)
         _check_int("eval.final_episodes", self.final_episodes, 0)
         _check_int("eval.final_seed", self.final_seed, 0)
+        from suspension_env.tasks import check_not_heldout  # model selection never sees a task's held-out episodes
+
+        check_not_heldout("eval.seed", self.seed, self.episodes)
+        if self.final_episodes:
+            check_not_heldout("eval.final_seed", self.final_seed, self.final_episodes)
         if not all(isinstance(p, str) for p in self.final_policies):
             raise ValueError(f"eval.final_policies must be a list of policy names, got {self.final_policies!r}")
         from suspension_env.evaluation.policies import check_spec
