@@ -156,8 +156,8 @@ def _seed_ci(r: TaskResult) -> list[float]:
         v = next(iter(r.policy.values()))
     else:
         v = np.array([x.mean() for x in r.policy.values()])
-    half = stats.t.ppf(0.975, v.size - 1) * v.std(ddof=1) / np.sqrt(v.size)
-    return [float(v.mean() - half), float(v.mean() + half)]
+    width = stats.t.ppf(0.975, v.size - 1) * v.std(ddof=1) / np.sqrt(v.size)
+    return [float(v.mean() - width), float(v.mean() + width)]
 
 
 def _score_ci(r: TaskResult) -> list[float]:
@@ -167,8 +167,8 @@ def _score_ci(r: TaskResult) -> list[float]:
     from scipy import stats
 
     s = np.array([x for x, _ in r.scores.values()])
-    half = stats.t.ppf(0.975, s.size - 1) * s.std(ddof=1) / np.sqrt(s.size)
-    return [float(s.mean() - half), float(s.mean() + half)]
+    width = stats.t.ppf(0.975, s.size - 1) * s.std(ddof=1) / np.sqrt(s.size)
+    return [float(s.mean() - width), float(s.mean() + width)]
 
 
 def markdown(data: dict[str, Any]) -> str:
