@@ -68,6 +68,9 @@ def package(run_dir: str | Path, name: str, config_name: str | None = None) -> P
         "status": status.get("status", "completed"),
         "best_model_timesteps": best_timesteps(run),
         "training_seconds": status.get("seconds"),
+        # how the training envs were seeded: children of SeedSequence(seed) (agents.seeding); cards written
+        # before it say "offset" (env i seeded seed + i, shared by runs of neighbouring seeds)
+        "seeding": "independent",
         "retrain": f"python train.py --config configs/train/{config_name}.yaml --seed {cfg['seed']} "
                    f"--run-dir runs/pretrain/{name} && "
                    f"python -m agents.pretrained runs/pretrain/{name} {name}"

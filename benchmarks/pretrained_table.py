@@ -117,6 +117,7 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--episodes", type=int, default=32, help="episodes per policy (default: %(default)s)")
     ap.add_argument("--seed", type=int, default=200_000, help="first held-out seed (default: %(default)s)")
+    ap.add_argument("--task", action="append", choices=[t for t, *_ in TASKS], help="only these tasks")
     args = ap.parse_args()
     print(f"{args.episodes} episodes per policy, seeds {args.seed}..{args.seed + args.episodes - 1}\n")
     print("| task (env config) | policy | a_w RMS m/s^2 [95 % CI] | a_w vs passive | tire load vs passive | "
@@ -124,6 +125,8 @@ def main() -> None:
     print("|---|---|---|---|---|---|---|---|")
     checks: list[str] = []
     for name, env, baselines in TASKS:
+        if args.task and name not in args.task:
+            continue
         names = training_seeds(name)
         if not names:
             print(f"| {name} | (not shipped) | | | | | | |")
