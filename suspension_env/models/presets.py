@@ -1,4 +1,4 @@
-"""Vehicle presets and YAML vehicle files (``configs/vehicles/*.yaml``, loaded with ``yaml.safe_load``).
+"""Vehicle presets and YAML vehicle files (``configs/vehicles/*.yaml``: ``yaml.safe_load``, duplicate keys refused).
 
 A vehicle file is a mapping with ``type: quarter_car``, ``half_car`` or ``full_car`` and the fields
 of :class:`QuarterCarParams` / :class:`HalfCarParams` / :class:`FullCarParams` in SI units. Conveniences: ``damping_ratio``
@@ -15,6 +15,7 @@ from typing import Any
 
 import yaml
 
+from ..config_files import safe_load
 from ..resources import data_dir
 from .build import VEHICLE_BUILDERS
 from .params import VehicleParams
@@ -124,8 +125,11 @@ def load_vehicle(vehicle: str | Path | VehicleParams, overrides: dict[str, Any] 
                              "(or give the path of a YAML vehicle file)")
         path = PRESET_DIR / f"{vehicle}.yaml"
         source = f"preset {vehicle}"
-    with open(path, encoding="utf-8") as fh:
-        data = yaml.safe_load(fh)
+    try:
+        with open(path, encoding="utf-8") as fh:
+            data = safe_load(fh)  # duplicate keys refused, naming the key and its line
+    except yaml.YAMLError as exc:
+        raise ValueError(f"vehicle file {str(path)!r} is not valid YAML: {exc}") from None
     if isinstance(data, dict) and overrides:
         data = dict(data)
         kind = data.get("type")
