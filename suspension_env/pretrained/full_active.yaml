@@ -5,5 +5,6 @@ env:
 algorithm: PPO
 timesteps: 3002368
 training_seconds: 341.7
+seeding: offset
 retrain: python train.py --config configs/train/full_active.yaml --run-dir runs/pretrain/full_active
   && python -m agents.pretrained runs/pretrain/full_active full_active

@@ -5,5 +5,6 @@ env:
 algorithm: PPO
 timesteps: 3002368
 training_seconds: 578.2
+seeding: offset
 retrain: python train.py --config configs/train/half_active.yaml --run-dir runs/pretrain/half_active
   && python -m agents.pretrained runs/pretrain/half_active half_active

@@ -4,5 +4,6 @@ env: {}
 algorithm: PPO
 timesteps: 1003520
 training_seconds: 116.4
+seeding: offset
 retrain: python train.py --config configs/train/quarter_active.yaml --run-dir runs/pretrain/quarter_active
   && python -m agents.pretrained runs/pretrain/quarter_active quarter_active

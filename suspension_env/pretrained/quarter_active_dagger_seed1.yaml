@@ -8,8 +8,9 @@ imitation: lqr
 frame_stack: 4
 timesteps: 327680
 status: completed
-best_model_timesteps: 327680
-training_seconds: 83.7
+best_model_timesteps: 131072
+training_seconds: 510.1
+seeding: independent
 retrain: python train.py --config configs/train/quarter_active_dagger.yaml --seed
   1 --run-dir runs/pretrain/quarter_active_dagger_seed1 && python -m agents.pretrained
   runs/pretrain/quarter_active_dagger_seed1 quarter_active_dagger_seed1 quarter_active_dagger

@@ -8,8 +8,9 @@ imitation: lqr
 frame_stack: 4
 timesteps: 327680
 status: completed
-best_model_timesteps: 262144
-training_seconds: 81.4
+best_model_timesteps: 327680
+training_seconds: 331.9
+seeding: independent
 retrain: python train.py --config configs/train/quarter_active_dagger.yaml --seed
   2 --run-dir runs/pretrain/quarter_active_dagger_seed2 && python -m agents.pretrained
   runs/pretrain/quarter_active_dagger_seed2 quarter_active_dagger_seed2 quarter_active_dagger

@@ -5,10 +5,12 @@ env:
 algorithm: PPO
 policy_base: null
 imitation: lqr
+frame_stack: 1
 timesteps: 327680
 status: completed
-best_model_timesteps: 65536
-training_seconds: 47.1
+best_model_timesteps: 327680
+training_seconds: 514.4
+seeding: independent
 retrain: python train.py --config configs/train/quarter_active_state_dagger.yaml --seed
   2 --run-dir runs/pretrain/quarter_active_state_dagger_seed2 && python -m agents.pretrained
   runs/pretrain/quarter_active_state_dagger_seed2 quarter_active_state_dagger_seed2

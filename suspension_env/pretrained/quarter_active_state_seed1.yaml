@@ -8,6 +8,7 @@ timesteps: 1003520
 status: completed
 best_model_timesteps: 860160
 training_seconds: 163.9
+seeding: offset
 retrain: python train.py --config configs/train/quarter_active_state.yaml --seed 1
   --run-dir runs/pretrain/quarter_active_state_seed1 && python -m agents.pretrained
   runs/pretrain/quarter_active_state_seed1 quarter_active_state_seed1 quarter_active_state

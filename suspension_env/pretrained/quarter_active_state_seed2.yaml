@@ -8,6 +8,7 @@ timesteps: 1003520
 status: completed
 best_model_timesteps: 614400
 training_seconds: 162.3
+seeding: offset
 retrain: python train.py --config configs/train/quarter_active_state.yaml --seed 2
   --run-dir runs/pretrain/quarter_active_state_seed2 && python -m agents.pretrained
   runs/pretrain/quarter_active_state_seed2 quarter_active_state_seed2 quarter_active_state

@@ -8,6 +8,7 @@ timesteps: 311296
 status: stopped
 best_model_timesteps: 262144
 training_seconds: null
+seeding: offset
 retrain: python train.py --config configs/train/quarter_course_ars.yaml --seed 0 --run-dir
   runs/pretrain/quarter_course && python -m agents.pretrained runs/pretrain/quarter_course
   quarter_course quarter_course_ars

@@ -8,6 +8,7 @@ timesteps: 311296
 status: stopped
 best_model_timesteps: 81920
 training_seconds: null
+seeding: offset
 retrain: python train.py --config configs/train/quarter_course_ars.yaml --seed 2 --run-dir
   runs/pretrain/quarter_course_seed2 && python -m agents.pretrained runs/pretrain/quarter_course_seed2
   quarter_course_seed2 quarter_course_ars

@@ -5,10 +5,12 @@ env:
 algorithm: PPO
 policy_base: null
 imitation: lookahead
+frame_stack: 1
 timesteps: 327680
 status: completed
-best_model_timesteps: 262144
-training_seconds: 117.6
+best_model_timesteps: 327680
+training_seconds: 265.9
+seeding: independent
 retrain: python train.py --config configs/train/quarter_semi_active_dagger.yaml --seed
   0 --run-dir runs/pretrain/quarter_semi_active && python -m agents.pretrained runs/pretrain/quarter_semi_active
   quarter_semi_active quarter_semi_active_dagger

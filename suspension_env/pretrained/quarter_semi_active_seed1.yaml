@@ -5,10 +5,12 @@ env:
 algorithm: PPO
 policy_base: null
 imitation: lookahead
+frame_stack: 1
 timesteps: 327680
 status: completed
 best_model_timesteps: 196608
-training_seconds: 128.1
+training_seconds: 475.6
+seeding: independent
 retrain: python train.py --config configs/train/quarter_semi_active_dagger.yaml --seed
   1 --run-dir runs/pretrain/quarter_semi_active_seed1 && python -m agents.pretrained
   runs/pretrain/quarter_semi_active_seed1 quarter_semi_active_seed1 quarter_semi_active_dagger

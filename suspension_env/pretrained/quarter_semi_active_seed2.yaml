@@ -5,10 +5,12 @@ env:
 algorithm: PPO
 policy_base: null
 imitation: lookahead
+frame_stack: 1
 timesteps: 327680
 status: completed
 best_model_timesteps: 327680
-training_seconds: 107.5
+training_seconds: 827.7
+seeding: independent
 retrain: python train.py --config configs/train/quarter_semi_active_dagger.yaml --seed
   2 --run-dir runs/pretrain/quarter_semi_active_seed2 && python -m agents.pretrained
   runs/pretrain/quarter_semi_active_seed2 quarter_semi_active_seed2 quarter_semi_active_dagger

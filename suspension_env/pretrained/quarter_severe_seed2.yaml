@@ -8,6 +8,7 @@ timesteps: 1024000
 status: completed
 best_model_timesteps: 278528
 training_seconds: 499.4
+seeding: offset
 retrain: python train.py --config configs/train/quarter_severe_ars.yaml --seed 2 --run-dir
   runs/pretrain/quarter_severe_seed2 && python -m agents.pretrained runs/pretrain/quarter_severe_seed2
   quarter_severe_seed2 quarter_severe_ars
