@@ -59,13 +59,22 @@ test-wheel: install
 	@echo "installed wheel with the train extra"
 	$(WHEEL_RUN) -m train_extra
 
-# pytest exits 5 when it collects no test: report it and do not fail on it.
-test: install browser $(NEWEST)/.installed test-wheel
+# pytest exits 5 when it collects no test: report it and do not fail on it. The wheel test runs beside the
+# main suite (on the second core; its log is printed when it ends), and either failing fails make test.
+WHEEL_LOG := $(or $(TMPDIR),/tmp)/suspension-env-wheel-test.log
+test: install browser $(NEWEST)/.installed
 	@$(BIN)/python -c "import gymnasium, ray; print('full suite: gymnasium', gymnasium.__version__, '(ray', ray.__version__ + ')')"
-	@$(BIN)/python -m pytest -q; rc=$$?; \
-	if [ $$rc -eq 5 ]; then echo "pytest collected no tests"; rc=0; fi; [ $$rc -eq 0 ] || exit $$rc; \
-	$(NEWEST)/bin/python -c "import gymnasium; print('newest gymnasium', gymnasium.__version__)"; \
-	$(NEWEST)/bin/python -m pytest -q -p no:cacheprovider $(NEWEST_TESTS)
+	@echo "the wheel test runs in the background: $(WHEEL_LOG)"; \
+	$(MAKE) --no-print-directory test-wheel > $(WHEEL_LOG) 2>&1 & wheel=$$!; \
+	$(BIN)/python -m pytest -q; rc=$$?; \
+	if [ $$rc -eq 5 ]; then echo "pytest collected no tests"; rc=0; fi; \
+	if [ $$rc -eq 0 ]; then \
+		$(NEWEST)/bin/python -c "import gymnasium; print('newest gymnasium', gymnasium.__version__)"; \
+		$(NEWEST)/bin/python -m pytest -q -p no:cacheprovider $(NEWEST_TESTS); rc=$$?; \
+	fi; \
+	wait $$wheel; wrc=$$?; echo "=== the wheel test (make test-wheel), exit $$wrc:"; \
+	grep -v "^WARNING: Location" $(WHEEL_LOG) | tail -40; \
+	[ $$rc -eq 0 ] && [ $$wrc -eq 0 ]
 
 # what the newest-Gymnasium venv runs: everything that touches Gymnasium's API without Ray
 NEWEST_TESTS := tests/envs tests/agents/test_vec_env.py tests/agents/test_callbacks.py tests/reliability/test_env_inputs.py
