@@ -9,13 +9,12 @@ import csv
 import json
 import signal
 import subprocess
-import sys
 from pathlib import Path
 
 import pytest
 import yaml
 
-from tests.support import wait_for
+from tests.support import checkpoint_steps, start_training, wait_for
 
 ROOT = Path(__file__).resolve().parents[2]
 TINY_ENV = {"episode_duration": 0.5, "warmup": 0.1}
@@ -59,14 +58,7 @@ DAGGER = {
 }
 
 
-def start(*args: str) -> subprocess.Popen:
-    return subprocess.Popen([sys.executable, str(ROOT / "train.py"), *args, "--no-progress"], cwd=ROOT,
-                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-
-
-def checkpoints(run: Path) -> list[int]:
-    return sorted(int(p.stem.split("_")[1]) for p in (run / "checkpoints").glob("model_*.zip")
-                  if p.stem.split("_")[1].isdigit())
+start, checkpoints = start_training, checkpoint_steps
 
 
 def interrupt(proc: subprocess.Popen, ready, *signals: signal.Signals) -> str:
