@@ -6,6 +6,7 @@ import argparse
 from typing import Any
 
 from suspension_env.cli_types import int_at_least
+from suspension_env.extras import MissingExtra, require_extra
 
 _positive_int = int_at_least(1)
 
@@ -33,10 +34,9 @@ def cmd_sweep(args: argparse.Namespace) -> int:
     import time
     from pathlib import Path
 
-    try:
-        from .sweep import sweep
-    except ImportError as exc:  # pragma: no cover - the ray extra missing
-        raise ValueError(f"sweep needs Ray Tune and Optuna (pip install 'suspension-env[ray]'): {exc}") from None
+    require_extra("sweep (Ray Tune and Optuna running training runs)", "train", "ray")
+    from .sweep import sweep
+
     if args.resume and args.out:
         raise ValueError("--resume continues the sweep in its own folder; do not give --out too")
     if args.address is not None and args.num_cpus is not None:
@@ -69,7 +69,7 @@ def main(argv: list[str] | None = None) -> int:
     args = parser.parse_args(argv)
     try:
         return cmd_sweep(args)
-    except (TypeError, ValueError) as exc:
+    except (TypeError, ValueError, MissingExtra) as exc:
         print(f"suspension-env sweep: error: {exc}", file=sys.stderr)
         return 2
 
