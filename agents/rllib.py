@@ -136,6 +136,7 @@ def train_rllib(cfg: TrainConfig, run: Path, resumed: bool, changes: dict[str, l
                 command: list[str], after_evaluation: Any = None) -> Any:
     """Train ``cfg`` with RLlib's PPO into the run folder ``run`` (or continue it); see the module docstring."""
     from suspension_env.evaluation import evaluate
+    from suspension_env.evaluation.policies import policy_name
 
     from .run import RunResult, record_resume, versions
 
@@ -197,7 +198,8 @@ def train_rllib(cfg: TrainConfig, run: Path, resumed: bool, changes: dict[str, l
                     candidate = export_module(algo, best_dir / "candidate.rllib")
                     ev = evaluate(cfg.env_id, [str(candidate)], episodes=cfg.eval.episodes, seed=cfg.eval.seed,
                                   env_kwargs=dict(cfg.env), progress=False)
-                    returns = [float(x) for x in next(iter(ev.results.values())).returns]
+                    # the candidate's own row: the evaluation tool puts passive first, as its reference
+                    returns = [float(x) for x in ev.results[policy_name(str(candidate))].returns]
                     evals["timesteps"].append(steps)
                     evals["results"].append(returns)
                     evals["ep_lengths"].append([0] * len(returns))

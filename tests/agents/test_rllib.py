@@ -64,6 +64,21 @@ def test_one_iteration_trains_checkpoints_and_is_evaluated_by_the_evaluation_too
     assert [r["policy"] for r in summary] == ["passive", "model"] and summary[1]["episodes"] == 2
 
 
+@pytest.mark.filterwarnings("ignore:loading .* runs pickled code:UserWarning")  # our own model
+def test_the_periodic_evaluation_scores_the_policy_not_passive(run):
+    """evaluations.npz holds the trained policy's returns (at 64 steps, the candidate is the final model), not
+    those of passive, which the evaluation tool adds first as its reference."""
+    from suspension_env.evaluation import evaluate
+
+    ev = evaluate("suspension_env/QuarterCar-v0", [str(run / "final" / "model.rllib")], episodes=2, seed=50,
+                  env_kwargs=ENV, progress=False, plots=False)
+    with np.load(run / "best" / "evaluations.npz") as d:
+        recorded = d["results"][0]
+    np.testing.assert_allclose(recorded, ev.results["model"].returns, rtol=1e-9)
+    assert not np.allclose(recorded, ev.results["passive"].returns, rtol=1e-9, atol=0)
+    assert (run / "best" / "model.rllib" / "rllib_policy.json").is_file()
+
+
 def test_a_resumed_run_continues_its_steps_log_and_checkpoints(run, tmp_path):
     import shutil
 
