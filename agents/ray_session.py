@@ -1,28 +1,91 @@
-"""Starting Ray for the package's Ray users (sweeps, the RLlib engine): embedded on this machine by default,
-or a running cluster; the workers import the package from where this driver imports it."""
+"""Starting Ray for the package's Ray users (sweeps, the RLlib engine): a local instance of its own on this
+machine by default, or a running cluster; the workers import the package from where this driver imports it.
+
+The default never joins a cluster that ``ray start`` left on this machine (``ray.init(address="local")``):
+only an ``address`` (or ``RAY_ADDRESS``) joins one. See ``docs/ray_cluster.md`` for a cluster.
+"""
 
 from __future__ import annotations
 
+import math
 import os
+import sys
 from pathlib import Path
 from typing import Any
 
+#: seconds to wait for the local Ray's processes to come up (a loaded machine needs more than Ray's 30 s)
+TIMEOUT_ENV = "SUSPENSION_ENV_RAY_TIMEOUT"
+DEFAULT_TIMEOUT = 180.0
 
-def start_ray(address: str | None = None, num_cpus: int | None = None, log_to_driver: bool = True) -> bool:
-    """``ray.init`` unless Ray is running: an embedded Ray on ``num_cpus`` (default: all of this machine's),
-    or the cluster at ``address`` (``"auto"``, ``HEAD:6379``; ``RAY_ADDRESS`` set counts as one). Returns
-    whether this call started it (the caller then shuts it down)."""
+
+class RayStartError(ValueError):
+    """Ray could not be started or joined; the message says why and what to set (a ``ValueError``, so the
+    command lines print it as an error, not as a traceback)."""
+
+
+def start_timeout() -> float:
+    """The start-up timeout in seconds: ``SUSPENSION_ENV_RAY_TIMEOUT``, default :data:`DEFAULT_TIMEOUT`."""
+    raw = os.environ.get(TIMEOUT_ENV)
+    if raw is None or raw == "":
+        return DEFAULT_TIMEOUT
+    try:
+        value = float(raw)
+    except ValueError:
+        value = math.nan
+    if not math.isfinite(value) or value <= 0:
+        raise RayStartError(f"{TIMEOUT_ENV} must be a number of seconds > 0, got {raw!r}")
+    return value
+
+
+def prepare_environment(dedup_logs: bool = True) -> None:
+    """Set the environment variables Ray reads when it is imported (log deduplication) or when it starts its
+    processes (the GCS start-up wait, the raylet's periodic state dumps); call before ``import ray``.
+
+    ``RAY_event_stats_print_interval_ms=-1``: no ``[state-dump]`` blocks in raylet.out, whose last 20 lines
+    Ray prints on the driver when a raylet dies. Variables already set are kept."""
+    os.environ.setdefault("RAY_gcs_server_port_wait_time_s", str(math.ceil(start_timeout())))
+    os.environ.setdefault("RAY_event_stats_print_interval_ms", "-1")
+    if not dedup_logs:
+        os.environ.setdefault("RAY_DEDUP_LOGS", "0")
+        logging = sys.modules.get("ray._private.ray_logging")
+        if logging is not None and os.environ["RAY_DEDUP_LOGS"] == "0":
+            logging.RAY_DEDUP_LOGS = False  # type: ignore[attr-defined]  # Ray was imported first: it read the variable
+
+
+def start_ray(address: str | None = None, num_cpus: int | None = None, log_to_driver: bool = True,
+              dedup_logs: bool = True) -> bool:
+    """``ray.init`` unless Ray is running: a local Ray of this process on ``num_cpus`` (default: all of this
+    machine's), or the cluster at ``address`` (``HEAD_IP:6379``, or ``"auto"``: the cluster ``ray start``
+    recorded on this machine; ``RAY_ADDRESS`` set counts as an address). Returns whether this call started
+    it (the caller then shuts it down). A failure raises :class:`RayStartError` saying what to do."""
+    prepare_environment(dedup_logs)
+    timeout = start_timeout()
     import ray
 
     if ray.is_initialized():
         return False
     kwargs: dict[str, Any] = {"include_dashboard": False, "log_to_driver": log_to_driver}
-    if address is not None:
-        kwargs["address"] = address
-    elif not os.environ.get("RAY_ADDRESS"):
+    joined = address or os.environ.get("RAY_ADDRESS") or None
+    if joined is not None:
+        kwargs["address"] = joined
+    else:  # never the cluster a `ray start` left on this machine (it refuses num_cpus, and is not ours)
+        kwargs["address"] = "local"
         kwargs["num_cpus"] = num_cpus or os.cpu_count() or 1
     root = str(Path(__file__).resolve().parents[1])
     kwargs["runtime_env"] = {"env_vars": {"PYTHONPATH": os.pathsep.join(
         [root, *filter(None, [os.environ.get("PYTHONPATH")])])}}
-    ray.init(**kwargs)
+    try:
+        ray.init(**kwargs)
+    except Exception as exc:  # noqa: BLE001 - Ray raises bare Exceptions, TimeoutError, ConnectionError, ...
+        ray.shutdown()
+        first = (str(exc).strip().splitlines() or [type(exc).__name__])[0]
+        if joined is not None:
+            raise RayStartError(
+                f"could not join the Ray cluster at {joined!r} ({type(exc).__name__}: {first}); is it running, "
+                "and does this machine have the cluster's token (RAY_AUTH_TOKEN or ~/.ray/auth_token; see "
+                "docs/ray_cluster.md)?") from None
+        raise RayStartError(
+            f"the local Ray did not start ({type(exc).__name__}: {first}); on a loaded machine give it longer: "
+            f"{TIMEOUT_ENV}=<seconds> (now {timeout:g} s; Ray's own raylet wait stays 30 s), or free CPU "
+            "first") from None
     return True

@@ -12,7 +12,9 @@ periodic evaluation (the package's own :func:`suspension_env.evaluation.evaluate
 ``final/model.rllib``: the trained RLModule exported with ``rllib_policy.json``, which ``suspension-env
 evaluate --policy run/final/model.rllib`` loads (:class:`suspension_env.evaluation.policies.RLlibPolicy`).
 Observations and rewards are not normalized by this engine (RLlib has no VecNormalize), whatever the
-config's ``normalize`` section says: the run says so when it starts.
+config's ``normalize`` section says: the run says so when it starts. Ray: a local instance of the run's own
+(:func:`agents.ray_session.start_ray`), or the cluster at ``RAY_ADDRESS`` (``train --address``). RLlib's
+own refusals that would come only once its actors run are made before Ray starts (:func:`check_config`).
 """
 
 from __future__ import annotations
@@ -63,12 +65,22 @@ def _creator(ctx: Any) -> Any:
     return gym.make_vec(env_id, num_envs=int(n), vectorization_mode="vector_entry_point", **kwargs)
 
 
+def check_config(cfg: TrainConfig) -> None:
+    """What RLlib would refuse only once its actors run, refused before Ray starts, naming the key."""
+    runners = cfg.num_env_runners
+    if runners and cfg.num_envs % runners:
+        raise ValueError(f"num_env_runners {runners} must divide num_envs {cfg.num_envs}: each env runner steps "
+                         f"num_envs / num_env_runners envs (use num_envs {max(1, cfg.num_envs // runners) * runners} "
+                         f"or a divisor of {cfg.num_envs} runners)")
+
+
 def algorithm_config(cfg: TrainConfig) -> Any:
     """RLlib's ``PPOConfig`` for ``cfg`` (the env registered under :data:`ENV_NAME`)."""
     from ray.rllib.algorithms.ppo import PPOConfig
     from ray.rllib.core.rl_module.default_model_config import DefaultModelConfig
     from ray.tune.registry import register_env
 
+    check_config(cfg)
     register_env(ENV_NAME, _creator)
     h = dict(cfg.hyperparameters)
     n_steps = int(h.get("n_steps", 2048))
@@ -76,7 +88,7 @@ def algorithm_config(cfg: TrainConfig) -> Any:
     training = {HYPERPARAMETERS[k]: v for k, v in h.items() if k in HYPERPARAMETERS and k != "n_steps"}
     # SB3 collects n_steps per env per update: the same batch, spread over the runners
     batch = n_steps * cfg.num_envs
-    per_runner = max(1, cfg.num_envs // runners)
+    per_runner = cfg.num_envs // runners  # exact: check_config
     return (
         PPOConfig()
         .environment(ENV_NAME, env_config={"env_id": cfg.env_id, **dict(cfg.env)})
@@ -128,6 +140,17 @@ def newest_checkpoint(folder: Path) -> tuple[Path, int, list[str]]:
                      (": " + " | ".join(skipped) if skipped else ""))
 
 
+def _remove_empty_logdir(logdir: Path, storage: Path, storage_existed: bool) -> None:
+    """Remove the folder RLlib's Algorithm makes in ``~/ray_results`` for its logs, which this engine does not
+    use (the run folder holds them): only if it is empty, and ``~/ray_results`` too if this run created it."""
+    for folder, remove in ((logdir, logdir.parent == storage), (storage, not storage_existed)):
+        if remove:
+            try:
+                folder.rmdir()  # only an empty folder
+            except OSError:
+                return
+
+
 def _say(message: str) -> None:
     print(f"train: {message}", file=sys.stderr, flush=True)
 
@@ -150,7 +173,12 @@ def train_rllib(cfg: TrainConfig, run: Path, resumed: bool, changes: dict[str, l
     config = algorithm_config(cfg)
     if cfg.normalize.observation or cfg.normalize.reward:
         _say("rllib_ppo does not normalize observations or rewards (the config's normalize section is not applied)")
+    # RAY_ADDRESS (train --address sets it) joins a cluster; otherwise a local Ray of this process
     started = start_ray(num_cpus=max(2, cfg.num_env_runners + 1), log_to_driver=False)
+    from ray.train.constants import DEFAULT_STORAGE_PATH  # ~/ray_results: where the Algorithm makes a log folder
+
+    storage = Path(DEFAULT_STORAGE_PATH)
+    storage_existed = storage.exists()
     algo = config.build_algo()
     try:
         if resumed:
@@ -198,7 +226,7 @@ def train_rllib(cfg: TrainConfig, run: Path, resumed: bool, changes: dict[str, l
                     candidate = export_module(algo, best_dir / "candidate.rllib")
                     ev = evaluate(cfg.env_id, [str(candidate)], episodes=cfg.eval.episodes, seed=cfg.eval.seed,
                                   env_kwargs=dict(cfg.env), progress=False)
-                    # the candidate's own row: the evaluation tool puts passive first, as its reference
+                    # the candidate's own row (evaluate adds passive, the reference, first)
                     returns = [float(x) for x in ev.results[policy_name(str(candidate))].returns]
                     evals["timesteps"].append(steps)
                     evals["results"].append(returns)
@@ -228,6 +256,7 @@ def train_rllib(cfg: TrainConfig, run: Path, resumed: bool, changes: dict[str, l
         final = export_module(algo, run / "final" / "model.rllib")
     finally:
         algo.stop()
+        _remove_empty_logdir(Path(algo.logdir), storage, storage_existed)
     result_ = RunResult(run, status, steps, final)
     if evaluate_at_end and not interrupted and cfg.eval.final_episodes > 0:
         chosen = best_dir / "model.rllib"

@@ -10,10 +10,12 @@ Output folder::
     metric.png       the metric against each swept key
     best.yaml        the best configuration as a training config (``train.py --config best.yaml`` runs it)
 
-By default Ray runs embedded on this machine (``ray.init()`` on its CPUs); ``address="auto"`` joins a
-running cluster (``ray start --head`` on one machine, ``ray start --address=HEAD:6379`` on the others).
-A trial whose worker dies is retried from its last checkpoint (``FailureConfig(max_failures)``), and an
-interrupted sweep (Ctrl-C, SIGTERM) resumes with ``resume=OUT`` without rerunning finished trials.
+By default Ray runs embedded on this machine (a local Ray of its own on its CPUs, never a cluster that
+``ray start`` left running); ``address`` joins a running cluster (``docs/ray_cluster.md``). A trial whose
+worker dies is retried from its last checkpoint (``FailureConfig(max_failures)``), with the evaluation it
+lost at that step made again; an interrupted sweep (Ctrl-C, SIGTERM), even one stopped before any trial
+reported, resumes with ``resume=OUT`` without rerunning finished trials. Every trial reports ``evaluations``
+(its run's periodic evaluations so far, counted across retries): ASHA's clock.
 """
 
 from __future__ import annotations
@@ -22,6 +24,7 @@ import dataclasses
 import json
 import os
 import signal
+import sys
 import tempfile
 from dataclasses import dataclass
 from pathlib import Path
@@ -29,27 +32,44 @@ from typing import Any
 
 import yaml
 
-from .ray_session import start_ray
+from .ray_session import prepare_environment, start_ray
 from .sweep_config import SweepConfig
 
 EXPERIMENT = "tune"
 RUNS = "runs"
 SPEC_KEY = "__sweep__"  # the constant part of every trial's parameters
 INDEX_KEY = "__trial_index__"  # set by Tune's Repeater: which grid value a repeated configuration takes
+CLOCK = "evaluations"  # ASHA's time: the periodic evaluations of the trial's run (training_iteration restarts
+# at 1 when a trial is retried)
 
 
 @dataclass
 class SweepResult:
     out: Path
     rows: list[dict[str, Any]]  # one per trial, sorted by the metric
-    best: dict[str, Any]  # the best configuration's swept values
-    best_config: Path  # best.yaml
+    best: dict[str, Any]  # the best configuration's swept values ({} when no trial has reported)
+    best_config: Path | None  # best.yaml (None when no trial has reported)
     finished: bool = True  # False: interrupted before every trial ended (resume it)
 
 
-def _reporter() -> Any:
-    """An SB3 callback, run after every periodic evaluation, reporting it to Tune with a checkpoint marker."""
+class SweepFailed(RuntimeError):
+    """The sweep ended without any trial reporting the metric (the message says where the errors are)."""
+
+
+def _report(metrics: dict[str, Any]) -> None:
+    """``tune.report`` with a checkpoint marker (the run folder's own checkpoints are what a retry resumes
+    from; Tune's records the step)."""
     from ray import tune
+
+    with tempfile.TemporaryDirectory() as tmp:
+        (Path(tmp) / "marker.json").write_text(json.dumps({"timesteps": int(metrics["timesteps"])}))
+        tune.report(metrics, checkpoint=tune.Checkpoint.from_directory(tmp))
+
+
+def _reporter() -> Any:
+    """An SB3 callback, run after every periodic evaluation, reporting it to Tune. On a resumed run whose
+    checkpoint is at or past an evaluation step that the evaluations file lacks (the worker died between
+    the checkpoint and the evaluation), it evaluates once when training starts, so no step goes missing."""
     from stable_baselines3.common.callbacks import BaseCallback
 
     class TuneReport(BaseCallback):
@@ -57,22 +77,56 @@ def _reporter() -> Any:
             super().__init__()
             self.reports = 0
 
+        def _on_training_start(self) -> None:
+            parent: Any = self.parent
+            every = int(parent.eval_freq) * int(self.model.n_envs)  # steps between evaluations
+            steps = int(self.model.num_timesteps)
+            due = steps // every * every if every > 0 else 0
+            done = list(parent.evaluations_timesteps)
+            if due > 0 and (not done or done[-1] < due) and hasattr(parent, "evaluate_now"):
+                parent.evaluate_now()
+
         def _on_step(self) -> bool:
             parent: Any = self.parent
-            metrics = {"eval_return": float(parent.last_mean_reward), "best_eval_return": float(parent.best_mean_reward),
-                       "timesteps": int(self.num_timesteps)}
-            with tempfile.TemporaryDirectory() as tmp:
-                # the run folder's own checkpoints are what a retry resumes from; Tune's records the step
-                (Path(tmp) / "marker.json").write_text(json.dumps({"timesteps": int(self.num_timesteps)}))
-                tune.report(metrics, checkpoint=tune.Checkpoint.from_directory(tmp))
+            _report({"eval_return": float(parent.last_mean_reward), "best_eval_return": float(parent.best_mean_reward),
+                     "timesteps": int(self.num_timesteps), CLOCK: len(parent.evaluations_timesteps)})
             self.reports += 1
             return True
 
     return TuneReport()
 
 
+def run_evaluations(run: Path) -> dict[str, list[Any]]:
+    """The periodic evaluations of a trial's run folder (``best/evaluations.npz``)."""
+    from .logs import read_evaluations
+
+    return read_evaluations(run / "best" / "evaluations.npz", sys.maxsize)
+
+
+def _report_run(run: Path) -> bool:
+    """Report the run folder's last periodic evaluation (a run with nothing left to train); False if none."""
+    import numpy as np
+
+    evals = run_evaluations(run)
+    if not evals["timesteps"]:
+        return False
+    means = [float(np.mean(r)) for r in evals["results"]]
+    _report({"eval_return": means[-1], "best_eval_return": max(means), "timesteps": evals["timesteps"][-1],
+             CLOCK: len(means)})
+    return True
+
+
+def _completed(run: Path, timesteps: int) -> bool:
+    try:
+        status = json.loads((run / "status.json").read_text(encoding="utf-8"))
+    except (OSError, ValueError):
+        return False
+    return status.get("status") == "completed" and int(status.get("timesteps", 0)) >= timesteps
+
+
 def run_trial(params: dict[str, Any]) -> None:
-    """Tune's function trainable: train one configuration, or resume its run folder if a worker died."""
+    """Tune's function trainable: train one configuration, or resume its run folder if a worker died (a run
+    that had already completed, when the sweep was interrupted just as it ended, only reports again)."""
     from ray import tune
 
     from .run import train
@@ -87,6 +141,8 @@ def run_trial(params: dict[str, Any]) -> None:
     (Path(spec["runs"]) / f"{trial_id}.pid").write_text(str(os.getpid()))  # the worker (tests kill it)
     reporter = _reporter()
     cfg = dataclasses.replace(sweep.trial_config(values), torch_threads=int(spec["cpus"]))
+    if _completed(run, cfg.timesteps) and _report_run(run):
+        return  # its files are left as they are
     resumable = (run / "checkpoints").is_dir() and any((run / "checkpoints").glob("model_*.zip"))
     if resumable:
         result = train(str(run / "config.yaml"), resume=run, progress_bar=False, evaluate_at_end=False,
@@ -94,7 +150,7 @@ def run_trial(params: dict[str, Any]) -> None:
     else:
         result = train(cfg, run_dir=run, progress_bar=False, evaluate_at_end=False, after_evaluation=reporter,
                        command=["sweep-trial", str(trial_id)])
-    if reporter.reports == 0:
+    if reporter.reports == 0 and not _report_run(run):
         raise RuntimeError(f"trial {trial_id}: no periodic evaluation within {result.timesteps} timesteps")
 
 
@@ -104,7 +160,11 @@ def resolve(params: dict[str, Any]) -> dict[str, Any]:
     spec = params[SPEC_KEY]
     values = {k: v for k, v in params.items() if not k.startswith("__")}
     for key, options in spec["choices"].items():
-        if key in values:
+        if key not in values:
+            continue
+        if isinstance(options, dict):  # a label (a list's JSON) -> the value; scalars are their own label
+            values[key] = options.get(values[key], values[key]) if isinstance(values[key], str) else values[key]
+        else:  # sweeps started before labels drew the index
             values[key] = options[int(values[key])]
     if spec["grid_key"] is not None and INDEX_KEY in params:
         values[spec["grid_key"]] = spec["grid"][int(params[INDEX_KEY]) % len(spec["grid"])]
@@ -117,13 +177,14 @@ def _space(cfg: SweepConfig, out: Path, config_path: str) -> tuple[dict[str, Any
     from ray import tune
 
     space: dict[str, Any] = {}
-    choices: dict[str, list[Any]] = {}
+    choices: dict[str, dict[str, Any]] = {}  # key -> {label: value} of its non-scalar values
     grid = cfg.grid
     drawn = [d for d in cfg.dimensions if d.kind != "grid"]
     for d in drawn:
-        if d.kind == "choice":  # by index: Optuna's categories must be plain scalars (net_arch is a list)
-            choices[d.key] = [list(v) if isinstance(v, tuple) else v for v in d.values]
-            space[d.key] = tune.choice(list(range(len(d.values))))
+        if d.kind == "choice":  # Optuna's categories must be scalars: a list (net_arch) is drawn as its label
+            labels = [choice_label(v) for v in d.values]
+            choices[d.key] = {lab: _plain(v) for lab, v in zip(labels, d.values, strict=True) if lab is not v}
+            space[d.key] = tune.choice(labels)
         elif d.kind == "uniform":
             space[d.key] = tune.uniform(*d.values)
         elif d.kind == "loguniform":
@@ -140,6 +201,17 @@ def _space(cfg: SweepConfig, out: Path, config_path: str) -> tuple[dict[str, Any
                        "choices": choices, "grid_key": grid.key if repeat > 1 and grid is not None else None,
                        "grid": [list(v) if isinstance(v, tuple) else v for v in grid.values] if grid else None}
     return space, repeat
+
+
+def _plain(value: Any) -> Any:
+    return [_plain(v) for v in value] if isinstance(value, (list, tuple)) else value
+
+
+def choice_label(value: Any) -> Any:
+    """What Tune draws (and shows in its tables) for a choice value: a scalar itself, anything else its JSON."""
+    if value is None or isinstance(value, (bool, int, float, str)):
+        return value
+    return json.dumps(_plain(value))
 
 
 def _tuner_parts(cfg: SweepConfig, config_path: str, out: Path) -> tuple[Any, dict[str, Any], Any, Any]:
@@ -163,12 +235,14 @@ def _tuner_parts(cfg: SweepConfig, config_path: str, out: Path) -> tuple[Any, di
     if cfg.scheduler is not None:
         from ray.tune.schedulers import ASHAScheduler
 
-        scheduler = ASHAScheduler(time_attr="training_iteration", max_t=cfg.scheduler.max_t,
+        scheduler = ASHAScheduler(time_attr=CLOCK, max_t=cfg.scheduler.max_t,
                                   grace_period=cfg.scheduler.grace_period,
                                   reduction_factor=cfg.scheduler.reduction_factor)
     samples = cfg.num_samples * repeat if search_alg is not None else 1
+    # the ConcurrencyLimiter above limits a searcher; max_concurrent_trials as well would only be ignored (warned)
     tune_config = tune.TuneConfig(metric=cfg.metric, mode=cfg.mode, search_alg=search_alg, scheduler=scheduler,
-                                  num_samples=samples, max_concurrent_trials=cfg.max_concurrent,
+                                  num_samples=samples,
+                                  max_concurrent_trials=cfg.max_concurrent if search_alg is None else None,
                                   trial_dirname_creator=lambda trial: f"trial_{trial.trial_id}")
     run_config = tune.RunConfig(
         name=EXPERIMENT, storage_path=str(out), verbose=1,
@@ -183,10 +257,11 @@ def sweep(config: str | Path, out: str | Path, *, resume: bool = False, address:
           num_cpus: int | None = None, timesteps: int | None = None, num_samples: int | None = None,
           max_concurrent: int | None = None) -> SweepResult:
     """Run (or with ``resume``, continue) the sweep of ``config`` into ``out``; see the module docstring."""
+    prepare_environment(dedup_logs=False)  # before Ray is imported: it reads RAY_DEDUP_LOGS then
     from ray import tune
 
     from .sweep_config import sweep_config
-    from .sweep_results import write_results
+    from .sweep_results import trial_rows, write_results
 
     out = Path(out).resolve()
     spec_path = out / "sweep.yaml"  # the sweep config as resolved (what the trials and --resume read)
@@ -194,6 +269,7 @@ def sweep(config: str | Path, out: str | Path, *, resume: bool = False, address:
         if not spec_path.is_file() or not tune.Tuner.can_restore(str(out / EXPERIMENT)):
             raise ValueError(f"--resume: {str(out)!r} holds no sweep to resume (no sweep.yaml and Tune state)")
         cfg = sweep_config(spec_path)
+        _check_cpus(cfg, address, num_cpus)
     else:
         if spec_path.exists():
             raise ValueError(f"--out: {str(out)!r} already holds a sweep; use --resume to continue it")
@@ -208,31 +284,59 @@ def sweep(config: str | Path, out: str | Path, *, resume: bool = False, address:
             if value is not None:
                 stored[key] = value
         cfg = sweep_config(stored)  # validated before Ray starts or anything is written
+        _check_cpus(cfg, address, num_cpus)
         for note in cfg.notes:
             print(f"sweep: {note}", flush=True)
         out.mkdir(parents=True, exist_ok=True)
         spec_path.write_text(yaml.safe_dump(stored, sort_keys=False))
-    os.environ.setdefault("RAY_DEDUP_LOGS", "0")
-    start_ray(address, num_cpus)
-    trainable, space, tune_config, run_config = _tuner_parts(cfg, str(spec_path), out)
-    old_term = signal.getsignal(signal.SIGTERM)
-    signal.signal(signal.SIGTERM, lambda *_: os.kill(os.getpid(), signal.SIGINT))  # SIGTERM stops like Ctrl-C
+    started = start_ray(address, num_cpus, dedup_logs=False)
     try:
-        if resume:
-            tuner = tune.Tuner.restore(str(out / EXPERIMENT), trainable=trainable, resume_unfinished=True,
-                                       resume_errored=True, param_space=space)
-        else:
-            tuner = tune.Tuner(trainable, param_space=space, tune_config=tune_config, run_config=run_config)
-        grid = tuner.fit()
+        _check_cluster_cpus(cfg)
+        trainable, space, tune_config, run_config = _tuner_parts(cfg, str(spec_path), out)
+        old_term = signal.getsignal(signal.SIGTERM)
+        signal.signal(signal.SIGTERM, lambda *_: os.kill(os.getpid(), signal.SIGINT))  # SIGTERM stops like Ctrl-C
+        try:
+            if resume:
+                tuner = tune.Tuner.restore(str(out / EXPERIMENT), trainable=trainable, resume_unfinished=True,
+                                           resume_errored=True, param_space=space)
+            else:
+                tuner = tune.Tuner(trainable, param_space=space, tune_config=tune_config, run_config=run_config)
+            grid = tuner.fit()
+        finally:
+            signal.signal(signal.SIGTERM, old_term)
     finally:
-        signal.signal(signal.SIGTERM, old_term)
-    result = write_results(cfg, grid, out)
+        if started:
+            import ray
+
+            ray.shutdown()
+    rows = trial_rows(cfg, grid, out)
     expected = cfg.num_samples * repeats(cfg) if any(d.kind != "grid" for d in cfg.dimensions) else \
         len(cfg.grid.values if cfg.grid is not None else ())
     # every trial the sweep asks for exists, ended (completed, stopped early or errored), and ran
-    result.finished = (len(grid) >= expected and grid.num_terminated + grid.num_errors == len(grid)
-                       and all(r["status"] != "no run" for r in result.rows))  # ended: completed, stopped, error
-    return result
+    finished = (len(grid) >= expected and grid.num_terminated + grid.num_errors == len(grid)
+                and all(r["status"] != "no run" for r in rows))
+    return write_results(cfg, rows, out, finished)
+
+
+def _check_cpus(cfg: SweepConfig, address: str | None, num_cpus: int | None) -> None:
+    """A trial needing more CPUs than the embedded Ray has would wait forever: refused before Ray starts."""
+    if address is not None or os.environ.get("RAY_ADDRESS"):
+        return
+    cpus = num_cpus or os.cpu_count() or 1
+    if cfg.cpus_per_trial > cpus:
+        where = f"--num-cpus {num_cpus}" if num_cpus else "all of this machine's"
+        raise ValueError(f"cpus_per_trial {cfg.cpus_per_trial} is more than the {cpus} CPUs of the embedded Ray "
+                         f"({where}): no trial could start")
+
+
+def _check_cluster_cpus(cfg: SweepConfig) -> None:
+    """A trial runs on one node: refuse ``cpus_per_trial`` above the largest live node's CPUs."""
+    import ray
+
+    largest = max((float(n.get("Resources", {}).get("CPU", 0)) for n in ray.nodes() if n.get("Alive")), default=0.0)
+    if cfg.cpus_per_trial > largest:
+        raise ValueError(f"cpus_per_trial {cfg.cpus_per_trial} is more than the CPUs of any node of the Ray cluster "
+                         f"(at most {largest:g}): no trial could start")
 
 
 def repeats(cfg: SweepConfig) -> int:

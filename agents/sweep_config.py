@@ -20,8 +20,11 @@ Example::
     max_failures: 2                       # retries of a trial whose worker died, from its last checkpoint
 
 Validated before anything runs: an unknown key, a malformed dimension or a search-space key that the
-training config does not have is an error that names it, and one configuration drawn from the space is
-validated as a training config.
+training config does not have is an error that names it, and every point of the space is validated as a
+training config and its env (:func:`check_space`): each ``choice`` and ``grid`` value, both ends of
+``randint``, and for ``uniform``/``loguniform`` both bounds and a value between them, as the real numbers
+Tune draws (an integer key refuses them: sweep it with ``randint`` or ``choice``); then every combination
+of those points, when there are at most :data:`MAX_COMBINATIONS`.
 """
 
 from __future__ import annotations
@@ -53,9 +56,23 @@ class Dimension:
     kind: str
     values: tuple[Any, ...]
 
+    def points(self) -> list[Any]:
+        """The values validation tries: every ``choice``/``grid`` value; ``randint``'s two ends; the bounds of
+        ``uniform``/``loguniform`` and a value between them, as the floats Tune draws."""
+        if self.kind in ("choice", "grid"):
+            return list(self.values)
+        low, high = self.values
+        if self.kind == "randint":
+            return [int(low), int(high)]
+        if self.kind == "uniform":
+            inner = low + 0.382 * (high - low)
+        else:
+            inner = math.exp(math.log(low) + 0.382 * (math.log(high) - math.log(low)))
+        return [float(low), float(high), float(inner)]
+
     def first(self) -> Any:
-        """A value the dimension can draw (for validating the space before anything runs)."""
-        return self.values[0]
+        """A value the dimension can draw (as Tune draws it: a float for ``uniform``/``loguniform``)."""
+        return self.points()[0]
 
 
 @dataclass(frozen=True)
@@ -204,10 +221,7 @@ def sweep_config(source: str | Path | dict[str, Any], timesteps: int | None = No
         max_failures=_check_int("max_failures", data.get("max_failures", 2), 0),
         timesteps=None if merged["timesteps"] is None else _check_int("timesteps", merged["timesteps"], 1),
     )
-    trial = cfg.trial_config({d.key: d.first() for d in dims})  # validates the space's keys and values
-    if trial.algorithm == "rllib_ppo":
-        raise ValueError("base: sweeps run the SB3 engine; a rllib_ppo base is not supported (RLlib's own "
-                         "Tune integration would be the way)")
+    trial = check_space(cfg)
     notes = []
     if cfg.timesteps is not None and trial.eval.frequency > cfg.timesteps:
         # a trial reports to Tune at its periodic evaluations: at least one must happen within the budget
@@ -218,3 +232,91 @@ def sweep_config(source: str | Path | dict[str, Any], timesteps: int | None = No
                      f"are above --timesteps {cfg.timesteps}: both set to at most {cfg.timesteps} for this sweep")
         cfg = dataclasses.replace(cfg, base=base)
     return dataclasses.replace(cfg, notes=tuple(notes))
+
+
+#: the most combinations of the points :func:`check_space` tries (beyond: each dimension with the others first)
+MAX_COMBINATIONS = 256
+
+
+def _env_checker() -> Any:
+    """``check(cfg)``: the config's env is built once per distinct (env id, env section) and closed."""
+    seen: set[str] = set()
+
+    def check(cfg: TrainConfig) -> None:
+        import json
+
+        import gymnasium as gym
+
+        key = json.dumps([cfg.env_id, cfg.env], sort_keys=True, default=str)
+        if key in seen:
+            return
+        try:
+            gym.make(cfg.env_id, **cfg.env).close()
+        except TypeError as exc:  # a wrong type the env config's checks did not name
+            raise ValueError(f"env: {exc}") from None
+        seen.add(key)
+
+    return check
+
+
+def _point(cfg: SweepConfig, values: dict[str, Any], check_env: Any) -> TrainConfig:
+    trial = cfg.trial_config(values)
+    check_env(trial)
+    if trial.algorithm == "rllib_ppo":
+        raise ValueError("sweeps run the SB3 engine; rllib_ppo is not supported (RLlib's own Tune integration "
+                         "would be the way)")
+    return trial
+
+
+def check_space(cfg: SweepConfig) -> TrainConfig:
+    """Validate the base, then every point of each dimension (:meth:`Dimension.points`) on the base, then the
+    combinations of the points (each dimension's points with the others at their first, when there are
+    more than :data:`MAX_COMBINATIONS`), each as a training config and its env; an error names the key and
+    the value. Returns the training config of the space's first point."""
+    import itertools
+
+    check_env = _env_checker()
+    try:
+        _point(cfg, {}, check_env)
+    except ValueError as exc:
+        raise ValueError(f"base ({cfg.base_name}): {exc}") from None
+    for d in cfg.dimensions:
+        for value in d.points():
+            try:
+                _point(cfg, {d.key: value}, check_env)
+            except ValueError as exc:
+                raise ValueError(_refusal(cfg, d, value, exc, check_env)) from None
+    first = {d.key: d.first() for d in cfg.dimensions}
+    grid = [d.points() for d in cfg.dimensions]
+    if math.prod(len(g) for g in grid) <= MAX_COMBINATIONS:
+        combos = [dict(zip(first, c, strict=True)) for c in itertools.product(*grid)]
+    else:
+        combos = [{**first, d.key: v} for d in cfg.dimensions for v in d.points()]
+    trial = None
+    for values in combos:
+        try:
+            point = _point(cfg, values, check_env)
+        except ValueError as exc:
+            shown = ", ".join(f"search_space.{k}={v!r}" for k, v in values.items())
+            raise ValueError(f"the combination {shown} is refused: {exc}") from None
+        if values == first:
+            trial = point
+    return trial if trial is not None else _point(cfg, first, check_env)
+
+
+def _refusal(cfg: SweepConfig, d: Dimension, value: Any, exc: ValueError, check_env: Any) -> str:
+    name = f"search_space.{d.key}"
+    shown = list(value) if isinstance(value, tuple) else value
+    if d.kind in ("uniform", "loguniform"):
+        try:
+            if not float(value).is_integer():
+                raise ValueError
+            _point(cfg, {d.key: int(value)}, check_env)
+        except ValueError:
+            pass
+        else:  # the integer passes, the same number as a float does not: the key takes integers
+            return (f"{name}: {d.kind} draws real numbers (here {value!r}), which {d.key} refuses ({exc}); sweep "
+                    f"an integer key with randint or choice")
+        which = {0: "low bound", 1: "high bound"}.get(d.points().index(value), "value")
+        return f"{name}: {d.kind} {which} {value!r} is refused: {exc}"
+    return f"{name}: {d.kind} value {shown!r} is refused: {exc}"

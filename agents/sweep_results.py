@@ -14,7 +14,7 @@ from typing import Any
 import numpy as np
 import yaml
 
-from .sweep import RUNS, SPEC_KEY, SweepResult, resolve
+from .sweep import RUNS, SPEC_KEY, SweepFailed, SweepResult, resolve, run_evaluations
 from .sweep_config import SweepConfig, set_dotted
 
 
@@ -24,6 +24,19 @@ def _plain(value: Any) -> Any:
     if isinstance(value, (np.floating, np.integer)):
         return value.item()
     return value
+
+
+def metric_series(cfg: SweepConfig, run: Path, history: Any) -> tuple[list[float], int]:
+    """The metric at each periodic evaluation of a trial and the last evaluation's step: from the run
+    folder's ``evaluations.npz`` (all of them, across retries), else from what Tune recorded."""
+    evals = run_evaluations(run)
+    if evals["timesteps"]:
+        means = [float(np.mean(r)) for r in evals["results"]]
+        if cfg.metric == "best_eval_return":
+            means = [max(means[: i + 1]) for i in range(len(means))]
+        return means, int(evals["timesteps"][-1])
+    series = history[cfg.metric].dropna().tolist() if history is not None and cfg.metric in history else []
+    return [float(x) for x in series], 0
 
 
 def trial_rows(cfg: SweepConfig, grid: Any, out: Path) -> list[dict[str, Any]]:
@@ -36,14 +49,16 @@ def trial_rows(cfg: SweepConfig, grid: Any, out: Path) -> list[dict[str, Any]]:
         values = {k: _plain(resolved[k]) for k in keys if k in resolved}
         metrics = result.metrics or {}
         trial_id = metrics.get("trial_id") or getattr(result, "path", "").rsplit("_", 1)[-1]
-        history = result.metrics_dataframe
-        series = history[cfg.metric].dropna().tolist() if history is not None and cfg.metric in history else []
+        run = out / RUNS / str(trial_id)
+        series, evaluated = metric_series(cfg, run, result.metrics_dataframe)
         last = float(series[-1]) if series else math.nan
         best = (max(series) if cfg.mode == "max" else min(series)) if series else math.nan
-        run = out / RUNS / str(trial_id)
         status_file = run / "status.json"
+        steps = max(int(metrics.get("timesteps", 0) or 0), evaluated)
         if status_file.is_file():
-            status = json.loads(status_file.read_text()).get("status", "?")
+            recorded = json.loads(status_file.read_text())
+            status = recorded.get("status", "?")
+            steps = max(steps, int(recorded.get("timesteps", 0) or 0))
         elif run.is_dir():  # Tune ended it before the training did: the scheduler's early stop (or a stop)
             status = "stopped early"
         else:
@@ -53,7 +68,7 @@ def trial_rows(cfg: SweepConfig, grid: Any, out: Path) -> list[dict[str, Any]]:
         resumes_file = run / "resumes.json"
         resumes = len(json.loads(resumes_file.read_text())) if resumes_file.is_file() else 0
         rows.append({"trial_id": str(trial_id), **values, cfg.metric: last, "best_seen": best,
-                     "timesteps": int(metrics.get("timesteps", 0) or 0), "evaluations": len(series),
+                     "timesteps": steps, "evaluations": len(series),
                      "status": status, "resumes": resumes, "run": str(run)})
     sign = -1.0 if cfg.mode == "max" else 1.0
     rows.sort(key=lambda r: (math.isnan(r[cfg.metric]), sign * (r[cfg.metric] if not math.isnan(r[cfg.metric])
@@ -111,6 +126,7 @@ def plot(cfg: SweepConfig, rows: list[dict[str, Any]], path: Path) -> None:
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+    from matplotlib.ticker import FuncFormatter, LogLocator, MaxNLocator, NullFormatter
 
     g = cfg.grid
     dims = [d for d in cfg.dimensions if g is None or d.key != g.key] or list(cfg.dimensions)
@@ -122,11 +138,20 @@ def plot(cfg: SweepConfig, rows: list[dict[str, Any]], path: Path) -> None:
             labels = [str(list(v)) if isinstance(v, tuple) else str(v) for v in d.values]
             xs: list[float] = [float(labels.index(str(r.get(d.key)))) if str(r.get(d.key)) in labels else -1.0
                                for r in good]
-            ax.set_xticks(range(len(labels)), labels, rotation=20)
+            ax.set_xticks(range(len(labels)), labels, rotation=30, ha="right", rotation_mode="anchor")
         else:
             xs = [float(r.get(d.key, math.nan)) for r in good]
-            if d.kind == "loguniform":
+            low, high = (float(v) for v in d.values)
+            if d.kind == "loguniform":  # the bounds, major ticks at 1, 2, 5 x 10^k, short labels, no minor labels
                 ax.set_xscale("log")
+                ax.set_xlim(low / 1.15, high * 1.15)
+                ax.xaxis.set_major_locator(LogLocator(subs=(1.0, 2.0, 5.0), numticks=12))
+                ax.xaxis.set_major_formatter(FuncFormatter(lambda x, _: f"{x:.0e}".replace("e-0", "e-")))
+                ax.xaxis.set_minor_formatter(NullFormatter())
+            else:
+                pad = 0.05 * (high - low)
+                ax.set_xlim(low - pad, high + pad)
+                ax.xaxis.set_major_locator(MaxNLocator(nbins=4))
         cs = [colours.get(str(r.get(g.key)), "C0") if g is not None else "C0" for r in good]
         ax.scatter(xs, [r[cfg.metric] for r in good], c=cs, s=28)
         ax.set_xlabel(d.key)
@@ -136,7 +161,7 @@ def plot(cfg: SweepConfig, rows: list[dict[str, Any]], path: Path) -> None:
         for v, c in colours.items():
             axes[0][0].scatter([], [], c=c, label=f"{g.key}={v}")
         axes[0][0].legend(fontsize=7)
-    fig.suptitle(f"sweep: {cfg.base_name}, {len(good)} trials")
+    fig.suptitle(f"sweep: {Path(cfg.base_name).stem}, {len(good)} trials")  # a path would not fit
     fig.tight_layout()
     fig.savefig(path, dpi=110)
     plt.close(fig)
@@ -155,21 +180,25 @@ def best_config(cfg: SweepConfig, best: dict[str, Any]) -> dict[str, Any]:
     return data
 
 
-def write_results(cfg: SweepConfig, grid: Any, out: Path) -> SweepResult:
-    rows = trial_rows(cfg, grid, out)
+def write_results(cfg: SweepConfig, rows: list[dict[str, Any]], out: Path, finished: bool = True) -> SweepResult:
+    """Write the tables, the figure and ``best.yaml`` of ``rows`` (:func:`trial_rows`). A sweep interrupted
+    before any trial reported writes its tables only; one that ended so raises :class:`SweepFailed`."""
     configs = groups(cfg, rows)
-    if not configs:
-        raise RuntimeError(f"sweep: no trial reported {cfg.metric}; see the trials' errors under {out / 'tune'}")
+    if not configs and finished:
+        raise SweepFailed(f"no trial reported {cfg.metric}; see the trials' errors under {out / 'tune'}")
     columns = list(dict.fromkeys(k for r in rows for k in r))
     with open(out / "results.csv", "w", newline="", encoding="utf-8") as fh:
         w = csv.DictWriter(fh, columns)
         w.writeheader()
         w.writerows({k: json.dumps(v) if isinstance(v, list) else v for k, v in r.items()} for r in rows)
     (out / "results.json").write_text(json.dumps({"metric": cfg.metric, "mode": cfg.mode, "trials": rows,
-                                                  "configurations": configs}, indent=2, default=str))
+                                                  "configurations": configs, "finished": finished},
+                                                 indent=2, default=str))
     text = summary(cfg, rows, configs)
     (out / "summary.txt").write_text(text + "\n")
     print(text, flush=True)
+    if not configs:  # interrupted before any trial reported: nothing to plot or to choose yet
+        return SweepResult(out, rows, {}, None, finished=False)
     plot(cfg, rows, out / "metric.png")
     best = configs[0]
     from .config import train_config
@@ -179,4 +208,5 @@ def write_results(cfg: SweepConfig, grid: Any, out: Path) -> SweepResult:
     header = (f"# The best configuration of the sweep in {out} ({cfg.metric} {best['mean']:.2f} over {best['n']} "
               f"trial(s)): {cfg.base_name} with the swept values below.\n")
     (out / "best.yaml").write_text(header + yaml.safe_dump(data, sort_keys=False))
-    return SweepResult(out, rows, {k: v for k, v in best.items() if k not in ("trials",)}, out / "best.yaml")
+    return SweepResult(out, rows, {k: v for k, v in best.items() if k not in ("trials",)}, out / "best.yaml",
+                       finished=finished)

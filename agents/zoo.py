@@ -12,6 +12,9 @@ model (``<model>_normalization.npz``) and otherwise feeds it raw observations. T
 Reading ``vecnormalize.pkl`` runs pickled code: export only runs you trust (your own). The Zoo rewrites
 that file when a new best model is found and again at the end, so the statistics fit the final model
 (``<env name>.zip``), not ``best_model.zip``.
+
+:class:`RolloutWithinBudget` is the callback every entry of ``configs/zoo/*.yml`` names: ``-n`` bounds a
+run's steps, which a sampled rollout larger than it would not respect.
 """
 
 from __future__ import annotations
@@ -20,7 +23,39 @@ import pickle
 import sys
 from pathlib import Path
 
+from stable_baselines3.common.callbacks import BaseCallback
+
 from suspension_env.evaluation.policies import save_normalization
+
+
+class RolloutWithinBudget(BaseCallback):
+    """Refuse, when training starts, a model whose one rollout is larger than the run's budget (``-n``):
+    PPO's ``n_steps x n_envs``, SAC's and TD3's ``train_freq x n_envs`` steps, which SB3 collects in full
+    however small the budget (``-optimize`` with ``n_envs: 16`` can draw ``n_steps`` 4096: 65 536 steps).
+
+    Named in ``configs/zoo/*.yml`` (``callback: agents.zoo.RolloutWithinBudget``). The ``ValueError`` stops a
+    plain run before its first step, naming the sizes; under ``-optimize`` the Zoo prunes such a trial
+    (``TrialPruned``), so every trial stays within ``-n``."""
+
+    def _on_training_start(self) -> None:
+        from stable_baselines3.common.on_policy_algorithm import OnPolicyAlgorithm
+
+        model: object = self.model
+        n_envs = int(getattr(model, "n_envs", 1))
+        if isinstance(model, OnPolicyAlgorithm):  # (SAC has an n_steps too: its n-step returns)
+            per_env, what = int(model.n_steps), "n_steps"
+        else:
+            freq = getattr(model, "train_freq", None)
+            if freq is None or getattr(getattr(freq, "unit", None), "value", "step") != "step":
+                return  # counted in episodes: no step count to compare
+            per_env, what = int(freq.frequency), "train_freq"
+        budget = int(getattr(model, "_total_timesteps", 0)) - int(getattr(model, "num_timesteps", 0))
+        if per_env * n_envs > budget > 0:
+            raise ValueError(f"one rollout ({what} {per_env} x n_envs {n_envs} = {per_env * n_envs} steps) is larger "
+                             f"than the budget of {budget} steps (-n): give a larger -n or fewer n_envs")
+
+    def _on_step(self) -> bool:
+        return True
 
 
 def final_model(run_dir: str | Path) -> Path:

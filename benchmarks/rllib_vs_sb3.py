@@ -11,8 +11,9 @@ reach it; the time to it is read from each run's own logs (``progress.csv`` elap
 evaluation's step). Passive and the LQR on the same evaluation episodes are printed as anchors, with the
 time at which each engine's periodic evaluation first beats passive.
 
-Run: ``.venv/bin/python benchmarks/rllib_vs_sb3.py [--timesteps 655360] [--runners 2]`` (about 8 minutes on
-2 cores). Prints a table and writes ``runs/bench-rllib-vs-sb3/summary.json``.
+Run: ``.venv/bin/python benchmarks/rllib_vs_sb3.py [--timesteps 655360] [--runners 2] [--engines sb3,rllib]``
+(about 8 minutes on 2 idle cores). Prints a table and writes ``runs/bench-rllib-vs-sb3/summary.json``;
+``--engines rllib`` reruns one engine into its own folder, keeping the other's run.
 """
 
 from __future__ import annotations
@@ -50,15 +51,22 @@ def main() -> None:
     p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     p.add_argument("--timesteps", type=int, default=655_360, help="environment steps per engine")
     p.add_argument("--runners", type=int, default=2, help="RLlib env runners")
+    p.add_argument("--engines", default="sb3,rllib", help="which engines to train (comma-separated: sb3, rllib)")
     args = p.parse_args()
-    if OUT.exists():
-        shutil.rmtree(OUT)
+    chosen = {e.strip() for e in args.engines.split(",") if e.strip()}
+    if not chosen or chosen - {"sb3", "rllib"}:
+        p.error(f"--engines: sb3 and/or rllib, got {args.engines!r}")
     base = train_config("quarter_active", timesteps=args.timesteps).to_dict()
     results = {}
     for engine, cfg in (("SB3 PPO", base),
                         ("RLlib PPO", {**base, "algorithm": "rllib_ppo", "num_env_runners": args.runners})):
+        folder = OUT / engine.split()[0].lower()
+        if engine.split()[0].lower() not in chosen:
+            continue
+        if folder.exists():
+            shutil.rmtree(folder)
         t0 = time.perf_counter()
-        r = train(cfg, run_dir=OUT / engine.split()[0].lower(), progress_bar=False, evaluate_at_end=False,
+        r = train(cfg, run_dir=folder, progress_bar=False, evaluate_at_end=False,
                   command=["benchmarks/rllib_vs_sb3.py"])
         wall = time.perf_counter() - t0
         results[engine] = {"run": str(r.run_dir), "timesteps": r.timesteps, "wall_s": wall,
@@ -76,20 +84,21 @@ def main() -> None:
     for v in results.values():
         hit = [c for c in v["curve"] if c[2] >= target]
         v["to_target_s"], v["to_target_steps"] = (hit[0][1], hit[0][0]) if hit else (None, None)
-    sb3 = results["SB3 PPO"]
+    sb3 = results.get("SB3 PPO")
     print(f"quarter_active, {args.timesteps} steps per engine; RLlib with {args.runners} env runners; target return "
-          f"{target:.1f} (the lower of the two best periodic evaluations)")
+          f"{target:.1f} (the lower of the engines' best periodic evaluations)")
     print(f"on the same evaluation episodes: passive {passive:.1f}, LQR {lqr:.1f}")
     print(f"{'engine':10s} {'env-steps/s':>12s} {'x SB3':>6s} {'wall s':>8s} {'to target s':>12s} {'at steps':>9s} "
           f"{'beats passive s':>16s} {'best return':>12s}")
     for name, v in results.items():
         best = max(c[2] for c in v["curve"])
         bp = v["beats_passive_at_s"]
-        print(f"{name:10s} {v['steps_per_s']:12.0f} {v['steps_per_s'] / sb3['steps_per_s']:6.2f} {v['wall_s']:8.1f} "
+        ratio = v["steps_per_s"] / sb3["steps_per_s"] if sb3 else float("nan")
+        print(f"{name:10s} {v['steps_per_s']:12.0f} {ratio:6.2f} {v['wall_s']:8.1f} "
               f"{v['to_target_s'] or float('nan'):12.1f} {v['to_target_steps'] or 0:9d} "
               f"{'never' if bp is None else f'{bp:.1f}':>16s} {best:12.1f}")
-    (OUT / "summary.json").write_text(json.dumps({"target": target, "passive": passive, "lqr": lqr, **results},
-                                                 indent=2))
+    name = "summary.json" if chosen == {"sb3", "rllib"} else f"summary_{'_'.join(sorted(chosen))}.json"
+    (OUT / name).write_text(json.dumps({"target": target, "passive": passive, "lqr": lqr, **results}, indent=2))
 
 
 if __name__ == "__main__":

@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import csv
 import json
+import os
 import subprocess
 import sys
 from pathlib import Path
@@ -28,17 +29,23 @@ CONFIG = {
 }
 
 
-def cli(*args: str, timeout: float = 300) -> subprocess.CompletedProcess:
-    return subprocess.run([sys.executable, *args], cwd=ROOT, capture_output=True, text=True, timeout=timeout)
+def cli(*args: str, timeout: float = 300, env: dict | None = None) -> subprocess.CompletedProcess:
+    return subprocess.run([sys.executable, *args], cwd=ROOT, capture_output=True, text=True, timeout=timeout,
+                          env=env)
 
 
 @pytest.fixture(scope="module")
 def run(tmp_path_factory) -> Path:
+    """One iteration, trained with HOME in a folder of its own (where RLlib would leave ~/ray_results)."""
     tmp = tmp_path_factory.mktemp("rllib")
     path = tmp / "rllib.yaml"
     path.write_text(yaml.safe_dump(CONFIG))
     out = tmp / "run"
-    res = cli(str(ROOT / "train.py"), "--config", str(path), "--run-dir", str(out), "--no-progress", "--no-evaluation")
+    home = tmp / "home"
+    home.mkdir()
+    env = {**os.environ, "HOME": str(home)}
+    res = cli(str(ROOT / "train.py"), "--config", str(path), "--run-dir", str(out), "--no-progress", "--no-evaluation",
+              env=env)
     assert res.returncode == 0, res.stderr[-3000:]
     return out
 
@@ -77,6 +84,64 @@ def test_the_periodic_evaluation_scores_the_policy_not_passive(run):
     np.testing.assert_allclose(recorded, ev.results["model"].returns, rtol=1e-9)
     assert not np.allclose(recorded, ev.results["passive"].returns, rtol=1e-9, atol=0)
     assert (run / "best" / "model.rllib" / "rllib_policy.json").is_file()
+
+
+def test_no_folder_is_left_in_ray_results(run):
+    home = run.parent / "home"
+    assert not (home / "ray_results").exists(), sorted(p.name for p in (home / "ray_results").iterdir())
+
+
+def test_num_env_runners_must_divide_num_envs_and_is_refused_before_ray_starts(tmp_path):
+    path = tmp_path / "rllib.yaml"
+    path.write_text(yaml.safe_dump({**CONFIG, "num_env_runners": 3}))  # 4 envs on 3 runners
+    res = cli(str(ROOT / "train.py"), "--config", str(path), "--run-dir", str(tmp_path / "run"), "--no-progress",
+              "--no-evaluation")
+    assert res.returncode == 2, res.stderr[-3000:]
+    assert "num_env_runners 3 must divide num_envs 4" in res.stderr and "Traceback" not in res.stderr
+    assert "Ray instance" not in res.stderr and not (tmp_path / "run").exists()
+
+
+def test_a_ray_that_does_not_start_in_time_is_a_clear_error_with_the_setting(monkeypatch):
+    import ray
+
+    from agents import ray_session
+
+    seen: dict = {}
+
+    def init(**kwargs):  # what Ray 2.61 raises when its raylet does not register within its 30 s
+        seen.update(kwargs, wait=os.environ.get("RAY_gcs_server_port_wait_time_s"))
+        raise Exception("The current node timed out during startup. This could happen because some of the raylet "
+                        "failed to startup or the GCS has become overloaded.")
+
+    monkeypatch.setattr(ray, "init", init)
+    monkeypatch.setattr(ray, "is_initialized", lambda: False)
+    monkeypatch.setenv("SUSPENSION_ENV_RAY_TIMEOUT", "300")
+    monkeypatch.delenv("RAY_gcs_server_port_wait_time_s", raising=False)
+    monkeypatch.delenv("RAY_ADDRESS", raising=False)
+    with pytest.raises(ValueError, match=r"the local Ray did not start .*timed out during startup.*"
+                                         r"SUSPENSION_ENV_RAY_TIMEOUT=<seconds> \(now 300 s"):
+        ray_session.start_ray(num_cpus=2)
+    assert seen["wait"] == "300" and seen["address"] == "local" and seen["num_cpus"] == 2
+    monkeypatch.setenv("SUSPENSION_ENV_RAY_TIMEOUT", "soon")
+    with pytest.raises(ValueError, match="SUSPENSION_ENV_RAY_TIMEOUT must be a number of seconds > 0, got 'soon'"):
+        ray_session.start_ray()
+
+
+@pytest.mark.xfail(strict=True, reason="needs the RLlibPolicy change in suspension_env/evaluation/policies.py "
+                                       "(issue 28, item 9): remove this mark with it")
+def test_a_policy_folder_without_its_module_files_is_refused_naming_them(run, tmp_path):
+    import shutil
+    import warnings
+
+    from suspension_env.evaluation.policies import RLlibPolicy
+
+    folder = tmp_path / "model.rllib"
+    shutil.copytree(run / "final" / "model.rllib", folder)
+    shutil.rmtree(folder / "module")
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")  # the pickled-code warning, if it comes first
+        with pytest.raises(ValueError, match=r"model\.rllib.*module"):
+            RLlibPolicy(str(folder))
 
 
 def test_a_resumed_run_continues_its_steps_log_and_checkpoints(run, tmp_path):

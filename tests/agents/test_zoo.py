@@ -86,18 +86,49 @@ def test_enjoy_replays_the_trained_model(trained):
     assert "6 Episodes" in res.stdout and "Mean episode length: 50.00" in res.stdout, res.stdout[-2000:]
 
 
-def test_optimize_runs_optuna_trials(tmp_path):
-    # the sampled n_steps (up to 4096 per env) set a trial's length: one env, and seed 0's first two (random
-    # start-up) samples, 1024 and 2048 steps, keep the two trials to a few seconds each
-    zoo("train", "--algo", "ppo", "--env", QUARTER, "--conf-file", "configs/zoo/ppo.yml", "-f", str(tmp_path),
-        "-optimize", "--n-trials", "2", "-n", "256", "--n-evaluations", "1", "--eval-episodes", "1", "--seed", "0",
-        "--num-threads", "1", "--device", "cpu", "--no-optim-plots", *SHORT_ENV_ARGS, "--hyperparams", "n_envs:1")
-    reports = sorted((tmp_path / "ppo").glob(f"report_{RUN_NAME}_2-trials-256-*.csv"))
+def test_optimize_keeps_every_trial_within_n_with_the_shipped_n_envs(tmp_path):
+    """-optimize on the shipped ppo.yml (n_envs 16): the sampler draws n_steps up to 4096 per env, one rollout
+    of up to 65 536 steps, which -n did not bound. A trial whose rollout is larger than -n (512) is pruned
+    before its first step (agents.zoo.RolloutWithinBudget); seed 0 draws n_steps 1024, 2048, 256, then 32,
+    which fits (32 x 16 = 512) and completes."""
+    res = zoo("train", "--algo", "ppo", "--env", QUARTER, "--conf-file", "configs/zoo/ppo.yml", "-f", str(tmp_path),
+              "-optimize", "--n-trials", "4", "-n", "512", "--n-evaluations", "1", "--eval-episodes", "1", "--seed",
+              "0", "--num-threads", "1", "--device", "cpu", "--no-optim-plots", *SHORT_ENV_ARGS, timeout=600)
+    reports = sorted((tmp_path / "ppo").glob(f"report_{RUN_NAME}_4-trials-512-*.csv"))
     assert len(reports) == 1, sorted(p.name for p in (tmp_path / "ppo").iterdir())
     with reports[0].open(newline="") as f:
         trials = list(csv.DictReader(f))  # optuna's trials_dataframe
-    assert [t["state"] for t in trials] == ["COMPLETE", "COMPLETE"]
-    assert all(math.isfinite(float(t["value"])) for t in trials)
+    assert [t["state"] for t in trials] == ["PRUNED", "PRUNED", "PRUNED", "COMPLETE"], res.stdout[-3000:]
+    for t in trials:
+        rollout = 2 ** int(t["params_n_steps_pow"]) * 16
+        assert (rollout <= 512) == (t["state"] == "COMPLETE")
+        if rollout > 512:
+            assert f"= {rollout} steps) is larger than the budget of 512 steps (-n)" in res.stdout
+    assert math.isfinite(float(trials[-1]["value"]))
+
+
+@pytest.mark.parametrize("name", ["ppo", "sac", "td3"])
+def test_every_zoo_entry_bounds_its_rollout_by_the_budget(name):
+    assert {e.get("callback") for e in zoo_entries(name).values()} == {"agents.zoo.RolloutWithinBudget"}
+
+
+def test_a_run_whose_rollout_is_larger_than_its_budget_is_refused_before_its_first_step():
+    from stable_baselines3 import PPO, SAC
+
+    from agents.zoo import RolloutWithinBudget
+
+    def env():
+        import gymnasium as gym
+
+        return gym.make(QUARTER, **{k: v for k, v in SHORT_ENV.items() if k != "config"})
+
+    with pytest.raises(ValueError, match=r"n_steps 64 x n_envs 1 = 64 steps\) is larger than the budget of 32"):
+        PPO("MlpPolicy", env(), n_steps=64, batch_size=32, device="cpu").learn(32, callback=RolloutWithinBudget())
+    model = PPO("MlpPolicy", env(), n_steps=32, batch_size=32, device="cpu").learn(32, callback=RolloutWithinBudget())
+    assert model.num_timesteps == 32
+    with pytest.raises(ValueError, match=r"train_freq 64 x n_envs 1 = 64 steps\) is larger than the budget of 32"):
+        SAC("MlpPolicy", env(), train_freq=64, learning_starts=0, device="cpu").learn(
+            32, callback=RolloutWithinBudget())
 
 
 def zoo_entries(name: str) -> dict:

@@ -18,6 +18,10 @@
 # The Zoo steps n_envs single envs in a DummyVecEnv (our trainer: the native batched vector env; same
 # episodes and seeding, slower per step).
 #
+# callback agents.zoo.RolloutWithinBudget: a run whose one rollout (train_freq x n_envs) is larger
+# than -n is refused before its first step (under -optimize: the trial is pruned), so -n bounds
+# every trial.
+#
 # --env-kwargs REPLACES env_kwargs below (it does not merge): repeat the config name when adding keys,
 # e.g. --env-kwargs config:"'half_class_c'" episode_duration:5.0
 
@@ -26,6 +30,7 @@ suspension_env/QuarterCar-v0:
   n_envs: 4
   n_timesteps: 100000
   policy: MlpPolicy
+  callback: agents.zoo.RolloutWithinBudget  # -n bounds every run (see the top of the file)
   normalize: "{'norm_obs': True, 'norm_reward': False}"
   buffer_size: 200000
   batch_size: 256
@@ -41,6 +46,7 @@ suspension_env/HalfCar-v0:
   n_envs: 4
   n_timesteps: 300000
   policy: MlpPolicy
+  callback: agents.zoo.RolloutWithinBudget  # -n bounds every run (see the top of the file)
   normalize: "{'norm_obs': True, 'norm_reward': False}"
   buffer_size: 200000
   batch_size: 256
@@ -56,6 +62,7 @@ suspension_env/FullCar-v0:
   n_envs: 4
   n_timesteps: 300000
   policy: MlpPolicy
+  callback: agents.zoo.RolloutWithinBudget  # -n bounds every run (see the top of the file)
   normalize: "{'norm_obs': True, 'norm_reward': False}"
   buffer_size: 200000
   batch_size: 256
