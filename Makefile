@@ -7,7 +7,7 @@ STAMP  := $(VENV)/.installed
 TORCH  := torch==2.13.0
 OUT    ?= runs/demo
 
-.PHONY: install browser test test-wheel app demo bench lint clean
+.PHONY: install browser test test-wheel test-slow app demo bench lint clean
 
 install: $(STAMP)
 
@@ -66,7 +66,7 @@ test: install browser $(NEWEST)/.installed
 	@$(BIN)/python -c "import gymnasium, ray; print('full suite: gymnasium', gymnasium.__version__, '(ray', ray.__version__ + ')')"
 	@echo "the wheel test runs in the background: $(WHEEL_LOG)"; \
 	$(MAKE) --no-print-directory test-wheel > $(WHEEL_LOG) 2>&1 & wheel=$$!; \
-	$(BIN)/python -m pytest -q; rc=$$?; \
+	$(BIN)/python -m pytest -q -m "not slow"; rc=$$?; \
 	if [ $$rc -eq 5 ]; then echo "pytest collected no tests"; rc=0; fi; \
 	if [ $$rc -eq 0 ]; then \
 		$(NEWEST)/bin/python -c "import gymnasium; print('newest gymnasium', gymnasium.__version__)"; \
@@ -75,6 +75,11 @@ test: install browser $(NEWEST)/.installed
 	wait $$wheel; wrc=$$?; echo "=== the wheel test (make test-wheel), exit $$wrc:"; \
 	grep -v "^WARNING: Location" $(WHEEL_LOG) | tail -40; \
 	[ $$rc -eq 0 ] && [ $$wrc -eq 0 ]
+
+# the tests marked slow (the two-node Ray cluster with a node killed mid-sweep, some minutes): not in make test,
+# whose budget on CI is 20 minutes
+test-slow: install
+	$(BIN)/python -m pytest -q -m slow
 
 # what the newest-Gymnasium venv runs: everything that touches Gymnasium's API without Ray
 NEWEST_TESTS := tests/envs tests/agents/test_vec_env.py tests/agents/test_callbacks.py tests/reliability/test_env_inputs.py
