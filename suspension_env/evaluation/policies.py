@@ -197,6 +197,19 @@ def is_model_path(spec: str) -> bool:
 
 #: an RLModule exported by the RLlib engine (agents.rllib): a folder ``<name>.rllib`` with rllib_policy.json
 RLLIB_SUFFIX = ".rllib"
+#: the files ``RLModule.save_to_path`` writes into ``<name>.rllib/module`` (RLlib 2.61) and ``from_checkpoint`` reads
+RLLIB_MODULE_FILES: tuple[str, ...] = ("metadata.json", "class_and_ctor_args.pkl", "module_state.pkl")
+
+
+def check_rllib_folder(path: str) -> None:
+    """An exported RLlib policy folder has its ``rllib_policy.json`` and its module's files; else a
+    ``ValueError`` naming the folder and what is missing."""
+    folder = Path(path)
+    missing = [n for n in ("rllib_policy.json", *(f"module/{m}" for m in RLLIB_MODULE_FILES))
+               if not (folder / n).is_file()]
+    if missing:
+        raise ValueError(f"--policy: {path!r} is not a complete exported RLlib policy: missing {missing} (copy the "
+                         "whole <name>.rllib folder, or export it again from its run)")
 
 
 class RLlibPolicy:
@@ -208,6 +221,7 @@ class RLlibPolicy:
         import json  # noqa: PLC0415
 
         folder = Path(path)
+        check_rllib_folder(path)
         try:
             self.meta = json.loads((folder / "rllib_policy.json").read_text(encoding="utf-8"))
         except (OSError, ValueError) as exc:
@@ -218,7 +232,11 @@ class RLlibPolicy:
             raise ValueError(f"--policy: {path!r} is an RLlib policy; loading it needs Ray RLlib "
                              "(pip install 'suspension-env[ray]')") from None
         warnings.warn(f"loading {path!r} runs pickled code stored in it; only load model files you trust", stacklevel=2)
-        self.module = RLModule.from_checkpoint(str((folder / "module").resolve()))
+        try:
+            self.module = RLModule.from_checkpoint(str((folder / "module").resolve()))
+        except Exception as exc:  # noqa: BLE001 - a damaged file: name the folder
+            raise ValueError(f"--policy: the RLModule in {str(folder / 'module')!r} could not be loaded "
+                             f"({type(exc).__name__}: {exc})") from None
         self.low = np.asarray(self.meta["action_low"], dtype=np.float32)
         self.high = np.asarray(self.meta["action_high"], dtype=np.float32)
         self.observation_shape = tuple(self.meta["observation_shape"])
@@ -259,6 +277,7 @@ def check_spec(spec: str) -> str:
     if spec.endswith(RLLIB_SUFFIX):
         if not (Path(spec) / "rllib_policy.json").is_file():
             raise ValueError(f"--policy: {spec!r} is not an exported RLlib policy (a folder with rllib_policy.json)")
+        check_rllib_folder(spec)
         return spec
     raise ValueError(f"--policy: unknown policy {spec!r}; baselines: {', '.join(BASELINES)}, or the path of an "
                      "SB3 model .zip or of an RLlib policy folder <name>.rllib")

@@ -127,8 +127,6 @@ def test_a_ray_that_does_not_start_in_time_is_a_clear_error_with_the_setting(mon
         ray_session.start_ray()
 
 
-@pytest.mark.xfail(strict=True, reason="needs the RLlibPolicy change in suspension_env/evaluation/policies.py "
-                                       "(issue 28, item 9): remove this mark with it")
 def test_a_policy_folder_without_its_module_files_is_refused_naming_them(run, tmp_path):
     import shutil
     import warnings
