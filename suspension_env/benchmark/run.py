@@ -24,6 +24,7 @@ from ..controllers import CONTROLLERS
 from ..evaluation import evaluate
 from ..evaluation.frames import load_frame_stack
 from ..evaluation.policies import PRETRAINED_DIR, check_spec, policy_names
+from ..evaluation.report import confidence_interval
 from ..tasks import TaskSpec, get_task, task_names
 from .scores import aggregates, performance_profile, task_score
 
@@ -150,25 +151,15 @@ def _report(results: list[TaskResult]) -> dict[str, Any]:
 
 def _seed_ci(r: TaskResult) -> list[float]:
     """The 95 % interval of the policy's mean return: over the episodes (one run), else over the runs' means."""
-    from scipy import stats
-
-    if len(r.policy) == 1:
-        v = next(iter(r.policy.values()))
-    else:
-        v = np.array([x.mean() for x in r.policy.values()])
-    width = stats.t.ppf(0.975, v.size - 1) * v.std(ddof=1) / np.sqrt(v.size)
-    return [float(v.mean() - width), float(v.mean() + width)]
+    v = next(iter(r.policy.values())) if len(r.policy) == 1 else np.array([x.mean() for x in r.policy.values()])
+    return list(confidence_interval(v)[1:])
 
 
 def _score_ci(r: TaskResult) -> list[float]:
     """One run: its paired-bootstrap interval; several: the interval over the runs' scores (Student t)."""
     if len(r.scores) == 1:
         return list(next(iter(r.scores.values()))[1])
-    from scipy import stats
-
-    s = np.array([x for x, _ in r.scores.values()])
-    width = stats.t.ppf(0.975, s.size - 1) * s.std(ddof=1) / np.sqrt(s.size)
-    return [float(s.mean() - width), float(s.mean() + width)]
+    return list(confidence_interval([x for x, _ in r.scores.values()])[1:])
 
 
 def markdown(data: dict[str, Any]) -> str:
