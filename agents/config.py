@@ -17,6 +17,7 @@ from typing import Any
 
 from suspension_env.config_files import build_section, load_mapping
 from suspension_env.resources import data_dir
+from suspension_env.tasks import check_not_heldout
 
 ALGORITHMS: tuple[str, ...] = ("PPO", "SAC", "TD3", "ARS", "rllib_ppo")  # ARS: sb3-contrib's augmented random
 # search; rllib_ppo: RLlib's PPO on the new API stack (agents.rllib, the ray extra)
@@ -143,8 +144,7 @@ class EvalConfig:
         _check_int("eval.seed", self.seed, 0)
         _check_int("eval.final_episodes", self.final_episodes, 0)
         _check_int("eval.final_seed", self.final_seed, 0)
-        from suspension_env.tasks import check_not_heldout  # model selection never sees a task's held-out episodes
-
+        # model selection never sees a task's held-out episodes
         check_not_heldout("eval.seed", self.seed, self.episodes)
         if self.final_episodes:
             check_not_heldout("eval.final_seed", self.final_seed, self.final_episodes)
