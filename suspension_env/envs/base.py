@@ -72,8 +72,10 @@ class SuspensionEnv(ObservationLayout, gym.Env[np.ndarray, np.ndarray]):
         super().reset(seed=seed)
         self.core.reset(self._idx, [self.np_random], options)
         self._ready = True
-        info = {"speed": float(self.core.speed[0]), "road_class": self.core.road_class[0],
-                "params": self.core.params[0]}
+        info: dict[str, Any] = {"speed": float(self.core.speed[0]), "road_class": self.core.road_class[0],
+                                "params": self.core.params[0]}
+        if self.config.road.events:  # the episode's events, fixed or drawn (road.events' layout)
+            info["road_events"] = tuple(dict(e) for e in self.core.road_events[0])
         return self.core._obs[0].copy(), info
 
     def step(self, action: np.ndarray) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:

@@ -7,6 +7,7 @@ with an error that names the key and lists the valid ones.
 
 from __future__ import annotations
 
+import copy
 import dataclasses
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -17,9 +18,10 @@ from ..iso2631 import MIN_FS
 from ..models import VEHICLE_BUILDERS
 from ..resources import data_dir
 from ..roads import ROAD_CLASSES
+from ..roads.layouts import LAYOUTS, EventLayout, FixedLayout, build_layout, check_event_reach, check_layout_fits
 from ..roads.registry import build_event, event_names
 from ..roads.tracks import COHERENCE_MODELS
-from ..validation import MAX_REACH, check_overrides, check_real, check_speed
+from ..validation import check_overrides, check_real, check_speed
 from .reward import REWARD_TABLE
 
 CONFIG_DIR = data_dir("configs", "envs")
@@ -57,21 +59,24 @@ class RoadConfig:
     leading wheel at the start of the episode; an event may name the ``side`` it lies on (``left``,
     ``right`` or ``both``, the default) for a vehicle with left and right tracks. With
     ``kind="iso8608"``, ``events`` (optional) are an event course added on top of the random road,
-    placed the same way.
+    placed the same way. ``events`` may instead be a mapping naming a layout drawn per episode from the
+    episode's generator (``{random: {count: [5, 9], types: {...}, ...}}``, :data:`~suspension_env.roads.LAYOUTS`,
+    documented in :mod:`suspension_env.roads.layouts`); the drawn events are in the reset ``info["road_events"]``.
     ``tracks``: how the left and right ISO 8608 tracks of a two-track vehicle (the full car) relate:
     ``isotropic`` (Kamash and Robson's coherence of an isotropic surface at the vehicle's track
     width; the default, ``null``), ``identical`` or ``independent``. A road without ISO 8608 tracks
     (``kind="events"``) or a single-track vehicle has nothing it could set: giving it there is an error.
 
     An event's ``start`` is from 0 (the leading wheel at the start of the episode; the road of the warm-up is
-    behind it) to ``validation.MAX_REACH`` (farther than any episode drives); heights and lengths are bounded
+    behind it) to the farthest the episode reads the road (``speed_range`` max x ``episode_duration`` + the longest
+    preview; one beyond is never met), and a drawn layout must fit the slowest episode; heights and lengths are bounded
     by the road events' physical limits (``validation.MAX_ROAD_HEIGHT``, ``validation.MAX_EVENT_LENGTH``).
     """
 
     kind: str = "iso8608"
     classes: tuple[str, ...] = ("C",)
     speed_range: tuple[float, float] = (20.0, 20.0)  # m/s (72 km/h)
-    events: tuple[dict[str, Any], ...] = ()
+    events: tuple[dict[str, Any], ...] | dict[str, Any] = ()  # a fixed course, or {<layout>: {...}} drawn per episode
     gd_n0: float | None = None  # m^3, overrides the class geometric mean when given
     tracks: str | None = None  # left/right ISO tracks of a two-track vehicle: isotropic (None), identical, independent
 
@@ -92,16 +97,21 @@ class RoadConfig:
         if hi < lo:
             raise ValueError(f"road.speed_range must have min <= max, got {self.speed_range!r}")
         object.__setattr__(self, "speed_range", (lo, hi))
-        if isinstance(self.events, (str, bytes, dict)) or not isinstance(self.events, (list, tuple)):
-            raise TypeError(f"road.events must be a list of event mappings, got {type(self.events).__name__} "
-                            f"{self.events!r}")
-        if self.kind == "events" and not self.events:
-            raise ValueError("road.events must list at least one event when road.kind is 'events'")
-        for i, ev in enumerate(self.events):
-            if not isinstance(ev, dict) or ev.get("type") not in EVENT_TYPES:
-                raise ValueError(f"road.events[{i}] must be a mapping with type in {EVENT_TYPES}, got {ev!r}")
-            build_event(ev, f"road.events[{i}]")  # arguments checked now, not at the first reset
-        object.__setattr__(self, "events", tuple(dict(e) for e in self.events))
+        if isinstance(self.events, dict):  # a layout drawn per episode: {random: {...}} (roads.LAYOUTS)
+            object.__setattr__(self, "_layout", build_layout(self.events, "road.events"))
+            object.__setattr__(self, "events", copy.deepcopy(self.events))
+        else:
+            if isinstance(self.events, (str, bytes)) or not isinstance(self.events, (list, tuple)):
+                raise TypeError(f"road.events must be a list of event mappings or a mapping naming a drawn layout "
+                                f"{list(LAYOUTS)}, got {type(self.events).__name__} {self.events!r}")
+            if self.kind == "events" and not self.events:
+                raise ValueError("road.events must list at least one event when road.kind is 'events'")
+            for i, ev in enumerate(self.events):
+                if not isinstance(ev, dict) or ev.get("type") not in EVENT_TYPES:
+                    raise ValueError(f"road.events[{i}] must be a mapping with type in {EVENT_TYPES}, got {ev!r}")
+                build_event(ev, f"road.events[{i}]")  # arguments checked now, not at the first reset
+            object.__setattr__(self, "events", tuple(dict(e) for e in self.events))
+            object.__setattr__(self, "_layout", FixedLayout(self.events))
         if self.gd_n0 is not None:
             _finite("road.gd_n0", self.gd_n0, positive=True)
         if self.tracks is not None and self.tracks not in COHERENCE_MODELS:
@@ -109,6 +119,12 @@ class RoadConfig:
         if self.tracks is not None and self.kind != "iso8608":
             raise ValueError(f"road.tracks sets how the ISO 8608 tracks of a two-track vehicle relate; road.kind "
                              f"{self.kind!r} has no ISO 8608 tracks (remove road.tracks), got {self.tracks!r}")
+
+    @property
+    def layout(self) -> EventLayout:
+        """The episode events: a :class:`~suspension_env.roads.FixedLayout` of ``events``, or the layout drawn per
+        episode that the ``events`` mapping names (:data:`~suspension_env.roads.LAYOUTS`)."""
+        return self._layout  # type: ignore[attr-defined,no-any-return]
 
     @property
     def coherence(self) -> str:
@@ -274,19 +290,24 @@ class EnvConfig:
         self._check_event_starts()
 
     def _check_event_starts(self) -> None:
-        """Every road event's ``start`` (from the leading wheel at the start of the episode) is >= 0, since an
-        event behind is driven over in the warm-up or never, and at most ``validation.MAX_REACH`` (20 000 km,
-        farther than any episode the memory bound allows drives): one beyond is never met."""
+        """Every fixed road event's ``start`` (from the leading wheel at the start of the episode) is from 0, since
+        an event behind is driven over in the warm-up or never, to the farthest the episode reads the road (the
+        fastest speed times the episode's duration, plus the longest preview): one beyond is never met. A layout
+        drawn per episode must fit the shortest episode (the slowest speed times the duration)."""
         road = self.road
         if not isinstance(road, RoadConfig) or not road.events:
             return
-        for i, ev in enumerate(road.events):
-            start = float(ev.get("start", 0.0))
-            if not 0.0 <= start <= MAX_REACH:
-                raise ValueError(
-                    f"road.events[{i}].start must be from 0 (the leading wheel at the start of the episode; the "
-                    f"warm-up's road is behind it) to {MAX_REACH:.3g} m (validation.MAX_REACH, farther than any "
-                    f"episode drives), got {start:g} m")
+        lo, hi = road.speed_range
+        duration = self.n_steps * self.control_period
+        preview = max(self.observation.preview, default=0.0) if isinstance(self.observation, ObservationConfig) else 0.0
+        layout = road.layout
+        if isinstance(layout, FixedLayout):
+            check_event_reach(layout.events, hi * duration + preview,
+                              f"the farthest the episode reads the road: road.speed_range max {hi:g} m/s x "
+                              f"episode_duration {duration:g} s + max(observation.preview) {preview:g} m")
+        else:
+            check_layout_fits(layout, lo * duration,
+                              f"road.speed_range min {lo:g} m/s x episode_duration {duration:g} s")
 
     @property
     def n_sub(self) -> int:

@@ -58,7 +58,8 @@ class SuspensionCore:
                              f"relate; this {self.vehicle.kind.replace('_', ' ')} runs on one track (remove "
                              f"road.tracks), got {config.road.tracks!r}")
         allowed = ["both", *sorted({t for t in self.vehicle.tracks if t != "center"})]
-        for i, ev in enumerate(config.road.events):  # a one-sided event needs a car with left and right tracks
+        fixed = config.road.events if isinstance(config.road.events, tuple) else ()  # drawn layouts lie on both
+        for i, ev in enumerate(fixed):  # a one-sided event needs a car with left and right tracks
             if ev.get("side", "both") not in allowed:
                 raise ValueError(f"road.events[{i}].side must be one of {allowed} for this "
                                  f"{self.vehicle.kind.replace('_', ' ')}, got {ev['side']!r}")
@@ -85,6 +86,7 @@ class SuspensionCore:
         self.speed = np.zeros(N)
         self.road_class: list[str | None] = [None] * N
         self.roads: list[Any] = [None] * N  # the episode's road of each env (for rendering)
+        self.road_events: list[tuple[dict[str, Any], ...]] = [()] * N  # the episode's events (fixed or drawn)
         self.x0 = np.zeros(N)  # m, leading-wheel position at the start of the warm-up
         self.zr = np.zeros((N, self.n_samples + 1, nc))
         self.preview = np.zeros((N, self.n_ctrl + 1, nc, len(config.observation.preview)))
@@ -375,7 +377,7 @@ class SuspensionCore:
             self.rngs[int(i)], self.params[i], self.phys[i] = rng, p, ph
         for i, ep in zip(idx, episodes, strict=True):
             self.speed[i], self.road_class[i] = ep.speed, ep.road_class
-            self.roads[i], self.x0[i] = ep.road, ep.x0
+            self.roads[i], self.x0[i], self.road_events[i] = ep.road, ep.x0, ep.events
             self.pattern[i] = self.phys[i].model.full_contact
         self._one_physics = all(ph is self.phys[0] for ph in self.phys)
         for phys, rows in self._groups(idx):  # at rest in static equilibrium on the road under the wheels

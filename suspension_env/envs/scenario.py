@@ -66,6 +66,7 @@ class Episode:
     speed: float  # m/s
     road_class: str | None
     x0: float  # m, position of the leading wheel at the start of the warm-up
+    events: tuple[dict[str, Any], ...] = ()  # the episode's event mappings (fixed, or drawn by the road's layout)
 
 
 def realize(
@@ -81,7 +82,8 @@ def realize(
 ) -> list[Episode]:
     """Draw the roads of a batch of episodes and sample them under every wheel.
 
-    Episode ``j`` draws from ``rngs[j]`` (its speed, its road class, its road's phases, in that order) and
+    Episode ``j`` draws from ``rngs[j]`` (its speed, its road class, its road's phases, then the events of a layout
+    drawn per episode, in that order; with ``road_seed`` the phases and the layout from that seed) and
     gets ``vehicles[j]``; its road heights go to ``zr[rows[j]]`` (``(n_samples + 1, nc)``: at every physics
     sample) and ``preview[rows[j]]`` (``(n_control + 1, nc, n_preview)``: ahead of each wheel at every control
     step). The ISO 8608 roads of single-track cars are synthesised together
@@ -133,11 +135,18 @@ def realize(
                              for c, length, v, g in zip(classes, lengths, vehicles, road_rngs, strict=True)]
         else:
             episode_roads = list(iso8608_roads(classes, lengths, road_rngs, gd_n0=rc.gd_n0, start=0.0))
+    # the episode's events: a fixed course draws nothing; a layout draws from the road's generator (after its
+    # phases), over the distance the leading wheel drives in the episode
+    layout, duration = rc.layout, config.n_steps * config.control_period
+    events = [layout.draw(g, speed * duration) for g, speed in zip(road_rngs or rngs, speeds, strict=True)]
+    if rc.kind == "iso8608":
         if rc.events:  # an event course on top of the random road, placed from the leading wheel at episode start
-            episode_roads = [road + events_road(rc.events, shift=x0 + speed * n_warm * dt)
-                             for road, x0, speed in zip(episode_roads, x0s, speeds, strict=True)]
+            episode_roads = [road + events_road(ev, shift=x0 + speed * n_warm * dt) if ev else road
+                             for road, ev, x0, speed in zip(episode_roads, events, x0s, speeds, strict=True)]
+    elif layout.random:
+        episode_roads = [events_road(ev) for ev in events]
     else:
-        episode_roads = [events_road(rc.events)] * len(rngs)
+        episode_roads = [events_road(events[0])] * len(rngs)  # a fixed course: the same road in every episode
     t = np.arange(n_samples + 1) * dt
     prev = np.asarray(config.observation.preview, dtype=np.float64)
     tc = (n_warm + np.arange((n_samples - n_warm) // config.n_sub + 1) * config.n_sub) * dt
@@ -159,5 +168,5 @@ def realize(
         if prev.size:
             pos = x0 + speed * tc[:, None, None] + offsets[None, :, None] + prev[None, None, :]
             preview_i[:] = wheel_heights(road, vehicle.tracks, pos, axis=1)
-    return [Episode(road=road, speed=speed, road_class=c, x0=x0) for road, speed, c, x0 in
-            zip(episode_roads, speeds, classes or [None] * len(rngs), x0s, strict=True)]
+    return [Episode(road=road, speed=speed, road_class=c, x0=x0, events=ev) for road, speed, c, x0, ev in
+            zip(episode_roads, speeds, classes or [None] * len(rngs), x0s, events, strict=True)]

@@ -70,7 +70,20 @@ class SuspensionVectorEnv(ObservationLayout, VectorEnv):
         self._done[:] = False
         self._any_done = False
         self._ready = True
-        return self.core._obs.copy(), {"speed": self.core.speed.copy()}
+        info: dict[str, Any] = {"speed": self.core.speed.copy()}
+        if self.config.road.events:  # each env's events, fixed or drawn (road.events' layout)
+            info["road_events"] = np.empty(self.num_envs, dtype=object)
+            info["road_events"][:] = [tuple(dict(e) for e in ev) for ev in self.core.road_events]
+            info["_road_events"] = np.ones(self.num_envs, dtype=bool)
+        return self.core._obs.copy(), info
+
+    def road_events(self, i: int) -> tuple[dict[str, Any], ...]:
+        """The events of env ``i``'s current episode (fixed, or drawn by ``road.events``' layout; also after an
+        autoreset), as event mappings with positions from the leading wheel at the start of the episode."""
+        i = check_int("i", i, minimum=0)
+        if i >= self.num_envs:
+            raise ValueError(f"i must be an env index from 0 to {self.num_envs - 1}, got {i}")
+        return tuple(dict(e) for e in self.core.road_events[i])
 
     def _seeds(self, seed: Any) -> list[int]:
         """One seed per env from ``seed``: an int ``s`` (env ``i`` gets ``s + i``) or a list/array of

@@ -13,7 +13,9 @@ from suspension_env.analysis import simulate
 from suspension_env.models import load_vehicle
 from suspension_env.roads import HalfSineBump
 
-FAR_POTHOLE = {"kind": "events", "events": [{"type": "pothole", "depth": 0.01, "length": 0.5, "start": 1e4}]}
+# a pothole 150 m ahead: within every episode below (at 20 m/s; an event beyond its reach is refused), and beyond
+# what the tests using it drive before they check the car at rest
+FAR_POTHOLE = {"kind": "events", "events": [{"type": "pothole", "depth": 0.01, "length": 0.5, "start": 150.0}]}
 
 
 @pytest.mark.parametrize("env_id", suspension_env.ENV_IDS)
@@ -203,7 +205,8 @@ def test_road_preview_sees_the_road_ahead():
 
 
 def test_sensor_noise_has_the_configured_size():
-    env = gym.make("suspension_env/QuarterCar-v0", road=FAR_POTHOLE, warmup=0.0, observation={"noise": 0.1},
+    road = {"kind": "events", "events": [{**FAR_POTHOLE["events"][0], "start": 450.0}]}  # beyond the 400 m driven
+    env = gym.make("suspension_env/QuarterCar-v0", road=road, warmup=0.0, observation={"noise": 0.1},
                    episode_duration=25.0, max_episode_steps=2500)
     env.reset(seed=0)
     obs = np.array([env.step(np.zeros(1, dtype=np.float32))[0] for _ in range(2000)])

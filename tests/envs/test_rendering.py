@@ -11,8 +11,9 @@ import suspension_env
 from suspension_env.envs.rendering import rear_corners, road_for_drawing, side_corners
 
 FULL = "suspension_env/FullCar-v0"
-# a flat road (its only event far ahead): the full car at rest is symmetric
-FLAT = {"kind": "events", "events": [{"type": "half_sine_bump", "height": 0.05, "length": 1.0, "start": 500.0}]}
+# a flat road (its only event 150 m ahead, out of view; within the episode's 200 m, as every event must be): the
+# full car at rest is symmetric
+FLAT = {"kind": "events", "events": [{"type": "half_sine_bump", "height": 0.05, "length": 1.0, "start": 150.0}]}
 # the full car's layout: the rear view is a panel at the top right, the side view below it
 REAR_PANEL = (slice(0, 192), slice(320, 640))
 

@@ -45,8 +45,11 @@ def test_the_course_task_config_builds_and_has_its_events():
     env = gym.make("suspension_env/QuarterCar-v0", config="quarter_course")
     cfg = env.unwrapped.config
     assert cfg.road.kind == "iso8608" and cfg.road.classes == ("B",)
-    assert {e["type"] for e in cfg.road.events} >= {"half_sine_bump", "pothole", "step"}
+    assert cfg.road.layout.random and set(cfg.road.events["random"]["types"]) >= {"half_sine_bump", "pothole", "step"}
     assert cfg.contact == "one_sided" and cfg.observation.mode == "state"
+    _, info = env.reset(seed=0)
+    assert {e["type"] for e in info["road_events"]} <= {"half_sine_bump", "cosine_bump", "pothole", "step"}
+    assert 5 <= len(info["road_events"]) <= 9
     env.close()
 
 

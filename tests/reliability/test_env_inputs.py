@@ -17,7 +17,8 @@ from suspension_env.models import describe, load_vehicle, seat_point
 from suspension_env.roads import HalfSineBump
 
 QC = "suspension_env/QuarterCar-v0"
-FLAT = {"kind": "events", "events": [{"type": "half_sine_bump", "height": 0.01, "length": 1.0, "start": 1e4}]}
+# a small bump 5 m ahead (inside the shortest episode below, 6.9 m: an event beyond an episode's reach is refused)
+FLAT = {"kind": "events", "events": [{"type": "half_sine_bump", "height": 0.01, "length": 1.0, "start": 5.0}]}
 ZERO = np.zeros(1, dtype=np.float32)
 
 

@@ -354,7 +354,8 @@ def test_road_tracks_on_the_full_car_s_iso_road_still_apply():
 @pytest.mark.parametrize("start", [-50.0, -0.01, 1e9])
 def test_road_events_behind_the_car_or_beyond_any_episode_are_refused(start):
     road = {"kind": "events", "events": [{**BUMP, "start": start}]}
-    with pytest.raises(ValueError, match=r"road\.events\[0\]\.start must be from 0 .* to 2e\+07 m"):
+    # the default episode: 20 m/s for 10 s, no preview: the wheel reads the road up to 200 m ahead
+    with pytest.raises(ValueError, match=r"road\.events\[0\]\.start must be from 0 .* to 200 m"):
         QuarterCarEnv(road=road)
 
 
