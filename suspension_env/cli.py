@@ -359,12 +359,13 @@ def build_parser() -> argparse.ArgumentParser:
                    help="CSV file for the time series (SI units; its folder must exist)")
     p.set_defaults(func=cmd_simulate)
     from .app.cli import add_app_parser
-    from .benchmark.cli import add_benchmark_parser
+    from .benchmark.cli import add_benchmark_parser, add_tune_parser
     from .evaluation.cli import add_evaluate_parser
     from .reproduction.cli import add_reproduce_parser
 
     add_app_parser(sub)
     add_benchmark_parser(sub)
+    add_tune_parser(sub)
     add_evaluate_parser(sub)
     add_reproduce_parser(sub)
     # the train and sweep commands are always listed; each names the extra it needs when it is missing

@@ -15,6 +15,7 @@ EXTRAS: dict[str, tuple[str, ...]] = {
     "app": ("dash", "plotly", "waitress"),
     "video": ("moviepy",),
     "ray": ("ray", "optuna"),
+    "tune": ("optuna",),
     "zoo": ("rl_zoo3",),
 }
 

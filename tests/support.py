@@ -31,3 +31,21 @@ def checkpoint_steps(run: Path) -> list[int]:
     """The timesteps of the checkpoints ``model_<steps>.zip`` in a run folder, sorted."""
     return sorted(int(p.stem.split("_")[1]) for p in (run / "checkpoints").glob("model_*.zip")
                   if p.stem.split("_")[1].isdigit())
+
+
+def textbook_lqr(env):
+    """A policy factory (``tests.support:textbook_lqr``): the untuned LQR, which observes the model state."""
+    from suspension_env.controllers import LQR
+
+    return LQR(env)
+
+
+textbook_lqr.needs_state = True
+
+
+def not_a_policy(env):
+    """A factory returning something without ``predict``."""
+    return object()
+
+
+NOT_CALLABLE = 3

@@ -4,6 +4,7 @@
 from __future__ import annotations
 
 import argparse
+from pathlib import Path
 from typing import Any
 
 from ..cli_types import check_output_dir, int_at_least
@@ -24,6 +25,67 @@ def cmd_benchmark(args: argparse.Namespace) -> int:
     if args.out is not None:
         print(f"written to {args.out}: benchmark.json, benchmark.md, benchmark.png")
     return 0
+
+
+def cmd_tune(args: argparse.Namespace) -> int:
+    from ..tasks import get_task
+    from .spaces import TUNING_SPACES
+    from .tune import plot_convergence, ship, tune
+
+    task = get_task(args.task)
+    if args.controller == "all":
+        names = [n for n in task.reference_names("memory" if "memory" in task.references else
+                                                 "preview" if "preview" in task.references else "no_preview")
+                 if n in TUNING_SPACES]
+    else:
+        names = [c.strip() for c in args.controller.split(",") if c.strip()]
+    if not names:
+        raise ValueError(f"--controller: no tunable controller given for task {task.id}")
+    out = Path(args.out) if args.out is not None else Path("runs") / "tune" / task.id  # the default is created
+    if args.out is not None:
+        check_output_dir("--out", out)
+    results = []
+    for name in names:
+        r = tune(task, name, args.trials, args.episodes, args.tuning_seed, args.seed, out / name,
+                 progress=not args.no_progress)
+        results.append(r)
+        gain = r.tuned_return - r.textbook_return
+        print(f"{task.id} {name}: tuning return {r.tuned_return:.1f} (textbook {r.textbook_return:.1f}, "
+              f"{gain:+.1f}) with {r.kwargs}; {len(r.values)} trials on {r.episodes} episodes from seed "
+              f"{r.first_seed}; curve: {r.files['plot']}")
+        if args.ship:
+            print(f"  shipped to {ship(r)}")
+    if len(results) > 1:
+        print(f"convergence of every controller: {plot_convergence(results, out / 'convergence.png')}")
+    return 0
+
+
+def add_tune_parser(subparsers: Any) -> None:
+    """Add the ``tune`` subcommand to the ``suspension-env`` sub-parsers."""
+    from .spaces import tunable_names
+    from .tune import TUNING_EPISODES, TUNING_SEED, TUNING_TRIALS
+
+    p = subparsers.add_parser(
+        "tune", help="tune a classical controller for a task's own return on training episodes (Optuna TPE)",
+        description="Tune a classical controller's parameters (design weights, gains, grid) for a task's return on "
+                    "training episodes, never the held-out ones, with Optuna's seeded TPE (trial 0 is the textbook "
+                    "design). Writes tuning.csv, convergence.png and reference.yaml under --out; --ship merges the "
+                    "result into the package's configs/references/<task>.yaml, which evaluate and benchmark use. "
+                    f"Tunable: {', '.join(tunable_names())}. Tasks: {', '.join(task_names())}.")
+    p.add_argument("--task", required=True, help="the task (quarter_severe or quarter_severe-v1, ...)")
+    p.add_argument("--controller", required=True,
+                   help="a controller, several comma-separated, or 'all' (every tunable reference of the task)")
+    p.add_argument("--trials", type=int_at_least(1, 2000), default=TUNING_TRIALS, help="Optuna trials per controller")
+    p.add_argument("--episodes", type=int_at_least(2, 10_000), default=TUNING_EPISODES,
+                   help="tuning episodes per trial (the same for every trial)")
+    p.add_argument("--tuning-seed", type=int_at_least(0), default=TUNING_SEED,
+                   help="first tuning episode seed (training seeds; a range reaching into a held-out one is refused)")
+    p.add_argument("--seed", type=int_at_least(0, 2**32 - 1), default=0, help="the sampler's seed")
+    p.add_argument("--out", default=None, metavar="DIR", help="output folder (default runs/tune/<task>)")
+    p.add_argument("--ship", action="store_true",
+                   help="write the result into the package's configs/references/<task>.yaml (in a checkout)")
+    p.add_argument("--no-progress", action="store_true", help="no progress bar")
+    p.set_defaults(func=cmd_tune)
 
 
 def add_benchmark_parser(subparsers: Any) -> None:

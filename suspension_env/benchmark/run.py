@@ -6,9 +6,9 @@ The bar of a task (score 100) is the reference with the highest mean return on t
 conservative choice for the policy. Each score's 95 % interval is a paired bootstrap over the episodes; the
 aggregates over tasks and seeds follow rliable's definitions (:mod:`.scores`).
 
-The references are today's controllers as designed for each env (the textbook LQR of the reward's cost, the
-skyhook family's default gains, ...): their per-task tuning is not shipped yet, and every result says so
-(``"references_tuned": false``).
+The references are the controllers tuned for each task on training episodes (``suspension-env tune``,
+shipped in ``configs/references/<task>.yaml``); a reference not tuned for a task is its textbook design, and
+the result says which (``references_tuned`` per task and overall).
 """
 
 from __future__ import annotations
@@ -23,7 +23,7 @@ import numpy as np
 from ..controllers import CONTROLLERS
 from ..evaluation import evaluate
 from ..evaluation.frames import load_frame_stack
-from ..evaluation.policies import PRETRAINED_DIR, check_spec, policy_names
+from ..evaluation.policies import PRETRAINED_DIR, baseline_of, check_spec, is_factory, load_factory, policy_names
 from ..evaluation.report import confidence_interval
 from ..tasks import TaskSpec, get_task, task_names
 from .scores import aggregates, performance_profile, task_score
@@ -46,6 +46,7 @@ class TaskResult:
     passive_returns: np.ndarray
     policy: dict[str, np.ndarray]
     references: dict[str, float] = field(default_factory=dict)
+    tuned: dict[str, bool] = field(default_factory=dict)
     scores: dict[str, tuple[float, tuple[float, float]]] = field(default_factory=dict)
 
 
@@ -53,11 +54,12 @@ def information_of(spec: str, task: TaskSpec) -> str:
     """The information class of a policy on ``task``: memory for a recurrent controller or a frame-stacked
     model, preview for one that reads the road ahead (a preview controller, or any model on a task whose env
     observes a preview), else no_preview."""
-    if spec in CONTROLLERS:
-        cls = CONTROLLERS[spec]
-        if cls.recurrent or spec == "lqr_wheelbase":
+    base = baseline_of(spec)
+    if base is not None or is_factory(spec):
+        who: Any = CONTROLLERS[base] if base is not None else load_factory(spec)
+        if getattr(who, "recurrent", False) or base == "lqr_wheelbase" or getattr(who, "memory", False):
             return "memory"
-        return "preview" if cls.needs_preview else "no_preview"
+        return "preview" if getattr(who, "needs_preview", False) else "no_preview"
     path = str(PRETRAINED_DIR / f"{spec.split(':', 1)[1]}.zip") if spec.startswith("pretrained:") else spec
     if load_frame_stack(path) > 1:
         return "memory"
@@ -85,7 +87,9 @@ def run_task(task: TaskSpec, seeds_of_policy: list[str], episodes: int | None = 
     ref_means = {r: float(returns[r].mean()) for r in refs}
     best = max(ref_means, key=lambda r: ref_means[r])
     policy = {spec: returns[spec] for spec in specs}
-    result = TaskResult(task.id, n, first, frozen, information, best, returns[best], passive, policy, ref_means)
+    tuned = {r: bool(ev.references.get(name, {}).get("tuned", False))
+             for r, name in zip(rows, policy_names(rows), strict=True) if r in refs}
+    result = TaskResult(task.id, n, first, frozen, information, best, returns[best], passive, policy, ref_means, tuned)
     for spec, r in policy.items():
         result.scores[spec] = task_score(r, passive, result.reference_returns)
     return result
@@ -140,12 +144,14 @@ def _report(results: list[TaskResult]) -> dict[str, Any]:
                                                    "score_ci": list(r.scores[k][1]), "returns": v.tolist()}
                                                for k, v in r.policy.items()},
             "reference": r.reference, "reference_return_mean": float(r.reference_returns.mean()),
-            "references": r.references, "passive_return_mean": float(r.passive_returns.mean()),
+            "references": r.references, "references_tuned": r.tuned,
+            "passive_return_mean": float(r.passive_returns.mean()),
         }
     per_task_scores = [np.array([s for s, _ in r.scores.values()]) for r in results]
     agg = aggregates(per_task_scores)
     profile = performance_profile(np.concatenate(per_task_scores), PROFILE_THRESHOLDS)
-    return {"suite": "v1", "references_tuned": False, "tasks": tasks, "aggregate": agg,
+    all_tuned = all(all(r.tuned.values()) for r in results)
+    return {"suite": "v1", "references_tuned": all_tuned, "tasks": tasks, "aggregate": agg,
             "performance_profile": {"thresholds": PROFILE_THRESHOLDS.tolist(), "fraction_above": profile.tolist()}}
 
 
@@ -173,8 +179,12 @@ def markdown(data: dict[str, Any]) -> str:
                      f"{t['passive_return_mean']:.1f} |")
     a = data["aggregate"]
     lines += ["", f"IQM {a['iqm']:.1f} [{a['iqm_ci'][0]:.1f}, {a['iqm_ci'][1]:.1f}], mean {a['mean']:.1f} "
-              f"over {a['runs']} runs on {a['tasks']} tasks. References untuned (their per-task tuning is not "
-              "shipped yet)." if not data["references_tuned"] else ""]
+              f"over {a['runs']} runs on {a['tasks']} tasks."]
+    untuned = {n: sorted(k for k, v in t.get("references_tuned", {}).items() if not v) for n, t in data["tasks"].items()}
+    untuned = {n: v for n, v in untuned.items() if v}
+    if untuned:
+        lines.append("Not tuned for their task (textbook designs): "
+                     + "; ".join(f"{n}: {', '.join(v)}" for n, v in untuned.items()) + ".")
     return "\n".join(lines) + "\n"
 
 

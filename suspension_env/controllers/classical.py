@@ -38,9 +38,12 @@ from typing import Any
 
 import numpy as np
 
+from ..validation import check_real
 from .base import Controller, corner_values
 
 LAWS = ("continuous", "on_off")
+#: the largest share of the vehicle's damping an active hook law may emulate (``passive_share``)
+MAX_PASSIVE_SHARE = 3.0
 
 #: default skyhook damping ratio (of the sprung mass on the suspension spring)
 ZETA_SKY = 0.5
@@ -67,12 +70,21 @@ class _VelocityFeedback(Controller):
     #: default c_passive as a share of the vehicle's damping (active actuator)
     passive_share = 1.0
 
-    def __init__(self, env: Any, law: str = "continuous", c_passive: Any = None) -> None:
+    def __init__(self, env: Any, law: str = "continuous", c_passive: Any = None,
+                 passive_share: float | None = None) -> None:
         super().__init__(env)
         if law not in LAWS:
             raise ValueError(f"law must be one of {LAWS} (semi-active realization), got {law!r}")
         self.law = law
         c_nom = self.layout.c_nominal
+        if passive_share is not None:
+            if c_passive is not None:
+                raise ValueError("give c_passive (N*s/m) or passive_share (of the vehicle's damping), not both")
+            share = check_real("passive_share", passive_share)
+            if not 0.0 <= share <= MAX_PASSIVE_SHARE:
+                raise ValueError(f"passive_share must be in [0, {MAX_PASSIVE_SHARE:g}] (the share of the vehicle's "
+                                 f"damping the active car keeps), got {passive_share!r}")
+            self.passive_share = share
         self.c_passive = self.passive_share * c_nom if c_passive is None else corner_values(c_passive, self.nc, "c_passive")
 
     def hook_force(self, phys: np.ndarray) -> np.ndarray:
@@ -101,7 +113,15 @@ class _VelocityFeedback(Controller):
         return self.force_action(self.desired_force(phys))
 
 
+def _zeta(name: str, zeta: Any) -> float:
+    z = check_real(name, zeta)
+    if z < 0:
+        raise ValueError(f"{name} must be a damping ratio >= 0, got {zeta!r}")
+    return z
+
+
 def _default_sky(ctrl: Controller, c_sky: Any, zeta: float) -> np.ndarray:
+    zeta = _zeta("zeta_sky", zeta)
     if c_sky is None:
         L = ctrl.layout
         return 2.0 * float(zeta) * np.sqrt(L.car.k_susp * L.sprung_mass)
@@ -109,6 +129,7 @@ def _default_sky(ctrl: Controller, c_sky: Any, zeta: float) -> np.ndarray:
 
 
 def _default_ground(ctrl: Controller, c_ground: Any, zeta: float) -> np.ndarray:
+    zeta = _zeta("zeta_ground", zeta)
     if c_ground is None:
         L = ctrl.layout
         mu = np.array([c.mass for c in L.car.corners])
@@ -126,14 +147,15 @@ class Skyhook(_VelocityFeedback):
     zeta_sky : damping ratio of the default ``c_sky`` (default 0.5: 1323 N*s/m for the sedan)
     law : semi-active realization, ``"continuous"`` (clipped) or ``"on_off"``
     c_passive : body-wheel damping the active car keeps, N*s/m (default: half the vehicle's)
+    passive_share : the same as a share of the vehicle's damping, 0 to 3 (instead of ``c_passive``)
     """
 
     name = "skyhook"
     passive_share = 0.5
 
     def __init__(self, env: Any, c_sky: Any = None, zeta_sky: float = ZETA_SKY, law: str = "continuous",
-                 c_passive: Any = None) -> None:
-        super().__init__(env, law, c_passive)
+                 c_passive: Any = None, passive_share: float | None = None) -> None:
+        super().__init__(env, law, c_passive, passive_share)
         self.c_sky = _default_sky(self, c_sky, zeta_sky)
 
     def hook_force(self, phys: np.ndarray) -> np.ndarray:
@@ -153,14 +175,15 @@ class Groundhook(_VelocityFeedback):
     zeta_ground : damping ratio of the default (default 0.1: 600 N*s/m for the sedan)
     law : semi-active realization, ``"continuous"`` or ``"on_off"``
     c_passive : body-wheel damping the active car keeps, N*s/m (default: the vehicle's)
+    passive_share : the same as a share of the vehicle's damping, 0 to 3 (instead of ``c_passive``)
     """
 
     name = "groundhook"
     passive_share = 1.0
 
     def __init__(self, env: Any, c_ground: Any = None, zeta_ground: float = ZETA_GROUND, law: str = "continuous",
-                 c_passive: Any = None) -> None:
-        super().__init__(env, law, c_passive)
+                 c_passive: Any = None, passive_share: float | None = None) -> None:
+        super().__init__(env, law, c_passive, passive_share)
         self.c_ground = _default_ground(self, c_ground, zeta_ground)
 
     def hook_force(self, phys: np.ndarray) -> np.ndarray:
@@ -180,6 +203,7 @@ class Hybrid(_VelocityFeedback):
     c_sky, zeta_sky, c_ground, zeta_ground : as for :class:`Skyhook` and :class:`Groundhook`
     law : semi-active realization, ``"continuous"`` or ``"on_off"``
     c_passive : body-wheel damping the active car keeps, N*s/m (default: half the vehicle's)
+    passive_share : the same as a share of the vehicle's damping, 0 to 3 (instead of ``c_passive``)
     """
 
     name = "hybrid"
@@ -187,8 +211,8 @@ class Hybrid(_VelocityFeedback):
 
     def __init__(self, env: Any, alpha: float = 0.5, c_sky: Any = None, zeta_sky: float = ZETA_SKY,
                  c_ground: Any = None, zeta_ground: float = ZETA_GROUND, law: str = "continuous",
-                 c_passive: Any = None) -> None:
-        super().__init__(env, law, c_passive)
+                 c_passive: Any = None, passive_share: float | None = None) -> None:
+        super().__init__(env, law, c_passive, passive_share)
         if isinstance(alpha, bool) or not isinstance(alpha, (int, float)) or not 0.0 <= alpha <= 1.0:
             raise ValueError(f"alpha must be a number in [0, 1] (share of skyhook), got {alpha!r}")
         self.alpha = float(alpha)

@@ -52,9 +52,11 @@ def add_evaluate_parser(subparsers: Any) -> None:
                    help=f"registered env id ({', '.join(ENV_IDS)}), a shipped env "
                         "config name (configs/envs) or an env config YAML file (default: %(default)s)")
     p.add_argument("--policy", default=DEFAULT_POLICIES,
-                   help=f"comma-separated policies: {', '.join(CONTROLLERS)}, pretrained:<name>, or the path "
-                        "of a Stable-Baselines3 PPO/SAC/TD3 model .zip (default: %(default)s; passive, the reference, "
-                        "is added when missing)")
+                   help=f"comma-separated policies: {', '.join(CONTROLLERS)} (on a benchmark task's env config: "
+                        "the controller tuned for the task where one is shipped; textbook:<name> is the untuned "
+                        "design), pretrained:<name>, the path of a Stable-Baselines3 PPO/SAC/TD3/ARS model .zip, or a "
+                        "Python factory package.module:function called with the vector env (default: %(default)s; "
+                        "passive, the reference, is added when missing)")
     p.add_argument("--episodes", type=_episodes, default=10,
                    help=f"episodes per policy, at most {MAX_EPISODES} (default: %(default)s)")
     p.add_argument("--seed", type=_seed, default=0,

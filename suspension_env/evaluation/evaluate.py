@@ -15,7 +15,15 @@ from ..envs.registration import ENV_IDS, env_id_for
 from ..models import load_vehicle, params_from_dict, vehicle_kind
 from ..roads import ROAD_CLASSES
 from ..validation import check_memory, check_speed
-from .policies import check_spec, fixed_speed, make_policy, observation_for, policy_names
+from .policies import (
+    TEXTBOOK_PREFIX,
+    baseline_of,
+    check_spec,
+    fixed_speed,
+    make_policy,
+    observation_for,
+    policy_names,
+)
 from .report import format_table, summarize, write_csv, write_json
 from .rollout import Progress, RolloutResult, episode_steps, rollout
 
@@ -40,9 +48,16 @@ class Evaluation:
     rows: list[dict[str, Any]]
     files: dict[str, Path]
     control_period: float
+    #: the benchmark task whose env this is (its tuned references were used), or None
+    task: str | None = None
+    #: per baseline row, the arguments it was built with: tuned for the task, or its textbook design
+    references: dict[str, dict[str, Any]] = dataclasses.field(default_factory=dict)
 
     def table(self) -> str:
         lines = [format_table(self.rows, REFERENCE)]
+        for name, ref in self.references.items():
+            lines.append(f"{name}: tuned for {self.task} ({ref['file']}): {ref['kwargs']}" if ref.get("tuned")
+                         else f"{name}: the textbook design (not tuned for {self.task})")
         for name, res in self.results.items():
             t = res.extras.get("timing")
             if t:
@@ -102,8 +117,10 @@ def evaluate(
     Parameters
     ----------
     env : registered env id, shipped env config name, YAML path or EnvConfig
-    policies : baseline names (:data:`~suspension_env.evaluation.policies.BASELINES`) or SB3 model ``.zip`` paths;
-        ``passive`` (the reference of the changes in %) is added first when missing
+    policies : policy specs (:mod:`~suspension_env.evaluation.policies`): baseline names (on an env of a benchmark
+        task, tuned for it where shipped; ``textbook:<name>`` untuned), ``pretrained:<name>``, SB3 model ``.zip``
+        paths, Python factories ``package.module:function``; ``passive`` (the reference of the changes in %) is
+        added first when missing
     episodes : episodes per policy, 1 to :data:`MAX_EPISODES`; episode ``e`` is seeded ``seed + e`` for every policy
     road_class : ISO 8608 class for every episode (reset option), e.g. ``"C"``
     speed : speed for every episode, **m/s** (reset option; the CLI takes km/h)
@@ -163,6 +180,18 @@ def evaluate(
     if "road_class" in options and cfg.road.kind != "iso8608":
         raise ValueError("--road applies to ISO 8608 roads; this env's road.kind is 'events'")
     episode_speed = fixed_speed(cfg, options, specs)
+    from ..tasks.references import reference_file, task_of_config, tuned_kwargs  # noqa: PLC0415
+
+    task = task_of_config(cfg)
+    references: dict[str, dict[str, Any]] = {}
+    if task is not None:
+        for spec in specs:
+            controller = baseline_of(spec)
+            if controller is None or controller == REFERENCE:
+                continue
+            tuned = None if spec.startswith(TEXTBOOK_PREFIX) else tuned_kwargs(task, controller)
+            references[row[spec]] = ({"tuned": True, "kwargs": tuned, "file": reference_file(task).name}
+                                     if tuned is not None else {"tuned": False})
     envs: dict[str, Any] = {repr(None): base}
     plan = []
     for spec in specs:
@@ -180,7 +209,7 @@ def evaluate(
     results: dict[str, RolloutResult] = {}
     try:
         for spec, venv in plan:
-            policy = make_policy(spec, venv, episode_speed)
+            policy = make_policy(spec, venv, episode_speed, task)
             name = row[spec]
             bar.set_description(name)
             results[name] = rollout(venv, policy, int(episodes), int(seed), options or None, record, bar)
@@ -196,7 +225,8 @@ def evaluate(
                                              for k, v in kwargs.items()},
             "episodes": int(episodes), "seed": int(seed), "options": options, "policies": list(results),
             "control_period": cfg.control_period, "episode_steps": steps,
-            "timing": {n: r.extras["timing"] for n, r in results.items() if "timing" in r.extras}}
+            "timing": {n: r.extras["timing"] for n, r in results.items() if "timing" in r.extras},
+            "task": None if task is None else task.id, "references": references}
     files: dict[str, Path] = {}
     if out is not None:
         out.mkdir(parents=create_parents, exist_ok=True)
@@ -208,4 +238,5 @@ def evaluate(
             files["time_histories"] = plot_time_histories(results, out / "time_histories.png")
             files["psd"] = plot_psd(results, 1.0 / cfg.physics_dt, out / "psd.png")
             files["metrics"] = plot_metric_bars(rows, out / "metrics.png")
-    return Evaluation(env_id, kwargs, int(episodes), int(seed), options, results, rows, files, float(cfg.control_period))
+    return Evaluation(env_id, kwargs, int(episodes), int(seed), options, results, rows, files, float(cfg.control_period),
+                      None if task is None else task.id, references)

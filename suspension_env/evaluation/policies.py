@@ -1,8 +1,13 @@
 """Policies by name: the baseline controllers, or a Stable-Baselines3 model file.
 
 A policy spec is one of :data:`BASELINES`, the path of an SB3 model ``.zip`` (PPO, SAC, TD3 or
-sb3-contrib's ARS, read from the zip's metadata), or ``pretrained:<name>`` for a model shipped in
-``suspension_env/pretrained/`` (only those files). A model trained with observation normalization has
+sb3-contrib's ARS, read from the zip's metadata), ``pretrained:<name>`` for a model shipped in
+``suspension_env/pretrained/`` (only those files), or a Python factory ``package.module:function``: it is called
+with the (vector) env and returns an object with SB3's ``predict``; like the controllers it may declare what it
+observes (attributes ``needs_state``, ``needs_preview``, ``needs_speed``; a ``speed`` keyword is then passed).
+On an env of a benchmark task, a baseline name is the controller tuned for that task
+(``configs/references/<task>.yaml``, :mod:`suspension_env.tasks.references`) where one is shipped, and
+``textbook:<name>`` its untuned design. A model trained with observation normalization has
 its statistics beside it (``<model>_normalization.npz``, plain arrays, no pickle); they are applied
 before the model sees an observation. A policy that observes the last few observations has their
 number beside it (``<model>_frames.json``, :mod:`.frames`): it is given the stack. A residual policy
@@ -14,7 +19,9 @@ you trust.
 from __future__ import annotations
 
 import dataclasses
+import importlib
 import os
+import re
 import warnings
 from pathlib import Path
 from typing import Any
@@ -39,6 +46,47 @@ DEFAULT_PREVIEW = 2.0
 SB3_ALGORITHMS: tuple[str, ...] = ("PPO", "SAC", "TD3", "ARS")  # ARS from sb3-contrib
 PRETRAINED_DIR = data_dir("pretrained")
 NORMALIZATION_SUFFIX = "_normalization.npz"
+
+
+#: a baseline's untuned design on a task env: ``textbook:lqr``
+TEXTBOOK_PREFIX = "textbook:"
+_FACTORY = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*(\.[A-Za-z_][A-Za-z0-9_]*)*:[A-Za-z_][A-Za-z0-9_]*$")
+
+
+def baseline_of(spec: str) -> str | None:
+    """The controller a spec names (``lqr`` or ``textbook:lqr``), or ``None``."""
+    name = spec[len(TEXTBOOK_PREFIX):] if spec.startswith(TEXTBOOK_PREFIX) else spec
+    return name if name in BASELINES else None
+
+
+def is_factory(spec: str) -> bool:
+    """Whether ``spec`` names a Python factory ``package.module:function``."""
+    return bool(_FACTORY.match(spec)) and not spec.startswith(("pretrained:", TEXTBOOK_PREFIX))
+
+
+def load_factory(spec: str) -> Any:
+    """The callable a factory spec names; ``ValueError`` naming ``--policy`` when the module or the name is
+    missing or not callable."""
+    module, name = spec.split(":", 1)
+    try:
+        mod = importlib.import_module(module)
+    except ImportError as exc:
+        raise ValueError(f"--policy: the factory {spec!r}: module {module!r} cannot be imported ({exc})") from None
+    factory = getattr(mod, name, None)
+    if not callable(factory):
+        raise ValueError(f"--policy: the factory {spec!r}: {module!r} has no callable {name!r}")
+    return factory
+
+
+def needs(spec: str, what: str) -> bool:
+    """Whether the policy ``spec`` declares ``what`` (``needs_state``, ``needs_preview``, ``needs_speed``): a
+    baseline's class attribute, a factory's attribute; models observe what their env observes."""
+    base = baseline_of(spec)
+    if base is not None:
+        return bool(getattr(CONTROLLERS[base], what))
+    if is_factory(spec):
+        return bool(getattr(load_factory(spec), what, False))
+    return False
 
 
 def pretrained_names() -> tuple[str, ...]:
@@ -90,7 +138,7 @@ def fixed_speed(config: Any, options: dict[str, Any], specs: list[str]) -> float
     """
     lo, hi = config.road.speed_range
     speed = options.get("speed", lo if hi == lo else None)
-    need = [s for s in specs if s in NEEDS_SPEED]
+    need = [s for s in specs if needs(s, "needs_speed")]
     if need and speed is None:
         raise ValueError(f"--policy {need[0]} needs one speed for its preview (this env draws it from "
                          f"{config.road.speed_range} m/s): give --speed")
@@ -263,7 +311,12 @@ class RLlibPolicy:
 def check_spec(spec: str) -> str:
     """Validate a policy spec (a baseline name or an existing ``.zip``); returns it stripped."""
     spec = spec.strip()
-    if spec in BASELINES:
+    if baseline_of(spec) is not None:
+        return spec
+    if spec.startswith(TEXTBOOK_PREFIX):
+        raise ValueError(f"--policy: {spec!r}: {TEXTBOOK_PREFIX}<name> takes a baseline name ({', '.join(BASELINES)})")
+    if is_factory(spec):
+        load_factory(spec)
         return spec
     if spec.startswith("pretrained:"):
         name = spec.split(":", 1)[1]
@@ -279,8 +332,9 @@ def check_spec(spec: str) -> str:
             raise ValueError(f"--policy: {spec!r} is not an exported RLlib policy (a folder with rllib_policy.json)")
         check_rllib_folder(spec)
         return spec
-    raise ValueError(f"--policy: unknown policy {spec!r}; baselines: {', '.join(BASELINES)}, or the path of an "
-                     "SB3 model .zip or of an RLlib policy folder <name>.rllib")
+    raise ValueError(f"--policy: unknown policy {spec!r}; baselines: {', '.join(BASELINES)} (textbook:<name> for the "
+                     "untuned design on a task env), pretrained:<name>, the path of an SB3 model .zip or of an RLlib "
+                     "policy folder <name>.rllib, or a Python factory package.module:function")
 
 
 def observation_for(spec: str, observation: Any, speed: float | None, period: float) -> dict[str, Any] | None:
@@ -291,17 +345,44 @@ def observation_for(spec: str, observation: Any, speed: float | None, period: fl
     fixed) when the env observes none. Changing the observation does not change the episodes: the
     roads are drawn the same way whatever is observed.
     """
-    if spec not in NEEDS_STATE:
+    if spec.startswith("pretrained:"):
+        return pretrained_observation(spec.split(":", 1)[1], observation)
+    if not needs(spec, "needs_state"):
         return None
     obs = dataclasses.asdict(observation)
     changed = obs["mode"] != "state"
     obs["mode"] = "state"
-    if spec in NEEDS_PREVIEW and not obs["preview"]:
+    if needs(spec, "needs_preview") and not obs["preview"]:
         step = speed * period if speed else 0.1
         n = max(1, int(round(DEFAULT_PREVIEW / step)))
         obs["preview"] = [round(step * (i + 1), 9) for i in range(n)]
         changed = True
     return obs if changed else None
+
+
+def pretrained_card(name: str) -> dict[str, Any]:
+    """The card of the shipped model ``name`` (``suspension_env/pretrained/<name>.yaml``): how it was trained."""
+    from ..config_files import safe_load  # noqa: PLC0415
+
+    path = PRETRAINED_DIR / f"{name}.yaml"
+    try:
+        with open(path, encoding="utf-8") as fh:
+            card = safe_load(fh)
+    except OSError as exc:
+        raise ValueError(f"--policy: pretrained:{name}: its card {str(path)!r} cannot be read ({exc})") from None
+    if not isinstance(card, dict):
+        raise ValueError(f"--policy: pretrained:{name}: its card {str(path)!r} is not a mapping")
+    return card
+
+
+def pretrained_observation(name: str, observation: Any) -> dict[str, Any] | None:
+    """The observation section the shipped model ``name`` was trained with, when it differs from the env's
+    ``observation`` (``None``: the env's own will do): a model observes what it was trained to observe."""
+    from ..envs.config import env_config  # noqa: PLC0415
+
+    env = pretrained_card(name).get("env") or {}
+    trained = env_config(env.get("config"), **{k: v for k, v in env.items() if k != "config"}).observation
+    return None if trained == observation else dataclasses.asdict(trained)
 
 
 #: the hyperparameters an SB3 zip's ``data`` record stores that only one algorithm has (read as JSON, no pickle)
@@ -373,11 +454,26 @@ def load_model(path: str, env: Any, frame_stack: int = 1) -> Any:
     return model
 
 
-def make_policy(spec: str, env: Any, speed: float | None = None) -> Any:
-    """The policy ``spec`` for ``env`` (a baseline built from the env, or a loaded model)."""
-    if spec in BASELINES:
-        kwargs = {"speed": speed} if spec in NEEDS_SPEED and speed is not None else {}
-        return make_controller(spec, env, **kwargs)
+def make_policy(spec: str, env: Any, speed: float | None = None, task: Any = None) -> Any:
+    """The policy ``spec`` for ``env`` (a baseline built from the env, a factory's policy, or a loaded model).
+
+    ``task`` (a :class:`~suspension_env.tasks.TaskSpec`): the benchmark task ``env`` belongs to; a baseline name is
+    then built with its tuned arguments for that task where they are shipped (``textbook:<name>``: never)."""
+    kwargs = {"speed": speed} if needs(spec, "needs_speed") and speed is not None else {}
+    base = baseline_of(spec)
+    if base is not None:
+        tuned = None
+        if task is not None and not spec.startswith(TEXTBOOK_PREFIX):
+            from ..tasks.references import tuned_kwargs  # noqa: PLC0415
+
+            tuned = tuned_kwargs(task, base)
+        return make_controller(base, env, **{**(tuned or {}), **kwargs})
+    if is_factory(spec):
+        policy = load_factory(spec)(env, **kwargs)
+        if not callable(getattr(policy, "predict", None)):
+            raise ValueError(f"--policy: the factory {spec!r} returned {type(policy).__name__}, which has no "
+                             "predict(observation, state, episode_start, deterministic) method (SB3's signature)")
+        return policy
     if spec.endswith(RLLIB_SUFFIX):
         rl = RLlibPolicy(spec)
         want = tuple(env.single_observation_space.shape)

@@ -7,6 +7,7 @@ import json
 import numpy as np
 import pytest
 
+from suspension_env.benchmark import shipped_references
 from suspension_env.benchmark.run import benchmark, parse_policy
 from suspension_env.cli import main
 
@@ -20,7 +21,10 @@ def test_passive_scores_exactly_zero_and_the_files_are_written(tmp_path, capsys)
     data = json.loads((out / "benchmark.json").read_text())
     task = data["tasks"]["quarter_semi_active-v1"]
     assert task["score"] == 0.0 and task["score_ci"] == [0.0, 0.0]
-    assert task["protocol"].startswith("exploration") and data["references_tuned"] is False
+    assert task["protocol"].startswith("exploration")
+    shipped = shipped_references("quarter_semi_active")
+    assert task["references_tuned"] == {r: r in shipped for r in task["references"]}
+    assert data["references_tuned"] == all(task["references_tuned"].values())
     assert task["reference"] in task["references"] and task["reference_return_mean"] == max(task["references"].values())
     assert len(task["runs"]["passive"]["returns"]) == 2
     assert (out / "benchmark.md").is_file() and (out / "benchmark.png").stat().st_size > 1000

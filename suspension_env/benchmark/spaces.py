@@ -1,0 +1,129 @@
+"""What ``tune`` may change in each classical controller: the registry of tuning spaces.
+
+A controller's space is a tuple of :class:`Param`; each is one keyword argument of the controller's
+constructor (a dotted name is a key of a mapping argument: ``reward.travel`` is ``reward={"travel": ...}``).
+The LQRs' design weights are searched as multiples of the task env's own reward weights (log scale), so that
+one space serves every task; the shipped reference records the absolute weights. A parameter that only applies
+to one actuator mode says so (``actuator``): the hook laws' ``passive_share`` is the active car's, their
+semi-active ``law`` the damper's.
+
+Defined once, read by ``suspension-env tune``, :func:`suspension_env.benchmark.reference` and the docs.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+from ..controllers import CONTROLLERS
+
+
+@dataclass(frozen=True)
+class Param:
+    """One tunable constructor argument.
+
+    ``low``/``high`` bound a number (``log``: searched on a log scale; ``integer``: an int); ``choices`` lists
+    the values of a categorical one. ``relative`` marks a reward weight searched as a multiple of the env's
+    own weight of that term. ``actuator`` restricts it to ``"active"`` or ``"semi_active"`` envs.
+    """
+
+    name: str
+    low: float | None = None
+    high: float | None = None
+    log: bool = False
+    integer: bool = False
+    choices: tuple[Any, ...] | None = None
+    relative: bool = False
+    actuator: str | None = None
+    help: str = ""
+
+    def __post_init__(self) -> None:
+        if self.choices is None and (self.low is None or self.high is None or not self.low < self.high):
+            raise ValueError(f"tuning parameter {self.name}: a number needs low < high, got {self.low}, {self.high}")
+        if self.log and (self.low is None or self.low <= 0):
+            raise ValueError(f"tuning parameter {self.name}: a log-scale range needs low > 0")
+        if self.actuator not in (None, "active", "semi_active"):
+            raise ValueError(f"tuning parameter {self.name}: actuator must be None, 'active' or 'semi_active'")
+
+
+def _weights(*terms: str) -> tuple[Param, ...]:
+    return tuple(Param(f"reward.{t}", 1 / 30, 30.0, log=True, relative=True,
+                       help=f"design weight of the reward's {t!r} term, as a multiple of the env's") for t in terms)
+
+
+_LQR_WEIGHTS = _weights("tire_load", "travel", "effort")
+_SHARE = Param("passive_share", 0.0, 1.5, actuator="active",
+               help="share of the vehicle's damping the active car keeps (the rest is emulated away)")
+_LAW = Param("law", choices=("continuous", "on_off"), actuator="semi_active", help="the semi-active realization")
+_SKY = Param("zeta_sky", 0.02, 5.0, log=True, help="skyhook damping ratio of the sprung mass")
+_GROUND = Param("zeta_ground", 0.005, 2.0, log=True, help="groundhook damping ratio of the unsprung mass")
+
+#: controller name -> its tuning space (the controllers of :data:`suspension_env.controllers.CONTROLLERS`)
+TUNING_SPACES: dict[str, tuple[Param, ...]] = {
+    "skyhook": (_SKY, _SHARE, _LAW),
+    "groundhook": (_GROUND, _SHARE, _LAW),
+    "hybrid": (Param("alpha", 0.0, 1.0, help="the skyhook share of the hybrid law"), _SKY, _GROUND, _SHARE, _LAW),
+    "lqr": _LQR_WEIGHTS,
+    "lqr_preview": _LQR_WEIGHTS,
+    "lqr_wheelbase": _LQR_WEIGHTS,
+    "lookahead": (Param("candidates", 3, 31, integer=True, help="actions tried per step (odd: the grid holds 0)"),),
+}
+
+unknown = sorted(set(TUNING_SPACES) - set(CONTROLLERS))
+if unknown:  # pragma: no cover - a registry typo
+    raise RuntimeError(f"TUNING_SPACES names unknown controllers {unknown}")
+
+
+def tunable_names() -> list[str]:
+    """The controllers ``tune`` can tune."""
+    return sorted(TUNING_SPACES)
+
+
+def space_for(name: str, semi_active: bool) -> tuple[Param, ...]:
+    """The tuning space of controller ``name`` on an env whose actuator is semi-active or not."""
+    if name not in TUNING_SPACES:
+        raise ValueError(f"--controller: {name!r} has no tuning space; tunable: {tunable_names()}")
+    mode = "semi_active" if semi_active else "active"
+    return tuple(p for p in TUNING_SPACES[name] if p.actuator in (None, mode))
+
+
+def to_kwargs(values: dict[str, Any], space: tuple[Param, ...], env_weights: Any) -> dict[str, Any]:
+    """The constructor keyword arguments of a point of ``space`` (``values`` by parameter name): relative reward
+    weights become absolute (times ``env_weights``' own, a RewardConfig), dotted names nested mappings."""
+    out: dict[str, Any] = {}
+    for p in space:
+        v = values[p.name]
+        if p.relative:
+            v = float(v) * float(getattr(env_weights, p.name.split(".", 1)[1]))
+        elif p.integer:
+            v = int(v)
+        elif p.choices is None:
+            v = float(v)
+        if "." in p.name:
+            head, key = p.name.split(".", 1)
+            out.setdefault(head, {})[key] = v
+        else:
+            out[p.name] = v
+    return out
+
+
+def textbook_point(name: str, space: tuple[Param, ...], controller_defaults: dict[str, Any]) -> dict[str, Any]:
+    """The untuned design as a point of ``space`` (relative weights 1, the constructor's defaults), or the
+    parameters of it that lie inside the space (Optuna's enqueued first trial)."""
+    point: dict[str, Any] = {}
+    for p in space:
+        if p.relative:
+            point[p.name] = 1.0
+            continue
+        if p.name not in controller_defaults:
+            continue
+        v = controller_defaults[p.name]
+        if p.choices is not None:
+            if v in p.choices:
+                point[p.name] = v
+        elif v is not None and p.low <= v <= p.high:  # type: ignore[operator]
+            point[p.name] = v
+    return point
+
+
+__all__ = ["TUNING_SPACES", "Param", "space_for", "textbook_point", "to_kwargs", "tunable_names"]

@@ -1,0 +1,291 @@
+"""``tune``: a classical controller tuned for a task's own return on training episodes, with Optuna.
+
+The objective is the task's return (the env's reward, summed over the episode), averaged over ``episodes``
+training episodes seeded ``first_seed, first_seed + 1, ...``: the same episodes for every trial (common random
+numbers, so the objective is deterministic and two designs differ by their own merit, not by their roads).
+The tuning seeds must stay out of every task's held-out episodes (:func:`~suspension_env.tasks.check_not_heldout`);
+the default block starts at :data:`TUNING_SEED`. The sampler is Optuna's TPE, seeded, multivariate; the first
+trial is the textbook design (the constructor's defaults), so the tuned design is never worse than it on the
+tuning episodes. The space of each controller is :data:`~.spaces.TUNING_SPACES`.
+
+Why Optuna: the field's standard for hyperparameter search (RL Zoo and Ray Tune use it), seeded and
+reproducible, with categorical and log-scale parameters in one space; TPE needs no gradient and tolerates the
+few failed designs (an LQR whose weights admit no stabilizing solution is a failed trial, not a crash).
+"""
+
+from __future__ import annotations
+
+import csv
+import datetime as _dt
+import inspect
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from ..config_files import safe_load
+from ..controllers import CONTROLLERS
+from ..evaluation.rollout import rollout
+from ..extras import require_extra
+from ..tasks import TaskSpec, check_not_heldout, get_task
+from ..tasks.references import reference_env, reference_file
+from .spaces import Param, space_for, textbook_point, to_kwargs
+
+#: the first seed of the default tuning episodes (training seeds: far from every held-out block, 9 000 000 on)
+TUNING_SEED = 1_000_000
+TUNING_EPISODES = 64
+TUNING_TRIALS = 60
+MAX_TRIALS = 2000
+#: rounds of coordinate steps after the TPE trials (:func:`tune`'s ``polish``)
+POLISH_ROUNDS = 4
+
+
+@dataclass
+class TuneResult:
+    """One controller tuned for one task."""
+
+    task: TaskSpec
+    controller: str
+    kwargs: dict[str, Any]
+    tuned_return: float
+    textbook_return: float
+    values: list[float]
+    params: list[dict[str, Any]]
+    episodes: int
+    first_seed: int
+    seed: int
+    trials: int
+    tuned_returns: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    textbook_returns: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    files: dict[str, Path] = field(default_factory=dict)
+
+    @property
+    def best_so_far(self) -> list[float]:
+        out, best = [], -math.inf
+        for v in self.values:
+            best = max(best, v) if math.isfinite(v) else best
+            out.append(best)
+        return out
+
+    def command(self) -> str:
+        return (f"suspension-env tune --task {self.task.id} --controller {self.controller} --trials {self.trials} "
+                f"--episodes {self.episodes} --tuning-seed {self.first_seed} --seed {self.seed} --ship")
+
+    def record(self) -> dict[str, Any]:
+        """What the reference file keeps of it."""
+        return {
+            "kwargs": _plain(self.kwargs),
+            "tuning_return": round(self.tuned_return, 3),
+            "textbook_return": round(self.textbook_return, 3),
+            "tuning_episodes": {"first_seed": self.first_seed, "episodes": self.episodes},
+            "sampler": {"name": "optuna.samplers.TPESampler", "seed": self.seed, "multivariate": True},
+            "trials": self.trials,
+            "command": self.command(),
+            "date": _dt.date.today().isoformat(),
+        }
+
+
+def _plain(value: Any) -> Any:
+    if isinstance(value, dict):
+        return {k: _plain(v) for k, v in value.items()}
+    if isinstance(value, (float, np.floating)):
+        return float(f"{float(value):.6g}")
+    if isinstance(value, np.integer):
+        return int(value)
+    return value
+
+
+def _defaults(name: str) -> dict[str, Any]:
+    cls = CONTROLLERS[name]
+    out = {k: p.default for k, p in inspect.signature(cls.__init__).parameters.items()
+           if p.default is not inspect.Parameter.empty}
+    if "passive_share" in out and out["passive_share"] is None:
+        out["passive_share"] = getattr(cls, "passive_share", None)
+    return out
+
+
+def _suggest(trial: Any, p: Param) -> Any:
+    if p.choices is not None:
+        return trial.suggest_categorical(p.name, list(p.choices))
+    if p.integer:
+        return trial.suggest_int(p.name, int(p.low), int(p.high), log=p.log)  # type: ignore[arg-type]
+    return trial.suggest_float(p.name, float(p.low), float(p.high), log=p.log)  # type: ignore[arg-type]
+
+
+def _neighbours(point: dict[str, Any], space: tuple[Param, ...], step: float) -> list[dict[str, Any]]:
+    """The coordinate variants of ``point`` inside ``space``: each number up and down by ``step`` (a factor
+    ``1 + step`` on a log scale, ``step / 4`` of the range on a linear one, 1 for an integer), each other choice."""
+    out: list[dict[str, Any]] = []
+    for p in space:
+        if p.name not in point:
+            continue
+        v = point[p.name]
+        if p.choices is not None:
+            cands = [c for c in p.choices if c != v]
+        elif p.integer:
+            cands = [v - 1, v + 1] if step >= 0.2 else []
+        elif p.log:
+            cands = [v * (1 + step), v / (1 + step)]
+        else:
+            d = step / 4 * (float(p.high) - float(p.low))  # type: ignore[arg-type]
+            cands = [v + d, v - d]
+        for c in cands:
+            if p.choices is None and not float(p.low) <= c <= float(p.high):  # type: ignore[arg-type]
+                continue
+            out.append({**point, p.name: c})
+    return out
+
+
+def _check_int(flag: str, value: Any, low: int, high: int) -> int:
+    if isinstance(value, bool) or not isinstance(value, (int, np.integer)):
+        raise TypeError(f"{flag} must be an integer from {low} to {high}, got {type(value).__name__} {value!r}")
+    if not low <= int(value) <= high:
+        raise ValueError(f"{flag} must be an integer from {low} to {high}, got {value!r}")
+    return int(value)
+
+
+def tune(task: str | TaskSpec, controller: str, trials: int = TUNING_TRIALS, episodes: int = TUNING_EPISODES,
+         first_seed: int = TUNING_SEED, seed: int = 0, out: str | Path | None = None,
+         progress: bool = False, polish: int = POLISH_ROUNDS) -> TuneResult:
+    """Tune ``controller`` for ``task`` (see the module docstring); with ``out``, write ``tuning.csv``,
+    ``convergence.png`` and ``reference.yaml`` there. After the TPE trials, ``polish`` rounds of coordinate steps
+    around the best point (each parameter up and down by ``step``: 20 % of a log-scale value, 5 % of a linear
+    range, the next integer; the step halves when a round finds nothing better) settle it where no simple variant
+    does better on the tuning episodes."""
+    step = 0.2
+    polish = _check_int("polish", polish, 0, 100)
+    spec = task if isinstance(task, TaskSpec) else get_task(task)
+    if controller not in CONTROLLERS:
+        raise ValueError(f"--controller: unknown controller {controller!r}; the controllers are {sorted(CONTROLLERS)}")
+    trials = _check_int("--trials", trials, 1, MAX_TRIALS)
+    episodes = _check_int("--episodes", episodes, 2, 10_000)
+    first_seed = _check_int("--tuning-seed", first_seed, 0, 2**63 - 1)
+    seed = _check_int("--seed", seed, 0, 2**32 - 1)
+    check_not_heldout("--tuning-seed", first_seed, episodes)
+    require_extra("tune", "tune")
+    import optuna  # noqa: PLC0415
+
+    venv = reference_env(spec, controller, num_envs=min(episodes, 64), info_signals=True)
+    cfg = venv.unwrapped.config
+    space = space_for(controller, cfg.actuator.mode == "semi_active")
+    cls = CONTROLLERS[controller]
+    extra: dict[str, Any] = {}
+    lo, hi = cfg.road.speed_range
+    if cls.needs_speed and lo == hi:
+        extra["speed"] = lo
+
+    def returns_of(kwargs: dict[str, Any]) -> np.ndarray:
+        ctrl = cls(venv, **kwargs, **extra)
+        return rollout(venv, ctrl, episodes, first_seed, None, record=0).returns
+
+    def objective(trial: Any) -> float:
+        values = {p.name: _suggest(trial, p) for p in space}
+        value = float(np.mean(returns_of(to_kwargs(values, space, cfg.reward))))
+        if not math.isfinite(value):
+            raise ValueError(f"a non-finite return {value}")
+        return value
+
+    optuna.logging.set_verbosity(optuna.logging.WARNING)
+    sampler = optuna.samplers.TPESampler(seed=seed, multivariate=True, n_startup_trials=min(10, trials))
+    study = optuna.create_study(direction="maximize", sampler=sampler)
+    study.enqueue_trial(textbook_point(controller, space, _defaults(controller)))
+    catch = (ValueError, np.linalg.LinAlgError)
+    try:
+        study.optimize(objective, n_trials=trials, catch=catch, show_progress_bar=progress)
+        done = [t for t in study.trials if t.state == optuna.trial.TrialState.COMPLETE]
+        if not done:
+            raise RuntimeError(f"tune: no trial of {controller} on {spec.id} completed (every design failed)")
+        for _ in range(polish):  # coordinate steps around the best point, halved when none improves
+            variants = _neighbours(study.best_trial.params, space, step)
+            if not variants:
+                break
+            before = study.best_value
+            for v in variants:
+                study.enqueue_trial(v)
+            study.optimize(objective, n_trials=len(variants), catch=catch)
+            if study.best_value <= before:
+                step /= 2
+        best = study.best_trial
+        kwargs = _plain(to_kwargs(best.params, space, cfg.reward))
+        tuned = returns_of(kwargs)
+        textbook = returns_of({})
+    finally:
+        venv.close()
+    values = [float(t.value) if t.value is not None else math.nan for t in study.trials]
+    result = TuneResult(spec, controller, kwargs, float(tuned.mean()), float(textbook.mean()), values,
+                        [dict(t.params) for t in study.trials], episodes, first_seed, seed, trials, tuned, textbook)
+    if out is not None:
+        result.files = write_tuning(result, Path(out))
+    return result
+
+
+def write_tuning(result: TuneResult, out: Path) -> dict[str, Path]:
+    """``tuning.csv`` (every trial, its return and the best so far), ``convergence.png`` and ``reference.yaml``."""
+    import yaml  # noqa: PLC0415
+
+    out.mkdir(parents=True, exist_ok=True)
+    files = {"csv": out / "tuning.csv", "plot": out / "convergence.png", "reference": out / "reference.yaml"}
+    names = sorted({k for p in result.params for k in p})
+    with open(files["csv"], "w", newline="", encoding="utf-8") as fh:
+        w = csv.writer(fh)
+        w.writerow(["trial", "return", "best_so_far", *names])
+        for i, (v, b, p) in enumerate(zip(result.values, result.best_so_far, result.params, strict=True)):
+            w.writerow([i, v, b, *[p.get(n, "") for n in names]])
+    plot_convergence([result], files["plot"])
+    files["reference"].write_text(yaml.safe_dump({result.controller: result.record()}, sort_keys=False),
+                                  encoding="utf-8")
+    return files
+
+
+def plot_convergence(results: list[TuneResult], path: Path) -> Path:
+    """The best tuning return so far against the trial, one line per result, the textbook design dashed."""
+    import matplotlib  # noqa: PLC0415
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt  # noqa: PLC0415
+
+    fig, ax = plt.subplots(figsize=(6.4, 3.6))
+    for r in results:
+        line, = ax.plot(np.arange(len(r.values)), r.best_so_far, label=f"{r.controller} (tuned {r.tuned_return:.0f})")
+        ax.axhline(r.textbook_return, color=line.get_color(), ls="--", lw=0.8)
+    ax.set_xlabel("trial (Optuna TPE; trial 0 is the textbook design, dashed)")
+    ax.set_ylabel("mean tuning return")
+    ax.set_title(f"{results[0].task.id}: tuning on {results[0].episodes} training episodes")
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
+
+
+def ship(result: TuneResult, path: Path | None = None) -> Path:
+    """Merge ``result`` into the task's shipped reference file (the package's, in a checkout)."""
+    import yaml  # noqa: PLC0415
+
+    target = reference_file(result.task) if path is None else Path(path)
+    data: dict[str, Any] = {}
+    if target.is_file():
+        with open(target, encoding="utf-8") as fh:
+            data = safe_load(fh) or {}
+    refs = dict(data.get("references") or {})
+    refs[result.controller] = result.record()
+    header = (f"# The classical references tuned for task {result.task.id} (configs/envs/{result.task.env_config}.yaml)\n"
+              "# on training episodes, never the held-out ones. Written by `suspension-env tune ... --ship`: each entry's\n"
+              "# command regenerates it; do not edit by hand. `evaluate` and `benchmark` build these controllers on the\n"
+              "# task's env; `textbook:<name>` is the untuned design.\n")
+    body = yaml.safe_dump({"task": result.task.id, "config_sha256": result.task.config_sha256,
+                           "references": dict(sorted(refs.items()))}, sort_keys=False)
+    target.parent.mkdir(parents=True, exist_ok=True)
+    tmp = target.with_name(target.name + ".tmp")
+    tmp.write_text(header + body, encoding="utf-8")
+    tmp.replace(target)
+    from ..tasks.references import _load  # noqa: PLC0415
+
+    _load.cache_clear()
+    return target
+
+
+__all__ = ["TUNING_EPISODES", "TUNING_SEED", "TUNING_TRIALS", "TuneResult", "plot_convergence", "ship", "tune",
+           "write_tuning"]

@@ -1,0 +1,162 @@
+"""``tune``: Optuna on the task's own return, the held-out guard, the shipped record and what is built from it."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+import yaml
+
+from suspension_env.benchmark import spaces
+from suspension_env.benchmark import tune as tune_module
+from suspension_env.benchmark.tune import ship, tune
+from suspension_env.cli import main
+from suspension_env.controllers import LQR, Skyhook
+from suspension_env.envs.config import env_config
+from suspension_env.evaluation.rollout import rollout
+from suspension_env.tasks import references
+from suspension_env.tasks.references import reference, reference_env
+
+optuna = pytest.importorskip("optuna")
+
+
+@pytest.fixture
+def refs_dir(tmp_path, monkeypatch):
+    """The package's reference folder replaced by an empty one."""
+    monkeypatch.setattr(references, "references_dir", lambda: tmp_path)
+    references._load.cache_clear()
+    yield tmp_path
+    references._load.cache_clear()
+
+
+def test_the_lqr_of_the_rewards_own_weights_is_already_optimal_on_the_linear_task():
+    # quarter_class_c is a linear car (no bump stops bind, the tire stays on a class C road) and a quadratic cost:
+    # the LQR designed with the reward's own weights minimizes it among all linear state feedbacks, so no other
+    # design weights can do better than the model's rounding and the sample's noise (a per mille of the return)
+    r = tune("quarter_class_c", "lqr", trials=10, episodes=4, polish=1)
+    assert r.values[0] == pytest.approx(r.textbook_return)  # trial 0 is the textbook design
+    assert r.params[0] == {"reward.tire_load": 1.0, "reward.travel": 1.0, "reward.effort": 1.0}
+    assert r.tuned_return >= r.textbook_return - 1e-9
+    assert r.tuned_return - r.textbook_return < 1e-3 * abs(r.textbook_return)
+    # and the other trials' designs are measurably worse, so the comparison can tell designs apart
+    assert min(v for v in r.values if np.isfinite(v)) < r.textbook_return - 1e-2 * abs(r.textbook_return)
+
+
+def test_travel_weight_is_what_binds_on_the_severe_road():
+    # with +-60 mm bump stops on class D-E roads the textbook travel weight (8) lets the stops hit; the tuner must
+    # find a larger one (the issue measured travel 40 beating the textbook LQR by some 6000 in return)
+    r = tune("quarter_severe", "lqr", trials=8, episodes=4, polish=0)
+    assert r.kwargs["reward"]["travel"] > 8.0
+    assert r.tuned_return > r.textbook_return
+
+
+def test_tuning_seeds_in_a_heldout_range_are_refused_by_task():
+    with pytest.raises(ValueError, match=r"--tuning-seed: seeds 9003000\.\.9003009 reach into the held-out episodes "
+                                         r"of task quarter_severe-v1"):
+        tune("quarter_severe", "lqr", trials=1, episodes=10, first_seed=9_003_000)
+
+
+@pytest.mark.parametrize(("kwargs", "error", "match"), [
+    ({"controller": "pid"}, ValueError, "--controller: unknown controller 'pid'"),
+    ({"controller": "passive"}, ValueError, "--controller: 'passive' has no tuning space"),
+    ({"trials": 0}, ValueError, "--trials must be an integer from 1 to 2000"),
+    ({"trials": 2.5}, TypeError, "--trials must be an integer"),
+    ({"episodes": 1}, ValueError, "--episodes must be an integer from 2"),
+])
+def test_bad_tuning_arguments_name_the_flag(kwargs, error, match):
+    args = {"task": "quarter_class_c", "controller": "lqr", "trials": 1, "episodes": 2, **kwargs}
+    with pytest.raises(error, match=match):
+        tune(**args)
+
+
+def test_relative_weights_become_the_envs_weights_times_the_factor_and_neighbours_stay_inside():
+    space = spaces.space_for("lqr", semi_active=False)
+    cfg = env_config("quarter_severe")
+    kw = spaces.to_kwargs({"reward.tire_load": 0.5, "reward.travel": 5.0, "reward.effort": 1.0}, space, cfg.reward)
+    assert kw == {"reward": {"tire_load": 0.5 * cfg.reward.tire_load, "travel": 5.0 * cfg.reward.travel,
+                             "effort": cfg.reward.effort}}
+    # the semi-active damper gets the law, the active car the passive share, never both
+    assert [p.name for p in spaces.space_for("skyhook", semi_active=True)] == ["zeta_sky", "law"]
+    assert [p.name for p in spaces.space_for("skyhook", semi_active=False)] == ["zeta_sky", "passive_share"]
+    sky = spaces.space_for("skyhook", semi_active=False)
+    near = tune_module._neighbours({"zeta_sky": 5.0, "passive_share": 0.0}, sky, 0.2)
+    assert len(near) == 2  # 6.0 and -0.075 lie outside the space
+    assert near[0] == {"zeta_sky": pytest.approx(5.0 / 1.2), "passive_share": 0.0}
+    assert near[1] == {"zeta_sky": 5.0, "passive_share": pytest.approx(0.2 / 4 * 1.5)}
+
+
+def test_a_shipped_reference_builds_the_tuned_controller_and_evaluate_uses_it(refs_dir, capsys):
+    r = tune("quarter_severe", "skyhook", trials=2, episodes=2, polish=0)
+    r.kwargs = {"zeta_sky": 2.5, "passive_share": 0.2}  # a design far from the textbook one, to tell them apart
+    path = ship(r)
+    assert path == refs_dir / "quarter_severe-v1.yaml"
+    data = yaml.safe_load(path.read_text())
+    assert data["task"] == "quarter_severe-v1" and data["references"]["skyhook"]["kwargs"] == r.kwargs
+    assert "--tuning-seed 1000000" in data["references"]["skyhook"]["command"]
+
+    venv = reference_env("quarter_severe", "skyhook", num_envs=2, info_signals=True)
+    by_hand = rollout(venv, Skyhook(venv, zeta_sky=2.5, passive_share=0.2), 2, 5000, record=0).returns
+    textbook = rollout(venv, Skyhook(venv), 2, 5000, record=0).returns
+    built = reference("quarter_severe", "skyhook", venv)
+    assert np.array_equal(rollout(venv, built, 2, 5000, record=0).returns, by_hand)
+    venv.close()
+    assert not np.allclose(by_hand, textbook)
+
+    assert main(["evaluate", "--env", "quarter_severe", "--policy", "skyhook,textbook:skyhook", "--episodes", "2",
+                 "--seed", "5000", "--no-progress", "--no-plots"]) == 0
+    out = capsys.readouterr().out
+    assert "skyhook: tuned for quarter_severe-v1 (quarter_severe-v1.yaml)" in out
+    assert "textbook:skyhook: the textbook design" in out
+
+    from suspension_env.evaluation import evaluate
+
+    ev = evaluate("quarter_severe", ["skyhook", "textbook:skyhook"], episodes=2, seed=5000, plots=False,
+                  progress=False)
+    assert np.array_equal(ev.results["skyhook"].returns, by_hand)
+    assert np.array_equal(ev.results["textbook:skyhook"].returns, textbook)
+    assert ev.task == "quarter_severe-v1"
+
+
+def test_reference_refuses_an_env_of_another_task_and_an_untuned_name(refs_dir):
+    env = reference_env("quarter_class_c", "lqr")
+    with pytest.raises(ValueError, match=r"env: not an env of task quarter_severe-v1 .*differs in vehicle_overrides"):
+        reference("quarter_severe", "lqr", env)
+    with pytest.raises(ValueError, match=r"'lqr' is not tuned for task quarter_class_c-v1; tuned: none yet"):
+        reference("quarter_class_c", "lqr", env)
+    env.close()
+
+
+def test_an_env_whose_reward_differs_from_the_tasks_gets_no_tuned_reference(refs_dir):
+    r = tune("quarter_class_c", "lqr", trials=1, episodes=2, polish=0)
+    r.kwargs = {"reward": {"travel": 80.0}}
+    ship(r)
+    from suspension_env.evaluation import evaluate
+
+    ev = evaluate("quarter_class_c", ["lqr"], episodes=2, seed=5000, plots=False, progress=False,
+                  env_kwargs={"reward": {"travel": 9.0}})
+    assert ev.task is None and ev.references == {}
+    venv = reference_env("quarter_class_c", "lqr", num_envs=2, info_signals=True)
+    textbook = rollout(venv, LQR(venv), 2, 5000, record=0).returns
+    tuned = rollout(venv, LQR(venv, reward={"travel": 80.0}), 2, 5000, record=0).returns
+    venv.close()
+    ev = evaluate("quarter_class_c", ["lqr"], episodes=2, seed=5000, plots=False, progress=False)
+    assert np.array_equal(ev.results["lqr"].returns, tuned) and not np.array_equal(tuned, textbook)
+
+
+def test_the_tune_command_writes_its_curve_and_record(tmp_path, capsys):
+    out = tmp_path / "tune"
+    assert main(["tune", "--task", "quarter_semi_active", "--controller", "groundhook", "--trials", "3",
+                 "--episodes", "2", "--out", str(out), "--no-progress"]) == 0
+    printed = capsys.readouterr().out
+    assert "quarter_semi_active-v1 groundhook: tuning return" in printed
+    rows = (out / "groundhook" / "tuning.csv").read_text().splitlines()
+    assert rows[0].startswith("trial,return,best_so_far") and len(rows) >= 1 + 3
+    assert (out / "groundhook" / "convergence.png").stat().st_size > 1000
+    record = yaml.safe_load((out / "groundhook" / "reference.yaml").read_text())["groundhook"]
+    assert set(record["kwargs"]) == {"zeta_ground", "law"}  # a semi-active damper: no passive share
+
+
+def test_the_tune_command_refuses_a_bad_trial_count(capsys):
+    with pytest.raises(SystemExit) as exc:
+        main(["tune", "--task", "quarter_semi_active", "--controller", "groundhook", "--trials", "0"])
+    assert exc.value.code == 2
+    assert "--trials: must be an integer 1-2000, got '0'" in capsys.readouterr().err
