@@ -20,8 +20,10 @@ actuator and the observation layout from it, and maps observations (one ``(n,)``
   (observation mode ``"state"``); :class:`PreviewLQR` adds road preview (``observation.preview``);
   :class:`WheelbaseLQR` feeds the preview LQR what the leading wheels have already crossed (memory,
   no road sensor: the bound for policies without road preview on a car with a wheelbase).
-* :class:`MPC`: the LQR's model and cost over a horizon with the force, rate, bump-stop and tire lift-off
-  limits (OSQP); :class:`PreviewMPC` adds road preview.
+* :class:`MPC`: sampling MPC (MPPI) around the LQR, its candidates rolled out on the env's own compiled step
+  and scored by the env's reward plus the LQR's cost-to-go, the road ahead from the road's stochastic model;
+  :class:`PreviewMPC` rolls out on the previewed road, :class:`RealTimeMPC` (``mpc_rt``) fits the control
+  period. The linear QP MPC (OSQP) it replaced is :class:`~.mpc_qp.LinearMPC` (unregistered).
 * :class:`Lookahead`: one control period of the env's own step over a grid of actions plus the LQR's,
   scored by the period's reward and the LQR's cost-to-go (observation mode ``"state"``).
 
@@ -36,7 +38,8 @@ from .base import Controller, EnvLayout, MissingSignalError, SignalReader
 from .classical import Groundhook, Hybrid, Passive, Skyhook
 from .lookahead import Lookahead
 from .lqr import LQR, LQRDesign, PreviewLQR, cost_outputs, discretize, lqr_continuous, lqr_design, lqr_discrete, van_loan
-from .mpc import MPC, PreviewMPC
+from .mpc import MPC, PreviewMPC, RealTimeMPC
+from .mpc_qp import LinearMPC, PreviewLinearMPC
 from .wheelbase import WheelbaseLQR
 
 CONTROLLERS: dict[str, type[Controller]] = {
@@ -49,6 +52,7 @@ CONTROLLERS: dict[str, type[Controller]] = {
     "lqr_wheelbase": WheelbaseLQR,
     "mpc": MPC,
     "mpc_preview": PreviewMPC,
+    "mpc_rt": RealTimeMPC,
     "lookahead": Lookahead,
 }
 
@@ -68,12 +72,15 @@ __all__ = [
     "Groundhook",
     "Hybrid",
     "LQRDesign",
+    "LinearMPC",
     "Lookahead",
     "MPC",
     "MissingSignalError",
     "Passive",
     "PreviewLQR",
+    "PreviewLinearMPC",
     "PreviewMPC",
+    "RealTimeMPC",
     "SignalReader",
     "Skyhook",
     "WheelbaseLQR",

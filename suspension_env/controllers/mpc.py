@@ -1,796 +1,526 @@
-r"""Constrained linear MPC on the LQR's model and cost, solved with OSQP.
+r"""Sampling MPC (MPPI) around the LQR, rolled out on the env's own compiled step.
 
-Model and cost
---------------
-Exactly the discrete LQR's (:mod:`.lqr`): car plus ISO 2631 filters in the static-deflection coordinates
-``x~ = x - G z_r``, the force held over the control period ``T``, the env's quadratic reward terms
-integrated over the period (Van Loan, :meth:`~.lqr.LQRDesign.period_cost`) and, as terminal cost, the
-DARE solution ``P``. Over a horizon of ``H`` periods the prediction state is ``Z = [x~, D, z_r]``: the
-road increments ahead ``D`` (the preview LQR's shift register; empty without preview) and the road
-height under each wheel. Without preview the road ahead is constant (zero increments: the
-minimum-variance prediction of a road of waviness 2); with preview (:class:`PreviewMPC`) the increments
-come from the observed heights, interpolated as :class:`~.lqr.PreviewLQR` does, and are zero beyond it
-(the preview LQR's ``P`` on ``[x~, D]`` is the terminal cost).
+Why sampling
+------------
+What binds on the hard tasks is non-smooth: bump stops (a stiff spring that engages at +-60 mm), a tire
+that leaves the road (one-sided contact), the reward's airborne term (a fraction of samples) and the
+actuator's saturation. A sampling MPC needs no derivative of any of them: each candidate plan is driven
+through the package's one physics core (a *probe* :class:`~suspension_env.envs.core.SuspensionCore` of the
+env's config, as :class:`~.lookahead.Lookahead` builds it: the same compiled kernels, contact events, bump
+stops and reward), so its prediction model has every nonlinearity the env has and its cost is the env's
+reward itself. The constraints are priced exactly as the reward prices them, because they *are* the
+reward: no limit, margin or penalty of its own. An iterated linearisation (SQP / RTI with OSQP) would
+need a contact pattern per step and a smoothed airborne indicator, and a QP per iteration; the QP MPC
+that did that for the linear model is kept as :class:`~.mpc_qp.LinearMPC` (it lost to the LQR where the
+constraints bind, issue 24).
 
-The decision variables are the force deviations from the LQR's feedback, ``v_k = f_k + K Z_k``
-(condensed, pre-stabilized). With the terminal cost ``P`` the horizon cost is exactly
-``Z_0' P Z_0 + sum_k v_k' (R + B'PB) v_k`` (completing the squares of the Riccati recursion):
-block-diagonal and well conditioned, and without an active constraint the optimum is ``v = 0``, the
-LQR's action, whatever ``H``.
+The plan
+--------
+Every control period, for each env: ``M`` sequences of action perturbations ``v_j = (v_j0 .. v_j,H-1)``
+(``samples``) are added to the action of a feedback policy, the *base*: the (clipped) LQR, or the preview
+LQR with preview, designed with the weights ``lqr_reward`` (default: the env's). Candidate ``j`` is rolled
+out for ``H`` periods (``horizon``) with ``a_k = clip(pi(x_k) + v_jk, -1, 1)`` and scored
 
-Constraints
------------
-* hard, active actuator: ``|f_k| <= max_force``; with ``actuator.rate_limit``: ``|f_k - f_(k-1)| <=
-  rate_limit T`` (``f_(-1)``: the last commanded force, kept in ``predict``'s recurrent state);
-* soft, at the predicted states ``k = 1..H``, one slack ``e >= 0`` per row and step with the penalty
-  ``penalty * e + 0.01 * penalty * e^2`` (the cost scaled so that ``R + B'PB`` has a unit mean diagonal in
-  kN): an exact L1 penalty, so that a constraint that can hold does, and a small L2 term that makes the
-  slack unique when it cannot:
-  - suspension travel inside each corner's bump stops, ``-compression <= s <= extension``, in units of
-    the clearance. Corners without bump stops get no travel constraint (the env's ``travel_limit`` scales
-    the travel cost; it is not a limit);
-  - no tire lift-off, ``(F_t - F_s) / F_s >= -1`` (static plus dynamic tire force, with the road velocity
-    of the period ahead).
-  Both are tightened by ``margin`` (default 5 % of the clearance and of the static load): the env
-  checks them at every physics sample and on the non-linear car, the MPC at the control samples of its
-  linear model.
+    S_j = mean over the road futures of [ - sum_k r_k  +  terminal * x~_H' P_pi x~_H / T ]
 
-Semi-active actuator: the force is the one on top of the nominal damper, as for the LQR, with no hard
-bound; the first move is realized with the clipped-force projection (``dissipative_coefficient``, the
-clipped LQR's realization), not the convex relaxation. The actuator lag is not modelled (nor by the LQR): an
-env with ``actuator.lag > 0`` is refused.
+with ``r_k`` the env's reward of period ``k`` and ``P_pi`` the cost-to-go of following the base policy
+forever on the linear model, priced by the *env's* reward weights (a discrete Lyapunov equation on the
+base's closed loop; for the LQR of the env's own weights it is the Riccati solution ``P``); ``/ T``:
+the design's cost is integrated over a period, the reward is a per-period mean. The plan is the MPPI
+average ``U = sum_j w_j v_j / sum_j w_j``, ``w_j = exp(-(S_j - min S) / (temperature (max S - min S)))``
+(the temperature is relative to the spread of the costs, so it does not depend on the task's scale), and
+``iterations`` rounds resample around it. The applied action is ``clip(pi(x_0) + U_0)``; the plan, shifted
+one period, is the next step's centre. The candidates always include the centre (no noise) and the base
+policy itself (``v = 0``), and the perturbations are smooth in time (AR(1), ``noise_correlation``).
+Without noise (``noise = 0``) every candidate is the base policy and the action is the LQR's exactly; with
+the env's own weights and nothing binding, the LQR's action is the minimizer of the linear model's
+horizon cost, so the MPC departs from it where the model that the probe adds (stops, contact, saturation,
+the reward's own sampling) says it should.
 
-Solver
-------
-One OSQP problem per controller (per vehicle), set up and factored once; per step only ``l`` and ``u``
-change (and ``q`` in the two other formulations). Forces are in kN, soft rows in units of their bound.
-Each env of a batch keeps its last primal and dual solution, shifted by one period, as its warm start
-(an env whose last step needed no QP starts at the unconstrained optimum and its multipliers): one
-factorization serves every env of the batch, one QP per env and step; every solve starts from the same
-``rho`` (OSQP adapts it within a solve), so an env's result depends on its own data only. A solve runs at
-``10 eps`` with polishing (the exact solution on the active set it found); where polishing fails it goes
-on at ``eps``. A step whose unconstrained optimum (the LQR's closed loop over the horizon) already
-satisfies every row is that optimum exactly (the QP is convex and the slacks are zero there): one matrix
-product over the batch recognizes it and OSQP is skipped (``screen=False`` solves every step). A step
-OSQP does not solve falls back to the saturated LQR action and is counted (``fallbacks``).
+The road
+--------
+Without preview the controller knows the road under the wheels now and in the past. The prediction is
+the road's own stochastic model: an ISO 8608 road of waviness 2 is a random walk in height, whose
+increments per period are white with a variance set by the road class and the speed. Its state (the
+last increment) and its parameters (the increments' variance and their lag-one correlation ``rho``,
+clipped to ``[0, 0.95]``) are estimated from the observed heights by exponentially weighted averages with
+time constant ``road_memory``. The futures rolled out are ``road_samples`` draws of the model, shared by
+every candidate (common random numbers, antithetic pairs): the mean ``d_k = rho^(k+1) d_0`` plus AR(1)
+innovations; ``road_samples = 1`` is the mean future alone. The road is linear in time over each period.
+With preview (:class:`PreviewMPC`) the heights ahead are the observed ones, interpolated at every physics
+sample of the horizon (as :class:`~.lqr.PreviewLQR` interpolates them at every period), and beyond the
+farthest preview point the model's futures continue from the last previewed height.
 
-Formulations, measured on this machine (2 cores shared with training runs; ``benchmarks/mpc_timing.py
---compare``): quarter_severe (the sedan quarter car with +-60 mm bump stops on class D/E roads at
-30 m/s), ``H = 50``, soft travel and tire rows, every step solved (``screen=False``), 2 episodes; time
-per env-step in ms; first-move error relative to ``max_force`` against an accurate solve of the same QP
-(every 5th constrained step), and against the LQR on the steps where no constraint is active:
+What the probe does not see: domain randomization and reset-time vehicle overrides (the nominal car, as
+for the LQR), an actuator lag (refused: the actuator's force is not observed), observation noise (the
+observation is taken as the state). A rate limit is kept: ``predict``'s recurrent state is the last
+commanded force, which the probe starts from.
 
-=============  ===========================================  ====  ======  =====  ====  ================  =======  ========
-formulation    variables                                    rows  median  p95    max   err median / max  vs LQR   fallback
-=============  ===========================================  ====  ======  =====  ====  ================  =======  ========
-sparse         states, forces, slacks (750); dynamics rows   900  3.67    41.8   250   2e-10 / 1.1e-2    1.7e-2   0
-condensed      forces, slacks (150)                          300  1.79    5.58   34    5e-10 / 6.0e-4    0        0
-prestabilized  deviations from the LQR, slacks (150)         300  0.29    6.03   90    8e-16 / 2.8e-4    0        2
-=============  ===========================================  ====  ======  =====  ====  ================  =======  ========
-
-(Earlier measurements, polishing off and a loose tolerance: sparse about 9 ms with a 1.8e-3 error;
-condensed with soft rows 4.8 ms with 1.4e-3.) The sparse QP has 5x the variables and its equality rows
-slow ADMM down (p95 above the control period); the two condensed ones need the same iterations where a
-constraint binds, but the pre-stabilized one starts every step that follows an unconstrained one at its
-exact optimum and has a block-diagonal cost: it is shipped. The shipped controller (screening on),
-3 episodes per row, time per env-step in ms, median / p95 / max (the QP solves alone: median / p95):
-
-===============  ===  ============================  ===============  ==========  =========
-task             H    per env-step                  QP solves        solves      fallbacks
-===============  ===  ============================  ===============  ==========  =========
-quarter_severe   20   0.053 / 1.95 / 16             0.87 / 3.9       1001/3000   2
-quarter_severe   50   0.058 / 8.69 / 95             3.6 / 17.9       1003/3000   3
-quarter_severe   100  0.068 / 35.5 / 384            15.8 / 80        1003/3000   2
-quarter_class_c  50   0.053 / 0.08 / 4              (none)           0/3000      0
-===============  ===  ============================  ===============  ==========  =========
-
-beside the LQR's 0.046 ms and the env's own step of 0.22 ms (medians). The worst steps are the
-iteration limit (``max_iter``); for a hard real-time budget pass ``solver_settings={"time_limit": ...}``
-(s): a solve stopped there falls back to the saturated LQR action.
-
-What the constraints buy, and cost: on quarter_severe (4 episodes, seed 0) the MPC halves the samples in
-contact with a bump stop (7.6 % against the LQR's 14.5 %), but the stops often cannot be avoided on
-class E at 30 m/s and fighting them costs comfort and road holding: return -57.6k against the LQR's
--48.8k, airborne steps 16.3 % against 14.7 %. A lower ``penalty`` trades back (30: return -48.6k, stops
-13.1 %, airborne 14.2 %) but is no longer exact (a bump the preview MPC clears at 1e3 is hit at 1e2).
+Measured (``benchmarks/mpc_timing.py``; the returns with paired 95 % intervals are in the report of issue
+24): see :data:`MEASURED`.
 """
 
 from __future__ import annotations
 
+import dataclasses
 import time
-from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
-import scipy.sparse as sp
-import scipy.sparse.linalg
+import scipy.linalg
 
 from ..envs.config import RewardConfig
-from ..validation import FLOAT_BYTES, MAX_BYTES
+from ..envs.core import SuspensionCore
+from ..validation import FLOAT_BYTES, MAX_BYTES, check_int
 from .base import Controller
-from .lqr import LQR, LQRDesign, PreviewLQR
+from .lqr import LQR, LQRDesign, PreviewLQR, lqr_design
+from .mpc_qp import FORMULATIONS, LinearMPC, PreviewLinearMPC, prediction, qp_template, qp_values
 
-#: the QP formulations (see the module docstring); the first is the default
-FORMULATIONS = ("prestabilized", "condensed", "sparse")
-KN = 1000.0  # N per kN: the QP's force unit
-L2_RATIO = 0.01  # L2 weight of a slack per unit of its L1 weight
-RHO = 0.1  # OSQP's ADMM step at the start of every solve (OSQP's default)
-SCREEN_TOL = 1e-9  # round-off allowed to the unconstrained optimum's rows (kN, fractions of a bound)
-INF = 1e30  # OSQP's infinity
+#: the largest number of candidate plans per iteration (each is a car in the probe's batch, per road future)
+MAX_SAMPLES = 4096
+#: the largest number of road futures per candidate
+MAX_ROAD_SAMPLES = 256
+RHO_MAX = 0.95  # the largest lag-one correlation of the road increments the road model uses
 
-
-def _osqp() -> Any:
-    try:
-        import osqp  # noqa: PLC0415
-    except ImportError:
-        raise ImportError("the MPC controllers solve their QPs with OSQP: pip install osqp (>= 1.0)") from None
-    return osqp
+MEASURED = "see the module docstring of the committed version and benchmarks/mpc_timing.py"
 
 
-# ---- the QP of one horizon ------------------------------------------------------------------------------------
+# ---- argument checks ------------------------------------------------------------------------------------------
 
 
-@dataclass(frozen=True, eq=False)
-class Limits:
-    """What the QP constrains (SI): the force bound and the force step per period (``None``: none), and the
-    soft rows ``lo <= c @ Z <= hi`` (one family per row: applied at every predicted state ``k = 1..H``;
-    ``lo`` or ``hi`` infinite for a one-sided row) with the slacks' L1 and L2 weights."""
-
-    max_force: float | None
-    max_step: float | None
-    soft: tuple[tuple[np.ndarray, float, float], ...]
-    penalty: float
-    quadratic: float
-
-
-@dataclass(frozen=True, eq=False)
-class QPTemplate:
-    """``min 1/2 w'Pw + (q0 + Qz z)'w`` s.t. ``lo - Lz z <= A w <= hi - Lz z``, with ``z = [Z_0, f_(-1)]``
-    (SI, the last force in kN; ``Qz`` None: ``q`` is constant).
-
-    ``WU w + WUz z`` are the planned forces ``f_0..f_(H-1)`` (kN; the first ``nc`` rows the first move),
-    ``Wunc z`` the unconstrained optimum (the LQR's closed loop, slacks zero), ``bounds`` the rows
-    ``e >= 0``; ``shift_w`` / ``shift_y`` index a solution one period on.
-    """
-
-    formulation: str
-    P: sp.csc_matrix
-    q0: np.ndarray
-    Qz: np.ndarray | None
-    A: sp.csc_matrix
-    lo: np.ndarray
-    hi: np.ndarray
-    Lz: np.ndarray
-    WU: np.ndarray
-    WUz: np.ndarray
-    Wunc: np.ndarray
-    bounds: np.ndarray
-    shift_w: np.ndarray
-    shift_y: np.ndarray
-
-    @property
-    def screen(self) -> np.ndarray:
-        """The rows at the unconstrained optimum as a map of ``z``: inside ``[lo, hi]``, it is the optimum."""
-        return np.asarray(self.A @ self.Wunc) + self.Lz
-
-    def unconstrained_duals(self) -> tuple[np.ndarray, np.ndarray]:
-        """``(y_c, Y_z)``: the multipliers ``y_c + Y_z z`` of the unconstrained optimum (on the equality rows and
-        the slacks' bounds, the rows active there; 0 elsewhere): a warm start at the optimum itself."""
-        active = np.flatnonzero((self.lo == self.hi) | np.isin(np.arange(len(self.lo)), self.bounds))
-        m = len(self.lo)
-        yc, Yz = np.zeros(m), np.zeros((m, self.Wunc.shape[1]))
-        if not active.size:
-            return yc, Yz
-        Aa = sp.csc_matrix(self.A[active])
-        grad = np.column_stack([self.q0, np.asarray(self.P @ self.Wunc) + (0.0 if self.Qz is None else self.Qz)])
-        y = scipy.sparse.linalg.splu(sp.csc_matrix(Aa @ Aa.T)).solve(-np.asarray(Aa @ grad))  # A_act' y = -grad
-        yc[active], Yz[active] = y[:, 0], y[:, 1:]
-        return yc, Yz
-
-
-class _Blocks:
-    """Contiguous blocks laid out time-major ``(K, J)``, and the index map that shifts them one period on
-    (the last period repeated)."""
-
-    def __init__(self) -> None:
-        self.size = 0
-        self.src: list[np.ndarray] = []
-
-    def add(self, K: int, J: int) -> np.ndarray:
-        idx = self.size + np.arange(K * J).reshape(K, J)
-        self.src.append(np.concatenate([idx[1:], idx[-1:]]).ravel())
-        self.size += K * J
-        return idx.ravel()
-
-    def shift(self) -> np.ndarray:
-        return np.concatenate(self.src) if self.src else np.zeros(0, dtype=int)
-
-
-def prediction(design: LQRDesign, H: int) -> dict[str, Any]:
-    """The prediction over ``H`` periods with ``f_k = v_k - Kz Z_k`` (SI): ``Z_k = Phi[k] Z_0 + Gam[k] v``
-    (the LQR's closed loop plus the deviations ``v``), the open loop ``Az``, the forces ``Uv v + Uz Z_0``
-    and ``Rbar = R + B'PB``, with which the horizon cost is ``Z_0' P Z_0 + sum_k v_k' Rbar v_k``."""
-    pc = design.period_cost()
-    n, nc = design.A.shape[0], design.Bf.shape[1]
-    nD = design.preview_steps * nc
-    nZ = n + nD + nc
-    Az = np.zeros((nZ, nZ))
-    Az[:n, :n] = pc.Ad
-    Az[n + nD :, n + nD :] = np.eye(nc)
-    if nD:  # x~ takes the first increment, D shifts, z_r integrates the increments
-        Az[:n, n : n + nc] = pc.Ed
-        Az[n : n + nD, n : n + nD] = np.eye(nD, k=nc)
-        Az[n + nD :, n : n + nc] = np.eye(nc)
-    Bz = np.zeros((nZ, nc))
-    Bz[:n] = pc.Bd
-    Kz = np.zeros((nc, nZ))
-    Kz[:, :n] = design.K
-    Kz[:, n : n + nD] = design.Kd
-    Acl = Az - Bz @ Kz
-    Phi = np.empty((H + 1, nZ, nZ))
-    Phi[0] = np.eye(nZ)
-    Gam = np.zeros((H + 1, nZ, H * nc))
-    for k in range(H):
-        Phi[k + 1] = Acl @ Phi[k]
-        Gam[k + 1] = Acl @ Gam[k]
-        Gam[k + 1][:, k * nc : (k + 1) * nc] += Bz
-    Uv = np.eye(H * nc) - np.concatenate([Kz @ Gam[k] for k in range(H)])
-    Uz = -np.concatenate([Kz @ Phi[k] for k in range(H)])
-    Rbar = pc.Qff + pc.Bd.T @ design.P[:n, :n] @ pc.Bd
-    return {"pc": pc, "n": n, "nc": nc, "nD": nD, "nZ": nZ, "Az": Az, "Kz": Kz, "Phi": Phi, "Gam": Gam, "Uv": Uv,
-            "Uz": Uz, "Rbar": 0.5 * (Rbar + Rbar.T)}
-
-
-def _csc(M: np.ndarray, tol: float = 1e-13) -> sp.csc_matrix:
-    """Sparse, with round-off (relative to the largest entry) dropped."""
-    big = float(np.abs(M).max()) if M.size else 0.0
-    return sp.csc_matrix(np.where(np.abs(M) > tol * big, M, 0.0))
-
-
-class _Rows:
-    """Constraint rows ``lo <= Av v + Ae e + Lz z <= hi`` collected block by block."""
-
-    def __init__(self, nv: int, ns: int, nz: int) -> None:
-        self.nv, self.ns, self.nz = nv, ns, nz
-        self.parts: list[tuple[np.ndarray, ...]] = []
-        self.blocks = _Blocks()
-
-    def add(self, av: np.ndarray | None, ae: np.ndarray | None, lz: np.ndarray | None, lo: Any, hi: Any,
-            K: int, J: int) -> np.ndarray:
-        m = K * J
-        self.parts.append((np.zeros((m, self.nv)) if av is None else av, np.zeros((m, self.ns)) if ae is None else ae,
-                           np.zeros((m, self.nz)) if lz is None else lz, np.broadcast_to(lo, (m,)),
-                           np.broadcast_to(hi, (m,))))
-        return self.blocks.add(K, J)
-
-    def stack(self) -> tuple[np.ndarray, ...]:
-        if not self.parts:
-            return np.zeros((0, self.nv)), np.zeros((0, self.ns)), np.zeros((0, self.nz)), np.zeros(0), np.zeros(0)
-        return tuple(np.concatenate(p) for p in zip(*self.parts, strict=True))
-
-
-def _slack_rows(rows: _Rows, limits: Limits, H: int, cv: list[np.ndarray], cz: list[np.ndarray]) -> np.ndarray:
-    """The soft rows (``y - e <= hi``, ``y + e >= lo``, the sides that exist) and the slacks' ``e >= 0``;
-    ``cv[j]``, ``cz[j]``: family ``j``'s rows at ``k = 1..H`` over the variables and over ``z``."""
-    ns = H * len(limits.soft)
-    for j, (_, lo, hi) in enumerate(limits.soft):
-        E = np.zeros((H, ns))
-        E[:, j * H : (j + 1) * H] = np.eye(H)
-        if np.isfinite(hi):
-            rows.add(cv[j], -E, cz[j], -np.inf, hi, H, 1)
-        if np.isfinite(lo):
-            rows.add(cv[j], E, cz[j], lo, np.inf, H, 1)
-    bounds = []
-    for j in range(len(limits.soft)):
-        E = np.zeros((H, ns))
-        E[:, j * H : (j + 1) * H] = np.eye(H)
-        bounds.append(rows.add(None, E, None, 0.0, np.inf, H, 1))
-    return np.concatenate(bounds) if bounds else np.zeros(0, dtype=int)
-
-
-def qp_template(design: LQRDesign, H: int, limits: Limits, formulation: str = FORMULATIONS[0]) -> QPTemplate:
-    """The MPC's QP over ``H`` periods in one of :data:`FORMULATIONS`."""
-    if formulation not in FORMULATIONS:
-        raise ValueError(f"formulation must be one of {FORMULATIONS}, got {formulation!r}")
-    pr = prediction(design, H)
-    nc, nZ, Phi, Gam = pr["nc"], pr["nZ"], pr["Phi"], pr["Gam"]
-    nz, Hm, nf = nZ + nc, H * nc, len(limits.soft)
-    ns = H * nf
-    cs = 1.0 / (KN**2 * float(np.mean(np.diag(pr["Rbar"]))))  # cost scale: Rbar of unit mean diagonal in kN
-    Pe = 2.0 * limits.quadratic * np.eye(ns)
-    qe = np.full(ns, limits.penalty)
-    # the soft rows at k = 1..H over Z_0 (cz) and over the deviations v in kN (cv)
-    cz = [np.concatenate([np.stack([c @ Phi[k] for k in range(1, H + 1)]), np.zeros((H, nc))], axis=1)
-          for c, _, _ in limits.soft]
-    if formulation == "sparse":
-        return _sparse_template(design, pr, H, limits, cs, Pe, qe)
-    cv = [np.stack([c @ Gam[k] for k in range(1, H + 1)]) * KN for c, _, _ in limits.soft]
-    Uv = pr["Uv"]  # forces (kN) = Uv v + Uzz z
-    Uzz = np.concatenate([pr["Uz"] / KN, np.zeros((Hm, nc))], axis=1)
-    rows = _Rows(Hm, ns, nz)
-    if limits.max_force is not None:
-        rows.add(Uv, None, Uzz, -limits.max_force / KN, limits.max_force / KN, H, nc)
-    if limits.max_step is not None:
-        Dm = np.eye(Hm) - np.eye(Hm, k=-nc)
-        prev = np.zeros((Hm, nz))
-        prev[:nc, nZ:] = np.eye(nc)  # f_0 - f_(-1)
-        rows.add(Dm @ Uv, None, Dm @ Uzz - prev, -limits.max_step / KN, limits.max_step / KN, H, nc)
-    bounds = _slack_rows(rows, limits, H, cv, cz)
-    Av, Ae, Lz, lo, hi = rows.stack()
-    Pv = 2.0 * np.kron(np.eye(H), pr["Rbar"]) * KN**2 * cs
-    wb = _Blocks()
-    wb.add(H, nc)
-    for _ in range(nf):
-        wb.add(H, 1)
-    q0 = np.concatenate([np.zeros(Hm), qe])
-    if formulation == "prestabilized":
-        WU = np.concatenate([Uv, np.zeros((Hm, ns))], axis=1)  # f = Uv v + Uzz z (f_k = v_k - Kz Z_k)
-        return QPTemplate(formulation, _csc(sp.block_diag([Pv, Pe]).toarray()), q0, None,
-                          _csc(np.concatenate([Av, Ae], axis=1)), lo, hi, Lz, WU, Uzz, np.zeros((Hm + ns, nz)),
-                          bounds, wb.shift(), rows.blocks.shift())
-    # condensed: the forces u themselves, v = Ti (u - Uzz z)
-    Ti = np.linalg.inv(Uv)
-    Pu = Ti.T @ Pv @ Ti
-    Pu = 0.5 * (Pu + Pu.T)
-    WU = np.eye(Hm, Hm + ns)
-    return QPTemplate(formulation, _csc(sp.block_diag([Pu, Pe]).toarray()), q0,
-                      np.concatenate([-Pu @ Uzz, np.zeros((ns, nz))]), _csc(np.concatenate([Av @ Ti, Ae], axis=1)),
-                      lo, hi, Lz - Av @ Ti @ Uzz, WU, np.zeros((Hm, nz)), np.concatenate([Uzz, np.zeros((ns, nz))]),
-                      bounds, wb.shift(), rows.blocks.shift())
-
-
-def qp_values(design: LQRDesign, H: int, limits: Limits, formulation: str = FORMULATIONS[0]) -> float:
-    """An upper bound on the float64 values :func:`qp_template` allocates for a horizon of ``H`` periods: every
-    dense array of the build (the prediction ``Phi``, ``Gam``, the rows and the cost before they are made
-    sparse, with their temporaries), counted as if all were alive at once. It grows as ``H^2``; the peaks
-    measured (tracemalloc; the quarter, the quarter with bump stops and rate limit and the full car, every
-    formulation, ``H`` = 100 and 200) are 0.5 to 0.7 of it, and OSQP's own memory is small beside it."""
-    n, nc = design.A.shape[0], design.Bf.shape[1]
-    nD = design.preview_steps * nc
-    nZ = n + nD + nc
-    nz, Hm, nf = nZ + nc, H * nc, len(limits.soft)
-    ns = H * nf
-    sides = sum(int(np.isfinite(lo)) + int(np.isfinite(hi)) for _, lo, hi in limits.soft)
-    hard = (limits.max_force is not None) + (limits.max_step is not None)
-    R = hard * Hm + H * sides + H * nf  # constraint rows over the forces
-    pred = 2 * (H + 1) * nZ * nZ + (H + 1) * nZ * Hm + 3 * Hm * Hm + 2 * Hm * nZ  # Phi, Gam, Uv (and its parts), Uz
-    soft = 3 * nf * H * Hm + 2 * nf * H * nz  # the soft rows over v and over z
-    if formulation == "sparse":
-        nw = H * n + Hm + ns
-        Rs = H * n + R
-        return float(pred + (H + 1) * nZ * nZ + 5 * nw * nw + 2 * nw * nz + 3 * nf * H * (H * n + Hm)
-                     + 2 * Rs * (nw + nz) + 3 * Rs * nw + 4 * Hm * nw)
-    rows = 2 * R * (Hm + ns + nz) + 2 * Hm * Hm + nf * H * (Hm + 2 * ns) + 2 * Hm * ns  # parts and stack
-    cost = 3 * Hm * Hm + 3 * (Hm + ns) ** 2  # Pv, the block-diagonal cost dense before it is made sparse
-    A = 3 * R * (Hm + ns) + Hm * (Hm + ns)  # the rows dense before they are made sparse, WU
-    extra = 4 * Hm * Hm + 2 * R * Hm + 2 * R * nz if formulation == "condensed" else 0  # Ti, Pu, A Ti
-    return float(pred + soft + rows + cost + A + extra)
-
-
-def largest_horizon(design: LQRDesign, limits: Limits, formulation: str, nbytes: float) -> int:
-    """The largest horizon whose :func:`qp_values` fit ``nbytes`` (0 if none does)."""
-    lo, hi = 0, 1
-    while qp_values(design, hi, limits, formulation) * FLOAT_BYTES <= nbytes:
-        lo, hi = hi, 2 * hi
-    while hi - lo > 1:  # qp_values(lo) fits, qp_values(hi) does not
-        mid = (lo + hi) // 2
-        lo, hi = (mid, hi) if qp_values(design, mid, limits, formulation) * FLOAT_BYTES <= nbytes else (lo, mid)
-    return lo
-
-
-def _sparse_template(design: LQRDesign, pr: dict[str, Any], H: int, limits: Limits, cs: float, Pe: np.ndarray,
-                     qe: np.ndarray) -> QPTemplate:
-    """States ``x~_1..x~_H``, forces (kN) and slacks as variables, the dynamics as equality rows; the road
-    part of ``Z_k`` (known: ``D`` shifts, ``z_r`` integrates it) enters through ``z``."""
-    pc, n, nc, nD, nZ, Az, Phi = pr["pc"], pr["n"], pr["nc"], pr["nD"], pr["nZ"], pr["Az"], pr["Phi"]
-    nz, Hm, Hn, nf = nZ + nc, H * nc, H * n, len(limits.soft)
-    ns = H * nf
-    nw = Hn + Hm + ns
-    Ao = np.empty((H + 1, nZ, nZ))  # the open loop: the road part of Z_k as a map of Z_0
-    Ao[0] = np.eye(nZ)
-    for k in range(H):
-        Ao[k + 1] = Az @ Ao[k]
-
-    def d(k: int) -> np.ndarray:  # the increment d_k (nc) as a map of Z_0
-        return Ao[k][n : n + nc] if nD else np.zeros((nc, nZ))
-
-    X = [slice(k * n, (k + 1) * n) for k in range(H)]  # x~_(k+1)
-    F = [slice(Hn + k * nc, Hn + (k + 1) * nc) for k in range(H)]
-    x0 = np.zeros((n, nz))
-    x0[:, :n] = np.eye(n)
-    P = np.zeros((nw, nw))
-    Qz = np.zeros((nw, nz))
-    for k in range(H):  # stage k: [x~; f; d]' Qz [x~; f; d], x~_0 known
-        f = F[k]
-        P[f, f] += 2 * pc.Qff * KN**2 * cs
-        Qz[f, :nZ] += 2 * pc.Qfd @ d(k) * KN * cs
-        if k == 0:
-            Qz[f] += 2 * pc.Qxf.T @ x0 * KN * cs
-            continue
-        x = X[k - 1]
-        P[x, x] += 2 * pc.Qxx * cs
-        P[x, f] += 2 * pc.Qxf * KN * cs
-        P[f, x] += 2 * pc.Qxf.T * KN * cs
-        Qz[x, :nZ] += 2 * pc.Qxd @ d(k) * cs
-    P[X[-1], X[-1]] += 2 * design.P[:n, :n] * cs  # terminal [x~_H; D_H]' P [x~_H; D_H]
-    if nD:
-        Qz[X[-1], :nZ] += 2 * design.P[:n, n:] @ Ao[H][n : n + nD] * cs
-    P[Hn + Hm :, Hn + Hm :] = Pe
-    rows = _Rows(Hn + Hm, ns, nz)
-    A = np.zeros((Hn, Hn + Hm))  # x~_(k+1) - Ad x~_k - Bd f_k = Ed d_k (+ Ad x~_0 at k = 0)
-    L = np.zeros((Hn, nz))
-    for k in range(H):
-        r = slice(k * n, (k + 1) * n)
-        A[r, X[k]] = np.eye(n)
-        A[r, F[k]] = -pc.Bd * KN
-        L[r, :nZ] = -pc.Ed @ d(k)
-        if k:
-            A[r, X[k - 1]] = -pc.Ad
-        else:
-            L[r] -= pc.Ad @ x0
-    rows.add(A, None, L, 0.0, 0.0, H, n)
-    fsel = np.zeros((Hm, Hn + Hm))
-    fsel[:, Hn:] = np.eye(Hm)
-    if limits.max_force is not None:
-        rows.add(fsel, None, None, -limits.max_force / KN, limits.max_force / KN, H, nc)
-    if limits.max_step is not None:
-        Dm = np.eye(Hm) - np.eye(Hm, k=-nc)
-        prev = np.zeros((Hm, nz))
-        prev[:nc, nZ:] = np.eye(nc)
-        rows.add(Dm @ fsel, None, -prev, -limits.max_step / KN, limits.max_step / KN, H, nc)
-    cv, cz = [], []
-    for c, _, _ in limits.soft:
-        a = np.zeros((H, Hn + Hm))
-        lz = np.zeros((H, nz))
-        for k in range(1, H + 1):
-            a[k - 1, X[k - 1]] = c[:n]
-            lz[k - 1, :nZ] = c[n:] @ Ao[k][n:]
-        cv.append(a)
-        cz.append(lz)
-    bounds = _slack_rows(rows, limits, H, cv, cz)
-    Av, Ae, Lz, lo, hi = rows.stack()
-    WU = np.zeros((Hm, nw))
-    WU[:, Hn : Hn + Hm] = np.eye(Hm)
-    Wunc = np.zeros((nw, nz))
-    for k in range(H):
-        Wunc[X[k], :nZ] = Phi[k + 1][:n]
-    Wunc[Hn : Hn + Hm] = np.concatenate([pr["Uz"] / KN, np.zeros((Hm, nc))], axis=1)
-    wb = _Blocks()
-    wb.add(H, n)
-    wb.add(H, nc)
-    for _ in range(nf):
-        wb.add(H, 1)
-    return QPTemplate("sparse", _csc(0.5 * (P + P.T)), np.concatenate([np.zeros(Hn + Hm), qe]), Qz,
-                      _csc(np.concatenate([Av, Ae], axis=1)), lo, hi, Lz, WU, np.zeros((Hm, nz)), Wunc, bounds,
-                      wb.shift(), rows.blocks.shift())
-
-
-# ---- the controllers ------------------------------------------------------------------------------------------
-
-
-def _integer(name: str, value: Any, low: int) -> int:
-    if isinstance(value, bool) or not isinstance(value, (int, np.integer)):
-        raise TypeError(f"{name} must be an integer >= {low}, got {value!r}")
-    if value < low:
-        raise ValueError(f"{name} must be an integer >= {low}, got {value!r}")
-    return int(value)
-
-
-def _number(name: str, value: Any, low: float, high: float = np.inf, what: str = "") -> float:
-    allowed = f"a number in [{low:g}, {high:g})" if np.isfinite(high) else f"a number > {low:g}"
-    allowed += what
-    if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
-        raise TypeError(f"{name} must be {allowed}, got {value!r}")
-    ok = np.isfinite(value) and (low <= value < high if np.isfinite(high) else value > low)
-    if not ok:
+def _int_in(name: str, value: Any, low: int, high: int | None = None) -> int:
+    out = check_int(name, value, minimum=None)
+    if out < low or (high is not None and out > high):
+        allowed = f"an integer >= {low}" if high is None else f"an integer from {low} to {high}"
         raise ValueError(f"{name} must be {allowed}, got {value!r}")
-    return float(value)
-
-
-def _flag(name: str, value: Any) -> bool:
-    if not isinstance(value, (bool, np.bool_)):
-        raise TypeError(f"{name} must be True or False, got {value!r}")
-    return bool(value)
-
-
-#: OSQP's settings (OSQP 1.x, ``validate_settings``): name -> (kind, what is allowed); the kinds are ``flag``
-#: (True/False), ``int`` (an integer in ``[lo, hi]``), ``real`` (a finite number in the interval), ``choice``
-_OSQP_SETTINGS: dict[str, tuple[str, Any]] = {
-    "verbose": ("flag", None), "warm_starting": ("flag", None), "polishing": ("flag", None),
-    "scaled_termination": ("flag", None), "check_dualgap": ("flag", None), "rho_is_vec": ("flag", None),
-    "scaling": ("int", (0, None)), "adaptive_rho": ("choice", (False, True, 0, 1, 2, 3)),
-    "adaptive_rho_interval": ("int", (0, None)), "adaptive_rho_fraction": ("real", ("(", 0.0, None)),
-    "adaptive_rho_tolerance": ("real", ("[", 1.0, None)), "rho": ("real", ("(", 0.0, None)),
-    "sigma": ("real", ("(", 0.0, None)), "alpha": ("real", ("(", 0.0, 2.0)), "max_iter": ("int", (1, None)),
-    "eps_abs": ("real", ("[", 0.0, None)), "eps_rel": ("real", ("[", 0.0, None)),
-    "eps_prim_inf": ("real", ("(", 0.0, None)), "eps_dual_inf": ("real", ("(", 0.0, None)),
-    "check_termination": ("int", (0, None)), "time_limit": ("real", ("(", 0.0, None)),
-    "delta": ("real", ("(", 0.0, None)), "polish_refine_iter": ("int", (0, None)),
-    "cg_max_iter": ("int", (1, None)), "cg_tol_reduction": ("int", (1, None)),
-    "cg_tol_fraction": ("real", ("(", 0.0, 1.0)), "device": ("int", (0, None)),
-    "solver_type": ("choice", ("direct", "indirect")), "cg_preconditioner": ("choice", (None, "diagonal")),
-}
-#: OSQP's older names, and the settings the Python interface sets through another name
-_OSQP_RENAMED = {"polish": "polishing", "warm_start": "warm_starting", "linsys_solver": "solver_type",
-                 "cg_precond": "cg_preconditioner"}
-
-
-def check_solver_settings(settings: Any) -> dict[str, Any]:
-    """``solver_settings`` checked against OSQP's settings: each name one of OSQP's (:data:`_OSQP_SETTINGS`),
-    each value of its type and range (``TypeError`` / ``ValueError`` naming ``solver_settings[<key>]``)."""
-    if settings is None:
-        return {}
-    if not isinstance(settings, dict):
-        raise TypeError(f"solver_settings must be a mapping of OSQP settings (e.g. {{'time_limit': 0.008}}), got "
-                        f"{type(settings).__name__} {settings!r}")
-    out: dict[str, Any] = {}
-    for key, value in settings.items():
-        name = f"solver_settings[{key!r}]"
-        if key in _OSQP_RENAMED:
-            raise ValueError(f"{name}: OSQP names this setting {_OSQP_RENAMED[key]!r}; use that name")
-        if key not in _OSQP_SETTINGS:
-            raise ValueError(f"{name}: not an OSQP setting; OSQP's settings are {sorted(_OSQP_SETTINGS)}")
-        kind, allowed = _OSQP_SETTINGS[key]
-        if kind == "flag":
-            if not isinstance(value, (bool, np.bool_)):
-                raise TypeError(f"{name} must be True or False, got {type(value).__name__} {value!r}")
-            value = bool(value)
-        elif kind == "int":
-            lo, hi = allowed
-            if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, np.integer)):
-                raise TypeError(f"{name} must be an integer >= {lo}, got {type(value).__name__} {value!r}")
-            if value < lo or (hi is not None and value > hi):
-                raise ValueError(f"{name} must be an integer >= {lo}, got {value!r}")
-            value = int(value)
-        elif kind == "real":
-            bracket, lo, hi = allowed
-            text = (f"a number {'>' if bracket == '(' else '>='} {lo:g}" if hi is None
-                    else f"a number strictly between {lo:g} and {hi:g}")
-            if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, float, np.integer, np.floating)):
-                raise TypeError(f"{name} must be {text}, got {type(value).__name__} {value!r}")
-            x = float(value)
-            ok = np.isfinite(x) and (x > lo if bracket == "(" else x >= lo) and (hi is None or x < hi)
-            if not ok:
-                raise ValueError(f"{name} must be {text}, got {value!r}")
-            value = x
-        elif value not in allowed or isinstance(value, float):
-            raise ValueError(f"{name} must be one of {allowed}, got {value!r}")
-        out[key] = value
     return out
 
 
-def _require(env: Any, preview: bool) -> None:
-    """The signals the MPC reads (a :class:`~.base.MissingSignalError` naming the observation that has them)."""
-    reader = Controller(env).reader
-    probe = np.zeros((1, reader.n_obs))
-    reader.state(probe, "MPC")
-    if preview:
-        reader.preview(probe, "MPC with preview")
+def _real_in(name: str, value: Any, low: float, high: float, *, open_low: bool = False,
+             open_high: bool = False) -> float:
+    if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
+        raise TypeError(f"{name} must be a real number in {'(' if open_low else '['}{low:g}, {high:g}"
+                        f"{')' if open_high else ']'}, got {type(value).__name__} {value!r}")
+    x = float(value)
+    ok = np.isfinite(x) and (x > low if open_low else x >= low) and (x < high if open_high else x <= high)
+    if not ok:
+        raise ValueError(f"{name} must be a real number in {'(' if open_low else '['}{low:g}, {high:g}"
+                         f"{')' if open_high else ']'}, got {value!r}")
+    return x
+
+
+# ---- the base policy's cost-to-go under the env's reward -------------------------------------------------------
+
+
+def closed_loop_value(base: LQRDesign, priced: LQRDesign) -> np.ndarray:
+    """``P_pi``: the cost-to-go ``X' P_pi X`` (SI, integrated over the periods) of following ``base``'s feedback
+    forever on the linear model, with the stage cost of ``priced`` (the same vehicle and period; its weights are
+    the env's reward's). ``X = x~`` without preview, ``[x~, D]`` with ``base.preview_steps`` periods of preview
+    (the increments shift, a new zero-mean one enters). A discrete Lyapunov equation on the closed loop; when
+    ``base`` is the LQR of ``priced``'s own weights it is that LQR's Riccati solution."""
+    pc = priced.period_cost()
+    n, nc = pc.Bd.shape
+    Np = base.preview_steps
+    nD = Np * nc
+    if Np:
+        E1 = np.zeros((nc, nD))
+        E1[:, :nc] = np.eye(nc)
+        A = np.block([[pc.Ad, pc.Ed @ E1], [np.zeros((nD, n)), np.eye(nD, k=nc)]])
+        B = np.concatenate([pc.Bd, np.zeros((nD, nc))])
+        Q = np.block([[pc.Qxx, pc.Qxd @ E1], [E1.T @ pc.Qxd.T, E1.T @ pc.Qdd @ E1]])
+        N = np.concatenate([pc.Qxf, E1.T @ pc.Qfd.T])
+        K = np.concatenate([base.K, base.Kd], axis=1)
+    else:
+        A, B, Q, N, K = pc.Ad, pc.Bd, pc.Qxx, pc.Qxf, base.K
+    Acl = A - B @ K
+    Qcl = Q - N @ K - K.T @ N.T + K.T @ pc.Qff @ K
+    if np.max(np.abs(np.linalg.eigvals(Acl))) >= 1.0:
+        raise ValueError("the base LQR (lqr_reward) does not stabilize the linear model; its cost-to-go is infinite")
+    P = scipy.linalg.solve_discrete_lyapunov(Acl.T, 0.5 * (Qcl + Qcl.T))
+    return 0.5 * (P + P.T)
+
+
+# ---- the road's stochastic model -------------------------------------------------------------------------------
+
+
+class RoadModel:
+    """The road under each wheel as a random walk whose increments per control period are AR(1), with its state
+    and parameters estimated from the observed heights (per env of a batch; see the module docstring).
+
+    ``update(zr, new)`` takes the heights observed now ``(N, nc)`` (``new``: the envs starting an episode, whose
+    history is forgotten); ``mean_increments(P)`` the predicted increments ``(N, P, nc)``; ``innovation_std``
+    the standard deviation of a period's innovation ``(N, nc)``; ``rho`` the lag-one correlation ``(N, nc)``.
+    """
+
+    def __init__(self, period: float, memory: float) -> None:
+        self.beta = float(np.exp(-period / memory))  # the weight of the past per period
+        self.n = 0
+
+    def _alloc(self, N: int, nc: int) -> None:
+        self.n = N
+        self.last = np.zeros((N, nc))  # the height observed last
+        self.d = np.zeros((N, nc))  # the last increment
+        self.s0 = np.zeros((N, nc))  # weighted sums of d_k^2 and d_k d_(k-1), and their weights
+        self.s1 = np.zeros((N, nc))
+        self.w0 = np.zeros((N, 1))
+        self.w1 = np.zeros((N, 1))
+        self.seen = np.zeros(N, dtype=np.int64)  # heights observed this episode
+
+    def update(self, zr: np.ndarray, new: np.ndarray | None = None) -> None:
+        N, nc = zr.shape
+        if self.n != N or self.last.shape[1] != nc:
+            self._alloc(N, nc)
+            new = np.ones(N, dtype=bool)
+        if new is not None and new.any():
+            for a in (self.last, self.d, self.s0, self.s1, self.w0, self.w1):
+                a[new] = 0.0
+            self.seen[new] = 0
+        b = self.beta
+        has = self.seen >= 1
+        d = np.where(has[:, None], zr - self.last, 0.0)
+        two = (self.seen >= 2)[:, None]
+        self.s1 = np.where(two, b * self.s1 + d * self.d, self.s1)
+        self.w1 = np.where(two, b * self.w1 + 1.0, self.w1)
+        self.s0 = np.where(has[:, None], b * self.s0 + d * d, self.s0)
+        self.w0 = np.where(has[:, None], b * self.w0 + 1.0, self.w0)
+        self.d = d
+        self.last = zr.copy()
+        self.seen += 1
+
+    @property
+    def variance(self) -> np.ndarray:
+        """The increments' variance per period ``(N, nc)`` (0 before two heights were seen)."""
+        return np.divide(self.s0, self.w0, out=np.zeros_like(self.s0), where=self.w0 > 0)
+
+    @property
+    def rho(self) -> np.ndarray:
+        c1 = np.divide(self.s1, self.w1, out=np.zeros_like(self.s1), where=self.w1 > 0)
+        var = self.variance
+        r = np.divide(c1, var, out=np.zeros_like(c1), where=var > 0)
+        return np.clip(r, 0.0, RHO_MAX)
+
+    @property
+    def innovation_std(self) -> np.ndarray:
+        return np.sqrt(self.variance * (1.0 - self.rho**2))
+
+    def mean_increments(self, periods: int) -> np.ndarray:
+        """``(N, periods, nc)``: ``E[d_k] = rho^(k+1) d_0`` for ``k = 0 .. periods - 1``."""
+        powers = self.rho[:, None, :] ** np.arange(1, periods + 1)[None, :, None]
+        return powers * self.d[:, None, :]
+
+
+def ar1_paths(rng: np.random.Generator, count: int, steps: int, width: int, rho: float) -> np.ndarray:
+    """``(count, steps, width)`` standard AR(1) paths (unit stationary variance, correlation ``rho`` between
+    consecutive steps); antithetic: the second half of the paths is minus the first (``count`` even)."""
+    half = (count + 1) // 2
+    w = rng.standard_normal((half, steps, width))
+    out = np.empty_like(w)
+    out[:, 0] = w[:, 0]
+    s = np.sqrt(1.0 - rho * rho)
+    for k in range(1, steps):
+        out[:, k] = rho * out[:, k - 1] + s * w[:, k]
+    return np.concatenate([out, -out])[:count]
+
+
+# ---- the controllers -----------------------------------------------------------------------------------------
 
 
 class MPC(Controller):
-    """Constrained linear MPC: the LQR's model and cost over ``horizon`` periods, the actuator's force (and
-    rate) limits as hard constraints, the bump stops and tire lift-off as soft ones (see the module).
+    """Sampling MPC (MPPI) around the LQR on the env's own compiled step (see the module docstring).
 
-    Needs observation mode ``"state"``. Without an active constraint its action is the LQR's. With an
-    ``actuator.rate_limit`` it is recurrent (``self.recurrent``): ``predict``'s state is the last commanded
-    force of each env, ``(N, nc)`` in N (None or ``episode_start`` start from 0, as the env does).
-    ``timing()`` reports the solve times, ``fallbacks`` the steps OSQP did not solve.
+    Needs observation mode ``"state"``. Its cost is the env's reward over ``horizon`` periods plus the base
+    LQR's cost-to-go; its model the env's physics (a probe core of the env's config). With ``noise = 0`` its
+    action is the base LQR's. With an ``actuator.rate_limit`` it is recurrent (``self.recurrent``):
+    ``predict``'s state is the last commanded force of each env, ``(N, nc)`` in N (None or ``episode_start``
+    start from 0, as the env does). Between calls it keeps, per env of the batch, its plan and its road
+    estimate (``episode_start`` forgets them; a batch of another size starts afresh). Its random draws come
+    from its own generator (``seed``) and are shared by the envs of a batch, so a batch acts as one
+    controller per env would. ``timing()`` reports the time per env-step.
 
-    Parameters
+    Parameters (search ranges for tuning in brackets)
     ----------
     env : the environment (single or vector)
-    horizon : prediction horizon in control periods (integer >= 1; default 50: 0.5 s at 10 ms)
-    reward : design weights (default: the env's), as for :class:`~.lqr.LQR`
-    penalty : L1 weight of a soft constraint's slack, per unit of the bound (clearance, static load) and
-        step, in the scaled cost (default 1e3, above the multipliers met on quarter_severe); L2 weight
-        ``0.01 * penalty``
-    margin : tightening of the soft constraints, a fraction of the clearance and of the static load in
-        [0, 1) (default 0.05)
-    eps : OSQP's absolute and relative tolerance (> 0, default 1e-4)
-    max_iter : OSQP's iteration limit per solve (integer >= 1, default 4000)
-    screen : skip OSQP where the unconstrained optimum satisfies every constraint (exact; default True)
-    refine : first solve at ``10 eps`` with polishing, continued at ``eps`` where polishing fails (default
-        True; False: one solve at ``eps``, no polishing)
-    formulation : one of :data:`FORMULATIONS` (default ``"prestabilized"``; see the module)
-    solver_settings : further OSQP settings, overriding the controller's (e.g. ``{"time_limit": 0.008}``);
-        names and values are checked against OSQP's (:func:`check_solver_settings`)
-
-    The horizon is bounded by the memory of building its QP (:func:`qp_values`, ``validation.MAX_BYTES``); an
-    env with an actuator lag is refused (the prediction has none).
+    horizon : prediction horizon in control periods (integer >= 1, default 20; bounded by the memory of the
+        probe, ``validation.MAX_BYTES``) [5, 60]
+    samples : candidate plans per iteration, the centre and the base policy included (integer 1 to
+        :data:`MAX_SAMPLES`, default 32) [8, 128, log]
+    iterations : sampling rounds per control period (integer 1 to 20, default 1) [1, 3]
+    noise : standard deviation of the action perturbations, in action units (force / max_force, or the
+        semi-active coefficient's scaled action; a real in [0, 2], default 0.3) [0.05, 1.0, log]
+    noise_correlation : correlation of a perturbation between consecutive periods (AR(1); in [0, 1), default
+        0.8) [0, 0.95]
+    temperature : MPPI temperature relative to the spread of the candidates' costs (a real in (0, 100],
+        default 0.1; small: the best candidate) [0.01, 1, log]
+    road_samples : road futures per candidate, drawn from the road model (integer 1 to
+        :data:`MAX_ROAD_SAMPLES`, default 4; 1: the mean future) [1, 8]
+    road_memory : time constant of the road model's estimates, s (a real in (0, 3600], default 1.0)
+        [0.1, 10, log]
+    terminal : weight of the base policy's cost-to-go at the horizon's end (a real in [0, 100], default 1)
+        [0.25, 4, log]
+    lqr_reward : design weights of the base LQR, a :class:`RewardConfig` or a mapping of weights replacing the
+        env's (default: the env's), as for :class:`~.lqr.LQR`; the MPC's cost stays the env's reward [the LQR's
+        own ranges, e.g. travel in [2, 200], log]
+    seed : seed of the perturbations and road futures (integer >= 0, default 0)
     """
 
-    residual_base = False  # one QP per car and step: too slow under a training loop
+    residual_base = False  # a probe rollout of samples x road futures per car and step: too slow for training
 
     name = "mpc"
     needs_state = True
 
-    def __init__(self, env: Any, horizon: int = 50, reward: RewardConfig | dict[str, float] | None = None, *,
-                 penalty: float = 1e3, margin: float = 0.05, eps: float = 1e-4, max_iter: int = 4000,
-                 screen: bool = True, refine: bool = True, formulation: str = FORMULATIONS[0],
-                 solver_settings: dict[str, Any] | None = None) -> None:
-        _require(env, preview=False)
-        self._setup(LQR(env, reward=reward), horizon=horizon, penalty=penalty, margin=margin, eps=eps,
-                    max_iter=max_iter, screen=screen, refine=refine, formulation=formulation,
-                    solver_settings=solver_settings)
+    def __init__(self, env: Any, horizon: int = 20, samples: int = 32, *, iterations: int = 1, noise: float = 0.3,
+                 noise_correlation: float = 0.8, temperature: float = 0.1, road_samples: int = 4,
+                 road_memory: float = 1.0, terminal: float = 1.0,
+                 lqr_reward: RewardConfig | dict[str, float] | None = None, seed: int = 0) -> None:
+        Controller.__init__(self, env)
+        self.reader.state(np.zeros((1, self.reader.n_obs)), "MPC")  # the LQR's clear error, before any work
+        self._setup(env, LQR(env, reward=lqr_reward), horizon=horizon, samples=samples, iterations=iterations,
+                    noise=noise, noise_correlation=noise_correlation, temperature=temperature,
+                    road_samples=road_samples, road_memory=road_memory, terminal=terminal, seed=seed)
 
     # ---- construction ---------------------------------------------------------------------------------------
-    def _setup(self, lqr: LQR, *, horizon: Any, penalty: Any, margin: Any, eps: Any, max_iter: Any, screen: Any,
-               refine: Any, formulation: Any, solver_settings: Any) -> None:
-        osqp = _osqp()
-        self.horizon = _integer("horizon", horizon, 1)
-        self.penalty = _number("penalty", penalty, 0.0)
-        self.margin = _number("margin", margin, 0.0, 1.0, " (a fraction of the clearance and of the static load)")
-        self.eps = _number("eps", eps, 0.0)
-        self.max_iter = _integer("max_iter", max_iter, 1)
-        self.screen = _flag("screen", screen)
-        self.refine = _flag("refine", refine)
-        if formulation not in FORMULATIONS:
-            raise ValueError(f"formulation must be one of {FORMULATIONS}, got {formulation!r}")
-        extra = check_solver_settings(solver_settings)
-        lag = float(lqr.layout.actuator.lag)
-        if lag > 0:
-            raise ValueError(f"the MPC predicts the actuator force as commanded (its model has no actuator lag); "
-                             f"this env has actuator.lag = {lag:g} s: set actuator.lag 0, or use a controller "
-                             "that does not predict the force")
-        self.lqr = lqr
-        self.layout, self.reader, self.nc, self._core = lqr.layout, lqr.reader, lqr.nc, lqr._core
-        self.reward, self.design = lqr.reward, lqr.design
+    def _setup(self, env: Any, base: LQR, **kw: Any) -> None:
+        self.horizon = _int_in("horizon", kw["horizon"], 1)
+        self.samples = _int_in("samples", kw["samples"], 1, MAX_SAMPLES)
+        self.iterations = _int_in("iterations", kw["iterations"], 1, 20)
+        self.noise = _real_in("noise", kw["noise"], 0.0, 2.0)
+        self.noise_correlation = _real_in("noise_correlation", kw["noise_correlation"], 0.0, 1.0, open_high=True)
+        self.temperature = _real_in("temperature", kw["temperature"], 0.0, 100.0, open_low=True)
+        self.road_samples = _int_in("road_samples", kw["road_samples"], 1, MAX_ROAD_SAMPLES)
+        self.road_memory = _real_in("road_memory", kw["road_memory"], 0.0, 3600.0, open_low=True)
+        self.terminal = _real_in("terminal", kw["terminal"], 0.0, 100.0)
+        self.seed = _int_in("seed", kw["seed"], 0)
         L = self.layout
-        active = not L.semi_active
-        self.max_force = float(L.actuator.max_force) if active else None
-        rate = L.actuator.rate_limit
-        self.max_step = float(rate) * L.period if active and rate is not None else None
-        self.recurrent = self.max_step is not None
-        self.limits = Limits(self.max_force, self.max_step, self._soft_rows(), self.penalty, L2_RATIO * self.penalty)
-        need = qp_values(self.design, self.horizon, self.limits, formulation) * FLOAT_BYTES
-        if need > MAX_BYTES:
-            most = largest_horizon(self.design, self.limits, formulation, MAX_BYTES)
-            raise ValueError(f"horizon must be at most {most} periods for this env and formulation {formulation!r}: "
-                             f"the QP of horizon {self.horizon} takes about {need / 1e9:.3g} GB to build (dense "
-                             f"prediction and constraint rows, growing as horizon^2), more than the "
-                             f"{MAX_BYTES / 1e9:g} GB bound on the memory one input may take (validation.MAX_BYTES)")
-        qp = self.qp = qp_template(self.design, self.horizon, self.limits, formulation)
-        self._screen_map = qp.screen
-        self._plan_unc = qp.WU @ qp.Wunc + qp.WUz  # the unconstrained plan (kN) as a map of z
-        self._yc, self._Yz = qp.unconstrained_duals()
-        self._eps_first = 10.0 * self.eps if self.refine else self.eps
-        settings: dict[str, Any] = {
-            "verbose": False, "eps_abs": self._eps_first, "eps_rel": self._eps_first, "max_iter": self.max_iter,
-            "polishing": self.refine, "rho": RHO, "adaptive_rho": True, "adaptive_rho_interval": 25,
-            "warm_starting": True, "check_termination": 5, "scaling": 10}
-        settings.update(extra)
-        if settings["eps_abs"] == 0 and settings["eps_rel"] == 0:
-            raise ValueError("solver_settings: at least one of 'eps_abs' and 'eps_rel' must be > 0 (OSQP's rule)")
-        self.rho = float(settings["rho"])
-        self.solver = osqp.OSQP()
-        try:
-            self.solver.setup(qp.P, qp.q0, qp.A, np.maximum(qp.lo, -INF), np.minimum(qp.hi, INF), **settings)
-        except Exception as exc:  # noqa: BLE001 - a setting OSQP refuses that the checks above let through
-            raise ValueError(f"solver_settings {extra!r}: OSQP refused its settings ({type(exc).__name__} "
-                             f"{exc})") from None
-        self._rho_changed = False
-        self._memory: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None  # per env: primal, dual, valid
+        act = L.actuator
+        if act.lag > 0:
+            raise ValueError(f"the MPC starts its rollouts from the commanded force (the actuator's force is not "
+                             f"observed); this env has actuator.lag = {float(act.lag):g} s: set actuator.lag 0, or "
+                             "use a controller that does not predict the force")
+        self.lqr = base
+        self.design = base.design
+        self.reward = base.reward  # the base's design weights
+        T = L.period
+        self.period = T
+        self.K = int(L.config.n_sub)
+        self.preview_steps = self.design.preview_steps
+        priced = lqr_design(L.params, L.config.reward, period=T, seat=L.config.seat,
+                            travel_limit=float(L.config.travel_limit), max_force=float(act.max_force),
+                            semi_active=L.semi_active)
+        self.value = closed_loop_value(self.design, priced)  # SI, integrated over periods
+        self.semi_active = L.semi_active
+        self.recurrent = (not L.semi_active) and act.rate_limit is not None
+        car = L.car
+        self._nd = car.n_dof
+        self._travel_map = car.travel_map
+        self._G = self.design.G
+        self._n_state = self._G.shape[0]
+        self._check_memory(max(1, int(getattr(_core_of(env), "num_envs", 1))))
+        cfg = L.config
+        # the probe: the env's config (vehicle, actuator, reward, physics) for one horizon, no warm-up; its road is
+        # written before every rollout, so its road section is the ISO road of the env's speeds without events
+        self._probe_config = dataclasses.replace(
+            cfg, episode_duration=cfg.control_period * self.horizon, warmup=0.0, info_signals=False,
+            observation=dataclasses.replace(cfg.observation, noise=0.0),
+            road=dataclasses.replace(cfg.road, kind="iso8608", events=()))
+        self._probes: dict[int, SuspensionCore] = {}
+        self._rng = np.random.default_rng(self.seed)
+        self.road = RoadModel(T, self.road_memory)
+        self._plan: np.ndarray | None = None  # per env: the plan's perturbations (N, H, nc)
         self.last_plan = np.zeros((0, self.horizon, self.nc))
+        self.last_costs = np.zeros((0, self.samples))
         self.reset_timing()
 
-    def _soft_rows(self) -> tuple[tuple[np.ndarray, float, float], ...]:
-        """The travel of every corner with bump stops (in units of its clearance) and the tire force ratio of
-        every corner, as rows over ``Z = [x~, D, z_r]`` with their (tightened) bounds."""
-        car, d = self.layout.car, self.design
-        n, nc = d.A.shape[0], self.nc
-        nD = d.preview_steps * nc
-        nb, nd = len(car.body_dofs), car.n_dof
-        G = d.G[:nd]  # x = x~ + G z_r
-        keep = 1.0 - self.margin
-        rows = []
-        for i, corner in enumerate(car.corners):  # s = S (x~ + G z_r)_q
-            stops = corner.bump_stops
-            if stops is None:
-                continue
-            c = np.zeros(n + nD + nc)
-            c[:nd] = car.travel_map[i]
-            c[n + nD :] = car.travel_map[i] @ G
-            clearance = min(stops.compression, stops.extension)
-            rows.append((c / clearance, -keep * stops.compression / clearance, keep * stops.extension / clearance))
-        T = self.layout.period
-        for i in range(nc):  # (kt (z_r - z_w) + ct (z_r' - z_w')) / F_s >= -1, z_w = (x~ + G z_r)_w
-            load, kt, ct = car.static_loads[i], car.kt[i], car.ct[i]
-            c = np.zeros(n + nD + nc)
-            c[nb + i] = -kt / load
-            c[nd + nb + i] = -ct / load
-            c[n + nD :] = -kt * G[nb + i] / load
-            c[n + nD + i] += kt / load
-            if nD:
-                c[n + i] = ct / (T * load)  # the road velocity of the period ahead
-            rows.append((c, -keep, np.inf))
-        return tuple(rows)
+    def _values_per_row(self, H: int) -> float:
+        """float64 values one probe row takes for a horizon of ``H`` periods: the probe core's road and seat
+        record at every physics sample and its preview heights at every period, the road futures (at every
+        sample, as heights and at the period boundaries), the candidate's actions and rewards and the state."""
+        K, nc = self.K, self.nc
+        S = H * K + 1
+        Hr = H + self.preview_steps
+        n_prev = len(self.layout.preview)
+        return float(S * (nc + 1) + (H + 1) * nc * n_prev + (Hr * K + 1) * nc + (Hr + 1) * nc + 3 * H * nc + H
+                     + 4 * self._n_state + 64)
+
+    def _check_memory(self, batch: int) -> None:
+        rows = batch * self.samples * self.road_samples
+        need = rows * self._values_per_row(self.horizon) * FLOAT_BYTES
+        if need > MAX_BYTES:
+            per = rows * (self._values_per_row(2) - self._values_per_row(1)) * FLOAT_BYTES
+            most = max(0, int((MAX_BYTES - rows * self._values_per_row(0) * FLOAT_BYTES) // per))
+            raise ValueError(f"horizon must be at most {most} periods for a batch of {batch} env(s) with samples "
+                             f"{self.samples} and road_samples {self.road_samples}: the rollouts of horizon "
+                             f"{self.horizon} take about {need / 1e9:.3g} GB ({rows} probe cars, growing linearly "
+                             f"with the horizon), more than the {MAX_BYTES / 1e9:g} GB bound on the memory one "
+                             "input may take (validation.MAX_BYTES); use a shorter horizon, fewer samples or fewer "
+                             "road_samples")
+
+    def _probe(self, rows: int) -> SuspensionCore:
+        core = self._probes.get(rows)
+        if core is None:
+            core = self._probes[rows] = SuspensionCore(self._probe_config, rows)
+        return core
+
+    # ---- the base policy -------------------------------------------------------------------------------------
+    def base_action(self, x: np.ndarray, zr: np.ndarray, D: np.ndarray | None = None) -> np.ndarray:
+        """The base LQR's action ``(rows, nc)`` in ``[-1, 1]`` at car-plus-filter states ``x`` with the road
+        ``zr`` under the wheels (and the road increments ahead ``D``, preview), realized as the LQR realizes it
+        (saturated; semi-active: the clipped dissipative coefficient)."""
+        force = self.design.force(x, zr, D)
+        if self.semi_active:
+            nd = self._nd
+            rate = x[:, nd : 2 * nd] @ self._travel_map.T
+            return self.coefficient_action(self.dissipative_coefficient(force - self.layout.c_nominal * rate, rate))
+        return self.force_action(force)
+
+    # ---- the road ahead --------------------------------------------------------------------------------------
+    def road_mean(self, phys: np.ndarray) -> tuple[np.ndarray, int]:
+        """``(heights (N, P * K + 1, nc), known)``: the mean predicted road under each wheel at every physics
+        sample of ``P = horizon + preview_steps`` periods, and the periods known from the observation (0 here:
+        the road model's mean beyond the current height)."""
+        _, zr = self.reader.state(phys, "MPC")
+        P = self.horizon + self.preview_steps
+        d = self.road.mean_increments(P)  # (N, P, nc)
+        bounds = np.concatenate([zr[:, None, :], zr[:, None, :] + np.cumsum(d, axis=1)], axis=1)
+        return self._samples_from_bounds(bounds), 0
+
+    def _samples_from_bounds(self, bounds: np.ndarray) -> np.ndarray:
+        """Heights at the period boundaries ``(N, P + 1, nc)`` to every physics sample ``(N, P K + 1, nc)``
+        (linear in time over each period)."""
+        K = self.K
+        frac = np.arange(K) / K
+        a, b = bounds[:, :-1], bounds[:, 1:]
+        inner = a[:, :, None, :] + (b - a)[:, :, None, :] * frac[None, None, :, None]  # (N, P, K, nc)
+        N, P, _, nc = inner.shape
+        return np.concatenate([inner.reshape(N, P * K, nc), bounds[:, -1:]], axis=1)
+
+    def road_futures(self, phys: np.ndarray, innovations: np.ndarray) -> np.ndarray:
+        """``(N, R, P K + 1, nc)``: the road futures rolled out, the mean plus the road model's innovations
+        ``innovations`` (standard, ``(R, P, nc)``) from the first period the observation does not give."""
+        mean, known = self.road_mean(phys)
+        N, S, nc = mean.shape
+        P = (S - 1) // self.K
+        R = innovations.shape[0]
+        if P - known <= 0 or not np.any(innovations):
+            return np.broadcast_to(mean[:, None], (N, R, S, nc)).copy()
+        std = self.road.innovation_std  # (N, nc)
+        rho = self.road.rho  # (N, nc)
+        # AR(1) increments of the innovations' part: e_k = rho e_(k-1) + std w_k, summed into heights
+        w = innovations[None, :, : P - known, :] * std[:, None, None, :]  # (N, R, P - known, nc)
+        e = np.empty_like(w)
+        e[:, :, 0] = w[:, :, 0]
+        for k in range(1, P - known):
+            e[:, :, k] = rho[:, None, :] * e[:, :, k - 1] + w[:, :, k]
+        dev = np.zeros((N, R, P + 1, nc))
+        dev[:, :, known + 1 :] = np.cumsum(e, axis=2)
+        K = self.K
+        frac = np.arange(K) / K
+        a, b = dev[:, :, :-1], dev[:, :, 1:]
+        inner = a[:, :, :, None, :] + (b - a)[:, :, :, None, :] * frac[None, None, None, :, None]
+        dev_s = np.concatenate([inner.reshape(N, R, P * K, nc), dev[:, :, -1:]], axis=2)
+        return mean[:, None] + dev_s
+
+    # ---- rollouts -----------------------------------------------------------------------------------------
+    def rollout(self, phys: np.ndarray, roads: np.ndarray, perturbations: np.ndarray,
+                prev: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Drive the env's own step from the observed states for ``horizon`` periods.
+
+        ``phys`` ``(N, n)`` physical observations; ``roads`` ``(N, R, H K + 1 [+ preview_steps K], nc)`` road
+        heights under each wheel at every physics sample; ``perturbations`` ``(N, M, H, nc)`` added to the base
+        policy's action; ``prev`` ``(N, nc)`` the last commanded force (rate limit). Returns ``(rewards (N, R, M,
+        H), final states (N, R, M, n_x), terminal cost (N, R, M))`` with the terminal cost ``x~_H' P_pi x~_H /
+        T`` in reward units (not yet weighted by ``terminal``)."""
+        x0, _ = self.reader.state(phys, "MPC")
+        N, M, H, nc = perturbations.shape
+        R = roads.shape[1]
+        K, Np = self.K, self.preview_steps
+        rows = N * R * M
+        self._check_memory(N)
+        core = self._probe(rows)
+        rep = (N, R, M)
+        x = np.broadcast_to(x0[:, None, None, :], (*rep, x0.shape[1])).reshape(rows, -1)
+        road = np.broadcast_to(roads[:, :, None], (N, R, M, *roads.shape[2:])).reshape(rows, *roads.shape[2:])
+        bounds = road[:, ::K]  # (rows, H + Np + 1, nc) heights at the period boundaries
+        v = np.broadcast_to(perturbations[:, None], (N, R, M, H, nc)).reshape(rows, H, nc)
+        ph = core.phys[0]
+        core.z[:] = x
+        dzr = (road[:, 1] - road[:, 0]) / float(self.layout.config.physics_dt)
+        core.pattern[:] = ph.stepper.pattern(x, road[:, 0], dzr)
+        core.k[:] = 0
+        core.zr[:] = road[:, : H * K + 1]
+        if self.recurrent:
+            p = np.zeros((N, nc)) if prev is None else prev
+            core.command[:] = np.broadcast_to(p[:, None, None], (N, R, M, nc)).reshape(rows, nc)
+            core.force[:] = core.command
+        rewards = np.empty((rows, H))
+        for k in range(H):
+            D = self._increments(bounds, k) if Np else None
+            a = np.clip(self.base_action(core.z, bounds[:, k], D) + v[:, k], -1.0, 1.0)
+            _, r, _ = core.step(a, arrays=False)
+            rewards[:, k] = r
+        xH = core.z.copy()
+        X = self.design.reduced(xH, bounds[:, H])
+        if Np:
+            X = np.concatenate([X, self._increments(bounds, H)], axis=1)
+        term = np.einsum("ri,ij,rj->r", X, self.value, X) / self.period
+        return rewards.reshape(N, R, M, H), xH.reshape(N, R, M, -1), term.reshape(N, R, M)
+
+    def _increments(self, bounds: np.ndarray, k: int) -> np.ndarray:
+        """The road increments ``D_k = [d_k, .., d_(k + N_p - 1)]`` ``(rows, N_p nc)`` from the heights at the
+        period boundaries ``(rows, P + 1, nc)`` (the preview LQR's shift register)."""
+        Np = self.preview_steps
+        d = bounds[:, k + 1 : k + Np + 1] - bounds[:, k : k + Np]
+        return d.reshape(len(bounds), -1)
 
     # ---- per step ---------------------------------------------------------------------------------------------
-    def exogenous(self, phys: np.ndarray) -> np.ndarray:
-        """``Z_0 = [x~, D, z_r]`` (N, nZ) from physical observations."""
-        x, zr = self.reader.state(phys, "MPC")
-        parts = [self.design.reduced(x, zr)]
-        if self.design.preview_steps:
-            parts.append(self.road_increments(phys))
-        return np.concatenate([*parts, zr], axis=1)
-
-    def road_increments(self, phys: np.ndarray) -> np.ndarray:
-        """The road increments ahead (N, N_p * nc); none without preview."""
-        return np.zeros((len(phys), 0))
-
-    def forces(self, phys: np.ndarray, prev: np.ndarray | None = None, new: np.ndarray | None = None) -> np.ndarray:
-        """The MPC's first move (N), ``(N, nc)``, from physical observations ``(N, n)``; ``prev``: the last
-        commanded force of each env (N; default 0), ``new``: the envs starting an episode (no warm start).
-        ``last_plan`` keeps the planned forces ``(N, H, nc)``, N (after a fallback: the LQR's beyond the first)."""
+    def plan(self, phys: np.ndarray, prev: np.ndarray | None = None, new: np.ndarray | None = None) -> np.ndarray:
+        """The MPPI plan's first move, as actions ``(N, nc)`` in ``[-1, 1]``, from physical observations
+        ``(N, n)``; ``prev`` the last commanded force (rate limit), ``new`` the envs starting an episode. Keeps
+        ``last_plan`` (the perturbations ``(N, H, nc)``) and ``last_costs`` (the last round's ``S_j``)."""
         t0 = time.perf_counter()
-        Z0 = self.exogenous(phys)
-        N, qp = len(Z0), self.qp
-        prev = np.zeros((N, self.nc)) if prev is None else np.asarray(prev, dtype=float)
-        z = np.concatenate([Z0, prev / KN], axis=1)
-        if self._memory is None or len(self._memory[0]) != N:
-            self._memory = (np.zeros((N, qp.P.shape[0])), np.zeros((N, qp.A.shape[0])), np.zeros(N, dtype=bool))
-        xs, ys, warm = self._memory
-        if new is not None:
-            warm[np.asarray(new, dtype=bool).reshape(-1)] = False
-        plan = z @ self._plan_unc.T  # the unconstrained optimum, kN
-        todo = np.arange(N)
-        if self.screen:
-            Y = z @ self._screen_map.T
-            ok = np.all((Y >= qp.lo - SCREEN_TOL) & (Y <= qp.hi + SCREEN_TOL), axis=1)
-            warm[ok] = False
-            todo = np.flatnonzero(~ok)
-        times = np.full(N, (time.perf_counter() - t0) / N)  # the batch's share
-        lo, hi = np.maximum(qp.lo - z @ qp.Lz.T, -INF), np.minimum(qp.hi - z @ qp.Lz.T, INF)
-        for i in todo:
-            t1 = time.perf_counter()
-            data = {"l": lo[i], "u": hi[i]}
-            if qp.Qz is not None:
-                data["q"] = qp.q0 + qp.Qz @ z[i]
-            self.solver.update(**data)
-            if self._rho_changed:  # every solve starts from the same rho: an env's result depends on its own data
-                self.solver.update_settings(rho=self.rho)
-            if warm[i]:
-                self.solver.warm_start(x=xs[i][qp.shift_w], y=ys[i][qp.shift_y])
-            else:
-                self.solver.warm_start(x=qp.Wunc @ z[i], y=self._yc + self._Yz @ z[i])
-            status_val, status, w, y = self._solve()
-            self.statuses[status] = self.statuses.get(status, 0) + 1
-            self.solves += 1
-            if status_val in (1, 2) and np.all(np.isfinite(w)):  # solved (or solved inaccurate)
-                xs[i], ys[i], warm[i] = w, y, True
-                plan[i] = qp.WU @ w + qp.WUz @ z[i]
-            else:
-                self.fallbacks += 1
-                warm[i] = False
-                plan[i, : self.nc] = self.lqr.desired_force(phys[i : i + 1])[0] / KN
-            dt = time.perf_counter() - t1
-            times[i] += dt
-            self._qp_times.append(dt)
-        self._times.extend(times.tolist())
-        force = plan[:, : self.nc] * KN
-        if self.max_step is not None:  # the env's own rate window and bound (solver tolerance, the fallback)
-            force = np.clip(force, prev - self.max_step, prev + self.max_step)
-        if self.max_force is not None:
-            force = np.clip(force, -self.max_force, self.max_force)
-        self.last_plan = plan.reshape(N, self.horizon, self.nc) * KN
-        self.last_plan[:, 0] = force
-        return force
+        N, H, nc, M = len(phys), self.horizon, self.nc, self.samples
+        x, zr = self.reader.state(phys, "MPC")
+        if self._plan is None or len(self._plan) != N:
+            self._plan = np.zeros((N, H, nc))
+            new = np.ones(N, dtype=bool)
+        plan = self._plan
+        if new is not None and new.any():
+            plan[new] = 0.0
+        self.road.update(zr, new)
+        D0 = self._observed_increments(phys)
+        base0 = self.base_action(x, zr, D0)
+        U = np.concatenate([plan[:, 1:], np.zeros((N, 1, nc))], axis=1)  # the last plan, one period on
+        if self.noise > 0 and M > 1:
+            P = H + self.preview_steps
+            known = self.road_mean(phys)[1]
+            R = self.road_samples if P > known and np.any(self.road.variance > 0) else 1  # identical futures: one
+            innov = ar1_paths(self._rng, R, P, nc, 0.0) if R > 1 else np.zeros((1, P, nc))
+            roads = self.road_futures(phys, innov)
+            try:
+                for _ in range(self.iterations):
+                    eps = self.noise * ar1_paths(self._rng, max(M - 2, 0), H, nc, self.noise_correlation)
+                    V = np.concatenate([U[:, None], np.zeros((N, 1, H, nc)), U[:, None] + eps[None]], axis=1)[:, :M]
+                    rewards, _, term = self.rollout(phys, roads, V, prev)
+                    S = (-rewards.sum(axis=3) + self.terminal * term).mean(axis=1)  # (N, M)
+                    lo, hi = S.min(axis=1, keepdims=True), S.max(axis=1, keepdims=True)
+                    spread = np.where(hi > lo, hi - lo, 1.0)
+                    w = np.exp(-(S - lo) / (self.temperature * spread))
+                    w /= w.sum(axis=1, keepdims=True)
+                    U = np.einsum("nm,nmhc->nhc", w, V)
+                    self.last_costs = S
+                self.solves += N
+            except FloatingPointError:  # a candidate the probe could not integrate: the base policy
+                self.fallbacks += N
+                U = np.zeros((N, H, nc))
+        plan[:] = U
+        self.last_plan = U.copy()
+        action = np.clip(base0 + U[:, 0], -1.0, 1.0)
+        dt = (time.perf_counter() - t0) / N
+        self._times.extend([dt] * N)
+        return action
 
-    def _solve(self) -> tuple[int, str, np.ndarray, np.ndarray]:
-        """One QP from the warm start set: at ``10 eps`` with polishing, continued at ``eps`` where it fails."""
-        res = self.solver.solve(raise_error=False)
-        self._rho_changed = res.info.rho_updates > 0
-        w, y = np.array(res.x, dtype=float), np.array(res.y, dtype=float)
-        if self.refine and res.info.status_val == 1 and res.info.status_polish != 1:
-            self.refined += 1
-            self.solver.update_settings(eps_abs=self.eps, eps_rel=self.eps)
-            self.solver.warm_start(x=w, y=y)
-            res = self.solver.solve(raise_error=False)
-            self.solver.update_settings(eps_abs=self._eps_first, eps_rel=self._eps_first)
-            self._rho_changed = self._rho_changed or res.info.rho_updates > 0
-            w, y = np.array(res.x, dtype=float), np.array(res.y, dtype=float)
-        return int(res.info.status_val), str(res.info.status), w, y
+    def _observed_increments(self, phys: np.ndarray) -> np.ndarray | None:
+        """The base's road increments ahead from the observation (the preview LQR's; none without preview)."""
+        return None
 
     def predict(
         self,
@@ -808,89 +538,136 @@ class MPC(Controller):
             new = np.asarray(episode_start, dtype=bool).reshape(-1)
             if new.shape != (N,):
                 raise ValueError(f"episode_start must have one flag per observation ({N}), got shape {new.shape}")
-        prev = np.zeros((N, self.nc))
+        prev = None
         if self.recurrent:
+            fmax = self.layout.actuator.max_force
             if state is None:
                 new = np.ones(N, dtype=bool)
+                prev = np.zeros((N, self.nc))
             else:
                 if not isinstance(state, np.ndarray) or state.size != N * self.nc:
                     raise ValueError(f"state must be None (new episodes) or the last forces this controller returned, "
                                      f"an array of shape {(N, self.nc)}; got {type(state).__name__} "
                                      f"{getattr(state, 'shape', state)!r}")
-                prev = np.clip(np.array(state, dtype=float).reshape(N, self.nc), -self.layout.actuator.max_force,
-                               self.layout.actuator.max_force)
+                prev = np.clip(np.array(state, dtype=float).reshape(N, self.nc), -fmax, fmax)
                 if new is not None:
                     prev[new] = 0.0
-        force = self.forces(phys, prev, new)
-        action = np.clip(self.lqr.realize(force, phys), -1.0, 1.0).astype(np.float32)
-        return (action[0] if single else action), (force if self.recurrent else state)
+        action = self.plan(phys, prev, new)
+        if self.recurrent:  # the env's own rate window, from the last command
+            assert prev is not None
+            step = float(self.layout.actuator.rate_limit) * self.period
+            force = np.clip(action * self.layout.actuator.max_force, prev - step, prev + step)
+            action = force / self.layout.actuator.max_force
+            out_state: Any = force
+        else:
+            out_state = state
+        action = np.clip(action, -1.0, 1.0).astype(np.float32)
+        return (action[0] if single else action), out_state
 
     def act(self, phys: np.ndarray) -> np.ndarray:
-        return self.lqr.realize(self.forces(phys), phys)
+        return self.plan(phys)
 
     # ---- bookkeeping -----------------------------------------------------------------------------------------
     def timing(self) -> dict[str, float]:
-        """Solve time per env-step (ms: ``median_ms``, ``p95_ms``, ``max_ms``; the screened steps included, with
-        their share of the batch's screening), the QP solves' own ``qp_median_ms`` and ``qp_p95_ms``, and the
-        counts ``steps`` (env-steps), ``solves`` (QPs), ``refined`` and ``fallbacks``."""
-        t, q = np.asarray(self._times) * 1e3, np.asarray(self._qp_times) * 1e3
+        """Time per env-step (ms: ``median_ms``, ``p95_ms``, ``max_ms``; a batch's time shared by its envs), the
+        counts ``steps`` (env-steps), ``solves`` (env-steps planned by sampling) and ``fallbacks`` (env-steps
+        where a rollout failed and the base policy acted)."""
+        t = np.asarray(self._times) * 1e3
 
-        def pct(a: np.ndarray, p: float) -> float:
-            return float(np.percentile(a, p)) if a.size else float("nan")
+        def pct(p: float) -> float:
+            return float(np.percentile(t, p)) if t.size else float("nan")
 
-        return {"median_ms": pct(t, 50), "p95_ms": pct(t, 95), "max_ms": pct(t, 100), "qp_median_ms": pct(q, 50),
-                "qp_p95_ms": pct(q, 95), "steps": int(t.size), "solves": self.solves, "refined": self.refined,
-                "fallbacks": self.fallbacks}
+        return {"median_ms": pct(50), "p95_ms": pct(95), "max_ms": pct(100), "steps": int(t.size),
+                "solves": self.solves, "fallbacks": self.fallbacks}
 
     def reset_timing(self) -> None:
-        """Forget the solve times and counts."""
+        """Forget the step times and counts."""
         self._times: list[float] = []
-        self._qp_times: list[float] = []
-        self.solves = self.refined = self.fallbacks = 0
-        self.statuses: dict[str, int] = {}
+        self.solves = self.fallbacks = 0
 
     def describe(self) -> str:
-        return (f"horizon {self.horizon} x {self.layout.period} s, {self.qp.formulation}, "
-                f"{len(self.limits.soft)} soft rows per step")
+        return (f"MPPI, horizon {self.horizon} x {self.period} s, {self.samples} samples x {self.road_samples} road "
+                f"futures, {self.iterations} iteration(s), noise {self.noise:g} (corr {self.noise_correlation:g}), "
+                f"temperature {self.temperature:g}, base {self.lqr.describe()}")
 
 
 class PreviewMPC(MPC):
-    """The MPC with road preview: the road increments over the horizon from the observed heights ahead.
+    """The sampling MPC with road preview: the observed heights ahead are the road of the rollouts, the preview
+    LQR the base policy (its cost-to-go, priced by the env's reward, the terminal cost).
 
-    Needs observation mode ``"state"`` and ``observation.preview``. The increments are the preview LQR's
-    (heights at ``speed * T * i`` interpolated from the observed ones, see :class:`~.lqr.PreviewLQR`), zero
-    beyond the preview; the terminal cost is the preview LQR's ``P`` on ``[x~, D]``, so that without an
-    active constraint the action is the preview LQR's, for any horizon.
+    Needs observation mode ``"state"`` and ``observation.preview``. The heights are interpolated at every
+    physics sample up to the farthest preview point; beyond it the road model's futures continue from the last
+    previewed height (its increments' statistics estimated from the heights observed under the wheels).
 
     Parameters
     ----------
     env : the environment (single or vector)
-    horizon : prediction horizon in control periods (integer >= 1, default 50)
-    preview : preview distance used, m (default: the farthest observed; :class:`~.lqr.PreviewLQR`'s ``horizon``)
+    horizon, samples : as for :class:`MPC`
+    preview : preview distance the base preview LQR uses, m (default: the farthest observed;
+        :class:`~.lqr.PreviewLQR`'s ``horizon``)
     speed : vehicle speed, m/s (default: the env's fixed ``road.speed_range``; required when it is a range)
-    reward, penalty, margin, eps, max_iter, screen, refine, formulation, solver_settings : as for :class:`MPC`
+    iterations, noise, noise_correlation, temperature, road_samples, road_memory, terminal, lqr_reward, seed : as
+        for :class:`MPC`
     """
 
     name = "mpc_preview"
     needs_preview = True
     needs_speed = True
 
-    def __init__(self, env: Any, horizon: int = 50, preview: float | None = None, speed: float | None = None,
-                 reward: RewardConfig | dict[str, float] | None = None, *, penalty: float = 1e3, margin: float = 0.05,
-                 eps: float = 1e-4, max_iter: int = 4000, screen: bool = True, refine: bool = True,
-                 formulation: str = FORMULATIONS[0], solver_settings: dict[str, Any] | None = None) -> None:
-        _require(env, preview=True)
-        self.preview_lqr = PreviewLQR(env, horizon=preview, speed=speed, reward=reward)
+    def __init__(self, env: Any, horizon: int = 20, samples: int = 32, preview: float | None = None,
+                 speed: float | None = None, *, iterations: int = 1, noise: float = 0.3,
+                 noise_correlation: float = 0.8, temperature: float = 0.1, road_samples: int = 4,
+                 road_memory: float = 1.0, terminal: float = 1.0,
+                 lqr_reward: RewardConfig | dict[str, float] | None = None, seed: int = 0) -> None:
+        Controller.__init__(self, env)
+        probe = np.zeros((1, self.reader.n_obs))
+        self.reader.state(probe, "MPC")
+        self.reader.preview(probe, "MPC with preview")
+        self.preview_lqr = PreviewLQR(env, horizon=preview, speed=speed, reward=lqr_reward)
         self.speed = self.preview_lqr.speed
-        self._setup(self.preview_lqr, horizon=horizon, penalty=penalty, margin=margin, eps=eps, max_iter=max_iter,
-                    screen=screen, refine=refine, formulation=formulation, solver_settings=solver_settings)
+        self._setup(env, self.preview_lqr, horizon=horizon, samples=samples, iterations=iterations, noise=noise,
+                    noise_correlation=noise_correlation, temperature=temperature, road_samples=road_samples,
+                    road_memory=road_memory, terminal=terminal, seed=seed)
+        L = self.layout
+        grid = np.concatenate([[0.0], np.asarray(L.preview, dtype=float)])
+        order = np.argsort(grid, kind="stable")
+        self._grid, self._order = grid[order], order
+        P = self.horizon + self.preview_steps
+        dist = self.speed * float(L.config.physics_dt) * np.arange(P * self.K + 1)
+        self._known = int(min(P, np.floor(self._grid[-1] / (self.speed * self.period) + 1e-9)))
+        eye = np.eye(len(grid))
+        W = np.stack([np.interp(np.minimum(dist, self._grid[-1]), self._grid, eye[j]) for j in range(len(grid))],
+                     axis=1)  # (S, n_grid): heights at the samples from the sorted grid; held beyond it
+        self._sample_interp = W
 
-    def road_increments(self, phys: np.ndarray) -> np.ndarray:
+    def road_mean(self, phys: np.ndarray) -> tuple[np.ndarray, int]:
+        _, zr = self.reader.state(phys, "MPC with preview")
+        ahead = self.reader.preview(phys, "MPC with preview")  # (N, nc, n_prev)
+        heights = np.concatenate([zr[:, :, None], ahead], axis=2)[:, :, self._order]  # (N, nc, n_grid) sorted
+        return np.einsum("sg,ncg->nsc", self._sample_interp, heights), self._known
+
+    def _observed_increments(self, phys: np.ndarray) -> np.ndarray:
         return self.preview_lqr.road_increments(phys)
 
     def describe(self) -> str:
         return f"{super().describe()}, {self.preview_lqr.describe()}"
 
 
-__all__ = ["FORMULATIONS", "MPC", "Limits", "PreviewMPC", "QPTemplate", "check_solver_settings", "largest_horizon",
-           "prediction", "qp_template", "qp_values"]
+class RealTimeMPC(MPC):
+    """:class:`MPC` with the defaults of a real-time budget: a horizon of 10 periods, 12 samples, one road
+    future (the mean), so that its p95 step time fits the 10 ms control period of the single env on this
+    machine (``benchmarks/mpc_timing.py``). Every parameter of :class:`MPC` can still be given."""
+
+    name = "mpc_rt"
+
+    def __init__(self, env: Any, horizon: int = 10, samples: int = 12, **kwargs: Any) -> None:
+        kwargs.setdefault("road_samples", 1)
+        super().__init__(env, horizon=horizon, samples=samples, **kwargs)
+
+
+def _core_of(env: Any) -> Any:
+    return getattr(getattr(env, "unwrapped", env), "core", None)
+
+
+__all__ = ["FORMULATIONS", "MAX_ROAD_SAMPLES", "MAX_SAMPLES", "MPC", "LinearMPC", "PreviewLinearMPC", "PreviewMPC",
+           "RealTimeMPC", "RoadModel", "ar1_paths", "closed_loop_value", "prediction", "qp_template", "qp_values"]
