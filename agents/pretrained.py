@@ -14,6 +14,7 @@ from pathlib import Path
 
 import yaml
 
+from suspension_env.config_files import safe_load
 from suspension_env.controllers.residual import base_path
 from suspension_env.evaluation.frames import frames_path, load_frame_stack
 from suspension_env.evaluation.policies import PRETRAINED_DIR, normalization_path
@@ -35,7 +36,9 @@ def package(run_dir: str | Path, name: str, config_name: str | None = None) -> P
     model = run / "best" / "best_model.zip"
     if not model.is_file():
         raise ValueError(f"{str(run)!r} has no best/best_model.zip (train it first)")
-    cfg = yaml.safe_load((run / "config.yaml").read_text())
+    cfg = safe_load((run / "config.yaml").read_text(encoding="utf-8"))  # duplicate keys refused, by name
+    if not isinstance(cfg, dict):
+        raise ValueError(f"{str(run / 'config.yaml')!r} is not a run's config (a mapping)")
     status_file = run / "status.json"
     if status_file.is_file():
         status = json.loads(status_file.read_text())

@@ -31,6 +31,7 @@ import time
 from pathlib import Path
 from typing import Any
 
+import gymnasium as gym
 import numpy as np
 import yaml
 from stable_baselines3.common.logger import CSVOutputFormat
@@ -39,6 +40,7 @@ from . import manifest
 from .config import TrainConfig
 from .logs import ContinuedCSV, best_mean, read_evaluations
 from .ray_session import start_ray
+from .seeding import independent_seeds
 
 ENV_NAME = "suspension_env_rllib"
 STEP = "time/total_timesteps"
@@ -52,17 +54,48 @@ _ACTIVATION = {"tanh": "tanh", "relu": "relu", "elu": "elu", "leaky_relu": "leak
 
 
 def _creator(ctx: Any) -> Any:
-    """RLlib's env creator: the package's env (``num_envs`` given: its native vector env)."""
-    import gymnasium as gym
-
+    """RLlib's env creator: the package's env (``num_envs`` given: its native vector env), its streams independent
+    per env and per env runner (:class:`IndependentSeeds`)."""
     import suspension_env  # noqa: F401 - registers the env ids in this (worker) process
 
     kwargs = dict(ctx)
     env_id = kwargs.pop("env_id")
     n = kwargs.pop("num_envs", None)
+    stream = int(getattr(ctx, "worker_index", 0))
     if n is None:
-        return gym.make(env_id, **kwargs)
-    return gym.make_vec(env_id, num_envs=int(n), vectorization_mode="vector_entry_point", **kwargs)
+        return IndependentSeed(gym.make(env_id, **kwargs), stream)
+    return IndependentSeeds(gym.make_vec(env_id, num_envs=int(n), vectorization_mode="vector_entry_point", **kwargs),
+                             stream)
+
+
+class IndependentSeeds(gym.vector.VectorWrapper):
+    """RLlib seeds env ``i`` of an env runner with ``seed + i`` (offsets that overlap between runs and runners):
+    here a reset with an integer seed ``s`` seeds env ``i`` of runner ``w`` with the ``i``-th child of
+    ``SeedSequence(s, spawn_key=(w,))`` (:func:`agents.seeding.independent_seeds` with ``stream=w``), as the SB3
+    engine seeds its training envs. Other seeds (``None``, a list) pass through."""
+
+    def __init__(self, env: Any, stream: int) -> None:
+        super().__init__(env)
+        self.stream = int(stream)
+
+    def reset(self, *, seed: Any = None, options: Any = None) -> Any:
+        if isinstance(seed, (int, np.integer)) and not isinstance(seed, bool):
+            seed = independent_seeds(int(seed), self.num_envs, self.stream)
+        return self.env.reset(seed=seed, options=options)
+
+
+class IndependentSeed(gym.Wrapper):
+    """:class:`IndependentSeeds` for one env: an integer seed ``s`` becomes the first child of
+    ``SeedSequence(s, spawn_key=(w,))``."""
+
+    def __init__(self, env: Any, stream: int) -> None:
+        super().__init__(env)
+        self.stream = int(stream)
+
+    def reset(self, *, seed: Any = None, options: Any = None) -> Any:
+        if isinstance(seed, (int, np.integer)) and not isinstance(seed, bool):
+            seed = independent_seeds(int(seed), 1, self.stream)[0]
+        return self.env.reset(seed=seed, options=options)
 
 
 def check_config(cfg: TrainConfig) -> None:

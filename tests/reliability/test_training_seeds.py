@@ -78,3 +78,38 @@ def test_evaluation_envs_keep_the_episode_seeds():
     expected = np.array([single.reset(seed=300 + i)[0] for i in range(4)])
     single.close()
     np.testing.assert_array_equal(obs, expected)
+
+
+class _Context(dict):
+    """RLlib's EnvContext as the creator reads it: the env config and the env runner's index."""
+
+    def __init__(self, config: dict, worker_index: int) -> None:
+        super().__init__(config)
+        self.worker_index = worker_index
+
+
+def _rllib_starts(seed: int, worker: int, n: int = 4) -> np.ndarray:
+    from agents.rllib import _creator
+
+    env = _creator(_Context({"env_id": "suspension_env/QuarterCar-v0", "num_envs": n, **ENV}, worker))
+    obs, _ = env.reset(seed=seed)  # RLlib's first reset of an env runner: one integer seed
+    env.close()
+    return obs
+
+
+def test_rllib_env_runners_draw_independent_streams():
+    from agents.seeding import independent_seeds
+
+    # env runner w, seeded s, draws the children of SeedSequence(s, spawn_key=(w,)) ...
+    direct = gym.make_vec("suspension_env/QuarterCar-v0", num_envs=4, vectorization_mode="vector_entry_point", **ENV)
+    want, _ = direct.reset(seed=independent_seeds(7, 4, stream=1))
+    direct.close()
+    one = _rllib_starts(7, 1)
+    np.testing.assert_array_equal(one, want)
+    # ... so two runners, and runs seeded s and s + 1 (RLlib's offsets), share no stream
+    starts = np.concatenate([one, _rllib_starts(7, 2), _rllib_starts(8, 1)])
+    assert len({row.tobytes() for row in starts}) == len(starts)
+    plain = gym.make_vec("suspension_env/QuarterCar-v0", num_envs=4, vectorization_mode="vector_entry_point", **ENV)
+    offset, _ = plain.reset(seed=7)  # the old seeding: env i of seed 7 is episode 7 + i of an evaluation
+    plain.close()
+    assert not any((offset == row).all(axis=1).any() for row in starts)
