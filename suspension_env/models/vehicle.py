@@ -197,9 +197,12 @@ def seat_point(model: LinearModel, seat: Any, kind: str) -> Point:
     from ..validation import check_real, check_sequence
 
     if isinstance(seat, (list, tuple, np.ndarray)):
-        xy = check_sequence("seat", seat, length=(1, 2))
+        if len(seat) != 2:  # one item read as (x, 0) would be a silent y on a two-track car
+            raise ValueError(f"seat must be x (a number, m ahead of the CG) or (x, y) (m ahead, m left of the CG), "
+                             f"got {len(seat)} items: {seat!r}")
+        xy = check_sequence("seat", seat, length=(2, 2))
         x = check_real("seat[0]", xy[0])
-        y = check_real("seat[1]", xy[1]) if len(xy) > 1 else 0.0
+        y = check_real("seat[1]", xy[1])
     else:
         x, y = check_real("seat", seat), 0.0
     xs = [c.x for c in model.corners]

@@ -330,6 +330,13 @@ def test_a_one_item_seat_is_refused():
     with pytest.raises(ValueError, match=r"seat must be x \(a number, m ahead of the CG\) or \[x, y\]"):
         FullCarEnv(seat=(0.3,))
     assert FullCarEnv(seat=(0.3, 0.0)).core.vehicle.seat.x == 0.3
+    # the model's own seat rule says the same (not only the env config)
+    from suspension_env.models.vehicle import seat_point
+
+    model = FullCarEnv().core.vehicle.model
+    with pytest.raises(ValueError, match=r"seat must be x \(a number, m ahead of the CG\) or \(x, y\).*got 1 items"):
+        seat_point(model, (0.3,), "full_car")
+    assert seat_point(model, (0.3, 0.1), "full_car").y == 0.1
 
 
 @pytest.mark.parametrize(("make", "needle"), [
