@@ -5,7 +5,8 @@
 # value function does not push the policy off its base. reward_over_base: the policy is trained on its
 # reward minus passive's on the same road (shadow cars; an action-independent term). Small learning
 # rate, large batches and a short discount (gamma 0.95, 0.2 s) against the road-driven noise of the
-# returns. See the README (hard tasks) for what was tried and what it reached.
+# returns. The course is drawn per episode from the episode's seed (road.events.random in
+# configs/envs/quarter_course.yaml). See the README (hard tasks) for what was tried and what it reached.
 env_id: suspension_env/QuarterCar-v0
 env: {config: quarter_course}
 algorithm: PPO

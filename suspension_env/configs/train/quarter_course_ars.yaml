@@ -4,6 +4,9 @@
 # normalized state in static-deflection coordinates, started at zero (exactly passive); 8 random
 # directions per iteration, each tried + and - on one episode, the best 4 make the step; each
 # candidate's return is measured against passive on the same road (reward_over_base, shadow car).
+# The course (its events' number, types, order, sizes and positions) is drawn per episode from the episode's
+# seed (road.events.random in configs/envs/quarter_course.yaml), so the policy cannot learn one course by heart;
+# its evaluation seeds (10000.., 100000..) stay out of the held-out block 9000000..9999999.
 env_id: suspension_env/QuarterCar-v0
 env: {config: quarter_course}
 algorithm: ARS
@@ -12,7 +15,7 @@ policy_base: passive
 reward_over_base: true
 hyperparameters: {n_delta: 8, n_top: 4, learning_rate: 0.02, delta_std: 0.02, zero_policy: true, n_eval_episodes: 1}
 num_envs: 1
-timesteps: 600000
+timesteps: 262144   # 16 evaluations; 600 k took about 30 min on this machine (2 shared cores)
 seed: 0
 normalize: {observation: true, reward: false}
 eval: {frequency: 16384, episodes: 8, seed: 10000, final_policies: [passive], final_episodes: 0, final_seed: 100000}
