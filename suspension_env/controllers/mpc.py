@@ -56,8 +56,34 @@ for the LQR), an actuator lag (refused: the actuator's force is not observed), o
 observation is taken as the state). A rate limit is kept: ``predict``'s recurrent state is the last
 commanded force, which the probe starts from.
 
-Measured (``benchmarks/mpc_timing.py``; the returns with paired 95 % intervals are in the report of issue
-24): see :data:`MEASURED`.
+Measured
+--------
+Returns on development seeds (never the held-out 9 000 000 - 9 999 999), 16 episodes from seed 1 000 000,
+the native vector env, paired differences with 95 % t intervals (``benchmarks/mpc_timing.py --returns``);
+``lqr_t40`` is the LQR with the travel weight raised from 8 to 40 (issue 24's tuned LQR), ``mpc_t40`` the
+MPC around it (``lqr_reward={"travel": 40}``); defaults otherwise:
+
+=================================  ========  ========  ========  ===========================  ===========================
+task (episode)                     lqr       lqr_t40   mpc       mpc - lqr                    mpc - lqr_t40
+=================================  ========  ========  ========  ===========================  ===========================
+quarter_severe (5 s)               -27201    -25681    -25248    +1953 [+607, +3300]          +433 [+28, +838]
+quarter_severe (5 s), ``mpc_t40``                      -25162                                 +520 [+129, +910]
+quarter_course (10 s)              -9240     -9184     -8954     +286 [+182, +390]            +229 [+148, +311]
+quarter_course (10 s), ``mpc_t40``                     -8911     +330 [+205, +455]            +273 [+179, +367]
+=================================  ========  ========  ========  ===========================  ===========================
+
+quarter_preview (5 s): ``mpc_preview`` -683.4 against ``lqr_preview`` -683.4, +0.0 [-0.0, +0.0]: a tie,
+as it must be there. Nothing binds on that task (the preview LQR's force stays below 0.67 of max_force, no
+tire leaves the road, the sedan has no bump stops and a linear damper), so the task is the linear-quadratic
+problem whose optimum, given the same preview and the same road model beyond it, *is* the preview LQR; every
+perturbed candidate costs more than the base in the probe and the MPPI average stays within 6e-4 of it.
+
+Time per env-step, the single env, on this machine's 2 cores shared with other work (load 5-7 while measured;
+``benchmarks/mpc_timing.py``), median / p95 in ms, beside the LQR's 0.15-0.2 and the env's 0.1-0.2:
+``mpc`` (H 20, 32 samples x 4 road futures) 73.6 / 118 on quarter_severe (most of it the probe's exact
+physics steps over stops and lift-off), 22.4 / 27.3 on quarter_class_c; ``mpc_rt`` (H 5, 8 samples, the
+mean road) see :class:`RealTimeMPC`. A batch shares the probe: 16 envs of quarter_severe take about 35 ms per
+env-step each with ``mpc``.
 """
 
 from __future__ import annotations
@@ -81,8 +107,6 @@ MAX_SAMPLES = 4096
 #: the largest number of road futures per candidate
 MAX_ROAD_SAMPLES = 256
 RHO_MAX = 0.95  # the largest lag-one correlation of the road increments the road model uses
-
-MEASURED = "see the module docstring of the committed version and benchmarks/mpc_timing.py"
 
 
 # ---- argument checks ------------------------------------------------------------------------------------------
@@ -654,13 +678,14 @@ class PreviewMPC(MPC):
 
 
 class RealTimeMPC(MPC):
-    """:class:`MPC` with the defaults of a real-time budget: a horizon of 10 periods, 12 samples, one road
-    future (the mean), so that its p95 step time fits the 10 ms control period of the single env on this
-    machine (``benchmarks/mpc_timing.py``). Every parameter of :class:`MPC` can still be given."""
+    """:class:`MPC` with the defaults of a real-time budget: a horizon of 5 periods, 8 samples, one road future
+    (the mean), so that its p95 step time fits the 10 ms control period of the single env on this machine
+    (``benchmarks/mpc_timing.py``; the time is mostly the probe's per-call overhead, so it grows with the
+    horizon more than with the samples). Every parameter of :class:`MPC` can still be given."""
 
     name = "mpc_rt"
 
-    def __init__(self, env: Any, horizon: int = 10, samples: int = 12, **kwargs: Any) -> None:
+    def __init__(self, env: Any, horizon: int = 5, samples: int = 8, **kwargs: Any) -> None:
         kwargs.setdefault("road_samples", 1)
         super().__init__(env, horizon=horizon, samples=samples, **kwargs)
 

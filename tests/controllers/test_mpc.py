@@ -267,7 +267,7 @@ def test_registered_names_and_the_real_time_defaults():
     assert CONTROLLERS["mpc"] is MPC and CONTROLLERS["mpc_preview"] is PreviewMPC
     env = gym.make(QC, observation=STATE)
     rt = make_controller("mpc_rt", env)
-    assert isinstance(rt, RealTimeMPC) and (rt.horizon, rt.samples, rt.road_samples) == (10, 12, 1)
+    assert isinstance(rt, RealTimeMPC) and (rt.horizon, rt.samples, rt.road_samples) == (5, 8, 1)
     obs, _ = env.reset(seed=0)
     rt.predict(obs)
     t = rt.timing()
