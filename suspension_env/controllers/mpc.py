@@ -258,8 +258,8 @@ class MPC(Controller):
     ``predict``'s state is the last commanded force of each env, ``(N, nc)`` in N (None or ``episode_start``
     start from 0, as the env does). Between calls it keeps, per env of the batch, its plan and its road
     estimate (``episode_start`` forgets them; a batch of another size starts afresh). Its random draws come
-    from its own generator (``seed``) and are shared by the envs of a batch, so a batch acts as one
-    controller per env would. ``timing()`` reports the time per env-step.
+    from its own generator (``seed``), restarted whenever every env of the batch starts an episode, and are
+    shared by the envs of a batch, so a batch acts as one controller per env would. ``timing()`` reports the time per env-step.
 
     Parameters (search ranges for tuning in brackets)
     ----------
@@ -509,6 +509,8 @@ class MPC(Controller):
         plan = self._plan
         if new is not None and new.any():
             plan[new] = 0.0
+            if new.all():  # every env starts an episode: the draws restart, so an episode's actions do not
+                self._rng = np.random.default_rng(self.seed)  # depend on what the controller did before
         self.road.update(zr, new)
         D0 = self._observed_increments(phys)
         base0 = self.base_action(x, zr, D0)
