@@ -17,6 +17,17 @@ def cmd_benchmark(args: argparse.Namespace) -> int:
     if args.out is not None:
         check_output_dir("--out", args.out)
     tasks = [t.strip() for t in args.tasks.split(",") if t.strip()] if args.tasks else None
+    if (args.policy is None) == (not args.leaderboard):
+        raise ValueError("give --policy P (score one policy) or --leaderboard (every reference and shipped policy), "
+                         "not both")
+    if args.leaderboard:
+        from . import leaderboard as board
+
+        data = board.leaderboard(tasks, args.episodes, args.seed, args.out, progress=not args.no_progress)
+        print(board.markdown(data), end="")
+        if args.out is not None:
+            print(f"written to {args.out}: leaderboard.json, leaderboard.md, leaderboard.png")
+        return 0
     data = benchmark(args.policy, tasks, args.episodes, args.seed, args.out, progress=not args.no_progress)
     if args.episodes is not None or args.seed is not None:
         print("note: --episodes/--seed take another sample than the frozen protocol (exploration); the scores "
@@ -95,9 +106,12 @@ def add_benchmark_parser(subparsers: Any) -> None:
         description="Run the task suite's frozen protocol (each task's held-out episodes) for a policy and score it "
                     "per task against passive (0) and the best classical reference of its information class "
                     f"(100), with paired 95 %% intervals and rliable-style aggregates. Tasks: {', '.join(task_names())}.")
-    p.add_argument("--policy", required=True,
-                   help="a baseline name, pretrained:<name>, or a model file; several comma-separated are the training "
-                        "seeds of one policy; or task=P[+P2];task2=... per task")
+    p.add_argument("--policy", default=None,
+                   help="a baseline name, pretrained:<name>, a model file or a Python factory package.module:function; "
+                        "several comma-separated are the training seeds of one policy; or task=P[+P2];task2=... per "
+                        "task")
+    p.add_argument("--leaderboard", action="store_true",
+                   help="instead of one policy: every reference and every shipped policy family on every task")
     p.add_argument("--tasks", default=None, help="comma-separated task names (default: every task of the suite)")
     p.add_argument("--episodes", type=int_at_least(2), default=None,
                    help="episodes per task (default: the task's frozen number; another is an exploration run)")

@@ -90,6 +90,25 @@ def resolve_env(env: str | EnvConfig | Path, env_kwargs: dict[str, Any] | None =
     return env_id, {**kwargs, "config": cfg if isinstance(env, EnvConfig) else str(env)}
 
 
+def _one_torch_thread() -> Any:
+    """Run the roll-outs with torch on one thread, and return what restores the previous count.
+
+    A policy network here is a small MLP called on one batch per control step: torch's intra-op threads only
+    add synchronization (measured on this 2-core machine under load: 200 predicts of a 64x64 MLP in 4.5 s with
+    2 threads, 0.9 s with 1)."""
+    import sys  # noqa: PLC0415
+
+    torch = sys.modules.get("torch")
+    if torch is None:  # loaded later by a model: set it then (make_policy imports it) and restore after
+        try:
+            import torch  # noqa: PLC0415
+        except ImportError:
+            return lambda: None
+    before = torch.get_num_threads()
+    torch.set_num_threads(1)
+    return lambda: torch.set_num_threads(before)
+
+
 def _make(env_id: str, num_envs: int, kwargs: dict[str, Any]) -> Any:
     # the rollouts record the per-step signals (histories, the seat acceleration at every physics sample)
     return gym.make_vec(env_id, num_envs=num_envs, vectorization_mode="vector_entry_point",
@@ -207,6 +226,7 @@ def evaluate(
     batches = -(-int(episodes) // num_envs)
     bar = Progress(len(plan) * batches * steps, "evaluate", enabled=progress)
     results: dict[str, RolloutResult] = {}
+    threads = _one_torch_thread() if any(baseline_of(s) is None for s in specs) else (lambda: None)
     try:
         for spec, venv in plan:
             policy = make_policy(spec, venv, episode_speed, task)
@@ -216,6 +236,7 @@ def evaluate(
             if callable(getattr(policy, "timing", None)):  # an optimizing controller: its solve times
                 results[name].extras["timing"] = policy.timing()
     finally:
+        threads()
         bar.close()
         for venv in envs.values():
             venv.close()
