@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import csv
 import datetime as _dt
+import fcntl
 import inspect
 import math
 from dataclasses import dataclass, field
@@ -261,10 +262,21 @@ def plot_convergence(results: list[TuneResult], path: Path) -> Path:
 
 
 def ship(result: TuneResult, path: Path | None = None) -> Path:
-    """Merge ``result`` into the task's shipped reference file (the package's, in a checkout)."""
+    """Merge ``result`` into the task's shipped reference file (the package's, in a checkout), under a lock."""
+    target = reference_file(result.task) if path is None else Path(path)
+    target.parent.mkdir(parents=True, exist_ok=True)
+    with open(target.with_name(target.name + ".lock"), "w", encoding="utf-8") as lock:
+        fcntl.flock(lock, fcntl.LOCK_EX)  # two tuning runs shipping to one task's file: neither entry is lost
+        _merge(result, target)
+    from ..tasks.references import _load  # noqa: PLC0415
+
+    _load.cache_clear()
+    return target
+
+
+def _merge(result: TuneResult, target: Path) -> None:
     import yaml  # noqa: PLC0415
 
-    target = reference_file(result.task) if path is None else Path(path)
     data: dict[str, Any] = {}
     if target.is_file():
         with open(target, encoding="utf-8") as fh:
@@ -277,14 +289,9 @@ def ship(result: TuneResult, path: Path | None = None) -> Path:
               "# task's env; `textbook:<name>` is the untuned design.\n")
     body = yaml.safe_dump({"task": result.task.id, "config_sha256": result.task.config_sha256,
                            "references": dict(sorted(refs.items()))}, sort_keys=False)
-    target.parent.mkdir(parents=True, exist_ok=True)
     tmp = target.with_name(target.name + ".tmp")
     tmp.write_text(header + body, encoding="utf-8")
     tmp.replace(target)
-    from ..tasks.references import _load  # noqa: PLC0415
-
-    _load.cache_clear()
-    return target
 
 
 __all__ = ["TUNING_EPISODES", "TUNING_SEED", "TUNING_TRIALS", "TuneResult", "plot_convergence", "ship", "tune",
