@@ -4,11 +4,13 @@ env:
   config: quarter_course
 algorithm: ARS
 policy_base: passive
-timesteps: 311296
-status: stopped
-best_model_timesteps: 81920
-training_seconds: null
-seeding: offset
+imitation: null
+frame_stack: 1
+timesteps: 272000
+status: completed
+best_model_timesteps: 212992
+training_seconds: 804.1
+seeding: independent
 retrain: python train.py --config configs/train/quarter_course_ars.yaml --seed 2 --run-dir
   runs/pretrain/quarter_course_seed2 && python -m agents.pretrained runs/pretrain/quarter_course_seed2
   quarter_course_seed2 quarter_course_ars
