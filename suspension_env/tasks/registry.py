@@ -6,9 +6,9 @@ of the run seed, :mod:`agents.seeding`); :func:`check_not_heldout` refuses any o
 into one (the periodic and the final evaluation of a train config, a sweep's evaluation, a tuning run),
 naming the task.
 
-``quarter_course`` is not in v1 yet: its bumps, potholes and steps are the same in every episode, so a
-held-out score on it would reward memorising the course; it joins the suite once its layout is drawn per
-episode seed.
+``quarter_course`` joined the suite once its layout (the events' number, types, sizes, order and positions)
+was drawn per episode seed (``road.events: {random: ...}``): its held-out episodes are courses never seen in
+training.
 """
 
 from __future__ import annotations
@@ -40,6 +40,11 @@ SUITE_V1: tuple[TaskSpec, ...] = (
              "cc77199ad1992d8d4f33a80e8ef5bd509ca204e95d21be18cecebd3071a44bfd", 32, 9_003_000, "no_preview",
              "class D-E roads at 108 km/h with +-60 mm bump stops and a tire that can leave the road: saturation, "
              "stops and lift-off bind",
+             {"no_preview": _NO_PREVIEW_ACTIVE}),
+    TaskSpec("quarter_course", 1, _Q, "quarter_course",
+             "024f35cd9020353aff8df55addef420addf04d845d58c21ed7639b837d446fa8", 32, 9_006_000, "no_preview",
+             "bumps, potholes and steps (4-12 cm) drawn per episode on a class B road at 36-90 km/h, with bump stops "
+             "and a tire that can leave the road: events arrive unannounced",
              {"no_preview": _NO_PREVIEW_ACTIVE}),
     TaskSpec("half_class_c", 1, "suspension_env/HalfCar-v0", "half_class_c",
              "fcab7c72b2b6a930fc11bfe8a7031db0f954204b028a476ed90d88e6865e598e", 32, 9_004_000, "no_preview",

@@ -34,9 +34,9 @@ def test_a_task_builds_its_env_and_names_known_references(task):
 
 def test_the_suite_lists_the_issues_tasks_and_their_held_out_seeds_are_disjoint():
     assert {t.name for t in SUITE_V1} == {"quarter_class_c", "quarter_preview", "quarter_semi_active", "quarter_severe",
-                                          "half_class_c", "full_class_c"}
+                                          "quarter_course", "half_class_c", "full_class_c"}
     seeds = [s for t in SUITE_V1 for s in t.heldout]
-    assert len(seeds) == len(set(seeds)) == 6 * 32
+    assert len(seeds) == len(set(seeds)) == 7 * 32
     assert all(s in HELDOUT_BLOCK for s in seeds)
 
 
@@ -74,3 +74,13 @@ def test_the_suite_check_refuses_overlaps_and_short_protocols():
     short = TaskSpec("short", 1, base.env_id, base.env_config, base.config_sha256, 8, 9_500_000, "no_preview", "x")
     with pytest.raises(ValueError, match="at least 32 episodes"):
         check_suite((short,))
+
+
+def test_the_course_tasks_heldout_layouts_were_never_trained_on():
+    # the course is drawn per episode seed: two held-out episodes have different courses, and a training env (a
+    # 128-bit seed) another again
+    task = TASKS["quarter_course-v1"]
+    env = gym.make(task.env_id, config=task.env_config)
+    layouts = [repr(env.reset(seed=s)[1]["road_events"]) for s in (task.heldout_seed, task.heldout_seed + 1, 2**127 + 5)]
+    env.close()
+    assert len(set(layouts)) == 3
