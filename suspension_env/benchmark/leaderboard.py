@@ -138,6 +138,20 @@ def markdown(data: dict[str, Any]) -> str:
     return "\n".join(lines)
 
 
+def _kwargs(kwargs: dict[str, Any] | None) -> str:
+    """``reward={tire_load: 18.1, travel: 58.2}, zeta_sky=0.57`` for a table cell."""
+    if not kwargs:
+        return "-"
+    parts = []
+    for k, v in kwargs.items():
+        if isinstance(v, dict):
+            parts.append(f"{k}: " + ", ".join(f"{kk} {vv:.4g}" if isinstance(vv, float) else f"{kk} {vv}"
+                                              for kk, vv in v.items()))
+        else:
+            parts.append(f"{k} {v:.4g}" if isinstance(v, float) else f"{k} {v}")
+    return "; ".join(parts)
+
+
 def task_card(task: TaskSpec, board: dict[str, Any] | None = None) -> str:
     """The task's card, generated from its definition (and, with its ``board``, its reference scores)."""
     from ..envs.config import env_config  # noqa: PLC0415
@@ -172,9 +186,10 @@ def task_card(task: TaskSpec, board: dict[str, Any] | None = None) -> str:
                                                          task.references.items()) + " |"]
     if board is not None:
         refs = [e for e in board["entries"] if e["kind"].startswith("reference")]
-        lines += ["", "Reference scores on the held-out episodes:", "",
-                  "| reference | tuned | return | score |", "|---|---|---|---|"]
-        lines += [f"| {e['name']} | {'yes' if e['kind'] == 'reference' else 'no (textbook)'} | "
+        lines += ["", "Reference scores on the held-out episodes (tuned on training episodes: "
+                  f"`configs/references/{task.id}.yaml`):", "",
+                  "| reference | tuned parameters | return | score |", "|---|---|---|---|"]
+        lines += [f"| {e['name']} | {_kwargs(e['kwargs']) if e['kind'] == 'reference' else 'textbook design'} | "
                   f"{e['return_mean']:.1f} | {e['score']:.1f} |" for e in refs]
     return "\n".join(lines) + "\n"
 
