@@ -10,9 +10,9 @@ env's config, as :class:`~.lookahead.Lookahead` builds it: the same compiled ker
 stops and reward), so its prediction model has every nonlinearity the env has and its cost is the env's
 reward itself. The constraints are priced exactly as the reward prices them, because they *are* the
 reward: no limit, margin or penalty of its own. An iterated linearisation (SQP / RTI with OSQP) would
-need a contact pattern per step and a smoothed airborne indicator, and a QP per iteration; the QP MPC
-that did that for the linear model is kept as :class:`~.mpc_qp.LinearMPC` (it lost to the LQR where the
-constraints bind, issue 24).
+need a contact pattern per step and a smoothed airborne indicator, and a QP per iteration; the QP MPC on the
+linear model (no stops, no lift-off, soft limits with a penalty of its own) is kept as
+:class:`~.mpc_qp.LinearMPC` (it lost to the LQR where the constraints bind, issue 24).
 
 The plan
 --------
@@ -66,11 +66,14 @@ MPC around it (``lqr_reward={"travel": 40}``); defaults otherwise:
 =================================  ========  ========  ========  ===========================  ===========================
 task (episode)                     lqr       lqr_t40   mpc       mpc - lqr                    mpc - lqr_t40
 =================================  ========  ========  ========  ===========================  ===========================
+quarter_severe (10 s)              -52863    -49971    -49043    +3821 [+2178, +5463]         +928 [+424, +1433]
 quarter_severe (5 s)               -27201    -25681    -25248    +1953 [+607, +3300]          +433 [+28, +838]
 quarter_severe (5 s), ``mpc_t40``                      -25162                                 +520 [+129, +910]
-quarter_course (10 s)              -9240     -9184     -8954     +286 [+182, +390]            +229 [+148, +311]
+quarter_course (10 s) [#]_         -9240     -9184     -8954     +286 [+182, +390]            +229 [+148, +311]
 quarter_course (10 s), ``mpc_t40``                     -8911     +330 [+205, +455]            +273 [+179, +367]
 =================================  ========  ========  ========  ===========================  ===========================
+
+.. [#] the course drawn per episode seed (``road.events: {random: ...}``).
 
 quarter_preview (5 s): ``mpc_preview`` -683.4 against ``lqr_preview`` -683.4, +0.0 [-0.0, +0.0]: a tie,
 as it must be there. Nothing binds on that task (the preview LQR's force stays below 0.67 of max_force, no
@@ -78,12 +81,29 @@ tire leaves the road, the sedan has no bump stops and a linear damper), so the t
 problem whose optimum, given the same preview and the same road model beyond it, *is* the preview LQR; every
 perturbed candidate costs more than the base in the probe and the MPPI average stays within 6e-4 of it.
 
-Time per env-step, the single env, on this machine's 2 cores shared with other work (load 5-7 while measured;
-``benchmarks/mpc_timing.py``), median / p95 in ms, beside the LQR's 0.15-0.2 and the env's 0.1-0.2:
-``mpc`` (H 20, 32 samples x 4 road futures) 73.6 / 118 on quarter_severe (most of it the probe's exact
-physics steps over stops and lift-off), 22.4 / 27.3 on quarter_class_c; ``mpc_rt`` (H 5, 8 samples, the
-mean road) see :class:`RealTimeMPC`. A batch shares the probe: 16 envs of quarter_severe take about 35 ms per
-env-step each with ``mpc``.
+What the road model's futures buy (quarter_severe, 10 s, the same seeds, around the travel-40 LQR, H 10,
+8 samples): 2 sampled futures against the mean future alone +1052 [-25, +2128]; a longer horizon with them
+(H 20, 8 samples, 2 futures) +252 [+37, +467] over ``lqr_t40``. The real-time variant ``mpc_rt`` (H 5, 8
+samples, the mean future): +748 [+288, +1208] over ``lqr`` but -2144 [-3349, -939] below ``lqr_t40``; around
+the travel-40 LQR -486 [-1161, +189] against it (a tie): its horizon is too short to see a stop coming.
+
+Time per env-step, the single env, on this machine's 2 cores shared with other work (load 4.5 while
+measured; ``benchmarks/mpc_timing.py --episodes 1``), median / p95 / max in ms, beside the LQR's 0.13-0.21
+and the env's 0.08-0.24 (medians):
+
+===============  ========================  ====================  ====================
+variant          H x samples x futures     quarter_severe        quarter_class_c
+===============  ========================  ====================  ====================
+``mpc``          20 x 32 x 4               50.5 / 80.2 / 108     22.3 / 28.5 / 48.5
+``mpc_rt``       5 x 8 x 1                 2.18 / 4.21 / 40.1    2.43 / 6.67 / 98.8
+===============  ========================  ====================  ====================
+
+``mpc_rt``'s p95 fits the 10 ms control period; its max does not (an occasional pause of the shared
+machine or a probe of exact physics steps). On quarter_severe most of ``mpc``'s time is the probe's exact
+physics steps over stops and lift-off; for a small batch most of ``mpc_rt``'s is the probe's per-call
+overhead (about 0.4 ms per period rolled out), so its time grows with the horizon more than with the
+samples (H 12 x 8 x 2: 10.8 / 14.4). A batch shares the probe: 16 envs of quarter_severe take 50 ms per
+env-step each with ``mpc`` (1.6 with ``mpc_rt``), under a load of 5 - 11.
 """
 
 from __future__ import annotations
@@ -259,7 +279,8 @@ class MPC(Controller):
     start from 0, as the env does). Between calls it keeps, per env of the batch, its plan and its road
     estimate (``episode_start`` forgets them; a batch of another size starts afresh). Its random draws come
     from its own generator (``seed``), restarted whenever every env of the batch starts an episode, and are
-    shared by the envs of a batch, so a batch acts as one controller per env would. ``timing()`` reports the time per env-step.
+    shared by the envs of a batch, so a batch acts as one controller per env would. ``timing()`` reports the
+    time per env-step.
 
     Parameters (search ranges for tuning in brackets)
     ----------
