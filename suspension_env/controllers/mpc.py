@@ -85,7 +85,10 @@ What the road model's futures buy (quarter_severe, 10 s, the same seeds, around 
 8 samples): 2 sampled futures against the mean future alone +1052 [-25, +2128]; a longer horizon with them
 (H 20, 8 samples, 2 futures) +252 [+37, +467] over ``lqr_t40``. The real-time variant ``mpc_rt`` (H 5, 8
 samples, the mean future): +748 [+288, +1208] over ``lqr`` but -2144 [-3349, -939] below ``lqr_t40``; around
-the travel-40 LQR -486 [-1161, +189] against it (a tie): its horizon is too short to see a stop coming.
+the travel-40 LQR -486 [-1161, +189] against it (a tie): its horizon is too short to see a stop coming. On
+quarter_course (10 s, the same seeds) the short horizon is enough: ``mpc_rt`` -8936, +304 [+202, +407] over
+``lqr`` and +248 [+158, +337] over ``lqr_t40``; around the travel-40 LQR -8870, +314 [+206, +422] over it. The
+best horizon is the task's: a parameter for the tuner.
 
 Time per env-step, the single env, on this machine's 2 cores shared with other work (load 4.5 while
 measured; ``benchmarks/mpc_timing.py --episodes 1``), median / p95 / max in ms, beside the LQR's 0.13-0.21
