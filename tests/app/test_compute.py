@@ -82,10 +82,10 @@ def test_a_controller_that_cannot_be_built_is_left_out_with_its_reason(monkeypat
 
     real = ev.make_policy
 
-    def failing_lqr(spec: str, env: object, speed: float | None = None) -> object:
+    def failing_lqr(spec: str, env: object, speed: float | None = None, task: object = None) -> object:
         if spec == "lqr":
             raise ValueError("LQR design: no can do")
-        return real(spec, env, speed)
+        return real(spec, env, speed, task)
 
     monkeypatch.setattr(ev, "make_policy", failing_lqr)
     a = analyze(parse_scenario(quarter_form(controllers=["lqr", "skyhook"])))
