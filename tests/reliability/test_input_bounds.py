@@ -50,31 +50,117 @@ def refused_with_little_memory(fn, error=ValueError, most=50e6):
     return str(exc.value)
 
 
-# ---- the MPC's horizon ------------------------------------------------------------------------------------
-def test_mpc_horizon_is_bounded_by_the_memory_of_its_qp():
-    from suspension_env.controllers import MPC
+# ---- the MPCs' horizons -----------------------------------------------------------------------------------
+def test_linear_mpc_horizon_is_bounded_by_the_memory_of_its_qp():
+    from suspension_env.controllers import LinearMPC
 
     env = QuarterCarEnv(observation=STATE)
     # 10**6 periods: the prediction alone is (H + 1) x 13 x H values = 94.6 TiB; refused before it is allocated
-    msg = refused_with_little_memory(lambda: MPC(env, horizon=10**6))
-    assert "horizon must be at most" in msg and "validation.MAX_BYTES" in msg
+    msg = refused_with_little_memory(lambda: LinearMPC(env, horizon=10**6))
+    assert "horizon must be at most" in msg and "validation.MAX_BYTES" in msg and "horizon^2" in msg
     largest = int(msg.split("at most ")[1].split()[0])
     assert 100 < largest < 10**4
-    msg = refused_with_little_memory(lambda: MPC(env, horizon=largest + 1))
+    msg = refused_with_little_memory(lambda: LinearMPC(env, horizon=largest + 1))
     assert f"at most {largest} " in msg
 
 
 @pytest.mark.parametrize("formulation", ["prestabilized", "sparse"])
-def test_mpc_memory_estimate_bounds_what_is_measured(formulation):
-    """The bound is honest: the peak memory traced while an MPC is built stays below the estimate it is
+def test_linear_mpc_memory_estimate_bounds_what_is_measured(formulation):
+    """The bound is honest: the peak memory traced while a linear MPC is built stays below the estimate it is
     refused by (and within a factor 3 of it, so that it does not refuse horizons that fit)."""
-    from suspension_env.controllers import MPC
-    from suspension_env.controllers.mpc import qp_values
+    from suspension_env.controllers import LinearMPC
+    from suspension_env.controllers.mpc_qp import qp_values
 
     env = QuarterCarEnv(observation=STATE)
-    mpc, peak = peak_bytes(lambda: MPC(env, horizon=150, formulation=formulation))
+    mpc, peak = peak_bytes(lambda: LinearMPC(env, horizon=150, formulation=formulation))
     estimate = qp_values(mpc.design, 150, mpc.limits, formulation) * 8
     assert estimate / 3 < peak <= estimate
+
+
+# The sampling MPC's rollouts grow linearly with the horizon. Per probe car (one per candidate and road future:
+# 32 x 4 = 128 by default) and period of the quarter car (10 physics samples per 10 ms period, 1 corner, no
+# preview, a car-plus-filter state of 12), in float64: the probe's road and seat record at every sample
+# (2 x 10), the road future at every sample (10) and at the period's end (1), the candidate's action
+# perturbation, action and force (3 x 1) and its reward (1): 35 values = 280 B per period. Fixed per car: the
+# records' and the future's first samples (2 + 1 + 1), 4 copies of the state (48) and 64 of bookkeeping:
+# 116 values = 928 B. Within the 1 GB bound (validation.MAX_BYTES) the longest horizon is then
+# floor((1e9 - cars x 928 B) / (cars x 280 B)): 27 898 periods for one env, 13 947 for a batch of two (256
+# cars), 446 425 for mpc_rt (8 samples x 1 future).
+def _most_periods(cars):
+    return int((1e9 - cars * 928) // (cars * 280))
+
+
+def _largest(msg):
+    return int(msg.split("at most ")[1].split()[0])
+
+
+def test_mpc_horizon_is_bounded_by_the_memory_of_its_rollouts():
+    from suspension_env.controllers import MPC
+
+    env = QuarterCarEnv(observation=STATE)
+    assert _most_periods(128) == 27898
+    # 10**6 periods: 128 cars x (10**6 x 280 B + 928 B) = 35.8 GB; refused before any of it is allocated
+    msg = refused_with_little_memory(lambda: MPC(env, horizon=10**6))
+    assert msg.startswith("horizon must be at most 27898 periods for a batch of 1 env(s) with samples 32 and "
+                          "road_samples 4")
+    assert "35.8 GB" in msg and "128 probe cars" in msg and "validation.MAX_BYTES" in msg
+    assert "fewer samples or fewer road_samples" in msg
+    # the bound is the largest horizon accepted: one period more is refused with the same number
+    assert MPC(env, horizon=27898).horizon == 27898
+    msg = refused_with_little_memory(lambda: MPC(env, horizon=27899))
+    assert "at most 27898 periods" in msg and "128 probe cars" in msg
+
+
+@pytest.mark.parametrize(("make", "cars", "needle"), [
+    (lambda: (QuarterCarVectorEnv(num_envs=2, observation=STATE), {}), 256, "a batch of 2 env(s)"),
+    (lambda: (QuarterCarEnv(observation=STATE), {"samples": 16}), 64, "samples 16 and road_samples 4"),
+    (lambda: (QuarterCarEnv(observation=STATE), {"samples": 32, "road_samples": 2}), 64,
+     "samples 32 and road_samples 2"),
+], ids=["two-envs", "16-samples", "2-futures"])
+def test_mpc_horizon_bound_scales_with_its_probe_cars(make, cars, needle):
+    """Twice the probe cars (a batch of two, or half the samples, or half the futures: the same cars), about half
+    the horizon: the bound is per car and period, not per horizon alone."""
+    from suspension_env.controllers import MPC
+
+    env, kwargs = make()
+    msg = refused_with_little_memory(lambda: MPC(env, horizon=10**6, **kwargs))
+    assert needle in msg and f"({cars} probe cars" in msg
+    assert _largest(msg) == _most_periods(cars)
+
+
+def test_mpc_rt_horizon_bound_is_its_own_few_cars():
+    from suspension_env.controllers import make_controller
+
+    env = QuarterCarEnv(observation=STATE)
+    assert _most_periods(8) == 446425
+    msg = refused_with_little_memory(lambda: make_controller("mpc_rt", env, horizon=10**7))
+    assert "at most 446425 periods" in msg and "samples 8 and road_samples 1" in msg and "(8 probe cars" in msg
+
+
+def test_mpc_memory_estimate_bounds_what_is_measured():
+    """The bound is honest: the peak memory traced while the sampling MPC plans (its probe built, its rollouts
+    of every candidate and road future) stays below the estimate it is refused by (280 B per car and period,
+    928 B per car; see above) and within a factor 3 of it."""
+    from suspension_env.controllers import MPC
+
+    env = QuarterCarEnv(observation=STATE)
+    H = 400
+
+    def three_steps(mpc):
+        # the first step knows one road height (one future, 32 cars); from the second on the road model has a
+        # variance and the 4 futures are drawn: 128 cars, the probe of the estimate
+        obs, _ = env.reset(seed=0)
+        for _ in range(3):
+            action, _ = mpc.predict(obs)
+            obs, *_ = env.step(action)
+        return mpc
+
+    three_steps(MPC(env, horizon=5))  # the kernels compiled, outside the trace
+    mpc = MPC(env, horizon=H)
+    _, peak = peak_bytes(lambda: three_steps(mpc))
+    assert mpc.last_costs.shape == (1, 32)
+    estimate = 128 * (H * 280 + 928)
+    assert estimate / 3 < peak <= estimate, f"{peak / 1e6:.1f} MB traced, {estimate / 1e6:.1f} MB estimated"
 
 
 # ---- the networks, the threads, the evaluation ------------------------------------------------------------
@@ -216,7 +302,7 @@ def test_a_fine_physics_step_whose_one_matrix_map_exceeds_the_memory_bound_is_re
 
 
 # ---- controllers ---------------------------------------------------------------------------------------------
-@pytest.mark.parametrize("name", ["mpc", "lqr"])
+@pytest.mark.parametrize("name", ["mpc", "mpc_rt", "lqr"])
 def test_controllers_refuse_a_nan_observation(name):
     from suspension_env.controllers import make_controller
 
@@ -246,7 +332,7 @@ def test_a_preview_controller_refuses_an_env_at_another_speed(cls):
     assert np.all(np.isfinite(action))
 
 
-@pytest.mark.parametrize("cls", ["MPC", "PreviewMPC"])
+@pytest.mark.parametrize("cls", ["MPC", "PreviewMPC", "RealTimeMPC", "LinearMPC", "PreviewLinearMPC"])
 def test_mpc_refuses_an_actuator_lag(cls):
     import suspension_env.controllers as controllers
 
@@ -267,14 +353,54 @@ def test_mpc_refuses_an_actuator_lag(cls):
     ({"polish": True}, ValueError, "OSQP names this setting 'polishing'"),
     ({"eps_abs": 0.0, "eps_rel": 0.0}, ValueError, "at least one of 'eps_abs' and 'eps_rel'"),
 ])
-def test_mpc_solver_settings_are_checked_against_osqps(settings, error, needle):
+def test_linear_mpc_solver_settings_are_checked_against_osqps(settings, error, needle):
+    from suspension_env.controllers import LinearMPC
+
+    env = QuarterCarEnv(observation=STATE)
+    with pytest.raises(error) as exc:
+        LinearMPC(env, horizon=5, solver_settings=settings)
+    assert needle in str(exc.value)
+    mpc = LinearMPC(env, horizon=5, solver_settings={"time_limit": 0.008, "max_iter": 100, "polishing": False})
+    assert mpc.max_iter == 4000 and mpc.horizon == 5  # valid ones: accepted, the controller's own left as they are
+
+
+def test_the_sampling_mpc_takes_no_osqp_settings():
+    from suspension_env.controllers import MPC
+
+    # it solves no QP: OSQP's settings are refused by name, not ignored
+    with pytest.raises(TypeError, match=r"solver_settings"):
+        MPC(QuarterCarEnv(observation=STATE), horizon=5, solver_settings={"max_iter": 100})
+
+
+@pytest.mark.parametrize(("kwargs", "error", "needle"), [
+    ({"samples": 0}, ValueError, "samples must be an integer from 1 to 4096, got 0"),
+    ({"samples": 4097}, ValueError, "samples must be an integer from 1 to 4096, got 4097"),
+    ({"samples": 2.5}, TypeError, "samples must be an integer"),
+    ({"horizon": 0}, ValueError, "horizon must be an integer >= 1, got 0"),
+    ({"iterations": 21}, ValueError, "iterations must be an integer from 1 to 20, got 21"),
+    ({"noise": -1}, ValueError, "noise must be a real number in [0, 2], got -1"),
+    ({"noise": float("nan")}, ValueError, "noise must be a real number in [0, 2], got nan"),
+    ({"noise": "x"}, TypeError, "noise must be a real number in [0, 2], got str 'x'"),
+    ({"noise_correlation": 1.0}, ValueError, "noise_correlation must be a real number in [0, 1), got 1.0"),
+    ({"temperature": 0}, ValueError, "temperature must be a real number in (0, 100], got 0"),
+    ({"road_samples": 0}, ValueError, "road_samples must be an integer from 1 to 256, got 0"),
+    ({"road_memory": 0.0}, ValueError, "road_memory must be a real number in (0, 3600], got 0.0"),
+    ({"terminal": -1.0}, ValueError, "terminal must be a real number in [0, 100], got -1.0"),
+    ({"seed": -1}, ValueError, "seed must be an integer >= 0, got -1"),
+])
+def test_the_sampling_mpc_s_parameters_are_checked(kwargs, error, needle):
+    """Each of the sampling MPC's own parameters refused by name with its documented range (the MPC docstring)."""
     from suspension_env.controllers import MPC
 
     env = QuarterCarEnv(observation=STATE)
     with pytest.raises(error) as exc:
-        MPC(env, horizon=5, solver_settings=settings)
+        MPC(env, **kwargs)
     assert needle in str(exc.value)
-    MPC(env, horizon=5, solver_settings={"time_limit": 0.008, "max_iter": 100, "polishing": False})  # valid ones
+    name = next(iter(kwargs))
+    edge = {"samples": 4096, "horizon": 1, "iterations": 20, "noise": 2.0, "noise_correlation": 0.0,
+            "temperature": 100.0, "road_samples": 256, "road_memory": 3600.0, "terminal": 0.0, "seed": 0}[name]
+    ok = MPC(env, **({"horizon": 2} if name != "horizon" else {}), **{name: edge})  # the range's end: accepted
+    assert getattr(ok, name) == edge
 
 
 # ---- model files ---------------------------------------------------------------------------------------------
