@@ -380,13 +380,15 @@ class MPC(Controller):
 
     def _values_per_row(self, H: int) -> float:
         """float64 values one probe row takes for a horizon of ``H`` periods: the probe core's road and seat
-        record at every physics sample and its preview heights at every period, the road futures (at every
-        sample, as heights and at the period boundaries), the candidate's actions and rewards and the state."""
+        record at every physics sample, counted twice (building the probe packs them into one buffer while the
+        originals still live: the peak, measured in tests/reliability/test_input_bounds.py), and its preview
+        heights at every period, the road futures (at every sample, as heights and at the period boundaries),
+        the candidate's actions and rewards and the state."""
         K, nc = self.K, self.nc
         S = H * K + 1
         Hr = H + self.preview_steps
         n_prev = len(self.layout.preview)
-        return float(S * (nc + 1) + (H + 1) * nc * n_prev + (Hr * K + 1) * nc + (Hr + 1) * nc + 3 * H * nc + H
+        return float(2 * S * (nc + 1) + (H + 1) * nc * n_prev + (Hr * K + 1) * nc + (Hr + 1) * nc + 3 * H * nc + H
                      + 4 * self._n_state + 64)
 
     def _check_memory(self, batch: int) -> None:

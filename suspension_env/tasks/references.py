@@ -75,9 +75,20 @@ def tuned_kwargs(task: str | TaskSpec, name: str) -> dict[str, Any] | None:
 
 
 def _task_config(spec: TaskSpec) -> Any:
-    from ..envs.config import env_config  # noqa: PLC0415
+    """The task env's own config, as its env builds it (with the env's defaults: the half and the full car have
+    their own reward weights)."""
+    return _env_config_of(spec.env_id, spec.env_config)
 
-    return env_config(spec.env_config)
+
+@cache
+def _env_config_of(env_id: str, config: str) -> Any:
+    import gymnasium as gym  # noqa: PLC0415
+
+    env = gym.make(env_id, config=config)
+    try:
+        return env.unwrapped.config
+    finally:
+        env.close()
 
 
 #: the env config fields that define a task's episodes and cost (the observation may differ: each controller

@@ -19,7 +19,12 @@ from .spec import INFORMATION_CLASSES, TaskSpec, file_sha256
 HELDOUT_BLOCK = range(9_000_000, 10_000_000)
 
 _Q = "suspension_env/QuarterCar-v0"
-_NO_PREVIEW_ACTIVE = ("skyhook", "groundhook", "hybrid", "lqr", "mpc")
+#: the references of an active task without preview. The MPC among them is ``mpc_rt``, the sampling MPC sized to
+#: fit the 10 ms control period (its p95 step time does): the full ``mpc`` (horizon 20, 32 samples, 4 road futures)
+#: takes some 50 ms per car and step, about 27 minutes for one task's 32 held-out episodes, too slow to be a bar
+#: every benchmark run recomputes; it is measured beside the suite instead (README). The preview MPC is left out
+#: for the same reason: on quarter_preview nothing binds, and the preview LQR it builds on is optimal there.
+_NO_PREVIEW_ACTIVE = ("skyhook", "groundhook", "hybrid", "lqr", "mpc_rt")
 
 SUITE_V1: tuple[TaskSpec, ...] = (
     TaskSpec("quarter_class_c", 1, _Q, "quarter_class_c",
@@ -30,7 +35,7 @@ SUITE_V1: tuple[TaskSpec, ...] = (
     TaskSpec("quarter_preview", 1, _Q, "quarter_preview",
              "d0ea61b14a90d117cbdeff3271efcef191729318efebdf9e782f379d98ed2468", 32, 9_001_000, "preview",
              "the same car and road with 0.2-2.0 m of road preview: what knowing the road ahead is worth",
-             {"no_preview": _NO_PREVIEW_ACTIVE, "preview": ("lqr_preview", "mpc_preview")}),
+             {"no_preview": _NO_PREVIEW_ACTIVE, "preview": ("lqr_preview",)}),
     TaskSpec("quarter_semi_active", 1, _Q, "quarter_semi_active",
              "63a7372b95cf259c530c66efea9f7def5525b02bb8b5e412da0968e6ab2c65bf", 32, 9_002_000, "no_preview",
              "a semi-active damper (300-5000 N s/m) that can only dissipate: a constraint that binds at every "

@@ -80,14 +80,15 @@ def test_linear_mpc_memory_estimate_bounds_what_is_measured(formulation):
 # The sampling MPC's rollouts grow linearly with the horizon. Per probe car (one per candidate and road future:
 # 32 x 4 = 128 by default) and period of the quarter car (10 physics samples per 10 ms period, 1 corner, no
 # preview, a car-plus-filter state of 12), in float64: the probe's road and seat record at every sample
-# (2 x 10), the road future at every sample (10) and at the period's end (1), the candidate's action
-# perturbation, action and force (3 x 1) and its reward (1): 35 values = 280 B per period. Fixed per car: the
-# records' and the future's first samples (2 + 1 + 1), 4 copies of the state (48) and 64 of bookkeeping:
-# 116 values = 928 B. Within the 1 GB bound (validation.MAX_BYTES) the longest horizon is then
-# floor((1e9 - cars x 928 B) / (cars x 280 B)): 27 898 periods for one env, 13 947 for a batch of two (256
-# cars), 446 425 for mpc_rt (8 samples x 1 future).
+# (2 x 10), twice while the probe is built (its arrays are packed into one buffer while the originals live:
+# 2 x 2 x 10), the road future at every sample (10) and at the period's end (1), the candidate's action
+# perturbation, action and force (3 x 1) and its reward (1): 55 values = 440 B per period. Fixed per car: the
+# records' first samples, twice (4), the future's (1 + 1), 4 copies of the state (48) and 64 of bookkeeping:
+# 118 values = 944 B. Within the 1 GB bound (validation.MAX_BYTES) the longest horizon is then
+# floor((1e9 - cars x 944 B) / (cars x 440 B)): 17 753 periods for one env, 8 875 for a batch of two (256
+# cars), 284 088 for mpc_rt (8 samples x 1 future).
 def _most_periods(cars):
-    return int((1e9 - cars * 928) // (cars * 280))
+    return int((1e9 - cars * 944) // (cars * 440))
 
 
 def _largest(msg):
@@ -98,17 +99,17 @@ def test_mpc_horizon_is_bounded_by_the_memory_of_its_rollouts():
     from suspension_env.controllers import MPC
 
     env = QuarterCarEnv(observation=STATE)
-    assert _most_periods(128) == 27898
-    # 10**6 periods: 128 cars x (10**6 x 280 B + 928 B) = 35.8 GB; refused before any of it is allocated
+    assert _most_periods(128) == 17753
+    # 10**6 periods: 128 cars x (10**6 x 440 B + 944 B) = 56.3 GB; refused before any of it is allocated
     msg = refused_with_little_memory(lambda: MPC(env, horizon=10**6))
-    assert msg.startswith("horizon must be at most 27898 periods for a batch of 1 env(s) with samples 32 and "
+    assert msg.startswith("horizon must be at most 17753 periods for a batch of 1 env(s) with samples 32 and "
                           "road_samples 4")
-    assert "35.8 GB" in msg and "128 probe cars" in msg and "validation.MAX_BYTES" in msg
+    assert "56.3 GB" in msg and "128 probe cars" in msg and "validation.MAX_BYTES" in msg
     assert "fewer samples or fewer road_samples" in msg
     # the bound is the largest horizon accepted: one period more is refused with the same number
-    assert MPC(env, horizon=27898).horizon == 27898
-    msg = refused_with_little_memory(lambda: MPC(env, horizon=27899))
-    assert "at most 27898 periods" in msg and "128 probe cars" in msg
+    assert MPC(env, horizon=17753).horizon == 17753
+    msg = refused_with_little_memory(lambda: MPC(env, horizon=17754))
+    assert "at most 17753 periods" in msg and "128 probe cars" in msg
 
 
 @pytest.mark.parametrize(("make", "cars", "needle"), [
@@ -132,15 +133,15 @@ def test_mpc_rt_horizon_bound_is_its_own_few_cars():
     from suspension_env.controllers import make_controller
 
     env = QuarterCarEnv(observation=STATE)
-    assert _most_periods(8) == 446425
+    assert _most_periods(8) == 284088
     msg = refused_with_little_memory(lambda: make_controller("mpc_rt", env, horizon=10**7))
-    assert "at most 446425 periods" in msg and "samples 8 and road_samples 1" in msg and "(8 probe cars" in msg
+    assert "at most 284088 periods" in msg and "samples 8 and road_samples 1" in msg and "(8 probe cars" in msg
 
 
 def test_mpc_memory_estimate_bounds_what_is_measured():
     """The bound is honest: the peak memory traced while the sampling MPC plans (its probe built, its rollouts
-    of every candidate and road future) stays below the estimate it is refused by (280 B per car and period,
-    928 B per car; see above) and within a factor 3 of it."""
+    of every candidate and road future) stays below the estimate it is refused by (440 B per car and period,
+    944 B per car; see above) and within a factor 3 of it."""
     from suspension_env.controllers import MPC
 
     env = QuarterCarEnv(observation=STATE)
@@ -159,7 +160,7 @@ def test_mpc_memory_estimate_bounds_what_is_measured():
     mpc = MPC(env, horizon=H)
     _, peak = peak_bytes(lambda: three_steps(mpc))
     assert mpc.last_costs.shape == (1, 32)
-    estimate = 128 * (H * 280 + 928)
+    estimate = 128 * (H * 440 + 944)
     assert estimate / 3 < peak <= estimate, f"{peak / 1e6:.1f} MB traced, {estimate / 1e6:.1f} MB estimated"
 
 

@@ -62,7 +62,7 @@ def test_scores_of_a_class_count_the_references_of_every_class_that_knows_less()
     half = get_task("half_class_c")
     assert half.reference_names("memory")[-1] == "lqr_wheelbase"
     assert "lqr_wheelbase" not in half.reference_names("no_preview")
-    assert set(get_task("quarter_preview").reference_names("preview")) >= {"lqr", "lqr_preview", "mpc_preview"}
+    assert set(get_task("quarter_preview").reference_names("preview")) >= {"lqr", "lqr_preview", "mpc_rt"}
 
 
 def test_the_suite_check_refuses_overlaps_and_short_protocols():
