@@ -41,7 +41,7 @@ def cmd_benchmark(args: argparse.Namespace) -> int:
 def cmd_tune(args: argparse.Namespace) -> int:
     from ..tasks import get_task
     from .spaces import TUNING_SPACES
-    from .tune import plot_convergence, ship, tune
+    from .tune import inherit, plot_convergence, ship, tune
 
     task = get_task(args.task)
     if args.controller == "all":
@@ -57,6 +57,13 @@ def cmd_tune(args: argparse.Namespace) -> int:
         check_output_dir("--out", out)
     results = []
     for name in names:
+        if args.inherit:
+            r = inherit(task, name, args.episodes, args.tuning_seed)
+            print(f"{task.id} {name}: around the tuned base, tuning return {r.tuned_return:.1f} (textbook "
+                  f"{r.textbook_return:.1f}) with {r.kwargs} on {r.episodes} episodes")
+            if args.ship:
+                print(f"  shipped to {ship(r)}")
+            continue
         r = tune(task, name, args.trials, args.episodes, args.tuning_seed, args.seed, out / name,
                  progress=not args.no_progress)
         results.append(r)
@@ -93,6 +100,9 @@ def add_tune_parser(subparsers: Any) -> None:
                    help="first tuning episode seed (training seeds; a range reaching into a held-out one is refused)")
     p.add_argument("--seed", type=int_at_least(0, 2**32 - 1), default=0, help="the sampler's seed")
     p.add_argument("--out", default=None, metavar="DIR", help="output folder (default runs/tune/<task>)")
+    p.add_argument("--inherit", action="store_true",
+                   help="for mpc, mpc_rt, mpc_preview: take the tuned base LQR's design weights (searching nothing; "
+                        "the record says so) instead of an Optuna search")
     p.add_argument("--ship", action="store_true",
                    help="write the result into the package's configs/references/<task>.yaml (in a checkout)")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")

@@ -76,8 +76,10 @@ def task_board(task: TaskSpec, episodes: int | None = None, seed: int | None = N
         info = information_of(name, task)
         b = bar(info)
         s, ci = task_score(returns[name], passive, returns[b])
-        tuned = bool(ev.references.get(name, {}).get("tuned", False))
-        entries.append({"name": name, "kind": "reference" if tuned else "reference (textbook)", "information": info,
+        ref = ev.references.get(name, {})
+        kind = ("reference (its base LQR tuned)" if ref.get("inherited") else "reference") if ref.get("tuned") \
+            else "reference (textbook)"
+        entries.append({"name": name, "kind": kind, "information": info,
                         "runs": 1, "return_mean": means[name], "return_ci": list(confidence_interval(returns[name])[1:]),
                         "score": s, "score_ci": list(ci), "bar": b, "kwargs": ev.references.get(name, {}).get("kwargs")})
     for family, specs in fams.items():
@@ -189,7 +191,7 @@ def task_card(task: TaskSpec, board: dict[str, Any] | None = None) -> str:
         lines += ["", "Reference scores on the held-out episodes (tuned on training episodes: "
                   f"`configs/references/{task.id}.yaml`):", "",
                   "| reference | tuned parameters | return | score |", "|---|---|---|---|"]
-        lines += [f"| {e['name']} | {_kwargs(e['kwargs']) if e['kind'] == 'reference' else 'textbook design'} | "
+        lines += [f"| {e['name']} | {_kwargs(e['kwargs']) if e['kwargs'] else 'textbook design'} | "
                   f"{e['return_mean']:.1f} | {e['score']:.1f} |" for e in refs]
     return "\n".join(lines) + "\n"
 

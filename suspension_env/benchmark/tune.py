@@ -61,6 +61,8 @@ class TuneResult:
     tuned_returns: np.ndarray = field(default_factory=lambda: np.zeros(0))
     textbook_returns: np.ndarray = field(default_factory=lambda: np.zeros(0))
     files: dict[str, Path] = field(default_factory=dict)
+    #: the base controller whose tuned design weights this one took, searching nothing itself (:func:`inherit`)
+    inherited: str | None = None
 
     @property
     def best_so_far(self) -> list[float]:
@@ -71,6 +73,9 @@ class TuneResult:
         return out
 
     def command(self) -> str:
+        if self.inherited:
+            return (f"suspension-env tune --task {self.task.id} --controller {self.controller} --inherit "
+                    f"--episodes {self.episodes} --tuning-seed {self.first_seed} --ship")
         return (f"suspension-env tune --task {self.task.id} --controller {self.controller} --trials {self.trials} "
                 f"--episodes {self.episodes} --tuning-seed {self.first_seed} --seed {self.seed} --ship")
 
@@ -83,6 +88,8 @@ class TuneResult:
             "tuning_episodes": {"first_seed": self.first_seed, "episodes": self.episodes},
             "sampler": {"name": "optuna.samplers.TPESampler", "seed": self.seed, "multivariate": True},
             "trials": self.trials,
+            **({"inherited": f"the base {self.inherited}'s tuned design weights; the other parameters are the "
+                             "defaults, not searched"} if self.inherited else {}),
             "command": self.command(),
             "date": _dt.date.today().isoformat(),
         }
@@ -222,6 +229,43 @@ def tune(task: str | TaskSpec, controller: str, trials: int = TUNING_TRIALS, epi
     return result
 
 
+#: controllers built around a base LQR whose searched design weights they inherit (``tune --inherit``)
+INHERITS: dict[str, tuple[str, str]] = {"mpc": ("lqr", "lqr_reward"), "mpc_rt": ("lqr", "lqr_reward"),
+                                         "mpc_preview": ("lqr_preview", "lqr_reward")}
+
+
+def inherit(task: str | TaskSpec, controller: str, episodes: int = 16, first_seed: int = TUNING_SEED) -> TuneResult:
+    """The sampling MPC built around the task's tuned LQR: its base LQR's design weights (``lqr_reward``) are the
+    shipped tuned LQR's, its other parameters (horizon, samples, noise, temperature) the defaults. Nothing is
+    searched (a trial of ``mpc_rt`` on 48 episodes takes minutes, of ``mpc`` most of an hour); the record says so
+    (``trials: 0``, ``inherited``) and gives both designs' mean return on ``episodes`` tuning episodes."""
+    from ..tasks.references import tuned_kwargs  # noqa: PLC0415
+
+    spec = task if isinstance(task, TaskSpec) else get_task(task)
+    if controller not in INHERITS:
+        raise ValueError(f"--inherit: {controller!r} has no base to inherit from; inheriting: {sorted(INHERITS)}")
+    base, key = INHERITS[controller]
+    base_kwargs = tuned_kwargs(spec, base)
+    if base_kwargs is None or "reward" not in base_kwargs:
+        raise ValueError(f"--inherit: {controller} on {spec.id} inherits the tuned {base}, which is not shipped yet "
+                         f"(suspension-env tune --task {spec.name} --controller {base} --ship)")
+    episodes = _check_int("--episodes", episodes, 2, 10_000)
+    check_not_heldout("--tuning-seed", first_seed, episodes)
+    venv = reference_env(spec, controller, num_envs=min(episodes, 64), info_signals=True)
+    cls = CONTROLLERS[controller]
+    cfg = venv.unwrapped.config
+    lo, hi = cfg.road.speed_range
+    extra = {"speed": lo} if cls.needs_speed and lo == hi else {}
+    kwargs = {key: dict(base_kwargs["reward"])}
+    try:
+        tuned = rollout(venv, cls(venv, **kwargs, **extra), episodes, first_seed, None, record=0).returns
+        textbook = rollout(venv, cls(venv, **extra), episodes, first_seed, None, record=0).returns
+    finally:
+        venv.close()
+    return TuneResult(spec, controller, kwargs, float(tuned.mean()), float(textbook.mean()), [], [], episodes,
+                      first_seed, 0, 0, tuned, textbook, inherited=base)
+
+
 def write_tuning(result: TuneResult, out: Path) -> dict[str, Path]:
     """``tuning.csv`` (every trial, its return and the best so far), ``convergence.png`` and ``reference.yaml``."""
     import yaml  # noqa: PLC0415
@@ -294,5 +338,5 @@ def _merge(result: TuneResult, target: Path) -> None:
     tmp.replace(target)
 
 
-__all__ = ["TUNING_EPISODES", "TUNING_SEED", "TUNING_TRIALS", "TuneResult", "plot_convergence", "ship", "tune",
-           "write_tuning"]
+__all__ = ["INHERITS", "TUNING_EPISODES", "TUNING_SEED", "TUNING_TRIALS", "TuneResult", "inherit", "plot_convergence",
+           "ship", "tune", "write_tuning"]

@@ -61,10 +61,10 @@ class QuarterCarEnv(SuspensionEnv):
 
     A new road (an ISO 8608 class and a speed drawn from ``road``, or the configured events; a layout of
     events drawn per episode when ``road.events`` names one, e.g. ``quarter_course``'s; the episode's events
-    are in the reset ``info["road_events"]``) at every reset; the car starts at rest in static equilibrium and drives ``warmup`` seconds (default 2 s)
-    passively before the episode starts, so that state and comfort filter are in steady state with the
-    road. ``reset(options=...)`` can fix ``road_class``, ``road_seed``, ``speed`` (m/s) and ``vehicle``
-    (field overrides in SI units) for evaluation.
+    are in the reset ``info["road_events"]``) at every reset; the car starts at rest in static equilibrium
+    and drives ``warmup`` seconds (default 2 s) passively before the episode starts, so that state and comfort
+    filter are in steady state with the road. ``reset(options=...)`` can fix ``road_class``, ``road_seed``,
+    ``speed`` (m/s) and ``vehicle`` (field overrides in SI units) for evaluation.
 
     ## Episode End
 

@@ -56,7 +56,8 @@ class Evaluation:
     def table(self) -> str:
         lines = [format_table(self.rows, REFERENCE)]
         for name, ref in self.references.items():
-            lines.append(f"{name}: tuned for {self.task} ({ref['file']}): {ref['kwargs']}" if ref.get("tuned")
+            how = "built around the tuned base LQR for" if ref.get("inherited") else "tuned for"
+            lines.append(f"{name}: {how} {self.task} ({ref['file']}): {ref['kwargs']}" if ref.get("tuned")
                          else f"{name}: the textbook design (not tuned for {self.task})")
         for name, res in self.results.items():
             t = res.extras.get("timing")
@@ -98,7 +99,7 @@ def _one_torch_thread() -> Any:
     2 threads, 0.9 s with 1)."""
     import sys  # noqa: PLC0415
 
-    torch = sys.modules.get("torch")
+    torch: Any = sys.modules.get("torch")
     if torch is None:  # loaded later by a model: set it then (make_policy imports it) and restore after
         try:
             import torch  # noqa: PLC0415
@@ -199,7 +200,7 @@ def evaluate(
     if "road_class" in options and cfg.road.kind != "iso8608":
         raise ValueError("--road applies to ISO 8608 roads; this env's road.kind is 'events'")
     episode_speed = fixed_speed(cfg, options, specs)
-    from ..tasks.references import reference_file, task_of_config, tuned_kwargs  # noqa: PLC0415
+    from ..tasks.references import reference_file, shipped_references, task_of_config  # noqa: PLC0415
 
     task = task_of_config(cfg)
     references: dict[str, dict[str, Any]] = {}
@@ -208,9 +209,10 @@ def evaluate(
             controller = baseline_of(spec)
             if controller is None or controller == REFERENCE:
                 continue
-            tuned = None if spec.startswith(TEXTBOOK_PREFIX) else tuned_kwargs(task, controller)
-            references[row[spec]] = ({"tuned": True, "kwargs": tuned, "file": reference_file(task).name}
-                                     if tuned is not None else {"tuned": False})
+            rec = None if spec.startswith(TEXTBOOK_PREFIX) else shipped_references(task).get(controller)
+            references[row[spec]] = ({"tuned": True, "kwargs": dict(rec["kwargs"]), "file": reference_file(task).name,
+                                      "inherited": bool(rec.get("inherited"))}
+                                     if rec is not None else {"tuned": False})
     envs: dict[str, Any] = {repr(None): base}
     plan = []
     for spec in specs:

@@ -86,7 +86,7 @@ def _env_config_of(env_id: str, config: str) -> Any:
 
     env = gym.make(env_id, config=config)
     try:
-        return env.unwrapped.config
+        return env.unwrapped.config  # type: ignore[attr-defined]
     finally:
         env.close()
 
