@@ -160,3 +160,20 @@ def test_the_tune_command_refuses_a_bad_trial_count(capsys):
         main(["tune", "--task", "quarter_semi_active", "--controller", "groundhook", "--trials", "0"])
     assert exc.value.code == 2
     assert "--trials: must be an integer 1-2000, got '0'" in capsys.readouterr().err
+
+
+def test_an_mpc_inherits_the_tuned_base_lqrs_weights_and_says_it_searched_nothing(refs_dir):
+    from suspension_env.benchmark.tune import inherit
+
+    with pytest.raises(ValueError, match=r"--inherit: mpc_rt on quarter_severe-v1 inherits the tuned lqr, which is "
+                                         r"not shipped yet"):
+        inherit("quarter_severe", "mpc_rt", episodes=2)
+    r = tune("quarter_severe", "lqr", trials=1, episodes=2, polish=0)
+    r.kwargs = {"reward": {"tire_load": 20.0, "travel": 40.0, "effort": 0.1}}
+    ship(r)
+    m = inherit("quarter_severe", "mpc_rt", episodes=2)
+    assert m.kwargs == {"lqr_reward": {"tire_load": 20.0, "travel": 40.0, "effort": 0.1}}
+    rec = m.record()
+    assert rec["trials"] == 0 and "not searched" in rec["inherited"] and "--inherit" in rec["command"]
+    with pytest.raises(ValueError, match="--inherit: 'lqr' has no base to inherit from"):
+        inherit("quarter_severe", "lqr", episodes=2)

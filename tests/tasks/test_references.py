@@ -43,7 +43,10 @@ def test_every_shipped_reference_file_is_for_its_frozen_task_and_builds(path):
         seeds = rec["tuning_episodes"]
         check_not_heldout(f"{path.name} {name}", seeds["first_seed"], seeds["episodes"])  # never held-out
         assert f"--task {task.id} --controller {name} " in rec["command"]
-        assert rec["tuning_return"] >= rec["textbook_return"]  # trial 0 is the textbook design
+        if not rec.get("inherited"):
+            assert rec["tuning_return"] >= rec["textbook_return"]  # trial 0 is the textbook design
+        else:  # built around a tuned base, searching nothing itself
+            assert rec["trials"] == 0
         env = reference_env(task, name, num_envs=2)
         ctrl = reference(task, name, env)
         assert ctrl.name == name
