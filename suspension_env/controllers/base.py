@@ -249,6 +249,17 @@ class Controller:
         """Actions ``(N, nc)`` in ``[-1, 1]`` from physical observations ``(N, n)``."""
         raise NotImplementedError
 
+    @staticmethod
+    def episode_flags(episode_start: Any, n: int) -> np.ndarray | None:
+        """``episode_start`` as one bool per observation of a batch of ``n`` (``None`` stays ``None``);
+        ``ValueError`` when it has another number of flags."""
+        if episode_start is None:
+            return None
+        new = np.asarray(episode_start, dtype=bool).reshape(-1)
+        if new.shape != (n,):
+            raise ValueError(f"episode_start must have one flag per observation ({n}), got shape {new.shape}")
+        return new
+
     def predict(
         self,
         observation: np.ndarray,

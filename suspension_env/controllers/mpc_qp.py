@@ -808,11 +808,7 @@ class LinearMPC(Controller):
         (None: new episodes), and the returned state the new one; otherwise ``state`` is returned unchanged."""
         single, phys = self.physical_batch(observation)
         N = len(phys)
-        new = None
-        if episode_start is not None:
-            new = np.asarray(episode_start, dtype=bool).reshape(-1)
-            if new.shape != (N,):
-                raise ValueError(f"episode_start must have one flag per observation ({N}), got shape {new.shape}")
+        new = self.episode_flags(episode_start, N)
         prev = np.zeros((N, self.nc))
         if self.recurrent:
             if state is None:

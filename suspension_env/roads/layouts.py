@@ -44,16 +44,15 @@ from __future__ import annotations
 
 import inspect
 import itertools
-import math
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
-from numbers import Real
 from typing import Any, ClassVar
 
 import numpy as np
 
 from suspension_env.roads.events import POTHOLE_SHAPES
 from suspension_env.roads.registry import ALIASES, ROADS, build_event, canonical, event_names
+from suspension_env.validation import check_real
 
 #: the most events a drawn layout may hold (every event is summed at every road sample of the episode)
 MAX_LAYOUT_EVENTS = 1000
@@ -63,13 +62,7 @@ LAYOUT_EVENTS: tuple[str, ...] = tuple(name for name in event_names() if name !=
 _LENGTH_ARG = {"half_sine_bump": "length", "cosine_bump": "length", "pothole": "length", "step": "ramp_length"}
 
 
-def _real(name: str, value: Any) -> float:
-    if isinstance(value, bool) or not isinstance(value, (Real, np.floating, np.integer)):
-        raise TypeError(f"{name} must be a real number, got {type(value).__name__} {value!r}")
-    out = float(value)
-    if not math.isfinite(out):
-        raise ValueError(f"{name} must be finite, got {value!r}")
-    return out
+_real = check_real  # a finite float; TypeError for a wrong type (the package's one rule)
 
 
 def _int(name: str, value: Any) -> int:
