@@ -259,8 +259,8 @@ class RoadModel:
 def ar1_paths(rng: np.random.Generator, count: int, steps: int, width: int, rho: float) -> np.ndarray:
     """``(count, steps, width)`` standard AR(1) paths (unit stationary variance, correlation ``rho`` between
     consecutive steps); antithetic: the second half of the paths is minus the first (``count`` even)."""
-    half = (count + 1) // 2
-    w = rng.standard_normal((half, steps, width))
+    pairs = (count + 1) // 2
+    w = rng.standard_normal((pairs, steps, width))
     out = np.empty_like(w)
     out[:, 0] = w[:, 0]
     s = np.sqrt(1.0 - rho * rho)

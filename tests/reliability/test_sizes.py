@@ -24,7 +24,9 @@ QUARTER = load_vehicle("sedan_quarter")
 
 
 def refused(fn, error=ValueError):
-    """Call ``fn``; it must raise ``error`` within a second, tracing less than 50 MB. Returns the message."""
+    """Call ``fn``; it must raise ``error`` before it builds anything: tracing less than 50 MB, and within 10 s (a
+    refusal takes milliseconds; the limit only catches a build that runs, on a machine loaded to 4x its cores).
+    Returns the message."""
     tracemalloc.start()
     t0 = time.perf_counter()
     try:
@@ -34,7 +36,7 @@ def refused(fn, error=ValueError):
         seconds = time.perf_counter() - t0
         _, peak = tracemalloc.get_traced_memory()
         tracemalloc.stop()
-    assert seconds < 1.0, f"refused after {seconds:.2f} s"
+    assert seconds < 10.0, f"refused after {seconds:.2f} s"
     assert peak < 50e6, f"{peak / 1e6:.0f} MB allocated before the refusal"
     return str(exc.value)
 
