@@ -29,11 +29,13 @@ def main() -> None:
         task = get_task(name)
         tuned = tuned_kwargs(task, "lqr")
         if tuned is None:
-            raise SystemExit(f"{task.id}: no tuned lqr shipped (suspension-env tune --task {name} --controller lqr --ship)")
+            raise SystemExit(f"{task.id}: no tuned lqr shipped (suspension-env tune --task {name} --controller lqr "
+                             "--ship)")
         env = reference_env(task, "mpc", num_envs=16, info_signals=True)
-        makers = {"lqr_tuned": lambda env=env: LQR(env, **tuned), "lqr_textbook": lambda env=env: LQR(env),
-                  "mpc_rt": lambda env=env: RealTimeMPC(env, lqr_reward=tuned["reward"]),
-                  "mpc": lambda env=env: MPC(env, lqr_reward=tuned["reward"])}
+        w = tuned["reward"]
+        makers = {"lqr_tuned": lambda env=env, w=w: LQR(env, reward=w), "lqr_textbook": lambda env=env: LQR(env),
+                  "mpc_rt": lambda env=env, w=w: RealTimeMPC(env, lqr_reward=w),
+                  "mpc": lambda env=env, w=w: MPC(env, lqr_reward=w)}
         rows = {}
         for label, make in makers.items():
             t = time.perf_counter()
