@@ -31,19 +31,27 @@ from .run import information_of
 from .scores import task_score
 
 
+def _trained_config(env_id: str, env: dict[str, Any]) -> Any:
+    """The config of the env a card says its model was trained on, as that env builds it (with its defaults)."""
+    import gymnasium as gym  # noqa: PLC0415
+
+    made = gym.make(env_id, **env)
+    try:
+        return made.unwrapped.config  # type: ignore[attr-defined]
+    finally:
+        made.close()
+
+
 def families(task: TaskSpec) -> dict[str, list[str]]:
     """The shipped policy families trained on ``task``'s env: family name -> its ``pretrained:`` specs."""
-    from ..envs.config import env_config  # noqa: PLC0415
-
     names = set(pretrained_names())
     out: dict[str, list[str]] = defaultdict(list)
     for name in sorted(names):
         family = next((name[: -len(s)] for s in SEED_SUFFIXES if s and name.endswith(s)), name)
         if family != name and family not in names:
             family = name
-        env = pretrained_card(name).get("env") or {}
-        cfg = env_config(env.get("config"), **{k: v for k, v in env.items() if k != "config"})
-        found = task_of_config(cfg)
+        card = pretrained_card(name)
+        found = task_of_config(_trained_config(str(card.get("env_id")), card.get("env") or {}))
         if found is not None and found.id == task.id:
             out[family].append(f"pretrained:{name}")
     return {f: sorted(v, key=lambda s: (len(s), s)) for f, v in sorted(out.items())}

@@ -1,0 +1,100 @@
+# The classical references tuned for task quarter_course-v1 (configs/envs/quarter_course.yaml)
+# on training episodes, never the held-out ones. Written by `suspension-env tune ... --ship`: each entry's
+# command regenerates it; do not edit by hand. `evaluate` and `benchmark` build these controllers on the
+# task's env; `textbook:<name>` is the untuned design.
+task: quarter_course-v1
+config_sha256: 024f35cd9020353aff8df55addef420addf04d845d58c21ed7639b837d446fa8
+references:
+  groundhook:
+    kwargs:
+      zeta_ground: 0.000221472
+      passive_share: 0.909373
+    tuning_return: -10146.312
+    textbook_return: -10777.039
+    tuning_episodes:
+      first_seed: 1000000
+      episodes: 48
+    sampler:
+      name: optuna.samplers.TPESampler
+      seed: 0
+      multivariate: true
+    trials: 25
+    command: suspension-env tune --task quarter_course-v1 --controller groundhook
+      --trials 25 --episodes 48 --tuning-seed 1000000 --seed 0 --ship
+    date: '2026-12-24'
+  hybrid:
+    kwargs:
+      alpha: 0.963663
+      zeta_sky: 0.287107
+      zeta_ground: 0.57423
+      passive_share: 0.718342
+    tuning_return: -9893.932
+    textbook_return: -10077.0
+    tuning_episodes:
+      first_seed: 1000000
+      episodes: 48
+    sampler:
+      name: optuna.samplers.TPESampler
+      seed: 0
+      multivariate: true
+    trials: 25
+    command: suspension-env tune --task quarter_course-v1 --controller hybrid --trials
+      25 --episodes 48 --tuning-seed 1000000 --seed 0 --ship
+    date: '2026-12-24'
+  lqr:
+    kwargs:
+      reward:
+        tire_load: 15.7942
+        travel: 108.353
+        effort: 0.210208
+    tuning_return: -9890.597
+    textbook_return: -10135.967
+    tuning_episodes:
+      first_seed: 1000000
+      episodes: 48
+    sampler:
+      name: optuna.samplers.TPESampler
+      seed: 0
+      multivariate: true
+    trials: 40
+    command: suspension-env tune --task quarter_course-v1 --controller lqr --trials
+      40 --episodes 48 --tuning-seed 1000000 --seed 0 --ship
+    date: '2026-12-24'
+  mpc_rt:
+    kwargs:
+      lqr_reward:
+        tire_load: 15.7942
+        travel: 108.353
+        effort: 0.210208
+    tuning_return: -8699.281
+    textbook_return: -8935.967
+    tuning_episodes:
+      first_seed: 1000000
+      episodes: 16
+    sampler:
+      name: optuna.samplers.TPESampler
+      seed: 0
+      multivariate: true
+    trials: 0
+    inherited: the base lqr's tuned design weights; the other parameters are the defaults,
+      not searched
+    command: suspension-env tune --task quarter_course-v1 --controller mpc_rt --inherit
+      --episodes 16 --tuning-seed 1000000 --ship
+    date: '2026-12-24'
+  skyhook:
+    kwargs:
+      zeta_sky: 0.366169
+      passive_share: 0.776347
+    tuning_return: -9881.697
+    textbook_return: -10292.779
+    tuning_episodes:
+      first_seed: 1000000
+      episodes: 48
+    sampler:
+      name: optuna.samplers.TPESampler
+      seed: 0
+      multivariate: true
+    trials: 25
+    command: suspension-env tune --task quarter_course-v1 --controller skyhook --trials
+      25 --episodes 48 --tuning-seed 1000000 --seed 0 --ship
+    date: '2026-12-24'

@@ -1,0 +1,100 @@
+# The classical references tuned for task quarter_severe-v1 (configs/envs/quarter_severe.yaml)
+# on training episodes, never the held-out ones. Written by `suspension-env tune ... --ship`: each entry's
+# command regenerates it; do not edit by hand. `evaluate` and `benchmark` build these controllers on the
+# task's env; `textbook:<name>` is the untuned design.
+task: quarter_severe-v1
+config_sha256: cc77199ad1992d8d4f33a80e8ef5bd509ca204e95d21be18cecebd3071a44bfd
+references:
+  groundhook:
+    kwargs:
+      zeta_ground: 0.00010096
+      passive_share: 1.37573
+    tuning_return: -50884.463
+    textbook_return: -66671.694
+    tuning_episodes:
+      first_seed: 1000000
+      episodes: 48
+    sampler:
+      name: optuna.samplers.TPESampler
+      seed: 0
+      multivariate: true
+    trials: 25
+    command: suspension-env tune --task quarter_severe-v1 --controller groundhook
+      --trials 25 --episodes 48 --tuning-seed 1000000 --seed 0 --ship
+    date: '2026-12-24'
+  hybrid:
+    kwargs:
+      alpha: 0.786326
+      zeta_sky: 0.770581
+      zeta_ground: 0.0508195
+      passive_share: 0.635316
+    tuning_return: -40970.351
+    textbook_return: -45808.731
+    tuning_episodes:
+      first_seed: 1000000
+      episodes: 48
+    sampler:
+      name: optuna.samplers.TPESampler
+      seed: 0
+      multivariate: true
+    trials: 25
+    command: suspension-env tune --task quarter_severe-v1 --controller hybrid --trials
+      25 --episodes 48 --tuning-seed 1000000 --seed 0 --ship
+    date: '2026-12-24'
+  lqr:
+    kwargs:
+      reward:
+        tire_load: 18.1016
+        travel: 58.1991
+        effort: 0.0586999
+    tuning_return: -40014.014
+    textbook_return: -43477.916
+    tuning_episodes:
+      first_seed: 1000000
+      episodes: 48
+    sampler:
+      name: optuna.samplers.TPESampler
+      seed: 0
+      multivariate: true
+    trials: 40
+    command: suspension-env tune --task quarter_severe-v1 --controller lqr --trials
+      40 --episodes 48 --tuning-seed 1000000 --seed 0 --ship
+    date: '2026-12-24'
+  mpc_rt:
+    kwargs:
+      lqr_reward:
+        tire_load: 18.1016
+        travel: 58.1991
+        effort: 0.0586999
+    tuning_return: -49480.421
+    textbook_return: -52115.279
+    tuning_episodes:
+      first_seed: 1000000
+      episodes: 16
+    sampler:
+      name: optuna.samplers.TPESampler
+      seed: 0
+      multivariate: true
+    trials: 0
+    inherited: the base lqr's tuned design weights; the other parameters are the defaults,
+      not searched
+    command: suspension-env tune --task quarter_severe-v1 --controller mpc_rt --inherit
+      --episodes 16 --tuning-seed 1000000 --ship
+    date: '2026-12-24'
+  skyhook:
+    kwargs:
+      zeta_sky: 0.573524
+      passive_share: 0.683221
+    tuning_return: -40683.64
+    textbook_return: -41659.222
+    tuning_episodes:
+      first_seed: 1000000
+      episodes: 64
+    sampler:
+      name: optuna.samplers.TPESampler
+      seed: 0
+      multivariate: true
+    trials: 60
+    command: suspension-env tune --task quarter_severe-v1 --controller skyhook --trials
+      60 --episodes 64 --tuning-seed 1000000 --seed 0 --ship
+    date: '2026-12-24'
