@@ -7,7 +7,7 @@ STAMP  := $(VENV)/.installed
 TORCH  := torch==2.13.0
 OUT    ?= runs/demo
 
-.PHONY: install browser test test-wheel test-slow app demo bench lint clean
+.PHONY: install venvs browser test test-wheel test-slow app demo bench lint clean
 
 install: $(STAMP)
 
@@ -59,18 +59,25 @@ test-wheel: install
 	@echo "installed wheel with the train extra"
 	$(WHEEL_RUN) -m train_extra
 
+# The two venvs and the browser are set up side by side (their downloads overlap).
+venvs:
+	@$(MAKE) --no-print-directory -j3 install $(NEWEST)/.installed browser
+
+# The suite runs on both cores (pytest-xdist; the modules that start Ray share one worker, tests/conftest.py).
+XDIST ?= -n 2 --dist loadgroup
+
 # pytest exits 5 when it collects no test: report it and do not fail on it. The wheel test runs beside the
-# main suite (on the second core; its log is printed when it ends), and either failing fails make test.
+# main suite (its log is printed when it ends), and either failing fails make test.
 WHEEL_LOG := $(or $(TMPDIR),/tmp)/suspension-env-wheel-test.log
-test: install browser $(NEWEST)/.installed
+test: venvs
 	@$(BIN)/python -c "import gymnasium, ray; print('full suite: gymnasium', gymnasium.__version__, '(ray', ray.__version__ + ')')"
 	@echo "the wheel test runs in the background: $(WHEEL_LOG)"; \
 	$(MAKE) --no-print-directory test-wheel > $(WHEEL_LOG) 2>&1 & wheel=$$!; \
-	$(BIN)/python -m pytest -q -m "not slow"; rc=$$?; \
+	$(BIN)/python -m pytest -q $(XDIST) -m "not slow"; rc=$$?; \
 	if [ $$rc -eq 5 ]; then echo "pytest collected no tests"; rc=0; fi; \
 	if [ $$rc -eq 0 ]; then \
 		$(NEWEST)/bin/python -c "import gymnasium; print('newest gymnasium', gymnasium.__version__)"; \
-		$(NEWEST)/bin/python -m pytest -q -p no:cacheprovider $(NEWEST_TESTS); rc=$$?; \
+		$(NEWEST)/bin/python -m pytest -q $(XDIST) -p no:cacheprovider $(NEWEST_TESTS); rc=$$?; \
 	fi; \
 	wait $$wheel; wrc=$$?; echo "=== the wheel test (make test-wheel), exit $$wrc:"; \
 	grep -v "^WARNING: Location" $(WHEEL_LOG) | tail -40; \
@@ -79,7 +86,7 @@ test: install browser $(NEWEST)/.installed
 # the tests marked slow (the two-node Ray cluster with a node killed mid-sweep, some minutes): not in make test,
 # whose budget on CI is 20 minutes
 test-slow: install
-	$(BIN)/python -m pytest -q -m slow
+	$(BIN)/python -m pytest -q $(XDIST) -m slow
 
 # what the newest-Gymnasium venv runs: everything that touches Gymnasium's API without Ray
 NEWEST_TESTS := tests/envs tests/agents/test_vec_env.py tests/agents/test_callbacks.py tests/reliability/test_env_inputs.py
