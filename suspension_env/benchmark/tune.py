@@ -18,8 +18,10 @@ from __future__ import annotations
 import csv
 import datetime as _dt
 import fcntl
+import hashlib
 import inspect
 import math
+import tempfile
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -309,7 +311,9 @@ def ship(result: TuneResult, path: Path | None = None) -> Path:
     """Merge ``result`` into the task's shipped reference file (the package's, in a checkout), under a lock."""
     target = reference_file(result.task) if path is None else Path(path)
     target.parent.mkdir(parents=True, exist_ok=True)
-    with open(target.with_name(target.name + ".lock"), "w", encoding="utf-8") as lock:
+    # the lock lives in the temp folder, not beside the package data (an installed wheel ships that folder as is)
+    key = hashlib.sha256(str(target.resolve()).encode()).hexdigest()[:16]
+    with open(Path(tempfile.gettempdir()) / f"suspension-env-references-{key}.lock", "w", encoding="utf-8") as lock:
         fcntl.flock(lock, fcntl.LOCK_EX)  # two tuning runs shipping to one task's file: neither entry is lost
         _merge(result, target)
     from ..tasks.references import _load  # noqa: PLC0415
