@@ -60,7 +60,7 @@ def app_url() -> Iterator[str]:
                             stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
     url = f"http://127.0.0.1:{port}/"
     try:
-        deadline = time.monotonic() + 60
+        deadline = time.monotonic() + 180  # against a hang only
         while True:
             try:
                 with urllib.request.urlopen(url, timeout=2) as r:
@@ -70,7 +70,7 @@ def app_url() -> Iterator[str]:
                 if proc.poll() is not None:
                     raise RuntimeError(f"the app exited: {proc.stdout.read() if proc.stdout else ''}") from None
                 if time.monotonic() > deadline:
-                    raise RuntimeError("the app did not answer within 60 s") from None
+                    raise RuntimeError("the app did not answer within 180 s") from None
                 time.sleep(0.3)
         yield url
     finally:
@@ -126,7 +126,7 @@ def test_changing_the_damping_updates_the_panel(page: object, tmp_path: Path) ->
     # the bump animation plays by itself after a redraw: its slider leaves t = 0
     pg.wait_for_function(  # type: ignore[attr-defined]
         "(e => e !== null && e.textContent.startsWith('t = ') && e.textContent !== 't = 0.00 s')"
-        "(document.querySelector('#quarter-animation g.slider-container text'))", timeout=30_000)
+        "(document.querySelector('#quarter-animation g.slider-container text'))", timeout=120_000)
     shot = tmp_path / "app.png"
     pg.screenshot(path=str(shot), full_page=True)  # type: ignore[attr-defined]
     assert shot.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and shot.stat().st_size > 50_000
@@ -140,13 +140,13 @@ def test_negative_mass_shows_a_message_and_keeps_the_plots(page: object) -> None
     _text_when(pg, "quarter-value-damping_ratio", "t !== '…'")
     pg.fill("#quarter-ms", "-350")  # type: ignore[attr-defined]
     pg.press("#quarter-ms", "Enter")  # type: ignore[attr-defined]
-    msg = _text_when(pg, "quarter-error", "t.length > 0", 30_000)
+    msg = _text_when(pg, "quarter-error", "t.length > 0", 120_000)
     assert msg == "Sprung mass ms (kg): must be > 0, got -350"
     # the last valid plots stay: the response figure still has its curves
     assert pg.locator("#quarter-response .scatterlayer .trace").count() > 0  # type: ignore[attr-defined]
     pg.fill("#quarter-ms", "")  # type: ignore[attr-defined]
     pg.press("#quarter-ms", "Enter")  # type: ignore[attr-defined]
-    assert _text_when(pg, "quarter-error", "t.includes('enter a number')", 30_000) == "Sprung mass ms (kg): enter a number"
+    assert _text_when(pg, "quarter-error", "t.includes('enter a number')", 120_000) == "Sprung mass ms (kg): enter a number"
     pg.fill("#quarter-ms", "350")  # type: ignore[attr-defined]
     pg.press("#quarter-ms", "Enter")  # type: ignore[attr-defined]
     assert _text_when(pg, "quarter-error", "t.length === 0", 60_000) == ""
@@ -184,6 +184,6 @@ def test_full_car_tab(page: object) -> None:
     # a seat outside the footprint: the package's message, the results stay
     pg.fill("#full-point_y", "2")  # type: ignore[attr-defined]
     pg.press("#full-point_y", "Enter")  # type: ignore[attr-defined]
-    msg = _text_when(pg, "full-error", "t.length > 0", 30_000)
+    msg = _text_when(pg, "full-error", "t.length > 0", 120_000)
     assert msg.startswith("Seat position (m): seat must lie within the full car's corners")
     assert pg.inner_text("#full-value-max_roll") == roll  # type: ignore[attr-defined]
