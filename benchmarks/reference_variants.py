@@ -55,13 +55,17 @@ def variants(kwargs: dict, space, weights) -> list[tuple[str, dict]]:
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--tasks", default=None)
+    ap.add_argument("--skip", default="", help="comma-separated references to leave out (mpc_rt: minutes per variant)")
     args = ap.parse_args()
+    skip = {s.strip() for s in args.skip.split(",") if s.strip()}
     names = [t.strip() for t in args.tasks.split(",")] if args.tasks else task_names()
     print("| task | reference | tuned return | variants | best variant | best - tuned [95 % CI] | significant |")
     print("|---|---|---|---|---|---|---|")
     for name in names:
         task = get_task(name)
         for ref, rec in shipped_references(task).items():
+            if ref in skip:
+                continue
             env = reference_env(task, ref, num_envs=task.episodes, info_signals=True)
             cfg = env.unwrapped.config
             cls = CONTROLLERS[ref]
