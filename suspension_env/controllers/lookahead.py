@@ -97,10 +97,13 @@ class Lookahead(Controller):
         self._corner = np.repeat(np.arange(nc), candidates)
         self._value = np.tile(self.grid, nc)
         cfg = L.config
-        # the probe: the env's config (same vehicle, actuator, reward, physics) for one control period, no warm-up
+        # the probe: the env's config (same vehicle, actuator, reward, physics) for one control period, no warm-up;
+        # its road is set per call (held at the observed height), so the env's events are not its own (an event
+        # farther than one period's travel would not even be a valid config for a one-period episode)
         self._probe_config = dataclasses.replace(
             cfg, episode_duration=cfg.control_period, warmup=0.0, info_signals=False,
-            observation=dataclasses.replace(cfg.observation, noise=0.0))
+            observation=dataclasses.replace(cfg.observation, noise=0.0),
+            road=dataclasses.replace(cfg.road, kind="iso8608", events=()))
         self._probes: dict[int, SuspensionCore] = {}
 
     def _probe(self, rows: int) -> SuspensionCore:
