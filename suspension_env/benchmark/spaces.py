@@ -56,7 +56,7 @@ _SHARE = Param("passive_share", 0.0, 1.5, actuator="active",
                help="share of the vehicle's damping the active car keeps (the rest is emulated away)")
 _LAW = Param("law", choices=("continuous", "on_off"), actuator="semi_active", help="the semi-active realization")
 _SKY = Param("zeta_sky", 0.02, 5.0, log=True, help="skyhook damping ratio of the sprung mass")
-_GROUND = Param("zeta_ground", 1e-4, 2.0, log=True, help="groundhook damping ratio of the unsprung mass")
+_GROUND = Param("zeta_ground", 1e-6, 2.0, log=True, help="groundhook damping ratio of the unsprung mass")
 
 #: controller name -> its tuning space (the controllers of :data:`suspension_env.controllers.CONTROLLERS`)
 TUNING_SPACES: dict[str, tuple[Param, ...]] = {

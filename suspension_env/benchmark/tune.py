@@ -42,7 +42,7 @@ TUNING_EPISODES = 64
 TUNING_TRIALS = 60
 MAX_TRIALS = 2000
 #: rounds of coordinate steps after the TPE trials (:func:`tune`'s ``polish``)
-POLISH_ROUNDS = 4
+POLISH_ROUNDS = 6
 
 
 @dataclass

@@ -7,9 +7,9 @@ config_sha256: 79aab70c81d4e6f32d0dff85fa6affad5c7ec92b59c53a7629161c0386792076
 references:
   groundhook:
     kwargs:
-      zeta_ground: 0.000587917
-      passive_share: 1.15064
-    tuning_return: -1058.791
+      zeta_ground: 2.07732e-05
+      passive_share: 1.16604
+    tuning_return: -1058.191
     textbook_return: -1173.723
     tuning_episodes:
       first_seed: 1000000

@@ -7,9 +7,9 @@ config_sha256: fcab7c72b2b6a930fc11bfe8a7031db0f954204b028a476ed90d88e6865e598e
 references:
   groundhook:
     kwargs:
-      zeta_ground: 0.000101807
-      passive_share: 1.28643
-    tuning_return: -1115.223
+      zeta_ground: 1.53868e-05
+      passive_share: 1.26376
+    tuning_return: -1115.058
     textbook_return: -1241.137
     tuning_episodes:
       first_seed: 1000000

@@ -7,9 +7,9 @@ config_sha256: 71838508b620f222af9f8d186d2741b7cdd4f2f4583c594a3cde70743a2b008e
 references:
   groundhook:
     kwargs:
-      zeta_ground: 0.000221472
-      passive_share: 0.909373
-    tuning_return: -2847.581
+      zeta_ground: 8.74124e-06
+      passive_share: 0.879611
+    tuning_return: -2845.872
     textbook_return: -3138.043
     tuning_episodes:
       first_seed: 1000000

@@ -7,9 +7,9 @@ config_sha256: 024f35cd9020353aff8df55addef420addf04d845d58c21ed7639b837d446fa8
 references:
   groundhook:
     kwargs:
-      zeta_ground: 0.000221472
-      passive_share: 0.909373
-    tuning_return: -10146.312
+      zeta_ground: 1.29976e-05
+      passive_share: 0.91973
+    tuning_return: -10145.31
     textbook_return: -10777.039
     tuning_episodes:
       first_seed: 1000000

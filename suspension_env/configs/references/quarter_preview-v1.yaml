@@ -7,9 +7,9 @@ config_sha256: d0ea61b14a90d117cbdeff3271efcef191729318efebdf9e782f379d98ed2468
 references:
   groundhook:
     kwargs:
-      zeta_ground: 0.000221472
-      passive_share: 0.909373
-    tuning_return: -2847.581
+      zeta_ground: 8.74124e-06
+      passive_share: 0.879611
+    tuning_return: -2845.872
     textbook_return: -3138.043
     tuning_episodes:
       first_seed: 1000000

@@ -7,9 +7,9 @@ config_sha256: 63a7372b95cf259c530c66efea9f7def5525b02bb8b5e412da0968e6ab2c65bf
 references:
   groundhook:
     kwargs:
-      zeta_ground: 0.444471
+      zeta_ground: 0.442356
       law: continuous
-    tuning_return: -3733.459
+    tuning_return: -3732.962
     textbook_return: -5758.897
     tuning_episodes:
       first_seed: 1000000

@@ -7,9 +7,9 @@ config_sha256: cc77199ad1992d8d4f33a80e8ef5bd509ca204e95d21be18cecebd3071a44bfd
 references:
   groundhook:
     kwargs:
-      zeta_ground: 0.00010096
-      passive_share: 1.37573
-    tuning_return: -50884.463
+      zeta_ground: 0.000191497
+      passive_share: 1.33766
+    tuning_return: -50900.144
     textbook_return: -66671.694
     tuning_episodes:
       first_seed: 1000000
