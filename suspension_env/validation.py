@@ -60,14 +60,19 @@ FLOAT_BYTES = 8  # B per float64 value
 MAX_REACH = MAX_SPEED * (MAX_BYTES / (2 * FLOAT_BYTES)) / 260.0  # m
 
 
-def check_int(name: str, value: Any, minimum: int | None = None) -> int:
-    """``value`` as an int (bools and floats are refused), ``>= minimum`` when given."""
-    if isinstance(value, bool) or not isinstance(value, (int, np.integer)):
+def check_int(name: str, value: Any, minimum: int | None = None, maximum: int | None = None) -> int:
+    """``value`` as an int (bools and floats are refused), ``>= minimum`` and ``<= maximum`` when given."""
+    if minimum is not None and maximum is not None:
+        allowed = f"an integer from {minimum} to {maximum}"
+    elif maximum is not None:
+        allowed = f"an integer <= {maximum}"
+    else:
         allowed = "an integer" if minimum is None else f"an integer >= {minimum}"
+    if isinstance(value, bool) or not isinstance(value, (int, np.integer)):
         raise TypeError(f"{name} must be {allowed}, got {type(value).__name__} {value!r}")
     out = int(value)
-    if minimum is not None and out < minimum:
-        raise ValueError(f"{name} must be an integer >= {minimum}, got {value!r}")
+    if (minimum is not None and out < minimum) or (maximum is not None and out > maximum):
+        raise ValueError(f"{name} must be {allowed}, got {value!r}")
     return out
 
 

@@ -45,9 +45,7 @@ def cmd_tune(args: argparse.Namespace) -> int:
 
     task = get_task(args.task)
     if args.controller == "all":
-        names = [n for n in task.reference_names("memory" if "memory" in task.references else
-                                                 "preview" if "preview" in task.references else "no_preview")
-                 if n in TUNING_SPACES]
+        names = [n for n in task.all_references if n in TUNING_SPACES]
     else:
         names = [c.strip() for c in args.controller.split(",") if c.strip()]
     if not names:

@@ -26,20 +26,9 @@ from ..evaluation import evaluate
 from ..evaluation.policies import SEED_SUFFIXES, policy_names, pretrained_card, pretrained_names
 from ..evaluation.report import confidence_interval
 from ..tasks import TaskSpec, get_task, task_names
-from ..tasks.references import task_of_config
+from ..tasks.references import made_config, task_of_config
 from .run import information_of
 from .scores import task_score
-
-
-def _trained_config(env_id: str, env: dict[str, Any]) -> Any:
-    """The config of the env a card says its model was trained on, as that env builds it (with its defaults)."""
-    import gymnasium as gym  # noqa: PLC0415
-
-    made = gym.make(env_id, **env)
-    try:
-        return made.unwrapped.config  # type: ignore[attr-defined]
-    finally:
-        made.close()
 
 
 def families(task: TaskSpec) -> dict[str, list[str]]:
@@ -51,7 +40,7 @@ def families(task: TaskSpec) -> dict[str, list[str]]:
         if family != name and family not in names:
             family = name
         card = pretrained_card(name)
-        found = task_of_config(_trained_config(str(card.get("env_id")), card.get("env") or {}))
+        found = task_of_config(made_config(str(card.get("env_id")), card.get("env") or {}))
         if found is not None and found.id == task.id:
             out[family].append(f"pretrained:{name}")
     return {f: sorted(v, key=lambda s: (len(s), s)) for f, v in sorted(out.items())}
@@ -60,8 +49,7 @@ def families(task: TaskSpec) -> dict[str, list[str]]:
 def task_board(task: TaskSpec, episodes: int | None = None, seed: int | None = None,
                progress: bool = False) -> dict[str, Any]:
     """One task's entries (references and families), each with its returns, score and interval."""
-    refs = [n for names in task.references.values() for n in names]
-    refs = list(dict.fromkeys(refs))
+    refs = list(task.all_references)
     fams = families(task)
     rows = ["passive", *refs, *[s for specs in fams.values() for s in specs]]
     n = task.episodes if episodes is None else int(episodes)

@@ -107,7 +107,7 @@ def to_kwargs(values: dict[str, Any], space: tuple[Param, ...], env_weights: Any
     return out
 
 
-def textbook_point(name: str, space: tuple[Param, ...], controller_defaults: dict[str, Any]) -> dict[str, Any]:
+def textbook_point(space: tuple[Param, ...], controller_defaults: dict[str, Any]) -> dict[str, Any]:
     """The untuned design as a point of ``space`` (relative weights 1, the constructor's defaults), or the
     parameters of it that lie inside the space (Optuna's enqueued first trial)."""
     point: dict[str, Any] = {}

@@ -34,6 +34,7 @@ from ..evaluation.rollout import rollout
 from ..extras import require_extra
 from ..tasks import TaskSpec, check_not_heldout, get_task
 from ..tasks.references import reference_env, reference_file
+from ..validation import check_int
 from .spaces import Param, space_for, textbook_point, to_kwargs
 
 #: the first seed of the default tuning episodes (training seeds: far from every held-out block, 9 000 000 on)
@@ -116,6 +117,20 @@ def _defaults(name: str) -> dict[str, Any]:
     return out
 
 
+def _episodes(spec: TaskSpec, controller: str, episodes: int, first_seed: int) -> tuple[Any, Any]:
+    """The task's vector env observing what ``controller`` needs, and the function that rolls the controller built
+    with given arguments out over the tuning episodes (their returns): the same episodes for every design."""
+    venv = reference_env(spec, controller, num_envs=min(episodes, 64), info_signals=True)
+    cls = CONTROLLERS[controller]
+    lo, hi = venv.unwrapped.config.road.speed_range
+    extra = {"speed": lo} if cls.needs_speed and lo == hi else {}
+
+    def returns_of(kwargs: dict[str, Any]) -> np.ndarray:
+        return rollout(venv, cls(venv, **kwargs, **extra), episodes, first_seed, None, record=0).returns
+
+    return venv, returns_of
+
+
 def _suggest(trial: Any, p: Param) -> Any:
     if p.choices is not None:
         return trial.suggest_categorical(p.name, list(p.choices))
@@ -148,14 +163,6 @@ def _neighbours(point: dict[str, Any], space: tuple[Param, ...], step: float) ->
     return out
 
 
-def _check_int(flag: str, value: Any, low: int, high: int) -> int:
-    if isinstance(value, bool) or not isinstance(value, (int, np.integer)):
-        raise TypeError(f"{flag} must be an integer from {low} to {high}, got {type(value).__name__} {value!r}")
-    if not low <= int(value) <= high:
-        raise ValueError(f"{flag} must be an integer from {low} to {high}, got {value!r}")
-    return int(value)
-
-
 def tune(task: str | TaskSpec, controller: str, trials: int = TUNING_TRIALS, episodes: int = TUNING_EPISODES,
          first_seed: int = TUNING_SEED, seed: int = 0, out: str | Path | None = None,
          progress: bool = False, polish: int = POLISH_ROUNDS) -> TuneResult:
@@ -165,30 +172,21 @@ def tune(task: str | TaskSpec, controller: str, trials: int = TUNING_TRIALS, epi
     range, the next integer; the step halves when a round finds nothing better) settle it where no simple variant
     does better on the tuning episodes."""
     step = 0.2
-    polish = _check_int("polish", polish, 0, 100)
+    polish = check_int("polish", polish, 0, 100)
     spec = task if isinstance(task, TaskSpec) else get_task(task)
     if controller not in CONTROLLERS:
         raise ValueError(f"--controller: unknown controller {controller!r}; the controllers are {sorted(CONTROLLERS)}")
-    trials = _check_int("--trials", trials, 1, MAX_TRIALS)
-    episodes = _check_int("--episodes", episodes, 2, 10_000)
-    first_seed = _check_int("--tuning-seed", first_seed, 0, 2**63 - 1)
-    seed = _check_int("--seed", seed, 0, 2**32 - 1)
+    trials = check_int("--trials", trials, 1, MAX_TRIALS)
+    episodes = check_int("--episodes", episodes, 2, 10_000)
+    first_seed = check_int("--tuning-seed", first_seed, 0, 2**63 - 1)
+    seed = check_int("--seed", seed, 0, 2**32 - 1)
     check_not_heldout("--tuning-seed", first_seed, episodes)
     require_extra("tune", "tune")
     import optuna  # noqa: PLC0415
 
-    venv = reference_env(spec, controller, num_envs=min(episodes, 64), info_signals=True)
+    venv, returns_of = _episodes(spec, controller, episodes, first_seed)
     cfg = venv.unwrapped.config
     space = space_for(controller, cfg.actuator.mode == "semi_active")
-    cls = CONTROLLERS[controller]
-    extra: dict[str, Any] = {}
-    lo, hi = cfg.road.speed_range
-    if cls.needs_speed and lo == hi:
-        extra["speed"] = lo
-
-    def returns_of(kwargs: dict[str, Any]) -> np.ndarray:
-        ctrl = cls(venv, **kwargs, **extra)
-        return rollout(venv, ctrl, episodes, first_seed, None, record=0).returns
 
     def objective(trial: Any) -> float:
         values = {p.name: _suggest(trial, p) for p in space}
@@ -200,7 +198,7 @@ def tune(task: str | TaskSpec, controller: str, trials: int = TUNING_TRIALS, epi
     optuna.logging.set_verbosity(optuna.logging.WARNING)
     sampler = optuna.samplers.TPESampler(seed=seed, multivariate=True, n_startup_trials=min(10, trials))
     study = optuna.create_study(direction="maximize", sampler=sampler)
-    study.enqueue_trial(textbook_point(controller, space, _defaults(controller)))
+    study.enqueue_trial(textbook_point(space, _defaults(controller)))
     catch = (ValueError, np.linalg.LinAlgError)
     try:
         study.optimize(objective, n_trials=trials, catch=catch, show_progress_bar=progress)
@@ -251,17 +249,13 @@ def inherit(task: str | TaskSpec, controller: str, episodes: int = 16, first_see
     if base_kwargs is None or "reward" not in base_kwargs:
         raise ValueError(f"--inherit: {controller} on {spec.id} inherits the tuned {base}, which is not shipped yet "
                          f"(suspension-env tune --task {spec.name} --controller {base} --ship)")
-    episodes = _check_int("--episodes", episodes, 2, 10_000)
+    episodes = check_int("--episodes", episodes, 2, 10_000)
     check_not_heldout("--tuning-seed", first_seed, episodes)
-    venv = reference_env(spec, controller, num_envs=min(episodes, 64), info_signals=True)
-    cls = CONTROLLERS[controller]
-    cfg = venv.unwrapped.config
-    lo, hi = cfg.road.speed_range
-    extra = {"speed": lo} if cls.needs_speed and lo == hi else {}
+    venv, returns_of = _episodes(spec, controller, episodes, first_seed)
     kwargs = {key: dict(base_kwargs["reward"])}
     try:
-        tuned = rollout(venv, cls(venv, **kwargs, **extra), episodes, first_seed, None, record=0).returns
-        textbook = rollout(venv, cls(venv, **extra), episodes, first_seed, None, record=0).returns
+        tuned = returns_of(kwargs)
+        textbook = returns_of({})
     finally:
         venv.close()
     return TuneResult(spec, controller, kwargs, float(tuned.mean()), float(textbook.mean()), [], [], episodes,

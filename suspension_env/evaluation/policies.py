@@ -378,10 +378,10 @@ def pretrained_card(name: str) -> dict[str, Any]:
 def pretrained_observation(name: str, observation: Any) -> dict[str, Any] | None:
     """The observation section the shipped model ``name`` was trained with, when it differs from the env's
     ``observation`` (``None``: the env's own will do): a model observes what it was trained to observe."""
-    from ..envs.config import env_config  # noqa: PLC0415
+    from ..tasks.references import made_config  # noqa: PLC0415
 
-    env = pretrained_card(name).get("env") or {}
-    trained = env_config(env.get("config"), **{k: v for k, v in env.items() if k != "config"}).observation
+    card = pretrained_card(name)
+    trained = made_config(str(card.get("env_id")), card.get("env") or {}).observation
     return None if trained == observation else dataclasses.asdict(trained)
 
 

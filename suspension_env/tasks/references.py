@@ -82,9 +82,15 @@ def _task_config(spec: TaskSpec) -> Any:
 
 @cache
 def _env_config_of(env_id: str, config: str) -> Any:
+    return made_config(env_id, {"config": config})
+
+
+def made_config(env_id: str, kwargs: dict[str, Any]) -> Any:
+    """The config of the env ``gym.make(env_id, **kwargs)`` builds (with the env's own defaults: a config file
+    read alone lacks the half and the full car's reward weights)."""
     import gymnasium as gym  # noqa: PLC0415
 
-    env = gym.make(env_id, config=config)
+    env = gym.make(env_id, **kwargs)
     try:
         return env.unwrapped.config  # type: ignore[attr-defined]
     finally:
@@ -176,4 +182,4 @@ def describe_reference(task: TaskSpec, name: str) -> str:
 
 
 __all__ = ["TEXTBOOK_PREFIX", "check_task_env", "describe_reference", "reference", "reference_env",
-           "reference_file", "references_dir", "shipped_references", "task_of_config", "tuned_kwargs"]
+           "made_config", "reference_file", "references_dir", "shipped_references", "task_of_config", "tuned_kwargs"]

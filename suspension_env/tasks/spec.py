@@ -43,6 +43,11 @@ class TaskSpec:
         """The held-out episode seeds."""
         return range(self.heldout_seed, self.heldout_seed + self.episodes)
 
+    @property
+    def all_references(self) -> tuple[str, ...]:
+        """Every reference of the task, of every class, each once."""
+        return tuple(dict.fromkeys(n for names in self.references.values() for n in names))
+
     def reference_names(self, information: str) -> tuple[str, ...]:
         """The references a policy of class ``information`` is scored against: its own class's and those of
         every class that knows less (a preview policy also against the no-preview references)."""
