@@ -15,6 +15,8 @@ from typing import Any
 
 #: seconds to wait for the local Ray's processes to come up (a loaded machine needs more than Ray's 30 s)
 TIMEOUT_ENV = "SUSPENSION_ENV_RAY_TIMEOUT"
+STATE_DUMP_INTERVAL_MS = 86_400_000
+"""The period of Ray's state dumps (raylet and GCS): a day, i.e. none in a run of this project."""
 DEFAULT_TIMEOUT = 180.0
 
 
@@ -41,10 +43,12 @@ def prepare_environment(dedup_logs: bool = True) -> None:
     """Set the environment variables Ray reads when it is imported (log deduplication) or when it starts its
     processes (the GCS start-up wait, the raylet's periodic state dumps); call before ``import ray``.
 
-    ``RAY_event_stats_print_interval_ms=-1``: no ``[state-dump]`` blocks in raylet.out, whose last 20 lines
-    Ray prints on the driver when a raylet dies. Variables already set are kept."""
+    ``RAY_event_stats_print_interval_ms`` = :data:`STATE_DUMP_INTERVAL_MS` (a day): no periodic ``[state-dump]``
+    blocks in raylet.out, whose last 20 lines Ray prints on the driver when a raylet dies. Not ``-1``: Ray 2.61's
+    GCS then prints its debug state without pause (1.5 GB of gcs_server.out in 15 s, measured; it filled CI's
+    disk). Variables already set are kept."""
     os.environ.setdefault("RAY_gcs_server_port_wait_time_s", str(math.ceil(start_timeout())))
-    os.environ.setdefault("RAY_event_stats_print_interval_ms", "-1")
+    os.environ.setdefault("RAY_event_stats_print_interval_ms", str(STATE_DUMP_INTERVAL_MS))
     if not dedup_logs:
         os.environ.setdefault("RAY_DEDUP_LOGS", "0")
         logging = sys.modules.get("ray._private.ray_logging")

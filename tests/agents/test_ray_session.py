@@ -1,0 +1,44 @@
+"""The Ray session's environment (``agents.ray_session.prepare_environment``): a Ray started with it keeps its
+logs small. With ``RAY_event_stats_print_interval_ms=-1`` Ray 2.61's GCS printed its debug state without pause
+(1.5 GB of gcs_server.out in 15 s) and filled CI's disk."""
+
+from __future__ import annotations
+
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[2]
+
+SCRIPT = """
+import sys, time
+from agents.ray_session import prepare_environment, start_ray
+prepare_environment()
+import ray
+start_ray(num_cpus=1, log_to_driver=False)
+time.sleep(5)
+print(ray._private.worker.global_worker.node.get_session_dir_path())
+ray.shutdown()
+"""
+
+#: bytes: a GCS that starts, registers one node and one driver writes about 20 kB; the runaway wrote ~100 MB/s
+LIMIT = 2_000_000
+
+
+def test_a_ray_started_with_the_sessions_environment_writes_small_gcs_and_raylet_logs():
+    tmp = tempfile.mkdtemp(prefix="rs", dir="/tmp")  # short: Ray's socket paths live under it (107 characters)
+    try:
+        env = {k: v for k, v in os.environ.items() if not k.startswith("RAY_")}
+        env["RAY_TMPDIR"] = tmp
+        res = subprocess.run([sys.executable, "-c", SCRIPT], cwd=ROOT, env=env, capture_output=True, text=True,
+                             timeout=600)
+        assert res.returncode == 0, res.stderr[-3000:]
+        logs = Path(res.stdout.strip().splitlines()[-1]) / "logs"
+        assert logs.is_relative_to(tmp), logs
+        sizes = {name: (logs / name).stat().st_size for name in ("gcs_server.out", "raylet.out")}
+        assert all(size < LIMIT for size in sizes.values()), sizes
+    finally:
+        shutil.rmtree(tmp, ignore_errors=True)
