@@ -16,7 +16,7 @@ from typing import Any
 #: seconds to wait for the local Ray's processes to come up (a loaded machine needs more than Ray's 30 s)
 TIMEOUT_ENV = "SUSPENSION_ENV_RAY_TIMEOUT"
 STATE_DUMP_INTERVAL_MS = 86_400_000
-"""The period of Ray's state dumps (raylet and GCS): a day, i.e. none in a run of this project."""
+"""The period of the GCS's debug-state dumps: a day, i.e. one (at start) in a run of this project."""
 DEFAULT_TIMEOUT = 180.0
 
 
@@ -43,11 +43,14 @@ def prepare_environment(dedup_logs: bool = True) -> None:
     """Set the environment variables Ray reads when it is imported (log deduplication) or when it starts its
     processes (the GCS start-up wait, the raylet's periodic state dumps); call before ``import ray``.
 
-    ``RAY_event_stats_print_interval_ms`` = :data:`STATE_DUMP_INTERVAL_MS` (a day): no periodic ``[state-dump]``
-    blocks in raylet.out, whose last 20 lines Ray prints on the driver when a raylet dies. Not ``-1``: Ray 2.61's
-    GCS then prints its debug state without pause (1.5 GB of gcs_server.out in 15 s, measured; it filled CI's
-    disk). Variables already set are kept."""
+    ``RAY_event_stats=0``: no ``[state-dump]`` blocks in raylet.out (the raylet's, core workers' and object
+    store's dumps are gated by it), whose last 20 lines Ray prints on the driver when a raylet dies.
+    ``RAY_event_stats_print_interval_ms`` = :data:`STATE_DUMP_INTERVAL_MS` (a day): the GCS's debug state, which
+    ignores ``event_stats``, once at start and never again in a run. Not ``-1``, which turns the raylet's dumps
+    off: Ray 2.61's GCS then prints its debug state without pause (1.5 GB of gcs_server.out in 15 s, measured;
+    it filled CI's disk). Variables already set are kept."""
     os.environ.setdefault("RAY_gcs_server_port_wait_time_s", str(math.ceil(start_timeout())))
+    os.environ.setdefault("RAY_event_stats", "0")
     os.environ.setdefault("RAY_event_stats_print_interval_ms", str(STATE_DUMP_INTERVAL_MS))
     if not dedup_logs:
         os.environ.setdefault("RAY_DEDUP_LOGS", "0")

@@ -28,7 +28,7 @@ ray.shutdown()
 LIMIT = 2_000_000
 
 
-def test_a_ray_started_with_the_sessions_environment_writes_small_gcs_and_raylet_logs():
+def test_a_ray_started_with_the_sessions_environment_writes_small_logs_and_no_raylet_state_dumps():
     tmp = tempfile.mkdtemp(prefix="rs", dir="/tmp")  # short: Ray's socket paths live under it (107 characters)
     try:
         env = {k: v for k, v in os.environ.items() if not k.startswith("RAY_")}
@@ -40,5 +40,6 @@ def test_a_ray_started_with_the_sessions_environment_writes_small_gcs_and_raylet
         assert logs.is_relative_to(tmp), logs
         sizes = {name: (logs / name).stat().st_size for name in ("gcs_server.out", "raylet.out")}
         assert all(size < LIMIT for size in sizes.values()), sizes
+        assert "[state-dump]" not in (logs / "raylet.out").read_text()  # what Ray prints when a raylet dies
     finally:
         shutil.rmtree(tmp, ignore_errors=True)

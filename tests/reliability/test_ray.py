@@ -114,7 +114,8 @@ def head(tmp_path_factory) -> Iterator[dict]:
     tmp = tmp_path_factory.mktemp("ray")
     ray_tmp = tempfile.mkdtemp(prefix="rt", dir="/tmp")  # short: Ray's socket paths live under it
     env = {**os.environ, "RAY_AUTH_TOKEN": secrets.token_hex(32), "RAY_TMPDIR": ray_tmp,
-           "RAY_event_stats_print_interval_ms": str(STATE_DUMP_INTERVAL_MS), "RAY_GRACEFUL_SHUTDOWN_DRAIN_TIMEOUT_S": "0"}
+           "RAY_event_stats": "0", "RAY_event_stats_print_interval_ms": str(STATE_DUMP_INTERVAL_MS),
+           "RAY_GRACEFUL_SHUTDOWN_DRAIN_TIMEOUT_S": "0"}
     env.pop("RAY_ADDRESS", None)
     port = free_port()
     args = ["--head", "--node-ip-address=127.0.0.1", f"--port={port}", "--num-cpus=1", "--include-dashboard=false",
@@ -213,4 +214,4 @@ def test_a_sweep_over_two_nodes_survives_the_worker_node_dying(head, tmp_path):
         assert d["timesteps"].tolist() == list(range(128, 1537, 128))
     for p in done:  # finished before the node died: not run again
         assert ((p / "status.json").stat().st_mtime_ns, (p / "command.txt").read_text()) == stamps[p.name]
-    assert "[state-dump]" not in log  # RAY_event_stats_print_interval_ms=-1 on the nodes (docs/ray_cluster.md)
+    assert "[state-dump]" not in log  # RAY_event_stats=0 on the nodes (docs/ray_cluster.md)
