@@ -24,7 +24,10 @@ def report_half() -> HalfCarParams:
 
 #: test modules that start Ray (an embedded instance or a cluster): one xdist worker runs them one after another,
 #: so two Ray instances never compete for its default ports and /tmp/ray
-RAY_MODULES = ("tests/agents/test_rllib.py", "tests/agents/test_ray_session.py", "tests/agents/test_sweep.py", "tests/reliability/test_ray.py")
+RAY_MODULES = (
+    "tests/agents/test_rllib.py", "tests/agents/test_ray_session.py", "tests/agents/test_sweep.py",
+    "tests/reliability/test_ray.py",
+)
 
 
 def pytest_collection_modifyitems(config, items):
