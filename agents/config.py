@@ -266,6 +266,9 @@ class TrainConfig:
             check_network_memory(self.algorithm, self.net_arch, 1, 1, self.hyperparameters,
                                  "counting the hidden layers alone")
         check_hyperparameters(self.algorithm, self.hyperparameters)
+        if self.algorithm == "ARS":
+            h = self.hyperparameters
+            check_ars_width(self.num_envs, int(h.get("n_delta", 8)), int(h.get("n_eval_episodes", 1)))
         if self.policy_base is not None:
             from suspension_env.controllers.residual import check_base
 
@@ -359,6 +362,15 @@ _REALS: dict[str, tuple[float, float, bool]] = {
     "max_grad_norm": (0.0, math.inf, False), "target_kl": (0.0, math.inf, False), "tau": (0.0, 1.0, False),
     "delta_std": (0.0, math.inf, False), "target_noise_clip": (0.0, math.inf, True),
 }
+
+
+def check_ars_width(num_envs: int, n_delta: int, n_eval_episodes: int) -> None:
+    """``num_envs`` must divide the jobs of an iteration, ``2 n_delta n_eval_episodes`` (one round each)."""
+    jobs = 2 * n_delta * n_eval_episodes
+    if jobs % num_envs:
+        divisors = [d for d in range(1, jobs + 1) if jobs % d == 0]
+        raise ValueError(f"num_envs: ARS runs its 2 x n_delta x n_eval_episodes = {jobs} candidate episodes "
+                         f"num_envs at a time; num_envs must divide {jobs} (one of {divisors}), got {num_envs}")
 
 
 def train_config(source: str | Path | dict[str, Any] | TrainConfig | None = None, **overrides: Any) -> TrainConfig:

@@ -16,10 +16,10 @@ _ACTIVATION = {"tanh": "Tanh", "relu": "ReLU", "elu": "ELU", "leaky_relu": "Leak
 def algorithm_class(name: str) -> type[BaseAlgorithm]:
     import stable_baselines3 as sb3
 
-    if name == "ARS":
-        from sb3_contrib import ARS
+    if name == "ARS":  # sb3-contrib's ARS, its candidates evaluated as one batch of cars
+        from .batched_ars import BatchedARS
 
-        return ARS  # type: ignore[no-any-return]
+        return BatchedARS
     return {"PPO": sb3.PPO, "SAC": sb3.SAC, "TD3": sb3.TD3}[name]  # type: ignore[return-value]
 
 
@@ -38,11 +38,15 @@ def make_env(config: TrainConfig, num_envs: int, seed: int, training: bool,
     from .vec_env import make_vec_env
 
     seeding = "independent" if training else "offset"
-    venv: VecEnv = make_vec_env(config.env_id, num_envs, seed=seed, env_kwargs=dict(config.env), seeding=seeding)
+    # ARS's batched evaluator reads no per-car info: its training cars build none (a dict per car and step)
+    keys: dict[str, Any] = {"info_keys": ()} if training and config.algorithm == "ARS" else {}
+    venv: VecEnv = make_vec_env(config.env_id, num_envs, seed=seed, env_kwargs=dict(config.env), seeding=seeding,
+                                **keys)
     if config.policy_base is not None:
         from .residual import ResidualVecEnv
 
-        shadow = (make_vec_env(config.env_id, num_envs, seed=seed, env_kwargs=dict(config.env), seeding=seeding)
+        shadow = (make_vec_env(config.env_id, num_envs, seed=seed, env_kwargs=dict(config.env), seeding=seeding,
+                               **keys)
                   if training and config.reward_over_base else None)
         venv = ResidualVecEnv(venv, config.policy_base, shadow=shadow)  # type: ignore[arg-type]
     if config.frame_stack > 1:

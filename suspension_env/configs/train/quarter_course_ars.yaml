@@ -14,7 +14,7 @@ policy: LinearPolicy
 policy_base: passive
 reward_over_base: true
 hyperparameters: {n_delta: 8, n_top: 4, learning_rate: 0.02, delta_std: 0.02, zero_policy: true, n_eval_episodes: 1}
-num_envs: 1
+num_envs: 16
 timesteps: 262144   # 16 evaluations; 600 k took about 30 min on this machine (2 shared cores)
 seed: 0
 normalize: {observation: true, reward: false}

@@ -14,7 +14,7 @@ policy: LinearPolicy
 policy_base: lqr
 reward_over_base: true
 hyperparameters: {n_delta: 16, n_top: 8, learning_rate: 0.02, delta_std: 0.02, zero_policy: true, n_eval_episodes: 1}
-num_envs: 1
+num_envs: 32
 timesteps: 1000000
 seed: 0
 normalize: {observation: true, reward: false}
