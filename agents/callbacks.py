@@ -121,13 +121,14 @@ def atomic_write(path: Path, write: Any) -> None:
 _atomic = atomic_write
 
 
-def policy_base(model: Any) -> str | None:
-    """The base controller of a residual policy's training env (``None``: a plain policy)."""
+def policy_base(model: Any) -> tuple[str, dict[str, Any]] | None:
+    """The base controller of a residual policy's training env and its keyword arguments (``None``: a plain
+    policy)."""
     env = model.get_env()
     while env is not None:
         name = getattr(env, "base_name", None)
         if name is not None:
-            return str(name)
+            return str(name), dict(getattr(env, "base_kwargs", {}))
         env = getattr(env, "venv", None)
     return None
 
@@ -148,7 +149,7 @@ def save_records(model: Any, zip_path: Path) -> list[Path]:
     written = []
     base = policy_base(model)
     if base is not None:
-        written.append(save_base(zip_path, base))
+        written.append(save_base(zip_path, *base))
     frames = frame_stack(model)
     if frames > 1:
         written.append(save_frame_stack(zip_path, frames))

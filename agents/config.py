@@ -221,6 +221,9 @@ class TrainConfig:
     checkpoint_minutes: float = 5.0  # and at most this much wall time between checkpoints, min
     torch_threads: int = 1
     policy_base: str | None = None  # residual policy on this controller: action = base + policy (None: plain)
+    #: the base's constructor arguments: a mapping, or "tuned" (the design the env config's benchmark task
+    #: ships for it, suspension_env/configs/references/); None: its textbook design
+    policy_base_kwargs: dict[str, Any] | str | None = None
     reward_over_base: bool = False  # train on reward minus the base's on the same road (agents.residual)
     critic_warmup: int = 0  # timesteps during which only the critic learns (the policy is frozen)
     action_noise: float | None = None  # TD3: std of the Gaussian exploration noise, in action units
@@ -273,6 +276,13 @@ class TrainConfig:
             from suspension_env.controllers.residual import check_base
 
             check_base(self.policy_base)
+        kw = self.policy_base_kwargs
+        if kw is not None:
+            if self.policy_base is None:
+                raise ValueError("policy_base_kwargs needs a policy_base (the controller they build)")
+            if not (isinstance(kw, dict) or kw == "tuned"):
+                raise ValueError(f"policy_base_kwargs must be a mapping of {self.policy_base}'s arguments or "
+                                 f"'tuned' (the env's benchmark task's tuned design), got {kw!r}")
         if not isinstance(self.reward_over_base, bool):
             raise ValueError(f"reward_over_base must be true or false, got {self.reward_over_base!r}")
         _check_int("critic_warmup", self.critic_warmup, 0)

@@ -48,7 +48,8 @@ def make_env(config: TrainConfig, num_envs: int, seed: int, training: bool,
         shadow = (make_vec_env(config.env_id, num_envs, seed=seed, env_kwargs=dict(config.env), seeding=seeding,
                                **keys)
                   if training and config.reward_over_base else None)
-        venv = ResidualVecEnv(venv, config.policy_base, shadow=shadow)  # type: ignore[arg-type]
+        venv = ResidualVecEnv(venv, config.policy_base, shadow=shadow,  # type: ignore[arg-type]
+                              base_kwargs=base_kwargs(config))
     if config.frame_stack > 1:
         from stable_baselines3.common.vec_env import VecFrameStack
 
@@ -65,6 +66,28 @@ def make_env(config: TrainConfig, num_envs: int, seed: int, training: bool,
     if not training:
         vn.norm_reward = False
     return vn
+
+
+def base_kwargs(config: TrainConfig) -> dict[str, Any]:
+    """The residual base's constructor arguments: the config's mapping, or with ``policy_base_kwargs: tuned``
+    the design the env config's benchmark task ships for ``policy_base`` (a ValueError when the env is no
+    task's or the task ships none); ``{}``: the textbook design."""
+    kw = config.policy_base_kwargs
+    if kw is None:
+        return {}
+    if isinstance(kw, dict):
+        return dict(kw)
+    from suspension_env.tasks.references import made_config, task_of_config, tuned_kwargs
+
+    task = task_of_config(made_config(config.env_id, dict(config.env)))
+    if task is None:
+        raise ValueError(f"policy_base_kwargs: tuned: the env ({config.env_id}, {dict(config.env)}) is no benchmark "
+                         "task's env; give the base's arguments as a mapping")
+    tuned = tuned_kwargs(task, str(config.policy_base))
+    if tuned is None:
+        raise ValueError(f"policy_base_kwargs: tuned: task {task.id} ships no tuned {config.policy_base!r} "
+                         f"(suspension-env tune --task {task.name} --controller {config.policy_base} --ship)")
+    return tuned
 
 
 #: the most memory a replay buffer may take (a sixth of this 24 GiB machine: the envs and torch need the rest)

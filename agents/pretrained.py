@@ -15,7 +15,7 @@ from pathlib import Path
 import yaml
 
 from suspension_env.config_files import safe_load
-from suspension_env.controllers.residual import base_path
+from suspension_env.controllers.residual import base_path, load_base
 from suspension_env.evaluation.frames import frames_path, load_frame_stack
 from suspension_env.evaluation.policies import PRETRAINED_DIR, normalization_path
 
@@ -65,6 +65,7 @@ def package(run_dir: str | Path, name: str, config_name: str | None = None) -> P
         "env": cfg["env"],
         "algorithm": cfg["algorithm"],
         "policy_base": cfg.get("policy_base"),
+        "policy_base_kwargs": (load_base(model) or (None, None))[1] or None,  # its design; none: the textbook one
         "imitation": (cfg.get("imitation") or {}).get("teacher"),  # the controller a DAgger policy imitates
         "frame_stack": load_frame_stack(model),  # the observations the policy sees at once
         "timesteps": status["timesteps"],

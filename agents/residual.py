@@ -34,14 +34,16 @@ from .vec_env import SuspensionVecEnv
 class ResidualVecEnv(VecEnvWrapper):
     """Apply ``combine(base(obs), action)`` to a :class:`SuspensionVecEnv` (raw, unnormalized observations)."""
 
-    def __init__(self, venv: SuspensionVecEnv, base: str, shadow: SuspensionVecEnv | None = None) -> None:
+    def __init__(self, venv: SuspensionVecEnv, base: str, shadow: SuspensionVecEnv | None = None,
+                 base_kwargs: dict[str, Any] | None = None) -> None:
         if not isinstance(venv, SuspensionVecEnv):
             raise TypeError(f"ResidualVecEnv wraps a SuspensionVecEnv, got {type(venv).__name__}")
         if shadow is not None and (not isinstance(shadow, SuspensionVecEnv) or shadow.num_envs != venv.num_envs):
             raise TypeError(f"shadow must be a SuspensionVecEnv of {venv.num_envs} envs like venv, got {shadow!r}")
         super().__init__(venv)
         self.base_name = check_base(base)
-        self.base = make_controller(self.base_name, venv.venv)
+        self.base_kwargs = dict(base_kwargs or {})  # the base's design (a tuned LQR's weights); {}: textbook
+        self.base = make_controller(self.base_name, venv.venv, **self.base_kwargs)
         self.policy_input = PolicyInput(self.base.layout, self.base.reader)
         self.shadow = shadow
         self._obs: np.ndarray | None = None

@@ -53,19 +53,35 @@ def base_path(model_path: str | Path) -> Path:
     return p.with_name(p.stem + BASE_SUFFIX)
 
 
-def save_base(model_path: str | Path, name: str) -> Path:
-    """Record beside a model file that its actions are residuals on the controller ``name``."""
+def save_base(model_path: str | Path, name: str, kwargs: dict[str, Any] | None = None) -> Path:
+    """Record beside a model file that its actions are residuals on the controller ``name`` built with
+    ``kwargs`` (e.g. a tuned LQR's design weights; none: its textbook design): ``{"policy_base": name}`` or
+    ``{"policy_base": {"name": name, "kwargs": kwargs}}``."""
     path = base_path(model_path)
-    path.write_text(json.dumps({"policy_base": check_base(name)}) + "\n")
+    check_base(name)
+    if kwargs:
+        if not isinstance(kwargs, dict):
+            raise TypeError(f"kwargs of the base {name!r} must be a mapping, got {kwargs!r}")
+        record: Any = {"name": name, "kwargs": kwargs}
+    else:
+        record = name
+    path.write_text(json.dumps({"policy_base": record}) + "\n")
     return path
 
 
-def load_base(model_path: str | Path) -> str | None:
-    """The base controller recorded beside a model file, or ``None`` for a plain policy."""
+def load_base(model_path: str | Path) -> tuple[str, dict[str, Any]] | None:
+    """The base controller recorded beside a model file and its keyword arguments (``{}``: its textbook
+    design), or ``None`` for a plain policy."""
     path = base_path(model_path)
     if not path.is_file():
         return None
-    return check_base(read_record(path, "policy_base", "residual-policy", "<controller>"), f"{path}: policy_base")
+    shape = '<controller> or {"name": <controller>, "kwargs": {...}}'
+    record = read_record(path, "policy_base", "residual-policy", shape)
+    if isinstance(record, dict):
+        if set(record) != {"name", "kwargs"} or not isinstance(record["kwargs"], dict):
+            raise ValueError(f"{str(path)!r}: policy_base must be {shape}, got {record!r}")
+        return check_base(record["name"], f"{path}: policy_base.name"), dict(record["kwargs"])
+    return check_base(record, f"{path}: policy_base"), {}
 
 
 class PolicyInput:

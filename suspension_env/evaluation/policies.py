@@ -488,4 +488,4 @@ def make_policy(spec: str, env: Any, speed: float | None = None, task: Any = Non
     if frames > 1:  # the stack of raw observations, then its normalization (as VecNormalize over VecFrameStack)
         policy = FrameStackPolicy(policy, frames, int(env.single_observation_space.shape[0]))
     base = load_base(path)
-    return policy if base is None else ResidualPolicy(make_controller(base, env), policy)
+    return policy if base is None else ResidualPolicy(make_controller(base[0], env, **base[1]), policy)

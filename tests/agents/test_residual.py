@@ -104,7 +104,7 @@ def test_an_ars_linear_residual_starts_at_its_base_trains_and_is_evaluated(tmp_p
     """sb3-contrib's ARS with a linear policy (zero_policy: the residual starts at exactly zero) on the LQR."""
     env = {**TINY_ENV, **STATE}
     cfg = {"env_id": "suspension_env/QuarterCar-v0", "env": env, "algorithm": "ARS", "policy": "LinearPolicy",
-           "policy_base": "lqr", "reward_over_base": True,
+           "policy_base": "lqr", "policy_base_kwargs": {"reward": {"travel": 40.0}}, "reward_over_base": True,
            "hyperparameters": {"n_delta": 2, "n_top": 2, "n_eval_episodes": 1, "zero_policy": True},
            "num_envs": 1, "timesteps": 600, "seed": 2, "normalize": {"observation": True, "reward": False},
            "eval": {"frequency": 200, "episodes": 2, "seed": 50, "final_policies": ["passive"], "final_episodes": 0},
@@ -123,8 +123,31 @@ def test_an_ars_linear_residual_starts_at_its_base_trains_and_is_evaluated(tmp_p
     from suspension_env.evaluation.policies import make_policy
 
     venv = gym.make_vec("suspension_env/QuarterCar-v0", num_envs=2, vectorization_mode="vector_entry_point", **env)
-    assert isinstance(make_policy(str(run / "final" / "model.zip"), venv), ResidualPolicy)
+    policy = make_policy(str(run / "final" / "model.zip"), venv)
+    assert isinstance(policy, ResidualPolicy)
+    # the base it was trained on, travel weight 40: not the textbook LQR
+    assert json.loads((run / "final" / "model_base.json").read_text()) == {
+        "policy_base": {"name": "lqr", "kwargs": {"reward": {"travel": 40.0}}}}
+    np.testing.assert_allclose(policy.base.design.K, LQR(venv, reward={"travel": 40.0}).design.K)
+    assert not np.allclose(policy.base.design.K, LQR(venv).design.K)
     venv.close()
     ev = evaluate("suspension_env/QuarterCar-v0", ["lqr", str(run / "final" / "model.zip")], episodes=2, seed=9,
                   env_kwargs=env, progress=False)
     assert len(ev.rows) == 3  # passive, lqr and the ARS residual
+
+
+def test_a_tuned_base_is_the_design_its_task_ships_and_is_refused_off_task():
+    from agents.factory import base_kwargs
+    from suspension_env.resources import data_dir
+
+    shipped = yaml.safe_load((data_dir("configs", "references") / "quarter_severe-v1.yaml").read_text())
+    cfg = train_config({"env": {"config": "quarter_severe"}, "policy_base": "lqr", "policy_base_kwargs": "tuned"})
+    assert base_kwargs(cfg) == shipped["references"]["lqr"]["kwargs"]
+    off = train_config({"env": {"config": "quarter_severe", "episode_duration": 2.0}, "policy_base": "lqr",
+                        "policy_base_kwargs": "tuned"})
+    with pytest.raises(ValueError, match="policy_base_kwargs: tuned: the env .* is no benchmark task's env"):
+        base_kwargs(off)
+    with pytest.raises(ValueError, match="policy_base_kwargs must be a mapping of lqr's arguments or 'tuned'"):
+        train_config({"policy_base": "lqr", "policy_base_kwargs": "best"})
+    with pytest.raises(ValueError, match="policy_base_kwargs needs a policy_base"):
+        train_config({"policy_base_kwargs": {"reward": {}}})

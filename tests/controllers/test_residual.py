@@ -61,7 +61,15 @@ def test_the_base_is_recorded_beside_a_model_and_read_back(tmp_path):
     model = tmp_path / "m.zip"
     assert load_base(model) is None
     save_base(model, "skyhook")
-    assert (tmp_path / "m_base.json").is_file() and load_base(model) == "skyhook"
+    assert (tmp_path / "m_base.json").is_file() and load_base(model) == ("skyhook", {})
+    save_base(model, "lqr", {"reward": {"travel": 40.0}})
+    assert load_base(model) == ("lqr", {"reward": {"travel": 40.0}})
+    (tmp_path / "m_base.json").write_text('{"policy_base": {"name": "lqr", "kwargs": 3}}')
+    with pytest.raises(ValueError, match="policy_base must be <controller> or"):
+        load_base(model)
+    (tmp_path / "m_base.json").write_text('{"policy_base": {"name": "rm -rf", "kwargs": {}}}')
+    with pytest.raises(ValueError, match="policy_base.name must be one of"):
+        load_base(model)
     (tmp_path / "m_base.json").write_text('{"policy_base": "rm -rf"}')
     with pytest.raises(ValueError, match="policy_base must be one of"):
         load_base(model)

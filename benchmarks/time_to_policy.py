@@ -1,0 +1,150 @@
+"""Time to a trained policy: the wall clock from ``train.py``'s start to the first checkpoint whose held-out
+return reaches a target, before and after, side by side in one run.
+
+Cases (issue 25):
+
+- **(b)** ``quarter_severe``: ``configs/train/quarter_severe_ars.yaml`` (ARS, a linear residual on the LQR)
+  until the return of the shipped ``pretrained:quarter_severe`` policy on the task's held-out episodes
+  (``quarter_severe-v1``: 32 episodes from seed 9 003 000).
+  **before** is ``--before REV`` (default ``bd681ee``, the last commit with sb3-contrib's one-candidate-at-a-time
+  evaluation and ``num_envs: 1``), checked out in a temporary ``git worktree``; **after** is this tree (the
+  batched evaluator, ``num_envs: 32``).
+
+(a) (PPO on ``quarter_active``) and (c) (the 12-trial sweep) are not measured here: their "after" trainer
+does not exist yet.
+
+Every run is ``train.py --config C --seed S --run-dir R --no-progress --no-evaluation`` in its own process
+(``cwd`` and ``PYTHONPATH`` the run's tree), started one after another, never two at once. Each run
+checkpoints as its config says (every 16 384 steps, at most once per ARS iteration); a checkpoint's time is
+its ``.zip``'s modification time minus the launch of the process (so imports, env and model construction
+and the periodic evaluations of the run are in it). A run stops at ``--budget`` seconds (SIGINT: it
+checkpoints once more and exits) or at the config's timesteps. Afterwards this process evaluates the
+checkpoints in order, each on the same held-out episodes as the target (``suspension_env.evaluation
+.evaluate``), until one reaches the target. Held-out episodes only measure here: nothing is selected,
+tuned or trained on them.
+
+Run: ``.venv/bin/python benchmarks/time_to_policy.py`` (about 15 minutes on 2 cores with the defaults:
+the before run takes most of its 600 s budget).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import signal
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from training_speed import worktrees  # noqa: E402  (benchmarks/ is a folder of scripts)
+
+ROOT = Path(__file__).resolve().parents[1]
+CASES = {"b": ("quarter_severe_ars", "quarter_severe-v1", "pretrained:quarter_severe")}
+
+
+def run_training(tree: Path, config: str, seed: int, run_dir: Path, budget: float) -> dict:
+    """One ``train.py`` run in ``tree``; returns its launch time, wall time and exit code."""
+    env = {**os.environ, "PYTHONPATH": str(tree)}
+    cmd = [sys.executable, str(tree / "train.py"), "--config", config, "--seed", str(seed), "--run-dir",
+           str(run_dir), "--no-progress", "--no-evaluation"]
+    t0 = time.time()
+    proc = subprocess.Popen(cmd, cwd=tree, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    try:
+        out, _ = proc.communicate(timeout=budget)
+    except subprocess.TimeoutExpired:
+        proc.send_signal(signal.SIGINT)
+        out, _ = proc.communicate(timeout=600)
+    return {"t0": t0, "wall": time.time() - t0, "rc": proc.returncode, "tail": out[-2000:]}
+
+
+def checkpoints(run_dir: Path, t0: float) -> list[tuple[int, float, Path]]:
+    """(timesteps, seconds since launch, path) of every checkpoint in the run's manifest, by timesteps."""
+    manifest = json.loads((run_dir / "checkpoints" / "manifest.json").read_text())
+    out = []
+    for stem, record in manifest.items():
+        path = run_dir / "checkpoints" / f"{stem}.zip"
+        out.append((int(record["timesteps"]), path.stat().st_mtime - t0, path))
+    return sorted(out)
+
+
+def heldout_returns(task_id: str, policies: list[str]) -> dict[str, float]:
+    """Mean held-out return of each policy on the task's episodes (one evaluation, the same episodes)."""
+    from suspension_env.evaluation import evaluate
+    from suspension_env.tasks import get_task
+
+    task = get_task(task_id)
+    ev = evaluate(task.env_id, policies, episodes=task.episodes, seed=task.heldout_seed,
+                  env_kwargs={"config": task.env_config}, progress=False)
+    rolled = list(ev.results.values())[-len(policies):]  # after passive, in order (labelled by file stem)
+    return {name: float(statistics.fmean(res.returns)) for name, res in zip(policies, rolled, strict=True)}
+
+
+def first_reaching(task_id: str, points: list[tuple[int, float, Path]], target: float) -> dict:
+    """The first checkpoint (in timesteps) whose held-out return reaches ``target``, and the best seen."""
+    best = (-float("inf"), None)
+    for steps, seconds, path in points:
+        ret = heldout_returns(task_id, [str(path)])[str(path)]
+        if ret > best[0]:
+            best = (ret, steps)
+        if ret >= target:
+            return {"steps": steps, "seconds": seconds, "return": ret, "best": best}
+    return {"steps": None, "seconds": None, "return": None, "best": best}
+
+
+def main(argv: list[str] | None = None) -> int:
+    p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    p.add_argument("--cases", default="b", help=f"cases to run, of {sorted(CASES)} (default b)")
+    p.add_argument("--seeds", default="0", help="training seeds, comma separated (default 0)")
+    p.add_argument("--before", default="bd681ee", help="the commit of the 'before' trainer (default bd681ee)")
+    p.add_argument("--budget", type=float, default=600.0, help="wall seconds per run before SIGINT (default 600)")
+    args = p.parse_args(argv)
+    seeds = [int(s) for s in args.seeds.split(",")]
+    cases = [c.strip() for c in args.cases.split(",")]
+    unknown = [c for c in cases if c not in CASES]
+    if unknown:
+        p.error(f"--cases: unknown {unknown}; allowed: {sorted(CASES)}")
+    rows = []
+    with worktrees({"before": args.before}) as (_, trees), tempfile.TemporaryDirectory() as tmp:
+        trees = {"before": trees["before"], "after": ROOT}
+        for case in cases:
+            config, task_id, target_policy = CASES[case]
+            target = heldout_returns(task_id, [target_policy])[target_policy]
+            print(f"({case}) {config} on {task_id}: target {target:.1f} (the held-out return of {target_policy})",
+                  flush=True)
+            for seed in seeds:
+                for label, tree in trees.items():
+                    run_dir = Path(tmp) / f"{case}-{label}-{seed}"
+                    run = run_training(tree, config, seed, run_dir, args.budget)
+                    if run["rc"] not in (0, 130):
+                        print(run["tail"], file=sys.stderr)
+                        raise SystemExit(f"{label} run of {config} failed (exit {run['rc']})")
+                    points = checkpoints(run_dir, run["t0"])
+                    hit = first_reaching(task_id, points, target)
+                    last_steps = points[-1][0] if points else 0
+                    rows.append({"case": case, "variant": label, "seed": seed, **hit, "wall": run["wall"],
+                                 "steps_per_s": last_steps / max(points[-1][1], 1e-9) if points else 0.0})
+                    reached = (f"reached at {hit['steps']} steps, {hit['seconds']:.0f} s ({hit['return']:.1f})"
+                               if hit["steps"] is not None else
+                               f"not reached in {run['wall']:.0f} s (best {hit['best'][0]:.1f} at {hit['best'][1]})")
+                    print(f"  seed {seed} {label:6s}: {reached}; {rows[-1]['steps_per_s']:.0f} steps/s", flush=True)
+    print("\n| case | seed | before: s to target | after: s to target | before / after | steps/s before | after |")
+    print("|---|---|---|---|---|---|---|")
+    for case in cases:
+        for seed in seeds:
+            b, a = (next(r for r in rows if (r["case"], r["seed"], r["variant"]) == (case, seed, v))
+                    for v in ("before", "after"))
+            fmt = (lambda r: f"{r['seconds']:.0f}" if r["seconds"] is not None else f"> {r['wall']:.0f}")
+            ratio = (f"{b['seconds'] / a['seconds']:.1f}x" if b["seconds"] is not None and a["seconds"] is not None
+                     else "n/a")
+            print(f"| ({case}) | {seed} | {fmt(b)} | {fmt(a)} | {ratio} | {b['steps_per_s']:.0f} | "
+                  f"{a['steps_per_s']:.0f} |")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
