@@ -96,6 +96,11 @@ def first_reaching(task_id: str, points: list[tuple[int, float, Path]], target: 
     return {"steps": None, "seconds": None, "return": None, "best": best}
 
 
+def seconds(row: dict) -> str:
+    """The seconds to target of a result row, or "> wall" when the run did not reach it."""
+    return f"{row['seconds']:.0f}" if row["seconds"] is not None else f"> {row['wall']:.0f}"
+
+
 def main(argv: list[str] | None = None) -> int:
     p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     p.add_argument("--cases", default="b", help=f"cases to run, of {sorted(CASES)} (default b)")
@@ -138,10 +143,9 @@ def main(argv: list[str] | None = None) -> int:
         for seed in seeds:
             b, a = (next(r for r in rows if (r["case"], r["seed"], r["variant"]) == (case, seed, v))
                     for v in ("before", "after"))
-            fmt = (lambda r: f"{r['seconds']:.0f}" if r["seconds"] is not None else f"> {r['wall']:.0f}")
             ratio = (f"{b['seconds'] / a['seconds']:.1f}x" if b["seconds"] is not None and a["seconds"] is not None
                      else "n/a")
-            print(f"| ({case}) | {seed} | {fmt(b)} | {fmt(a)} | {ratio} | {b['steps_per_s']:.0f} | "
+            print(f"| ({case}) | {seed} | {seconds(b)} | {seconds(a)} | {ratio} | {b['steps_per_s']:.0f} | "
                   f"{a['steps_per_s']:.0f} |")
     return 0
 
