@@ -48,9 +48,12 @@ def prepare_environment(dedup_logs: bool = True) -> None:
     ``RAY_event_stats_print_interval_ms`` = :data:`STATE_DUMP_INTERVAL_MS` (a day): the GCS's debug state, which
     ignores ``event_stats``, once at start and never again in a run. Not ``-1``, which turns the raylet's dumps
     off: Ray 2.61's GCS then prints its debug state without pause (1.5 GB of gcs_server.out in 15 s, measured;
-    it filled CI's disk). Variables already set are kept."""
+    it filled CI's disk). ``RAY_worker_niceness=0``: Ray starts its workers at nice 15, so a sweep's trials (the
+    work itself) starve beside any process of normal priority: on 2 cores beside one busy process, a trial's
+    actor took 2.5 min to start and a 2-trial sweep of 512 steps 5 min. Variables already set are kept."""
     os.environ.setdefault("RAY_gcs_server_port_wait_time_s", str(math.ceil(start_timeout())))
     os.environ.setdefault("RAY_event_stats", "0")
+    os.environ.setdefault("RAY_worker_niceness", "0")
     os.environ.setdefault("RAY_event_stats_print_interval_ms", str(STATE_DUMP_INTERVAL_MS))
     if not dedup_logs:
         os.environ.setdefault("RAY_DEDUP_LOGS", "0")

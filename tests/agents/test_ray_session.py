@@ -1,5 +1,5 @@
 """The Ray session's environment (``agents.ray_session.prepare_environment``): a Ray started with it keeps its
-logs small. With ``RAY_event_stats_print_interval_ms=-1`` Ray 2.61's GCS printed its debug state without pause
+logs small and runs its workers at normal priority. With ``RAY_event_stats_print_interval_ms=-1`` Ray 2.61's GCS printed its debug state without pause
 (1.5 GB of gcs_server.out in 15 s) and filled CI's disk."""
 
 from __future__ import annotations
@@ -20,6 +20,8 @@ prepare_environment()
 import ray
 start_ray(num_cpus=1, log_to_driver=False)
 time.sleep(5)
+import os
+print(ray.get(ray.remote(lambda: os.nice(0)).remote()))
 print(ray._private.worker.global_worker.node.get_session_dir_path())
 ray.shutdown()
 """
@@ -28,7 +30,7 @@ ray.shutdown()
 LIMIT = 2_000_000
 
 
-def test_a_ray_started_with_the_sessions_environment_writes_small_logs_and_no_raylet_state_dumps():
+def test_a_ray_started_with_the_sessions_environment_writes_small_logs_and_runs_its_workers_at_normal_priority():
     tmp = tempfile.mkdtemp(prefix="rs", dir="/tmp")  # short: Ray's socket paths live under it (107 characters)
     try:
         env = {k: v for k, v in os.environ.items() if not k.startswith("RAY_")}
@@ -36,7 +38,9 @@ def test_a_ray_started_with_the_sessions_environment_writes_small_logs_and_no_ra
         res = subprocess.run([sys.executable, "-c", SCRIPT], cwd=ROOT, env=env, capture_output=True, text=True,
                              timeout=600)
         assert res.returncode == 0, res.stderr[-3000:]
-        logs = Path(res.stdout.strip().splitlines()[-1]) / "logs"
+        *_, nice, session = res.stdout.strip().splitlines()
+        assert int(nice) == 0  # Ray's default worker niceness is 15: its workers starve beside a busy process
+        logs = Path(session) / "logs"
         assert logs.is_relative_to(tmp), logs
         sizes = {name: (logs / name).stat().st_size for name in ("gcs_server.out", "raylet.out")}
         assert all(size < LIMIT for size in sizes.values()), sizes

@@ -115,7 +115,7 @@ def head(tmp_path_factory) -> Iterator[dict]:
     ray_tmp = tempfile.mkdtemp(prefix="rt", dir="/tmp")  # short: Ray's socket paths live under it
     env = {**os.environ, "RAY_AUTH_TOKEN": secrets.token_hex(32), "RAY_TMPDIR": ray_tmp,
            "RAY_event_stats": "0", "RAY_event_stats_print_interval_ms": str(STATE_DUMP_INTERVAL_MS),
-           "RAY_GRACEFUL_SHUTDOWN_DRAIN_TIMEOUT_S": "0"}
+           "RAY_GRACEFUL_SHUTDOWN_DRAIN_TIMEOUT_S": "0", "RAY_worker_niceness": "0"}
     env.pop("RAY_ADDRESS", None)
     port = free_port()
     args = ["--head", "--node-ip-address=127.0.0.1", f"--port={port}", "--num-cpus=1", "--include-dashboard=false",
