@@ -1,6 +1,7 @@
 """The Ray session's environment (``agents.ray_session.prepare_environment``): a Ray started with it keeps its
-logs small and runs its workers at normal priority. With ``RAY_event_stats_print_interval_ms=-1`` Ray 2.61's GCS printed its debug state without pause
-(1.5 GB of gcs_server.out in 15 s) and filled CI's disk."""
+logs small and runs its workers at normal priority. With ``RAY_event_stats_print_interval_ms=-1`` Ray 2.61's
+GCS printed its debug state without pause (1.5 GB of gcs_server.out in 15 s) and filled CI's disk; at Ray's
+default worker niceness (15) a sweep's trials starved beside any busy process."""
 
 from __future__ import annotations
 
