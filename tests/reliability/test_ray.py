@@ -1,7 +1,8 @@
-"""Ray beyond the embedded default (slow: each test starts Ray nodes with ``ray start``, as docs/ray_cluster.md
-does): a ``ray start`` cluster on the machine does not capture the default embedded mode, ``--address`` joins it,
-and a sweep over two nodes (head 127.0.0.1, worker 127.0.0.2, token authentication on) survives the death of
-the worker node: its trial is retried from its checkpoint on the head, and no finished trial is lost.
+"""Ray beyond the embedded default (each test starts Ray nodes with ``ray start``, as docs/ray_cluster.md does;
+about 2 minutes each): a ``ray start`` cluster on the machine does not capture the default embedded mode,
+``--address`` joins it, and a sweep over two nodes (head 127.0.0.1, worker 127.0.0.2, token authentication on)
+survives the death of the worker node: its trial is retried from its checkpoint on the head, and no finished
+trial is lost.
 
 Each node runs ``ray start --block`` in a process group of its own, on free ports and a temporary RAY_TMPDIR,
 so nothing here meets another Ray on the machine; the nodes are stopped by their process ids, never by
@@ -29,8 +30,6 @@ import yaml
 
 from agents.ray_session import STATE_DUMP_INTERVAL_MS
 from tests.support import wait_for
-
-pytestmark = pytest.mark.slow
 
 ROOT = Path(__file__).resolve().parents[2]
 RAY = Path(sys.executable).with_name("ray")
