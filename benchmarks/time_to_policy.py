@@ -3,12 +3,13 @@ return reaches a target, before and after, side by side in one run.
 
 Cases (issue 25):
 
-- **(b)** ``quarter_severe``: ``configs/train/quarter_severe_ars.yaml`` (ARS, a linear residual on the LQR)
-  until the return of the shipped ``pretrained:quarter_severe`` policy on the task's held-out episodes
-  (``quarter_severe-v1``: 32 episodes from seed 9 003 000).
+- **(b)** ``quarter_severe``: ``configs/train/quarter_severe_ars.yaml`` (ARS, a linear residual on the textbook
+  LQR) until the held-out return (``quarter_severe-v1``: 32 episodes from seed 9 003 000) of the policy the
+  before tree ships as ``quarter_severe`` (trained so, 1.02 M steps).
   **before** is ``--before REV`` (default ``bd681ee``, the last commit with sb3-contrib's one-candidate-at-a-time
   evaluation and ``num_envs: 1``), checked out in a temporary ``git worktree``; **after** is this tree (the
-  batched evaluator, ``num_envs: 32``).
+  batched evaluator, ``num_envs: 32``), on its config without ``policy_base_kwargs`` (this tree's config puts the
+  residual on the tuned LQR, which starts above the target: the same task as before is the textbook base).
 
 (a) (PPO on ``quarter_active``) and (c) (the 12-trial sweep) are not measured here: their "after" trainer
 does not exist yet.
@@ -44,7 +45,24 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 from training_speed import worktrees  # noqa: E402  (benchmarks/ is a folder of scripts)
 
 ROOT = Path(__file__).resolve().parents[1]
-CASES = {"b": ("quarter_severe_ars", "quarter_severe-v1", "pretrained:quarter_severe")}
+#: case: (training config, task, the before tree's shipped model whose held-out return is the target,
+#: config keys the after run drops to train what the before run trains)
+CASES = {"b": ("quarter_severe_ars", "quarter_severe-v1", "suspension_env/pretrained/quarter_severe.zip",
+               ("policy_base_kwargs",))}
+
+
+def config_file(tree: Path, config: str, drop: tuple[str, ...], folder: Path) -> str:
+    """The config the run in ``tree`` trains: its own ``config`` file, less the keys ``drop`` (a copy in
+    ``folder``), or the name itself when nothing is dropped."""
+    import yaml
+
+    path = tree / "configs" / "train" / f"{config}.yaml"
+    data = yaml.safe_load(path.read_text())
+    if not any(k in data for k in drop):
+        return config
+    out = folder / f"{config}-{tree.name}.yaml"
+    out.write_text(yaml.safe_dump({k: v for k, v in data.items() if k not in drop}, sort_keys=False))
+    return str(out)
 
 
 def run_training(tree: Path, config: str, seed: int, run_dir: Path, budget: float) -> dict:
@@ -117,14 +135,16 @@ def main(argv: list[str] | None = None) -> int:
     with worktrees({"before": args.before}) as (_, trees), tempfile.TemporaryDirectory() as tmp:
         trees = {"before": trees["before"], "after": ROOT}
         for case in cases:
-            config, task_id, target_policy = CASES[case]
+            config, task_id, shipped, drop = CASES[case]
+            target_policy = str(trees["before"] / shipped)
             target = heldout_returns(task_id, [target_policy])[target_policy]
-            print(f"({case}) {config} on {task_id}: target {target:.1f} (the held-out return of {target_policy})",
-                  flush=True)
+            print(f"({case}) {config} on {task_id}: target {target:.1f} (the held-out return of the before tree's "
+                  f"{shipped})", flush=True)
             for seed in seeds:
                 for label, tree in trees.items():
                     run_dir = Path(tmp) / f"{case}-{label}-{seed}"
-                    run = run_training(tree, config, seed, run_dir, args.budget)
+                    run = run_training(tree, config_file(tree, config, drop if label == "after" else (), Path(tmp)),
+                                       seed, run_dir, args.budget)
                     if run["rc"] not in (0, 130):
                         print(run["tail"], file=sys.stderr)
                         raise SystemExit(f"{label} run of {config} failed (exit {run['rc']})")
