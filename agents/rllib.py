@@ -8,7 +8,7 @@ hyperparameters are mapped to RLlib's (:data:`HYPERPARAMETERS`) so that one conf
 
 Run folder: ``checkpoints/rllib_<steps>/`` (``Algorithm.save_to_path``, recorded file by file in the
 checkpoint manifest), ``logs/progress.csv``, ``best/model.rllib`` and ``best/evaluations.npz`` from the
-periodic evaluation (the package's own :func:`suspension_env.evaluation.evaluate` on the held-out seeds),
+periodic evaluation (the package's own :func:`suspension_env.evaluation.evaluate` on the config's evaluation seeds),
 ``final/model.rllib``: the trained RLModule exported with ``rllib_policy.json``, which ``suspension-env
 evaluate --policy run/final/model.rllib`` loads (:class:`suspension_env.evaluation.policies.RLlibPolicy`).
 Observations and rewards are not normalized by this engine (RLlib has no VecNormalize), whatever the

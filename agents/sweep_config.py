@@ -10,7 +10,7 @@ Example::
       hyperparameters.ent_coef: {uniform: [0.0, 0.01]}
       net_arch: {choice: [[64, 64], [128, 128]]}
       seed: {grid: [0, 1, 2]}             # every configuration is trained on each seed
-    metric: eval_return                   # the periodic evaluation's mean return (held-out seeds)
+    metric: eval_return                   # the periodic evaluation's mean return (the config's evaluation seeds)
     mode: max
     search: optuna                        # random | optuna (ray.tune.search.optuna.OptunaSearch)
     scheduler: {asha: {grace_period: 2, reduction_factor: 2}}   # optional early stopping, in evaluations

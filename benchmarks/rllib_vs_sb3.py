@@ -3,7 +3,7 @@ the wall time to the same periodic-evaluation return.
 
 Both engines run the package's training pipeline (:func:`agents.run.train`) on the shipped
 ``configs/train/quarter_active.yaml`` (same env, network, PPO hyperparameters, rollout size, periodic
-evaluation on the held-out seeds 10000.. every 40960 steps), for ``--timesteps`` each, one after the
+evaluation on the evaluation seeds 10000.. every 40960 steps), for ``--timesteps`` each, one after the
 other in this process: SB3 with its one process (16 native vector envs, VecNormalize), RLlib with
 ``--runners`` env runners (16 / runners envs each; no observation or reward normalization: RLlib has no
 VecNormalize). The target return is the lower of the two engines' best periodic evaluations, so both

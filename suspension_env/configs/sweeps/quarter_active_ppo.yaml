@@ -8,7 +8,7 @@ search_space:
   hyperparameters.ent_coef: {uniform: [0.0, 0.01]}
   net_arch: {choice: [[32, 32], [64, 64], [128, 128]]}
   seed: {grid: [0, 1, 2]}
-metric: eval_return          # the periodic evaluation's mean return on held-out seeds (10000, 10001, ...)
+metric: eval_return          # the periodic evaluation's mean return on the config's evaluation seeds (10000, 10001, ...; outside every task's held-out block)
 mode: max
 search: optuna               # TPE through ray.tune.search.optuna.OptunaSearch
 scheduler: {asha: {grace_period: 4, reduction_factor: 2}}   # time in periodic evaluations: the worse
