@@ -487,6 +487,9 @@ def _run(state: _Progress, cfg: TrainConfig, run: Path, resume: Any, changes: di
         callback_on_new_best=SaveBestNormalization(best_dir), callback_after_eval=after_evaluation,
     )
     if ckpt is not None:
+        # the evaluation schedule counts env steps from the run's start, not the resume's: evaluations stay at
+        # multiples of eval.frequency after a resume from a checkpoint between two of them
+        evaluation_cb.n_calls = ckpt.timesteps // cfg.num_envs
         restored = restore_evaluations(evaluation_cb, best_dir / "evaluations.npz", ckpt.timesteps)
         entry: dict[str, Any] = {"time": time.strftime("%Y-%m-%dT%H:%M:%S%z"), "checkpoint": ckpt.model.name,
                                  "timesteps": ckpt.timesteps, "verified": ckpt.verified, "skipped": skipped,

@@ -78,6 +78,27 @@ def test_resume_continues_the_step_count(tmp_path):
     assert len((run / "command.txt").read_text().splitlines()) == 2
 
 
+def test_a_resume_keeps_the_periodic_evaluations_on_their_timestep_grid(tmp_path):
+    """Evaluations every 192 steps; the run stops at 320 (its newest checkpoint, between two evaluations) and is
+    resumed to 768: the evaluations fall at 192, 384, 576 and 768 (multiples of the frequency), not at 512 and 704
+    (the frequency counted from the resume)."""
+    run = tmp_path / "run"
+    ev = {"frequency": 192, "episodes": 1, "seed": 50, "final_policies": ["passive"], "final_episodes": 1,
+          "final_seed": 900}
+    cfg = tiny_config(tmp_path, timesteps=320, eval=ev)
+    assert run_train("--config", str(cfg), "--run-dir", str(run), "--no-evaluation").returncode == 0
+    data = yaml.safe_load((run / "config.yaml").read_text())
+    data["timesteps"] = 768
+    (run / "config.yaml").write_text(yaml.safe_dump(data))
+    res = run_train("--resume", str(run), "--no-evaluation")
+    assert res.returncode == 0, res.stderr
+    assert json.loads((run / "resumes.json").read_text())[-1]["timesteps"] == 320
+    import numpy as np
+
+    with np.load(run / "best" / "evaluations.npz") as d:
+        assert d["timesteps"].tolist() == [192, 384, 576, 768]
+
+
 def test_sigint_saves_a_usable_checkpoint(tmp_path):
     run = tmp_path / "run"
     cfg = tiny_config(tmp_path, timesteps=200_000)
