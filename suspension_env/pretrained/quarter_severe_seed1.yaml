@@ -4,11 +4,18 @@ env:
   config: quarter_severe
 algorithm: ARS
 policy_base: lqr
+policy_base_kwargs:
+  reward:
+    tire_load: 18.1016
+    travel: 58.1991
+    effort: 0.0586999
+imitation: null
+frame_stack: 1
 timesteps: 1024000
 status: completed
-best_model_timesteps: 458752
-training_seconds: 553.6
-seeding: offset
+best_model_timesteps: 131072
+training_seconds: 259.3
+seeding: independent
 retrain: python train.py --config configs/train/quarter_severe_ars.yaml --seed 1 --run-dir
   runs/pretrain/quarter_severe_seed1 && python -m agents.pretrained runs/pretrain/quarter_severe_seed1
   quarter_severe_seed1 quarter_severe_ars

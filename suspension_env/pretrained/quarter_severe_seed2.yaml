@@ -4,11 +4,18 @@ env:
   config: quarter_severe
 algorithm: ARS
 policy_base: lqr
+policy_base_kwargs:
+  reward:
+    tire_load: 18.1016
+    travel: 58.1991
+    effort: 0.0586999
+imitation: null
+frame_stack: 1
 timesteps: 1024000
 status: completed
-best_model_timesteps: 278528
-training_seconds: 499.4
-seeding: offset
+best_model_timesteps: 16384
+training_seconds: 175.2
+seeding: independent
 retrain: python train.py --config configs/train/quarter_severe_ars.yaml --seed 2 --run-dir
   runs/pretrain/quarter_severe_seed2 && python -m agents.pretrained runs/pretrain/quarter_severe_seed2
   quarter_severe_seed2 quarter_severe_ars
