@@ -4,11 +4,14 @@ env:
   config: quarter_class_c_state
 algorithm: PPO
 policy_base: null
+policy_base_kwargs: null
+imitation: null
+frame_stack: 1
 timesteps: 1003520
 status: completed
-best_model_timesteps: 860160
-training_seconds: 163.9
-seeding: offset
+best_model_timesteps: 901120
+training_seconds: 554.6
+seeding: independent
 retrain: python train.py --config configs/train/quarter_active_state.yaml --seed 1
   --run-dir runs/pretrain/quarter_active_state_seed1 && python -m agents.pretrained
   runs/pretrain/quarter_active_state_seed1 quarter_active_state_seed1 quarter_active_state

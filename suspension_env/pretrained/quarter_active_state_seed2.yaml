@@ -4,11 +4,14 @@ env:
   config: quarter_class_c_state
 algorithm: PPO
 policy_base: null
+policy_base_kwargs: null
+imitation: null
+frame_stack: 1
 timesteps: 1003520
 status: completed
 best_model_timesteps: 614400
-training_seconds: 162.3
-seeding: offset
+training_seconds: 481.0
+seeding: independent
 retrain: python train.py --config configs/train/quarter_active_state.yaml --seed 2
   --run-dir runs/pretrain/quarter_active_state_seed2 && python -m agents.pretrained
   runs/pretrain/quarter_active_state_seed2 quarter_active_state_seed2 quarter_active_state
