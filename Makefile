@@ -7,7 +7,7 @@ STAMP  := $(VENV)/.installed
 TORCH  := torch==2.13.0
 OUT    ?= runs/demo
 
-.PHONY: install venvs browser test test-wheel test-slow app demo bench lint clean
+.PHONY: install venvs browser test test-wheel test-slow app demo bench lint docs clean
 
 install: $(STAMP)
 
@@ -16,7 +16,7 @@ $(STAMP): pyproject.toml
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install --quiet --upgrade pip
 	$(BIN)/python -m pip install --quiet "$(TORCH)"
-	$(BIN)/python -m pip install --quiet -e ".[train,app,video,ray,zoo,dev]" "$(TORCH)"
+	$(BIN)/python -m pip install --quiet -e ".[train,app,video,ray,zoo,dev,docs]" "$(TORCH)"
 	touch $(STAMP)
 
 # The newest Gymnasium beside it: the full install resolves to gymnasium 1.2.2 (Ray's RLlib pins it), so the
@@ -103,6 +103,11 @@ bench: install
 lint: install
 	$(BIN)/ruff check suspension_env agents tests benchmarks
 	$(BIN)/mypy suspension_env agents
+
+# the documentation site (Sphinx, MyST, furo; the docs extra) into docs/_build/html: every warning and every broken
+# cross-reference fails the build (tests/docs/test_site.py runs the same build)
+docs: install
+	$(BIN)/sphinx-build -W --keep-going -n -b html docs docs/_build/html
 
 clean:
 	rm -rf $(VENV) $(NEWEST) runs sweeps .pytest_cache

@@ -31,11 +31,13 @@ Constraints
   ``penalty * e + 0.01 * penalty * e^2`` (the cost scaled so that ``R + B'PB`` has a unit mean diagonal in
   kN): an exact L1 penalty, so that a constraint that can hold does, and a small L2 term that makes the
   slack unique when it cannot:
+
   - suspension travel inside each corner's bump stops, ``-compression <= s <= extension``, in units of
     the clearance. Corners without bump stops get no travel constraint (the env's ``travel_limit`` scales
     the travel cost; it is not a limit);
   - no tire lift-off, ``(F_t - F_s) / F_s >= -1`` (static plus dynamic tire force, with the road velocity
     of the period ahead).
+
   Both are tightened by ``margin`` (default 5 % of the clearance and of the static load): the env
   checks them at every physics sample and on the non-linear car, the MPC at the control samples of its
   linear model.
