@@ -58,16 +58,21 @@ def test_short_training_run_leaves_a_complete_run_folder(tmp_path, algorithm):
     assert len(ev.rows) == 2
 
 
+def resume_to(run: Path, timesteps: int) -> None:
+    """Raise the run's total to ``timesteps`` in its config.yaml and ``--resume`` it (which must succeed)."""
+    data = yaml.safe_load((run / "config.yaml").read_text())
+    data["timesteps"] = timesteps
+    (run / "config.yaml").write_text(yaml.safe_dump(data))
+    res = run_train("--resume", str(run), "--no-evaluation")
+    assert res.returncode == 0, res.stderr
+
+
 def test_resume_continues_the_step_count(tmp_path):
     run = tmp_path / "run"
     cfg = tiny_config(tmp_path, timesteps=128)
     assert run_train("--config", str(cfg), "--run-dir", str(run), "--no-evaluation").returncode == 0
     # raise the total and resume: training continues from the last checkpoint to the new total
-    data = yaml.safe_load((run / "config.yaml").read_text())
-    data["timesteps"] = 320
-    (run / "config.yaml").write_text(yaml.safe_dump(data))
-    res = run_train("--resume", str(run), "--no-evaluation")
-    assert res.returncode == 0, res.stderr
+    resume_to(run, 320)
     status = json.loads((run / "status.json").read_text())
     assert status["timesteps"] >= 320
     from stable_baselines3 import PPO
@@ -87,11 +92,7 @@ def test_a_resume_keeps_the_periodic_evaluations_on_their_timestep_grid(tmp_path
           "final_seed": 900}
     cfg = tiny_config(tmp_path, timesteps=320, eval=ev)
     assert run_train("--config", str(cfg), "--run-dir", str(run), "--no-evaluation").returncode == 0
-    data = yaml.safe_load((run / "config.yaml").read_text())
-    data["timesteps"] = 768
-    (run / "config.yaml").write_text(yaml.safe_dump(data))
-    res = run_train("--resume", str(run), "--no-evaluation")
-    assert res.returncode == 0, res.stderr
+    resume_to(run, 768)
     assert json.loads((run / "resumes.json").read_text())[-1]["timesteps"] == 320
     import numpy as np
 
