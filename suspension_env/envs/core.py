@@ -28,6 +28,10 @@ from .scenario import check_road_size, iso_road_length, iso_road_tracks, realize
 
 #: The reset options: ISO 8608 class, road seed, speed (m/s) and vehicle field overrides (SI).
 RESET_OPTIONS = ("road_class", "road_seed", "speed", "vehicle")
+#: Envs per call of the warm-up's lean periods (:meth:`SuspensionCore._warm_up`): their road and seat records
+#: (200 kB an env at the defaults) are read and written a few samples a period, and a block's stay in cache from
+#: one period to the next (about 40 % less time than 1024 envs together, measured).
+_WARM_BLOCK = 128
 #: The per-corner info signals, in the order of the compact info rows (after the scalar signals).
 _CORNER_SIGNALS = ("wheel_acceleration", "tire_force", "travel", "travel_rate", "actuator_force", "contact")
 
@@ -140,14 +144,20 @@ class SuspensionCore:
             ip[key] = val
         N, rec = self.num_envs, self.recorder
         sq_row, sq_col, sq_val = kernels.sparse_table(np.ascontiguousarray(self._avg))
+        # the lean columns of a warm-up period before its last (kernels.run): what the next period and the records
+        # read, and what decides the path (the contact checks; the travel where there are bump stops)
+        blocks = [L.z, L.force_end, L.check, L.seat] + ([L.travel] if self._stops else [])
+        lcols = np.unique(np.concatenate([np.arange(b.start, b.stop) for b in blocks]))
         self._I, iv, io = kernels.pack([("ip", ip), ("k", self.k), ("pattern", self.pattern),
                                         ("group", np.zeros(N, dtype=np.int64)), ("steps", rec.steps),
-                                        ("src", np.zeros(L.size, dtype=np.int64)), ("sq_row", sq_row),
-                                        ("sq_col", sq_col)], np.int64)
+                                        ("cols", np.stack([np.arange(L.size), np.zeros(L.size, dtype=np.int64)])),
+                                        ("sq_row", sq_row), ("sq_col", sq_col),
+                                        ("lean", np.stack([lcols, np.zeros_like(lcols)]))], np.int64)
         self._ip, self.k, self.pattern, self._group, rec.steps = iv["ip"], iv["k"], iv["pattern"], iv["group"], iv["steps"]
-        self._src = iv["src"]
+        self._src, self._lean = iv["cols"][1], iv["lean"]  # the independent column of each output column, lean ones
         ip = self._ip
-        ip[kernels.O_SRC], ip[kernels.O_SQROW], ip[kernels.O_SQCOL] = io["src"], io["sq_row"], io["sq_col"]
+        ip[kernels.O_COLS], ip[kernels.O_SQROW], ip[kernels.O_SQCOL] = io["cols"], io["sq_row"], io["sq_col"]
+        ip[kernels.O_LEAN], ip[kernels.I_NLEAN] = io["lean"], len(lcols)
         ip[kernels.I_NNZ] = len(sq_row)
         self._F, fv, fo = kernels.pack([("z", self.z), ("force", self.force), ("command", self.command),
                                         ("last", self.last_action), ("zr", self.zr), ("preview", self.preview),
@@ -241,11 +251,16 @@ class SuspensionCore:
             prim, src, alpha, beta = np.zeros(0, dtype=np.int64), np.zeros(L.size, dtype=np.int64), \
                 np.zeros(L.size), np.zeros(L.size)
         self._src[:] = src
-        self._G, _, go = kernels.pack([("Ms", np.ascontiguousarray(Ms[:, :, prim])), ("T", T), ("lo", lo),
+        Mp = Ms[:, :, prim]
+        # the independent columns the lean columns follow from (none without a one-matrix path)
+        lean_prim, self._lean[1] = np.unique(src[self._lean[0]], return_inverse=True) if len(prim) else (prim, 0)
+        self._G, _, go = kernels.pack([("Ms", np.ascontiguousarray(Mp)), ("T", T), ("lo", lo),
                                         ("hi", hi), ("statics", statics), ("full", full), ("fastok", fastok),
-                                        ("alpha", alpha), ("beta", beta)])
+                                        ("alpha", alpha), ("beta", beta),
+                                        ("Ml", np.ascontiguousarray(Mp[:, :, lean_prim]))])
         ip = self._ip
-        ip[kernels.I_G], ip[kernels.I_NPRIM] = G, len(prim)
+        ip[kernels.I_G], ip[kernels.I_NPRIM], ip[kernels.I_NLPRIM] = G, len(prim), len(lean_prim)
+        ip[kernels.O_ML] = go["Ml"]
         ip[kernels.O_ALPHA], ip[kernels.O_BETA] = go["alpha"], go["beta"]
         for key, name in ((kernels.O_MS, "Ms"), (kernels.O_T, "T"), (kernels.O_LO, "lo"), (kernels.O_HI, "hi"),
                           (kernels.O_STATICS, "statics"), (kernels.O_FULL, "full"), (kernels.O_FASTOK, "fastok")):
@@ -363,8 +378,11 @@ class SuspensionCore:
         if opts.get("vehicle") is not None:
             opts["vehicle"] = self._check_overrides(opts["vehicle"])
         idx = np.asarray(idx, dtype=np.int64)
-        params = [self._draw_params(rng, opts.get("vehicle")) for rng in rngs]
-        physics = [self._physics(p) for p in params]
+        if self.config.randomization or opts.get("vehicle"):
+            params = [self._draw_params(rng, opts.get("vehicle")) for rng in rngs]
+            physics = [self._physics(p) for p in params]
+        else:  # every env the configured vehicle (nothing is drawn)
+            params, physics = [self.base_params] * len(rngs), [self._physics(self.base_params)] * len(rngs)
         ids = [id(ph) for ph in self.phys]
         for i, ph in zip(idx, physics, strict=True):
             ids[int(i)] = id(ph)
@@ -391,8 +409,7 @@ class SuspensionCore:
             self._rest_signals(idx)
         self.k[idx] += 1
         if self.n_warm:
-            passive = self._passive_action(idx)
-            self._advance(idx, passive, repeat=self.n_warm // self.K)  # warm-up: the passive car on its road
+            self._warm_up(idx)
         self.k[idx] = 0
         self._k1 = 0
         self.recorder.reset(idx, self.signals["body_acceleration"])
@@ -409,6 +426,26 @@ class SuspensionCore:
         if self.obs.mode == "state":
             Y[:, L.obs] = self._state_channels(idx, self.zr[idx, self.n_warm]) / self.obs.scales[: self.obs.n_noisy]
         self._finish(idx, 0)
+
+    def _warm_up(self, idx: np.ndarray) -> None:
+        """The warm-up of envs ``idx``: the passive car on its road for ``n_warm`` samples. The periods before the
+        last are lean (:func:`.kernels.run`), in blocks of :data:`_WARM_BLOCK` envs while they take the one-matrix
+        path (a block's road and records stay in cache from one period to the next), the envs left together
+        from the first block that takes an exact step (each such period is a call from Python); the last period
+        gives every env's whole output."""
+        passive = self._passive_action(idx)
+        periods = self.n_warm // self.K
+        n, b = len(idx), 0
+        if periods > 1 and self.fast_path and not self.semi_active:
+            while b + _WARM_BLOCK < n:
+                rows = self.kernel_rows
+                self._advance(idx[b : b + _WARM_BLOCK], passive[b : b + _WARM_BLOCK], repeat=periods - 1, lean=True)
+                b += _WARM_BLOCK
+                if self.kernel_rows - rows < _WARM_BLOCK * (periods - 1):
+                    break
+        if periods > 1 and b < n:
+            self._advance(idx[b:], passive[b:], repeat=periods - 1, lean=True)
+        self._advance(idx, passive)
 
     def _passive_action(self, idx: np.ndarray) -> np.ndarray:
         if not self.semi_active:
@@ -491,7 +528,7 @@ class SuspensionCore:
         v = self._out[start : start + n * width]
         return v if name in ("ok", "reward") else v.reshape(n, width)
 
-    def _advance(self, idx: np.ndarray, a: np.ndarray, action: Any = None, repeat: int = 1) -> None:
+    def _advance(self, idx: np.ndarray, a: np.ndarray, action: Any = None, repeat: int = 1, lean: bool = False) -> None:
         """One control period for envs ``idx``: state, signals, records (the rewards: ``_view("reward")``).
 
         ``action`` (the caller's, for messages) given: the step's checks (finite actions, inside the road).
@@ -499,7 +536,8 @@ class SuspensionCore:
         where every tire stays on the road and no bump stop is touched, and then computes rewards, signals
         and records; the other envs take the exact physics steps (:meth:`_slow`), then :func:`.kernels.finish`
         runs on all rows. ``repeat`` periods with the same action ``a`` (the warm-up) leave the last period's
-        output.
+        output; ``lean`` (the warm-up's periods before its last): every period lean (:func:`.kernels.run`), no
+        reward, info or observation.
         """
         n = len(idx)
         out = self._new_out(n)
@@ -507,19 +545,20 @@ class SuspensionCore:
             a = np.ascontiguousarray(a)
         if action is None or repeat != 1:
             ip = self._ip
-            ip[kernels.I_CHECK], ip[kernels.I_REPEAT] = action is not None, repeat
+            ip[kernels.I_CHECK], ip[kernels.I_REPEAT], ip[kernels.I_LEAN] = action is not None, repeat, lean
             try:
                 code = kernels.run(idx, a, self._I, self._F, self._G, self._C, out, self._obs)
             finally:
-                ip[kernels.I_CHECK], ip[kernels.I_REPEAT] = 1, 1
+                ip[kernels.I_CHECK], ip[kernels.I_REPEAT], ip[kernels.I_LEAN] = 1, 1, 0
         else:
             code = kernels.run(idx, a, self._I, self._F, self._G, self._C, out, self._obs)
         if code:
-            self._after(code, idx, a, action, repeat, out)
+            self._after(code, idx, a, action, repeat, out, lean)
         else:
             self._out, self._out_n, self._signal_dict = out, n, None
 
-    def _after(self, code: int, idx: np.ndarray, a: np.ndarray, action: Any, repeat: int, out: np.ndarray) -> None:
+    def _after(self, code: int, idx: np.ndarray, a: np.ndarray, action: Any, repeat: int, out: np.ndarray,
+               lean: bool = False) -> None:
         """A period that did not complete on the one-matrix path: an error, or rows for the exact steps."""
         if code == kernels.PAST_ROAD:
             raise RuntimeError(
@@ -541,9 +580,9 @@ class SuspensionCore:
         tb, pb = target[bad], prev[bad]
         for phys, rows in self._groups(ii):
             Y[bad[rows]] = self._slow(phys, ii[rows], rows, tb, pb, zr)
-        self._finish(idx, self._flags)
+        self._finish(idx, (self._flags | kernels.LEAN) if lean else self._flags)
         if repeat > done + 1:
-            self._advance(idx, a, action, repeat - done - 1)
+            self._advance(idx, a, action, repeat - done - 1, lean)
 
     def _finish(self, idx: np.ndarray, flags: int) -> None:
         """:func:`.kernels.finish` on the output rows of the last call (rewards, signals, records)."""

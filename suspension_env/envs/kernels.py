@@ -149,13 +149,18 @@ def sparse_table(avg: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
  O_MS, O_T, O_LO, O_HI, O_STATICS, O_FULL, O_FASTOK,
  # offsets in the constant arena C
  O_FP, O_WEIGHTS, O_PREVINV,
- # the independent columns of the fast matrix (see :func:`column_basis`) and the averaging table's non-zeros
- I_NPRIM, O_SRC, O_ALPHA, O_BETA, I_NNZ, O_SQROW, O_SQCOL, O_SQVAL,
+ # the independent columns of the fast matrix (see :func:`column_basis`; O_COLS: the output columns and the
+ # independent column each follows from, (2, size)) and the averaging table's non-zeros
+ I_NPRIM, O_COLS, O_ALPHA, O_BETA, I_NNZ, O_SQROW, O_SQCOL, O_SQVAL,
  # counter: env-periods taken by the one-matrix path
- I_KROWS) = range(70)
-N_IP = 70
+ I_KROWS,
+ # the lean periods (see :func:`run`): per call whether its periods are lean; the number of
+ # lean columns and of the independent columns they follow from; the offsets of the lean columns with their
+ # positions among those (2, n_lean) and of those columns of the fast matrices (G, m_in, n_lean_prim)
+ I_LEAN, I_NLEAN, I_NLPRIM, O_LEAN, O_ML) = range(75)
+N_IP = 75
 # the integer arena: ``ip``, then k, pattern, group and steps (N each, in that order), then the arrays whose
-# offsets ``ip`` holds (src, sq_row, sq_col)
+# offsets ``ip`` holds (cols, sq_row, sq_col, lean)
 #: the blocks of a call's output buffer ``O`` (each ``n`` rows), in order; see :func:`out_offsets`
 OUT_BLOCKS = ("Y", "target", "prev", "clipped", "ok", "info", "means", "reward", "prim")
 # float parameters (``fp``)
@@ -165,16 +170,20 @@ MODE_ACTIVE, MODE_RATE, MODE_SEMI = 0, 1, 2
 # columns of the compact info row after the reward terms: bump_stop, body_acceleration, then blocks
 OK_DONE, BAD_ACTION, PAST_ROAD, NON_FINITE = 0, -1, -2, -3
 # flags of :func:`finish`
-WRITE_STATE, INC_K, WRITE_OBS = 1, 2, 4
+WRITE_STATE, INC_K, WRITE_OBS, LEAN = 1, 2, 4, 8
 
 
 @_jit(inline="always")
 def begin(idx, a, ip, fp, z, force, command, last_action, zr, k, pattern, group, Mp, T, lo, hi, full,
-          fastok, Y, ok, target, prev, clipped, check, P, src, alpha, beta):  # pragma: no cover - compiled
+          fastok, Y, ok, target, prev, clipped, check, P, cols, alpha, beta):  # pragma: no cover - compiled
     """Validate and clip the actions ``a (n, nc)`` of envs ``idx``, command the actuators and compute the
     one-matrix output rows ``Y (n, size)`` with their ``ok`` flags (every tire in contact, no bump stop
     touched). Returns the number of rows that need the exact physics steps, or ``BAD_ACTION`` (a
-    non-finite action; nothing changed) or ``PAST_ROAD`` (an env is at the end of its road)."""
+    non-finite action; nothing changed) or ``PAST_ROAD`` (an env is at the end of its road).
+
+    The row gets the columns ``cols[0]``, column ``cols[0, q]`` from the independent column ``cols[1, q]`` of
+    the tables ``Mp (G, m_in, n)``: the whole row from every independent column, or the lean columns of
+    :func:`run` from those they follow from (each the same sum in the same order as in the whole row)."""
     n = idx.shape[0]
     K, ns, nc = ip[I_K], ip[I_NS], ip[I_NC]
     if check:
@@ -202,8 +211,8 @@ def begin(idx, a, ip, fp, z, force, command, last_action, zr, k, pattern, group,
                     command[i, c] = t
                 target[r, c] = t
     n_bad = 0
-    size = ip[I_SIZE]
     stops = ip[I_STOPS] != 0
+    v = np.empty(Mp.shape[1])  # the inputs of a row: z, target, prev, the road at the K + 1 samples, 1
     for r in range(n):
         i = idx[r]
         g = group[i]
@@ -211,30 +220,29 @@ def begin(idx, a, ip, fp, z, force, command, last_action, zr, k, pattern, group,
             ok[r] = False
             n_bad += 1
             continue
-        M = Mp[g]  # the independent columns: yp = v @ Mp, then Y = alpha * yp[src] + beta
-        yr = P[r]
-        for s in range(yr.shape[0]):
-            yr[s] = 0.0
         j = 0
         for q in range(ns):
-            _axpy(yr, z[i, q], M[j])
+            v[j] = z[i, q]
             j += 1
         for c in range(nc):
-            _axpy(yr, target[r, c], M[j])
+            v[j] = target[r, c]
             j += 1
         for c in range(nc):
-            _axpy(yr, prev[r, c], M[j])
+            v[j] = prev[r, c]
             j += 1
         b = ip[I_NWARM] + k[i] * K
         for s in range(K + 1):
             for c in range(nc):
-                _axpy(yr, zr[i, b + s, c], M[j])
+                v[j] = zr[i, b + s, c]
                 j += 1
-        _axpy(yr, 1.0, M[j])
-        yp = yr
+        v[j] = 1.0
+        M = Mp[g]  # the independent columns: yp = v @ Mp, then Y = alpha * yp[src] + beta
+        yp = P[r, : M.shape[1]]
+        _vecmat(yp, v, M)
         yr = Y[r]
-        for s in range(size):
-            yr[s] = alpha[s] * yp[src[s]] + beta[s]
+        for q in range(cols.shape[1]):
+            s = cols[0, q]
+            yr[s] = alpha[s] * yp[cols[1, q]] + beta[s]
         good = pattern[i] == full[g]
         if good:
             for s in range(ip[I_CHK0], ip[I_CHK1]):
@@ -261,9 +269,25 @@ def begin(idx, a, ip, fp, z, force, command, last_action, zr, k, pattern, group,
 
 
 @_jit(inline="always")
-def _axpy(y, a, x):  # pragma: no cover - compiled
-    for s in range(y.shape[0]):  # no test for a == 0: the branch costs more than the zeros (measured)
-        y[s] += a * x[s]
+def _vecmat(y, v, M):  # pragma: no cover - compiled
+    """``y = v @ M``: each ``y[s]`` summed from 0.0 over the rows of ``M`` in their order, four rows a pass over
+    ``y`` (the same sums as one row a pass, in a third less time: fewer loads and stores of ``y``, measured);
+    no test for ``v[j] == 0``: the branch costs more than the zeros (measured)."""
+    w, m = y.shape[0], M.shape[0]
+    for s in range(w):
+        y[s] = 0.0
+    j = 0
+    while j + 4 <= m:
+        a0, a1, a2, a3 = v[j], v[j + 1], v[j + 2], v[j + 3]
+        x0, x1, x2, x3 = M[j], M[j + 1], M[j + 2], M[j + 3]
+        for s in range(w):
+            y[s] = (((y[s] + a0 * x0[s]) + a1 * x1[s]) + a2 * x2[s]) + a3 * x3[s]
+        j += 4
+    while j < m:
+        a0, x0 = v[j], M[j]
+        for s in range(w):
+            y[s] += a0 * x0[s]
+        j += 1
 
 
 @_jit(inline="always")
@@ -273,7 +297,8 @@ def finish(idx, Y, ip, sq_row, sq_col, sq_val, weights, group, statics, lo, hi, 
     """From the output rows ``Y`` of envs ``idx``: the new state and actuator force, the per-step means,
     the rewards, the compact info rows, the episode records (the seat acceleration during the warm-up,
     ``k < 0``); with the ``flags`` ``WRITE_STATE`` the new state, ``INC_K`` the step counter ``k += 1``,
-    ``WRITE_OBS`` the observations (without noise).
+    ``WRITE_OBS`` the observations (without noise). ``LEAN`` (a lean warm-up period, whose rows hold only the
+    lean columns): the state, the force and the seat acceleration only.
     Returns False where a state is not finite (nothing changed then)."""
     n = idx.shape[0]
     K, ns, nc, nch, nt = ip[I_K], ip[I_NS], ip[I_NC], ip[I_NCH], ip[I_NT]
@@ -296,6 +321,14 @@ def finish(idx, Y, ip, sq_row, sq_col, sq_val, weights, group, statics, lo, hi, 
                 z[i, q] = yr[z0 + q]
             for c in range(nc):
                 force[i, c] = yr[fe + c]
+        kk = k[i]
+        if flags & LEAN:
+            c0 = n_warm + kk * K + 1
+            for s in range(K):
+                seat[i, c0 + s] = yr[acc + s]
+            if flags & INC_K:
+                k[i] = kk + 1
+            continue
         for m in range(nm):
             means[r, m] = 0.0
         for e in range(sq_row.shape[0]):  # the non-zeros of the averaging table, row by row
@@ -338,7 +371,6 @@ def finish(idx, Y, ip, sq_row, sq_col, sq_val, weights, group, statics, lo, hi, 
             inf[o + 4 * nc + c] = yr[ip[I_FORCE] + (K - 1) * nc + c]
             inf[o + 5 * nc + c] = 1.0 if yr[ip[I_AIR] + (K - 1) * nc + c] < 0.5 else 0.0
         # the episode records
-        kk = k[i]
         if n_warm + kk * K >= 0:
             c0 = n_warm + kk * K + 1
             for s in range(K):
@@ -389,7 +421,7 @@ def _arenas(idx, ints, state, tables, consts, out):  # pragma: no cover - compil
     pattern = ints[N_IP + N : N_IP + 2 * N]
     group = ints[N_IP + 2 * N : N_IP + 3 * N]
     steps = ints[N_IP + 3 * N : N_IP + 4 * N]
-    src = ints[ip[O_SRC] : ip[O_SRC] + size]
+    cols = ints[ip[O_COLS] : ip[O_COLS] + 2 * size].reshape((2, size))
     sq_row = ints[ip[O_SQROW] : ip[O_SQROW] + ip[I_NNZ]]
     sq_col = ints[ip[O_SQCOL] : ip[O_SQCOL] + ip[I_NNZ]]
     z = state[ip[O_Z] : ip[O_Z] + N * ns].reshape((N, ns))
@@ -417,6 +449,9 @@ def _arenas(idx, ints, state, tables, consts, out):  # pragma: no cover - compil
     weights = consts[ip[O_WEIGHTS] : ip[O_WEIGHTS] + ip[I_NT]]
     prev_inv = consts[ip[O_PREVINV] : ip[O_PREVINV] + nc * npv]
     sq_val = consts[ip[O_SQVAL] : ip[O_SQVAL] + ip[I_NNZ]]
+    nlp = ip[I_NLPRIM]
+    Ml = tables[ip[O_ML] : ip[O_ML] + ng * m_in * nlp].reshape((ng, m_in, nlp))
+    lean_cols = ints[ip[O_LEAN] : ip[O_LEAN] + 2 * ip[I_NLEAN]].reshape((2, ip[I_NLEAN]))
     n = idx.shape[0]
     o = 0  # the blocks of OUT_BLOCKS, in order
     Y = out[o : o + n * size].reshape((n, size))
@@ -436,9 +471,9 @@ def _arenas(idx, ints, state, tables, consts, out):  # pragma: no cover - compil
     reward = out[o : o + n]
     o += n
     P = out[o : o + n * npr].reshape((n, npr))
-    return (ip, k, pattern, group, steps, src, sq_row, sq_col, z, force, command, last, zr, preview, seat, rmeans, rmax,
+    return (ip, k, pattern, group, steps, cols, sq_row, sq_col, z, force, command, last, zr, preview, seat, rmeans, rmax,
             rpower, Mp, T, lo, hi, statics, full, fastok, alpha, beta, fp, weights, prev_inv, sq_val, Y, target, prev,
-            clipped, ok, info, means, reward, P)
+            clipped, ok, info, means, reward, P, Ml, lean_cols)
 
 
 @_jit()
@@ -449,16 +484,21 @@ def run(idx, a, ints, state, tables, consts, out, obs):  # pragma: no cover - co
     (``ip[I_CHECK]`` and ``ip[I_FLAGS]`` are the call's other settings). Each period is :func:`begin`, then
     :func:`finish` while every row takes the one-matrix path (one call per control period, or per warm-up, in
     the common case; both inlined here: a call between compiled functions costs about 20 ns per array).
+    With ``ip[I_LEAN]`` (the warm-up's periods before its last) the periods are lean: they compute only what the
+    next period and the records read (the lean columns: the state, the end force, the contact and bump-stop
+    checks, the seat acceleration), to the bit as the whole row has them, and no reward, info or observation.
     Returns :func:`begin`'s code of the period that stopped (``ip[I_DONE]`` periods were completed before it),
     or ``NON_FINITE``."""
-    (ip, k, pattern, group, steps, src, sq_row, sq_col, z, force, command, last, zr, preview, seat, rmeans, rmax,
+    (ip, k, pattern, group, steps, cols, sq_row, sq_col, z, force, command, last, zr, preview, seat, rmeans, rmax,
      rpower, Mp, T, lo, hi, statics, full, fastok, alpha, beta, fp, weights, prev_inv, sq_val, Y, target, prev,
-     clipped, ok, info, means, reward, P) = _arenas(idx, ints, state, tables, consts, out)
-    check, flags, repeat = ip[I_CHECK] != 0, ip[I_FLAGS], ip[I_REPEAT]
+     clipped, ok, info, means, reward, P, Ml, lean_cols) = _arenas(idx, ints, state, tables, consts, out)
+    check, flags, repeat, thin = ip[I_CHECK] != 0, ip[I_FLAGS], ip[I_REPEAT], ip[I_LEAN] != 0
+    if thin:
+        flags |= LEAN
     for it in range(repeat):
         ip[I_DONE] = it
-        n_bad = begin(idx, a, ip, fp, z, force, command, last, zr, k, pattern, group, Mp, T, lo, hi, full, fastok, Y,
-                      ok, target, prev, clipped, check, P, src, alpha, beta)
+        n_bad = begin(idx, a, ip, fp, z, force, command, last, zr, k, pattern, group, Ml if thin else Mp, T, lo, hi,
+                      full, fastok, Y, ok, target, prev, clipped, check, P, lean_cols if thin else cols, alpha, beta)
         if n_bad != 0:
             if n_bad > 0:
                 ip[I_KROWS] += idx.shape[0] - n_bad
@@ -474,8 +514,8 @@ def run(idx, a, ints, state, tables, consts, out, obs):  # pragma: no cover - co
 @_jit()
 def run_finish(idx, ints, state, tables, consts, out, obs):  # pragma: no cover - compiled
     """:func:`finish` on the packed buffers, from the output rows ``Y`` already in ``out``."""
-    (ip, k, pattern, group, steps, src, sq_row, sq_col, z, force, command, last, zr, preview, seat, rmeans, rmax,
+    (ip, k, pattern, group, steps, cols, sq_row, sq_col, z, force, command, last, zr, preview, seat, rmeans, rmax,
      rpower, Mp, T, lo, hi, statics, full, fastok, alpha, beta, fp, weights, prev_inv, sq_val, Y, target, prev,
-     clipped, ok, info, means, reward, P) = _arenas(idx, ints, state, tables, consts, out)
+     clipped, ok, info, means, reward, P, Ml, lean_cols) = _arenas(idx, ints, state, tables, consts, out)
     return finish(idx, Y, ip, sq_row, sq_col, sq_val, weights, group, statics, lo, hi, z, force, k, seat, rmeans,
                   rmax, rpower, steps, info, means, reward, obs, last, preview, prev_inv, ip[I_FLAGS])

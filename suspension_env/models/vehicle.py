@@ -119,7 +119,7 @@ class Vehicle:
         """Axle names, front to rear, each once."""
         return tuple(dict.fromkeys(c.axle for c in sorted(self.corners, key=lambda c: -c.x)))
 
-    @property
+    @cached_property
     def tracks(self) -> tuple[str, ...]:
         """The road track of each corner ("center", "left", "right")."""
         return tuple(c.track for c in self.corners)
@@ -130,12 +130,12 @@ class Vehicle:
         x = np.array([c.x for c in self.corners])
         return x - x.max()
 
-    @property
+    @cached_property
     def wheelbase(self) -> float:
         """Distance between the leading and the trailing axle, m (0 for a single axle)."""
         return float(-self.wheel_offsets.min())
 
-    @property
+    @cached_property
     def track_width(self) -> float:
         """Distance between the left and the right road tracks, m: the mean track of the axles (both
         axles run on the same two tracks; 0 for a single-track vehicle)."""

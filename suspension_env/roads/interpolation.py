@@ -20,9 +20,14 @@ from ..jit import jit as _jit
 @_jit()
 def _at(h: np.ndarray, slopes: np.ndarray, start: float, dx: float, x: float) -> float:  # pragma: no cover
     """Height at ``x`` (m) on the grid ``start + dx * i`` with heights ``h`` (m) and cell slopes ``slopes``
-    (m/m, one fewer): the cell's left height plus its slope times the distance into it (the last cell
-    extends to the grid's end)."""
-    t = (x - start) / dx  # position in cells
+    (m/m, one fewer): :func:`_in_cells` at the position in cells ``(x - start) / dx``."""
+    return _in_cells(h, slopes, dx, (x - start) / dx)
+
+
+@_jit()
+def _in_cells(h: np.ndarray, slopes: np.ndarray, dx: float, t: float) -> float:  # pragma: no cover
+    """Height at ``t`` cells from the grid's start (``t = (x - start) / dx``): the cell's left height plus its
+    slope times the distance into it (the last cell extends to the grid's end)."""
     c = int(t)
     if c > slopes.size - 1:
         c = slopes.size - 1
@@ -46,15 +51,31 @@ def heights_moving(h: np.ndarray, slopes: np.ndarray, start: float, dx: float, x
     in that order, as NumPy broadcasts them).
 
     Returns -1, or the index ``s`` of the first time at which a position lies outside the grid
-    ``[start, start + dx * (h.size - 1)]`` (nothing is clipped: the caller raises)."""
+    ``[start, start + dx * (h.size - 1)]`` (nothing is clipped: the caller raises; ``out`` is then partly
+    written). For each offset and extra distance the positions in cells are computed first, in one pass with
+    the range check (a loop the compiler vectorizes: most of the time of the one-pass loop was its division),
+    then the heights."""
     end = start + dx * (h.size - 1)
-    for s in range(times.size):
-        base = x0 + speed * times[s]
-        for c in range(offsets.size):
-            xc = base + offsets[c]
-            for e in range(extra.size):
-                x = xc + extra[e]
-                if not (start <= x <= end):
-                    return s
-                out[s, c, e] = _at(h, slopes, start, dx, x)
+    n = times.size
+    base = np.empty(n)
+    cells = np.empty(n)
+    for s in range(n):
+        base[s] = x0 + speed * times[s]
+    for c in range(offsets.size):
+        for e in range(extra.size):
+            oc, ex = offsets[c], extra[e]
+            inside = True
+            for s in range(n):
+                x = base[s] + oc + ex
+                inside &= (x >= start) & (x <= end)  # False for NaN too
+                cells[s] = (x - start) / dx
+            if not inside:  # the first time of any offset and extra distance
+                for s in range(n):
+                    for c2 in range(offsets.size):
+                        for e2 in range(extra.size):
+                            x = base[s] + offsets[c2] + extra[e2]
+                            if not (start <= x <= end):
+                                return s
+            for s in range(n):
+                out[s, c, e] = _in_cells(h, slopes, dx, cells[s])
     return -1

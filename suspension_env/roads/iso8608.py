@@ -23,15 +23,16 @@ from __future__ import annotations
 
 import functools
 import math
-from collections.abc import Sequence
+from collections.abc import Iterator, Sequence
 from dataclasses import KW_ONLY, dataclass, field, fields
-from typing import ClassVar
+from typing import Any, ClassVar, TypeVar
 
 import numpy as np
 import scipy.fft
 from numpy.typing import ArrayLike
 
 from suspension_env import validation
+from suspension_env.jit import jit as _jit
 from suspension_env.roads._validation import as_nonnegative, as_positive, as_real
 from suspension_env.roads.base import Road
 from suspension_env.roads.interpolation import heights_at, heights_moving
@@ -294,12 +295,24 @@ def iso8608_profiles(
         raise ValueError("gd_n0 must be finite and positive (m^3)")
 
     n_points = _grid_intervals(length_m, dx_m) + 1
-    n_fft, k, amplitude = _harmonics(n_points, dx_m, gd, w, lo, hi)
+    return _profiles(rng, n_points, dx_m, gd, w, lo, hi, fade)
+
+
+def _profiles(rng: np.random.Generator | Sequence[np.random.Generator], n_points: int, dx: float, gd: np.ndarray,
+              w: float, lo: float, hi: float, fade: float, spectrum: np.ndarray | None = None) -> np.ndarray:
+    """:func:`iso8608_profiles` of checked arguments: the phases drawn from ``rng`` (one generator, or one per
+    road), the profiles synthesised (in ``spectrum``, a zeroed buffer of :func:`_synthesise`, if given)."""
+    n_fft, k, amplitude, rows = _harmonics(n_points, dx, gd, w, lo, hi)
+    shape = (len(gd), k.size)
     if isinstance(rng, np.random.Generator):
-        phase = rng.uniform(0.0, 2.0 * np.pi, size=amplitude.shape)  # rad
+        phase, turn = rng.uniform(0.0, 2.0 * np.pi, size=shape), 1.0  # rad
     else:
-        phase = np.stack([g.uniform(0.0, 2.0 * np.pi, size=amplitude.shape[1]) for g in rng])
-    return _synthesise(n_fft, k, amplitude, phase, n_points, dx_m, fade)
+        # uniform(0, 2 pi) is 0 + 2 pi u of the generator's next double u: the doubles u, turned by 2 pi in the
+        # synthesis (the same draws and the same phases, without a temporary per road)
+        phase, turn = np.empty(shape), 2.0 * np.pi
+        for g, row in zip(rng, phase, strict=True):
+            g.random(out=row)
+    return _synthesise(n_fft, k, amplitude, phase, n_points, dx, fade, rows=rows, turn=turn, spectrum=spectrum)
 
 
 def _check_synthesis(
@@ -336,16 +349,21 @@ def _check_length(length: float, dx: float, fade: float) -> None:
 
 def _harmonics(
     n_points: int, dx: float, gd: np.ndarray, w: float, lo: float, hi: float
-) -> tuple[int, np.ndarray, np.ndarray]:
-    """FFT length, bin indices and cosine amplitudes (m) of the synthesis.
+) -> tuple[int, np.ndarray, np.ndarray, np.ndarray]:
+    """FFT length, bin indices, cosine amplitudes (m) of the synthesis and the amplitudes' row of each road.
 
     ``gd`` holds Gd(n0) (m^3) per road, shape ``(n_roads,)``; the amplitudes have shape
-    ``(n_roads, n_bins)``. The spatial frequency of bin ``k`` is ``k / (n_fft dx)``.
+    ``(n_values, n_bins)``, one row per distinct value of ``gd``, and road ``j`` has the row ``rows[j]``.
+    The spatial frequency of bin ``k`` is ``k / (n_fft dx)``.
     """
     n_fft, k, shape, bandwidth = _bins(n_points, dx, w, lo, hi)
-    psd = gd[:, None] * shape  # m^3, (n_roads, n_bins)
+    if (gd == gd[0]).all():  # one class (np.unique costs more than the rest for a road or two)
+        values, rows = gd[:1], np.zeros(len(gd), dtype=np.int64)
+    else:
+        values, rows = np.unique(gd, return_inverse=True)
+    psd = values[:, None] * shape  # m^3, (n_values, n_bins)
     amplitude = np.sqrt(2.0 * psd * bandwidth)  # m
-    return n_fft, k, amplitude
+    return n_fft, k, amplitude, rows.reshape(-1)
 
 
 @functools.lru_cache(maxsize=8)
@@ -366,27 +384,41 @@ def _bins(n_points: int, dx: float, w: float, lo: float, hi: float) -> tuple[int
 
 
 def _synthesise(
-    n_fft: int, k: np.ndarray, amplitude: np.ndarray, phase: np.ndarray, n_points: int, dx: float, fade: float
+    n_fft: int, k: np.ndarray, amplitude: np.ndarray, phase: np.ndarray, n_points: int, dx: float, fade: float,
+    rows: np.ndarray | None = None, turn: float = 1.0, spectrum: np.ndarray | None = None
 ) -> np.ndarray:
     """Profiles (m) from the cosine amplitudes (m) and phases (rad) at the bins ``k`` (consecutive).
 
-    Both arrays have shape ``(n_roads, n_bins)``. Returns the first ``n_points`` samples
-    of each profile, faded in over ``fade`` m.
+    ``phase`` has shape ``(n_roads, n_bins)``; the phases are ``turn * phase`` (rad). Road ``j`` has the amplitudes
+    ``amplitude[rows[j]]`` (``rows`` default: road ``j`` row ``j``). ``spectrum``: a buffer for the spectra, zero
+    outside the bins ``k``, ``(n_roads, n_fft // 2 + 1)`` complex (default: a new one). Returns the first
+    ``n_points`` samples of each profile, faded in over ``fade`` m.
     """
-    spectrum = np.zeros((amplitude.shape[0], n_fft // 2 + 1), dtype=np.complex128)
-    # irfft(X)[m] = (1/N) sum_k X_k exp(2 pi i k m / N): a cosine of amplitude a and
-    # phase phi needs X_k = N a exp(i phi) / 2, whose parts are (N a / 2) cos(phi) and (N a / 2) sin(phi)
-    # (written in place: a complex exp costs twice a cosine and a sine).
-    bins = spectrum[:, k[0] : k[-1] + 1]
-    scale = 0.5 * n_fft * amplitude
-    np.multiply(scale, np.cos(phase), out=bins.real)
-    np.multiply(scale, np.sin(phase), out=bins.imag)
+    if spectrum is None:
+        spectrum = np.zeros((phase.shape[0], n_fft // 2 + 1), dtype=np.complex128)
+    _fill_bins(spectrum, int(k[0]), 0.5 * n_fft, amplitude, np.arange(phase.shape[0]) if rows is None else rows,
+               phase, float(turn))
     profiles = scipy.fft.irfft(spectrum, n=n_fft, axis=-1)[:, :n_points]
 
     if fade > 0.0:
         taper = _taper(n_points, dx, fade)
         profiles[:, : taper.size] *= taper
     return np.ascontiguousarray(profiles)
+
+
+@_jit()
+def _fill_bins(spectrum: np.ndarray, k0: int, half_n: float, amplitude: np.ndarray, rows: np.ndarray, phase: np.ndarray,
+               turn: float) -> None:  # pragma: no cover - compiled
+    """``spectrum[j, k0 + b]`` = the coefficient of the cosine of amplitude ``a = amplitude[rows[j], b]`` and phase
+    ``p = turn * phase[j, b]``: irfft(X)[m] = (1/N) sum_k X_k exp(2 pi i k m / N), so X = N a exp(i p) / 2, written
+    as its parts ``(N a / 2) cos(p)`` and ``(N a / 2) sin(p)`` (the cosine and the sine of one argument, computed
+    together: half the time of NumPy's two passes, the same values)."""
+    for j in range(phase.shape[0]):
+        amp = amplitude[rows[j]]
+        for b in range(phase.shape[1]):
+            p = turn * phase[j, b]
+            a = half_n * amp[b]
+            spectrum[j, k0 + b] = complex(a * math.cos(p), a * math.sin(p))
 
 
 @functools.lru_cache(maxsize=16)
@@ -434,6 +466,19 @@ class _UniformGridRoad(Road):
         for name, arr in (("_x_grid", x_grid), ("_heights", heights), ("_cell_slopes", cell_slopes)):
             arr.setflags(write=False)
             object.__setattr__(self, name, arr)
+
+    @staticmethod
+    def _store_grids(roads: Sequence[_UniformGridRoad], start: float, dx: float, heights: np.ndarray,
+                     points: Sequence[int]) -> None:
+        """:meth:`_store_grid` of each road ``roads[r]`` from the first ``points[r]`` of ``heights[r]`` (one grid
+        ``start + dx * arange``, its prefixes shared, read-only; the cell slopes as one array operation: the
+        same values)."""
+        x_grid = start + dx * np.arange(heights.shape[1])
+        cell_slopes = np.diff(heights, axis=1) / np.diff(x_grid)
+        for arr in (x_grid, heights, cell_slopes):
+            arr.setflags(write=False)
+        for road, h, slopes, n in zip(roads, heights, cell_slopes, points, strict=True):
+            vars(road).update(_x_grid=x_grid[:n], _heights=h[:n], _cell_slopes=slopes[: n - 1])
 
     @property
     def x_grid(self) -> np.ndarray:
@@ -655,8 +700,9 @@ def iso8608_roads(road_classes: Sequence[str], lengths: Sequence[float], rngs: S
     Road ``j`` is ``ISO8608(road_classes[j], length=lengths[j], rng=rngs[j], gd_n0=gd_n0, start=start)`` to
     the bit (the same draws from ``rngs[j]``, the same FFT length and bins), made without a Python-level
     synthesis per road: up to 64 roads of one FFT length (all of them unless some are longer than 16 periods
-    of the longest wavelength, 1455 m) share one call of :func:`iso8608_profiles`, and each keeps the first
-    grid points of its row of the result (its heights are a read-only view of it).
+    of the longest wavelength, 1455 m) share one inverse FFT call (as :func:`iso8608_profiles` makes it), and
+    each keeps the first grid points of its row of the result (its heights, grid and cell slopes are read-only
+    views of arrays made for the call).
 
     Parameters
     ----------
@@ -684,52 +730,84 @@ def iso8608_roads(road_classes: Sequence[str], lengths: Sequence[float], rngs: S
         If the three sequences differ in length, or a class, length or ``gd_n0`` is invalid (as for
         :class:`ISO8608`).
     """
+    roads: list[ISO8608] = _batch_of(ISO8608, {"gd_n0": gd_n0, "start": start}, road_classes=road_classes,
+                                     lengths=lengths, rngs=rngs)
+    for rows, n_points, spectrum in _chunks(roads, 1):
+        first = roads[rows[0]]
+        gd = np.array([roads[j].effective_gd_n0 for j in rows])
+        heights = _profiles([rngs[j] for j in rows], n_points, first.dx, gd, first.waviness, float(first.n_min),
+                            float(first.n_max), first.fade_in, spectrum)
+        _UniformGridRoad._store_grids([roads[j] for j in rows], first.start, first.dx, heights,
+                                      [_grid_intervals(roads[j].length, first.dx) + 1 for j in rows])
+    return roads
+
+
+#: Profiles per inverse-FFT call of a batch synthesis (the FFT's speed per profile is flat from about 16 on).
+_BATCH = 64
+
+_Made = TypeVar("_Made")
+
+
+def _batch_of(cls: type[_Made], common: dict[str, object], road_classes: Sequence[str],
+              rngs: Sequence[np.random.Generator], **varying: Sequence[object]) -> list[_Made]:
+    """The objects of a batch synthesis (:func:`iso8608_roads`, :func:`~suspension_env.roads.tracks.iso8608_pairs`),
+    heights not yet set: of the frozen dataclass ``cls``, made without ``__init__``, object ``j`` with the fields'
+    defaults, ``common``, ``road_class=road_classes[j]``, ``rng=rngs[j]`` and the ``j``-th value of each of
+    ``varying``; checked and normalised by ``cls._normalise``, its length checked against ``dx`` and ``fade_in`` as
+    its synthesis checks it. Objects whose values other than the generator are the same numbers and strings are
+    normalised once and share the result (a batch of one class and length: one normalisation). The arguments
+    are checked first (``TypeError``, ``ValueError`` naming them)."""
     if isinstance(road_classes, str) or not isinstance(road_classes, (list, tuple)):
         raise TypeError(f"road_classes must be a list of ISO 8608 class letters (one per road), got {road_classes!r}")
-    n = len(rngs)
-    if len(road_classes) != n or len(lengths) != n:
-        raise ValueError(f"road_classes, lengths and rngs must have one entry per road, got {len(road_classes)}, "
-                         f"{len(lengths)} and {n}")
+    sizes = {"road_classes": len(road_classes), **{name: len(v) for name, v in varying.items()}, "rngs": len(rngs)}
+    if len(set(sizes.values())) > 1:
+        raise ValueError(f"{', '.join(list(sizes)[:-1])} and rngs must have one entry per road, got "
+                         f"{', '.join(str(v) for v in list(sizes.values())[:-1])} and {len(rngs)}")
     if not all(isinstance(g, np.random.Generator) for g in rngs):
         raise TypeError(f"rngs must hold numpy.random.Generator objects, got {rngs!r}")
+    defaults = [(f.name, f.default) for f in fields(cls) if f.init]  # type: ignore[arg-type]  # a dataclass
+    names = ("road_class", *(name[:-1] for name in varying))  # lengths -> length, track_widths -> track_width
+    done: dict[tuple[object, ...], dict[str, object]] = {}
     out = []
-    for road_class, length, rng in zip(road_classes, lengths, rngs, strict=True):
-        road = object.__new__(ISO8608)
-        for f in _ROAD_FIELDS:
-            object.__setattr__(road, f.name, f.default)
-        for name, value in (("road_class", road_class), ("length", length), ("rng", rng), ("gd_n0", gd_n0),
-                            ("start", start)):
-            object.__setattr__(road, name, value)
-        road._normalise()
-        _check_length(road.length, road.dx, road.fade_in)  # as the road's own synthesis checks it
-        out.append(road)
-    if not out:
-        return out
-    first = out[0]
-    args = first._synthesis_args()
-    lo = float(first.n_min)
-    groups: dict[int, list[int]] = {}
-    points = [_grid_intervals(road.length, first.dx) + 1 for road in out]
-    for j, n_points in enumerate(points):
-        n_fft = _bins(n_points, first.dx, first.waviness, lo, float(first.n_max))[0]
-        groups.setdefault(n_fft, []).append(j)
-    for same_fft in groups.values():
-        # chunks bound the spectra's memory (1.2 MB a road at 1455 m): at most _BATCH roads, and no more than
-        # validation.MAX_BYTES holds, so that a batch synthesises whatever one road of it can
-        per_road = 8.0 * synthesis_values(1) * max(max(points[j] for j in same_fft), _MIN_PERIODS / (lo * first.dx))
-        batch = max(1, min(_BATCH, int(validation.MAX_BYTES // per_road)))
-        for c in range(0, len(same_fft), batch):
-            rows = same_fft[c : c + batch]
-            longest = max(rows, key=lambda j: points[j])
-            args["gd_n0"] = np.array([out[j].effective_gd_n0 for j in rows])  # type: ignore[assignment]
-            heights = iso8608_profiles([rngs[j] for j in rows], len(rows), out[longest].length, **args)
-            for r, j in enumerate(rows):
-                out[j]._store_grid(out[j].start, first.dx, heights[r, : points[j]])
+    for j, rng in enumerate(rngs):
+        obj: Any = object.__new__(cls)
+        key = (road_classes[j], *(v[j] for v in varying.values()))
+        cached = all(isinstance(v, (str, int, float)) for v in key)
+        fields_ = done.get(key) if cached else None
+        if fields_ is None:
+            for name, value in (*defaults, *common.items(), *zip(names, key, strict=True)):
+                object.__setattr__(obj, name, value)
+            obj._normalise()
+            _check_length(obj.length, obj.dx, obj.fade_in)
+            fields_ = dict(vars(obj))
+            if cached:
+                done[key] = fields_
+        vars(obj).update(fields_, rng=rng)
+        out.append(obj)
     return out
 
 
-#: Roads per inverse-FFT call of :func:`iso8608_roads` (the FFT's speed per road is flat from about 16 on).
-_BATCH = 64
-
-
-_ROAD_FIELDS = tuple(f for f in fields(ISO8608) if f.init)
+def _chunks(roads: Sequence[Any], tracks: int) -> Iterator[tuple[list[int], int, np.ndarray]]:
+    """The inverse-FFT calls of a batch synthesis of ``roads`` (``tracks`` profiles each, the same grid and band;
+    their lengths checked first, as each road's synthesis checks its own): ``(rows, n_points, spectrum)``, the
+    roads of a call (indices), the grid points of the longest of them and a zeroed spectrum buffer of their
+    ``tracks * len(rows)`` profiles. The roads of one FFT length share the calls (a road longer than 16 periods of
+    the longest wavelength, 1455 m at the defaults, has a longer FFT) and the buffer (its bins are rewritten, the
+    rest stays zero); a call holds at most :data:`_BATCH` profiles and no more than ``validation.MAX_BYTES``
+    allows (1.2 MB a profile at 1455 m), so that a batch synthesises whatever one road of it can."""
+    if not roads:
+        return
+    first = roads[0]
+    dx, w, lo, hi = first.dx, first.waviness, float(first.n_min), float(first.n_max)
+    _check_synthesis(max(road.length for road in roads), dx, w, lo, hi, first.fade_in, tracks)
+    groups: dict[int, list[int]] = {}
+    points = [_grid_intervals(road.length, dx) + 1 for road in roads]
+    for j, n_points in enumerate(points):
+        groups.setdefault(_bins(n_points, dx, w, lo, hi)[0], []).append(j)
+    for n_fft, same_fft in groups.items():
+        per_road = 8.0 * synthesis_values(tracks) * max(max(points[j] for j in same_fft), _MIN_PERIODS / (lo * dx))
+        batch = max(1, min(_BATCH // tracks, int(validation.MAX_BYTES // per_road)))
+        spectrum = np.zeros((tracks * min(batch, len(same_fft)), n_fft // 2 + 1), dtype=np.complex128)
+        for c in range(0, len(same_fft), batch):
+            rows = same_fft[c : c + batch]
+            yield rows, max(points[j] for j in rows), spectrum[: tracks * len(rows)]

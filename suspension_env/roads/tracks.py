@@ -19,6 +19,7 @@ modelling", Journal of Sound and Vibration 57(1), 89-100, 1978.
 from __future__ import annotations
 
 import functools
+from collections.abc import Sequence
 from dataclasses import KW_ONLY, dataclass, field
 
 import numpy as np
@@ -32,12 +33,15 @@ from suspension_env.roads.iso8608 import (
     N_MAX_DEFAULT,
     N_MIN_DEFAULT,
     GridRoad,
+    _batch_of,
     _check_synthesis,
+    _chunks,
     _generator,
     _grid_intervals,
     _harmonics,
     _normalize_class,
     _synthesise,
+    _UniformGridRoad,
     gd_n0_for_class,
     iso8608_variance,
 )
@@ -414,18 +418,31 @@ def iso8608_track_pair(
     model = _check_coherence(coherence)
 
     n_points = _grid_intervals(length_m, dx_m) + 1
-    n_fft, k, amplitude = _harmonics(n_points, dx_m, np.array([gd]), w, lo, hi)
-    phase = rng.uniform(0.0, 2.0 * np.pi, size=amplitude.shape)  # rad, as iso8608_profiles
-    if model == "identical":
-        right_phase = phase
-    elif model == "independent":
-        right_phase = rng.uniform(0.0, 2.0 * np.pi, size=amplitude.shape)  # rad
-    else:
-        spread = _phase_spread(n_fft, dx_m, width, w, int(k[0]), k.size)  # rad
-        right_phase = phase + spread * rng.standard_normal(size=amplitude.shape)  # rad
-    both_amplitude = np.concatenate([amplitude, amplitude])
-    profiles = _synthesise(n_fft, k, both_amplitude, np.concatenate([phase, right_phase]), n_points, dx_m, fade)
+    n_fft, k, amplitude, rows = _harmonics(n_points, dx_m, np.array([gd, gd]), w, lo, hi)
+    phase = np.empty((2, k.size))
+    _pair_phases(rng, model, n_fft, dx_m, width, w, k, phase)
+    profiles = _synthesise(n_fft, k, amplitude, phase, n_points, dx_m, fade, rows=rows)
     return profiles[0], profiles[1]
+
+
+def _pair_phases(rng: np.random.Generator, model: str, n_fft: int, dx: float, width: float, waviness: float,
+                 k: np.ndarray, out: np.ndarray) -> None:
+    """The phases (rad) of a pair's left and right track at the bins ``k`` into ``out (2, n_bins)``, drawn from
+    ``rng``: the left phases, then the right phases (``"independent"``) or their offsets (``"isotropic"``).
+    A phase uniform in [0, 2 pi) is ``rng.uniform``'s ``0 + 2 pi u`` of the generator's next double ``u``, made in
+    place (the same draws and values)."""
+    left, right = out
+    rng.random(out=left)
+    left *= 2.0 * np.pi  # rad, as iso8608_profiles
+    if model == "identical":
+        right[:] = left
+    elif model == "independent":
+        rng.random(out=right)
+        right *= 2.0 * np.pi  # rad
+    else:
+        rng.standard_normal(out=right)
+        right *= _phase_spread(n_fft, dx, width, waviness, int(k[0]), k.size)  # rad: the offsets, then the phases
+        right += left
 
 
 @dataclass(frozen=True, eq=False)
@@ -489,15 +506,7 @@ class ISO8608Pair(RoadPair):
     coherence: str = "isotropic"
 
     def __post_init__(self) -> None:
-        setattr_ = object.__setattr__
-        setattr_(self, "road_class", _normalize_class(self.road_class))
-        setattr_(self, "length", as_positive("length", self.length, "m"))
-        setattr_(self, "track_width", as_positive("track_width", self.track_width, "m"))
-        setattr_(self, "dx", as_positive("dx", self.dx, "m"))
-        if self.gd_n0 is not None:
-            setattr_(self, "gd_n0", as_positive("gd_n0", self.gd_n0, "m^3"))
-        setattr_(self, "waviness", as_positive("waviness", self.waviness))
-        setattr_(self, "start", as_real("start", self.start))
+        self._normalise()
         left, right = iso8608_track_pair(
             _generator(self.seed, self.rng),
             self.length,
@@ -510,8 +519,20 @@ class ISO8608Pair(RoadPair):
             fade_in=self.fade_in,
             coherence=self.coherence,
         )
-        setattr_(self, "left", GridRoad(left, self.dx, self.start))
-        setattr_(self, "right", GridRoad(right, self.dx, self.start))
+        object.__setattr__(self, "left", GridRoad(left, self.dx, self.start))
+        object.__setattr__(self, "right", GridRoad(right, self.dx, self.start))
+
+    def _normalise(self) -> None:
+        """Check the fields and store them normalised (the class upper case, numbers as floats)."""
+        setattr_ = object.__setattr__
+        setattr_(self, "road_class", _normalize_class(self.road_class))
+        setattr_(self, "length", as_positive("length", self.length, "m"))
+        setattr_(self, "track_width", as_positive("track_width", self.track_width, "m"))
+        setattr_(self, "dx", as_positive("dx", self.dx, "m"))
+        if self.gd_n0 is not None:
+            setattr_(self, "gd_n0", as_positive("gd_n0", self.gd_n0, "m^3"))
+        setattr_(self, "waviness", as_positive("waviness", self.waviness))
+        setattr_(self, "start", as_real("start", self.start))
 
     @property
     def effective_gd_n0(self) -> float:
@@ -540,4 +561,53 @@ class ISO8608Pair(RoadPair):
         if self.coherence == "independent":
             return np.zeros_like(gamma2)
         return gamma2
+
+
+def iso8608_pairs(road_classes: Sequence[str], lengths: Sequence[float], track_widths: Sequence[float],
+                  rngs: Sequence[np.random.Generator], *, gd_n0: float | None = None, start: float = 0.0,
+                  coherence: str = "isotropic") -> list[ISO8608Pair]:
+    """A batch of :class:`ISO8608Pair` roads, synthesised together: one inverse FFT call for up to 32 of them (64
+    profiles).
+
+    Pair ``j`` is ``ISO8608Pair(road_classes[j], length=lengths[j], track_width=track_widths[j], rng=rngs[j],
+    gd_n0=gd_n0, start=start, coherence=coherence)`` to the bit (the same draws from ``rngs[j]`` in the same
+    order, the same FFT length and bins), made as :func:`~suspension_env.roads.iso8608.iso8608_roads` makes single
+    tracks: the pairs of one FFT length share the inverse FFT calls, each track keeps the first grid points of
+    its row (read-only views), and the tracks' grids and cell slopes are made as one array each.
+
+    Raises
+    ------
+    TypeError
+        If ``road_classes`` is not a list or tuple, a generator is not a ``numpy.random.Generator`` or
+        ``coherence`` is not a str.
+    ValueError
+        If the sequences differ in length, or a class, length, track width, ``gd_n0`` or ``coherence`` is
+        invalid (as for :class:`ISO8608Pair`).
+    """
+    model = _check_coherence(coherence)
+    pairs: list[ISO8608Pair] = _batch_of(ISO8608Pair, {"gd_n0": gd_n0, "start": start, "coherence": model},
+                                         road_classes=road_classes, lengths=lengths, track_widths=track_widths,
+                                         rngs=rngs)
+    for rows, n_points, spectrum in _chunks(pairs, 2):
+        first = pairs[rows[0]]
+        dx, w = first.dx, first.waviness
+        gd = np.repeat([pairs[j].effective_gd_n0 for j in rows], 2)
+        n_fft, k, amplitude, amp_rows = _harmonics(n_points, dx, gd, w, float(first.n_min), float(first.n_max))
+        phase = np.empty((2 * len(rows), k.size))
+        for r, j in enumerate(rows):
+            _pair_phases(rngs[j], model, n_fft, dx, pairs[j].track_width, w, k, phase[2 * r : 2 * r + 2])
+        heights = _synthesise(n_fft, k, amplitude, phase, n_points, dx, first.fade_in, rows=amp_rows,
+                              spectrum=spectrum)
+        if not np.isfinite(heights).all():  # as GridRoad checks its heights
+            raise ValueError("heights must contain only finite heights (m); got NaN or infinity")
+        tracks = [object.__new__(GridRoad) for _ in range(2 * len(rows))]
+        for road in tracks:
+            vars(road).update(dx=dx, start=first.start)
+        _UniformGridRoad._store_grids(tracks, first.start, dx, heights,
+                                      [_grid_intervals(pairs[j].length, dx) + 1 for j in rows for _ in (0, 1)])
+        for r, j in enumerate(rows):
+            object.__setattr__(pairs[j], "left", tracks[2 * r])
+            object.__setattr__(pairs[j], "right", tracks[2 * r + 1])
+    return pairs
+
 

@@ -45,6 +45,23 @@ def test_heights_moving_names_the_first_time_off_the_grid():
     assert np.all(out[bad:] == 0.0)
 
 
+def test_heights_moving_names_the_first_time_of_any_wheel_off_the_grid():
+    """The first time at which any offset's or extra distance's position is off the grid, whichever of them it is;
+    on the grid, every offset and distance as the one-position formula gives it."""
+    road = ISO8608("C", 50.0, seed=0)  # grid [0, 50] m
+    times = np.arange(101) * 0.1
+    offsets, extra = np.array([0.0, -2.5]), np.array([0.0, 0.5, 3.0])
+    out = np.zeros((times.size, 2, 3))
+    # the leading wheel's farthest distance (3 m ahead) leaves the grid first: x = 3.05 + 10 t + 3 > 50 from 4.4 s
+    bad = heights_moving(road.heights, road._cell_slopes, 0.0, road.dx, 3.05, 10.0, times, offsets, extra, out)
+    assert bad == 44
+    x = 3.05 + 10.0 * times[:40, None, None] + offsets[None, :, None] + extra[None, None, :]
+    bad = heights_moving(road.heights, road._cell_slopes, 0.0, road.dx, 3.05, 10.0, times[:40], offsets, extra,
+                         out[:40])
+    assert bad == -1
+    np.testing.assert_array_equal(out[:40], road.height(x))
+
+
 @pytest.mark.parametrize("x", [np.nan, -np.inf])
 def test_a_non_finite_position_is_off_the_grid(x):
     road = _road()

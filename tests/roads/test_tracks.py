@@ -25,6 +25,7 @@ from suspension_env.roads import (
     Road,
     RoadPair,
     Step,
+    iso8608_pairs,
     iso8608_profiles,
     iso8608_track_pair,
     isotropic_coherence,
@@ -401,6 +402,53 @@ def test_iso_pair_validation(kwargs, name, error):
 def test_iso_pair_needs_a_track_width():
     with pytest.raises(TypeError, match="track_width"):
         ISO8608Pair("C", 100.0)  # type: ignore[call-arg]
+
+
+@pytest.mark.parametrize("model", ["isotropic", "identical", "independent"])
+def test_pairs_made_together_are_the_pairs_made_alone(model):
+    """iso8608_pairs: 36 pairs (two chunks of the FFT batch) of several classes, lengths and track widths, one of
+    them longer than 16 periods of the longest wavelength (another FFT length), each the same to the bit as
+    ISO8608Pair(...) with the same generator makes it, and each generator advanced as far."""
+    n = 36
+    classes = [("A", "C", "E")[j % 3] for j in range(n)]
+    lengths = [20.0 + 9.5 * j for j in range(n)]
+    lengths[5] = 1600.0
+    widths = [1.2 + 0.1 * (j % 4) for j in range(n)]
+    rngs = [np.random.default_rng(300 + j) for j in range(n)]
+    pairs = iso8608_pairs(classes, lengths, widths, rngs, start=-1.5, coherence=model)
+    for j, pair in enumerate(pairs):
+        alone_rng = np.random.default_rng(300 + j)
+        alone = ISO8608Pair(classes[j], lengths[j], track_width=widths[j], rng=alone_rng, start=-1.5, coherence=model)
+        for track in ("left", "right"):
+            got, want = getattr(pair, track), getattr(alone, track)
+            np.testing.assert_array_equal(got.heights, want.heights)
+            np.testing.assert_array_equal(got.x_grid, want.x_grid)
+            np.testing.assert_array_equal(got._cell_slopes, want._cell_slopes)
+            assert (got.dx, got.start) == (want.dx, want.start)
+        fields = ("road_class", "length", "track_width", "dx", "gd_n0", "start", "coherence")
+        assert [getattr(pair, f) for f in fields] == [getattr(alone, f) for f in fields]
+        assert rngs[j].random() == alone_rng.random()
+    explicit = iso8608_pairs(["C"], [50.0], [B], [np.random.default_rng(1)], gd_n0=1e-3)[0]
+    np.testing.assert_array_equal(explicit.right.heights, ISO8608Pair("C", 50.0, track_width=B, seed=1,
+                                                                      gd_n0=1e-3).right.heights)
+    assert iso8608_pairs([], [], [], []) == []
+
+
+@pytest.mark.parametrize(
+    ("args", "kwargs", "error", "message"),
+    [
+        ((["C", "D"], [50.0], [B, B], [np.random.default_rng(0)] * 2), {}, ValueError, "one entry per road"),
+        ((["C"], [50.0], [B], [0]), {}, TypeError, "rngs"),
+        (("C", [50.0], [B], [np.random.default_rng(0)]), {}, TypeError, "road_classes"),
+        ((["Q"], [50.0], [B], [np.random.default_rng(0)]), {}, ValueError, "road_class"),
+        ((["C"], [50.0], [0.0], [np.random.default_rng(0)]), {}, ValueError, "track_width"),
+        ((["C", "C"], [5.0, 500.0], [B, B], [np.random.default_rng(0)] * 2), {}, ValueError, "fade_in"),
+        ((["C"], [50.0], [B], [np.random.default_rng(0)]), {"coherence": "coherent"}, ValueError, "coherence"),
+    ],
+)
+def test_pairs_made_together_refuse_bad_input_by_name(args, kwargs, error, message):
+    with pytest.raises(error, match=message):
+        iso8608_pairs(*args, **kwargs)
 
 
 def test_grid_road_from_heights():
