@@ -83,8 +83,8 @@ test: venvs
 	grep -v "^WARNING: Location" $(WHEEL_LOG) | tail -40; \
 	[ $$rc -eq 0 ] && [ $$wrc -eq 0 ]
 
-# the tests marked slow (a sweep's SIGINT that races its first evaluation): not in make test, whose budget on CI
-# is 20 minutes
+# the tests marked slow (a sweep's SIGINT that races its first evaluation, a ray start cluster on the machine, the
+# docs site's build): not in make test, whose budget on CI is 20 minutes
 test-slow: install
 	$(BIN)/python -m pytest -q $(XDIST) -m slow
 
