@@ -1,8 +1,8 @@
 """Ray beyond the embedded default (each test starts Ray nodes with ``ray start``, as docs/ray_cluster.md does;
-about 2 minutes each; the first is marked slow): a ``ray start`` cluster on the machine does not capture the default embedded mode,
-``--address`` joins it, and a sweep over two nodes (head 127.0.0.1, worker 127.0.0.2, token authentication on)
-survives the death of the worker node: its trial is retried from its checkpoint on the head, and no finished
-trial is lost.
+about 2 minutes each; the first is marked slow): a ``ray start`` cluster on the machine does not capture the
+default embedded mode, ``--address`` joins it, and a sweep over two nodes (head 127.0.0.1, worker 127.0.0.2,
+token authentication on) survives the death of the worker node: its trial is retried from its checkpoint on the
+head, and no finished trial is lost.
 
 Each node runs ``ray start --block`` in a process group of its own, on free ports and a temporary RAY_TMPDIR,
 so nothing here meets another Ray on the machine; the nodes are stopped by their process ids, never by
