@@ -105,14 +105,13 @@ class BatchedARS(ARS):
         lengths = np.zeros(jobs, dtype=np.int64)
         self.ep_info_buffer = []
         callback.on_rollout_start()
-        fresh = getattr(self, "_fresh_obs", None)
         for start in range(0, jobs, n):
             owner = th.arange(start, start + n) // episodes  # jobs are candidate-major: car j runs job start + j
             policy = BatchedPolicy(self.policy, candidate_weights[owner])
-            if fresh is None and self._last_obs is not None:  # learn's own reset (_setup_learn): not another
-                fresh, self._last_obs = self._last_obs, None
-            obs = fresh if fresh is not None else env.reset()
-            fresh = None
+            # every car at an episode's start: learn's own reset (_setup_learn), or the autoresets of a round
+            # whose cars all ended at one step; else (a car ended early) a reset
+            obs = self._last_obs if self._last_obs is not None else env.reset()
+            self._last_obs = None
             running = np.ones(n, dtype=bool)
             total = np.zeros(n)
             steps = np.zeros(n, dtype=np.int64)
@@ -126,12 +125,8 @@ class BatchedARS(ARS):
             returns[start:start + n] = total
             lengths[start:start + n] = steps
             if np.all(steps == steps[0]):  # every car ended at the same step: the autoreset obs start the next
-                fresh = obs
-        self._fresh_obs = fresh
+                self._last_obs = obs
         per_candidate = (returns + self.alive_bonus_offset * lengths).reshape(self.pop_size, episodes).sum(axis=1)
         self._mimic_monitor_wrapper(returns, lengths)
         callback.on_rollout_end()
         return th.as_tensor(per_candidate, dtype=th.float32, device=self.device)
-
-    def _excluded_save_params(self) -> list[str]:
-        return [*super()._excluded_save_params(), "_fresh_obs"]
