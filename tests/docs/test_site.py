@@ -130,3 +130,15 @@ def test_the_site_builds_without_a_warning(tmp_path):
         assert (out / f"{page}.html").is_file(), page
     # the generated leaderboard is included, not retyped
     assert "quarter_severe-v1" in (out / "benchmark.html").read_text(encoding="utf-8")
+
+
+def test_the_api_reference_layout_names_every_subpackage():
+    """docs/api/index.md's layout block against the tree: every folder of ``suspension_env/`` that is a package or
+    holds package data is named in it."""
+    text = (DOCS / "api" / "index.md").read_text(encoding="utf-8")
+    layout = re.search(r"## Layout\n\n```\n(.*?)```", text, flags=re.S)
+    assert layout is not None, "docs/api/index.md has no layout block"
+    named = set(re.findall(r"^\s+([a-z_0-9]+)/", layout.group(1), flags=re.M))
+    folders = {p.name for p in (ROOT / "suspension_env").iterdir() if p.is_dir() and not p.name.startswith(("_", "."))}
+    assert folders, "suspension_env/ has no folder"
+    assert not folders - named, f"docs/api/index.md's layout lacks {sorted(folders - named)}"
