@@ -12,10 +12,9 @@ vector env, ``max_episode_steps`` is the env's own argument and its truncations 
 from __future__ import annotations
 
 import importlib
+from typing import Any
 
 from gymnasium.envs.registration import register, registry
-
-from .config import EnvConfig
 
 #: env id -> (single env class, native vector env class), in suspension_env.envs
 ENV_CLASSES: dict[str, tuple[str, str]] = {
@@ -24,9 +23,19 @@ ENV_CLASSES: dict[str, tuple[str, str]] = {
     "suspension_env/FullCar-v0": ("FullCarEnv", "FullCarVectorEnv"),
 }
 ENV_IDS: tuple[str, ...] = tuple(ENV_CLASSES)
-#: Control steps of an episode of the default config (episode_duration 10 s / control_period 10 ms = 1000);
-#: an env's own episode length is its config's ``n_steps``.
-MAX_EPISODE_STEPS = EnvConfig().n_steps
+MAX_EPISODE_STEPS: int  # computed on first use (__getattr__): the config module is not imported to register
+
+
+def __getattr__(name: str) -> Any:
+    """``MAX_EPISODE_STEPS``: control steps of an episode of the default config (episode_duration 10 s /
+    control_period 10 ms = 1000); an env's own episode length is its config's ``n_steps``. Computed when first
+    read, so that registering (``import suspension_env``) does not import the config and what it imports."""
+    if name == "MAX_EPISODE_STEPS":
+        from .config import EnvConfig
+
+        globals()[name] = value = EnvConfig().n_steps
+        return value
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 
 def register_envs() -> None:
