@@ -185,6 +185,8 @@ class SuspensionVecEnv(VecEnv):
     def _infos(self, info: dict[str, Any], terminated: np.ndarray, truncated: np.ndarray) -> list[dict[str, Any]]:
         """Per-env info dicts of ``info_keys`` plus ``TimeLimit.truncated``: one ``tolist`` per array, then one
         generated dict display per env (no per-env numpy indexing, no per-key Python calls)."""
+        if not self.info_keys:  # the one key: a comprehension, a fifth of the generic builder's cost
+            return [{"TimeLimit.truncated": t} for t in (truncated & ~terminated).tolist()]
         layout: list[tuple[str, tuple[str, ...] | None]] = []
         columns: list[list[Any]] = []
         for key in self.info_keys:
