@@ -19,12 +19,14 @@ from suspension_env.config_files import build_section, load_mapping
 from suspension_env.resources import data_dir
 from suspension_env.tasks import check_not_heldout
 
-ALGORITHMS: tuple[str, ...] = ("PPO", "SAC", "TD3", "ARS", "rllib_ppo")  # ARS: sb3-contrib's augmented random
-# search; rllib_ppo: RLlib's PPO on the new API stack (agents.rllib, the ray extra)
+ALGORITHMS: tuple[str, ...] = ("PPO", "FastPPO", "SAC", "TD3", "ARS", "rllib_ppo")  # FastPPO: SB3's PPO with a
+# batched rollout (agents.fast_ppo); ARS: sb3-contrib's augmented random search; rllib_ppo: RLlib's PPO on the
+# new API stack (agents.rllib, the ray extra)
 RLLIB_ALGORITHMS: frozenset[str] = frozenset({"rllib_ppo"})
 #: the policy classes each algorithm takes for the envs' Box observations
-POLICIES: dict[str, tuple[str, ...]] = {"PPO": ("MlpPolicy",), "SAC": ("MlpPolicy",), "TD3": ("MlpPolicy",),
-                                        "ARS": ("LinearPolicy", "MlpPolicy"), "rllib_ppo": ("MlpPolicy",)}
+POLICIES: dict[str, tuple[str, ...]] = {"PPO": ("MlpPolicy",), "FastPPO": ("MlpPolicy",), "SAC": ("MlpPolicy",),
+                                        "TD3": ("MlpPolicy",), "ARS": ("LinearPolicy", "MlpPolicy"),
+                                        "rllib_ppo": ("MlpPolicy",)}
 OFF_POLICY: frozenset[str] = frozenset({"SAC", "TD3"})
 ACTIVATIONS: tuple[str, ...] = ("tanh", "relu", "elu", "leaky_relu")
 CONFIG_DIR = data_dir("configs", "train")

@@ -20,6 +20,10 @@ def algorithm_class(name: str) -> type[BaseAlgorithm]:
         from .batched_ars import BatchedARS
 
         return BatchedARS
+    if name == "FastPPO":  # SB3's PPO, its rollout collected as one batch of cars
+        from .fast_ppo import FastPPO
+
+        return FastPPO
     return {"PPO": sb3.PPO, "SAC": sb3.SAC, "TD3": sb3.TD3}[name]  # type: ignore[return-value]
 
 
@@ -38,8 +42,9 @@ def make_env(config: TrainConfig, num_envs: int, seed: int, training: bool,
     from .vec_env import make_vec_env
 
     seeding = "independent" if training else "offset"
-    # ARS's batched evaluator reads no per-car info: its training cars build none (a dict per car and step)
-    keys: dict[str, Any] = {"info_keys": ()} if training and config.algorithm == "ARS" else {}
+    # ARS's batched evaluator and FastPPO's rollout read no per-car info: their training cars build none (a dict
+    # per car and step)
+    keys: dict[str, Any] = {"info_keys": ()} if training and config.algorithm in ("ARS", "FastPPO") else {}
     venv: VecEnv = make_vec_env(config.env_id, num_envs, seed=seed, env_kwargs=dict(config.env), seeding=seeding,
                                 **keys)
     if config.policy_base is not None:
