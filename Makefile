@@ -7,7 +7,7 @@ STAMP  := $(VENV)/.installed
 TORCH  := torch==2.13.0
 OUT    ?= runs/demo
 
-.PHONY: install venvs browser test test-wheel test-slow app demo bench lint docs clean
+.PHONY: install venvs browser test test-fast test-wheel test-slow site-test app demo bench lint docs clean
 
 install: $(STAMP)
 
@@ -66,13 +66,17 @@ venvs:
 # The suite runs on both cores (pytest-xdist; the modules that start Ray share one worker, tests/conftest.py).
 XDIST ?= -n 2 --dist loadgroup
 
-# pytest exits 5 when it collects no test: report it and do not fail on it. The wheel test runs beside the
-# main suite (its log is printed when it ends), and either failing fails make test.
+# pytest exits 5 when it collects no test: report it and do not fail on it. The wheel test and the site's strict
+# build with its browser test run beside the main suite (each log is printed when it ends), and any of them
+# failing fails make test. The main suite includes the doctests: the docstrings' examples and the >>> examples
+# of README.md and docs/*.md (pyproject's testpaths and --doctest-modules --doctest-glob).
 WHEEL_LOG := $(or $(TMPDIR),/tmp)/suspension-env-wheel-test.log
+SITE_LOG  := $(or $(TMPDIR),/tmp)/suspension-env-site-test.log
 test: venvs
 	@$(BIN)/python -c "import gymnasium, ray; print('full suite: gymnasium', gymnasium.__version__, '(ray', ray.__version__ + ')')"
-	@echo "the wheel test runs in the background: $(WHEEL_LOG)"; \
+	@echo "the wheel test and the site's build run in the background: $(WHEEL_LOG), $(SITE_LOG)"; \
 	$(MAKE) --no-print-directory test-wheel > $(WHEEL_LOG) 2>&1 & wheel=$$!; \
+	$(MAKE) --no-print-directory site-test > $(SITE_LOG) 2>&1 & site=$$!; \
 	$(BIN)/python -m pytest -q $(XDIST) -m "not slow"; rc=$$?; \
 	if [ $$rc -eq 5 ]; then echo "pytest collected no tests"; rc=0; fi; \
 	if [ $$rc -eq 0 ]; then \
@@ -81,12 +85,30 @@ test: venvs
 	fi; \
 	wait $$wheel; wrc=$$?; echo "=== the wheel test (make test-wheel), exit $$wrc:"; \
 	grep -v "^WARNING: Location" $(WHEEL_LOG) | tail -40; \
-	[ $$rc -eq 0 ] && [ $$wrc -eq 0 ]
+	wait $$site; src=$$?; echo "=== the site's build and browser test (make site-test), exit $$src:"; \
+	tail -40 $(SITE_LOG); \
+	[ $$rc -eq 0 ] && [ $$wrc -eq 0 ] && [ $$src -eq 0 ]
+
+# The development loop (under 2 minutes on 2 cores): the suite without the slow tests and without the heavy ones,
+# the modules that start processes, servers or Ray, or train a policy (tests/conftest.py's HEAVY_MODULES; make test
+# runs them); nor does it run the wheel test, the newest-Gymnasium venv or the site's build.
+test-fast: install
+	$(BIN)/python -m pytest -q $(XDIST) -m "not slow and not heavy"
 
 # the tests marked slow (a sweep's SIGINT that races its first evaluation, a ray start cluster on the machine, the
-# docs site's build): not in make test, whose budget on CI is 20 minutes
+# docs site's build and its browser test, each building the site): not in make test's main run, whose budget on CI
+# is 20 minutes
 test-slow: install
 	$(BIN)/python -m pytest -q $(XDIST) -m slow
+
+# The site as make docs builds it (strict), into a temporary folder, then the tests of the built site on that build
+# (tests/docs: its pages, and in headless Chromium the search, the env tables, the pictures); make test runs this
+# beside the main suite.
+SITE_TMP ?= $(or $(TMPDIR),/tmp)/suspension-env-site-test
+site-test: install browser
+	rm -rf $(SITE_TMP)
+	$(SPHINX) -q -d $(SITE_TMP)/doctrees docs $(SITE_TMP)/html
+	SUSPENSION_ENV_SITE=$(SITE_TMP)/html $(BIN)/python -m pytest -q -p no:cacheprovider -m slow tests/docs
 
 # what the newest-Gymnasium venv runs: everything that touches Gymnasium's API without Ray
 NEWEST_TESTS := tests/envs tests/agents/test_vec_env.py tests/agents/test_callbacks.py tests/reliability/test_env_inputs.py
@@ -106,8 +128,9 @@ lint: install
 
 # the documentation site (Sphinx, MyST, furo; the docs extra) into docs/_build/html: every warning and every broken
 # cross-reference fails the build (tests/docs/test_site.py runs the same build)
+SPHINX := $(BIN)/sphinx-build -W --keep-going -n -b html
 docs: install
-	$(BIN)/sphinx-build -W --keep-going -n -b html docs docs/_build/html
+	$(SPHINX) docs docs/_build/html
 
 clean:
 	rm -rf $(VENV) $(NEWEST) runs sweeps .pytest_cache

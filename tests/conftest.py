@@ -30,8 +30,45 @@ RAY_MODULES = (
 )
 
 
+#: What ``make test-fast`` (``-m "not slow and not heavy"``) leaves out, marked ``heavy`` here (node id prefixes):
+#: the modules that start processes, servers or Ray, or train a policy; and the tests that took 10 s or more on
+#: this machine (2 cores, load average 6-8): references integrated with solve_ivp, whole-episode videos, tuning and
+#: benchmark runs. ``make test`` runs them all.
+HEAVY = RAY_MODULES + (
+    # processes, servers, training
+    "tests/agents/test_batched_ars.py", "tests/agents/test_callbacks.py", "tests/agents/test_fast_ppo.py",
+    "tests/agents/test_imitation.py", "tests/agents/test_pretrained.py", "tests/agents/test_residual.py",
+    "tests/agents/test_train.py", "tests/agents/test_zoo.py",
+    "tests/app/test_browser.py", "tests/app/test_full_car.py", "tests/app/test_server.py",
+    "tests/envs/test_kernel_cache.py", "tests/evaluation/test_frames.py", "tests/evaluation/test_video.py",
+    "tests/reliability/test_app_load.py", "tests/reliability/test_cli_inputs.py", "tests/reliability/test_interrupts.py",
+    "tests/reliability/test_run_folder.py", "tests/reliability/test_training.py",
+    "tests/reliability/test_training_seeds.py", "tests/reproduction/test_cli.py", "tests/test_import.py",
+    # 10 s or more
+    "tests/analysis/test_reference.py",
+    "tests/benchmark/test_leaderboard.py", "tests/benchmark/test_run.py", "tests/benchmark/test_tune.py",
+    "tests/controllers/test_lookahead.py::test_semi_active_lookahead_beats_the_clipped_lqr",
+    "tests/envs/test_envs.py::test_gymnasium_and_sb3_check_env",
+    "tests/envs/test_rendering.py::test_one_sided_bump_rolls_the_rear_view",
+    "tests/envs/test_vector_reset.py::test_the_lean_warm_up_leaves_what_the_whole_rows_leave",
+    "tests/evaluation/test_evaluate.py::test_the_mpc_reports_its_solve_times_in_the_table_and_the_json",
+    "tests/evaluation/test_evaluate.py::test_evaluate_cli_writes_the_table",
+    "tests/evaluation/test_evaluate.py::test_sb3_model_zip_is_evaluated_like_a_baseline",
+    "tests/models/test_exact.py::test_nonlinear_quarter_car_matches_an_independent_ode",
+    "tests/models/test_full_car.py::test_one_sided_bump_agrees_with_solve_ivp",
+    "tests/models/test_no_nan.py", "tests/models/test_stepper.py::test_matches_solve_ivp_reference_on_the_report_bump",
+    "tests/models/test_stepper.py::test_undamped_free_vibration_conserves_energy",
+    "tests/reproduction/test_drift.py",
+    "tests/roads/test_layouts.py::test_the_count_is_uniform_on_5_to_9",
+    "tests/roads/test_layouts.py::test_sizes_are_uniform_on_their_ranges",
+    "tests/test_cli.py::test_analyze_full_car",
+)
+
+
 def pytest_collection_modifyitems(config, items):
     for item in items:
         path = item.nodeid.split("::", 1)[0]
         if path in RAY_MODULES:
             item.add_marker(pytest.mark.xdist_group("ray"))
+        if any(item.nodeid == prefix or item.nodeid.startswith((prefix + "::", prefix + "[")) for prefix in HEAVY):
+            item.add_marker(pytest.mark.heavy)

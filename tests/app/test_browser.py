@@ -19,6 +19,7 @@ import sys
 import time
 import urllib.request
 from collections.abc import Iterator
+from contextlib import contextmanager
 from pathlib import Path
 
 import pytest
@@ -81,8 +82,9 @@ def app_url() -> Iterator[str]:
             proc.kill()
 
 
-@pytest.fixture(scope="module")
-def page(app_url: str) -> Iterator[object]:
+@contextmanager
+def chromium_page() -> Iterator[object]:
+    """A page of headless Chromium (Debian's, driven by Playwright); skips, saying why, without either."""
     try:
         from playwright.sync_api import sync_playwright
     except ImportError:
@@ -90,10 +92,17 @@ def page(app_url: str) -> Iterator[object]:
     exe = _chromium()
     with sync_playwright() as p:
         browser = p.chromium.launch(executable_path=exe, args=CHROMIUM_ARGS)
-        pg = browser.new_page(viewport={"width": 1400, "height": 1000})
-        pg.goto(app_url)
+        try:
+            yield browser.new_page(viewport={"width": 1400, "height": 1000})
+        finally:
+            browser.close()
+
+
+@pytest.fixture(scope="module")
+def page(app_url: str) -> Iterator[object]:
+    with chromium_page() as pg:
+        pg.goto(app_url)  # type: ignore[attr-defined]
         yield pg
-        browser.close()
 
 
 def _text_when(pg: object, element_id: str, predicate: str, timeout_ms: float = 90_000) -> str:

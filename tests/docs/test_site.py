@@ -4,8 +4,6 @@ from __future__ import annotations
 
 import importlib.util
 import re
-import subprocess
-import sys
 from pathlib import Path
 
 import pytest
@@ -107,16 +105,13 @@ def test_absolute_value_bars_are_text_not_substitutions():
 
 
 @pytest.mark.slow
-def test_the_site_builds_without_a_warning(tmp_path):
-    """``make docs``'s build (``sphinx-build -W --keep-going -n -b html docs ...``) into a temporary folder: every
+def test_the_site_builds_without_a_warning(built_site):
+    """``make docs``'s build (``sphinx-build -W --keep-going -n -b html docs ...``, tests/docs/conftest.py): every
     warning and every broken cross-reference fails it. A clean build took 54-105 s on this machine (2 cores shared
-    with other work; this test 68 s; some 11 s of it import the modules autodoc documents), hence slow:
-    ``make test-slow`` runs it."""
-    _requires_sphinx()
-    out = tmp_path / "html"
-    result = subprocess.run([sys.executable, "-m", "sphinx", "-W", "--keep-going", "-n", "-b", "html", str(DOCS), str(out),
-                             "-d", str(tmp_path / "doctrees")], cwd=ROOT, capture_output=True, text=True, timeout=900)
-    assert result.returncode == 0, result.stdout[-4000:] + result.stderr[-8000:]
+    with other work; some 11 s of it import the modules autodoc documents), hence slow: ``make test`` builds the
+    site beside the main suite and runs this test on that build (``make site-test``); ``make test-slow`` builds it
+    here."""
+    out = built_site
     index, envs = out / "index.html", out / "envs.html"
     assert index.is_file() and envs.is_file()
     index_html, envs_html = index.read_text(encoding="utf-8"), envs.read_text(encoding="utf-8")
