@@ -15,6 +15,9 @@ independent of the policy's actions, so subtracting it changes no optimal policy
 gradient; it removes from the returns the road-driven part common to both cars, which on these tasks
 dwarfs the effect of a residual (the critic explains almost none of the raw return's variance). The
 per-episode returns reported to the logger (``rollout/ep_rew_mean``) remain the env's own.
+
+A recurrent base (the wheelbase LQR's road memory) keeps one state for the policy's cars and one for the
+shadow cars, reset car by car where an episode ended (the native env resets a car the step it ends).
 """
 
 from __future__ import annotations
@@ -48,6 +51,9 @@ class ResidualVecEnv(VecEnvWrapper):
         self.shadow = shadow
         self._obs: np.ndarray | None = None
         self._shadow_obs: np.ndarray | None = None
+        self._state: Any = None  # the base's recurrent state for the policy's cars (None: new episodes)
+        self._shadow_state: Any = None
+        self._starts = np.ones(venv.num_envs, dtype=bool)  # the cars whose episode starts at the next step
 
     def seed(self, seed: int | None = None) -> Any:
         if self.shadow is not None:
@@ -57,6 +63,8 @@ class ResidualVecEnv(VecEnvWrapper):
     def reset(self) -> VecEnvObs:
         obs = self.venv.reset()
         self._obs = np.asarray(obs)
+        self._state = self._shadow_state = None
+        self._starts[:] = True
         if self.shadow is not None:
             self._shadow_obs = np.asarray(self.shadow.reset())
         return self.policy_input(self._obs)
@@ -64,11 +72,17 @@ class ResidualVecEnv(VecEnvWrapper):
     def step_async(self, actions: np.ndarray) -> None:
         if self._obs is None:
             raise RuntimeError("ResidualVecEnv: call reset() before step()")
-        base_action, _ = self.base.predict(self._obs)
+        base_action, self._state = self._base_predict(self._obs, self._state)
         self.venv.step_async(combine(base_action, actions))
         if self.shadow is not None:
             assert self._shadow_obs is not None
-            self.shadow.step_async(self.base.predict(self._shadow_obs)[0])
+            shadow_action, self._shadow_state = self._base_predict(self._shadow_obs, self._shadow_state)
+            self.shadow.step_async(shadow_action)
+
+    def _base_predict(self, obs: np.ndarray, state: Any) -> tuple[np.ndarray, Any]:
+        if not self.base.recurrent:
+            return self.base.predict(obs)[0], None
+        return self.base.predict(obs, state=state, episode_start=self._starts)
 
     def step_wait(self) -> VecEnvStepReturn:
         obs, reward, done, infos = self.venv.step_wait()
@@ -79,6 +93,7 @@ class ResidualVecEnv(VecEnvWrapper):
                 raise RuntimeError("ResidualVecEnv: the shadow cars' episodes went out of step with the policy's")
             reward = reward - shadow_reward
         self._obs = np.asarray(obs)  # after an autoreset: the new episode's first observation
+        self._starts = np.asarray(done, dtype=bool).copy()
         for info in infos:
             if "terminal_observation" in info:
                 info["terminal_observation"] = self.policy_input(info["terminal_observation"])

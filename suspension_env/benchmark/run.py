@@ -21,6 +21,7 @@ from typing import Any
 import numpy as np
 
 from ..controllers import CONTROLLERS
+from ..controllers.residual import load_base
 from ..evaluation import evaluate
 from ..evaluation.frames import load_frame_stack
 from ..evaluation.policies import PRETRAINED_DIR, baseline_of, check_spec, is_factory, load_factory, policy_names
@@ -51,9 +52,9 @@ class TaskResult:
 
 
 def information_of(spec: str, task: TaskSpec) -> str:
-    """The information class of a policy on ``task``: memory for a recurrent controller or a frame-stacked
-    model, preview for one that reads the road ahead (a preview controller, or any model on a task whose env
-    observes a preview), else no_preview."""
+    """The information class of a policy on ``task``: memory for a recurrent controller, a frame-stacked
+    model or a residual on a recurrent base, preview for one that reads the road ahead (a preview controller,
+    a residual on one, or any model on a task whose env observes a preview), else no_preview."""
     base = baseline_of(spec)
     if base is not None or is_factory(spec):
         who: Any = CONTROLLERS[base] if base is not None else load_factory(spec)
@@ -61,9 +62,12 @@ def information_of(spec: str, task: TaskSpec) -> str:
             return "memory"
         return "preview" if getattr(who, "needs_preview", False) else "no_preview"
     path = str(PRETRAINED_DIR / f"{spec.split(':', 1)[1]}.zip") if spec.startswith("pretrained:") else spec
-    if load_frame_stack(path) > 1:
+    base_record = load_base(path)
+    base_class = CONTROLLERS[base_record[0]] if base_record is not None else None
+    if load_frame_stack(path) > 1 or getattr(base_class, "recurrent", False):
         return "memory"
-    return "preview" if task.information == "preview" else "no_preview"
+    preview = task.information == "preview" or getattr(base_class, "needs_preview", False)
+    return "preview" if preview else "no_preview"
 
 
 def run_task(task: TaskSpec, seeds_of_policy: list[str], episodes: int | None = None, seed: int | None = None,

@@ -26,10 +26,12 @@ BASE_SUFFIX = "_base.json"
 
 
 def residual_bases() -> tuple[str, ...]:
-    """Controller names a residual policy can sit on: the cheap, stateless ones that need no episode speed."""
+    """Controller names a residual policy can sit on: those cheap enough to run under a training loop (not the
+    sampling or QP MPCs). A recurrent base (the wheelbase LQR's road memory) keeps its state beside the
+    policy's; a base that needs the episode's speed can only be built on an env whose speed is fixed."""
     from . import CONTROLLERS
 
-    return tuple(n for n, c in CONTROLLERS.items() if c.residual_base and not (c.recurrent or c.needs_speed))
+    return tuple(n for n, c in CONTROLLERS.items() if c.residual_base)
 
 
 def check_base(name: Any, where: str = "policy_base") -> str:
@@ -37,8 +39,8 @@ def check_base(name: Any, where: str = "policy_base") -> str:
     if not isinstance(name, str):
         raise TypeError(f"{where} must be a controller name (one of {residual_bases()}), got {name!r}")
     if name not in residual_bases():
-        raise ValueError(f"{where} must be one of {residual_bases()} (cheap stateless controllers that need no "
-                         f"episode speed), got {name!r}")
+        raise ValueError(f"{where} must be one of {residual_bases()} (the controllers cheap enough to run under "
+                         f"a training loop), got {name!r}")
     return name
 
 
@@ -117,6 +119,9 @@ class PolicyInput:
 class ResidualPolicy:
     """``predict`` of a residual policy: the base controller's action plus the policy's.
 
+    With a recurrent base (the wheelbase LQR) ``predict``'s state is the pair ``(base state, policy state)``,
+    both reset where ``episode_start`` is set; otherwise it is the policy's own.
+
     Parameters
     ----------
     base : the base controller, built from the env the policy drives
@@ -131,10 +136,11 @@ class ResidualPolicy:
 
     def predict(self, observation: np.ndarray, state: Any = None, episode_start: Any = None,
                 deterministic: bool = True) -> tuple[np.ndarray, Any]:
-        base_action, _ = self.base.predict(observation)
-        residual, state = self.policy.predict(self.policy_input(observation), state=state,
-                                              episode_start=episode_start, deterministic=deterministic)
-        return combine(base_action, residual), state
+        base_state, policy_state = (state if state is not None else (None, None)) if self.base.recurrent else (None, state)
+        base_action, base_state = self.base.predict(observation, state=base_state, episode_start=episode_start)
+        residual, policy_state = self.policy.predict(self.policy_input(observation), state=policy_state,
+                                                     episode_start=episode_start, deterministic=deterministic)
+        return combine(base_action, residual), ((base_state, policy_state) if self.base.recurrent else policy_state)
 
     def __repr__(self) -> str:
         return f"ResidualPolicy(base={self.base.name})"

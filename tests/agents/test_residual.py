@@ -35,9 +35,45 @@ def test_zero_residual_steps_the_env_as_the_base_controller_does():
     native.close()
 
 
+def test_a_recurrent_base_drives_every_car_with_its_own_memory_across_autoresets():
+    """The wheelbase LQR as base (half car, 0.3 s episodes: two autoresets in 70 steps) with zero residual,
+    and its shadow cars: rewards equal the native env driven by the controller alone, its road memory kept by
+    hand and reset where an episode ended; the reward over the base is exactly zero. (The native env resets
+    an ended car at the next step, Gymnasium's next-step autoreset; SB3's adapter in the same step.)"""
+    from suspension_env.controllers import WheelbaseLQR
+
+    kw = {**STATE, "episode_duration": 0.3, "warmup": 0.1,
+          "road": {"kind": "iso8608", "classes": ["C"], "speed_range": [20.0, 20.0]}}
+    a, b, c = (make_vec_env("suspension_env/HalfCar-v0", 2, seed=11, env_kwargs=kw) for _ in range(3))
+    wrapped = ResidualVecEnv(a, "lqr_wheelbase")
+    over_base = ResidualVecEnv(b, "lqr_wheelbase", shadow=c)
+    native = gym.make_vec("suspension_env/HalfCar-v0", num_envs=2, vectorization_mode="vector_entry_point", **kw)
+    alone = WheelbaseLQR(native)
+    wrapped.reset()
+    over_base.reset()
+    obs, _ = native.reset(seed=[11, 12])
+    state, starts, ends = None, np.ones(2, dtype=bool), 0
+    for _ in range(70):
+        _, r_w, done_w, _ = wrapped.step(np.zeros((2, 2), dtype=np.float32))
+        _, r_o, _, _ = over_base.step(np.zeros((2, 2), dtype=np.float32))
+        action, state = alone.predict(obs, state=state, episode_start=starts)
+        obs, r_n, term, trunc, _ = native.step(action)
+        starts = np.asarray(term) | np.asarray(trunc)
+        if starts.any():  # both cars end together (equal lengths): the reset step gives the new first obs
+            assert starts.all()
+            obs, *_ = native.step(action)
+        ends += int(starts.sum())
+        np.testing.assert_array_equal(done_w, starts)
+        np.testing.assert_allclose(r_w, r_n.astype(np.float32), rtol=1e-6)
+        np.testing.assert_array_equal(r_o, 0.0)
+    assert ends >= 4
+    for e in (wrapped, over_base, native):
+        e.close()
+
+
 def test_policy_base_is_validated_in_the_config():
     with pytest.raises(ValueError, match="policy_base must be one of"):
-        train_config({"policy_base": "lqr_wheelbase"})
+        train_config({"policy_base": "mpc"})
     assert train_config({"policy_base": "lqr"}).policy_base == "lqr"
 
 

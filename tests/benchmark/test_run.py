@@ -50,3 +50,22 @@ def test_policy_mappings_name_what_is_wrong():
         parse_policy("quarter_rally=lqr;quarter_severe=lqr", tasks)
     with pytest.raises(ValueError, match="--policy must name a policy"):
         parse_policy(" ", tasks)
+
+
+@pytest.mark.parametrize(("base", "task", "want"), [
+    (None, "half_class_c", "no_preview"), ("lqr", "half_class_c", "no_preview"),
+    ("lqr_wheelbase", "half_class_c", "memory"), ("lqr_preview", "quarter_class_c", "preview"),
+    (None, "quarter_preview", "preview"),
+])
+def test_a_residual_model_is_in_its_bases_information_class(tmp_path, base, task, want):
+    """A residual on the wheelbase LQR remembers the front wheels' road (memory); one on the preview LQR reads
+    the road ahead (preview); a plain model on a task without preview has neither."""
+    from suspension_env.benchmark.run import information_of
+    from suspension_env.controllers.residual import save_base
+    from suspension_env.tasks import get_task
+
+    model = tmp_path / "model.zip"
+    model.write_bytes(b"")
+    if base is not None:
+        save_base(model, base)
+    assert information_of(str(model), get_task(task)) == want

@@ -48,13 +48,44 @@ def test_residual_policy_is_base_plus_residual(residual):
     assert got.shape == (2, 1) and policy.predict(obs)[0].shape == (1,)
 
 
-def test_bases_are_the_stateless_controllers_without_a_speed():
-    assert {"passive", "skyhook", "lqr"} <= set(residual_bases())
-    assert not {"lqr_preview", "lqr_wheelbase", "mpc", "mpc_preview"} & set(residual_bases())
+def test_bases_are_the_controllers_cheap_enough_for_training():
+    assert {"passive", "skyhook", "lqr", "lqr_preview", "lqr_wheelbase"} <= set(residual_bases())
+    assert not {"mpc", "mpc_preview", "mpc_rt"} & set(residual_bases())
     with pytest.raises(ValueError, match="policy_base must be one of"):
-        check_base("lqr_wheelbase")
+        check_base("mpc")
     with pytest.raises(TypeError, match="policy_base must be a controller name"):
         check_base(3)
+
+
+def test_a_recurrent_base_keeps_its_memory_beside_the_policys_state():
+    """On the half car the wheelbase LQR's action depends on the front wheel's recorded road: with a zero
+    residual the residual policy must act as the controller alone, its road memory threaded through
+    ``predict``'s state and reset where ``episode_start`` says (a memoryless call would act differently)."""
+    from suspension_env.controllers import WheelbaseLQR
+
+    road = {"kind": "iso8608", "classes": ["C"], "speed_range": [20.0, 20.0]}
+    env, ref_env = (gym.make_vec("suspension_env/HalfCar-v0", num_envs=2, vectorization_mode="vector_entry_point",
+                                 observation={"mode": "state"}, road=road) for _ in range(2))
+    alone = WheelbaseLQR(ref_env)
+    policy = ResidualPolicy(WheelbaseLQR(env), Constant(0.0))
+    obs, _ = env.reset(seed=3)
+    ref_obs, _ = ref_env.reset(seed=3)
+    state = ref_state = None
+    starts = np.ones(2, dtype=bool)
+    differs = 0.0
+    for k in range(60):
+        if k == 40:  # car 1 starts a new episode: its memory is rebuilt from the wheels' heights
+            starts = np.array([False, True])
+        action, state = policy.predict(obs, state=state, episode_start=starts)
+        want, ref_state = alone.predict(ref_obs, state=ref_state, episode_start=starts)
+        np.testing.assert_array_equal(action, want)
+        differs = max(differs, float(np.abs(want - alone.predict(ref_obs)[0]).max()))
+        obs, *_ = env.step(action)
+        ref_obs, *_ = ref_env.step(want)
+        starts = np.zeros(2, dtype=bool)
+    assert differs > 1e-3  # the memory matters: without it the LQR acts otherwise
+    base_state, policy_state = state
+    assert base_state.shape == (2, alone.memory, 2) and policy_state is None
 
 
 def test_the_base_is_recorded_beside_a_model_and_read_back(tmp_path):
