@@ -24,7 +24,9 @@ class Param:
 
     ``low``/``high`` bound a number (``log``: searched on a log scale; ``integer``: an int); ``choices`` lists
     the values of a categorical one. ``relative`` marks a reward weight searched as a multiple of the env's
-    own weight of that term. ``actuator`` restricts it to ``"active"`` or ``"semi_active"`` envs.
+    own weight of that term. ``actuator`` restricts it to ``"active"`` or ``"semi_active"`` envs. ``zero``: the
+    value 0 (off) is also allowed below a log-scale range; the search samples the range, the polish that
+    follows it may step from the lower bound to 0 (where a term's optimum is none of it).
     """
 
     name: str
@@ -35,6 +37,7 @@ class Param:
     choices: tuple[Any, ...] | None = None
     relative: bool = False
     actuator: str | None = None
+    zero: bool = False
     help: str = ""
 
     def __post_init__(self) -> None:
@@ -42,12 +45,16 @@ class Param:
             raise ValueError(f"tuning parameter {self.name}: a number needs low < high, got {self.low}, {self.high}")
         if self.log and (self.low is None or self.low <= 0):
             raise ValueError(f"tuning parameter {self.name}: a log-scale range needs low > 0")
+        if self.zero and not self.log:
+            raise ValueError(f"tuning parameter {self.name}: zero (off below the range) is for a log-scale range")
         if self.actuator not in (None, "active", "semi_active"):
             raise ValueError(f"tuning parameter {self.name}: actuator must be None, 'active' or 'semi_active'")
 
 
 def _weights(*terms: str) -> tuple[Param, ...]:
-    return tuple(Param(f"reward.{t}", 1 / 30, 30.0, log=True, relative=True,
+    # the effort weight may be off: the comfort term already prices the force (the body's acceleration is
+    # the force over the mass), and on the quarter car the tuned LQR's effort weight runs down to the bound
+    return tuple(Param(f"reward.{t}", 1 / 30, 30.0, log=True, relative=True, zero=t == "effort",
                        help=f"design weight of the reward's {t!r} term, as a multiple of the env's") for t in terms)
 
 
@@ -56,7 +63,8 @@ _SHARE = Param("passive_share", 0.0, 1.5, actuator="active",
                help="share of the vehicle's damping the active car keeps (the rest is emulated away)")
 _LAW = Param("law", choices=("continuous", "on_off"), actuator="semi_active", help="the semi-active realization")
 _SKY = Param("zeta_sky", 0.02, 5.0, log=True, help="skyhook damping ratio of the sprung mass")
-_GROUND = Param("zeta_ground", 1e-6, 2.0, log=True, help="groundhook damping ratio of the unsprung mass")
+# on these tasks the tuned ground damping is often none at all (off, below the log range)
+_GROUND = Param("zeta_ground", 1e-4, 2.0, log=True, zero=True, help="groundhook damping ratio of the unsprung mass")
 
 #: controller name -> its tuning space (the controllers of :data:`suspension_env.controllers.CONTROLLERS`)
 TUNING_SPACES: dict[str, tuple[Param, ...]] = {

@@ -42,8 +42,12 @@ TUNING_SEED = 1_000_000
 TUNING_EPISODES = 64
 TUNING_TRIALS = 60
 MAX_TRIALS = 2000
-#: rounds of coordinate steps after the TPE trials (:func:`tune`'s ``polish``)
-POLISH_ROUNDS = 6
+#: the most rounds of coordinate steps after the TPE trials (:func:`tune`'s ``polish``); the polish stops before,
+#: when a round at the smallest step finds nothing better
+POLISH_ROUNDS = 80
+#: the first and the smallest polish step (a factor 1.2 and 1.025 on a log scale; 5 % and 0.6 % of a linear range)
+POLISH_STEP = 0.2
+POLISH_MIN_STEP = 0.025
 
 
 @dataclass
@@ -141,7 +145,9 @@ def _suggest(trial: Any, p: Param) -> Any:
 
 def _neighbours(point: dict[str, Any], space: tuple[Param, ...], step: float) -> list[dict[str, Any]]:
     """The coordinate variants of ``point`` inside ``space``: each number up and down by ``step`` (a factor
-    ``1 + step`` on a log scale, ``step / 4`` of the range on a linear one, 1 for an integer), each other choice."""
+    ``1 + step`` on a log scale, ``step / 4`` of the range on a linear one, 1 for an integer), stopped at the
+    parameter's bounds (so a bound itself is tried; below the lower bound of a parameter that may be off,
+    ``Param.zero``, zero), and each other choice."""
     out: list[dict[str, Any]] = []
     for p in space:
         if p.name not in point:
@@ -151,14 +157,20 @@ def _neighbours(point: dict[str, Any], space: tuple[Param, ...], step: float) ->
             cands = [c for c in p.choices if c != v]
         elif p.integer:
             cands = [v - 1, v + 1] if step >= 0.2 else []
+        elif p.log and v == 0:  # off: back into the range at its lower bound
+            cands = [p.low]
         elif p.log:
             cands = [v * (1 + step), v / (1 + step)]
+            if p.zero and v == p.low:
+                cands[1] = 0.0  # below the range's lower bound: off
         else:
             d = step / 4 * (float(p.high) - float(p.low))  # type: ignore[arg-type]
             cands = [v + d, v - d]
         for c in cands:
-            if p.choices is None and not float(p.low) <= c <= float(p.high):  # type: ignore[arg-type]
-                continue
+            if p.choices is None:
+                c = c if (p.zero and c == 0) else min(max(c, p.low), p.high)  # type: ignore[type-var]
+                if c == v:
+                    continue
             out.append({**point, p.name: c})
     return out
 
@@ -167,11 +179,12 @@ def tune(task: str | TaskSpec, controller: str, trials: int = TUNING_TRIALS, epi
          first_seed: int = TUNING_SEED, seed: int = 0, out: str | Path | None = None,
          progress: bool = False, polish: int = POLISH_ROUNDS) -> TuneResult:
     """Tune ``controller`` for ``task`` (see the module docstring); with ``out``, write ``tuning.csv``,
-    ``convergence.png`` and ``reference.yaml`` there. After the TPE trials, ``polish`` rounds of coordinate steps
-    around the best point (each parameter up and down by ``step``: 20 % of a log-scale value, 5 % of a linear
-    range, the next integer; the step halves when a round finds nothing better) settle it where no simple variant
-    does better on the tuning episodes."""
-    step = 0.2
+    ``convergence.png`` and ``reference.yaml`` there. After the TPE trials, at most ``polish`` rounds of
+    coordinate steps around the best point (each parameter up and down by ``step``, stopping at its bounds: 20 %
+    of a log-scale value, 5 % of a linear range, the next integer; the step halves when a round finds nothing
+    better and doubles, up to its first size, when one does; the polish ends when a round at
+    :data:`POLISH_MIN_STEP` finds nothing) settle it where no coordinate step does better on the tuning episodes."""
+    step = POLISH_STEP
     polish = check_int("polish", polish, 0, 100)
     spec = task if isinstance(task, TaskSpec) else get_task(task)
     if controller not in CONTROLLERS:
@@ -188,12 +201,14 @@ def tune(task: str | TaskSpec, controller: str, trials: int = TUNING_TRIALS, epi
     cfg = venv.unwrapped.config
     space = space_for(controller, cfg.actuator.mode == "semi_active")
 
-    def objective(trial: Any) -> float:
-        values = {p.name: _suggest(trial, p) for p in space}
+    def value_of(values: dict[str, Any]) -> float:
         value = float(np.mean(returns_of(to_kwargs(values, space, cfg.reward))))
         if not math.isfinite(value):
             raise ValueError(f"a non-finite return {value}")
         return value
+
+    def objective(trial: Any) -> float:
+        return value_of({p.name: _suggest(trial, p) for p in space})
 
     optuna.logging.set_verbosity(optuna.logging.WARNING)
     sampler = optuna.samplers.TPESampler(seed=seed, multivariate=True, n_startup_trials=min(10, trials))
@@ -205,25 +220,35 @@ def tune(task: str | TaskSpec, controller: str, trials: int = TUNING_TRIALS, epi
         done = [t for t in study.trials if t.state == optuna.trial.TrialState.COMPLETE]
         if not done:
             raise RuntimeError(f"tune: no trial of {controller} on {spec.id} completed (every design failed)")
-        for _ in range(polish):  # coordinate steps around the best point, halved when none improves
-            variants = _neighbours(study.best_trial.params, space, step)
+        history = [(dict(t.params), float(t.value) if t.value is not None else math.nan) for t in study.trials]
+        # the polish runs outside Optuna: it may try a parameter's "off" value (zero), which a log scale cannot hold
+        best_params, best_value = dict(study.best_trial.params), float(study.best_value)
+        for _ in range(polish):  # coordinate steps around the best point (see the docstring)
+            variants = _neighbours(best_params, space, step)
             if not variants:
                 break
-            before = study.best_value
+            before = best_value
             for v in variants:
-                study.enqueue_trial(v)
-            study.optimize(objective, n_trials=len(variants), catch=catch)
-            if study.best_value <= before:
+                try:
+                    value = value_of(v)
+                except catch:
+                    value = math.nan
+                history.append((v, value))
+                if value > best_value:
+                    best_params, best_value = v, value
+            if best_value > before:  # a step that pays is tried again, and up to twice as far
+                step = min(2 * step, POLISH_STEP)
+            elif step <= POLISH_MIN_STEP:
+                break
+            else:
                 step /= 2
-        best = study.best_trial
-        kwargs = _plain(to_kwargs(best.params, space, cfg.reward))
+        kwargs = _plain(to_kwargs(best_params, space, cfg.reward))
         tuned = returns_of(kwargs)
         textbook = returns_of({})
     finally:
         venv.close()
-    values = [float(t.value) if t.value is not None else math.nan for t in study.trials]
-    result = TuneResult(spec, controller, kwargs, float(tuned.mean()), float(textbook.mean()), values,
-                        [dict(t.params) for t in study.trials], episodes, first_seed, seed, trials, tuned, textbook)
+    result = TuneResult(spec, controller, kwargs, float(tuned.mean()), float(textbook.mean()), [v for _, v in history],
+                        [p for p, _ in history], episodes, first_seed, seed, trials, tuned, textbook)
     if out is not None:
         result.files = write_tuning(result, Path(out))
     return result

@@ -8,12 +8,12 @@ import yaml
 
 from suspension_env.benchmark import spaces
 from suspension_env.benchmark import tune as tune_module
-from suspension_env.benchmark.tune import ship, tune
+from suspension_env.benchmark.tune import TUNING_SEED, ship, tune
 from suspension_env.cli import main
 from suspension_env.controllers import LQR, Skyhook
 from suspension_env.envs.config import env_config
 from suspension_env.evaluation.rollout import rollout
-from suspension_env.tasks import references
+from suspension_env.tasks import get_task, references
 from suspension_env.tasks.references import reference, reference_env
 
 optuna = pytest.importorskip("optuna")
@@ -82,6 +82,29 @@ def test_relative_weights_become_the_envs_weights_times_the_factor_and_neighbour
     assert len(near) == 2  # 6.0 and -0.075 lie outside the space
     assert near[0] == {"zeta_sky": pytest.approx(5.0 / 1.2), "passive_share": 0.0}
     assert near[1] == {"zeta_sky": 5.0, "passive_share": pytest.approx(0.2 / 4 * 1.5)}
+    # a step past a bound stops at the bound: a share of 0.05 is tried at 0.125 and at exactly 0
+    near = tune_module._neighbours({"zeta_sky": 1.0, "passive_share": 0.05}, sky, 0.2)
+    assert [n["passive_share"] for n in near[2:]] == [pytest.approx(0.125), 0.0]
+    # a weight that may be off steps from its lower bound to 0, and from 0 back to the bound
+    effort = [p for p in spaces.space_for("lqr", semi_active=False) if p.name == "reward.effort"]
+    assert [n["reward.effort"] for n in tune_module._neighbours({"reward.effort": 1 / 30}, effort, 0.2)] == \
+        [pytest.approx(1.2 / 30), 0.0]
+    assert tune_module._neighbours({"reward.effort": 0.0}, effort, 0.2) == [{"reward.effort": 1 / 30}]
+
+
+def test_the_polish_ends_where_no_coordinate_step_does_better_on_the_tuning_episodes():
+    # after the search no design a factor 1.25 away in one weight (the variants of benchmarks/reference_variants.py)
+    # may do better on the very episodes it was tuned on: the tuned point is a local optimum, not a stopped search
+    r = tune("quarter_class_c", "lqr", trials=3, episodes=4)
+    env = reference_env(get_task("quarter_class_c"), "lqr", num_envs=4, info_signals=True)
+    try:
+        for term in ("tire_load", "travel", "effort"):
+            for factor in (1.25, 1 / 1.25):
+                kw = {"reward": {**r.kwargs["reward"], term: r.kwargs["reward"][term] * factor}}
+                other = rollout(env, LQR(env, **kw), 4, TUNING_SEED, record=0).returns.mean()
+                assert other <= r.tuned_return + 1e-9, (term, factor, other, r.tuned_return)
+    finally:
+        env.close()
 
 
 def test_a_shipped_reference_builds_the_tuned_controller_and_evaluate_uses_it(refs_dir, capsys):
