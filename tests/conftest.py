@@ -44,6 +44,8 @@ HEAVY = RAY_MODULES + (
     "tests/reliability/test_app_load.py", "tests/reliability/test_cli_inputs.py", "tests/reliability/test_interrupts.py",
     "tests/reliability/test_run_folder.py", "tests/reliability/test_training.py",
     "tests/reliability/test_training_seeds.py", "tests/reproduction/test_cli.py", "tests/test_import.py",
+    "tests/agents/test_vec_env.py::test_ppo_learns_on_it",
+    "tests/reliability/test_untrusted_files.py::test_the_algorithm_is_read_from_the_zip_metadata",
     # 10 s or more
     "tests/analysis/test_reference.py",
     "tests/benchmark/test_leaderboard.py", "tests/benchmark/test_run.py", "tests/benchmark/test_tune.py",
@@ -58,9 +60,11 @@ HEAVY = RAY_MODULES + (
     "tests/models/test_full_car.py::test_one_sided_bump_agrees_with_solve_ivp",
     "tests/models/test_no_nan.py", "tests/models/test_stepper.py::test_matches_solve_ivp_reference_on_the_report_bump",
     "tests/models/test_stepper.py::test_undamped_free_vibration_conserves_energy",
-    "tests/reproduction/test_drift.py",
-    "tests/roads/test_layouts.py::test_the_count_is_uniform_on_5_to_9",
-    "tests/roads/test_layouts.py::test_sizes_are_uniform_on_their_ranges",
+    "tests/reproduction/test_drift.py", "tests/reproduction/test_physics_facts.py",  # both recompute the documents
+    *(f"tests/roads/test_layouts.py::{name}" for name in (  # the tests of the 4000 drawn layouts (fixture many)
+        "test_the_count_is_uniform_on_5_to_9", "test_the_types_are_drawn_by_weight_2_1_2_2",
+        "test_sizes_are_uniform_on_their_ranges", "test_steps_go_up_or_down_by_halves_and_come_back",
+        "test_pothole_shapes_by_halves", "test_each_start_is_uniform_in_the_free_part_of_its_slot")),
     "tests/test_cli.py::test_analyze_full_car",
 )
 

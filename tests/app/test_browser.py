@@ -83,8 +83,9 @@ def app_url() -> Iterator[str]:
 
 
 @contextmanager
-def chromium_page() -> Iterator[object]:
-    """A page of headless Chromium (Debian's, driven by Playwright); skips, saying why, without either."""
+def chromium_page(url: str | None = None) -> Iterator[object]:
+    """A page of headless Chromium (Debian's, driven by Playwright), at ``url`` if given; skips, saying why,
+    without either."""
     try:
         from playwright.sync_api import sync_playwright
     except ImportError:
@@ -93,15 +94,17 @@ def chromium_page() -> Iterator[object]:
     with sync_playwright() as p:
         browser = p.chromium.launch(executable_path=exe, args=CHROMIUM_ARGS)
         try:
-            yield browser.new_page(viewport={"width": 1400, "height": 1000})
+            pg = browser.new_page(viewport={"width": 1400, "height": 1000})
+            if url is not None:
+                pg.goto(url)
+            yield pg
         finally:
             browser.close()
 
 
 @pytest.fixture(scope="module")
 def page(app_url: str) -> Iterator[object]:
-    with chromium_page() as pg:
-        pg.goto(app_url)  # type: ignore[attr-defined]
+    with chromium_page(app_url) as pg:
         yield pg
 
 

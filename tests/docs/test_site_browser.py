@@ -31,7 +31,6 @@ ENVS = {
     "suspension_env.envs.half_car.HalfCarEnv": "suspension_env/HalfCar-v0",
     "suspension_env.envs.full_car.FullCarEnv": "suspension_env/FullCar-v0",
 }
-TIMEOUT_MS = 120_000  # against a hang only: a page of the site loads in well under a second
 
 
 @pytest.fixture(scope="module")
@@ -51,7 +50,6 @@ def site_url(built_site: Path) -> Iterator[str]:
 @pytest.fixture(scope="module")
 def page(site_url: str) -> Iterator[object]:
     with chromium_page() as pg:
-        pg.set_default_timeout(TIMEOUT_MS)  # type: ignore[attr-defined]
         yield pg
 
 
@@ -63,7 +61,7 @@ def _indices(cell: str) -> list[int]:
 
 def test_the_search_finds_the_env(page, site_url):
     page.goto(f"{site_url}search.html?q=QuarterCar")
-    page.wait_for_selector("#search-results ul.search li a")
+    page.wait_for_selector("#search-results ul.search li a", timeout=120_000)  # against a hang only
     links = page.eval_on_selector_all("#search-results ul.search li a", "els => els.map(e => e.getAttribute('href'))")
     assert any(href.split("#", 1)[0].endswith("envs.html") for href in links), links
 
