@@ -3,6 +3,11 @@ return reaches a target, before and after, side by side in one run.
 
 Cases (issue 25):
 
+- **(a)** ``quarter_active``: PPO until the held-out return (``quarter_class_c-v1``: 32 episodes from seed
+  9 000 000) of the shipped ``quarter_active`` policy (SB3's PPO, ``configs/train/quarter_active.yaml``, 1 M
+  steps). **before** is that config, SB3's PPO on 16 cars; **after** is ``configs/train/quarter_active_fast.yaml``
+  (:class:`agents.fast_ppo.FastPPO`: the batched rollout on 64 cars, its settings in the config's header). The
+  two are configs of this tree (SB3's PPO path is today's trainer, unchanged).
 - **(b)** ``quarter_severe``: ``configs/train/quarter_severe_ars.yaml`` (ARS, a linear residual on the textbook
   LQR) until the held-out return (``quarter_severe-v1``: 32 episodes from seed 9 003 000) of the policy the
   before tree ships as ``quarter_severe`` (trained so, 1.02 M steps).
@@ -11,21 +16,22 @@ Cases (issue 25):
   batched evaluator, ``num_envs: 32``), on its config without ``policy_base_kwargs`` (this tree's config puts the
   residual on the tuned LQR, which starts above the target: the same task as before is the textbook base).
 
-(a) (PPO on ``quarter_active``) and (c) (the 12-trial sweep) are not measured here: their "after" trainer
-does not exist yet.
+(c) (the 12-trial sweep) is not measured here: its "after" trainer does not exist yet.
 
+The runs of a case alternate, before then after, seed by seed, so that a change of the machine's load hits
+both; the load average is printed beside every run, and with several seeds the table ends with the medians.
 Every run is ``train.py --config C --seed S --run-dir R --no-progress --no-evaluation`` in its own process
 (``cwd`` and ``PYTHONPATH`` the run's tree), started one after another, never two at once. Each run
-checkpoints as its config says (every 16 384 steps, at most once per ARS iteration); a checkpoint's time is
-its ``.zip``'s modification time minus the launch of the process (so imports, env and model construction
-and the periodic evaluations of the run are in it). A run stops at ``--budget`` seconds (SIGINT: it
-checkpoints once more and exits) or at the config's timesteps. Afterwards this process evaluates the
-checkpoints in order, each on the same held-out episodes as the target (``suspension_env.evaluation
-.evaluate``), until one reaches the target. Held-out episodes only measure here: nothing is selected,
-tuned or trained on them.
+checkpoints as its config says ((a) every 40 960 steps before, 32 768 after; (b) every 16 384 steps, at most
+once per ARS iteration); a checkpoint's time is its ``.zip``'s modification time minus the launch of the
+process (so imports, env and model construction and the periodic evaluations of the run are in it). A run
+stops at ``--budget`` seconds (SIGINT: it checkpoints once more and exits) or at the config's timesteps.
+Afterwards this process evaluates the checkpoints in order, each on the same held-out episodes as the target
+(``suspension_env.evaluation.evaluate``), until one reaches the target. Held-out episodes only measure here:
+nothing is selected, tuned or trained on them.
 
-Run: ``.venv/bin/python benchmarks/time_to_policy.py`` (about 15 minutes on 2 cores with the defaults:
-the before run takes most of its 600 s budget).
+Run: ``.venv/bin/python benchmarks/time_to_policy.py --cases a,b`` (about 20 minutes on 2 cores with the
+defaults: (b)'s before run takes most of its 600 s budget, (a)'s about 150 s).
 """
 
 from __future__ import annotations
@@ -39,16 +45,31 @@ import subprocess
 import sys
 import tempfile
 import time
+from dataclasses import dataclass
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from training_speed import worktrees  # noqa: E402  (benchmarks/ is a folder of scripts)
 
 ROOT = Path(__file__).resolve().parents[1]
-#: case: (training config, task, the before tree's shipped model whose held-out return is the target,
-#: config keys the after run drops to train what the before run trains)
-CASES = {"b": ("quarter_severe_ars", "quarter_severe-v1", "suspension_env/pretrained/quarter_severe.zip",
-               ("policy_base_kwargs",))}
+
+
+@dataclass(frozen=True)
+class Case:
+    """What a case trains before and after, and the target."""
+
+    task: str  #: the task whose held-out episodes measure
+    target: str  #: the before tree's shipped model whose held-out return is the target
+    before: str  #: the before run's training config
+    after: str  #: the after run's training config
+    drop: tuple[str, ...] = ()  #: config keys the after run drops, to train what the before run trains
+    before_tree: bool = True  #: the before run is ``--before REV``'s tree (False: this tree, a config of its own)
+
+
+CASES = {"a": Case("quarter_class_c-v1", "suspension_env/pretrained/quarter_active.zip", "quarter_active",
+                   "quarter_active_fast", before_tree=False),
+         "b": Case("quarter_severe-v1", "suspension_env/pretrained/quarter_severe.zip", "quarter_severe_ars",
+                   "quarter_severe_ars", ("policy_base_kwargs",))}
 
 
 def config_file(tree: Path, config: str, drop: tuple[str, ...], folder: Path) -> str:
@@ -102,15 +123,19 @@ def heldout_returns(task_id: str, policies: list[str]) -> dict[str, float]:
     return {name: float(statistics.fmean(res.returns)) for name, res in zip(policies, rolled, strict=True)}
 
 
-def first_reaching(task_id: str, points: list[tuple[int, float, Path]], target: float) -> dict:
-    """The first checkpoint (in timesteps) whose held-out return reaches ``target``, and the best seen."""
+def first_reaching(task_id: str, points: list[tuple[int, float, Path]], target: float, chunk: int = 4) -> dict:
+    """The first checkpoint (in timesteps) whose held-out return reaches ``target``, and the best seen; the
+    checkpoints evaluated ``chunk`` at a time, in order (one evaluation call each: one env build)."""
     best = (-float("inf"), None)
-    for steps, seconds, path in points:
-        ret = heldout_returns(task_id, [str(path)])[str(path)]
-        if ret > best[0]:
-            best = (ret, steps)
-        if ret >= target:
-            return {"steps": steps, "seconds": seconds, "return": ret, "best": best}
+    for start in range(0, len(points), chunk):
+        part = points[start:start + chunk]
+        returns = heldout_returns(task_id, [str(path) for _, _, path in part])
+        for steps, seconds, path in part:
+            ret = returns[str(path)]
+            if ret > best[0]:
+                best = (ret, steps)
+            if ret >= target:
+                return {"steps": steps, "seconds": seconds, "return": ret, "best": best}
     return {"steps": None, "seconds": None, "return": None, "best": best}
 
 
@@ -119,11 +144,48 @@ def seconds(row: dict) -> str:
     return f"{row['seconds']:.0f}" if row["seconds"] is not None else f"> {row['wall']:.0f}"
 
 
+def one_run(case: str, label: str, seed: int, tree: Path, config: str, target: float, tmp: Path,
+            budget: float) -> dict:
+    """One training run of a case and the first of its checkpoints that reaches the target (a result row)."""
+    c = CASES[case]
+    run_dir = tmp / f"{case}-{label}-{seed}"
+    load = os.getloadavg()[0]
+    run = run_training(tree, config_file(tree, config, c.drop if label == "after" else (), tmp), seed, run_dir,
+                       budget)
+    if run["rc"] not in (0, 130):
+        print(run["tail"], file=sys.stderr)
+        raise SystemExit(f"{label} run of {config} failed (exit {run['rc']})")
+    points = checkpoints(run_dir, run["t0"])
+    hit = first_reaching(c.task, points, target)
+    row = {"case": case, "variant": label, "seed": seed, **hit, "wall": run["wall"],
+           "steps_per_s": points[-1][0] / max(points[-1][1], 1e-9) if points else 0.0,
+           "load": (load + os.getloadavg()[0]) / 2}
+    reached = (f"reached at {hit['steps']} steps, {hit['seconds']:.0f} s ({hit['return']:.1f})"
+               if hit["steps"] is not None else
+               f"not reached in {run['wall']:.0f} s (best {hit['best'][0]:.1f} at {hit['best'][1]})")
+    print(f"  seed {seed} {label:6s} ({config}): {reached}; {row['steps_per_s']:.0f} steps/s; load average "
+          f"{row['load']:.1f}", flush=True)
+    return row
+
+
+def median_row(rows: list[dict]) -> dict:
+    """The medians of a variant's runs: seconds and steps to target (a run that did not reach it counts as its
+    wall time, and a median that is such a run is shown as "> wall"), steps/s and load."""
+    ranked = sorted(rows, key=lambda r: r["seconds"] if r["seconds"] is not None else r["wall"])
+    mid = ranked[(len(ranked) - 1) // 2]  # the lower median: one of the runs
+    return {**mid, "steps_per_s": statistics.median(r["steps_per_s"] for r in rows),
+            "load": statistics.median(r["load"] for r in rows)}
+
+
+def steps(row: dict) -> str:
+    return str(row["steps"]) if row["steps"] is not None else "-"
+
+
 def main(argv: list[str] | None = None) -> int:
     p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    p.add_argument("--cases", default="b", help=f"cases to run, of {sorted(CASES)} (default b)")
+    p.add_argument("--cases", default="a,b", help=f"cases to run, of {sorted(CASES)} (default a,b)")
     p.add_argument("--seeds", default="0", help="training seeds, comma separated (default 0)")
-    p.add_argument("--before", default="bd681ee", help="the commit of the 'before' trainer (default bd681ee)")
+    p.add_argument("--before", default="bd681ee", help="the commit of the 'before' trainer of (b) (default bd681ee)")
     p.add_argument("--budget", type=float, default=600.0, help="wall seconds per run before SIGINT (default 600)")
     args = p.parse_args(argv)
     seeds = [int(s) for s in args.seeds.split(",")]
@@ -132,41 +194,32 @@ def main(argv: list[str] | None = None) -> int:
     if unknown:
         p.error(f"--cases: unknown {unknown}; allowed: {sorted(CASES)}")
     rows = []
-    with worktrees({"before": args.before}) as (_, trees), tempfile.TemporaryDirectory() as tmp:
-        trees = {"before": trees["before"], "after": ROOT}
+    revisions = {"before": args.before} if any(CASES[c].before_tree for c in cases) else {}
+    with worktrees(revisions) as (_, made), tempfile.TemporaryDirectory() as tmp:
         for case in cases:
-            config, task_id, shipped, drop = CASES[case]
-            target_policy = str(trees["before"] / shipped)
-            target = heldout_returns(task_id, [target_policy])[target_policy]
-            print(f"({case}) {config} on {task_id}: target {target:.1f} (the held-out return of the before tree's "
-                  f"{shipped})", flush=True)
+            c = CASES[case]
+            before = made["before"] if c.before_tree else ROOT
+            target_policy = str(before / c.target)
+            target = heldout_returns(c.task, [target_policy])[target_policy]
+            print(f"({case}) {c.before} -> {c.after} on {c.task}: target {target:.1f} (the held-out return of the "
+                  f"before tree's {c.target})", flush=True)
             for seed in seeds:
-                for label, tree in trees.items():
-                    run_dir = Path(tmp) / f"{case}-{label}-{seed}"
-                    run = run_training(tree, config_file(tree, config, drop if label == "after" else (), Path(tmp)),
-                                       seed, run_dir, args.budget)
-                    if run["rc"] not in (0, 130):
-                        print(run["tail"], file=sys.stderr)
-                        raise SystemExit(f"{label} run of {config} failed (exit {run['rc']})")
-                    points = checkpoints(run_dir, run["t0"])
-                    hit = first_reaching(task_id, points, target)
-                    last_steps = points[-1][0] if points else 0
-                    rows.append({"case": case, "variant": label, "seed": seed, **hit, "wall": run["wall"],
-                                 "steps_per_s": last_steps / max(points[-1][1], 1e-9) if points else 0.0})
-                    reached = (f"reached at {hit['steps']} steps, {hit['seconds']:.0f} s ({hit['return']:.1f})"
-                               if hit["steps"] is not None else
-                               f"not reached in {run['wall']:.0f} s (best {hit['best'][0]:.1f} at {hit['best'][1]})")
-                    print(f"  seed {seed} {label:6s}: {reached}; {rows[-1]['steps_per_s']:.0f} steps/s", flush=True)
-    print("\n| case | seed | before: s to target | after: s to target | before / after | steps/s before | after |")
-    print("|---|---|---|---|---|---|---|")
+                for label, tree, config in (("before", before, c.before), ("after", ROOT, c.after)):
+                    rows.append(one_run(case, label, seed, tree, config, target, Path(tmp), args.budget))
+    print("\n| case | seed | before: s to target | after: s to target | before / after | steps to target before | "
+          "after | steps/s before | after | load average |")
+    print("|---|---|---|---|---|---|---|---|---|---|")
     for case in cases:
-        for seed in seeds:
-            b, a = (next(r for r in rows if (r["case"], r["seed"], r["variant"]) == (case, seed, v))
-                    for v in ("before", "after"))
+        runs = {v: [r for r in rows if (r["case"], r["variant"]) == (case, v)] for v in ("before", "after")}
+        lines = [(str(seed), *(next(r for r in runs[v] if r["seed"] == seed) for v in ("before", "after")))
+                 for seed in seeds]
+        if len(seeds) > 1:
+            lines.append(("median", median_row(runs["before"]), median_row(runs["after"])))
+        for label, b, a in lines:
             ratio = (f"{b['seconds'] / a['seconds']:.1f}x" if b["seconds"] is not None and a["seconds"] is not None
                      else "n/a")
-            print(f"| ({case}) | {seed} | {seconds(b)} | {seconds(a)} | {ratio} | {b['steps_per_s']:.0f} | "
-                  f"{a['steps_per_s']:.0f} |")
+            print(f"| ({case}) | {label} | {seconds(b)} | {seconds(a)} | {ratio} | {steps(b)} | {steps(a)} | "
+                  f"{b['steps_per_s']:.0f} | {a['steps_per_s']:.0f} | {b['load']:.1f} / {a['load']:.1f} |")
     return 0
 
 
