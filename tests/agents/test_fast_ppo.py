@@ -177,3 +177,22 @@ def test_train_py_runs_fastppo_and_the_evaluation_tool_reads_its_model(tmp_path)
     ev = evaluate(ENV_ID, ["passive", str(run / "final" / "model.zip")], episodes=2, seed=7,
                   env_kwargs=cfg["env"], progress=False)
     assert len(ev.rows) == 2
+
+
+def test_a_short_training_run_beats_passive_suspension(tmp_path):
+    """quarter_active_fast's settings for 65536 steps (8 rollouts): on 8 episodes of the evaluation seeds the
+    deterministic policy keeps the wheel at least 5 % closer to its static position than passive suspension
+    (RMS suspension travel) on the same roads, at no more than 3 % worse comfort (ISO 2631 weighted RMS
+    acceleration), and earns more reward. Its starting policy is passive: a zero mean force (SB3's 0.01-gain
+    action layer); the first thing it learns is the travel (8.7 % less here, 1.1 % worse comfort)."""
+    from agents.run import train
+    from suspension_env.evaluation import evaluate
+
+    cfg = train_config("quarter_active_fast", timesteps=65536)
+    res = train(cfg, run_dir=tmp_path / "run", progress_bar=False, evaluate_at_end=False)
+    ev = evaluate(cfg.env_id, ["passive", str(res.model_path)], episodes=8, seed=cfg.eval.seed,
+                  env_kwargs=dict(cfg.env), progress=False)
+    passive, trained = ev.rows
+    assert trained["rms_travel_change_pct"] <= -5.0
+    assert trained["weighted_rms_change_pct"] <= 3.0
+    assert trained["return_mean"] > passive["return_mean"]

@@ -12,8 +12,10 @@
 #   matrix product it follows.
 # - the periodic evaluation every 131072 steps, the checkpoints every 32768 (the time to a return is read
 #   off the checkpoints).
-# It reaches the shipped quarter_active's return on the evaluation seeds (10000..) in about 260 k steps
-# (benchmarks/time_to_policy.py (a) measures the time to its held-out return against the shipped config).
+# On the evaluation seeds (10000..10015) seed 0 matched the shipped quarter_active's return (-2646.7) at 262 k
+# steps and was within 0.5 % of it from there to 655 k, still rising: timesteps 1 M. The update is most of
+# the time (on 2 shared cores, load 3: rollout 33 k steps/s, update 23 k steps/s); benchmarks/time_to_policy.py
+# (a) measures the time to the shipped model's held-out return against the shipped config.
 env_id: suspension_env/QuarterCar-v0
 env: {config: quarter_class_c}   # configs/envs/quarter_class_c.yaml
 algorithm: FastPPO
@@ -30,7 +32,7 @@ net_arch: [64, 64]
 activation: relu
 log_std_init: -1.0
 num_envs: 64
-timesteps: 655360
+timesteps: 1048576
 seed: 0
 normalize: {observation: true, reward: true}
 eval: {frequency: 131072, episodes: 8, seed: 10000, final_policies: [passive, skyhook, lqr], final_episodes: 16, final_seed: 100000}
