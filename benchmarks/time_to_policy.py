@@ -169,12 +169,17 @@ def one_run(case: str, label: str, seed: int, tree: Path, config: str, target: f
 
 
 def median_row(rows: list[dict]) -> dict:
-    """The medians of a variant's runs: seconds and steps to target (a run that did not reach it counts as its
-    wall time, and a median that is such a run is shown as "> wall"), steps/s and load."""
+    """The medians of a variant's runs: seconds and steps to target, steps/s and load. When a run did not reach
+    the target the seconds are the lower median with such a run counted as its wall time (shown "> wall" when
+    the median is one)."""
+    out = {**rows[0], "steps_per_s": statistics.median(r["steps_per_s"] for r in rows),
+           "load": statistics.median(r["load"] for r in rows)}
+    if all(r["seconds"] is not None for r in rows):
+        return {**out, "seconds": statistics.median(r["seconds"] for r in rows),
+                "steps": round(statistics.median(r["steps"] for r in rows))}
     ranked = sorted(rows, key=lambda r: r["seconds"] if r["seconds"] is not None else r["wall"])
     mid = ranked[(len(ranked) - 1) // 2]  # the lower median: one of the runs
-    return {**mid, "steps_per_s": statistics.median(r["steps_per_s"] for r in rows),
-            "load": statistics.median(r["load"] for r in rows)}
+    return {**out, "seconds": mid["seconds"], "steps": mid["steps"], "wall": mid["wall"]}
 
 
 def steps(row: dict) -> str:
