@@ -7,9 +7,9 @@ config_sha256: 79aab70c81d4e6f32d0dff85fa6affad5c7ec92b59c53a7629161c0386792076
 references:
   groundhook:
     kwargs:
-      zeta_ground: 2.07732e-05
-      passive_share: 1.16604
-    tuning_return: -1058.191
+      zeta_ground: 0.0
+      passive_share: 1.16939
+    tuning_return: -1058.168
     textbook_return: -1173.723
     tuning_episodes:
       first_seed: 1000000
@@ -44,10 +44,10 @@ references:
   lqr:
     kwargs:
       reward:
-        tire_load: 3.38404
-        travel: 4.31038
-        effort: 0.0712593
-    tuning_return: -770.865
+        tire_load: 3.09792
+        travel: 4.63056
+        effort: 0.0669805
+    tuning_return: -770.511
     textbook_return: -771.967
     tuning_episodes:
       first_seed: 1000000
@@ -63,10 +63,10 @@ references:
   lqr_wheelbase:
     kwargs:
       reward:
-        tire_load: 3.0
-        travel: 4.16667
-        effort: 0.0694444
-    tuning_return: -576.188
+        tire_load: 3.075
+        travel: 4.47421
+        effort: 0.0745257
+    tuning_return: -576.093
     textbook_return: -576.914
     tuning_episodes:
       first_seed: 1000000
@@ -82,10 +82,10 @@ references:
   mpc_rt:
     kwargs:
       lqr_reward:
-        tire_load: 3.38404
-        travel: 4.31038
-        effort: 0.0712593
-    tuning_return: -760.959
+        tire_load: 3.09792
+        travel: 4.63056
+        effort: 0.0669805
+    tuning_return: -761.018
     textbook_return: -762.583
     tuning_episodes:
       first_seed: 1000000

@@ -7,9 +7,9 @@ config_sha256: fcab7c72b2b6a930fc11bfe8a7031db0f954204b028a476ed90d88e6865e598e
 references:
   groundhook:
     kwargs:
-      zeta_ground: 1.53868e-05
-      passive_share: 1.26376
-    tuning_return: -1115.058
+      zeta_ground: 0.0
+      passive_share: 1.26768
+    tuning_return: -1115.039
     textbook_return: -1241.137
     tuning_episodes:
       first_seed: 1000000
@@ -44,10 +44,10 @@ references:
   lqr:
     kwargs:
       reward:
-        tire_load: 4.45509
-        travel: 1.57606
-        effort: 0.0351853
-    tuning_return: -802.963
+        tire_load: 4.32312
+        travel: 1.83656
+        effort: 0.0358851
+    tuning_return: -802.915
     textbook_return: -805.806
     tuning_episodes:
       first_seed: 1000000
@@ -63,10 +63,10 @@ references:
   lqr_wheelbase:
     kwargs:
       reward:
-        tire_load: 5.0
-        travel: 1.66667
-        effort: 0.0578704
-    tuning_return: -612.923
+        tire_load: 5.10339
+        travel: 1.60334
+        effort: 0.0563722
+    tuning_return: -612.883
     textbook_return: -613.895
     tuning_episodes:
       first_seed: 1000000
@@ -82,10 +82,10 @@ references:
   mpc_rt:
     kwargs:
       lqr_reward:
-        tire_load: 4.45509
-        travel: 1.57606
-        effort: 0.0351853
-    tuning_return: -789.998
+        tire_load: 4.32312
+        travel: 1.83656
+        effort: 0.0358851
+    tuning_return: -789.771
     textbook_return: -792.941
     tuning_episodes:
       first_seed: 1000000

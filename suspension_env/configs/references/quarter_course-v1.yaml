@@ -7,9 +7,9 @@ config_sha256: 024f35cd9020353aff8df55addef420addf04d845d58c21ed7639b837d446fa8
 references:
   groundhook:
     kwargs:
-      zeta_ground: 1.29976e-05
-      passive_share: 0.91973
-    tuning_return: -10145.31
+      zeta_ground: 0.0
+      passive_share: 0.918748
+    tuning_return: -10145.305
     textbook_return: -10777.039
     tuning_episodes:
       first_seed: 1000000
@@ -44,10 +44,10 @@ references:
   lqr:
     kwargs:
       reward:
-        tire_load: 15.7942
-        travel: 108.353
-        effort: 0.210208
-    tuning_return: -9890.597
+        tire_load: 3.07326
+        travel: 84.7384
+        effort: 31.6442
+    tuning_return: -9843.551
     textbook_return: -10135.967
     tuning_episodes:
       first_seed: 1000000
@@ -63,10 +63,10 @@ references:
   mpc_rt:
     kwargs:
       lqr_reward:
-        tire_load: 15.7942
-        travel: 108.353
-        effort: 0.210208
-    tuning_return: -8699.281
+        tire_load: 3.07326
+        travel: 84.7384
+        effort: 31.6442
+    tuning_return: -8708.248
     textbook_return: -8935.967
     tuning_episodes:
       first_seed: 1000000

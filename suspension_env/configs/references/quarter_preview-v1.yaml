@@ -7,9 +7,9 @@ config_sha256: d0ea61b14a90d117cbdeff3271efcef191729318efebdf9e782f379d98ed2468
 references:
   groundhook:
     kwargs:
-      zeta_ground: 8.74124e-06
-      passive_share: 0.879611
-    tuning_return: -2845.872
+      zeta_ground: 0.0
+      passive_share: 0.881248
+    tuning_return: -2845.864
     textbook_return: -3138.043
     tuning_episodes:
       first_seed: 1000000
@@ -44,10 +44,10 @@ references:
   lqr:
     kwargs:
       reward:
-        tire_load: 40.0
-        travel: 8.0
-        effort: 0.0482253
-    tuning_return: -2632.014
+        tire_load: 40.9756
+        travel: 8.2
+        effort: 0.0
+    tuning_return: -2631.708
     textbook_return: -2632.15
     tuning_episodes:
       first_seed: 1000000
@@ -64,9 +64,9 @@ references:
     kwargs:
       reward:
         tire_load: 40.0
-        travel: 6.66667
-        effort: 0.0578704
-    tuning_return: -1342.573
+        travel: 6.36364
+        effort: 0.0
+    tuning_return: -1342.46
     textbook_return: -1343.126
     tuning_episodes:
       first_seed: 1000000
@@ -82,10 +82,10 @@ references:
   mpc_rt:
     kwargs:
       lqr_reward:
-        tire_load: 40.0
-        travel: 8.0
-        effort: 0.0482253
-    tuning_return: -2574.015
+        tire_load: 40.9756
+        travel: 8.2
+        effort: 0.0
+    tuning_return: -2574.042
     textbook_return: -2574.145
     tuning_episodes:
       first_seed: 1000000

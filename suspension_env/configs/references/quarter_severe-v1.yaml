@@ -7,9 +7,9 @@ config_sha256: cc77199ad1992d8d4f33a80e8ef5bd509ca204e95d21be18cecebd3071a44bfd
 references:
   groundhook:
     kwargs:
-      zeta_ground: 0.000191497
-      passive_share: 1.33766
-    tuning_return: -50900.144
+      zeta_ground: 0.0
+      passive_share: 1.35698
+    tuning_return: -50871.304
     textbook_return: -66671.694
     tuning_episodes:
       first_seed: 1000000
@@ -44,10 +44,10 @@ references:
   lqr:
     kwargs:
       reward:
-        tire_load: 18.1016
-        travel: 58.1991
-        effort: 0.0586999
-    tuning_return: -40014.014
+        tire_load: 18.9636
+        travel: 59.6541
+        effort: 0.0
+    tuning_return: -40007.316
     textbook_return: -43477.916
     tuning_episodes:
       first_seed: 1000000
@@ -63,10 +63,10 @@ references:
   mpc_rt:
     kwargs:
       lqr_reward:
-        tire_load: 18.1016
-        travel: 58.1991
-        effort: 0.0586999
-    tuning_return: -49480.421
+        tire_load: 18.9636
+        travel: 59.6541
+        effort: 0.0
+    tuning_return: -49470.058
     textbook_return: -52115.279
     tuning_episodes:
       first_seed: 1000000
