@@ -7,9 +7,9 @@ config_sha256: 63a7372b95cf259c530c66efea9f7def5525b02bb8b5e412da0968e6ab2c65bf
 references:
   groundhook:
     kwargs:
-      zeta_ground: 0.442356
+      zeta_ground: 0.444471
       law: continuous
-    tuning_return: -3732.962
+    tuning_return: -3733.459
     textbook_return: -5758.897
     tuning_episodes:
       first_seed: 1000000
@@ -24,11 +24,11 @@ references:
     date: '2026-12-24'
   hybrid:
     kwargs:
-      alpha: 0.745894
-      zeta_sky: 0.322627
-      zeta_ground: 1.04572
+      alpha: 0.601262
+      zeta_sky: 0.86766
+      zeta_ground: 0.469351
       law: continuous
-    tuning_return: -2995.825
+    tuning_return: -2863.755
     textbook_return: -4981.703
     tuning_episodes:
       first_seed: 1000000
@@ -60,10 +60,10 @@ references:
   lqr:
     kwargs:
       reward:
-        tire_load: 40.0
-        travel: 10.56
+        tire_load: 42.0
+        travel: 10.3024
         effort: 0.1
-    tuning_return: -2690.599
+    tuning_return: -2690.201
     textbook_return: -2692.1
     tuning_episodes:
       first_seed: 1000000
