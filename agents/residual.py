@@ -51,7 +51,7 @@ class ResidualVecEnv(VecEnvWrapper):
         self.shadow = shadow
         self._obs: np.ndarray | None = None
         self._shadow_obs: np.ndarray | None = None
-        self._state: Any = None  # the base's recurrent state for the policy's cars (None: new episodes)
+        self._state: Any = None  # the base's recurrent state for the policy's cars (None: new episodes or none)
         self._shadow_state: Any = None
         self._starts = np.ones(venv.num_envs, dtype=bool)  # the cars whose episode starts at the next step
 
@@ -72,17 +72,13 @@ class ResidualVecEnv(VecEnvWrapper):
     def step_async(self, actions: np.ndarray) -> None:
         if self._obs is None:
             raise RuntimeError("ResidualVecEnv: call reset() before step()")
-        base_action, self._state = self._base_predict(self._obs, self._state)
+        base_action, self._state = self.base.predict(self._obs, state=self._state, episode_start=self._starts)
         self.venv.step_async(combine(base_action, actions))
         if self.shadow is not None:
             assert self._shadow_obs is not None
-            shadow_action, self._shadow_state = self._base_predict(self._shadow_obs, self._shadow_state)
+            shadow_action, self._shadow_state = self.base.predict(self._shadow_obs, state=self._shadow_state,
+                                                                  episode_start=self._starts)
             self.shadow.step_async(shadow_action)
-
-    def _base_predict(self, obs: np.ndarray, state: Any) -> tuple[np.ndarray, Any]:
-        if not self.base.recurrent:
-            return self.base.predict(obs)[0], None
-        return self.base.predict(obs, state=state, episode_start=self._starts)
 
     def step_wait(self) -> VecEnvStepReturn:
         obs, reward, done, infos = self.venv.step_wait()

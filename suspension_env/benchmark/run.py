@@ -58,7 +58,7 @@ def information_of(spec: str, task: TaskSpec) -> str:
     base = baseline_of(spec)
     if base is not None or is_factory(spec):
         who: Any = CONTROLLERS[base] if base is not None else load_factory(spec)
-        if getattr(who, "recurrent", False) or base == "lqr_wheelbase" or getattr(who, "memory", False):
+        if getattr(who, "recurrent", False) or getattr(who, "memory", False):
             return "memory"
         return "preview" if getattr(who, "needs_preview", False) else "no_preview"
     path = str(PRETRAINED_DIR / f"{spec.split(':', 1)[1]}.zip") if spec.startswith("pretrained:") else spec

@@ -52,10 +52,9 @@ class Param:
 
 
 def _weights(*terms: str) -> tuple[Param, ...]:
-    # the effort weight may be off: the comfort term already prices the force (the body's acceleration is
-    # the force over the mass), and on the quarter car the tuned LQR's effort weight runs down to the bound
-    # and may be large: on the course the tuned LQR's effort weight ran into a bound of 30 x the reward's (an LQR
-    # that does less over bumps and potholes)
+    # the effort weight may be off (the comfort term already prices the force: the body's acceleration is the
+    # force over the mass; the quarter car's tuned LQRs take 0) or large (the course's tuned LQR ran into a bound
+    # of 30 x the reward's: an LQR that does less over bumps and potholes)
     return tuple(Param(f"reward.{t}", 1 / 30, 1000.0 if t == "effort" else 30.0, log=True, relative=True,
                        zero=t == "effort", help=f"design weight of the reward's {t!r} term, as a multiple of the env's")
                  for t in terms)

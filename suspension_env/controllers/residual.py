@@ -119,8 +119,8 @@ class PolicyInput:
 class ResidualPolicy:
     """``predict`` of a residual policy: the base controller's action plus the policy's.
 
-    With a recurrent base (the wheelbase LQR) ``predict``'s state is the pair ``(base state, policy state)``,
-    both reset where ``episode_start`` is set; otherwise it is the policy's own.
+    ``predict``'s state is the pair ``(base state, policy state)`` (``None`` for a stateless one), each reset
+    where ``episode_start`` is set: a recurrent base (the wheelbase LQR's road memory) keeps its own.
 
     Parameters
     ----------
@@ -136,11 +136,11 @@ class ResidualPolicy:
 
     def predict(self, observation: np.ndarray, state: Any = None, episode_start: Any = None,
                 deterministic: bool = True) -> tuple[np.ndarray, Any]:
-        base_state, policy_state = (state if state is not None else (None, None)) if self.base.recurrent else (None, state)
+        base_state, policy_state = (None, None) if state is None else state
         base_action, base_state = self.base.predict(observation, state=base_state, episode_start=episode_start)
         residual, policy_state = self.policy.predict(self.policy_input(observation), state=policy_state,
                                                      episode_start=episode_start, deterministic=deterministic)
-        return combine(base_action, residual), ((base_state, policy_state) if self.base.recurrent else policy_state)
+        return combine(base_action, residual), (base_state, policy_state)
 
     def __repr__(self) -> str:
         return f"ResidualPolicy(base={self.base.name})"

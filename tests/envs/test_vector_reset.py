@@ -35,12 +35,17 @@ def _single_episode(env_id: str, seed: int | None, actions: np.ndarray, env: gym
     if env is None:
         env = gym.make(env_id, **({"config": config} if config else {}))
     obs, _ = env.reset(seed=seed)
+    return env, *_steps(env, obs, actions)
+
+
+def _steps(env: gym.Env | gym.vector.VectorEnv, obs: np.ndarray, actions: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The observations (``obs`` first) and rewards of stepping ``env`` with each of ``actions`` in turn."""
     observations, rewards = [obs], []
     for a in actions:
         obs, reward, *_ = env.step(a.astype(np.float32))
         observations.append(obs)
         rewards.append(reward)
-    return env, np.stack(observations), np.array(rewards)
+    return np.stack(observations), np.asarray(rewards)
 
 
 @pytest.mark.parametrize("env_id", suspension_env.ENV_IDS)
@@ -51,12 +56,7 @@ def test_vector_reset_starts_the_single_envs_episodes(env_id, seed):
     vec = gym.make_vec(env_id, num_envs=n, vectorization_mode="vector_entry_point")
     actions = _actions(vec.action_space.shape)
     obs, _ = vec.reset(seed=seed)
-    observations, rewards = [obs], []
-    for a in actions:
-        obs, reward, *_ = vec.step(a.astype(np.float32))
-        observations.append(obs)
-        rewards.append(reward)
-    vec_obs, vec_rewards = np.stack(observations), np.stack(rewards)
+    vec_obs, vec_rewards = _steps(vec, obs, actions)
     # an autoreset of the compared envs: each starts its next episode from its own generator, as the single env
     # does at its next reset without a seed
     again = vec.reset_now(np.array(rows))
