@@ -22,6 +22,7 @@ from suspension_env.evaluation.frames import save_frame_stack
 from suspension_env.evaluation.policies import save_normalization
 
 from . import manifest
+from .run_folder import atomic_write, temporary
 
 
 class NonFiniteTraining(RuntimeError):
@@ -99,25 +100,6 @@ def finite_parameters(model: Any) -> bool:
     return policy_problem(model) is None
 
 
-def temporary(path: Path) -> Path:
-    """A temporary name beside ``path`` for this process only (with its pid; the suffix kept, as SB3 and NumPy
-    add theirs to a name without one): two processes never write the same temporary file."""
-    return path.with_name(f"{path.name}.{os.getpid()}.tmp{path.suffix}")
-
-
-def atomic_write(path: Path, write: Any) -> None:
-    """``write(tmp)`` then rename ``tmp`` over ``path``: a crash leaves the previous file intact. An ``OSError``
-    (a read-only folder, a full disk) removes the temporary file and is raised again naming ``path``."""
-    tmp = temporary(path)
-    try:
-        write(tmp)
-        os.replace(tmp, path)
-    except OSError as exc:
-        with contextlib.suppress(OSError):
-            tmp.unlink()
-        raise OSError(exc.errno, exc.strerror or str(exc), str(path)) from exc
-
-
 _atomic = atomic_write
 
 
@@ -161,7 +143,7 @@ def save_checkpoint(model: Any, folder: Path, stem: str, replay_buffer: bool,
     """Write ``<stem>.zip``, its VecNormalize state and observation statistics (and replay buffer, the base
     controller of a residual policy, the frame stack of a policy observing several observations), each
     atomically (a crash leaves the previous files intact), then record them with their sizes and SHA-256 in
-    the folder's manifest (:mod:`agents.manifest`). ``companions``: more files, ``{suffix: write(path)}``
+    the folder's manifest (:mod:`suspension_env.agents.manifest`). ``companions``: more files, ``{suffix: write(path)}``
     (the imitation phase's state), written and recorded the same way.
 
     A policy with a non-finite parameter (or a degenerate action std) is never saved: :class:`NonFiniteTraining`
@@ -335,7 +317,7 @@ class SeededEvalCallback(EvalCallback):
 
     def evaluate_now(self) -> bool:
         """One evaluation at once, at the model's current ``num_timesteps``, outside ``learn`` (the imitation
-        phase, :mod:`agents.imitation`): logged, recorded in the evaluations file and saved if a new best like
+        phase, :mod:`suspension_env.agents.imitation`): logged, recorded in the evaluations file and saved if a new best like
         the periodic ones (the callback must have been initialized with ``init_callback(model)``)."""
         calls, self.n_calls = self.n_calls, max(self.eval_freq, 1) - 1  # on_step counts the call: a multiple
         try:

@@ -11,6 +11,8 @@ from typing import Any
 from suspension_env.cli_types import check_output_dir, int_at_least
 from suspension_env.extras import MissingExtra, require_extra
 
+from .algorithms import ALGORITHMS
+
 _positive_int = int_at_least(1)
 _seed = int_at_least(0)
 
@@ -31,11 +33,12 @@ def add_train_flags(p: argparse.ArgumentParser) -> None:
 
 def cmd_train(args: argparse.Namespace) -> int:
     require_extra("train", "train")
-    if getattr(args, "address", None):  # read by agents.ray_session.start_ray (the RLlib engine)
+    if getattr(args, "address", None):  # read by suspension_env.agents.ray_session.start_ray (the RLlib engine)
         import os
 
         os.environ["RAY_ADDRESS"] = args.address
-    from .run import TrainingStopped, train
+    from .run import train
+    from .run_folder import TrainingStopped
 
     if args.resume and args.config:
         raise ValueError("--resume continues a run with its own config.yaml; do not give --config too")
@@ -71,7 +74,7 @@ def cmd_train(args: argparse.Namespace) -> int:
 
 
 def add_train_parser(subparsers: Any) -> None:
-    p = subparsers.add_parser("train", help="train a control policy with Stable-Baselines3 (see configs/train)")
+    p = subparsers.add_parser("train", help=f"train a control policy ({', '.join(ALGORITHMS)}; see configs/train)")
     add_train_flags(p)
     p.set_defaults(func=cmd_train, resume_prog="suspension-env train")
 

@@ -8,7 +8,6 @@ functions and schedules are chosen by name).
 from __future__ import annotations
 
 import dataclasses
-import inspect
 import math
 import os
 from dataclasses import dataclass, field
@@ -19,15 +18,8 @@ from suspension_env.config_files import build_section, load_mapping
 from suspension_env.resources import data_dir
 from suspension_env.tasks import check_not_heldout
 
-ALGORITHMS: tuple[str, ...] = ("PPO", "FastPPO", "SAC", "TD3", "ARS", "rllib_ppo")  # FastPPO: SB3's PPO with a
-# batched rollout (agents.fast_ppo); ARS: sb3-contrib's augmented random search; rllib_ppo: RLlib's PPO on the
-# new API stack (agents.rllib, the ray extra)
-RLLIB_ALGORITHMS: frozenset[str] = frozenset({"rllib_ppo"})
-#: the policy classes each algorithm takes for the envs' Box observations
-POLICIES: dict[str, tuple[str, ...]] = {"PPO": ("MlpPolicy",), "FastPPO": ("MlpPolicy",), "SAC": ("MlpPolicy",),
-                                        "TD3": ("MlpPolicy",), "ARS": ("LinearPolicy", "MlpPolicy"),
-                                        "rllib_ppo": ("MlpPolicy",)}
-OFF_POLICY: frozenset[str] = frozenset({"SAC", "TD3"})
+from .algorithms import algorithm
+
 ACTIVATIONS: tuple[str, ...] = ("tanh", "relu", "elu", "leaky_relu")
 CONFIG_DIR = data_dir("configs", "train")
 
@@ -71,7 +63,7 @@ def check_net_arch(value: Any) -> tuple[int, ...]:
 
 #: The most memory the networks of a training run may take (float32 weights, their gradients and the optimizer's
 #: two Adam moments, of every network the algorithm builds): 1 GiB, beside the replay buffer's
-#: :data:`agents.factory.MAX_REPLAY_BYTES`; the shipped [64, 64] networks take well under 1 MB.
+#: :data:`suspension_env.agents.factory.MAX_REPLAY_BYTES`; the shipped [64, 64] networks take well under 1 MB.
 MAX_NETWORK_BYTES = 1 << 30
 #: per algorithm: the networks it builds, as (input, output) in units of (observation, action) sizes with the
 #: number of such networks, and the float32 copies each parameter has (weights, gradients, Adam's two moments;
@@ -107,7 +99,8 @@ def check_network_memory(algorithm: str, arch: tuple[int, ...], n_obs: int, n_ac
     if need > MAX_NETWORK_BYTES:
         raise ValueError(f"net_arch {list(arch)}: {algorithm}'s networks ({what}) hold {total:,} float32 values "
                          f"(weights, gradients and optimizer state) = {need / 2**30:.3g} GiB, more than the "
-                         f"{MAX_NETWORK_BYTES / 2**30:g} GiB the networks may take (agents.config.MAX_NETWORK_BYTES); "
+                         f"{MAX_NETWORK_BYTES / 2**30:g} GiB the networks may take "
+                         f"(suspension_env.agents.config.MAX_NETWORK_BYTES); "
                          f"use smaller layers")
     return need
 
@@ -163,7 +156,8 @@ class EvalConfig:
 
 @dataclass(frozen=True)
 class ImitationConfig:
-    """Behaviour cloning of a controller with DAgger (Ross et al. 2011) before PPO's ``learn`` (:mod:`agents.imitation`).
+    """Behaviour cloning of a controller with DAgger (Ross et al. 2011) before PPO's ``learn``
+    (:mod:`suspension_env.agents.imitation`).
 
     Iteration 0 drives the envs with the teacher; iteration ``i >= 1`` with the student (the PPO policy's
     deterministic action), the teacher's action applied instead with probability ``beta / 2 ** (i - 1)``. Every
@@ -226,7 +220,7 @@ class TrainConfig:
     #: the base's constructor arguments: a mapping, or "tuned" (the design the env config's benchmark task
     #: ships for it, suspension_env/configs/references/); None: its textbook design
     policy_base_kwargs: dict[str, Any] | str | None = None
-    reward_over_base: bool = False  # train on reward minus the base's on the same road (agents.residual)
+    reward_over_base: bool = False  # train on reward minus the base's on the same road (suspension_env.agents.residual)
     critic_warmup: int = 0  # timesteps during which only the critic learns (the policy is frozen)
     action_noise: float | None = None  # TD3: std of the Gaussian exploration noise, in action units
     num_env_runners: int = 0  # rllib_ppo: RLlib env runners (processes) stepping num_envs / runners envs each
@@ -241,10 +235,9 @@ class TrainConfig:
         ids = sorted(k for k in registry if k.startswith("suspension_env/"))
         if not isinstance(self.env_id, str) or self.env_id not in ids:
             raise ValueError(f"env_id must be one of the package's env ids {ids}, got {self.env_id!r}")
-        if self.algorithm not in ALGORITHMS:
-            raise ValueError(f"algorithm must be one of {ALGORITHMS}, got {self.algorithm!r}")
-        if self.policy not in POLICIES[self.algorithm]:
-            raise ValueError(f"policy: {self.algorithm} on these envs takes {list(POLICIES[self.algorithm])}, "
+        registered = algorithm(self.algorithm)
+        if self.policy not in registered.policies:
+            raise ValueError(f"policy: {self.algorithm} on these envs takes {list(registered.policies)}, "
                              f"got {self.policy!r}")
         if not isinstance(self.env, dict):
             raise ValueError(f"env must be a mapping of env config keys, got {self.env!r}")
@@ -299,7 +292,7 @@ class TrainConfig:
         if self.frame_stack > 1 and self.policy_base is not None:
             raise ValueError(f"frame_stack: a residual policy (policy_base {self.policy_base!r}) observes one "
                              f"observation; frame_stack must be 1 with a policy_base, got {self.frame_stack}")
-        if self.algorithm in RLLIB_ALGORITHMS:
+        if registered.engine == "rllib":
             unsupported = [k for k, v in (("policy_base", self.policy_base), ("log_std_init", self.log_std_init),
                                           ("critic_warmup", self.critic_warmup or None),
                                           ("frame_stack", self.frame_stack if self.frame_stack > 1 else None))
@@ -335,22 +328,13 @@ class TrainConfig:
         return out
 
 
-_RESERVED = {"policy", "env", "seed", "policy_kwargs", "tensorboard_log", "verbose", "device", "_init_setup_model"}
-
-
-def check_hyperparameters(algorithm: str, hyper: dict[str, Any]) -> None:
-    """Reject hyperparameters the algorithm does not take, or that the config sets elsewhere."""
-    if algorithm in RLLIB_ALGORITHMS:
-        from .rllib import HYPERPARAMETERS
-
-        valid = set(HYPERPARAMETERS)  # the SB3 names, mapped to RLlib's
-    else:
-        from .factory import algorithm_class
-
-        valid = set(inspect.signature(algorithm_class(algorithm)).parameters) - _RESERVED
+def check_hyperparameters(name: str, hyper: dict[str, Any]) -> None:
+    """Reject hyperparameters the algorithm does not take (:meth:`Algorithm.hyperparameter_names`), or that the
+    config sets elsewhere (:data:`~suspension_env.agents.algorithms.RESERVED`)."""
+    valid = algorithm(name).hyperparameter_names()
     bad = sorted(set(hyper) - valid)
     if bad:
-        raise ValueError(f"hyperparameters: unknown key(s) {bad} for {algorithm}; valid: {sorted(valid)}")
+        raise ValueError(f"hyperparameters: unknown key(s) {bad} for {name}; valid: {sorted(valid)}")
     for k, v in hyper.items():
         if isinstance(v, str) and k not in ("target_policy_noise", "train_freq"):
             raise ValueError(f"hyperparameters.{k} must be a number, list or bool (no strings are evaluated), got {v!r}")

@@ -8,23 +8,19 @@ from typing import Any
 from stable_baselines3.common.base_class import BaseAlgorithm
 from stable_baselines3.common.vec_env import VecEnv, VecNormalize
 
+from .algorithms import algorithm
 from .config import TrainConfig, check_network_memory
 
 _ACTIVATION = {"tanh": "Tanh", "relu": "ReLU", "elu": "ELU", "leaky_relu": "LeakyReLU"}
 
 
 def algorithm_class(name: str) -> type[BaseAlgorithm]:
-    import stable_baselines3 as sb3
-
-    if name == "ARS":  # sb3-contrib's ARS, its candidates evaluated as one batch of cars
-        from .batched_ars import BatchedARS
-
-        return BatchedARS
-    if name == "FastPPO":  # SB3's PPO, its rollout collected as one batch of cars
-        from .fast_ppo import FastPPO
-
-        return FastPPO
-    return {"PPO": sb3.PPO, "SAC": sb3.SAC, "TD3": sb3.TD3}[name]  # type: ignore[return-value]
+    """The SB3 class of the registered algorithm ``name`` (:data:`~suspension_env.agents.algorithms.ALGORITHMS`)."""
+    registered = algorithm(name)
+    if registered.engine != "sb3":
+        raise ValueError(f"algorithm {name} is trained by the {registered.engine} engine, not by Stable-Baselines3")
+    cls: type[BaseAlgorithm] = registered.load()
+    return cls
 
 
 def make_env(config: TrainConfig, num_envs: int, seed: int, training: bool,
@@ -32,9 +28,9 @@ def make_env(config: TrainConfig, num_envs: int, seed: int, training: bool,
     """The training (or evaluation) ``VecEnv``: the native vector env behind SB3's adapter, normalized.
 
     A training env's envs draw independent streams from ``seed`` (children of ``SeedSequence(seed)``,
-    :mod:`agents.seeding`); an evaluation env's env ``i`` is seeded ``seed + i``, so its episodes are the
+    :mod:`suspension_env.agents.seeding`); an evaluation env's env ``i`` is seeded ``seed + i``, so its episodes are the
     evaluation tool's. Evaluation envs do not update the statistics and report raw rewards. With ``policy_base`` the
-    actions are residuals on that controller (:class:`agents.residual.ResidualVecEnv`, under the
+    actions are residuals on that controller (:class:`suspension_env.agents.residual.ResidualVecEnv`, under the
     normalization, which sees the raw observations). With ``frame_stack > 1`` the policy observes the last
     ``frame_stack`` observations (SB3's ``VecFrameStack``, under the normalization, which normalizes each
     stacked channel).
@@ -102,7 +98,7 @@ MAX_REPLAY_BYTES = 4 << 30
 def check_replay_memory(config: TrainConfig, env: VecEnv) -> None:
     """Refuse a ``buffer_size`` whose replay buffer would not fit :data:`MAX_REPLAY_BYTES` (SB3 allocates it
     at once: observations, next observations, actions, rewards, dones and timeouts, float32)."""
-    if config.algorithm not in ("SAC", "TD3"):
+    if not algorithm(config.algorithm).off_policy:
         return
     import numpy as np
 
@@ -118,7 +114,7 @@ def check_replay_memory(config: TrainConfig, env: VecEnv) -> None:
 
 def check_networks(config: TrainConfig, env: VecEnv) -> None:
     """Refuse networks whose training memory (weights, gradients, optimizer state of every network of the
-    algorithm, float32) exceeds :data:`agents.config.MAX_NETWORK_BYTES`, with the env's observation and action
+    algorithm, float32) exceeds :data:`suspension_env.agents.config.MAX_NETWORK_BYTES`, with the env's observation and action
     sizes (the config checked the hidden layers alone)."""
     if config.algorithm == "ARS" and config.policy == "LinearPolicy":
         return

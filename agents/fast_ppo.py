@@ -18,7 +18,7 @@ that treats the cars as one batch:
 What it computes is SB3's, step for step: the same actions from the same random stream, the same buffer
 (the bootstrapped rewards equal to float32 rounding: one batched matrix product instead of one per car).
 The training env it is given should build no per-car infos beyond what the adapter always adds
-(``info_keys=()``, as :func:`agents.factory.make_env` does for it).
+(``info_keys=()``, as :func:`suspension_env.agents.factory.make_env` does for it).
 """
 
 from __future__ import annotations

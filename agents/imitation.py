@@ -1,6 +1,6 @@
 """Behaviour cloning of a controller with DAgger (Ross et al. 2011): the PPO policy as an amortised teacher.
 
-The train config's ``imitation`` section (:class:`agents.config.ImitationConfig`) runs before PPO's ``learn``:
+The train config's ``imitation`` section (:class:`suspension_env.agents.config.ImitationConfig`) runs before PPO's ``learn``:
 
 * iteration 0 drives the training envs with the teacher (a controller of :mod:`suspension_env.controllers`,
   built on the training env) for ``samples`` states; the observation statistics of ``VecNormalize`` are set

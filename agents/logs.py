@@ -87,12 +87,17 @@ class ContinuedCSV(CSVOutputFormat):
         self.quotechar = '"'
 
 
+def progress_csv(path: Path, resume_from: int | None) -> CSVOutputFormat:
+    """SB3's CSV writer on a run's ``progress.csv``: a new file, or with ``resume_from`` (the checkpoint's
+    timesteps) the existing file continued (:class:`ContinuedCSV`). Every engine writes its progress so."""
+    return ContinuedCSV(str(path), resume_from) if resume_from is not None else CSVOutputFormat(str(path))
+
+
 def configure_logger(folder: Path, resume_from: int | None) -> tuple[Logger, int]:
     """SB3's logger writing CSV and TensorBoard to ``folder``; with ``resume_from`` (the checkpoint's
     timesteps) the CSV continues the existing file. Returns the logger and the number of rows dropped."""
     folder.mkdir(parents=True, exist_ok=True)
-    csv_path = str(folder / "progress.csv")
-    writer = ContinuedCSV(csv_path, resume_from) if resume_from is not None else CSVOutputFormat(csv_path)
+    writer = progress_csv(folder / "progress.csv", resume_from)
     dropped = getattr(writer, "dropped", 0)
     return Logger(str(folder), [writer, TensorBoardOutputFormat(str(folder))]), dropped
 

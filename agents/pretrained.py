@@ -1,6 +1,6 @@
 """Ship a trained run's best model as a pretrained policy (``suspension-env evaluate --policy pretrained:<name>``).
 
-``python -m agents.pretrained runs/pretrain/<name> <name>`` copies the run's best model and its
+``python -m suspension_env.agents.pretrained runs/pretrain/<name> <name>`` copies the run's best model and its
 observation statistics into ``suspension_env/pretrained/`` with a small YAML card (training config,
 env, timesteps, the command that retrains it).
 """
@@ -43,9 +43,9 @@ def package(run_dir: str | Path, name: str, config_name: str | None = None) -> P
     if status_file.is_file():
         status = json.loads(status_file.read_text())
     else:  # a run stopped from outside (killed): its newest checkpoint says how far it got
-        from .run import latest_checkpoint
+        from .run_folder import RunFolder
 
-        status = {"status": "stopped", "timesteps": latest_checkpoint(run)[1], "seconds": None}
+        status = {"status": "stopped", "timesteps": RunFolder(run).latest_checkpoint()[1], "seconds": None}
     PRETRAINED_DIR.mkdir(parents=True, exist_ok=True)
     dest = PRETRAINED_DIR / f"{name}.zip"
     shutil.copyfile(model, dest)
@@ -72,12 +72,12 @@ def package(run_dir: str | Path, name: str, config_name: str | None = None) -> P
         "status": status.get("status", "completed"),
         "best_model_timesteps": best_timesteps(run),
         "training_seconds": status.get("seconds"),
-        # how the training envs were seeded: children of SeedSequence(seed) (agents.seeding); cards written
+        # how the training envs were seeded: children of SeedSequence(seed) (suspension_env.agents.seeding); cards written
         # before it say "offset" (env i seeded seed + i, shared by runs of neighbouring seeds)
         "seeding": "independent",
         "retrain": f"python train.py --config configs/train/{config_name}.yaml --seed {cfg['seed']} "
                    f"--run-dir runs/pretrain/{name} && "
-                   f"python -m agents.pretrained runs/pretrain/{name} {name}"
+                   f"python -m suspension_env.agents.pretrained runs/pretrain/{name} {name}"
                    + (f" {config_name}" if config_name != name else ""),
     }
     (PRETRAINED_DIR / f"{name}.yaml").write_text(yaml.safe_dump(card, sort_keys=False))
@@ -86,6 +86,6 @@ def package(run_dir: str | Path, name: str, config_name: str | None = None) -> P
 
 if __name__ == "__main__":
     if len(sys.argv) not in (3, 4):
-        print("usage: python -m agents.pretrained RUN_DIR NAME [TRAIN_CONFIG_NAME]", file=sys.stderr)
+        print("usage: python -m suspension_env.agents.pretrained RUN_DIR NAME [TRAIN_CONFIG_NAME]", file=sys.stderr)
         raise SystemExit(2)
     print(package(*sys.argv[1:]))

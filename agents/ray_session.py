@@ -81,7 +81,9 @@ def start_ray(address: str | None = None, num_cpus: int | None = None, log_to_dr
     else:  # never the cluster a `ray start` left on this machine (it refuses num_cpus, and is not ours)
         kwargs["address"] = "local"
         kwargs["num_cpus"] = num_cpus or os.cpu_count() or 1
-    root = str(Path(__file__).resolve().parents[1])
+    import suspension_env
+
+    root = str(Path(suspension_env.__file__).resolve().parents[1])  # the folder holding the package
     kwargs["runtime_env"] = {"env_vars": {"PYTHONPATH": os.pathsep.join(
         [root, *filter(None, [os.environ.get("PYTHONPATH")])])}}
     try:

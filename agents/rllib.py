@@ -1,6 +1,6 @@
 """RLlib's PPO (new API stack) as a training engine: ``algorithm: rllib_ppo`` in a training config.
 
-The same config schema and run folder as the SB3 runs (:mod:`agents.run`): the env is registered with
+The same config schema and run folder as the SB3 runs (:mod:`suspension_env.agents.run`): the env is registered with
 ``ray.tune.registry.register_env`` from the config's env section, and each env runner steps the package's
 native vector env (``gym_env_vectorize_mode="vector_entry_point"``, ``num_envs`` per runner);
 ``num_env_runners`` (0: sample in the driver) sets the parallelism. The SB3 names of the PPO
@@ -13,7 +13,7 @@ periodic evaluation (the package's own :func:`suspension_env.evaluation.evaluate
 evaluate --policy run/final/model.rllib`` loads (:class:`suspension_env.evaluation.policies.RLlibPolicy`).
 Observations and rewards are not normalized by this engine (RLlib has no VecNormalize), whatever the
 config's ``normalize`` section says: the run says so when it starts. Ray: a local instance of the run's own
-(:func:`agents.ray_session.start_ray`), or the cluster at ``RAY_ADDRESS`` (``train --address``). RLlib's
+(:func:`suspension_env.agents.ray_session.start_ray`), or the cluster at ``RAY_ADDRESS`` (``train --address``). RLlib's
 own refusals that would come only once its actors run are made before Ray starts (:func:`check_config`).
 """
 
@@ -22,10 +22,8 @@ from __future__ import annotations
 import json
 import math
 import os
-import shlex
 import shutil
 import signal
-import sys
 import threading
 import time
 from pathlib import Path
@@ -33,23 +31,19 @@ from typing import Any
 
 import gymnasium as gym
 import numpy as np
-import yaml
-from stable_baselines3.common.logger import CSVOutputFormat
 
 from . import manifest
+from .algorithms import RLLIB_PPO_HYPERPARAMETERS
 from .config import TrainConfig
-from .logs import ContinuedCSV, best_mean, read_evaluations
+from .logs import best_mean, progress_csv, read_evaluations
 from .ray_session import start_ray
+from .run_folder import RunFolder, RunResult, say
 from .seeding import independent_seeds
 
 ENV_NAME = "suspension_env_rllib"
 STEP = "time/total_timesteps"
-#: SB3 PPO hyperparameter -> RLlib PPOConfig.training() argument
-HYPERPARAMETERS: dict[str, str] = {
-    "learning_rate": "lr", "gamma": "gamma", "gae_lambda": "lambda_", "clip_range": "clip_param",
-    "ent_coef": "entropy_coeff", "vf_coef": "vf_loss_coeff", "max_grad_norm": "grad_clip", "n_epochs": "num_epochs",
-    "batch_size": "minibatch_size", "n_steps": "rollout_fragment_length",
-}
+#: SB3 PPO hyperparameter -> RLlib PPOConfig.training() argument (the registry's entry for rllib_ppo)
+HYPERPARAMETERS = RLLIB_PPO_HYPERPARAMETERS
 _ACTIVATION = {"tanh": "tanh", "relu": "relu", "elu": "elu", "leaky_relu": "leaky_relu"}
 
 
@@ -71,8 +65,8 @@ def _creator(ctx: Any) -> Any:
 class IndependentSeeds(gym.vector.VectorWrapper):
     """RLlib seeds env ``i`` of an env runner with ``seed + i`` (offsets that overlap between runs and runners):
     here a reset with an integer seed ``s`` seeds env ``i`` of runner ``w`` with the ``i``-th child of
-    ``SeedSequence(s, spawn_key=(w,))`` (:func:`agents.seeding.independent_seeds` with ``stream=w``), as the SB3
-    engine seeds its training envs. Other seeds (``None``, a list) pass through."""
+    ``SeedSequence(s, spawn_key=(w,))`` (:func:`suspension_env.agents.seeding.independent_seeds` with
+    ``stream=w``), as the SB3 engine seeds its training envs. Other seeds (``None``, a list) pass through."""
 
     def __init__(self, env: Any, stream: int) -> None:
         super().__init__(env)
@@ -184,28 +178,23 @@ def _remove_empty_logdir(logdir: Path, storage: Path, storage_existed: bool) -> 
                 return
 
 
-def _say(message: str) -> None:
-    print(f"train: {message}", file=sys.stderr, flush=True)
-
-
-def train_rllib(cfg: TrainConfig, run: Path, resumed: bool, changes: dict[str, list[Any]], evaluate_at_end: bool,
-                command: list[str], after_evaluation: Any = None) -> Any:
-    """Train ``cfg`` with RLlib's PPO into the run folder ``run`` (or continue it); see the module docstring."""
+def train_rllib(cfg: TrainConfig, folder: RunFolder, resumed: bool, changes: dict[str, list[Any]],
+                evaluate_at_end: bool, command: list[str], after_evaluation: Any = None) -> RunResult:
+    """Train ``cfg`` with RLlib's PPO into the run folder (or continue it); see the module docstring."""
     from suspension_env.evaluation import evaluate
     from suspension_env.evaluation.policies import policy_name
 
-    from .run import RunResult, record_resume, versions
-
     t0 = time.perf_counter()
-    ckpt_dir, best_dir = run / "checkpoints", run / "best"
+    run = folder.path
+    ckpt_dir, best_dir = folder.checkpoints, folder.best
     if resumed:
         ckpt, steps, skipped = newest_checkpoint(ckpt_dir)
         for line in skipped:
-            _say(f"skipped checkpoint {line}")
-        _say(f"resuming from {ckpt.name} ({steps} timesteps; its files match the run's manifest)")
+            say(f"skipped checkpoint {line}")
+        say(f"resuming from {ckpt.name} ({steps} timesteps; its files match the run's manifest)")
     config = algorithm_config(cfg)
     if cfg.normalize.observation or cfg.normalize.reward:
-        _say("rllib_ppo does not normalize observations or rewards (the config's normalize section is not applied)")
+        say("rllib_ppo does not normalize observations or rewards (the config's normalize section is not applied)")
     # RAY_ADDRESS (train --address sets it) joins a cluster; otherwise a local Ray of this process
     started = start_ray(num_cpus=max(2, cfg.num_env_runners + 1), log_to_driver=False)
     from ray.train.constants import DEFAULT_STORAGE_PATH  # ~/ray_results: where the Algorithm makes a log folder
@@ -218,22 +207,15 @@ def train_rllib(cfg: TrainConfig, run: Path, resumed: bool, changes: dict[str, l
             algo.restore_from_path(str(ckpt.resolve()))
         else:
             steps = 0
-        run.mkdir(parents=True, exist_ok=True)
-        if not resumed or changes:
-            (run / "config.yaml").write_text(yaml.safe_dump(cfg.to_dict(), sort_keys=False))
-        with open(run / "command.txt", "a", encoding="utf-8") as fh:
-            fh.write(shlex.join(command) + "\n")
-        (run / "versions.json").write_text(json.dumps(versions(), indent=2))
-        (run / "logs").mkdir(parents=True, exist_ok=True)
-        best_dir.mkdir(parents=True, exist_ok=True)
-        ckpt_dir.mkdir(parents=True, exist_ok=True)
+        folder.create()
+        previous_status = folder.begin(cfg.to_dict(), command, write_config=not resumed or bool(changes))
         evals = read_evaluations(best_dir / "evaluations.npz", steps)
         best = best_mean(evals)
         if resumed:
-            record_resume(run, {"time": time.strftime("%Y-%m-%dT%H:%M:%S%z"), "checkpoint": ckpt.name,
-                                "timesteps": steps, "verified": True, "skipped": skipped, "changes": changes})
-        csv_path = str(run / "logs" / "progress.csv")  # continued across resumes, as the SB3 engine's
-        writer = ContinuedCSV(csv_path, steps) if resumed else CSVOutputFormat(csv_path)
+            folder.record_resume({"checkpoint": ckpt.name, "timesteps": steps, "verified": True, "skipped": skipped,
+                                  "changes": changes, "previous_status": previous_status})
+        # continued across resumes, as the SB3 engine's
+        writer = progress_csv(folder.logs / "progress.csv", steps if resumed else None)
         interrupted: list[str] = []
         old: dict[signal.Signals, Any] = {}
         if threading.current_thread() is threading.main_thread():
@@ -286,7 +268,7 @@ def train_rllib(cfg: TrainConfig, run: Path, resumed: bool, changes: dict[str, l
             for sig, handler in old.items():
                 signal.signal(sig, handler)
         status = f"interrupted by {interrupted[0]}" if interrupted else "completed"
-        final = export_module(algo, run / "final" / "model.rllib")
+        final = export_module(algo, folder.final / "model.rllib")
     finally:
         algo.stop()
         _remove_empty_logdir(Path(algo.logdir), storage, storage_existed)
@@ -296,13 +278,12 @@ def train_rllib(cfg: TrainConfig, run: Path, resumed: bool, changes: dict[str, l
         chosen = chosen if chosen.is_dir() else final
         result_.evaluation = evaluate(
             cfg.env_id, [*cfg.eval.final_policies, str(chosen)], episodes=cfg.eval.final_episodes,
-            seed=cfg.eval.final_seed, env_kwargs=dict(cfg.env), out_dir=run / "evaluation", progress=False,
+            seed=cfg.eval.final_seed, env_kwargs=dict(cfg.env), out_dir=folder.evaluation, progress=False,
         )
     if started:
         import ray
 
         ray.shutdown()
     result_.seconds = time.perf_counter() - t0
-    (run / "status.json").write_text(json.dumps(
-        {"status": status, "timesteps": steps, "seconds": round(result_.seconds, 1), "engine": "rllib"}, indent=2))
+    folder.write_status(status, steps, result_.seconds, engine="rllib")
     return result_

@@ -36,7 +36,8 @@ def cmd_sweep(args: argparse.Namespace) -> int:
     import time
 
     require_extra("sweep (Ray Tune and Optuna running training runs)", "train", "ray")
-    from .sweep import SweepFailed, sweep
+    from .sweep import sweep
+    from .sweep_results import SweepFailed
 
     if args.resume and args.out:
         raise ValueError("--resume continues the sweep in its own folder; do not give --out too")
@@ -88,7 +89,7 @@ def add_sweep_parser(subparsers: Any) -> None:
 
 
 def main(argv: list[str] | None = None) -> int:
-    """``python -m agents.sweep_cli``: the same as ``suspension-env sweep``."""
+    """``python -m suspension_env.agents.sweep_cli``: the same as ``suspension-env sweep``."""
     parser = argparse.ArgumentParser(prog="suspension-env sweep", description="A Ray Tune sweep of training runs.")
     add_sweep_flags(parser)
     args = parser.parse_args(argv)

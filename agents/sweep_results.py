@@ -8,14 +8,28 @@ import copy
 import csv
 import json
 import math
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 import yaml
 
-from .sweep import RUNS, SPEC_KEY, SweepFailed, SweepResult, resolve, run_evaluations
 from .sweep_config import SweepConfig, set_dotted
+from .sweep_trial import RUNS, SPEC_KEY, resolve, run_evaluations
+
+
+@dataclass
+class SweepResult:
+    out: Path
+    rows: list[dict[str, Any]]  # one per trial, sorted by the metric
+    best: dict[str, Any]  # the best configuration's swept values ({} when no trial has reported)
+    best_config: Path | None  # best.yaml (None when no trial has reported)
+    finished: bool = True  # False: interrupted before every trial ended (resume it)
+
+
+class SweepFailed(RuntimeError):
+    """The sweep ended without any trial reporting the metric (the message says where the errors are)."""
 
 
 def _plain(value: Any) -> Any:

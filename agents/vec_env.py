@@ -26,8 +26,8 @@ batched core) to SB3. One ``step`` is one batched physics step of all N cars; th
 - **Seeding.** ``seed(s)`` stores one seed per env, used at the next ``reset()``. With ``seeding="offset"``
   (the default, SB3's convention) env ``i`` gets ``s + i``, as the native env seeds env ``i`` at
   ``reset(seed=s)``: episode ``e`` of an evaluation is the env seeded ``seed + e``. With
-  ``seeding="independent"`` (every training env, :func:`agents.factory.make_env`) env ``i`` gets the ``i``-th
-  child of ``SeedSequence(s)`` (:mod:`agents.seeding`), so runs of different seeds share no env stream.
+  ``seeding="independent"`` (every training env, :func:`suspension_env.agents.factory.make_env`) env ``i`` gets the ``i``-th
+  child of ``SeedSequence(s)`` (:mod:`suspension_env.agents.seeding`), so runs of different seeds share no env stream.
   ``reset()`` returns the observations only (the reset infos are in ``reset_infos``).
 
 Spaces are the single-env spaces, as SB3 expects. ``render`` is not supported (the envs have no render
@@ -77,7 +77,7 @@ class SuspensionVecEnv(VecEnv):
         not wrapped: Gymnasium vector wrappers would be bypassed by the same-step reset).
     :param info_keys: keys of the native step info copied into every per-env info dict (see the module doc).
     :param seeding: how ``seed(s)`` seeds the envs: ``"offset"`` (env ``i`` gets ``s + i``, SB3's convention) or
-        ``"independent"`` (children of ``numpy.random.SeedSequence(s)``, :mod:`agents.seeding`).
+        ``"independent"`` (children of ``numpy.random.SeedSequence(s)``, :mod:`suspension_env.agents.seeding`).
     """
 
     def __init__(self, venv: SuspensionVectorEnv, info_keys: Sequence[str] = DEFAULT_INFO_KEYS,

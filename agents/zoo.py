@@ -5,7 +5,7 @@ The Zoo keeps a run's observation normalization as a pickled ``VecNormalize``
 :func:`suspension_env.evaluation.evaluate` applies a model's statistics only from plain arrays beside the
 model (``<model>_normalization.npz``) and otherwise feeds it raw observations. This writes that file::
 
-    python -m agents.zoo logs/ppo/suspension_env-QuarterCar-v0_1
+    python -m suspension_env.agents.zoo logs/ppo/suspension_env-QuarterCar-v0_1
     suspension-env evaluate --env quarter_class_c \\
         --policy passive,logs/ppo/suspension_env-QuarterCar-v0_1/suspension_env-QuarterCar-v0.zip
 
@@ -33,7 +33,7 @@ class RolloutWithinBudget(BaseCallback):
     PPO's ``n_steps x n_envs``, SAC's and TD3's ``train_freq x n_envs`` steps, which SB3 collects in full
     however small the budget (``-optimize`` with ``n_envs: 16`` can draw ``n_steps`` 4096: 65 536 steps).
 
-    Named in ``configs/zoo/*.yml`` (``callback: agents.zoo.RolloutWithinBudget``). The ``ValueError`` stops a
+    Named in ``configs/zoo/*.yml`` (``callback: suspension_env.agents.zoo.RolloutWithinBudget``). The ``ValueError`` stops a
     plain run before its first step, naming the sizes; under ``-optimize`` the Zoo prunes such a trial
     (``TrialPruned``), so every trial stays within ``-n``."""
 
@@ -92,7 +92,8 @@ def export_normalization(run_dir: str | Path) -> Path | None:
 def main(argv: list[str] | None = None) -> int:
     args = sys.argv[1:] if argv is None else argv
     if len(args) != 1 or args[0] in ("-h", "--help"):
-        print(__doc__.strip().splitlines()[0] + "\nusage: python -m agents.zoo <zoo run folder>", file=sys.stderr)
+        print(__doc__.strip().splitlines()[0] + "\nusage: python -m suspension_env.agents.zoo <zoo run folder>",
+              file=sys.stderr)
         return 2
     try:
         path = export_normalization(args[0])

@@ -1,7 +1,7 @@
 """RLlib's PPO against SB3's PPO on ``quarter_active``, side by side in one run: env-steps per second and
 the wall time to the same periodic-evaluation return.
 
-Both engines run the package's training pipeline (:func:`agents.run.train`) on the shipped
+Both engines run the package's training pipeline (:func:`suspension_env.agents.run.train`) on the shipped
 ``configs/train/quarter_active.yaml`` (same env, network, PPO hyperparameters, rollout size, periodic
 evaluation on the evaluation seeds 10000.. every 40960 steps), for ``--timesteps`` each, one after the
 other in this process: SB3 with its one process (16 native vector envs, VecNormalize), RLlib with
@@ -26,9 +26,8 @@ import time
 from pathlib import Path
 
 import numpy as np
-
-from agents.config import train_config
-from agents.run import train
+from suspension_env.agents.config import train_config
+from suspension_env.agents.run import train
 
 OUT = Path("runs/bench-rllib-vs-sb3")
 

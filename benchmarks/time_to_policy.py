@@ -6,7 +6,7 @@ Cases (issue 25):
 - **(a)** ``quarter_active``: PPO until the held-out return (``quarter_class_c-v1``: 32 episodes from seed
   9 000 000) of the shipped ``quarter_active`` policy (SB3's PPO, ``configs/train/quarter_active.yaml``, 1 M
   steps). **before** is that config, SB3's PPO on 16 cars; **after** is ``configs/train/quarter_active_fast.yaml``
-  (:class:`agents.fast_ppo.FastPPO`: the batched rollout on 64 cars, its settings in the config's header). The
+  (:class:`suspension_env.agents.fast_ppo.FastPPO`: the batched rollout on 64 cars, its settings in the config's header). The
   two are configs of this tree (SB3's PPO path is today's trainer, unchanged).
 - **(b)** ``quarter_severe``: ``configs/train/quarter_severe_ars.yaml`` (ARS, a linear residual on the textbook
   LQR) until the held-out return (``quarter_severe-v1``: 32 episodes from seed 9 003 000) of the policy the

@@ -4,7 +4,7 @@ compiled stepping kernel (``--kernel``).
 **Default mode** (the adapter against SB3's DummyVecEnv). For N in ``--num-envs`` (default 8, 32, 64) and two
 vector envs of the same env id:
 
-- ``adapter``: :func:`agents.vec_env.make_vec_env` (N cars in one batched core, same-step autoreset),
+- ``adapter``: :func:`suspension_env.agents.vec_env.make_vec_env` (N cars in one batched core, same-step autoreset),
 - ``dummy``: SB3's ``DummyVecEnv`` of N ``Monitor(gym.make(env_id))`` (N Python env steps per step),
 
 this measures, in one process and interleaved (``--repeats`` rounds, median):
@@ -95,7 +95,7 @@ TIMESTEPS = 20480  # default mode's PPO timesteps per run
 
 
 def make_adapter(env_id: str, n: int) -> VecEnv:
-    from agents.vec_env import make_vec_env
+    from suspension_env.agents.vec_env import make_vec_env
 
     return make_vec_env(env_id, n, seed=0)
 
@@ -201,7 +201,7 @@ KERNEL_BEFORE = "5c85b07"  # the parent of b9af081, which introduced suspension_
 KERNEL_TIMESTEPS = 163840  # 40 rollouts of the shipped config's 16 x 256, 4 periodic evaluations
 TRAIN_CONFIG = "configs/train/quarter_active.yaml"
 KERNELS_FILE = "suspension_env/envs/kernels.py"
-PROJECT_PACKAGES = ("suspension_env", "agents")
+PROJECT_PACKAGES = ("suspension_env", "suspension_env.agents|agents")  # an older tree has a top-level agents
 
 # What every child runs first: the wall clock at its start, and SB3's PPO.learn and PPO.train (the gradient
 # updates) wrapped in a timer that only reads the clock. ``rec`` goes to the JSON file named by argv[1].
@@ -209,6 +209,23 @@ _CHILD_PRELUDE = r'''
 import json, os, sys, time
 rec = {"start": time.time(), "learn_calls": 0, "learn_seconds": 0.0, "update_seconds": 0.0, "timesteps": 0}
 out_path = sys.argv[1]
+
+class _TreeAgents:
+    """suspension_env.agents from the tree's own agents/ folder (the cwd's; pyproject's package-dir maps it so),
+    never the editable install's folder; an older tree's agents/ loads so too (its modules import relatively)."""
+
+    @staticmethod
+    def find_spec(name, path=None, target=None):
+        if name != "suspension_env.agents":
+            return None
+        import importlib.util
+        folder = os.path.join(os.getcwd(), "agents")
+        init = os.path.join(folder, "__init__.py")
+        if not os.path.isfile(init):
+            return None
+        return importlib.util.spec_from_file_location(name, init, submodule_search_locations=[folder])
+
+sys.meta_path.insert(0, _TreeAgents)
 from stable_baselines3 import PPO
 _learn, _train, _collect = PPO.learn, PPO.train, PPO.collect_rollouts
 
@@ -320,8 +337,8 @@ _PROBE_CHILD = _CHILD_PRELUDE + r'''
 rec["project_import_start"] = time.time()
 t0 = time.perf_counter()
 import numpy as np
-from agents.config import train_config
-from agents.factory import make_env
+from suspension_env.agents.config import train_config
+from suspension_env.agents.factory import make_env
 t1 = time.perf_counter()
 cfg = train_config(sys.argv[3])
 venv = make_env(cfg, cfg.num_envs, cfg.seed, training=True)
@@ -483,8 +500,8 @@ def check_tree(tree: Tree, rec: dict[str, Any], what: str) -> None:
     where the tree has it. Anything else stops the benchmark."""
     modules: dict[str, list[str]] = rec.get("modules", {})
     for pkg in PROJECT_PACKAGES:
-        if pkg not in modules:
-            raise BenchError(f"{what}: the child did not import {pkg} at all")
+        if not any(name in modules for name in pkg.split("|")):
+            raise BenchError(f"{what}: the child did not import {pkg.replace('|', ' or ')} at all")
     root = tree.root.resolve()
     wrong = {name: paths for name, paths in modules.items()
              if not paths or not all(Path(p).resolve().is_relative_to(root) for p in paths)}
@@ -693,7 +710,7 @@ def report(runs: dict[str, list[RunRecord]], probe: dict[str, RunRecord], args: 
           "process    = timesteps / wall time of the whole process")
 
     print("\nstart-up probes, one process each: python = interpreter, torch and SB3 imports; import = the project's\n"
-          "agents.config and agents.factory; then make_env of the config, reset, the first step, 20 more steps")
+          "suspension_env.agents.config and .factory; then make_env of the config, reset, the first step, 20 more steps")
     print(f"{'':26s}{'python s':>9s}{'import s':>9s}{'make_env s':>11s}{'reset s':>8s}{'first step s':>13s}"
           f"{'step ms':>8s}  kernels")
     for key, label in (("before", "before"), ("after cold", "after, empty Numba cache"),

@@ -14,7 +14,7 @@ from pathlib import Path
 from sphinx.ext import napoleon
 
 ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT))  # the checkout's suspension_env and agents, whatever else the environment has installed
+sys.path.insert(0, str(ROOT))  # the checkout's suspension_env, whatever else the environment has installed
 
 import suspension_env  # noqa: E402
 
@@ -174,7 +174,9 @@ def _missing_reference(app, env, node, contnode):
         return None
     target = node.get("reftarget", "")
     module, cls = node.get("py:module"), node.get("py:class")
-    candidates = [target] if target.startswith(("suspension_env.", "agents.")) else []
+    candidates = [target] if target.startswith("suspension_env.") else []
+    if target.startswith("agents."):  # the training pipeline's folder name: it installs as suspension_env.agents
+        candidates = [f"suspension_env.{target}"]
     if module:
         scopes = [f"{module}.{cls}"] if cls else []
         parts = module.split(".")

@@ -287,7 +287,7 @@ def cmd_demo(args: argparse.Namespace) -> int:
         check_output_dir("--out", out)
     out.mkdir(parents=True, exist_ok=True)
     require_extra("demo (it trains a policy)", "train")
-    from agents.run import train
+    from suspension_env.agents.run import train
 
     print("=== 1/2 training the default agent (configs/train/quarter_active.yaml) ===", flush=True)
     run_dir = out / f"train-{time.strftime('%Y%m%d-%H%M%S')}"
@@ -369,8 +369,8 @@ def build_parser() -> argparse.ArgumentParser:
     add_evaluate_parser(sub)
     add_reproduce_parser(sub)
     # the train and sweep commands are always listed; each names the extra it needs when it is missing
-    from agents.cli import add_train_parser
-    from agents.sweep_cli import add_sweep_parser
+    from suspension_env.agents.cli import add_train_parser
+    from suspension_env.agents.sweep_cli import add_sweep_parser
 
     add_train_parser(sub)
     add_sweep_parser(sub)

@@ -1,6 +1,6 @@
 """Policies that observe the last few observations: frame stacking, as SB3's ``VecFrameStack`` does it in training.
 
-A model trained with ``frame_stack: n`` in its train config (:mod:`agents.factory` wraps the training env in
+A model trained with ``frame_stack: n`` in its train config (:mod:`suspension_env.agents.factory` wraps the training env in
 :class:`stable_baselines3.common.vec_env.VecFrameStack`) observes the concatenation of the env's last ``n``
 observations, the oldest first, with zeros before an episode's first observation. Its file has a
 ``<stem>_frames.json`` beside it, ``{"frame_stack": n}``; :class:`FrameStackPolicy` gives it the same stack

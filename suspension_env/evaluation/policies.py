@@ -243,7 +243,7 @@ def is_model_path(spec: str) -> bool:
     return spec.endswith(".zip") or Path(spec).suffix == ".zip"
 
 
-#: an RLModule exported by the RLlib engine (agents.rllib): a folder ``<name>.rllib`` with rllib_policy.json
+#: an RLModule exported by the RLlib engine (suspension_env.agents.rllib): a folder ``<name>.rllib`` with rllib_policy.json
 RLLIB_SUFFIX = ".rllib"
 #: the files ``RLModule.save_to_path`` writes into ``<name>.rllib/module`` (RLlib 2.61) and ``from_checkpoint`` reads
 RLLIB_MODULE_FILES: tuple[str, ...] = ("metadata.json", "class_and_ctor_args.pkl", "module_state.pkl")
@@ -261,7 +261,7 @@ def check_rllib_folder(path: str) -> None:
 
 
 class RLlibPolicy:
-    """An RLModule trained by RLlib's PPO (``agents.rllib``), acting through SB3's ``predict`` signature:
+    """An RLModule trained by RLlib's PPO (``suspension_env.agents.rllib``), acting through SB3's ``predict`` signature:
     deterministic actions are the Gaussian's mean, squashed into the action space as RLlib's
     ``normalize_actions`` does (clipped to [-1, 1], then mapped onto [low, high])."""
 

@@ -19,5 +19,5 @@ best_model_timesteps: 327680
 training_seconds: 160.9
 seeding: independent
 retrain: python train.py --config configs/train/full_class_c_wheelbase_ars.yaml --seed
-  0 --run-dir runs/pretrain/full_class_c_wheelbase && python -m agents.pretrained
+  0 --run-dir runs/pretrain/full_class_c_wheelbase && python -m suspension_env.agents.pretrained
   runs/pretrain/full_class_c_wheelbase full_class_c_wheelbase full_class_c_wheelbase_ars

@@ -19,5 +19,5 @@ best_model_timesteps: 196608
 training_seconds: 226.1
 seeding: independent
 retrain: python train.py --config configs/train/full_class_c_wheelbase_ars.yaml --seed
-  1 --run-dir runs/pretrain/full_class_c_wheelbase_seed1 && python -m agents.pretrained
+  1 --run-dir runs/pretrain/full_class_c_wheelbase_seed1 && python -m suspension_env.agents.pretrained
   runs/pretrain/full_class_c_wheelbase_seed1 full_class_c_wheelbase_seed1 full_class_c_wheelbase_ars

@@ -19,5 +19,5 @@ best_model_timesteps: 491520
 training_seconds: 199.0
 seeding: independent
 retrain: python train.py --config configs/train/full_class_c_wheelbase_ars.yaml --seed
-  2 --run-dir runs/pretrain/full_class_c_wheelbase_seed2 && python -m agents.pretrained
+  2 --run-dir runs/pretrain/full_class_c_wheelbase_seed2 && python -m suspension_env.agents.pretrained
   runs/pretrain/full_class_c_wheelbase_seed2 full_class_c_wheelbase_seed2 full_class_c_wheelbase_ars

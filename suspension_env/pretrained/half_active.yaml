@@ -7,4 +7,4 @@ timesteps: 3002368
 training_seconds: 578.2
 seeding: offset
 retrain: python train.py --config configs/train/half_active.yaml --run-dir runs/pretrain/half_active
-  && python -m agents.pretrained runs/pretrain/half_active half_active
+  && python -m suspension_env.agents.pretrained runs/pretrain/half_active half_active

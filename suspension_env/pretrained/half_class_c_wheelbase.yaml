@@ -19,5 +19,5 @@ best_model_timesteps: 65536
 training_seconds: 136.7
 seeding: independent
 retrain: python train.py --config configs/train/half_class_c_wheelbase_ars.yaml --seed
-  0 --run-dir runs/pretrain/half_class_c_wheelbase && python -m agents.pretrained
+  0 --run-dir runs/pretrain/half_class_c_wheelbase && python -m suspension_env.agents.pretrained
   runs/pretrain/half_class_c_wheelbase half_class_c_wheelbase half_class_c_wheelbase_ars

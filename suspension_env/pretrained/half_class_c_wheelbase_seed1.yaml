@@ -19,5 +19,5 @@ best_model_timesteps: 65536
 training_seconds: 149.2
 seeding: independent
 retrain: python train.py --config configs/train/half_class_c_wheelbase_ars.yaml --seed
-  1 --run-dir runs/pretrain/half_class_c_wheelbase_seed1 && python -m agents.pretrained
+  1 --run-dir runs/pretrain/half_class_c_wheelbase_seed1 && python -m suspension_env.agents.pretrained
   runs/pretrain/half_class_c_wheelbase_seed1 half_class_c_wheelbase_seed1 half_class_c_wheelbase_ars

@@ -19,5 +19,5 @@ best_model_timesteps: 425984
 training_seconds: 105.1
 seeding: independent
 retrain: python train.py --config configs/train/half_class_c_wheelbase_ars.yaml --seed
-  2 --run-dir runs/pretrain/half_class_c_wheelbase_seed2 && python -m agents.pretrained
+  2 --run-dir runs/pretrain/half_class_c_wheelbase_seed2 && python -m suspension_env.agents.pretrained
   runs/pretrain/half_class_c_wheelbase_seed2 half_class_c_wheelbase_seed2 half_class_c_wheelbase_ars

@@ -12,5 +12,5 @@ best_model_timesteps: 65536
 training_seconds: 380.2
 seeding: independent
 retrain: python train.py --config configs/train/quarter_active_dagger.yaml --seed
-  0 --run-dir runs/pretrain/quarter_active_dagger && python -m agents.pretrained runs/pretrain/quarter_active_dagger
+  0 --run-dir runs/pretrain/quarter_active_dagger && python -m suspension_env.agents.pretrained runs/pretrain/quarter_active_dagger
   quarter_active_dagger

@@ -12,5 +12,5 @@ best_model_timesteps: 131072
 training_seconds: 510.1
 seeding: independent
 retrain: python train.py --config configs/train/quarter_active_dagger.yaml --seed
-  1 --run-dir runs/pretrain/quarter_active_dagger_seed1 && python -m agents.pretrained
+  1 --run-dir runs/pretrain/quarter_active_dagger_seed1 && python -m suspension_env.agents.pretrained
   runs/pretrain/quarter_active_dagger_seed1 quarter_active_dagger_seed1 quarter_active_dagger

@@ -12,5 +12,5 @@ best_model_timesteps: 327680
 training_seconds: 331.9
 seeding: independent
 retrain: python train.py --config configs/train/quarter_active_dagger.yaml --seed
-  2 --run-dir runs/pretrain/quarter_active_dagger_seed2 && python -m agents.pretrained
+  2 --run-dir runs/pretrain/quarter_active_dagger_seed2 && python -m suspension_env.agents.pretrained
   runs/pretrain/quarter_active_dagger_seed2 quarter_active_dagger_seed2 quarter_active_dagger

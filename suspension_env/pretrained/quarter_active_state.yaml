@@ -13,5 +13,5 @@ best_model_timesteps: 983040
 training_seconds: 541.4
 seeding: independent
 retrain: python train.py --config configs/train/quarter_active_state.yaml --seed 0
-  --run-dir runs/pretrain/quarter_active_state && python -m agents.pretrained runs/pretrain/quarter_active_state
+  --run-dir runs/pretrain/quarter_active_state && python -m suspension_env.agents.pretrained runs/pretrain/quarter_active_state
   quarter_active_state

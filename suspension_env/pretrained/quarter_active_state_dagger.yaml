@@ -12,5 +12,5 @@ best_model_timesteps: 327680
 training_seconds: 635.3
 seeding: independent
 retrain: python train.py --config configs/train/quarter_active_state_dagger.yaml --seed
-  0 --run-dir runs/pretrain/quarter_active_state_dagger && python -m agents.pretrained
+  0 --run-dir runs/pretrain/quarter_active_state_dagger && python -m suspension_env.agents.pretrained
   runs/pretrain/quarter_active_state_dagger quarter_active_state_dagger

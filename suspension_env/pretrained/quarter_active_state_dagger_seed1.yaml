@@ -12,6 +12,6 @@ best_model_timesteps: 196608
 training_seconds: 740.4
 seeding: independent
 retrain: python train.py --config configs/train/quarter_active_state_dagger.yaml --seed
-  1 --run-dir runs/pretrain/quarter_active_state_dagger_seed1 && python -m agents.pretrained
+  1 --run-dir runs/pretrain/quarter_active_state_dagger_seed1 && python -m suspension_env.agents.pretrained
   runs/pretrain/quarter_active_state_dagger_seed1 quarter_active_state_dagger_seed1
   quarter_active_state_dagger

@@ -13,5 +13,5 @@ best_model_timesteps: 901120
 training_seconds: 554.6
 seeding: independent
 retrain: python train.py --config configs/train/quarter_active_state.yaml --seed 1
-  --run-dir runs/pretrain/quarter_active_state_seed1 && python -m agents.pretrained
+  --run-dir runs/pretrain/quarter_active_state_seed1 && python -m suspension_env.agents.pretrained
   runs/pretrain/quarter_active_state_seed1 quarter_active_state_seed1 quarter_active_state

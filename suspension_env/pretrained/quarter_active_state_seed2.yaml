@@ -13,5 +13,5 @@ best_model_timesteps: 614400
 training_seconds: 481.0
 seeding: independent
 retrain: python train.py --config configs/train/quarter_active_state.yaml --seed 2
-  --run-dir runs/pretrain/quarter_active_state_seed2 && python -m agents.pretrained
+  --run-dir runs/pretrain/quarter_active_state_seed2 && python -m suspension_env.agents.pretrained
   runs/pretrain/quarter_active_state_seed2 quarter_active_state_seed2 quarter_active_state

@@ -12,5 +12,5 @@ best_model_timesteps: 180224
 training_seconds: 739.7
 seeding: independent
 retrain: python train.py --config configs/train/quarter_course_ars.yaml --seed 0 --run-dir
-  runs/pretrain/quarter_course && python -m agents.pretrained runs/pretrain/quarter_course
+  runs/pretrain/quarter_course && python -m suspension_env.agents.pretrained runs/pretrain/quarter_course
   quarter_course quarter_course_ars

@@ -12,5 +12,5 @@ best_model_timesteps: 212992
 training_seconds: 804.1
 seeding: independent
 retrain: python train.py --config configs/train/quarter_course_ars.yaml --seed 2 --run-dir
-  runs/pretrain/quarter_course_seed2 && python -m agents.pretrained runs/pretrain/quarter_course_seed2
+  runs/pretrain/quarter_course_seed2 && python -m suspension_env.agents.pretrained runs/pretrain/quarter_course_seed2
   quarter_course_seed2 quarter_course_ars

@@ -19,4 +19,4 @@ timesteps: 1003520
 training_seconds: 226.9
 seeding: offset
 retrain: python train.py --config configs/train/quarter_preview.yaml --run-dir runs/pretrain/quarter_preview
-  && python -m agents.pretrained runs/pretrain/quarter_preview quarter_preview
+  && python -m suspension_env.agents.pretrained runs/pretrain/quarter_preview quarter_preview

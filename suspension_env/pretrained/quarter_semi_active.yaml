@@ -12,5 +12,5 @@ best_model_timesteps: 327680
 training_seconds: 265.9
 seeding: independent
 retrain: python train.py --config configs/train/quarter_semi_active_dagger.yaml --seed
-  0 --run-dir runs/pretrain/quarter_semi_active && python -m agents.pretrained runs/pretrain/quarter_semi_active
+  0 --run-dir runs/pretrain/quarter_semi_active && python -m suspension_env.agents.pretrained runs/pretrain/quarter_semi_active
   quarter_semi_active quarter_semi_active_dagger

@@ -12,5 +12,5 @@ best_model_timesteps: 196608
 training_seconds: 475.6
 seeding: independent
 retrain: python train.py --config configs/train/quarter_semi_active_dagger.yaml --seed
-  1 --run-dir runs/pretrain/quarter_semi_active_seed1 && python -m agents.pretrained
+  1 --run-dir runs/pretrain/quarter_semi_active_seed1 && python -m suspension_env.agents.pretrained
   runs/pretrain/quarter_semi_active_seed1 quarter_semi_active_seed1 quarter_semi_active_dagger

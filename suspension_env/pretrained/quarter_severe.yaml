@@ -17,5 +17,5 @@ best_model_timesteps: 49152
 training_seconds: 185.7
 seeding: independent
 retrain: python train.py --config configs/train/quarter_severe_ars.yaml --seed 0 --run-dir
-  runs/pretrain/quarter_severe && python -m agents.pretrained runs/pretrain/quarter_severe
+  runs/pretrain/quarter_severe && python -m suspension_env.agents.pretrained runs/pretrain/quarter_severe
   quarter_severe quarter_severe_ars

@@ -17,5 +17,5 @@ best_model_timesteps: 131072
 training_seconds: 259.3
 seeding: independent
 retrain: python train.py --config configs/train/quarter_severe_ars.yaml --seed 1 --run-dir
-  runs/pretrain/quarter_severe_seed1 && python -m agents.pretrained runs/pretrain/quarter_severe_seed1
+  runs/pretrain/quarter_severe_seed1 && python -m suspension_env.agents.pretrained runs/pretrain/quarter_severe_seed1
   quarter_severe_seed1 quarter_severe_ars

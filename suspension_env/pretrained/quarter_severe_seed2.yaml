@@ -17,5 +17,5 @@ best_model_timesteps: 16384
 training_seconds: 175.2
 seeding: independent
 retrain: python train.py --config configs/train/quarter_severe_ars.yaml --seed 2 --run-dir
-  runs/pretrain/quarter_severe_seed2 && python -m agents.pretrained runs/pretrain/quarter_severe_seed2
+  runs/pretrain/quarter_severe_seed2 && python -m suspension_env.agents.pretrained runs/pretrain/quarter_severe_seed2
   quarter_severe_seed2 quarter_severe_ars

@@ -2,7 +2,7 @@
 
 Every held-out seed of every suite version lies in :data:`HELDOUT_BLOCK` (9 000 000 to 9 999 999); task ``k``
 of v1 holds ``9 000 000 + 1000 k`` onward. Training envs never draw them (their seeds are 128-bit children
-of the run seed, :mod:`agents.seeding`); :func:`check_not_heldout` refuses any other seed range that reaches
+of the run seed, :mod:`suspension_env.agents.seeding`); :func:`check_not_heldout` refuses any other seed range that reaches
 into one (the periodic and the final evaluation of a train config, a sweep's evaluation, a tuning run),
 naming the task.
 

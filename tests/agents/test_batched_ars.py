@@ -1,4 +1,4 @@
-"""The batched ARS evaluator (``agents.batched_ars``): against sb3-contrib's own one-candidate-at-a-time path.
+"""The batched ARS evaluator (``suspension_env.agents.batched_ars``): against sb3-contrib's own one-candidate-at-a-time path.
 
 The references are sb3-contrib's and SB3's code: each candidate's policy loaded into sb3-contrib's ARS policy
 (``load_from_vector``) and run by SB3's ``predict`` / ``evaluate_policy`` on a one-car env seeded as the
@@ -9,10 +9,9 @@ from __future__ import annotations
 import numpy as np
 import pytest
 import torch as th
-
-from agents.batched_ars import BatchedARS, BatchedPolicy
-from agents.config import train_config
-from agents.vec_env import make_vec_env
+from suspension_env.agents.batched_ars import BatchedARS, BatchedPolicy
+from suspension_env.agents.config import train_config
+from suspension_env.agents.vec_env import make_vec_env
 
 ENV = {"config": "quarter_severe", "episode_duration": 0.5, "warmup": 0.0}
 

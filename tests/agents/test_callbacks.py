@@ -4,10 +4,10 @@ from __future__ import annotations
 
 import numpy as np
 from stable_baselines3.common.evaluation import evaluate_policy
+from suspension_env.agents.callbacks import SeededEvalCallback
+from suspension_env.agents.config import train_config
+from suspension_env.agents.factory import make_env
 
-from agents.callbacks import SeededEvalCallback
-from agents.config import train_config
-from agents.factory import make_env
 from suspension_env.evaluation import evaluate
 
 from .test_train import TINY_ENV
@@ -39,9 +39,8 @@ def test_seeded_evaluations_repeat_the_evaluation_tools_episodes():
 
 def test_critic_warmup_freezes_the_policy_and_trains_the_value_function():
     import torch
-
-    from agents.callbacks import CriticWarmup
-    from agents.factory import make_model
+    from suspension_env.agents.callbacks import CriticWarmup
+    from suspension_env.agents.factory import make_model
 
     cfg = train_config({"env": TINY_ENV, "hyperparameters": {"n_steps": 16, "batch_size": 32, "n_epochs": 2},
                         "net_arch": [8], "num_envs": 2, "critic_warmup": 64})

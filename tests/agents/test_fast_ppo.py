@@ -1,4 +1,4 @@
-"""FastPPO (``agents.fast_ppo``): SB3's PPO with a batched rollout, against references outside it.
+"""FastPPO (``suspension_env.agents.fast_ppo``): SB3's PPO with a batched rollout, against references outside it.
 
 The references: SB3's own ``collect_rollouts`` on the same seeded model and env; the single env stepped by
 hand with the stored actions (each car its own env, seeded as the vector env seeds it); the GAE recursion
@@ -18,12 +18,12 @@ import torch as th
 import yaml
 from stable_baselines3 import PPO
 from stable_baselines3.common.vec_env import VecNormalize
+from suspension_env.agents.config import train_config
+from suspension_env.agents.factory import algorithm_class, make_env
+from suspension_env.agents.fast_ppo import FastPPO
+from suspension_env.agents.vec_env import make_vec_env
 
 import suspension_env  # noqa: F401  (registers the env ids)
-from agents.config import train_config
-from agents.factory import algorithm_class, make_env
-from agents.fast_ppo import FastPPO
-from agents.vec_env import make_vec_env
 
 ROOT = Path(__file__).resolve().parents[2]
 ENV_ID = "suspension_env/QuarterCar-v0"
@@ -185,7 +185,8 @@ def test_a_short_training_run_beats_passive_suspension(tmp_path):
     (RMS suspension travel) on the same roads, at no more than 3 % worse comfort (ISO 2631 weighted RMS
     acceleration), and earns more reward. Its starting policy is passive: a zero mean force (SB3's 0.01-gain
     action layer); the first thing it learns is the travel (8.7 % less here, 1.1 % worse comfort)."""
-    from agents.run import train
+    from suspension_env.agents.run import train
+
     from suspension_env.evaluation import evaluate
 
     cfg = train_config("quarter_active_fast", timesteps=65536)

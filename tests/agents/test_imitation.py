@@ -1,4 +1,4 @@
-"""Behaviour cloning with DAgger (the train config's ``imitation`` section, agents.imitation)."""
+"""Behaviour cloning with DAgger (the train config's ``imitation`` section, suspension_env.agents.imitation)."""
 
 from __future__ import annotations
 
@@ -49,7 +49,7 @@ def dagger_config(**extra) -> dict:
     ],
 )
 def test_imitation_config_errors_name_the_key(change, needle):
-    from agents.config import train_config
+    from suspension_env.agents.config import train_config
 
     data = dagger_config()
     for key, value in change.items():
@@ -59,7 +59,7 @@ def test_imitation_config_errors_name_the_key(change, needle):
 
 
 def test_imitation_config_round_trips_through_the_run_folder_yaml():
-    from agents.config import ImitationConfig, train_config
+    from suspension_env.agents.config import ImitationConfig, train_config
 
     cfg = train_config(dagger_config())
     assert isinstance(cfg.imitation, ImitationConfig) and cfg.imitation.total_samples == 8192
@@ -99,9 +99,10 @@ def test_short_dagger_run_tracks_the_teacher(tmp_path):
     progress = (run / "logs" / "progress.csv").read_text()
     assert "imitation/loss" in progress and "imitation/student_mse" in progress
 
+    from suspension_env.agents.config import train_config
+    from suspension_env.agents.factory import make_env, make_model
+
     import suspension_env  # noqa: F401 - registers the env ids
-    from agents.config import train_config
-    from agents.factory import make_env, make_model
     from suspension_env.controllers import make_controller
     from suspension_env.evaluation.policies import NormalizedPolicy, make_policy, normalization_path
 
@@ -119,7 +120,7 @@ def test_short_dagger_run_tracks_the_teacher(tmp_path):
 
 
 def test_frame_stack_is_refused_with_a_residual_base_or_rllib():
-    from agents.config import train_config
+    from suspension_env.agents.config import train_config
 
     data = {k: v for k, v in dagger_config().items() if k != "imitation"}
     with pytest.raises(ValueError, match="frame_stack must be 1 with a policy_base"):
@@ -181,10 +182,11 @@ def test_privileged_teacher_trains_a_frame_stacking_sensors_student(tmp_path):
 def test_a_recurrent_teacher_keeps_its_memory_through_each_episode(monkeypatch):
     """The teacher's predict gets back the state it returned, and episode_start exactly at each env's first step
     (the start and after every autoreset), as the evaluation's rollout gives them."""
+    from suspension_env.agents.config import train_config
+    from suspension_env.agents.factory import make_env, make_model
+    from suspension_env.agents.imitation import imitate
+
     import suspension_env.controllers as controllers
-    from agents.config import train_config
-    from agents.factory import make_env, make_model
-    from agents.imitation import imitate
 
     calls: list[tuple[object, np.ndarray]] = []
 
@@ -211,8 +213,8 @@ def test_a_recurrent_teacher_keeps_its_memory_through_each_episode(monkeypatch):
 
 
 def test_a_teacher_needing_a_preview_the_env_lacks_is_refused_naming_the_key():
-    from agents.imitation import teacher_input
-    from agents.vec_env import make_vec_env
+    from suspension_env.agents.imitation import teacher_input
+    from suspension_env.agents.vec_env import make_vec_env
 
     venv = make_vec_env("suspension_env/QuarterCar-v0", 2, seed=0, env_kwargs={"config": "quarter_class_c"})
     with pytest.raises(ValueError, match=r"imitation\.teacher 'lqr_preview' cannot label this env.*observation\.preview"):

@@ -41,5 +41,5 @@ def test_card_retrain_command_names_the_shipped_training_config(name):
     config = words[words.index("--config") + 1]
     assert (ROOT / config).is_file(), config
     stem = Path(config).stem
-    assert package.split() == ["python", "-m", "agents.pretrained", f"runs/pretrain/{name}", name,
+    assert package.split() == ["python", "-m", "suspension_env.agents.pretrained", f"runs/pretrain/{name}", name,
                                *([stem] if stem != name else [])]

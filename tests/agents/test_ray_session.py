@@ -1,4 +1,4 @@
-"""The Ray session's environment (``agents.ray_session.prepare_environment``): a Ray started with it keeps its
+"""The Ray session's environment (``suspension_env.agents.ray_session.prepare_environment``): a Ray started with it keeps its
 logs small and runs its workers at normal priority. With ``RAY_event_stats_print_interval_ms=-1`` Ray 2.61's
 GCS printed its debug state without pause (1.5 GB of gcs_server.out in 15 s) and filled CI's disk; at Ray's
 default worker niceness (15) a sweep's trials starved beside any busy process."""
@@ -16,7 +16,7 @@ ROOT = Path(__file__).resolve().parents[2]
 
 SCRIPT = """
 import sys, time
-from agents.ray_session import prepare_environment, start_ray
+from suspension_env.agents.ray_session import prepare_environment, start_ray
 prepare_environment()
 import ray
 start_ray(num_cpus=1, log_to_driver=False)

@@ -8,11 +8,11 @@ import gymnasium as gym
 import numpy as np
 import pytest
 import yaml
+from suspension_env.agents.config import train_config
+from suspension_env.agents.residual import ResidualVecEnv
+from suspension_env.agents.vec_env import make_vec_env
 
 import suspension_env  # noqa: F401
-from agents.config import train_config
-from agents.residual import ResidualVecEnv
-from agents.vec_env import make_vec_env
 from suspension_env.controllers import LQR
 
 from .test_train import TINY_ENV, run_train, tiny_config
@@ -105,7 +105,7 @@ def test_reward_over_base_is_zero_for_a_zero_residual_and_the_difference_otherwi
     kw = {**TINY_ENV, **STATE}
     cfg = train_config({"env": kw, "policy_base": "lqr", "reward_over_base": True, "normalize": {"observation": False,
                                                                                                  "reward": False}})
-    from agents.factory import make_env
+    from suspension_env.agents.factory import make_env
 
     env = make_env(cfg, 2, 21, training=True)
     env.reset()
@@ -116,7 +116,7 @@ def test_reward_over_base_is_zero_for_a_zero_residual_and_the_difference_otherwi
     env.close()
     push = np.full((2, 1), 0.3, dtype=np.float32)
     env = make_env(cfg, 2, 21, training=True)
-    # the training env's cars draw the run's independent streams (agents.seeding): drive the same ones
+    # the training env's cars draw the run's independent streams (suspension_env.agents.seeding): drive the same ones
     plain = ResidualVecEnv(make_vec_env("suspension_env/QuarterCar-v0", 2, seed=21, env_kwargs=kw,
                                         seeding="independent"), "lqr")
     base = ResidualVecEnv(make_vec_env("suspension_env/QuarterCar-v0", 2, seed=21, env_kwargs=kw,
@@ -173,7 +173,8 @@ def test_an_ars_linear_residual_starts_at_its_base_trains_and_is_evaluated(tmp_p
 
 
 def test_a_tuned_base_is_the_design_its_task_ships_and_is_refused_off_task():
-    from agents.factory import base_kwargs
+    from suspension_env.agents.factory import base_kwargs
+
     from suspension_env.resources import data_dir
 
     shipped = yaml.safe_load((data_dir("configs", "references") / "quarter_severe-v1.yaml").read_text())

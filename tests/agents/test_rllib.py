@@ -14,8 +14,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 import yaml
-
-from agents.config import train_config
+from suspension_env.agents.config import train_config
 
 ROOT = Path(__file__).resolve().parents[2]
 ENV = {"episode_duration": 0.5, "warmup": 0.1}
@@ -103,8 +102,7 @@ def test_num_env_runners_must_divide_num_envs_and_is_refused_before_ray_starts(t
 
 def test_a_ray_that_does_not_start_in_time_is_a_clear_error_with_the_setting(monkeypatch):
     import ray
-
-    from agents import ray_session
+    from suspension_env.agents import ray_session
 
     seen: dict = {}
 

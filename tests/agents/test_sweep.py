@@ -15,8 +15,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 import yaml
+from suspension_env.agents.sweep_config import sweep_config
 
-from agents.sweep_config import sweep_config
 from tests.support import wait_for
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -41,7 +41,7 @@ def write_sweep(tmp_path: Path, **sweep) -> Path:
 
 
 def sweep_cmd(*args: str) -> list[str]:
-    return [sys.executable, "-m", "agents.sweep_cli", *args, "--num-cpus", "2"]
+    return [sys.executable, "-m", "suspension_env.agents.sweep_cli", *args, "--num-cpus", "2"]
 
 
 def run_sweep(*args: str, timeout: float = 1800) -> subprocess.CompletedProcess:  # against a hang only
@@ -95,7 +95,8 @@ def test_a_trial_needing_more_cpus_than_ray_has_is_refused_before_ray_starts(tmp
 
 
 def test_tune_draws_and_shows_choice_values_not_their_index(tmp_path):
-    from agents.sweep import SPEC_KEY, _space, resolve
+    from suspension_env.agents.sweep import _space
+    from suspension_env.agents.sweep_trial import SPEC_KEY, resolve
 
     cfg = sweep_config(write_sweep(tmp_path, search_space={"net_arch": {"choice": [[8], [16, 16]]},
                                                            "activation": {"choice": ["tanh", "relu"]}}))
@@ -108,7 +109,7 @@ def test_tune_draws_and_shows_choice_values_not_their_index(tmp_path):
 
 
 def test_ray_log_deduplication_is_off_before_ray_reads_it(tmp_path):
-    code = ("import sys\nfrom agents.sweep import sweep\ntry:\n    sweep(sys.argv[1], sys.argv[2])\n"
+    code = ("import sys\nfrom suspension_env.agents.sweep import sweep\ntry:\n    sweep(sys.argv[1], sys.argv[2])\n"
             "except ValueError:\n    pass\nimport ray._private.ray_logging as logging\nprint(logging.RAY_DEDUP_LOGS)")
     env = {k: v for k, v in os.environ.items() if k != "RAY_DEDUP_LOGS"}
     res = subprocess.run([sys.executable, "-c", code, str(tmp_path / "missing.yaml"), str(tmp_path / "out")], cwd=ROOT,
@@ -122,8 +123,7 @@ def test_the_metric_figure_has_no_overlapping_tick_labels(tmp_path, monkeypatch)
 
     matplotlib.use("Agg")
     from matplotlib.figure import Figure
-
-    from agents.sweep_results import plot
+    from suspension_env.agents.sweep_results import plot
 
     cfg = sweep_config(write_sweep(tmp_path, search_space={
         "hyperparameters.learning_rate": {"loguniform": [1e-4, 1e-3]}, "hyperparameters.ent_coef": {"uniform": [0, 0.01]},
@@ -223,7 +223,7 @@ def test_a_sweep_interrupted_before_any_trial_reported_exits_130_and_resumes(tmp
 def test_the_resume_command_keeps_the_cluster_address_and_cpus():
     import argparse
 
-    from agents.sweep_cli import resume_command
+    from suspension_env.agents.sweep_cli import resume_command
 
     args = argparse.Namespace(config="quarter_active_ppo", address="10.0.0.1:6379", num_cpus=None)
     assert resume_command(args, Path("/s/out")) == ("suspension-env sweep --config quarter_active_ppo --resume /s/out "
@@ -236,12 +236,13 @@ def test_the_resume_command_keeps_the_cluster_address_and_cpus():
 def test_a_sweep_whose_trials_errored_does_not_exit_0(monkeypatch, tmp_path, capsys):
     import argparse
 
-    import agents.sweep
-    from agents.sweep import SweepResult
-    from agents.sweep_cli import cmd_sweep
+    import suspension_env.agents.sweep
+    from suspension_env.agents.sweep_cli import cmd_sweep
+    from suspension_env.agents.sweep_results import SweepResult
 
     rows = [{"trial_id": "a", "status": "completed"}, {"trial_id": "b", "status": "error: RuntimeError"}]
-    monkeypatch.setattr(agents.sweep, "sweep", lambda *a, **k: SweepResult(tmp_path, rows, {}, tmp_path / "best.yaml"))
+    monkeypatch.setattr(suspension_env.agents.sweep, "sweep",
+                        lambda *a, **k: SweepResult(tmp_path, rows, {}, tmp_path / "best.yaml"))
     args = argparse.Namespace(config="c.yaml", out=str(tmp_path), resume=None, address=None, num_cpus=None,
                               timesteps=None, num_samples=None, max_concurrent=None)
     assert cmd_sweep(args) == 1
@@ -303,8 +304,8 @@ def test_a_killed_worker_is_retried_and_an_interrupted_sweep_resumes_without_rer
 def trained_trial(tmp_path_factory) -> tuple[Path, dict]:
     """A sweep's one trial run to its end (384 timesteps: checkpoints and evaluations at 128, 256 and 384), in
     this process: the sweep's folder, and the trial's Tune parameters."""
-    from agents.run import train
-    from agents.sweep import SPEC_KEY
+    from suspension_env.agents.run import train
+    from suspension_env.agents.sweep_trial import SPEC_KEY
 
     tmp = tmp_path_factory.mktemp("trial")
     path = write_sweep(tmp, timesteps=384)
@@ -335,7 +336,7 @@ def evaluation_steps(run: Path) -> list[int]:
 def test_a_trial_restarted_after_its_run_completed_reports_it_and_trains_nothing(trained_trial, monkeypatch):
     """The sweep interrupted just as a trial's run completed: Tune restarts the trial on --resume; it reports
     the run's last evaluation instead of failing for want of one (and of being retried until it errors)."""
-    from agents.sweep import run_trial
+    from suspension_env.agents.sweep_trial import run_trial
 
     tmp, params = trained_trial
     run = tmp / "runs" / "t1"
@@ -356,7 +357,7 @@ def test_a_retried_trial_evaluates_the_step_its_worker_died_before_evaluating(tr
     checkpoint, evaluates at 256 first, then goes on (384); the reports carry the run's evaluation count."""
     import shutil
 
-    from agents.sweep import SPEC_KEY, run_trial
+    from suspension_env.agents.sweep_trial import SPEC_KEY, run_trial
 
     src, params = trained_trial
     runs = tmp_path / "runs"

@@ -119,10 +119,9 @@ def test_sigint_saves_a_usable_checkpoint(tmp_path):
     status = json.loads((run / "status.json").read_text())
     assert status["status"] == "interrupted by SIGINT"
     from stable_baselines3 import PPO
+    from suspension_env.agents.run_folder import RunFolder
 
-    from agents.run import latest_checkpoint
-
-    ckpt, steps = latest_checkpoint(run)
+    ckpt, steps = RunFolder(run).latest_checkpoint()
     assert steps == status["timesteps"] and steps < 200_000
     assert PPO.load(ckpt).num_timesteps == steps
     assert (ckpt.parent / f"model_{steps}_vecnormalize.pkl").is_file()
@@ -141,7 +140,7 @@ def test_sigint_saves_a_usable_checkpoint(tmp_path):
     ],
 )
 def test_config_errors_name_the_key(tmp_path, change, needle):
-    from agents.config import train_config
+    from suspension_env.agents.config import train_config
 
     data = yaml.safe_load(tiny_config(tmp_path).read_text())
     data.update(change)
@@ -161,7 +160,7 @@ def test_train_py_reports_config_errors(tmp_path):
 
 
 def test_shipped_configs_are_valid():
-    from agents.config import CONFIG_DIR, train_config
+    from suspension_env.agents.config import CONFIG_DIR, train_config
 
     names = sorted(p.stem for p in CONFIG_DIR.glob("*.yaml"))
     assert "quarter_active" in names

@@ -9,8 +9,7 @@ import pytest
 from stable_baselines3 import PPO
 from stable_baselines3.common.monitor import Monitor
 from stable_baselines3.common.vec_env import VecEnv, VecNormalize
-
-from agents.vec_env import SuspensionVecEnv, make_vec_env
+from suspension_env.agents.vec_env import SuspensionVecEnv, make_vec_env
 
 ENV_ID = "suspension_env/QuarterCar-v0"
 STEPS = 5  # episode length of the short-episode tests

@@ -1,6 +1,6 @@
 """The RL Zoo (rl_zoo3) on the suspension envs: train, enjoy and -optimize run through the Zoo's own command
 line, and every entry of configs/zoo/*.yml builds, through the Zoo's ExperimentManager, the model that
-its configs/train counterpart builds through agents.factory."""
+its configs/train counterpart builds through suspension_env.agents.factory."""
 
 from __future__ import annotations
 
@@ -61,7 +61,8 @@ def test_zoo_trains_ppo_into_its_log_folder(trained):
 
 @pytest.mark.filterwarnings("ignore:loading .* runs pickled code:UserWarning")  # our own model
 def test_zoo_model_is_evaluated_against_passive(trained):
-    from agents.zoo import export_normalization
+    from suspension_env.agents.zoo import export_normalization
+
     from suspension_env.evaluation import evaluate
 
     run = trained / "ppo" / f"{RUN_NAME}_1"
@@ -89,7 +90,7 @@ def test_enjoy_replays_the_trained_model(trained):
 def test_optimize_keeps_every_trial_within_n_with_the_shipped_n_envs(tmp_path):
     """-optimize on the shipped ppo.yml (n_envs 16): the sampler draws n_steps up to 4096 per env, one rollout
     of up to 65 536 steps, which -n did not bound. A trial whose rollout is larger than -n (512) is pruned
-    before its first step (agents.zoo.RolloutWithinBudget); seed 0 draws n_steps 1024, 2048, 256, then 32,
+    before its first step (suspension_env.agents.zoo.RolloutWithinBudget); seed 0 draws n_steps 1024, 2048, 256, then 32,
     which fits (32 x 16 = 512) and completes."""
     res = zoo("train", "--algo", "ppo", "--env", QUARTER, "--conf-file", "configs/zoo/ppo.yml", "-f", str(tmp_path),
               "-optimize", "--n-trials", "4", "-n", "512", "--n-evaluations", "1", "--eval-episodes", "1", "--seed",
@@ -109,13 +110,12 @@ def test_optimize_keeps_every_trial_within_n_with_the_shipped_n_envs(tmp_path):
 
 @pytest.mark.parametrize("name", ["ppo", "sac", "td3"])
 def test_every_zoo_entry_bounds_its_rollout_by_the_budget(name):
-    assert {e.get("callback") for e in zoo_entries(name).values()} == {"agents.zoo.RolloutWithinBudget"}
+    assert {e.get("callback") for e in zoo_entries(name).values()} == {"suspension_env.agents.zoo.RolloutWithinBudget"}
 
 
 def test_a_run_whose_rollout_is_larger_than_its_budget_is_refused_before_its_first_step():
     from stable_baselines3 import PPO, SAC
-
-    from agents.zoo import RolloutWithinBudget
+    from suspension_env.agents.zoo import RolloutWithinBudget
 
     def env():
         import gymnasium as gym
@@ -148,7 +148,7 @@ def test_zoo_files_have_an_entry_per_env(name):
 
 def expected_config(algo: str, env_id: str):
     """The configs/train config a Zoo entry mirrors, or (no such config) the one it is derived from."""
-    from agents.config import train_config
+    from suspension_env.agents.config import train_config
 
     if algo == "ppo":
         return train_config(PPO_ENV[env_id])
@@ -190,8 +190,7 @@ def test_zoo_entry_builds_the_train_config_model(tmp_path, algo, env_id):
     import gymnasium as gym
     import torch
     from rl_zoo3.exp_manager import ExperimentManager
-
-    from agents.factory import make_env, make_model
+    from suspension_env.agents.factory import make_env, make_model
 
     torch.set_num_threads(1)
     manager = ExperimentManager(argparse.Namespace(), algo, env_id, str(tmp_path), eval_freq=-1, save_freq=-1,

@@ -61,9 +61,9 @@ def test_the_api_reference_documents_every_public_module():
     for page in (DOCS / "api").glob("*.rst"):
         documented |= set(re.findall(r"^\.\. automodule:: (\S+)", page.read_text(encoding="utf-8"), flags=re.M))
     public = set()
-    for package in ("suspension_env", "agents"):
-        for path in (ROOT / package).rglob("*.py"):
-            parts = path.relative_to(ROOT).with_suffix("").parts
+    for folder, package in (("suspension_env", "suspension_env"), ("agents", "suspension_env.agents")):
+        for path in (ROOT / folder).rglob("*.py"):  # agents/ installs as suspension_env.agents (package-dir)
+            parts = (package, *path.relative_to(ROOT / folder).with_suffix("").parts)
             if parts[-1] == "__init__":
                 parts = parts[:-1]
             if any(part.startswith("_") for part in parts):

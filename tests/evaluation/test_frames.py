@@ -37,8 +37,7 @@ def test_the_stack_is_the_one_sb3_vecframestack_builds_across_episode_ends():
     observation) and FrameStackPolicy over the native env (its stack cleared at each episode start), driven
     by the same actions on the same seeds through three episodes: the same stacks, to the bit."""
     from stable_baselines3.common.vec_env import VecFrameStack
-
-    from agents.vec_env import make_vec_env
+    from suspension_env.agents.vec_env import make_vec_env
 
     n_envs, n_stack, steps = 3, 4, 95  # 30-step episodes: three episode ends
     sb3 = VecFrameStack(make_vec_env("suspension_env/QuarterCar-v0", n_envs, seed=11, env_kwargs=ENV), n_stack)
@@ -84,8 +83,8 @@ def test_single_observations_and_a_bad_state_are_handled():
 def test_a_stacked_model_without_its_record_is_refused_naming_the_record(tmp_path):
     from stable_baselines3 import PPO
     from stable_baselines3.common.vec_env import VecFrameStack
+    from suspension_env.agents.vec_env import make_vec_env
 
-    from agents.vec_env import make_vec_env
     from suspension_env.evaluation.policies import load_model
 
     stacked = VecFrameStack(make_vec_env("suspension_env/QuarterCar-v0", 1, seed=0, env_kwargs=ENV), 2)

@@ -6,7 +6,7 @@ import pytest
 
 pytest.importorskip("stable_baselines3")
 
-from agents.config import train_config  # noqa: E402
+from suspension_env.agents.config import train_config  # noqa: E402
 
 
 def test_a_periodic_evaluation_on_held_out_seeds_is_refused_by_task():
@@ -23,7 +23,7 @@ def test_a_final_evaluation_on_held_out_seeds_is_refused_unless_it_has_no_episod
 
 
 def test_every_shipped_train_config_stays_out_of_the_held_out_block():
-    from agents.config import CONFIG_DIR
+    from suspension_env.agents.config import CONFIG_DIR
 
     for path in sorted(CONFIG_DIR.glob("*.yaml")):
         train_config(path)  # raises, naming the task, if a shipped config reached into one

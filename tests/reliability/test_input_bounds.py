@@ -166,7 +166,7 @@ def test_mpc_memory_estimate_bounds_what_is_measured():
 
 # ---- the networks, the threads, the evaluation ------------------------------------------------------------
 def test_net_arch_must_be_a_list():
-    from agents.config import train_config
+    from suspension_env.agents.config import train_config
 
     with pytest.raises((TypeError, ValueError)) as exc:
         train_config({"net_arch": 64})
@@ -174,7 +174,7 @@ def test_net_arch_must_be_a_list():
 
 
 def test_a_huge_network_is_refused_by_its_memory():
-    from agents.config import train_config
+    from suspension_env.agents.config import train_config
 
     # [100000, 100000]: the hidden weights alone are 1e10 per network, 2 networks (policy, value), float32,
     # with their gradients and Adam's two moments: 4 x 4 B x 2e10 = 320 GB (298 GiB)
@@ -184,9 +184,8 @@ def test_a_huge_network_is_refused_by_its_memory():
 
 def test_a_network_too_big_for_the_envs_observations_is_refused_before_torch_builds_it():
     from stable_baselines3.common.vec_env import DummyVecEnv
-
-    from agents.config import train_config
-    from agents.factory import make_model
+    from suspension_env.agents.config import train_config
+    from suspension_env.agents.factory import make_model
 
     # one layer of 5e6: 480 MB counting the hidden layer alone (accepted), but on the quarter car's 6 sensor
     # observations and 1 action 2 networks x ((6 + 1) x 5e6 + (5e6 + 1)) weights x 4 copies x 4 B = 1.28 GB
@@ -200,7 +199,7 @@ def test_a_network_too_big_for_the_envs_observations_is_refused_before_torch_bui
 
 
 def test_torch_threads_are_bounded_by_the_cpus():
-    from agents.config import train_config
+    from suspension_env.agents.config import train_config
 
     cpus = len(os.sched_getaffinity(0))
     with pytest.raises(ValueError, match=rf"torch_threads must be an integer from 1 to the {cpus} CPUs"):
@@ -548,7 +547,7 @@ def test_duplicate_yaml_keys_are_refused(tmp_path, text, key, line):
 
 
 def test_duplicate_keys_in_a_training_config_are_refused(tmp_path):
-    from agents.config import train_config
+    from suspension_env.agents.config import train_config
 
     path = tmp_path / "train.yaml"
     path.write_text("timesteps: 1000\nseed: 1\ntimesteps: 2000\n")

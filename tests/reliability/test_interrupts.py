@@ -80,7 +80,7 @@ def in_process(*args: str) -> tuple[int, str]:
     import contextlib
     import io
 
-    from agents.cli import main
+    from suspension_env.agents.cli import main
 
     err = io.StringIO()
     with contextlib.redirect_stderr(err):

@@ -27,8 +27,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 import yaml
+from suspension_env.agents.ray_session import STATE_DUMP_INTERVAL_MS
 
-from agents.ray_session import STATE_DUMP_INTERVAL_MS
 from tests.support import wait_for
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -155,7 +155,7 @@ def test_a_ray_start_cluster_on_the_machine_leaves_the_default_embedded_and_addr
     base.write_text(yaml.safe_dump({**BASE, "timesteps": 128}))
     sweep = tmp_path / "sweep.yaml"
     sweep.write_text(yaml.safe_dump({"base": str(base), "search_space": {"seed": {"grid": [0]}}}))
-    embedded = run(["-m", "agents.sweep_cli", "--config", str(sweep), "--out", str(tmp_path / "sweep"),
+    embedded = run(["-m", "suspension_env.agents.sweep_cli", "--config", str(sweep), "--out", str(tmp_path / "sweep"),
                     "--num-cpus", "1"], env)
     assert embedded.returncode == 0, embedded.stdout[-2000:] + embedded.stderr[-3000:]
     assert json.loads((tmp_path / "sweep" / "results.json").read_text())["trials"][0]["status"] == "completed"
@@ -176,7 +176,8 @@ def test_a_sweep_over_two_nodes_survives_the_worker_node_dying(head, tmp_path):
         "num_samples": 4, "max_concurrent": 2, "cpus_per_trial": 1, "max_failures": 2}))
     out = tmp_path / "out"
     with ray_node(args, env, tmp_path / "worker.log") as worker:
-        proc = subprocess.Popen([sys.executable, "-m", "agents.sweep_cli", "--config", str(config), "--out", str(out),
+        proc = subprocess.Popen([sys.executable, "-m", "suspension_env.agents.sweep_cli", "--config", str(config),
+                                 "--out", str(out),
                                  "--address", head["address"]], cwd=ROOT, env=env, stdout=subprocess.PIPE,
                                 stderr=subprocess.STDOUT, text=True)
         try:

@@ -148,7 +148,7 @@ def test_the_vector_env_draws_each_envs_layout_as_the_single_env_also_after_auto
 
 
 def test_sb3s_adapter_drives_the_same_layouts():
-    from agents.vec_env import make_vec_env
+    from suspension_env.agents.vec_env import make_vec_env
 
     venv = make_vec_env(Q, 2, seed=30, env_kwargs={"config": "quarter_course", **SHORT})
     obs = venv.reset()

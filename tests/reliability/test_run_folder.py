@@ -48,7 +48,7 @@ def tiny(tmp_path: Path, name: str = "cfg", **extra) -> Path:
 
 def in_process(*args: str) -> SimpleNamespace:
     """``train.py``'s ``main`` in this process: its exit code and what it wrote to stderr."""
-    from agents.cli import main
+    from suspension_env.agents.cli import main
 
     err = io.StringIO()
     with contextlib.redirect_stderr(err):
@@ -215,7 +215,7 @@ def test_a_read_only_run_folder_is_refused_naming_it(tmp_path):
 
 @pytest.mark.parametrize("folder", ["checkpoints", "best"])
 def test_a_folder_made_read_only_mid_run_stops_it_naming_the_path_and_it_resumes(tmp_path, monkeypatch, folder):
-    from agents import callbacks
+    from suspension_env.agents import callbacks
 
     run = tmp_path / "run"
     save = callbacks.CheckpointCallback._save

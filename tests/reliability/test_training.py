@@ -79,7 +79,7 @@ def copy(run: Path, tmp_path: Path) -> Path:
 def in_process(*args: str) -> SimpleNamespace:
     """``train.py``'s ``main`` run in this process (its exit code and what it wrote to stderr): the same code
     path as the command, without the seconds a new Python takes to import torch and SB3."""
-    from agents.cli import main
+    from suspension_env.agents.cli import main
 
     err = io.StringIO()
     with contextlib.redirect_stderr(err):
@@ -223,7 +223,7 @@ BAD_CONFIGS = [
 
 def train_main(capsys, *args: str) -> tuple[int, str]:
     """``train.py``'s own ``main`` in this process (what the command runs, without starting Python again)."""
-    from agents.cli import main
+    from suspension_env.agents.cli import main
 
     code = main([*args, "--no-progress"])
     return code, capsys.readouterr().err

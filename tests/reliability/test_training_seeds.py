@@ -15,8 +15,8 @@ import pytest
 
 pytest.importorskip("stable_baselines3")
 
-from agents.config import train_config  # noqa: E402
-from agents.factory import make_env  # noqa: E402
+from suspension_env.agents.config import train_config  # noqa: E402
+from suspension_env.agents.factory import make_env  # noqa: E402
 
 N = 16
 STEPS = 50  # one episode of 0.5 s at the 10 ms control period: the next observation starts the second episode
@@ -89,7 +89,7 @@ class _Context(dict):
 
 
 def _rllib_starts(seed: int, worker: int, n: int = 4) -> np.ndarray:
-    from agents.rllib import _creator
+    from suspension_env.agents.rllib import _creator
 
     env = _creator(_Context({"env_id": "suspension_env/QuarterCar-v0", "num_envs": n, **ENV}, worker))
     obs, _ = env.reset(seed=seed)  # RLlib's first reset of an env runner: one integer seed
@@ -98,7 +98,7 @@ def _rllib_starts(seed: int, worker: int, n: int = 4) -> np.ndarray:
 
 
 def test_rllib_env_runners_draw_independent_streams():
-    from agents.seeding import independent_seeds
+    from suspension_env.agents.seeding import independent_seeds
 
     # env runner w, seeded s, draws the children of SeedSequence(s, spawn_key=(w,)) ...
     direct = gym.make_vec("suspension_env/QuarterCar-v0", num_envs=4, vectorization_mode="vector_entry_point", **ENV)

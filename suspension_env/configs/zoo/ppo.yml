@@ -18,7 +18,7 @@
 # every evaluation), and it runs no final comparison against the baselines (evaluate the saved zip with
 # `suspension-env evaluate` or suspension_env.evaluation.evaluate).
 #
-# callback agents.zoo.RolloutWithinBudget: a run whose one rollout (n_steps x n_envs) is larger than
+# callback suspension_env.agents.zoo.RolloutWithinBudget: a run whose one rollout (n_steps x n_envs) is larger than
 # -n is refused before its first step; under -optimize, where the Zoo's sampler draws n_steps up
 # to 4096 (x n_envs 16 = 65 536 steps), such a trial is pruned, so -n bounds every trial.
 #
@@ -30,7 +30,7 @@ suspension_env/QuarterCar-v0:
   n_envs: 16
   n_timesteps: 1000000
   policy: MlpPolicy
-  callback: agents.zoo.RolloutWithinBudget  # -n bounds every run (see the top of the file)
+  callback: suspension_env.agents.zoo.RolloutWithinBudget  # -n bounds every run (see the top of the file)
   normalize: true                         # observations and rewards (VecNormalize, gamma = the algorithm's)
   n_steps: 256
   batch_size: 512
@@ -47,7 +47,7 @@ suspension_env/HalfCar-v0:
   n_envs: 16
   n_timesteps: 3000000
   policy: MlpPolicy
-  callback: agents.zoo.RolloutWithinBudget  # -n bounds every run (see the top of the file)
+  callback: suspension_env.agents.zoo.RolloutWithinBudget  # -n bounds every run (see the top of the file)
   normalize: true
   n_steps: 256
   batch_size: 512
@@ -65,7 +65,7 @@ suspension_env/FullCar-v0:
   n_envs: 16
   n_timesteps: 3000000
   policy: MlpPolicy
-  callback: agents.zoo.RolloutWithinBudget  # -n bounds every run (see the top of the file)
+  callback: suspension_env.agents.zoo.RolloutWithinBudget  # -n bounds every run (see the top of the file)
   normalize: true
   n_steps: 256
   batch_size: 512

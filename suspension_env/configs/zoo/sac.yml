@@ -18,7 +18,7 @@
 # The Zoo steps n_envs single envs in a DummyVecEnv (our trainer: the native batched vector env; same
 # episodes and seeding, slower per step).
 #
-# callback agents.zoo.RolloutWithinBudget: a run whose one rollout (train_freq x n_envs) is larger
+# callback suspension_env.agents.zoo.RolloutWithinBudget: a run whose one rollout (train_freq x n_envs) is larger
 # than -n is refused before its first step (under -optimize: the trial is pruned), so -n bounds
 # every trial.
 #
@@ -30,7 +30,7 @@ suspension_env/QuarterCar-v0:
   n_envs: 4
   n_timesteps: 100000
   policy: MlpPolicy
-  callback: agents.zoo.RolloutWithinBudget  # -n bounds every run (see the top of the file)
+  callback: suspension_env.agents.zoo.RolloutWithinBudget  # -n bounds every run (see the top of the file)
   normalize: "{'norm_obs': True, 'norm_reward': False}"
   buffer_size: 200000
   batch_size: 256
@@ -46,7 +46,7 @@ suspension_env/HalfCar-v0:
   n_envs: 4
   n_timesteps: 300000
   policy: MlpPolicy
-  callback: agents.zoo.RolloutWithinBudget  # -n bounds every run (see the top of the file)
+  callback: suspension_env.agents.zoo.RolloutWithinBudget  # -n bounds every run (see the top of the file)
   normalize: "{'norm_obs': True, 'norm_reward': False}"
   buffer_size: 200000
   batch_size: 256
@@ -62,7 +62,7 @@ suspension_env/FullCar-v0:
   n_envs: 4
   n_timesteps: 300000
   policy: MlpPolicy
-  callback: agents.zoo.RolloutWithinBudget  # -n bounds every run (see the top of the file)
+  callback: suspension_env.agents.zoo.RolloutWithinBudget  # -n bounds every run (see the top of the file)
   normalize: "{'norm_obs': True, 'norm_reward': False}"
   buffer_size: 200000
   batch_size: 256
