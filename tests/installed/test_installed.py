@@ -59,6 +59,25 @@ def test_the_wheel_holds_every_data_file_of_the_source():
             assert digest == hashlib.sha256((source / rel).read_bytes()).hexdigest(), f"{folder}/{rel} differs"
 
 
+def test_the_wheel_claims_no_top_level_agents():
+    """The training pipeline is installed as suspension_env.agents (pyproject's package-dir), never as a top-level
+    ``agents`` (the import name of other distributions, such as openai-agents): not in the wheel's RECORD, not in
+    its top_level.txt, not importable."""
+    import importlib.metadata
+    import importlib.util
+
+    dist = importlib.metadata.distribution("suspension-env")
+    roots = {Path(str(f)).parts[0] for f in dist.files or ()}
+    assert "agents" not in roots and "agents.py" not in roots, sorted(roots)
+    assert {r for r in roots if not r.endswith((".dist-info", ".pth"))} == {"suspension_env"}, sorted(roots)
+    assert (dist.read_text("top_level.txt") or "suspension_env").split() == ["suspension_env"]
+    assert importlib.util.find_spec("agents") is None
+    recorded = {str(f) for f in dist.files or ()}
+    for module in ("__init__", "algorithms", "config", "run", "run_folder", "sb3", "rllib"):
+        assert f"suspension_env/agents/{module}.py" in recorded, f"the wheel lacks suspension_env/agents/{module}.py"
+    assert (INSTALLED / "agents" / "algorithms.py").is_file()
+
+
 @pytest.mark.parametrize("env_id", ENV_IDS)
 def test_the_envs_step_and_pass_gymnasiums_check(env_id):
     from gymnasium.utils.env_checker import check_env
@@ -116,6 +135,23 @@ def test_a_command_without_its_extra_names_the_extra(tmp_path, args, extra):
     assert res.returncode == 2, (res.stdout, res.stderr)
     assert f"suspension-env[{extra}]" in res.stderr, res.stderr
     assert "Traceback" not in res.stderr
+
+
+@pytest.mark.train_extra
+def test_train_extra_imports_suspension_env_agents():
+    """With the train extra the training pipeline imports from the installed package, each module once."""
+    import importlib.util
+
+    import suspension_env.agents
+    from suspension_env.agents.algorithms import ALGORITHMS
+    from suspension_env.agents.factory import algorithm_class
+    from suspension_env.agents.run import train
+
+    assert Path(suspension_env.agents.__file__).resolve().parent == INSTALLED / "agents"
+    assert callable(train) and {"PPO", "SAC", "TD3", "ARS", "FastPPO", "rllib_ppo"} <= set(ALGORITHMS)
+    assert algorithm_class("ARS").__module__ == "suspension_env.agents.batched_ars"
+    assert not [m for m in sys.modules if m == "agents" or m.startswith("agents.")]
+    assert importlib.util.find_spec("agents") is None
 
 
 @pytest.mark.train_extra
