@@ -152,7 +152,8 @@ def _report(results: list[TaskResult]) -> dict[str, Any]:
             "passive_return_mean": float(r.passive_returns.mean()),
         }
     per_task_scores = [np.array([s for s, _ in r.scores.values()]) for r in results]
-    agg = aggregates(per_task_scores)
+    agg = aggregates(per_task_scores, episodes=[(np.stack(list(r.policy.values())), r.passive_returns,
+                                                  r.reference_returns) for r in results])
     profile = performance_profile(np.concatenate(per_task_scores), PROFILE_THRESHOLDS)
     all_tuned = all(all(r.tuned.values()) for r in results)
     return {"suite": "v1", "references_tuned": all_tuned, "tasks": tasks, "aggregate": agg,
@@ -183,7 +184,7 @@ def markdown(data: dict[str, Any]) -> str:
                      f"{t['passive_return_mean']:.1f} |")
     a = data["aggregate"]
     lines += ["", f"IQM {a['iqm']:.1f} [{a['iqm_ci'][0]:.1f}, {a['iqm_ci'][1]:.1f}], mean {a['mean']:.1f} "
-              f"over {a['runs']} runs on {a['tasks']} tasks."]
+              f"over {a['runs']} runs on {a['tasks']} tasks (intervals over {a['ci_over']})."]
     untuned = {n: sorted(k for k, v in t.get("references_tuned", {}).items() if not v) for n, t in data["tasks"].items()}
     untuned = {n: v for n, v in untuned.items() if v}
     if untuned:

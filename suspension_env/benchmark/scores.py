@@ -15,6 +15,7 @@ argument``), so the definitions are computed with NumPy and ``scipy.stats.bootst
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 
 import numpy as np
@@ -59,23 +60,60 @@ def iqm(scores: np.ndarray) -> float:
 def _stratified(per_task: Sequence[np.ndarray], statistic, seed: int) -> tuple[float, float]:
     """Stratified bootstrap interval of ``statistic`` over the tasks' run scores (runs resampled per task)."""
     samples = tuple(np.asarray(s, dtype=float) for s in per_task)
-    if min(s.size for s in samples) < 2:
-        return (float("nan"), float("nan"))  # one run per task: no spread to resample
     res = stats.bootstrap(samples, lambda *xs: statistic(np.concatenate(xs)), vectorized=False,
                           n_resamples=RESAMPLES, confidence_level=CONFIDENCE, method="percentile",
                           rng=np.random.default_rng(seed))
     return float(res.confidence_interval.low), float(res.confidence_interval.high)
 
 
-def aggregates(per_task: Sequence[np.ndarray], seed: int = 0) -> dict[str, object]:
+def _over_episodes(episodes: Sequence[tuple[np.ndarray, np.ndarray, np.ndarray]], seed: int) -> dict[str, tuple]:
+    """Stratified bootstrap intervals of the IQM and the mean over the *episodes*: per task, one resample of its
+    episode indices is shared by every run, passive and the reference (the paired design), every run's score is
+    recomputed from the resampled means, and the statistics are taken over all runs' scores."""
+    rng = np.random.default_rng(seed)
+    draws = []
+    for runs, passive, reference in episodes:
+        runs = np.atleast_2d(np.asarray(runs, dtype=float))
+        n = passive.size
+        idx = rng.integers(0, n, size=(RESAMPLES, n))
+        z, r = passive[idx].mean(axis=1), reference[idx].mean(axis=1)
+        p = runs[:, idx].mean(axis=2)  # (runs, resamples)
+        draws.append((100.0 * (p - z) / (r - z)).T)  # (resamples, runs)
+    s = np.concatenate(draws, axis=1)
+    a = (1 - CONFIDENCE) / 2 * 100
+
+    def interval(values: np.ndarray) -> tuple[float, float]:
+        lo, hi = np.percentile(values, [a, 100 - a])
+        return float(lo), float(hi)
+
+    return {"iqm_ci": interval(stats.trim_mean(s, 0.25, axis=1)), "mean_ci": interval(s.mean(axis=1))}
+
+
+def aggregates(per_task: Sequence[np.ndarray], seed: int = 0,
+               episodes: Sequence[tuple[np.ndarray, np.ndarray, np.ndarray]] | None = None) -> dict[str, object]:
     """IQM and mean of the runs' scores (one array of training-seed scores per task) with stratified 95 %
-    intervals, and the median."""
+    intervals, and the median.
+
+    The intervals resample the training seeds within each task (rliable's stratified bootstrap) when every task
+    has two runs or more. With one run on some task there is no spread of seeds to resample; then, given
+    ``episodes`` (per task: the runs' episode returns ``(runs, n)``, passive's and the reference's ``(n,)``), they
+    resample the episodes within each task instead, and ``ci_over`` says which; without ``episodes`` they are NaN.
+    """
     allruns = np.concatenate([np.ravel(s) for s in per_task])
-    return {
-        "iqm": iqm(allruns), "iqm_ci": _stratified(per_task, iqm, seed),
-        "mean": float(allruns.mean()), "mean_ci": _stratified(per_task, lambda x: float(np.mean(x)), seed),
-        "median": float(np.median(allruns)), "runs": int(allruns.size), "tasks": len(per_task),
-    }
+    out: dict[str, object] = {"iqm": iqm(allruns), "mean": float(allruns.mean()), "median": float(np.median(allruns)),
+                              "runs": int(allruns.size), "tasks": len(per_task)}
+    if min(np.size(s) for s in per_task) >= 2:
+        out |= {"iqm_ci": _stratified(per_task, iqm, seed),
+                "mean_ci": _stratified(per_task, lambda x: float(np.mean(x)), seed),
+                "ci_over": "training seeds (stratified bootstrap within tasks)"}
+    elif episodes is not None:
+        if len(episodes) != len(per_task):
+            raise ValueError(f"aggregates: episodes must give one entry per task ({len(per_task)}), got {len(episodes)}")
+        out |= _over_episodes(episodes, seed) | {"ci_over": "episodes (one run on some task: stratified paired "
+                                                            "bootstrap of the episodes within tasks)"}
+    else:
+        out |= {"iqm_ci": (math.nan, math.nan), "mean_ci": (math.nan, math.nan), "ci_over": "none (one run per task)"}
+    return out
 
 
 def probability_of_improvement(x: Sequence[np.ndarray], y: Sequence[np.ndarray]) -> float:

@@ -51,11 +51,11 @@ class Param:
             raise ValueError(f"tuning parameter {self.name}: actuator must be None, 'active' or 'semi_active'")
 
 
-def _weights(*terms: str) -> tuple[Param, ...]:
+def _weights(*terms: str, key: str = "reward") -> tuple[Param, ...]:
     # the effort weight may be off (the comfort term already prices the force: the body's acceleration is the
     # force over the mass; the quarter car's tuned LQRs take 0) or large (the course's tuned LQR ran into a bound
     # of 30 x the reward's: an LQR that does less over bumps and potholes)
-    return tuple(Param(f"reward.{t}", 1 / 30, 1000.0 if t == "effort" else 30.0, log=True, relative=True,
+    return tuple(Param(f"{key}.{t}", 1 / 30, 1000.0 if t == "effort" else 30.0, log=True, relative=True,
                        zero=t == "effort", help=f"design weight of the reward's {t!r} term, as a multiple of the env's")
                  for t in terms)
 
@@ -68,6 +68,19 @@ _SKY = Param("zeta_sky", 0.02, 5.0, log=True, help="skyhook damping ratio of the
 # on these tasks the tuned ground damping is often none at all (off, below the log range)
 _GROUND = Param("zeta_ground", 1e-4, 2.0, log=True, zero=True, help="groundhook damping ratio of the unsprung mass")
 
+# the real-time MPC: its base LQR's design weights and its own sampling parameters, inside the real-time budget
+# (horizon <= 8 periods and <= 16 samples with the mean road future keep its p95 step time inside the 10 ms control
+# period of the single env on this machine: benchmarks/mpc_timing.py); its cost is the env's reward, not searched
+_MPC_RT = (*_weights("tire_load", "travel", "effort", key="lqr_reward"),
+           Param("horizon", 2, 8, integer=True, help="prediction horizon, control periods"),
+           Param("samples", 4, 16, integer=True, help="candidate plans per step"),
+           Param("noise", 0.05, 1.0, log=True, help="standard deviation of the action perturbations"),
+           Param("noise_correlation", 0.0, 0.95, help="correlation of a perturbation between periods"),
+           Param("temperature", 0.01, 1.0, log=True, help="MPPI temperature, relative to the costs' spread"),
+           Param("terminal", 0.25, 4.0, log=True, help="weight of the base policy's cost-to-go at the horizon"),
+           Param("terminal_cost", choices=("reward", "design"),
+                 help="that cost-to-go priced by the env's reward or by the base LQR's design weights"))
+
 #: controller name -> its tuning space (the controllers of :data:`suspension_env.controllers.CONTROLLERS`)
 TUNING_SPACES: dict[str, tuple[Param, ...]] = {
     "skyhook": (_SKY, _SHARE, _LAW),
@@ -76,6 +89,7 @@ TUNING_SPACES: dict[str, tuple[Param, ...]] = {
     "lqr": _LQR_WEIGHTS,
     "lqr_preview": _LQR_WEIGHTS,
     "lqr_wheelbase": _LQR_WEIGHTS,
+    "mpc_rt": _MPC_RT,
     "lookahead": (Param("candidates", 3, 31, integer=True, help="actions tried per step (odd: the grid holds 0)"),),
 }
 

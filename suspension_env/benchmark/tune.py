@@ -70,6 +70,10 @@ class TuneResult:
     files: dict[str, Path] = field(default_factory=dict)
     #: the base controller whose tuned design weights this one took, searching nothing itself (:func:`inherit`)
     inherited: str | None = None
+    #: the most polish rounds allowed, the rounds run, and whether the polish ended at its smallest step (converged)
+    polish: int = POLISH_ROUNDS
+    polish_rounds: int = 0
+    converged: bool = False
 
     @property
     def best_so_far(self) -> list[float]:
@@ -83,8 +87,9 @@ class TuneResult:
         if self.inherited:
             return (f"suspension-env tune --task {self.task.id} --controller {self.controller} --inherit "
                     f"--episodes {self.episodes} --tuning-seed {self.first_seed} --ship")
+        polish = f" --polish {self.polish}" if self.polish != POLISH_ROUNDS else ""
         return (f"suspension-env tune --task {self.task.id} --controller {self.controller} --trials {self.trials} "
-                f"--episodes {self.episodes} --tuning-seed {self.first_seed} --seed {self.seed} --ship")
+                f"--episodes {self.episodes} --tuning-seed {self.first_seed} --seed {self.seed}{polish} --ship")
 
     def record(self) -> dict[str, Any]:
         """What the reference file keeps of it."""
@@ -95,6 +100,7 @@ class TuneResult:
             "tuning_episodes": {"first_seed": self.first_seed, "episodes": self.episodes},
             "sampler": {"name": "optuna.samplers.TPESampler", "seed": self.seed, "multivariate": True},
             "trials": self.trials,
+            **({} if self.inherited else {"polish": {"rounds": self.polish_rounds, "converged": self.converged}}),
             **({"inherited": f"the base {self.inherited}'s tuned design weights; the other parameters are the "
                              "defaults, not searched"} if self.inherited else {}),
             "command": self.command(),
@@ -113,9 +119,13 @@ def _plain(value: Any) -> Any:
 
 
 def _defaults(name: str) -> dict[str, Any]:
+    """The constructor's defaults, those a subclass passes on through ``**kwargs`` (its parents') included."""
     cls = CONTROLLERS[name]
-    out = {k: p.default for k, p in inspect.signature(cls.__init__).parameters.items()
-           if p.default is not inspect.Parameter.empty}
+    out: dict[str, Any] = {}
+    for c in reversed(cls.__mro__):
+        if "__init__" in vars(c):
+            out |= {k: p.default for k, p in inspect.signature(c.__init__).parameters.items()
+                    if p.default is not inspect.Parameter.empty}
     if "passive_share" in out and out["passive_share"] is None:
         out["passive_share"] = getattr(cls, "passive_share", None)
     return out
@@ -214,6 +224,9 @@ def tune(task: str | TaskSpec, controller: str, trials: int = TUNING_TRIALS, epi
     sampler = optuna.samplers.TPESampler(seed=seed, multivariate=True, n_startup_trials=min(10, trials))
     study = optuna.create_study(direction="maximize", sampler=sampler)
     study.enqueue_trial(textbook_point(space, _defaults(controller)))
+    start = _inherited_point(spec, controller, space, cfg.reward)
+    if start is not None:  # the second trial: around the task's tuned base (its design weights)
+        study.enqueue_trial(start)
     catch = (ValueError, np.linalg.LinAlgError)
     try:
         study.optimize(objective, n_trials=trials, catch=catch, show_progress_bar=progress)
@@ -223,10 +236,13 @@ def tune(task: str | TaskSpec, controller: str, trials: int = TUNING_TRIALS, epi
         history = [(dict(t.params), float(t.value) if t.value is not None else math.nan) for t in study.trials]
         # the polish runs outside Optuna: it may try a parameter's "off" value (zero), which a log scale cannot hold
         best_params, best_value = dict(study.best_trial.params), float(study.best_value)
+        rounds, converged = 0, False
         for _ in range(polish):  # coordinate steps around the best point (see the docstring)
             variants = _neighbours(best_params, space, step)
             if not variants:
+                converged = True
                 break
+            rounds += 1
             before = best_value
             for v in variants:
                 try:
@@ -239,6 +255,7 @@ def tune(task: str | TaskSpec, controller: str, trials: int = TUNING_TRIALS, epi
             if best_value > before:  # a step that pays is tried again, and up to twice as far
                 step = min(2 * step, POLISH_STEP)
             elif step <= POLISH_MIN_STEP:
+                converged = True
                 break
             else:
                 step /= 2
@@ -248,7 +265,8 @@ def tune(task: str | TaskSpec, controller: str, trials: int = TUNING_TRIALS, epi
     finally:
         venv.close()
     result = TuneResult(spec, controller, kwargs, float(tuned.mean()), float(textbook.mean()), [v for _, v in history],
-                        [p for p, _ in history], episodes, first_seed, seed, trials, tuned, textbook)
+                        [p for p, _ in history], episodes, first_seed, seed, trials, tuned, textbook,
+                        polish=polish, polish_rounds=rounds, converged=converged)
     if out is not None:
         result.files = write_tuning(result, Path(out))
     return result
@@ -257,6 +275,27 @@ def tune(task: str | TaskSpec, controller: str, trials: int = TUNING_TRIALS, epi
 #: controllers built around a base LQR whose searched design weights they inherit (``tune --inherit``)
 INHERITS: dict[str, tuple[str, str]] = {"mpc": ("lqr", "lqr_reward"), "mpc_rt": ("lqr", "lqr_reward"),
                                          "mpc_preview": ("lqr_preview", "lqr_reward")}
+
+
+def _inherited_point(spec: TaskSpec, controller: str, space: tuple[Param, ...], env_weights: Any) -> dict | None:
+    """The textbook point of a controller built around a base LQR (:data:`INHERITS`) with the base's shipped tuned
+    design weights, relative to the env's (a weight of 0, off, enters at its range's lower bound: a log-scale trial
+    cannot hold 0; the polish may step to 0 again); None without a shipped tuned base."""
+    from ..tasks.references import tuned_kwargs  # noqa: PLC0415
+
+    if controller not in INHERITS:
+        return None
+    base, key = INHERITS[controller]
+    tuned = tuned_kwargs(spec, base)
+    if tuned is None or "reward" not in tuned:
+        return None
+    point = textbook_point(space, _defaults(controller))
+    for p in space:
+        head, _, term = p.name.partition(".")
+        if head == key and p.relative and term in tuned["reward"]:
+            rel = float(tuned["reward"][term]) / float(getattr(env_weights, term))
+            point[p.name] = min(max(rel, float(p.low)), float(p.high))  # type: ignore[arg-type]
+    return point
 
 
 def inherit(task: str | TaskSpec, controller: str, episodes: int = 16, first_seed: int = TUNING_SEED) -> TuneResult:
@@ -361,5 +400,5 @@ def _merge(result: TuneResult, target: Path) -> None:
     tmp.replace(target)
 
 
-__all__ = ["INHERITS", "TUNING_EPISODES", "TUNING_SEED", "TUNING_TRIALS", "TuneResult", "inherit", "plot_convergence",
+__all__ = ["INHERITS", "POLISH_ROUNDS", "TUNING_EPISODES", "TUNING_SEED", "TUNING_TRIALS", "TuneResult", "inherit", "plot_convergence",
            "ship", "tune", "write_tuning"]

@@ -26,7 +26,11 @@ out for ``H`` periods (``horizon``) with ``a_k = clip(pi(x_k) + v_jk, -1, 1)`` a
 with ``r_k`` the env's reward of period ``k`` and ``P_pi`` the cost-to-go of following the base policy
 forever on the linear model, priced by the *env's* reward weights (a discrete Lyapunov equation on the
 base's closed loop; for the LQR of the env's own weights it is the Riccati solution ``P``); ``/ T``:
-the design's cost is integrated over a period, the reward is a per-period mean. The plan is the MPPI
+the design's cost is integrated over a period, the reward is a per-period mean. With ``terminal_cost="design"``
+``P_pi`` is instead the base LQR's own Riccati solution, priced by its design weights ``lqr_reward``: where a
+task's tuned LQR raised a weight (travel, for the bump stops a short horizon does not see coming), the tuned
+weights are the better estimate of what follows the horizon, and a short horizon priced by the env's weights
+pulls the action back toward the untuned design (quarter_severe, below). The plan is the MPPI
 average ``U = sum_j w_j v_j / sum_j w_j``, ``w_j = exp(-(S_j - min S) / (temperature (max S - min S)))``
 (the temperature is relative to the spread of the costs, so it does not depend on the task's scale), and
 ``iterations`` rounds resample around it. The applied action is ``clip(pi(x_0) + U_0)``; the plan, shifted
@@ -127,6 +131,8 @@ from .mpc_qp import FORMULATIONS, LinearMPC, PreviewLinearMPC, prediction, qp_te
 
 #: the largest number of candidate plans per iteration (each is a car in the probe's batch, per road future)
 MAX_SAMPLES = 4096
+#: how the terminal cost prices the base policy's cost-to-go (``MPC``'s ``terminal_cost``)
+TERMINAL_COSTS = ("reward", "design")
 #: the largest number of road futures per candidate
 MAX_ROAD_SAMPLES = 256
 RHO_MAX = 0.95  # the largest lag-one correlation of the road increments the road model uses
@@ -305,6 +311,9 @@ class MPC(Controller):
         [0.1, 10, log]
     terminal : weight of the base policy's cost-to-go at the horizon's end (a real in [0, 100], default 1)
         [0.25, 4, log]
+    terminal_cost : how that cost-to-go is priced: ``"reward"`` (default), following the base forever priced by the
+        env's reward weights (``P_pi``); ``"design"``, the base LQR's own Riccati cost-to-go, priced by its design
+        weights ``lqr_reward`` (the same with the env's weights) ["reward", "design"]
     lqr_reward : design weights of the base LQR, a :class:`RewardConfig` or a mapping of weights replacing the
         env's (default: the env's), as for :class:`~.lqr.LQR`; the MPC's cost stays the env's reward [the LQR's
         own ranges, e.g. travel in [2, 200], log]
@@ -318,13 +327,14 @@ class MPC(Controller):
 
     def __init__(self, env: Any, horizon: int = 20, samples: int = 32, *, iterations: int = 1, noise: float = 0.3,
                  noise_correlation: float = 0.8, temperature: float = 0.1, road_samples: int = 4,
-                 road_memory: float = 1.0, terminal: float = 1.0,
+                 road_memory: float = 1.0, terminal: float = 1.0, terminal_cost: str = "reward",
                  lqr_reward: RewardConfig | dict[str, float] | None = None, seed: int = 0) -> None:
         Controller.__init__(self, env)
         self.reader.state(np.zeros((1, self.reader.n_obs)), "MPC")  # the LQR's clear error, before any work
         self._setup(env, LQR(env, reward=lqr_reward), horizon=horizon, samples=samples, iterations=iterations,
                     noise=noise, noise_correlation=noise_correlation, temperature=temperature,
-                    road_samples=road_samples, road_memory=road_memory, terminal=terminal, seed=seed)
+                    road_samples=road_samples, road_memory=road_memory, terminal=terminal,
+                    terminal_cost=terminal_cost, seed=seed)
 
     # ---- construction ---------------------------------------------------------------------------------------
     def _setup(self, env: Any, base: LQR, **kw: Any) -> None:
@@ -337,6 +347,12 @@ class MPC(Controller):
         self.road_samples = _int_in("road_samples", kw["road_samples"], 1, MAX_ROAD_SAMPLES)
         self.road_memory = _real_in("road_memory", kw["road_memory"], 0.0, 3600.0, open_low=True)
         self.terminal = _real_in("terminal", kw["terminal"], 0.0, 100.0)
+        if not isinstance(kw["terminal_cost"], str):
+            raise TypeError(f"terminal_cost must be a string, one of {list(TERMINAL_COSTS)}, got "
+                            f"{type(kw['terminal_cost']).__name__} {kw['terminal_cost']!r}")
+        if kw["terminal_cost"] not in TERMINAL_COSTS:
+            raise ValueError(f"terminal_cost must be one of {list(TERMINAL_COSTS)}, got {kw['terminal_cost']!r}")
+        self.terminal_cost = kw["terminal_cost"]
         self.seed = _int_in("seed", kw["seed"], 0)
         L = self.layout
         act = L.actuator
@@ -354,7 +370,8 @@ class MPC(Controller):
         priced = lqr_design(L.params, L.config.reward, period=T, seat=L.config.seat,
                             travel_limit=float(L.config.travel_limit), max_force=float(act.max_force),
                             semi_active=L.semi_active)
-        self.value = closed_loop_value(self.design, priced)  # SI, integrated over periods
+        # SI, integrated over periods: the base's cost-to-go priced by the env's reward, or by its own design weights
+        self.value = closed_loop_value(self.design, priced if self.terminal_cost == "reward" else self.design)
         self.semi_active = L.semi_active
         self.recurrent = (not L.semi_active) and act.rate_limit is not None
         car = L.car
@@ -654,8 +671,8 @@ class PreviewMPC(MPC):
     preview : preview distance the base preview LQR uses, m (default: the farthest observed;
         :class:`~.lqr.PreviewLQR`'s ``horizon``)
     speed : vehicle speed, m/s (default: the env's fixed ``road.speed_range``; required when it is a range)
-    iterations, noise, noise_correlation, temperature, road_samples, road_memory, terminal, lqr_reward, seed : as
-        for :class:`MPC`
+    iterations, noise, noise_correlation, temperature, road_samples, road_memory, terminal, terminal_cost,
+        lqr_reward, seed : as for :class:`MPC`
     """
 
     name = "mpc_preview"
@@ -665,7 +682,7 @@ class PreviewMPC(MPC):
     def __init__(self, env: Any, horizon: int = 20, samples: int = 32, preview: float | None = None,
                  speed: float | None = None, *, iterations: int = 1, noise: float = 0.3,
                  noise_correlation: float = 0.8, temperature: float = 0.1, road_samples: int = 4,
-                 road_memory: float = 1.0, terminal: float = 1.0,
+                 road_memory: float = 1.0, terminal: float = 1.0, terminal_cost: str = "reward",
                  lqr_reward: RewardConfig | dict[str, float] | None = None, seed: int = 0) -> None:
         Controller.__init__(self, env)
         probe = np.zeros((1, self.reader.n_obs))
@@ -675,7 +692,7 @@ class PreviewMPC(MPC):
         self.speed = self.preview_lqr.speed
         self._setup(env, self.preview_lqr, horizon=horizon, samples=samples, iterations=iterations, noise=noise,
                     noise_correlation=noise_correlation, temperature=temperature, road_samples=road_samples,
-                    road_memory=road_memory, terminal=terminal, seed=seed)
+                    road_memory=road_memory, terminal=terminal, terminal_cost=terminal_cost, seed=seed)
         L = self.layout
         grid = np.concatenate([[0.0], np.asarray(L.preview, dtype=float)])
         order = np.argsort(grid, kind="stable")

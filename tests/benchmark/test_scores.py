@@ -60,3 +60,28 @@ def test_stratified_intervals_hold_the_estimate_and_collapse_without_spread():
     assert agg["iqm_ci"][0] < 65.0 < agg["iqm_ci"][1]
     flat = aggregates([np.array([20.0, 20.0]), np.array([30.0, 30.0])])
     assert flat["mean_ci"] == pytest.approx((25.0, 25.0))
+
+
+def test_one_run_per_task_takes_its_intervals_from_the_episodes():
+    rng = np.random.default_rng(3)
+    passive = rng.normal(-100.0, 10.0, 64)
+    reference = passive + rng.normal(20.0, 4.0, 64)
+    policy = passive + rng.normal(15.0, 4.0, 64)
+    score, (lo, hi) = task_score(policy, passive, reference)  # scipy.stats.bootstrap's paired percentile interval
+    agg = aggregates([np.array([score])], episodes=[(policy[None], passive, reference)])
+    assert agg["ci_over"].startswith("episodes")
+    width = hi - lo
+    assert agg["mean_ci"] == pytest.approx((lo, hi), abs=0.1 * width)  # one task, one run: the same interval
+    assert agg["iqm_ci"] == pytest.approx(agg["mean_ci"])  # the IQM of one score is the score
+    # no spread over the episodes: the interval is the point (passive and reference +-1 around fixed means)
+    flat = aggregates([np.array([50.0]), np.array([25.0])],
+                      episodes=[(np.full((1, 4), 5.0), np.zeros(4), np.full(4, 10.0)),
+                                (np.full((1, 4), 1.0), np.zeros(4), np.full(4, 4.0))])
+    assert flat["mean_ci"] == pytest.approx((37.5, 37.5))
+
+
+def test_one_run_without_episodes_has_no_interval_and_says_so():
+    agg = aggregates([np.array([40.0]), np.array([60.0, 70.0])])
+    assert np.isnan(agg["iqm_ci"]).all() and agg["ci_over"].startswith("none")
+    with pytest.raises(ValueError, match="one entry per task"):
+        aggregates([np.array([40.0])], episodes=[])

@@ -200,3 +200,18 @@ def test_an_mpc_inherits_the_tuned_base_lqrs_weights_and_says_it_searched_nothin
     assert rec["trials"] == 0 and "not searched" in rec["inherited"] and "--inherit" in rec["command"]
     with pytest.raises(ValueError, match="--inherit: 'lqr' has no base to inherit from"):
         inherit("quarter_severe", "lqr", episodes=2)
+
+
+def test_the_real_time_mpc_is_searched_from_its_textbook_design_and_then_around_the_tuned_base(refs_dir):
+    # trial 0: RealTimeMPC's own defaults and those it passes on to MPC (noise 0.3, temperature 0.1, ...), the
+    # env's weights; trial 1: the shipped tuned LQR's weights over the env's (effort 0, off, at its lower bound)
+    r = tune("quarter_class_c", "lqr", trials=1, episodes=2, polish=0)
+    r.kwargs = {"reward": {"tire_load": 20.0, "travel": 40.0, "effort": 0.0}}
+    ship(r)
+    m = tune("quarter_class_c", "mpc_rt", trials=2, episodes=2, polish=0)
+    env = env_config("quarter_class_c").reward
+    assert m.params[0] == {"lqr_reward.tire_load": 1.0, "lqr_reward.travel": 1.0, "lqr_reward.effort": 1.0,
+                           "horizon": 5, "samples": 8, "noise": 0.3, "noise_correlation": 0.8, "temperature": 0.1,
+                           "terminal": 1.0, "terminal_cost": "reward"}
+    assert m.params[1] == {**m.params[0], "lqr_reward.tire_load": pytest.approx(20.0 / env.tire_load),
+                           "lqr_reward.travel": pytest.approx(40.0 / env.travel), "lqr_reward.effort": 1 / 30}

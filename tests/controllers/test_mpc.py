@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import gymnasium as gym
 import numpy as np
+import scipy.linalg
 import pytest
 
 import suspension_env  # noqa: F401
@@ -109,6 +110,21 @@ def test_the_cost_to_go_of_another_lqr_is_the_sum_of_the_envs_cost_along_its_clo
         x = Ad @ x + Bd @ f
     assert x0 @ P @ x0 == pytest.approx(J, rel=1e-9)
     assert x0 @ P @ x0 > x0 @ priced.P @ x0  # the env's own LQR is the optimum of this cost
+
+
+def test_the_design_priced_terminal_cost_is_the_base_lqrs_own_riccati_solution():
+    # scipy's Riccati solution of the base's design weights, independently of the MPC's Lyapunov equation
+    env = gym.make(QC, observation=STATE)
+    base = LQR(env, reward={"travel": 40.0}).design
+    out = base.outputs
+    W = np.diag(out.weights)
+    Ad, Bd, Q, R, N = discretize(base.A, base.Bf, out.C.T @ W @ out.C, out.D.T @ W @ out.D, out.C.T @ W @ out.D,
+                                 base.period)
+    P = scipy.linalg.solve_discrete_are(Ad, Bd, Q, R, s=N)
+    got = MPC(env, **SMALL, lqr_reward={"travel": 40.0}, terminal_cost="design").value
+    np.testing.assert_allclose(got, P, rtol=1e-7, atol=1e-9 * np.abs(P).max())
+    # priced by the env's reward it is another matrix (the env's own LQR is not this base)
+    assert not np.allclose(MPC(env, **SMALL, lqr_reward={"travel": 40.0}).value, P, rtol=1e-3)
 
 
 # ---- the rollouts are the env's own steps, their cost the env's reward ---------------------------------------
@@ -290,6 +306,8 @@ def test_registered_names_and_the_real_time_defaults():
     ({"road_memory": 0.0}, ValueError, "road_memory must be a real number in (0, 3600]"),
     ({"terminal": -1.0}, ValueError, "terminal must be a real number in [0, 100]"),
     ({"seed": -1}, ValueError, "seed must be an integer >= 0"),
+    ({"terminal_cost": "riccati"}, ValueError, "terminal_cost must be one of ['reward', 'design']"),
+    ({"terminal_cost": 1}, TypeError, "terminal_cost must be a string"),
     ({"lqr_reward": {"travle": 40.0}}, ValueError, "travle"),
 ])
 def test_bad_arguments_name_the_parameter_and_the_allowed_range(kw, error, needle):
