@@ -19,7 +19,7 @@ from ..models import VEHICLE_BUILDERS
 from ..resources import data_dir
 from ..roads import ROAD_CLASSES
 from ..roads.layouts import LAYOUTS, EventLayout, FixedLayout, build_layout, check_event_reach, check_layout_fits
-from ..roads.registry import build_event, event_names
+from ..roads.registry import build_event, event_names, synthesis
 from ..roads.tracks import COHERENCE_MODELS
 from ..validation import check_overrides, check_real, check_speed
 from .reward import REWARD_TABLE
@@ -66,6 +66,11 @@ class RoadConfig:
     ``isotropic`` (Kamash and Robson's coherence of an isotropic surface at the vehicle's track
     width; the default, ``null``), ``identical`` or ``independent``. A road without ISO 8608 tracks
     (``kind="events"``) or a single-track vehicle has nothing it could set: giving it there is an error.
+    ``synthesis``: how the ISO 8608 episode roads are made (:data:`~suspension_env.roads.registry.SYNTHESES`):
+    ``fft`` (the default, every task's roads), an inverse FFT per episode; ``bank``, a window of a bank of
+    roads synthesised once per process (:mod:`suspension_env.roads.bank`: each episode's road has the same
+    distribution, the reset no synthesis; episodes may share stretches of the bank). ``kind="events"`` has
+    nothing to synthesise: ``bank`` there is an error.
 
     An event's ``start`` is from 0 (the leading wheel at the start of the episode; the road of the warm-up is
     behind it) to the farthest the episode reads the road (``speed_range`` max x ``episode_duration`` + the longest
@@ -79,6 +84,7 @@ class RoadConfig:
     events: tuple[dict[str, Any], ...] | dict[str, Any] = ()  # a fixed course, or {<layout>: {...}} drawn per episode
     gd_n0: float | None = None  # m^3, overrides the class geometric mean when given
     tracks: str | None = None  # left/right ISO tracks of a two-track vehicle: isotropic (None), identical, independent
+    synthesis: str = "fft"  # the ISO 8608 episode roads: fft (an inverse FFT per episode) or bank (roads.bank)
 
     def __post_init__(self) -> None:
         if self.kind not in ROAD_KINDS:
@@ -119,6 +125,10 @@ class RoadConfig:
         if self.tracks is not None and self.kind != "iso8608":
             raise ValueError(f"road.tracks sets how the ISO 8608 tracks of a two-track vehicle relate; road.kind "
                              f"{self.kind!r} has no ISO 8608 tracks (remove road.tracks), got {self.tracks!r}")
+        synthesis(self.synthesis)  # TypeError / ValueError naming road.synthesis and the registered names
+        if self.synthesis != "fft" and self.kind != "iso8608":
+            raise ValueError(f"road.synthesis sets how the ISO 8608 episode roads are made; road.kind {self.kind!r} "
+                             f"has none (remove road.synthesis), got {self.synthesis!r}")
 
     @property
     def layout(self) -> EventLayout:

@@ -14,9 +14,9 @@ import numpy as np
 
 from .. import roads
 from ..models import Vehicle
-from ..roads.iso8608 import _UniformGridRoad, iso8608_roads
-from ..roads.registry import events_pair
-from ..roads.tracks import RoadPair, iso8608_pairs, track_road, wheel_heights
+from ..roads.iso8608 import _UniformGridRoad
+from ..roads.registry import events_pair, synthesis
+from ..roads.tracks import RoadPair, track_road, wheel_heights
 from ..validation import check_int, check_speed
 from .config import EnvConfig
 
@@ -86,8 +86,9 @@ def realize(
     drawn per episode, in that order; with ``road_seed`` the phases and the layout from that seed) and
     gets ``vehicles[j]``; its road heights go to ``zr[rows[j]]`` (``(n_samples + 1, nc)``: at every physics
     sample) and ``preview[rows[j]]`` (``(n_control + 1, nc, n_preview)``: ahead of each wheel at every control
-    step). The ISO 8608 roads are synthesised together (:func:`~suspension_env.roads.iso8608.iso8608_roads`, and
-    :func:`~suspension_env.roads.tracks.iso8608_pairs` for two-track cars) and sampled by the grid road's compiled
+    step). The ISO 8608 roads are made together by the config's ``road.synthesis``
+    (:data:`~suspension_env.roads.registry.SYNTHESES`: by default :func:`~suspension_env.roads.iso8608.iso8608_roads`,
+    and :func:`~suspension_env.roads.tracks.iso8608_pairs` for two-track cars) and sampled by the grid road's compiled
     interpolation (``sample_moving``, for each wheel its track: an ISO 8608 pair too); a road with events is
     sampled through :func:`~suspension_env.roads.tracks.wheel_heights`. The
     roads are the same to the bit as one episode at a time makes them.
@@ -129,11 +130,12 @@ def realize(
     episode_roads: list[roads.Road | RoadPair]
     if rc.kind == "iso8608":
         lengths = [iso_road_length(config, v, speed, n_samples) for v, speed in zip(vehicles, speeds, strict=True)]
+        make = synthesis(rc.synthesis)  # fft: an inverse FFT per episode; bank: a window of a bank (roads.bank)
         if iso_road_tracks(config, vehicles[0]) == 2:
-            episode_roads = list(iso8608_pairs(classes, lengths, [v.track_width for v in vehicles], road_rngs,
-                                               gd_n0=rc.gd_n0, start=0.0, coherence=rc.coherence))
+            episode_roads = list(make.pairs(classes, lengths, [v.track_width for v in vehicles], road_rngs,
+                                            gd_n0=rc.gd_n0, start=0.0, coherence=rc.coherence))
         else:
-            episode_roads = list(iso8608_roads(classes, lengths, road_rngs, gd_n0=rc.gd_n0, start=0.0))
+            episode_roads = list(make.roads(classes, lengths, road_rngs, gd_n0=rc.gd_n0, start=0.0))
     # the episode's events: a fixed course draws nothing; a layout draws from the road's generator (after its
     # phases), over the distance the leading wheel drives in the episode
     layout, duration = rc.layout, config.n_steps * config.control_period

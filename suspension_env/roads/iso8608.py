@@ -469,12 +469,14 @@ class _UniformGridRoad(Road):
 
     @staticmethod
     def _store_grids(roads: Sequence[_UniformGridRoad], start: float, dx: float, heights: np.ndarray,
-                     points: Sequence[int]) -> None:
+                     points: Sequence[int], cell_slopes: np.ndarray | None = None) -> None:
         """:meth:`_store_grid` of each road ``roads[r]`` from the first ``points[r]`` of ``heights[r]`` (one grid
         ``start + dx * arange``, its prefixes shared, read-only; the cell slopes as one array operation: the
-        same values)."""
+        same values). ``cell_slopes``: the slopes already computed by that formula, ``diff(heights) / diff(x_grid)``
+        of each row (shape ``(len(roads), heights.shape[1] - 1)``)."""
         x_grid = start + dx * np.arange(heights.shape[1])
-        cell_slopes = np.diff(heights, axis=1) / np.diff(x_grid)
+        if cell_slopes is None:
+            cell_slopes = np.diff(heights, axis=1) / np.diff(x_grid)
         for arr in (x_grid, heights, cell_slopes):
             arr.setflags(write=False)
         for road, h, slopes, n in zip(roads, heights, cell_slopes, points, strict=True):
@@ -757,14 +759,7 @@ def _batch_of(cls: type[_Made], common: dict[str, object], road_classes: Sequenc
     its synthesis checks it. Objects whose values other than the generator are the same numbers and strings are
     normalised once and share the result (a batch of one class and length: one normalisation). The arguments
     are checked first (``TypeError``, ``ValueError`` naming them)."""
-    if isinstance(road_classes, str) or not isinstance(road_classes, (list, tuple)):
-        raise TypeError(f"road_classes must be a list of ISO 8608 class letters (one per road), got {road_classes!r}")
-    sizes = {"road_classes": len(road_classes), **{name: len(v) for name, v in varying.items()}, "rngs": len(rngs)}
-    if len(set(sizes.values())) > 1:
-        raise ValueError(f"{', '.join(list(sizes)[:-1])} and rngs must have one entry per road, got "
-                         f"{', '.join(str(v) for v in list(sizes.values())[:-1])} and {len(rngs)}")
-    if not all(isinstance(g, np.random.Generator) for g in rngs):
-        raise TypeError(f"rngs must hold numpy.random.Generator objects, got {rngs!r}")
+    _check_batch(road_classes, rngs, varying)
     defaults = [(f.name, f.default) for f in fields(cls) if f.init]  # type: ignore[arg-type]  # a dataclass
     names = ("road_class", *(name[:-1] for name in varying))  # lengths -> length, track_widths -> track_width
     done: dict[tuple[object, ...], dict[str, object]] = {}
@@ -785,6 +780,21 @@ def _batch_of(cls: type[_Made], common: dict[str, object], road_classes: Sequenc
         vars(obj).update(fields_, rng=rng)
         out.append(obj)
     return out
+
+
+def _check_batch(road_classes: Sequence[str], rngs: Sequence[np.random.Generator],
+                 varying: dict[str, Sequence[object]]) -> None:
+    """The arguments of a batch of roads: ``road_classes`` a list or tuple, every sequence of ``varying`` (name ->
+    values) and ``rngs`` one entry per road, and the generators ``numpy.random.Generator`` (``TypeError``,
+    ``ValueError`` naming them)."""
+    if isinstance(road_classes, str) or not isinstance(road_classes, (list, tuple)):
+        raise TypeError(f"road_classes must be a list of ISO 8608 class letters (one per road), got {road_classes!r}")
+    sizes = {"road_classes": len(road_classes), **{name: len(v) for name, v in varying.items()}, "rngs": len(rngs)}
+    if len(set(sizes.values())) > 1:
+        raise ValueError(f"{', '.join(list(sizes)[:-1])} and rngs must have one entry per road, got "
+                         f"{', '.join(str(v) for v in list(sizes.values())[:-1])} and {len(rngs)}")
+    if not all(isinstance(g, np.random.Generator) for g in rngs):
+        raise TypeError(f"rngs must hold numpy.random.Generator objects, got {rngs!r}")
 
 
 def _chunks(roads: Sequence[Any], tracks: int) -> Iterator[tuple[list[int], int, np.ndarray]]:

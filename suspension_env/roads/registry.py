@@ -10,21 +10,27 @@ Deterministic events (:func:`event_names`) are built from mappings such as
 (``"left"``, ``"right"`` or ``"both"``) saying which wheel track of a full car the
 event is on. :func:`events_pair` sums a list of them into one road, or into a
 :class:`~suspension_env.roads.RoadPair` when an event is on one side only.
+
+:data:`SYNTHESES` names the ways an env makes its ISO 8608 episode roads (the env config's
+``road.synthesis``): ``fft``, an inverse FFT per episode, and ``bank``, a window of a bank of
+roads synthesised once (:mod:`suspension_env.roads.bank`).
 """
 
 from __future__ import annotations
 
 import inspect
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass
 from typing import Any
 
 from suspension_env.roads._validation import as_event_height, as_event_length
+from suspension_env.roads.bank import bank_pairs, bank_roads
 from suspension_env.roads.base import Road
 from suspension_env.roads.composite import CompositeRoad
 from suspension_env.roads.events import CosineBump, HalfSineBump, Pothole, Sine, Step
 from suspension_env.roads.flat import Flat
-from suspension_env.roads.iso8608 import ISO8608
-from suspension_env.roads.tracks import RoadPair
+from suspension_env.roads.iso8608 import ISO8608, iso8608_roads
+from suspension_env.roads.tracks import RoadPair, iso8608_pairs
 
 #: Canonical road names and their classes.
 ROADS: dict[str, type[Road]] = {
@@ -47,6 +53,39 @@ ALIASES: dict[str, str] = {
 
 #: Where an event mapping's optional ``side`` key may put it; ``"both"`` is the default.
 SIDES: tuple[str, ...] = ("left", "right", "both")
+
+
+@dataclass(frozen=True)
+class Synthesis:
+    """How an env makes its ISO 8608 episode roads: ``roads(road_classes, lengths, rngs, *, gd_n0, start)`` the
+    single-track batch, ``pairs(road_classes, lengths, track_widths, rngs, *, gd_n0, start, coherence)`` the
+    left/right pairs (the signatures of :func:`~suspension_env.roads.iso8608.iso8608_roads` and
+    :func:`~suspension_env.roads.tracks.iso8608_pairs`)."""
+
+    roads: Callable[..., list[Any]]
+    pairs: Callable[..., list[Any]]
+    summary: str
+
+
+#: The env config's ``road.synthesis``: ``fft`` (the default; every task's roads) synthesises each episode's road
+#: by its own inverse FFT; ``bank`` draws a window of a bank of roads synthesised once by that FFT
+#: (:mod:`suspension_env.roads.bank`: the same distribution per episode, no synthesis at reset).
+SYNTHESES: dict[str, Synthesis] = {
+    "fft": Synthesis(iso8608_roads, iso8608_pairs, "an inverse FFT per episode (every task's roads)"),
+    "bank": Synthesis(bank_roads, bank_pairs, "a window of a bank of roads synthesised once (roads.bank)"),
+}
+
+
+def synthesis(name: object, where: str = "road.synthesis") -> Synthesis:
+    """The :class:`Synthesis` registered as ``name``; ``TypeError`` (not a str) or ``ValueError`` (unknown) naming
+    ``where`` and the registered names."""
+    if not isinstance(name, str):
+        raise TypeError(f"{where} must be a str, one of {list(SYNTHESES)}, got {type(name).__name__} {name!r}")
+    if name not in SYNTHESES:
+        raise ValueError(f"{where} must be one of {list(SYNTHESES)} "
+                         f"({'; '.join(f'{k}: {v.summary}' for k, v in SYNTHESES.items())}), got {name!r}")
+    return SYNTHESES[name]
+
 
 # The deterministic events that event mappings may name, in ROADS order.
 _EVENTS: tuple[str, ...] = ("half_sine_bump", "cosine_bump", "step", "pothole", "sine")
