@@ -32,8 +32,7 @@ RESET_OPTIONS = ("road_class", "road_seed", "speed", "vehicle")
 #: (200 kB an env at the defaults) are read and written a few samples a period, and a block's stay in cache from
 #: one period to the next (about 40 % less time than 1024 envs together, measured).
 _WARM_BLOCK = 128
-#: The per-corner info signals, in the order of the compact info rows (after the scalar signals).
-_CORNER_SIGNALS = ("wheel_acceleration", "tire_force", "travel", "travel_rate", "actuator_force", "contact")
+_CORNER_SIGNALS = kernels.CORNER_SIGNALS
 
 
 class SuspensionCore:
@@ -126,19 +125,19 @@ class SuspensionCore:
         L, cfg, nc, K = self.layout, self.config, self.nc, self.K
         ip = np.zeros(kernels.N_IP, dtype=np.int64)
         act = cfg.actuator
-        ip[kernels.I_MODE] = kernels.MODE_SEMI if self.semi_active else (
+        ip[kernels.Ip.MODE] = kernels.MODE_SEMI if self.semi_active else (
             kernels.MODE_RATE if act.rate_limit is not None else kernels.MODE_ACTIVE)
         nch = len(self.vehicle.comfort)
         values = {
-            kernels.I_K: K, kernels.I_NS: L.n_state, kernels.I_NC: nc, kernels.I_NWARM: self.n_warm,
-            kernels.I_STOPS: int(self._stops), kernels.I_FAST: 1, kernels.I_NCTRL: self.n_ctrl,
-            kernels.I_Z: L.z.start, kernels.I_FEND: L.force_end.start, kernels.I_OBS: L.obs.start,
-            kernels.I_NOBS: L.n_obs, kernels.I_ACC: L.acc.start, kernels.I_AW: L.aw.start,
-            kernels.I_SQ0: L.squared.start, kernels.I_MAX: L.maxima.start,
-            kernels.I_CHK0: L.check.start, kernels.I_CHK1: L.check.stop, kernels.I_TRAVEL: L.travel.start,
-            kernels.I_RATIO: L.ratio.start, kernels.I_RATE: L.rate.start, kernels.I_FORCE: L.force.start,
-            kernels.I_AIR: L.air.start, kernels.I_WACC: L.wheel_acc.start, kernels.I_SIZE: L.size,
-            kernels.I_NCH: nch, kernels.I_NT: len(REWARD_TERMS), kernels.I_NPREV: len(cfg.observation.preview),
+            kernels.Ip.K: K, kernels.Ip.NS: L.n_state, kernels.Ip.NC: nc, kernels.Ip.NWARM: self.n_warm,
+            kernels.Ip.STOPS: int(self._stops), kernels.Ip.FAST: 1, kernels.Ip.NCTRL: self.n_ctrl,
+            kernels.Ip.Z: L.z.start, kernels.Ip.FEND: L.force_end.start, kernels.Ip.OBS: L.obs.start,
+            kernels.Ip.NOBS: L.n_obs, kernels.Ip.ACC: L.acc.start, kernels.Ip.AW: L.aw.start,
+            kernels.Ip.SQ0: L.squared.start, kernels.Ip.MAX: L.maxima.start,
+            kernels.Ip.CHK0: L.check.start, kernels.Ip.CHK1: L.check.stop, kernels.Ip.TRAVEL: L.travel.start,
+            kernels.Ip.RATIO: L.ratio.start, kernels.Ip.RATE: L.rate.start, kernels.Ip.FORCE: L.force.start,
+            kernels.Ip.AIR: L.air.start, kernels.Ip.WACC: L.wheel_acc.start, kernels.Ip.SIZE: L.size,
+            kernels.Ip.NCH: nch, kernels.Ip.NT: len(REWARD_TERMS), kernels.Ip.NPREV: len(cfg.observation.preview),
         }
         for key, val in values.items():
             ip[key] = val
@@ -156,9 +155,12 @@ class SuspensionCore:
         self._ip, self.k, self.pattern, self._group, rec.steps = iv["ip"], iv["k"], iv["pattern"], iv["group"], iv["steps"]
         self._src, self._lean = iv["cols"][1], iv["lean"]  # the independent column of each output column, lean ones
         ip = self._ip
-        ip[kernels.O_COLS], ip[kernels.O_SQROW], ip[kernels.O_SQCOL] = io["cols"], io["sq_row"], io["sq_col"]
-        ip[kernels.O_LEAN], ip[kernels.I_NLEAN] = io["lean"], len(lcols)
-        ip[kernels.I_NNZ] = len(sq_row)
+        for key, name in ((kernels.Ip.O_K, "k"), (kernels.Ip.O_PATTERN, "pattern"), (kernels.Ip.O_GROUP, "group"),
+                          (kernels.Ip.O_STEPS, "steps"), (kernels.Ip.O_COLS, "cols"), (kernels.Ip.O_SQROW, "sq_row"),
+                          (kernels.Ip.O_SQCOL, "sq_col")):
+            ip[key] = io[name]
+        ip[kernels.Ip.O_LEAN], ip[kernels.Ip.NLEAN] = io["lean"], len(lcols)
+        ip[kernels.Ip.NNZ] = len(sq_row)
         self._F, fv, fo = kernels.pack([("z", self.z), ("force", self.force), ("command", self.command),
                                         ("last", self.last_action), ("zr", self.zr), ("preview", self.preview),
                                         ("seat", rec.seat), ("means", rec.means), ("maxima", rec.maxima),
@@ -166,29 +168,34 @@ class SuspensionCore:
         self.z, self.force, self.command, self.last_action = fv["z"], fv["force"], fv["command"], fv["last"]
         self.zr, self.preview = fv["zr"], fv["preview"]
         rec.seat, rec.means, rec.maxima, rec.power = fv["seat"], fv["means"], fv["maxima"], fv["power"]
-        for key, name in ((kernels.O_Z, "z"), (kernels.O_FORCE, "force"), (kernels.O_COMMAND, "command"),
-                          (kernels.O_LAST, "last"), (kernels.O_ZR, "zr"), (kernels.O_PREVIEW, "preview"),
-                          (kernels.O_SEAT, "seat"), (kernels.O_RMEANS, "means"), (kernels.O_RMAX, "maxima"),
-                          (kernels.O_RPOWER, "power")):
+        for key, name in ((kernels.Ip.O_Z, "z"), (kernels.Ip.O_FORCE, "force"), (kernels.Ip.O_COMMAND, "command"),
+                          (kernels.Ip.O_LAST, "last"), (kernels.Ip.O_ZR, "zr"), (kernels.Ip.O_PREVIEW, "preview"),
+                          (kernels.Ip.O_SEAT, "seat"), (kernels.Ip.O_RMEANS, "means"), (kernels.Ip.O_RMAX, "maxima"),
+                          (kernels.Ip.O_RPOWER, "power")):
             ip[key] = fo[name]
-        ip[kernels.I_N], ip[kernels.I_NZR], ip[kernels.I_NSEAT] = N, self.zr.shape[1], rec.seat.shape[1]
-        ip[kernels.I_NPVS], ip[kernels.I_NM] = self.preview.shape[1], self._avg.shape[1]
-        ip[kernels.I_MIN] = L.n_state + 2 * nc + (K + 1) * nc + 1
+        ip[kernels.Ip.N], ip[kernels.Ip.NZR], ip[kernels.Ip.NSEAT] = N, self.zr.shape[1], rec.seat.shape[1]
+        ip[kernels.Ip.NPVS], ip[kernels.Ip.NM] = self.preview.shape[1], self._avg.shape[1]
+        ip[kernels.Ip.MIN] = L.n_state + 2 * nc + (K + 1) * nc + 1
         fp = np.zeros(kernels.N_FP)
-        fp[kernels.F_MAXF] = act.max_force
-        fp[kernels.F_RSTEP] = act.rate_limit * cfg.control_period if act.rate_limit is not None else 0.0
+        fp[kernels.Fp.MAX_FORCE] = act.max_force
+        fp[kernels.Fp.RATE_STEP] = act.rate_limit * cfg.control_period if act.rate_limit is not None else 0.0
         if self.semi_active:
-            fp[kernels.F_CMIN], fp[kernels.F_CMAX] = act.c_min, act.c_max
+            fp[kernels.Fp.C_MIN], fp[kernels.Fp.C_MAX] = act.c_min, act.c_max
         nt = len(REWARD_TERMS)
-        self._info_at = (nt, nt + 3 + K, nt + 3 + K + nch - 1)
-        self._n_info = ip[kernels.I_NINFO] = self._info_at[2] + len(_CORNER_SIGNALS) * nc
+        self._info_at = info_at = kernels.info_layout(nt, K, nch, nc)  # the compact info row's blocks
+        for slot, block in ((kernels.Ip.INFO_BUMP, "bump_stop"), (kernels.Ip.INFO_ACC, "body_acceleration"),
+                            (kernels.Ip.INFO_SAMPLES, "body_acceleration_samples"),
+                            (kernels.Ip.INFO_AW, "weighted_acceleration"), (kernels.Ip.INFO_ROT, "rotational"),
+                            (kernels.Ip.INFO_CORNERS, "corners")):
+            ip[slot] = info_at[block].start
+        self._n_info = ip[kernels.Ip.NINFO] = info_at["end"].stop
         self._rot_keys = tuple(f"{ch.signal}_acceleration" for ch in self.vehicle.comfort[1:])
         n_prev = nc * len(cfg.observation.preview)
         prev_inv = self.obs._inv[len(self.obs._inv) - n_prev :].copy()
         self._C, _, co = kernels.pack([("fp", fp), ("weights", self._weights), ("prev_inv", prev_inv),
                                        ("sq_val", sq_val)])
-        ip[kernels.O_FP], ip[kernels.O_WEIGHTS] = co["fp"], co["weights"]
-        ip[kernels.O_PREVINV], ip[kernels.O_SQVAL] = co["prev_inv"], co["sq_val"]
+        ip[kernels.Ip.O_FP], ip[kernels.Ip.O_WEIGHTS] = co["fp"], co["weights"]
+        ip[kernels.Ip.O_PREVINV], ip[kernels.Ip.O_SQVAL] = co["prev_inv"], co["sq_val"]
         self._noise = cfg.observation.noise > 0
         self._ar = np.arange(K + 1)
         self._widths = {"Y": L.size, "target": nc, "prev": nc, "clipped": nc, "ok": 1, "info": self._n_info,
@@ -197,8 +204,8 @@ class SuspensionCore:
         self._signal_dict: dict[str, Any] | None = None
         # the settings of an ordinary step (the warm-up and the exact path change them for their call only)
         self._flags = kernels.WRITE_STATE | kernels.INC_K | (0 if self._noise else kernels.WRITE_OBS)
-        ip[kernels.I_FAST], ip[kernels.I_CHECK], ip[kernels.I_REPEAT] = 1, 1, 1
-        ip[kernels.I_FLAGS] = self._flags
+        ip[kernels.Ip.FAST], ip[kernels.Ip.CHECK], ip[kernels.Ip.REPEAT] = 1, 1, 1
+        ip[kernels.Ip.FLAGS] = self._flags
         self._gphys: list[Physics] = []
         self._commit(np.zeros_like(self._new_out(self.num_envs)), self.num_envs)  # the last step's output
         # a core of one (the single env): its action buffer, output size, the span of its info row to its
@@ -210,7 +217,7 @@ class SuspensionCore:
         self._k1 = 0
         self._info_signals = self.config.info_signals
         self._out1 = np.zeros(self._size1)
-        self._compact_info = _info_builder(self._info_at, self.K, self._rot_keys)
+        self._compact_info = _info_builder(self._info_at, self._rot_keys)
         self._refresh_groups()
 
     def _refresh_groups(self) -> None:
@@ -259,11 +266,11 @@ class SuspensionCore:
                                         ("alpha", alpha), ("beta", beta),
                                         ("Ml", np.ascontiguousarray(Mp[:, :, lean_prim]))])
         ip = self._ip
-        ip[kernels.I_G], ip[kernels.I_NPRIM], ip[kernels.I_NLPRIM] = G, len(prim), len(lean_prim)
-        ip[kernels.O_ML] = go["Ml"]
-        ip[kernels.O_ALPHA], ip[kernels.O_BETA] = go["alpha"], go["beta"]
-        for key, name in ((kernels.O_MS, "Ms"), (kernels.O_T, "T"), (kernels.O_LO, "lo"), (kernels.O_HI, "hi"),
-                          (kernels.O_STATICS, "statics"), (kernels.O_FULL, "full"), (kernels.O_FASTOK, "fastok")):
+        ip[kernels.Ip.G], ip[kernels.Ip.NPRIM], ip[kernels.Ip.NLPRIM] = G, len(prim), len(lean_prim)
+        ip[kernels.Ip.O_ML] = go["Ml"]
+        ip[kernels.Ip.O_ALPHA], ip[kernels.Ip.O_BETA] = go["alpha"], go["beta"]
+        for key, name in ((kernels.Ip.O_MS, "Ms"), (kernels.Ip.O_T, "T"), (kernels.Ip.O_LO, "lo"), (kernels.Ip.O_HI, "hi"),
+                          (kernels.Ip.O_STATICS, "statics"), (kernels.Ip.O_FULL, "full"), (kernels.Ip.O_FASTOK, "fastok")):
             ip[key] = go[name]
 
     # ---- set-up ---------------------------------------------------------------------------------
@@ -498,16 +505,16 @@ class SuspensionCore:
     @property
     def fast_path(self) -> bool:
         """Whether the one-matrix path is taken where it applies (False: exact physics steps everywhere)."""
-        return bool(self._ip[kernels.I_FAST])
+        return bool(self._ip[kernels.Ip.FAST])
 
     @fast_path.setter
     def fast_path(self, value: bool) -> None:
-        self._ip[kernels.I_FAST] = 1 if value else 0
+        self._ip[kernels.Ip.FAST] = 1 if value else 0
 
     @property
     def kernel_rows(self) -> int:
         """Env-periods taken by the compiled one-matrix path (the rest took the exact physics steps)."""
-        return int(self._ip[kernels.I_KROWS])
+        return int(self._ip[kernels.Ip.KROWS])
 
     def _new_out(self, n: int) -> np.ndarray:
         """A fresh output buffer for a call on ``n`` envs (its blocks: :data:`.kernels.OUT_BLOCKS`); a new
@@ -545,11 +552,11 @@ class SuspensionCore:
             a = np.ascontiguousarray(a)
         if action is None or repeat != 1:
             ip = self._ip
-            ip[kernels.I_CHECK], ip[kernels.I_REPEAT], ip[kernels.I_LEAN] = action is not None, repeat, lean
+            ip[kernels.Ip.CHECK], ip[kernels.Ip.REPEAT], ip[kernels.Ip.LEAN] = action is not None, repeat, lean
             try:
                 code = kernels.run(idx, a, self._I, self._F, self._G, self._C, out, self._obs)
             finally:
-                ip[kernels.I_CHECK], ip[kernels.I_REPEAT], ip[kernels.I_LEAN] = 1, 1, 0
+                ip[kernels.Ip.CHECK], ip[kernels.Ip.REPEAT], ip[kernels.Ip.LEAN] = 1, 1, 0
         else:
             code = kernels.run(idx, a, self._I, self._F, self._G, self._C, out, self._obs)
         if code:
@@ -571,7 +578,7 @@ class SuspensionCore:
         self._commit(out, len(idx))
         if code == kernels.NON_FINITE:
             self._raise_non_finite(idx)
-        done = int(self._ip[kernels.I_DONE])
+        done = int(self._ip[kernels.Ip.DONE])
         K = self.K
         Y, ok, target, prev = self._view("Y"), self._view("ok"), self._view("target"), self._view("prev")
         bad = np.flatnonzero(ok == 0.0)
@@ -587,11 +594,11 @@ class SuspensionCore:
     def _finish(self, idx: np.ndarray, flags: int) -> None:
         """:func:`.kernels.finish` on the output rows of the last call (rewards, signals, records)."""
         ip = self._ip
-        ip[kernels.I_FLAGS] = flags
+        ip[kernels.Ip.FLAGS] = flags
         try:
             good = kernels.run_finish(idx, self._I, self._F, self._G, self._C, self._out, self._obs)
         finally:
-            ip[kernels.I_FLAGS] = self._flags
+            ip[kernels.Ip.FLAGS] = self._flags
         if not good:
             self._raise_non_finite(idx)
         self._signal_dict = None
@@ -632,9 +639,9 @@ class SuspensionCore:
         """The info arrays of the envs of the last step (built on first use from the compact info rows): those
         of :meth:`compact_signals` and the per-step signal arrays."""
         if self._signal_dict is None:
-            info, o_blk, K, nc = self._view("info"), self._info_at[2], self.K, self.nc
+            info, o_blk, nc = self._view("info"), self._info_at["corners"].start, self.nc
             d = self.compact_signals()
-            d["body_acceleration_samples"] = info[:, self._info_at[0] + 2 : self._info_at[0] + 2 + K]
+            d["body_acceleration_samples"] = info[:, self._info_at["body_acceleration_samples"]]
             for j, key in enumerate(_CORNER_SIGNALS):
                 d[key] = info[:, o_blk + j * nc : o_blk + (j + 1) * nc]
             d["contact"] = d["contact"] > 0.5
@@ -648,12 +655,14 @@ class SuspensionCore:
     def compact_signals(self) -> dict[str, Any]:
         """The info arrays without the per-step signal arrays (``info_signals`` off): the reward terms, the
         cost and the body accelerations of the envs of the last step (views of the compact info rows)."""
-        info, (nt, o_rot, _) = self._view("info"), self._info_at
+        info, at = self._view("info"), {k: b.start for k, b in self._info_at.items()}
         terms = {name: info[:, j] for j, name in enumerate(REWARD_TERMS)}
-        out = {"reward_terms": terms, "cost": {**{name: terms[name] for name in COST_TERMS}, "bump_stop": info[:, nt]},
-               "body_acceleration": info[:, nt + 1], "weighted_acceleration": info[:, nt + 2 + self.K]}
+        out = {"reward_terms": terms,
+               "cost": {**{name: terms[name] for name in COST_TERMS}, "bump_stop": info[:, at["bump_stop"]]},
+               "body_acceleration": info[:, at["body_acceleration"]],
+               "weighted_acceleration": info[:, at["weighted_acceleration"]]}
         for j, key in enumerate(self._rot_keys):
-            out[key] = info[:, o_rot + j]
+            out[key] = info[:, at["rotational"] + j]
         return out
 
     def scalar_info(self, row: int = 0) -> dict[str, Any]:
@@ -664,12 +673,11 @@ class SuspensionCore:
         start, width = offsets["info"]
         start += row * width
         res = self._compact_info(out[start : start + width].tolist())
-        nt, o_blk = self._info_at[0], self._info_at[2]
         if not self.config.info_signals:
             return res
         info = out[start : start + width]
-        res["body_acceleration_samples"] = info[nt + 2 : nt + 2 + self.K]
-        corners = list(info[o_blk:].reshape(len(_CORNER_SIGNALS), self.nc))
+        res["body_acceleration_samples"] = info[self._info_at["body_acceleration_samples"]]
+        corners = list(info[self._info_at["corners"]].reshape(len(_CORNER_SIGNALS), self.nc))
         res.update(zip(_CORNER_SIGNALS, corners, strict=True))
         res["contact"] = corners[-1] > 0.5
         cs = offsets["clipped"][0] + row * self.nc
@@ -744,20 +752,21 @@ class SuspensionCore:
         return self.recorder.metrics(i, int(self.k[i]) * self.K, self.phys[i].model.static_loads)
 
 
-def _info_builder(info_at: tuple[int, int, int], K: int, rot_keys: tuple[str, ...]
-                  ) -> Callable[[list[float]], dict[str, Any]]:
-    """A function from an env's compact info row (a list of floats) to its step info: the reward terms, the
-    cost (the cost terms and the bump-stop fraction) and the body accelerations.
+def _info_builder(info_at: dict[str, slice], rot_keys: tuple[str, ...]) -> Callable[[list[float]], dict[str, Any]]:
+    """A function from an env's compact info row (a list of floats; its blocks ``info_at``,
+    :func:`.kernels.info_layout`) to its step info: the reward terms, the cost (the cost terms and the bump-stop
+    fraction) and the body accelerations.
 
     Generated once per layout as a single dict display (as :mod:`dataclasses` generates its methods): with
     constant keys it is about half the time of building the same dicts with ``dict(zip(...))`` (measured), and
     the single env builds one per step."""
-    nt, o_rot, _ = info_at
-    terms = ", ".join(f"{name!r}: v[{j}]" for j, name in enumerate(REWARD_TERMS))
-    cost = ", ".join([*(f"{name!r}: v[{REWARD_TERMS.index(name)}]" for name in COST_TERMS), f"'bump_stop': v[{nt}]"])
-    rot = "".join(f", {key!r}: v[{o_rot + j}]" for j, key in enumerate(rot_keys))
-    src = (f"lambda v: {{'reward_terms': {{{terms}}}, 'cost': {{{cost}}}, 'body_acceleration': v[{nt + 1}], "
-           f"'weighted_acceleration': v[{nt + 2 + K}]{rot}}}")
+    at = {k: b.start for k, b in info_at.items()}
+    terms = ", ".join(f"{name!r}: v[{at['terms'] + j}]" for j, name in enumerate(REWARD_TERMS))
+    cost = ", ".join([*(f"{name!r}: v[{at['terms'] + REWARD_TERMS.index(name)}]" for name in COST_TERMS),
+                      f"'bump_stop': v[{at['bump_stop']}]"])
+    rot = "".join(f", {key!r}: v[{at['rotational'] + j}]" for j, key in enumerate(rot_keys))
+    src = (f"lambda v: {{'reward_terms': {{{terms}}}, 'cost': {{{cost}}}, 'body_acceleration': "
+           f"v[{at['body_acceleration']}], 'weighted_acceleration': v[{at['weighted_acceleration']}]{rot}}}")
     return eval(src, {})  # type: ignore[no-any-return]  # noqa: S307  (keys are the package's own names)
 
 

@@ -19,6 +19,9 @@ With ``NUMBA_DISABLE_JIT=1`` they run as plain Python (slow, for debugging).
 
 from __future__ import annotations
 
+from collections import namedtuple
+from enum import IntEnum, auto
+
 import numpy as np
 
 from ..jit import jit as _jit
@@ -133,49 +136,179 @@ def sparse_table(avg: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     rows, cols = np.nonzero(avg)
     return rows.astype(np.int64), cols.astype(np.int64), avg[rows, cols].astype(np.float64)
 
-# integer parameters (``ip``) of the kernels, by index: the layout of the output row, the sizes, the
-# per-call settings, and the offsets of the arrays packed in the arenas (see :func:`pack` and :func:`run`)
-(I_MODE, I_K, I_NS, I_NC, I_NWARM, I_STOPS, I_FAST, I_NCTRL, I_Z, I_FEND, I_OBS, I_NOBS, I_ACC, I_AW, I_SQ0,
- I_MAX, I_CHK0, I_CHK1, I_TRAVEL, I_RATIO, I_RATE, I_FORCE, I_AIR, I_WACC, I_SIZE, I_NCH, I_NT,
- I_NPREV, I_DONE, I_AIRBORNE,
- # sizes: batch, road samples per env, seat samples per env, preview steps, per-step means, info row,
- # rows of the fast matrix, parameter sets
- I_N, I_NZR, I_NSEAT, I_NPVS, I_NM, I_NINFO, I_MIN, I_G,
- # per call: the action checks, the flags of :func:`finish`, the number of periods
- I_CHECK, I_FLAGS, I_REPEAT,
- # offsets in the state arena F
- O_Z, O_FORCE, O_COMMAND, O_LAST, O_ZR, O_PREVIEW, O_SEAT, O_RMEANS, O_RMAX, O_RPOWER,
- # offsets in the table arena G (per parameter set)
- O_MS, O_T, O_LO, O_HI, O_STATICS, O_FULL, O_FASTOK,
- # offsets in the constant arena C
- O_FP, O_WEIGHTS, O_PREVINV,
- # the independent columns of the fast matrix (see :func:`column_basis`; O_COLS: the output columns and the
- # independent column each follows from, (2, size)) and the averaging table's non-zeros
- I_NPRIM, O_COLS, O_ALPHA, O_BETA, I_NNZ, O_SQROW, O_SQCOL, O_SQVAL,
- # counter: env-periods taken by the one-matrix path
- I_KROWS,
- # the lean periods (see :func:`run`): per call whether its periods are lean; the number of
- # lean columns and of the independent columns they follow from; the offsets of the lean columns with their
- # positions among those (2, n_lean) and of those columns of the fast matrices (G, m_in, n_lean_prim)
- I_LEAN, I_NLEAN, I_NLPRIM, O_LEAN, O_ML) = range(75)
-N_IP = 75
-# the integer arena: ``ip``, then k, pattern, group and steps (N each, in that order), then the arrays whose
-# offsets ``ip`` holds (cols, sq_row, sq_col, lean)
+class Ip(IntEnum):
+    """The slots of the kernels' integer parameters ``ip`` (the head of the integer arena), in order: the output
+    row's layout, the sizes, the per-call settings and the offsets of the arrays packed in the arenas (see
+    :func:`pack` and :func:`run`). A slot's value is its position; ``ip[Ip.K]`` reads it in compiled code as a
+    constant index."""
+
+    # the layout of the output row (OutputLayout's column starts) and the settings of the configuration
+    MODE = 0  # the actuator: MODE_ACTIVE, MODE_RATE or MODE_SEMI
+    K = auto()  # physics steps per control period
+    NS = auto()  # augmented state size
+    NC = auto()  # corners
+    NWARM = auto()  # warm-up samples
+    STOPS = auto()  # 1: some corner has bump stops (check the travel)
+    FAST = auto()  # 1: take the one-matrix path where it applies
+    NCTRL = auto()  # control steps of an episode
+    Z = auto()  # the output row's blocks: the state at the end,
+    FEND = auto()  # the actuator force at the end,
+    OBS = auto()  # the measured observation channels (scaled),
+    NOBS = auto()  # (their number)
+    ACC = auto()  # the comfort channels' accelerations (channel-major),
+    AW = auto()  # their weighted values,
+    SQ0 = auto()  # the squared reward signals,
+    MAX = auto()  # the records' maxima (corner-major),
+    CHK0 = auto()  # the contact check (from,
+    CHK1 = auto()  # to),
+    TRAVEL = auto()  # the travel (sample-major),
+    RATIO = auto()  # the tire load ratio,
+    RATE = auto()  # the travel rate,
+    FORCE = auto()  # the device force,
+    AIR = auto()  # the airborne flags,
+    WACC = auto()  # the wheel accelerations at the end
+    SIZE = auto()  # the output row's size
+    NCH = auto()  # comfort channels
+    NT = auto()  # reward terms
+    NPREV = auto()  # preview distances
+    # the starts of the compact info row's blocks (see info_layout)
+    INFO_BUMP = auto()
+    INFO_ACC = auto()
+    INFO_SAMPLES = auto()
+    INFO_AW = auto()
+    INFO_ROT = auto()
+    INFO_CORNERS = auto()
+    DONE = auto()  # out: periods completed by the last call of run
+    # sizes: batch, road samples per env, seat samples per env, preview steps, per-step means, info row,
+    # rows of the fast matrix, parameter sets
+    N = auto()
+    NZR = auto()
+    NSEAT = auto()
+    NPVS = auto()
+    NM = auto()
+    NINFO = auto()
+    MIN = auto()
+    G = auto()
+    # per call: the action checks, the flags of finish, the number of periods
+    CHECK = auto()
+    FLAGS = auto()
+    REPEAT = auto()
+    # offsets in the integer arena of the per-env integers (N each)
+    O_K = auto()  # the control step
+    O_PATTERN = auto()  # the contact pattern
+    O_GROUP = auto()  # the parameter set
+    O_STEPS = auto()  # the episode's recorded steps
+    # offsets in the state arena
+    O_Z = auto()
+    O_FORCE = auto()
+    O_COMMAND = auto()
+    O_LAST = auto()
+    O_ZR = auto()
+    O_PREVIEW = auto()
+    O_SEAT = auto()
+    O_RMEANS = auto()
+    O_RMAX = auto()
+    O_RPOWER = auto()
+    # offsets in the table arena (per parameter set)
+    O_MS = auto()
+    O_T = auto()
+    O_LO = auto()
+    O_HI = auto()
+    O_STATICS = auto()
+    O_FULL = auto()
+    O_FASTOK = auto()
+    # offsets in the constant arena
+    O_FP = auto()
+    O_WEIGHTS = auto()
+    O_PREVINV = auto()
+    # the independent columns of the fast matrix (see column_basis; O_COLS: the output columns and the
+    # independent column each follows from, (2, size)) and the averaging table's non-zeros
+    NPRIM = auto()
+    O_COLS = auto()
+    O_ALPHA = auto()
+    O_BETA = auto()
+    NNZ = auto()
+    O_SQROW = auto()
+    O_SQCOL = auto()
+    O_SQVAL = auto()
+    # counter: env-periods taken by the one-matrix path
+    KROWS = auto()
+    # the lean periods (see run): per call whether its periods are lean; the number of lean columns and of the
+    # independent columns they follow from; the offsets of the lean columns with their positions among those
+    # (2, n_lean) and of those columns of the fast matrices (G, m_in, n_lean_prim)
+    LEAN = auto()
+    NLEAN = auto()
+    NLPRIM = auto()
+    O_LEAN = auto()
+    O_ML = auto()
+
+
+N_IP = len(Ip)
+# the integer arena: ``ip``, then the arrays whose offsets ``ip`` holds (k, pattern, group, steps, cols, sq_row,
+# sq_col, lean)
 #: the blocks of a call's output buffer ``O`` (each ``n`` rows), in order; see :func:`out_offsets`
 OUT_BLOCKS = ("Y", "target", "prev", "clipped", "ok", "info", "means", "reward", "prim")
-# float parameters (``fp``)
-F_MAXF, F_RSTEP, F_CMIN, F_CMAX = range(4)
-N_FP = 4
+
+
+class Fp(IntEnum):
+    """The slots of the kernels' float parameters ``fp``."""
+
+    MAX_FORCE = 0  # N
+    RATE_STEP = auto()  # the rate limit's step per control period, N
+    C_MIN = auto()  # semi-active coefficient range, N*s/m
+    C_MAX = auto()
+
+
+N_FP = len(Fp)
+
+#: The per-corner signals of the compact info row, in order (after its scalar signals; see :func:`info_layout`).
+CORNER_SIGNALS = ("wheel_acceleration", "tire_force", "travel", "travel_rate", "actuator_force", "contact")
+#: The records' maxima per corner, in order: travel, -travel (compression), 1 - tire force / static load.
+N_MAXIMA = 3
+
+
+def info_layout(n_terms: int, K: int, n_channels: int, nc: int) -> dict[str, slice]:
+    """The blocks of an env's compact info row (written by :func:`finish`), in order: the reward terms, the
+    bump-stop fraction, the seat acceleration at the last sample, at every sample, its weighted value, the
+    other comfort channels' accelerations at the last sample, then per signal of :data:`CORNER_SIGNALS` its
+    value at each corner. ``"end"`` is the row's width."""
+    widths = {"terms": n_terms, "bump_stop": 1, "body_acceleration": 1, "body_acceleration_samples": K,
+              "weighted_acceleration": 1, "rotational": n_channels - 1, "corners": len(CORNER_SIGNALS) * nc}
+    out, o = {}, 0
+    for name, w in widths.items():
+        out[name] = slice(o, o + w)
+        o += w
+    out["end"] = slice(o, o)
+    return out
 MODE_ACTIVE, MODE_RATE, MODE_SEMI = 0, 1, 2
-# columns of the compact info row after the reward terms: bump_stop, body_acceleration, then blocks
+# the codes of run and begin
 OK_DONE, BAD_ACTION, PAST_ROAD, NON_FINITE = 0, -1, -2, -3
 # flags of :func:`finish`
 WRITE_STATE, INC_K, WRITE_OBS, LEAN = 1, 2, 4, 8
 
+#: The kernels' arrays, views of the packed buffers (built by :func:`_arenas` once per call): one structure
+#: handed to :func:`begin` and :func:`finish` (inlined: its fields are the views themselves, no copy).
+Arenas = namedtuple("Arenas", [
+    "ip",  # the integer parameters (Ip)
+    # per env
+    "k", "pattern", "group", "steps",  # control step, contact pattern, parameter set, recorded steps (N,)
+    "z", "force", "command", "last",  # state (N, ns); actuator force, last command, last action (N, nc)
+    "zr", "preview",  # road under each wheel (N, samples, nc), preview heights (N, steps + 1, nc, n_preview)
+    "seat", "rmeans", "rmax", "rpower",  # records: seat acceleration, sums of means, maxima (N, 3, nc), energy
+    # per parameter set
+    "Mp", "Ml",  # the independent columns of the fast matrices, and those the lean columns read (G, m_in, .)
+    "T", "lo", "hi", "statics", "full", "fastok",  # travel map, bump-stop limits, static loads, full contact
+    # the output columns from the independent ones, and the averaging table
+    "cols", "lean_cols", "alpha", "beta", "sq_row", "sq_col", "sq_val",
+    # constants
+    "fp", "weights", "prev_inv",
+    # the call's output blocks (OUT_BLOCKS)
+    "Y", "target", "prev", "clipped", "ok", "info", "means", "reward", "P",
+])
+
 
 @_jit(inline="always")
-def begin(idx, a, ip, fp, z, force, command, last_action, zr, k, pattern, group, Mp, T, lo, hi, full,
-          fastok, Y, ok, target, prev, clipped, check, P, cols, alpha, beta):  # pragma: no cover - compiled
+def begin(idx, a, v, Mp, cols, check):  # pragma: no cover - compiled
     """Validate and clip the actions ``a (n, nc)`` of envs ``idx``, command the actuators and compute the
     one-matrix output rows ``Y (n, size)`` with their ``ok`` flags (every tire in contact, no bump stop
     touched). Returns the number of rows that need the exact physics steps, or ``BAD_ACTION`` (a
@@ -183,17 +316,21 @@ def begin(idx, a, ip, fp, z, force, command, last_action, zr, k, pattern, group,
 
     The row gets the columns ``cols[0]``, column ``cols[0, q]`` from the independent column ``cols[1, q]`` of
     the tables ``Mp (G, m_in, n)``: the whole row from every independent column, or the lean columns of
-    :func:`run` from those they follow from (each the same sum in the same order as in the whole row)."""
+    :func:`run` from those they follow from (each the same sum in the same order as in the whole row); the other
+    arrays are the fields of ``v`` (:data:`Arenas`)."""
+    ip, fp, z, force, command, last_action, zr = v.ip, v.fp, v.z, v.force, v.command, v.last, v.zr
+    k, pattern, group, T, lo, hi, full, fastok = v.k, v.pattern, v.group, v.T, v.lo, v.hi, v.full, v.fastok
+    Y, ok, target, prev, clipped, P, alpha, beta = v.Y, v.ok, v.target, v.prev, v.clipped, v.P, v.alpha, v.beta
     n = idx.shape[0]
-    K, ns, nc = ip[I_K], ip[I_NS], ip[I_NC]
+    K, ns, nc = ip[Ip.K], ip[Ip.NS], ip[Ip.NC]
     if check:
         for r in range(n):
-            if k[idx[r]] >= ip[I_NCTRL]:
+            if k[idx[r]] >= ip[Ip.NCTRL]:
                 return PAST_ROAD
             for c in range(nc):
                 if not np.isfinite(a[r, c]):
                     return BAD_ACTION
-    mode = ip[I_MODE]
+    mode = ip[Ip.MODE]
     for r in range(n):
         i = idx[r]
         for c in range(nc):
@@ -203,20 +340,20 @@ def begin(idx, a, ip, fp, z, force, command, last_action, zr, k, pattern, group,
             last_action[i, c] = y
             prev[r, c] = force[i, c]
             if mode == MODE_SEMI:
-                target[r, c] = fp[F_CMIN] + (y + 1.0) * 0.5 * (fp[F_CMAX] - fp[F_CMIN])
+                target[r, c] = fp[Fp.C_MIN] + (y + 1.0) * 0.5 * (fp[Fp.C_MAX] - fp[Fp.C_MIN])
             else:
-                t = y * fp[F_MAXF]
+                t = y * fp[Fp.MAX_FORCE]
                 if mode == MODE_RATE:
-                    t = min(max(t, command[i, c] - fp[F_RSTEP]), command[i, c] + fp[F_RSTEP])
+                    t = min(max(t, command[i, c] - fp[Fp.RATE_STEP]), command[i, c] + fp[Fp.RATE_STEP])
                     command[i, c] = t
                 target[r, c] = t
     n_bad = 0
-    stops = ip[I_STOPS] != 0
+    stops = ip[Ip.STOPS] != 0
     v = np.empty(Mp.shape[1])  # the inputs of a row: z, target, prev, the road at the K + 1 samples, 1
     for r in range(n):
         i = idx[r]
         g = group[i]
-        if ip[I_FAST] == 0 or not fastok[g]:
+        if ip[Ip.FAST] == 0 or not fastok[g]:
             ok[r] = False
             n_bad += 1
             continue
@@ -230,7 +367,7 @@ def begin(idx, a, ip, fp, z, force, command, last_action, zr, k, pattern, group,
         for c in range(nc):
             v[j] = prev[r, c]
             j += 1
-        b = ip[I_NWARM] + k[i] * K
+        b = ip[Ip.NWARM] + k[i] * K
         for s in range(K + 1):
             for c in range(nc):
                 v[j] = zr[i, b + s, c]
@@ -245,7 +382,7 @@ def begin(idx, a, ip, fp, z, force, command, last_action, zr, k, pattern, group,
             yr[s] = alpha[s] * yp[cols[1, q]] + beta[s]
         good = pattern[i] == full[g]
         if good:
-            for s in range(ip[I_CHK0], ip[I_CHK1]):
+            for s in range(ip[Ip.CHK0], ip[Ip.CHK1]):
                 if not yr[s] > 0.0:  # a NaN fails too
                     good = False
                     break
@@ -256,7 +393,7 @@ def begin(idx, a, ip, fp, z, force, command, last_action, zr, k, pattern, group,
                     s0 += z[i, q] * T[g, c, q]
                 if not (s0 > lo[g, c] and s0 < hi[g, c]):
                     good = False
-            t0 = ip[I_TRAVEL]
+            t0 = ip[Ip.TRAVEL]
             for s in range(K):
                 for c in range(nc):
                     t = yr[t0 + s * nc + c]
@@ -291,27 +428,31 @@ def _vecmat(y, v, M):  # pragma: no cover - compiled
 
 
 @_jit(inline="always")
-def finish(idx, Y, ip, sq_row, sq_col, sq_val, weights, group, statics, lo, hi, z, force, k, seat, rec_means,
-           rec_max, rec_power, rec_steps, info, means, reward, obs, last_action, preview, prev_inv,
-           flags):  # pragma: no cover
+def finish(idx, v, obs, flags):  # pragma: no cover - compiled
     """From the output rows ``Y`` of envs ``idx``: the new state and actuator force, the per-step means,
     the rewards, the compact info rows, the episode records (the seat acceleration during the warm-up,
     ``k < 0``); with the ``flags`` ``WRITE_STATE`` the new state, ``INC_K`` the step counter ``k += 1``,
     ``WRITE_OBS`` the observations (without noise). ``LEAN`` (a lean warm-up period, whose rows hold only the
     lean columns): the state, the force and the seat acceleration only.
-    Returns False where a state is not finite (nothing changed then)."""
+    The arrays are the fields of ``v`` (:data:`Arenas`). Returns False where a state is not finite (nothing
+    changed then)."""
+    ip, Y, sq_row, sq_col, sq_val, weights, group, statics = v.ip, v.Y, v.sq_row, v.sq_col, v.sq_val, v.weights, \
+        v.group, v.statics
+    lo, hi, z, force, k, seat = v.lo, v.hi, v.z, v.force, v.k, v.seat
+    rec_means, rec_max, rec_power, rec_steps = v.rmeans, v.rmax, v.rpower, v.steps
+    info, means, reward, last_action, preview, prev_inv = v.info, v.means, v.reward, v.last, v.preview, v.prev_inv
     n = idx.shape[0]
-    K, ns, nc, nch, nt = ip[I_K], ip[I_NS], ip[I_NC], ip[I_NCH], ip[I_NT]
-    z0, fe = ip[I_Z], ip[I_FEND]
+    K, ns, nc, nch, nt = ip[Ip.K], ip[Ip.NS], ip[Ip.NC], ip[Ip.NCH], ip[Ip.NT]
+    z0, fe = ip[Ip.Z], ip[Ip.FEND]
     for r in range(n):
         for q in range(ns):
             if not np.isfinite(Y[r, z0 + q]):
                 return False
-    sq0 = ip[I_SQ0]
-    nm = ip[I_NM]
-    acc, aw = ip[I_ACC], ip[I_AW]
-    n_warm = ip[I_NWARM]
-    stops = ip[I_STOPS] != 0
+    sq0 = ip[Ip.SQ0]
+    nm = ip[Ip.NM]
+    acc, aw = ip[Ip.ACC], ip[Ip.AW]
+    n_warm = ip[Ip.NWARM]
+    stops = ip[Ip.STOPS] != 0
     for r in range(n):
         i = idx[r]
         g = group[i]
@@ -344,7 +485,7 @@ def finish(idx, Y, ip, sq_row, sq_col, sq_val, weights, group, statics, lo, hi, 
             inf[m] = means[r, m]
         bump = 0.0
         if stops:
-            t0 = ip[I_TRAVEL]
+            t0 = ip[Ip.TRAVEL]
             for s in range(K):
                 for c in range(nc):
                     t = yr[t0 + s * nc + c]
@@ -352,24 +493,23 @@ def finish(idx, Y, ip, sq_row, sq_col, sq_val, weights, group, statics, lo, hi, 
                         bump += 1.0
                         break
             bump /= K
-        inf[nt] = bump
-        inf[nt + 1] = yr[acc + K - 1]
-        o = nt + 2
+        inf[ip[Ip.INFO_BUMP]] = bump
+        inf[ip[Ip.INFO_ACC]] = yr[acc + K - 1]
+        o = ip[Ip.INFO_SAMPLES]
         for s in range(K):
             inf[o + s] = yr[acc + s]
-        o += K
-        inf[o] = yr[aw + K - 1]
-        o += 1
+        inf[ip[Ip.INFO_AW]] = yr[aw + K - 1]
+        o = ip[Ip.INFO_ROT]
         for j in range(1, nch):
-            inf[o] = yr[acc + (j + 1) * K - 1]
-            o += 1
+            inf[o + j - 1] = yr[acc + (j + 1) * K - 1]
+        o = ip[Ip.INFO_CORNERS]
         for c in range(nc):
-            inf[o + c] = yr[ip[I_WACC] + c]
-            inf[o + nc + c] = statics[g, c] * yr[ip[I_RATIO] + (K - 1) * nc + c]
-            inf[o + 2 * nc + c] = yr[ip[I_TRAVEL] + (K - 1) * nc + c]
-            inf[o + 3 * nc + c] = yr[ip[I_RATE] + (K - 1) * nc + c]
-            inf[o + 4 * nc + c] = yr[ip[I_FORCE] + (K - 1) * nc + c]
-            inf[o + 5 * nc + c] = 1.0 if yr[ip[I_AIR] + (K - 1) * nc + c] < 0.5 else 0.0
+            inf[o + c] = yr[ip[Ip.WACC] + c]
+            inf[o + nc + c] = statics[g, c] * yr[ip[Ip.RATIO] + (K - 1) * nc + c]
+            inf[o + 2 * nc + c] = yr[ip[Ip.TRAVEL] + (K - 1) * nc + c]
+            inf[o + 3 * nc + c] = yr[ip[Ip.RATE] + (K - 1) * nc + c]
+            inf[o + 4 * nc + c] = yr[ip[Ip.FORCE] + (K - 1) * nc + c]
+            inf[o + 5 * nc + c] = 1.0 if yr[ip[Ip.AIR] + (K - 1) * nc + c] < 0.5 else 0.0
         # the episode records
         if n_warm + kk * K >= 0:
             c0 = n_warm + kk * K + 1
@@ -378,8 +518,8 @@ def finish(idx, Y, ip, sq_row, sq_col, sq_val, weights, group, statics, lo, hi, 
         if kk >= 0:
             for m in range(nm):
                 rec_means[i, m] += means[r, m]
-            mx = ip[I_MAX]
-            for blk in range(3):
+            mx = ip[Ip.MAX]
+            for blk in range(N_MAXIMA):
                 for c in range(nc):
                     v = rec_max[i, blk, c]
                     base = mx + (blk * nc + c) * K
@@ -390,19 +530,19 @@ def finish(idx, Y, ip, sq_row, sq_col, sq_val, weights, group, statics, lo, hi, 
                     rec_max[i, blk, c] = max(v, best)
             p = 0.0
             for s in range(K * nc):
-                p += yr[ip[I_FORCE] + s] * yr[ip[I_RATE] + s]
+                p += yr[ip[Ip.FORCE] + s] * yr[ip[Ip.RATE] + s]
             rec_power[i] += p
             rec_steps[i] += 1
         if flags & INC_K:
             k[i] = kk + 1
         if flags & WRITE_OBS:
-            ob0 = ip[I_OBS]
-            for q in range(ip[I_NOBS]):
+            ob0 = ip[Ip.OBS]
+            for q in range(ip[Ip.NOBS]):
                 obs[i, q] = yr[ob0 + q]
-            w = ip[I_NOBS]
+            w = ip[Ip.NOBS]
             for c in range(nc):
                 obs[i, w + c] = last_action[i, c]
-            npv = ip[I_NPREV]
+            npv = ip[Ip.NPREV]
             if npv:
                 kp = min(kk + 1, preview.shape[1] - 1)
                 w += nc
@@ -414,45 +554,12 @@ def finish(idx, Y, ip, sq_row, sq_col, sq_val, weights, group, statics, lo, hi, 
 
 @_jit(inline="always")
 def _arenas(idx, ints, state, tables, consts, out):  # pragma: no cover - compiled
-    """The kernels' arrays as views of the packed buffers (offsets and sizes in ``ip = ints[:N_IP]``)."""
+    """The kernels' arrays (:data:`Arenas`) as views of the packed buffers (offsets and sizes in
+    ``ip = ints[:N_IP]``)."""
     ip = ints[:N_IP]
-    N, nc, ns, nm, size, npr = ip[I_N], ip[I_NC], ip[I_NS], ip[I_NM], ip[I_SIZE], ip[I_NPRIM]
-    k = ints[N_IP : N_IP + N]
-    pattern = ints[N_IP + N : N_IP + 2 * N]
-    group = ints[N_IP + 2 * N : N_IP + 3 * N]
-    steps = ints[N_IP + 3 * N : N_IP + 4 * N]
-    cols = ints[ip[O_COLS] : ip[O_COLS] + 2 * size].reshape((2, size))
-    sq_row = ints[ip[O_SQROW] : ip[O_SQROW] + ip[I_NNZ]]
-    sq_col = ints[ip[O_SQCOL] : ip[O_SQCOL] + ip[I_NNZ]]
-    z = state[ip[O_Z] : ip[O_Z] + N * ns].reshape((N, ns))
-    force = state[ip[O_FORCE] : ip[O_FORCE] + N * nc].reshape((N, nc))
-    command = state[ip[O_COMMAND] : ip[O_COMMAND] + N * nc].reshape((N, nc))
-    last = state[ip[O_LAST] : ip[O_LAST] + N * nc].reshape((N, nc))
-    nzr, npv, nps = ip[I_NZR], ip[I_NPREV], ip[I_NPVS]
-    zr = state[ip[O_ZR] : ip[O_ZR] + N * nzr * nc].reshape((N, nzr, nc))
-    preview = state[ip[O_PREVIEW] : ip[O_PREVIEW] + N * nps * nc * npv].reshape((N, nps, nc, npv))
-    seat = state[ip[O_SEAT] : ip[O_SEAT] + N * ip[I_NSEAT]].reshape((N, ip[I_NSEAT]))
-    rmeans = state[ip[O_RMEANS] : ip[O_RMEANS] + N * nm].reshape((N, nm))
-    rmax = state[ip[O_RMAX] : ip[O_RMAX] + N * 3 * nc].reshape((N, 3, nc))
-    rpower = state[ip[O_RPOWER] : ip[O_RPOWER] + N]
-    ng, m_in = ip[I_G], ip[I_MIN]
-    Mp = tables[ip[O_MS] : ip[O_MS] + ng * m_in * npr].reshape((ng, m_in, npr))
-    T = tables[ip[O_T] : ip[O_T] + ng * nc * ns].reshape((ng, nc, ns))
-    lo = tables[ip[O_LO] : ip[O_LO] + ng * nc].reshape((ng, nc))
-    hi = tables[ip[O_HI] : ip[O_HI] + ng * nc].reshape((ng, nc))
-    statics = tables[ip[O_STATICS] : ip[O_STATICS] + ng * nc].reshape((ng, nc))
-    full = tables[ip[O_FULL] : ip[O_FULL] + ng]
-    fastok = tables[ip[O_FASTOK] : ip[O_FASTOK] + ng]
-    alpha = tables[ip[O_ALPHA] : ip[O_ALPHA] + size]
-    beta = tables[ip[O_BETA] : ip[O_BETA] + size]
-    fp = consts[ip[O_FP] : ip[O_FP] + N_FP]
-    weights = consts[ip[O_WEIGHTS] : ip[O_WEIGHTS] + ip[I_NT]]
-    prev_inv = consts[ip[O_PREVINV] : ip[O_PREVINV] + nc * npv]
-    sq_val = consts[ip[O_SQVAL] : ip[O_SQVAL] + ip[I_NNZ]]
-    nlp = ip[I_NLPRIM]
-    Ml = tables[ip[O_ML] : ip[O_ML] + ng * m_in * nlp].reshape((ng, m_in, nlp))
-    lean_cols = ints[ip[O_LEAN] : ip[O_LEAN] + 2 * ip[I_NLEAN]].reshape((2, ip[I_NLEAN]))
-    n = idx.shape[0]
+    N, nc, ns, nm, size, npr = ip[Ip.N], ip[Ip.NC], ip[Ip.NS], ip[Ip.NM], ip[Ip.SIZE], ip[Ip.NPRIM]
+    nzr, npv, nps, ng, m_in, nlp = ip[Ip.NZR], ip[Ip.NPREV], ip[Ip.NPVS], ip[Ip.G], ip[Ip.MIN], ip[Ip.NLPRIM]
+    n, nnz, ninfo, nlean = idx.shape[0], ip[Ip.NNZ], ip[Ip.NINFO], ip[Ip.NLEAN]
     o = 0  # the blocks of OUT_BLOCKS, in order
     Y = out[o : o + n * size].reshape((n, size))
     o += n * size
@@ -464,58 +571,85 @@ def _arenas(idx, ints, state, tables, consts, out):  # pragma: no cover - compil
     o += n * nc
     ok = out[o : o + n]
     o += n
-    info = out[o : o + n * ip[I_NINFO]].reshape((n, ip[I_NINFO]))
-    o += n * ip[I_NINFO]
+    info = out[o : o + n * ninfo].reshape((n, ninfo))
+    o += n * ninfo
     means = out[o : o + n * nm].reshape((n, nm))
     o += n * nm
     reward = out[o : o + n]
     o += n
     P = out[o : o + n * npr].reshape((n, npr))
-    return (ip, k, pattern, group, steps, cols, sq_row, sq_col, z, force, command, last, zr, preview, seat, rmeans, rmax,
-            rpower, Mp, T, lo, hi, statics, full, fastok, alpha, beta, fp, weights, prev_inv, sq_val, Y, target, prev,
-            clipped, ok, info, means, reward, P, Ml, lean_cols)
+    return Arenas(
+        ip=ip,
+        k=ints[ip[Ip.O_K] : ip[Ip.O_K] + N],
+        pattern=ints[ip[Ip.O_PATTERN] : ip[Ip.O_PATTERN] + N],
+        group=ints[ip[Ip.O_GROUP] : ip[Ip.O_GROUP] + N],
+        steps=ints[ip[Ip.O_STEPS] : ip[Ip.O_STEPS] + N],
+        z=state[ip[Ip.O_Z] : ip[Ip.O_Z] + N * ns].reshape((N, ns)),
+        force=state[ip[Ip.O_FORCE] : ip[Ip.O_FORCE] + N * nc].reshape((N, nc)),
+        command=state[ip[Ip.O_COMMAND] : ip[Ip.O_COMMAND] + N * nc].reshape((N, nc)),
+        last=state[ip[Ip.O_LAST] : ip[Ip.O_LAST] + N * nc].reshape((N, nc)),
+        zr=state[ip[Ip.O_ZR] : ip[Ip.O_ZR] + N * nzr * nc].reshape((N, nzr, nc)),
+        preview=state[ip[Ip.O_PREVIEW] : ip[Ip.O_PREVIEW] + N * nps * nc * npv].reshape((N, nps, nc, npv)),
+        seat=state[ip[Ip.O_SEAT] : ip[Ip.O_SEAT] + N * ip[Ip.NSEAT]].reshape((N, ip[Ip.NSEAT])),
+        rmeans=state[ip[Ip.O_RMEANS] : ip[Ip.O_RMEANS] + N * nm].reshape((N, nm)),
+        rmax=state[ip[Ip.O_RMAX] : ip[Ip.O_RMAX] + N * N_MAXIMA * nc].reshape((N, N_MAXIMA, nc)),
+        rpower=state[ip[Ip.O_RPOWER] : ip[Ip.O_RPOWER] + N],
+        Mp=tables[ip[Ip.O_MS] : ip[Ip.O_MS] + ng * m_in * npr].reshape((ng, m_in, npr)),
+        Ml=tables[ip[Ip.O_ML] : ip[Ip.O_ML] + ng * m_in * nlp].reshape((ng, m_in, nlp)),
+        T=tables[ip[Ip.O_T] : ip[Ip.O_T] + ng * nc * ns].reshape((ng, nc, ns)),
+        lo=tables[ip[Ip.O_LO] : ip[Ip.O_LO] + ng * nc].reshape((ng, nc)),
+        hi=tables[ip[Ip.O_HI] : ip[Ip.O_HI] + ng * nc].reshape((ng, nc)),
+        statics=tables[ip[Ip.O_STATICS] : ip[Ip.O_STATICS] + ng * nc].reshape((ng, nc)),
+        full=tables[ip[Ip.O_FULL] : ip[Ip.O_FULL] + ng],
+        fastok=tables[ip[Ip.O_FASTOK] : ip[Ip.O_FASTOK] + ng],
+        cols=ints[ip[Ip.O_COLS] : ip[Ip.O_COLS] + 2 * size].reshape((2, size)),
+        lean_cols=ints[ip[Ip.O_LEAN] : ip[Ip.O_LEAN] + 2 * nlean].reshape((2, nlean)),
+        alpha=tables[ip[Ip.O_ALPHA] : ip[Ip.O_ALPHA] + size],
+        beta=tables[ip[Ip.O_BETA] : ip[Ip.O_BETA] + size],
+        sq_row=ints[ip[Ip.O_SQROW] : ip[Ip.O_SQROW] + nnz],
+        sq_col=ints[ip[Ip.O_SQCOL] : ip[Ip.O_SQCOL] + nnz],
+        sq_val=consts[ip[Ip.O_SQVAL] : ip[Ip.O_SQVAL] + nnz],
+        fp=consts[ip[Ip.O_FP] : ip[Ip.O_FP] + N_FP],
+        weights=consts[ip[Ip.O_WEIGHTS] : ip[Ip.O_WEIGHTS] + ip[Ip.NT]],
+        prev_inv=consts[ip[Ip.O_PREVINV] : ip[Ip.O_PREVINV] + nc * npv],
+        Y=Y, target=target, prev=prev, clipped=clipped, ok=ok, info=info, means=means, reward=reward, P=P,
+    )
 
 
 @_jit()
 def run(idx, a, ints, state, tables, consts, out, obs):  # pragma: no cover - compiled
-    """``ip[I_REPEAT]`` control periods of envs ``idx`` with the actions ``a``, on the packed buffers: the
+    """``ip[Ip.REPEAT]`` control periods of envs ``idx`` with the actions ``a``, on the packed buffers: the
     integer arena ``ints`` (``ip`` and the per-env integers), the state arena ``state``, the parameter-set
     tables ``tables``, the constants ``consts``, the call's output buffer ``out`` and the observations
-    (``ip[I_CHECK]`` and ``ip[I_FLAGS]`` are the call's other settings). Each period is :func:`begin`, then
+    (``ip[Ip.CHECK]`` and ``ip[Ip.FLAGS]`` are the call's other settings). Each period is :func:`begin`, then
     :func:`finish` while every row takes the one-matrix path (one call per control period, or per warm-up, in
     the common case; both inlined here: a call between compiled functions costs about 20 ns per array).
-    With ``ip[I_LEAN]`` (the warm-up's periods before its last) the periods are lean: they compute only what the
-    next period and the records read (the lean columns: the state, the end force, the contact and bump-stop
+    With ``ip[Ip.LEAN]`` (the warm-up's periods before its last) the periods are lean: they compute only what
+    the next period and the records read (the lean columns: the state, the end force, the contact and bump-stop
     checks, the seat acceleration), to the bit as the whole row has them, and no reward, info or observation.
-    Returns :func:`begin`'s code of the period that stopped (``ip[I_DONE]`` periods were completed before it),
+    Returns :func:`begin`'s code of the period that stopped (``ip[Ip.DONE]`` periods were completed before it),
     or ``NON_FINITE``."""
-    (ip, k, pattern, group, steps, cols, sq_row, sq_col, z, force, command, last, zr, preview, seat, rmeans, rmax,
-     rpower, Mp, T, lo, hi, statics, full, fastok, alpha, beta, fp, weights, prev_inv, sq_val, Y, target, prev,
-     clipped, ok, info, means, reward, P, Ml, lean_cols) = _arenas(idx, ints, state, tables, consts, out)
-    check, flags, repeat, thin = ip[I_CHECK] != 0, ip[I_FLAGS], ip[I_REPEAT], ip[I_LEAN] != 0
+    v = _arenas(idx, ints, state, tables, consts, out)
+    ip = v.ip
+    check, flags, repeat, thin = ip[Ip.CHECK] != 0, ip[Ip.FLAGS], ip[Ip.REPEAT], ip[Ip.LEAN] != 0
     if thin:
         flags |= LEAN
     for it in range(repeat):
-        ip[I_DONE] = it
-        n_bad = begin(idx, a, ip, fp, z, force, command, last, zr, k, pattern, group, Ml if thin else Mp, T, lo, hi,
-                      full, fastok, Y, ok, target, prev, clipped, check, P, lean_cols if thin else cols, alpha, beta)
+        ip[Ip.DONE] = it
+        n_bad = begin(idx, a, v, v.Ml if thin else v.Mp, v.lean_cols if thin else v.cols, check)
         if n_bad != 0:
             if n_bad > 0:
-                ip[I_KROWS] += idx.shape[0] - n_bad
+                ip[Ip.KROWS] += idx.shape[0] - n_bad
             return n_bad
-        ip[I_KROWS] += idx.shape[0]
-        if not finish(idx, Y, ip, sq_row, sq_col, sq_val, weights, group, statics, lo, hi, z, force, k, seat, rmeans,
-                      rmax, rpower, steps, info, means, reward, obs, last, preview, prev_inv, flags):
+        ip[Ip.KROWS] += idx.shape[0]
+        if not finish(idx, v, obs, flags):
             return NON_FINITE
-    ip[I_DONE] = repeat
+    ip[Ip.DONE] = repeat
     return OK_DONE
 
 
 @_jit()
 def run_finish(idx, ints, state, tables, consts, out, obs):  # pragma: no cover - compiled
     """:func:`finish` on the packed buffers, from the output rows ``Y`` already in ``out``."""
-    (ip, k, pattern, group, steps, cols, sq_row, sq_col, z, force, command, last, zr, preview, seat, rmeans, rmax,
-     rpower, Mp, T, lo, hi, statics, full, fastok, alpha, beta, fp, weights, prev_inv, sq_val, Y, target, prev,
-     clipped, ok, info, means, reward, P, Ml, lean_cols) = _arenas(idx, ints, state, tables, consts, out)
-    return finish(idx, Y, ip, sq_row, sq_col, sq_val, weights, group, statics, lo, hi, z, force, k, seat, rmeans,
-                  rmax, rpower, steps, info, means, reward, obs, last, preview, prev_inv, ip[I_FLAGS])
+    v = _arenas(idx, ints, state, tables, consts, out)
+    return finish(idx, v, obs, v.ip[Ip.FLAGS])
