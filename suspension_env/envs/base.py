@@ -76,7 +76,7 @@ class SuspensionEnv(ObservationLayout, gym.Env[np.ndarray, np.ndarray]):
                                 "params": self.core.params[0]}
         if self.config.road.events:  # the episode's events, fixed or drawn (road.events' layout)
             info["road_events"] = tuple(dict(e) for e in self.core.road_events[0])
-        return self.core._obs[0].copy(), info
+        return self.core.observations[0].copy(), info
 
     def step(self, action: np.ndarray) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
         if not self._ready:

@@ -9,7 +9,6 @@ delegates the physics to :mod:`suspension_env.models`, the road to :mod:`.scenar
 from __future__ import annotations
 
 import dataclasses
-from collections.abc import Callable
 from typing import Any
 
 import numpy as np
@@ -23,8 +22,9 @@ from .config import STRUCTURED_FIELDS, EnvConfig
 from .metrics import EpisodeRecorder
 from .observation import ObservationBuilder
 from .outputs import OutputLayout, actuator_samples, fast_matrix, sample_outputs
-from .reward import COST_TERMS, REWARD_TERMS, weight_vector
+from .reward import REWARD_TERMS, weight_vector
 from .scenario import check_road_size, iso_road_length, iso_road_tracks, realize
+from .signals import InfoReader
 
 #: The reset options: ISO 8608 class, road seed, speed (m/s) and vehicle field overrides (SI).
 RESET_OPTIONS = ("road_class", "road_seed", "speed", "vehicle")
@@ -32,7 +32,6 @@ RESET_OPTIONS = ("road_class", "road_seed", "speed", "vehicle")
 #: (200 kB an env at the defaults) are read and written a few samples a period, and a block's stay in cache from
 #: one period to the next (about 40 % less time than 1024 envs together, measured).
 _WARM_BLOCK = 128
-_CORNER_SIGNALS = kernels.CORNER_SIGNALS
 
 
 class SuspensionCore:
@@ -181,15 +180,15 @@ class SuspensionCore:
         fp[kernels.Fp.RATE_STEP] = act.rate_limit * cfg.control_period if act.rate_limit is not None else 0.0
         if self.semi_active:
             fp[kernels.Fp.C_MIN], fp[kernels.Fp.C_MAX] = act.c_min, act.c_max
-        nt = len(REWARD_TERMS)
-        self._info_at = info_at = kernels.info_layout(nt, K, nch, nc)  # the compact info row's blocks
+        rot_keys = tuple(f"{ch.signal}_acceleration" for ch in self.vehicle.comfort[1:])
+        self._info = InfoReader(K, nc, rot_keys)  # the compact info row's blocks and how to read them
+        info_at = self._info.blocks
         for slot, block in ((kernels.Ip.INFO_BUMP, "bump_stop"), (kernels.Ip.INFO_ACC, "body_acceleration"),
                             (kernels.Ip.INFO_SAMPLES, "body_acceleration_samples"),
                             (kernels.Ip.INFO_AW, "weighted_acceleration"), (kernels.Ip.INFO_ROT, "rotational"),
                             (kernels.Ip.INFO_CORNERS, "corners")):
             ip[slot] = info_at[block].start
         self._n_info = ip[kernels.Ip.NINFO] = info_at["end"].stop
-        self._rot_keys = tuple(f"{ch.signal}_acceleration" for ch in self.vehicle.comfort[1:])
         n_prev = nc * len(cfg.observation.preview)
         prev_inv = self.obs._inv[len(self.obs._inv) - n_prev :].copy()
         self._C, _, co = kernels.pack([("fp", fp), ("weights", self._weights), ("prev_inv", prev_inv),
@@ -217,7 +216,7 @@ class SuspensionCore:
         self._k1 = 0
         self._info_signals = self.config.info_signals
         self._out1 = np.zeros(self._size1)
-        self._compact_info = _info_builder(self._info_at, self._rot_keys)
+        self._compact_info = self._info.compact_row
         self._refresh_groups()
 
     def _refresh_groups(self) -> None:
@@ -635,17 +634,17 @@ class SuspensionCore:
         return [(ph, np.asarray(js)) for ph, js in out.values()]
 
     @property
+    def observations(self) -> np.ndarray:
+        """The observations of every env after the last step or reset, ``(N, n_obs)`` float32 (the core's own
+        buffer, overwritten by the next step: copy what is kept)."""
+        return self._obs
+
+    @property
     def signals(self) -> dict[str, Any]:
         """The info arrays of the envs of the last step (built on first use from the compact info rows): those
         of :meth:`compact_signals` and the per-step signal arrays."""
         if self._signal_dict is None:
-            info, o_blk, nc = self._view("info"), self._info_at["corners"].start, self.nc
-            d = self.compact_signals()
-            d["body_acceleration_samples"] = info[:, self._info_at["body_acceleration_samples"]]
-            for j, key in enumerate(_CORNER_SIGNALS):
-                d[key] = info[:, o_blk + j * nc : o_blk + (j + 1) * nc]
-            d["contact"] = d["contact"] > 0.5
-            self._signal_dict = d
+            self._signal_dict = self._info.arrays(self._view("info"))
         return self._signal_dict
 
     @signals.setter
@@ -655,15 +654,7 @@ class SuspensionCore:
     def compact_signals(self) -> dict[str, Any]:
         """The info arrays without the per-step signal arrays (``info_signals`` off): the reward terms, the
         cost and the body accelerations of the envs of the last step (views of the compact info rows)."""
-        info, at = self._view("info"), {k: b.start for k, b in self._info_at.items()}
-        terms = {name: info[:, j] for j, name in enumerate(REWARD_TERMS)}
-        out = {"reward_terms": terms,
-               "cost": {**{name: terms[name] for name in COST_TERMS}, "bump_stop": info[:, at["bump_stop"]]},
-               "body_acceleration": info[:, at["body_acceleration"]],
-               "weighted_acceleration": info[:, at["weighted_acceleration"]]}
-        for j, key in enumerate(self._rot_keys):
-            out[key] = info[:, at["rotational"] + j]
-        return out
+        return self._info.compact(self._view("info"))
 
     def scalar_info(self, row: int = 0) -> dict[str, Any]:
         """The info dict of env ``row`` of the last step (floats; with ``info_signals`` also small arrays per
@@ -672,16 +663,10 @@ class SuspensionCore:
         offsets, out = self._offsets[self._out_n], self._out
         start, width = offsets["info"]
         start += row * width
-        res = self._compact_info(out[start : start + width].tolist())
-        if not self.config.info_signals:
-            return res
-        info = out[start : start + width]
-        res["body_acceleration_samples"] = info[self._info_at["body_acceleration_samples"]]
-        corners = list(info[self._info_at["corners"]].reshape(len(_CORNER_SIGNALS), self.nc))
-        res.update(zip(_CORNER_SIGNALS, corners, strict=True))
-        res["contact"] = corners[-1] > 0.5
-        cs = offsets["clipped"][0] + row * self.nc
-        res["clipped_action"] = out[cs : cs + self.nc]
+        res = self._info.row(out[start : start + width], self.config.info_signals)
+        if self.config.info_signals:
+            cs = offsets["clipped"][0] + row * self.nc
+            res["clipped_action"] = out[cs : cs + self.nc]
         return res
 
     def step_one(self, action: Any) -> tuple[np.ndarray, float, bool, dict[str, Any]]:
@@ -750,24 +735,6 @@ class SuspensionCore:
 
     def episode_metrics(self, i: int) -> dict[str, Any]:
         return self.recorder.metrics(i, int(self.k[i]) * self.K, self.phys[i].model.static_loads)
-
-
-def _info_builder(info_at: dict[str, slice], rot_keys: tuple[str, ...]) -> Callable[[list[float]], dict[str, Any]]:
-    """A function from an env's compact info row (a list of floats; its blocks ``info_at``,
-    :func:`.kernels.info_layout`) to its step info: the reward terms, the cost (the cost terms and the bump-stop
-    fraction) and the body accelerations.
-
-    Generated once per layout as a single dict display (as :mod:`dataclasses` generates its methods): with
-    constant keys it is about half the time of building the same dicts with ``dict(zip(...))`` (measured), and
-    the single env builds one per step."""
-    at = {k: b.start for k, b in info_at.items()}
-    terms = ", ".join(f"{name!r}: v[{at['terms'] + j}]" for j, name in enumerate(REWARD_TERMS))
-    cost = ", ".join([*(f"{name!r}: v[{at['terms'] + REWARD_TERMS.index(name)}]" for name in COST_TERMS),
-                      f"'bump_stop': v[{at['bump_stop']}]"])
-    rot = "".join(f", {key!r}: v[{at['rotational'] + j}]" for j, key in enumerate(rot_keys))
-    src = (f"lambda v: {{'reward_terms': {{{terms}}}, 'cost': {{{cost}}}, 'body_acceleration': "
-           f"v[{at['body_acceleration']}], 'weighted_acceleration': v[{at['weighted_acceleration']}]{rot}}}")
-    return eval(src, {})  # type: ignore[no-any-return]  # noqa: S307  (keys are the package's own names)
 
 
 def _from_mapping(data: dict[str, Any]) -> VehicleParams:

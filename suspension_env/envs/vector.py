@@ -75,7 +75,7 @@ class SuspensionVectorEnv(ObservationLayout, VectorEnv):
             info["road_events"] = np.empty(self.num_envs, dtype=object)
             info["road_events"][:] = [tuple(dict(e) for e in ev) for ev in self.core.road_events]
             info["_road_events"] = np.ones(self.num_envs, dtype=bool)
-        return self.core._obs.copy(), info
+        return self.core.observations.copy(), info
 
     def road_events(self, i: int) -> tuple[dict[str, Any], ...]:
         """The events of env ``i``'s current episode (fixed, or drawn by ``road.events``' layout; also after an
@@ -120,7 +120,7 @@ class SuspensionVectorEnv(ObservationLayout, VectorEnv):
                 self._episode_ends(info, np.flatnonzero(truncated), truncated)
             self._done = truncated.copy()
             self._any_done = bool(truncated.any())
-            return self.core._obs.copy(), reward, terminated, truncated, info
+            return self.core.observations.copy(), reward, terminated, truncated, info
         reward = np.zeros(N)
         truncated = np.zeros(N, dtype=bool)
         live = np.flatnonzero(~self._done)
@@ -139,7 +139,7 @@ class SuspensionVectorEnv(ObservationLayout, VectorEnv):
             self.core.reset(resetting, [self._rngs[i] for i in resetting])
         self._done = truncated | terminated
         self._any_done = bool(self._done.any())
-        return self.core._obs.copy(), reward, terminated, truncated, info
+        return self.core.observations.copy(), reward, terminated, truncated, info
 
     def _episode_ends(self, info: dict[str, Any], ended: np.ndarray, truncated: np.ndarray) -> None:
         """The episode metrics of the envs ``ended`` on this step, in ``info`` (Gymnasium's ``_key`` mask)."""
@@ -157,7 +157,7 @@ class SuspensionVectorEnv(ObservationLayout, VectorEnv):
             self.core.reset(idx, [self._rngs[i] for i in idx])
             self._done[idx] = False
             self._any_done = bool(self._done.any())
-        return self.core._obs.copy()
+        return self.core.observations.copy()
 
     def episode_metrics(self, i: int) -> dict[str, Any]:
         return self.core.episode_metrics(i)
