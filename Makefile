@@ -48,6 +48,7 @@ WHEEL_RUN := cd $(WHEEL_TMP)/run && SUSPENSION_ENV_CHECKOUT=$(CURDIR) $(WHEEL_PY
              --noconftest --rootdir=$(WHEEL_TMP)/run -c $(CURDIR)/pyproject.toml --strict-markers $(CURDIR)/tests/installed
 test-wheel: install
 	rm -rf $(WHEEL_TMP) && mkdir -p $(WHEEL_TMP)/dist $(WHEEL_TMP)/run
+	rm -rf build  # setuptools puts whatever an older build left in build/lib into the wheel (a stale top-level agents)
 	$(BIN)/python -m pip wheel --quiet --no-deps -w $(WHEEL_TMP)/dist .
 	$(PYTHON) -m venv $(WHEEL_TMP)/venv
 	$(WHEEL_PY) -m pip install --quiet --upgrade pip
