@@ -64,12 +64,15 @@ test-wheel: install
 venvs:
 	@$(MAKE) --no-print-directory -j3 install $(NEWEST)/.installed browser
 
-# The suite runs on both cores (pytest-xdist; the modules that start Ray share one worker, tests/conftest.py).
-XDIST ?= -n 2 --dist loadgroup
+# The suite runs on both cores (pytest-xdist): the modules that start Ray share one worker, so does each module whose
+# tests share an expensive fixture, and the longest of these work units start first (tests/conftest.py: its order is
+# kept with --no-loadscope-reorder, which would otherwise sort the units by their number of tests).
+XDIST ?= -n 2 --dist loadgroup --no-loadscope-reorder
 
 # pytest exits 5 when it collects no test: report it and do not fail on it. The wheel test and the site's strict
 # build with its browser test run beside the main suite (each log is printed when it ends), and any of them
-# failing fails make test. The main suite includes the doctests: the docstrings' examples and the >>> examples
+# failing fails make test. Before the main suite, tests/warm_kernels.py compiles the Numba kernels once into their
+# cache (on a fresh clone each worker, and each process a test starts, would compile them at the same time). The main suite includes the doctests: the docstrings' examples and the >>> examples
 # of README.md and docs/*.md (pyproject's testpaths and --doctest-modules --doctest-glob).
 WHEEL_LOG := $(or $(TMPDIR),/tmp)/suspension-env-wheel-test.log
 SITE_LOG  := $(or $(TMPDIR),/tmp)/suspension-env-site-test.log
@@ -78,11 +81,13 @@ test: venvs
 	@echo "the wheel test and the site's build run in the background: $(WHEEL_LOG), $(SITE_LOG)"; \
 	$(MAKE) --no-print-directory test-wheel > $(WHEEL_LOG) 2>&1 & wheel=$$!; \
 	$(MAKE) --no-print-directory site-test > $(SITE_LOG) 2>&1 & site=$$!; \
+	$(BIN)/python tests/warm_kernels.py; \
 	$(BIN)/python -m pytest -q $(XDIST) -m "not slow"; rc=$$?; \
 	if [ $$rc -eq 5 ]; then echo "pytest collected no tests"; rc=0; fi; \
 	if [ $$rc -eq 0 ]; then \
 		$(NEWEST)/bin/python -c "import gymnasium; print('newest gymnasium', gymnasium.__version__)"; \
-		$(NEWEST)/bin/python -m pytest -q $(XDIST) -p no:cacheprovider $(NEWEST_TESTS); rc=$$?; \
+		skip=; [ "$$($(BIN)/python -c "$(NUMBA_VERSION)")" = "$$($(NEWEST)/bin/python -c "$(NUMBA_VERSION)")" ] && skip="$(NEWEST_SKIP)"; \
+		$(NEWEST)/bin/python -m pytest -q $(XDIST) -p no:cacheprovider $(NEWEST_TESTS) $$skip; rc=$$?; \
 	fi; \
 	wait $$wheel; wrc=$$?; echo "=== the wheel test (make test-wheel), exit $$wrc:"; \
 	grep -v "^WARNING: Location" $(WHEEL_LOG) | tail -40; \
@@ -111,8 +116,12 @@ site-test: install browser
 	$(SPHINX) -q -d $(SITE_TMP)/doctrees docs $(SITE_TMP)/html
 	SUSPENSION_ENV_SITE=$(SITE_TMP)/html $(BIN)/python -m pytest -q -p no:cacheprovider -m slow tests/docs
 
-# what the newest-Gymnasium venv runs: everything that touches Gymnasium's API without Ray
-NEWEST_TESTS := tests/envs tests/agents/test_vec_env.py tests/agents/test_callbacks.py tests/reliability/test_env_inputs.py
+# what the newest-Gymnasium venv runs: everything that touches Gymnasium's API without Ray; not the kernel cache's
+# test when both venvs have the same Numba (it checks Numba's on-disk cache with a cold compile, about a minute of CPU,
+# and the main run has run it with that Numba)
+NEWEST_TESTS  := tests/envs tests/agents/test_vec_env.py tests/agents/test_callbacks.py tests/reliability/test_env_inputs.py
+NEWEST_SKIP   := --deselect tests/envs/test_kernel_cache.py::test_read_only_install_caches_the_kernels_in_the_user_cache
+NUMBA_VERSION := import numba; print(numba.__version__)
 
 app: install
 	$(BIN)/suspension-env app

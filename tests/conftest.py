@@ -1,4 +1,5 @@
-"""Shared fixtures: named vehicles with parameters typed in from the source documents; the xdist groups."""
+"""Shared fixtures: named vehicles with parameters typed in from the source documents; the xdist groups and the
+order the suite runs in (the longest work units first)."""
 
 from __future__ import annotations
 
@@ -27,6 +28,49 @@ def report_half() -> HalfCarParams:
 RAY_MODULES = (
     "tests/agents/test_rllib.py", "tests/agents/test_ray_session.py", "tests/agents/test_sweep.py",
     "tests/reliability/test_ray.py",
+)
+
+#: Test modules (or folders) whose tests share an expensive module- or session-scoped fixture: a server, a browser
+#: page, a trained or interrupted run, the recomputed documents, thousands of drawn layouts. Each is one xdist work
+#: unit (an xdist group of its own), so one worker sets the fixture up once; split over both workers, each would.
+SHARED_FIXTURE = (
+    "tests/agents/test_zoo.py",  # trained: an RL Zoo training
+    "tests/app/test_browser.py",  # app_url, page: the app's server and headless Chromium
+    "tests/controllers/test_controllers.py",  # class_c: four controllers on class C roads
+    "tests/controllers/test_lookahead.py",  # semi_active_returns: the lookahead's episodes
+    "tests/reliability/test_app_inputs.py",  # client: the Dash app
+    "tests/reliability/test_app_load.py",  # server: the app's server
+    "tests/reliability/test_run_folder.py",  # finished: a training run
+    "tests/reliability/test_training.py",  # interrupted: a training run stopped by SIGTERM
+    "tests/reproduction/",  # recomputed (session): both documents' numbers
+    "tests/roads/test_layouts.py",  # many: 4000 drawn layouts
+    "tests/roads/test_tracks.py",  # long_pairs: long ISO 8608 track pairs
+)
+
+#: The work units that take longest (an xdist group or a test's node id prefix), longest first: the suite starts
+#: them first (``make test`` runs xdist with ``--no-loadscope-reorder``, which keeps this order), so no long one is
+#: left to the end to run alone on one worker while the other is idle. The seconds are a fresh clone's, on this
+#: machine (2 cores) under a load average of 4-10; a unit not listed runs after these in collection order.
+LONGEST_FIRST = (
+    "@ray",  # about 800 s: RAY_MODULES, one after another
+    "tests/app/test_browser.py",  # 170 s
+    "tests/agents/test_zoo.py",  # 130 s
+    "tests/reliability/test_app_load.py",  # 145 s
+    "tests/agents/test_batched_ars.py::test_each_candidates_return_is_sb3s_evaluation_of_it_on_the_car_that_ran_it",
+    "tests/reliability/test_training.py",  # 115 s
+    "tests/benchmark/test_tune.py::test_the_polish_ends_where_no_coordinate_step_does_better_on_the_tuning_episodes",
+    "tests/reliability/test_interrupts.py::test_a_signal_during_dagger_checkpoints_the_imitation_and_the_resume_continues_it",
+    "tests/reliability/test_run_folder.py",
+    "tests/envs/test_kernel_cache.py",  # 63 s
+    "tests/agents/test_train.py",
+    "tests/agents/test_imitation.py::test_short_dagger_run_tracks_the_teacher",  # 56 s
+    "tests/reliability/test_interrupts.py",
+    "tests/reproduction/",
+    "tests/analysis/test_reference.py",
+    "tests/models/test_stepper.py::test_matches_solve_ivp_reference_on_the_report_bump",
+    "tests/models/test_full_car.py::test_one_sided_bump_agrees_with_solve_ivp",
+    "tests/models/test_no_nan.py",
+    "tests/models/test_exact.py::test_nonlinear_quarter_car_matches_an_independent_ode",
 )
 
 
@@ -69,10 +113,32 @@ HEAVY = RAY_MODULES + (
 )
 
 
+def _matches(nodeid: str, prefix: str) -> bool:
+    """Whether the node id is ``prefix`` or one of its tests (a folder ends in ``/``)."""
+    return nodeid == prefix or nodeid.startswith(prefix if prefix.endswith("/") else (prefix + "::", prefix + "["))
+
+
+def _group(nodeid: str) -> str | None:
+    path = nodeid.split("::", 1)[0]
+    if path in RAY_MODULES:
+        return "ray"
+    return next((prefix for prefix in SHARED_FIXTURE if _matches(path, prefix)), None)
+
+
 def pytest_collection_modifyitems(config, items):
+    rank: dict[str, int] = {}  # a work unit's (a group's, else a test's) place in LONGEST_FIRST
+    units = []
     for item in items:
-        path = item.nodeid.split("::", 1)[0]
-        if path in RAY_MODULES:
-            item.add_marker(pytest.mark.xdist_group("ray"))
-        if any(item.nodeid == prefix or item.nodeid.startswith((prefix + "::", prefix + "[")) for prefix in HEAVY):
+        group = _group(item.nodeid)
+        if group is not None:
+            item.add_marker(pytest.mark.xdist_group(group))
+        if any(_matches(item.nodeid, prefix) for prefix in HEAVY):
             item.add_marker(pytest.mark.heavy)
+        unit = "@" + group if group is not None else item.nodeid
+        place = next((k for k, prefix in enumerate(LONGEST_FIRST)
+                      if prefix == unit or _matches(item.nodeid, prefix)), len(LONGEST_FIRST))
+        rank[unit] = min(rank.get(unit, place), place)
+        units.append(unit)
+    # the longest units first; otherwise (and within a unit) the collection's order, so a module stays together
+    order = sorted(range(len(items)), key=lambda i: (rank[units[i]], i))
+    items[:] = [items[i] for i in order]

@@ -1,0 +1,43 @@
+"""Compile the package's Numba kernels once, into their on-disk cache, before ``make test`` starts its workers.
+
+``python tests/warm_kernels.py``: on a fresh clone the kernels (``suspension_env.envs.kernels``, ``.envs.outputs``,
+``.models.exact``) are not cached yet, and each of the suite's two workers, and every process a test starts before
+the cache is written (``train.py``, the app, Ray's workers), would compile the same kernels at once (about a
+minute of CPU each). Compiled here once, they all load them from the package's ``__pycache__`` (``cache=True``,
+:mod:`suspension_env.jit`). Nothing is asserted: the tests check what the kernels compute (and
+``tests/envs/test_kernel_cache.py`` the cache itself, in a copy of the package with a cold cache of its own).
+"""
+
+from __future__ import annotations
+
+import time
+
+
+def warm() -> float:
+    """Step each car, actively and semi-actively, through a short episode with its signals; then the exact steps
+    of the models' stepper and an ISO 8608 road's heights. Returns the seconds it took."""
+    t0 = time.perf_counter()
+    import gymnasium as gym
+    import numpy as np
+
+    import suspension_env  # noqa: F401  (registers the envs)
+    from suspension_env.analysis.simulate import simulate
+    from suspension_env.models import load_vehicle
+    from suspension_env.roads import ISO8608, HalfSineBump
+
+    for env_id in ("suspension_env/QuarterCar-v0", "suspension_env/HalfCar-v0", "suspension_env/FullCar-v0"):
+        for mode in ("active", "semi_active"):
+            env = gym.make_vec(env_id, num_envs=2, vectorization_mode="vector_entry_point", info_signals=True,
+                               actuator={"mode": mode}, episode_duration=0.2)
+            env.reset(seed=0)
+            for _ in range(60):  # past the episode's end: its finish and the next reset
+                env.step(env.action_space.sample())
+            env.close()
+    ISO8608("C", 50.0, seed=0).height(np.linspace(0.0, 50.0, 11))
+    for car in ("sedan_quarter", "sedan_full"):
+        simulate(load_vehicle(car), HalfSineBump(0.05, 2.5, start=2.0), 10.0, 0.5)
+    return time.perf_counter() - t0
+
+
+if __name__ == "__main__":
+    print(f"compiled the kernels into their cache in {warm():.1f} s")
