@@ -1,7 +1,8 @@
-"""The MPC targets on the held-out episodes: `mpc` and `mpc_rt` (built around the task's tuned LQR) against the
-tuned LQR, paired over the task's 32 held-out episodes (95 % CI), with the textbook LQR beside them.
+"""The MPC targets on the held-out episodes: the task's shipped `mpc_rt` (tuned, or built around the tuned LQR)
+and, with ``--full``, the shipped `mpc` against the tuned LQR, paired over the task's 32 held-out episodes (95 %
+CI), with the textbook LQR beside them.
 
-    .venv/bin/python benchmarks/mpc_heldout.py quarter_severe quarter_course [--out FILE.json]
+    .venv/bin/python benchmarks/mpc_heldout.py quarter_severe quarter_course [--full] [--out FILE.json]
 
 The full `mpc` takes some 50 ms per car and step: about 25 minutes per task on this machine.
 """
@@ -12,17 +13,18 @@ import argparse
 import json
 import time
 
-from suspension_env.controllers import LQR, MPC, RealTimeMPC
+from suspension_env.controllers import LQR, MPC
 from suspension_env.evaluation.report import confidence_interval
 from suspension_env.evaluation.rollout import rollout
 from suspension_env.tasks import get_task
-from suspension_env.tasks.references import reference_env, tuned_kwargs
+from suspension_env.tasks.references import reference, reference_env, tuned_kwargs
 
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("tasks", nargs="+")
     ap.add_argument("--out", default=None)
+    ap.add_argument("--full", action="store_true", help="also the full mpc (about 25 minutes per task)")
     args = ap.parse_args()
     out = {}
     for name in args.tasks:
@@ -31,18 +33,21 @@ def main() -> None:
         if tuned is None:
             raise SystemExit(f"{task.id}: no tuned lqr shipped (suspension-env tune --task {name} --controller lqr "
                              "--ship)")
-        env = reference_env(task, "mpc", num_envs=16, info_signals=True)
+        env = reference_env(task, "mpc", num_envs=task.episodes, info_signals=True)
         w = tuned["reward"]
         makers = {"lqr_tuned": lambda env=env, w=w: LQR(env, reward=w), "lqr_textbook": lambda env=env: LQR(env),
-                  "mpc_rt": lambda env=env, w=w: RealTimeMPC(env, lqr_reward=w),
-                  "mpc": lambda env=env, w=w: MPC(env, lqr_reward=w)}
+                  "mpc_rt": lambda env=env, task=task: reference(task, "mpc_rt", env)}
+        if args.full:  # the full MPC around the tuned LQR, its terminal cost priced as the tuned mpc_rt's
+            cost = (tuned_kwargs(task, "mpc_rt") or {}).get("terminal_cost", "reward")
+            makers["mpc"] = lambda env=env, w=w, cost=cost: MPC(env, lqr_reward=w, terminal_cost=cost)
+        print(f"{task.id}: mpc_rt {tuned_kwargs(task, 'mpc_rt')}", flush=True)
         rows = {}
         for label, make in makers.items():
             t = time.perf_counter()
             rows[label] = rollout(env, make(), task.episodes, task.heldout_seed, record=0).returns
             print(f"{task.id} {label}: return {rows[label].mean():.1f} ({time.perf_counter() - t:.0f} s)", flush=True)
         env.close()
-        for label in ("mpc", "mpc_rt", "lqr_textbook"):
+        for label in [k for k in ("mpc", "mpc_rt", "lqr_textbook") if k in rows]:
             m, lo, hi = confidence_interval(rows[label] - rows["lqr_tuned"])
             print(f"{task.id}: {label} - tuned lqr = {m:+.1f} [{lo:+.1f}, {hi:+.1f}]", flush=True)
         out[task.id] = {k: v.tolist() for k, v in rows.items()}

@@ -1,7 +1,8 @@
 """MPC time per control step, beside the LQR's time per step and the env's own step time; the MPC's returns.
 
 Timing (the default): the sampling MPC (:class:`suspension_env.controllers.MPC`, ``mpc``) and its real-time
-variant (:class:`~suspension_env.controllers.RealTimeMPC`, ``mpc_rt``) drive the single env of
+variant (:class:`~suspension_env.controllers.RealTimeMPC`, ``mpc_rt``: its defaults, the task's shipped tuned
+design ``rt_tuned``, and ``rt_max``, the costliest corner of its tuning space) drive the single env of
 ``quarter_severe`` (bump stops, class D/E at 30 m/s: the nonlinearities bind and the probe takes the exact
 physics steps) and of ``quarter_class_c`` (the one-matrix path) for ``--episodes`` episodes each. Per
 env-step it prints the MPC's time (median, p95, max), the LQR's time per step on the same observations and
@@ -62,6 +63,23 @@ def run(task: str, episodes: int, seed: int, variant: type[MPC], **mpc_kw: objec
             done = term or trunc
     out: dict[str, float] = dict(mpc.timing())
     out.update(lqr_ms=1e3 * float(np.median(t_lqr)), env_ms=1e3 * float(np.median(t_env)), stop_steps=stops)
+    return out
+
+
+def variants(task: str) -> list[tuple[str, type[MPC], dict]]:
+    """The MPCs timed on ``task``: the defaults of ``mpc`` and ``mpc_rt``, the task's shipped tuned ``mpc_rt`` (if
+    any: ``rt_tuned``), and the corner of ``mpc_rt``'s tuning space that costs the most (``rt_max``: its largest
+    horizon and samples), which must fit the control period for every tuned design to."""
+    from suspension_env.benchmark.spaces import space_for  # noqa: PLC0415
+    from suspension_env.tasks import get_task  # noqa: PLC0415
+    from suspension_env.tasks.references import tuned_kwargs  # noqa: PLC0415
+
+    space = {p.name: p for p in space_for("mpc_rt", semi_active=False)}
+    out: list[tuple[str, type[MPC], dict]] = [("mpc", MPC, {}), ("mpc_rt", RealTimeMPC, {})]
+    tuned = tuned_kwargs(get_task(task), "mpc_rt")
+    if tuned is not None:
+        out.append(("rt_tuned", RealTimeMPC, dict(tuned)))
+    out.append(("rt_max", RealTimeMPC, {"horizon": int(space["horizon"].high), "samples": int(space["samples"].high)}))
     return out
 
 
@@ -176,10 +194,10 @@ def main() -> None:
         print(f"{'task':16s} {'variant':8s} {'H':>3s} {'M':>3s} {'R':>3s} {'median':>7s} {'p95':>7s} {'max':>7s} "
               f"{'LQR':>6s} {'env':>6s} {'p95 fits':>8s} {'stop steps':>10s}")
         for task in TASKS:
-            for variant in (MPC, RealTimeMPC):
-                r = run(task, args.episodes, args.seed, variant)
-                probe = variant(make_env(task))
-                print(f"{task:16s} {variant.name:8s} {probe.horizon:3d} {probe.samples:3d} {probe.road_samples:3d} "
+            for label, variant, kw in variants(task):
+                r = run(task, args.episodes, args.seed, variant, **kw)
+                probe = variant(make_env(task), **kw)
+                print(f"{task:16s} {label:8s} {probe.horizon:3d} {probe.samples:3d} {probe.road_samples:3d} "
                       f"{r['median_ms']:7.2f} {r['p95_ms']:7.2f} {r['max_ms']:7.1f} {r['lqr_ms']:6.3f} "
                       f"{r['env_ms']:6.3f} {'yes' if r['p95_ms'] <= 10.0 else 'no':>8s} {r['stop_steps']:10d}",
                       flush=True)

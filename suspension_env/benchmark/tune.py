@@ -400,5 +400,7 @@ def _merge(result: TuneResult, target: Path) -> None:
     tmp.replace(target)
 
 
-__all__ = ["INHERITS", "POLISH_ROUNDS", "TUNING_EPISODES", "TUNING_SEED", "TUNING_TRIALS", "TuneResult", "inherit", "plot_convergence",
-           "ship", "tune", "write_tuning"]
+__all__ = [
+    "INHERITS", "POLISH_ROUNDS", "TUNING_EPISODES", "TUNING_SEED", "TUNING_TRIALS", "TuneResult", "inherit",
+    "plot_convergence", "ship", "tune", "write_tuning"
+]

@@ -9,8 +9,8 @@ from __future__ import annotations
 
 import gymnasium as gym
 import numpy as np
-import scipy.linalg
 import pytest
+import scipy.linalg
 
 import suspension_env  # noqa: F401
 from suspension_env.controllers import (
