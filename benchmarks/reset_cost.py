@@ -33,7 +33,7 @@ TARGET = 0.020  # s, issue 25: 1024 quarter cars
 PARTS = {
     "roads": (("iso8608.py", "iso8608_roads"), ("tracks.py", "iso8608_pairs"), ("bank.py", "bank_roads"),
               ("bank.py", "bank_pairs")),
-    "wheels": (("iso8608.py", "sample_moving"),),
+    "wheels": (("iso8608.py", "sample_moving"), ("bank.py", "sample_moving")),
     "warm-up": (("core.py", "_warm_up"),),
     "seeds": (("seeding.py", "np_random"),),
 }

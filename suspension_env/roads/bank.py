@@ -24,12 +24,18 @@ An episode draws, from its own generator, a row, an offset ``o`` and a direction
 
 What differs from today is the joint distribution of episodes: two windows that overlap in one row share
 their road. A window of ``L`` m in a bank of ``rows`` periods of ``P`` m overlaps a given other window of
-the same direction with probability ``< 2 L / (rows (P - L))``, 0.0016 for a 240 m episode (the quarter car
-at 20 m/s) in the default bank of 256 periods; two windows more than a few correlation lengths apart (the
-height's autocorrelation at the defaults falls to 0 at 17 m and stays below 0.1 of the variance beyond
-about 45 m) are practically independent. The bank holds ``rows x P`` = 373 km of distinct road per track
-(the pair bank 187 km), each of it driven both ways: about 3000 disjoint 240 m episodes. A policy trained
-for much longer than that many episodes (3 M steps of 10 ms) sees every stretch of the bank several times.
+the same direction with probability ``< 2 L / (rows (P - L))``, 0.0015 for a 245 m episode road (the quarter
+car at 20 m/s, warm-up included) in the default bank of 256 periods: among 1024 cars, each overlaps about 0.8
+others. Windows that do not overlap are nearly uncorrelated: the height's autocorrelation at the default
+band falls to 0 at 13 m and to -0.35 at 28 m, and its ringing from the band's sharp low cut (91 m waves)
+stays below 0.06 of the variance at lags of 240 m to 730 m. The bank holds ``rows x P`` = 373 km of
+distinct road per track (the pair bank 187 km), each stretch driven both ways: about 3000 disjoint 245 m
+episodes (1500 for a pair). A policy trained for much longer than that many episodes (3 M steps of 10 ms)
+sees every stretch of the bank several times.
+
+An episode's road (:class:`BankWindow`) copies nothing: the reset samples it under the wheels straight from
+the bank (:func:`~suspension_env.roads.interpolation.window_moving`), so a reset of 1024 cars makes its roads
+in milliseconds, and the episodes hold no road arrays of their own.
 
 The bank depends on the grid and band (``dx``, ``waviness``, ``n_min``, ``n_max``), for a pair on the track
 width and the coherence model, and on :data:`BANK_SEED`, never on an episode's seed: the same episode seed
@@ -41,17 +47,17 @@ from __future__ import annotations
 import functools
 import math
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
+from typing import Any, ClassVar
 
 import numpy as np
 
-from suspension_env.jit import jit as _jit
 from suspension_env.roads._validation import as_positive, as_real
+from suspension_env.roads.interpolation import window_moving
 from suspension_env.roads.iso8608 import (
     FADE_IN_DEFAULT,
     N_MAX_DEFAULT,
     N_MIN_DEFAULT,
-    GridRoad,
     _bins,
     _check_batch,
     _check_length,
@@ -93,6 +99,8 @@ class RoadBank:
     heights : numpy.ndarray
         Heights (m) at ``Gd(n0) = GD_UNIT``, read-only, shape ``(rows * tracks, period)``: row ``r`` of track
         ``t`` is ``heights[r * tracks + t]``; sample ``i`` at ``i * dx``.
+    slopes : numpy.ndarray
+        Their cell slopes (m/m), ``diff(heights) / diff(dx * arange(period))`` per row, read-only.
     tracks : int
         1, or 2 for a pair (left, right).
     dx : float
@@ -100,6 +108,7 @@ class RoadBank:
     """
 
     heights: np.ndarray
+    slopes: np.ndarray
     tracks: int
     dx: float
 
@@ -134,7 +143,7 @@ def road_bank(dx: float = 0.05, waviness: float = 2.0, n_min: float = N_MIN_DEFA
     tracks, rows = (1, BANK_ROWS) if track_width is None else (2, BANK_PAIRS)
     _check_synthesis(length, dx, w, n_min, n_max, 0.0, tracks * min(rows, _CHUNK))
     check_memory([(f"road bank: {rows} x {tracks} track(s) of {n_fft} points (dx {dx:g} m)", rows * tracks * n_fft,
-                   "road grid points", 1.0)], "raise dx or n_min, or use road.synthesis 'fft'")
+                   "road grid points", 2.0)], "raise dx or n_min, or use road.synthesis 'fft'")  # heights, slopes
     seeds = np.random.SeedSequence([BANK_SEED, tracks]).spawn(rows)
     heights = np.empty((rows * tracks, n_fft))
     if tracks == 1:
@@ -148,19 +157,77 @@ def road_bank(dx: float = 0.05, waviness: float = 2.0, n_min: float = N_MIN_DEFA
                                                             n_min, n_max, 0.0, model)
     if heights.shape[1] != n_fft:  # pragma: no cover - the synthesis makes n_fft points of an n_fft-point grid
         raise AssertionError(f"the bank's rows have {heights.shape[1]} points, not one period of {n_fft}")
-    heights.setflags(write=False)
-    return RoadBank(heights, tracks, float(dx))
+    slopes = np.diff(heights, axis=1) / np.diff(dx * np.arange(n_fft))
+    for arr in (heights, slopes):
+        arr.setflags(write=False)
+    return RoadBank(heights, slopes, tracks, float(dx))
+
+
+@dataclass(frozen=True, eq=False)
+class BankWindow(_UniformGridRoad):
+    """An episode's road drawn from a :class:`RoadBank`: a grid road (as :class:`~suspension_env.roads.GridRoad`:
+    linear interpolation between the heights with the cell slopes, grid points as breakpoints, ``ValueError``
+    off the grid) on the grid ``start + dx * i``, ``i < points``, whose heights are ``scale`` times the bank row
+    ``row``'s from ``offset`` (backwards if ``reverse``), faded in.
+
+    Its cell slopes are those of its heights, ``diff(h) / diff(x)``, in the fade-in (``taper``, the fade-in's
+    values up to its first 1), and beyond it ``scale`` times the bank's (``-scale`` times, backwards). An env's
+    reset samples it under the wheels straight from the bank (:meth:`sample_moving`,
+    :func:`~suspension_env.roads.interpolation.window_moving`); its grid, heights and cell slopes are made by
+    the same formulas when first read, so that :meth:`height` gives the same values. Equality is identity.
+    """
+
+    bank: RoadBank = field(repr=False)
+    row: int  # row of bank.heights
+    offset: int  # grid points
+    points: int
+    reverse: bool
+    scale: float  # sqrt(Gd(n0) / GD_UNIT)
+    dx: float  # m
+    start: float  # m
+    taper: np.ndarray = field(repr=False)  # the fade-in's values up to its first 1
+    _what: ClassVar[str] = "ISO 8608 road of the road bank"
+    _remedy: ClassVar[str] = "draw a longer road"
+
+    def __getattr__(self, name: str) -> Any:
+        """The grid, heights and cell slopes, made on first use (only missing attributes come here)."""
+        if name not in ("_x_grid", "_heights", "_cell_slopes"):
+            raise AttributeError(f"{type(self).__name__!r} object has no attribute {name!r}")
+        o, n, a = self.offset, self.points, self.scale
+        row, slopes = self.bank.heights[self.row, o : o + n], self.bank.slopes[self.row, o : o + n - 1]
+        heights = a * (row[::-1] if self.reverse else row)
+        cell_slopes = -(a * slopes[::-1]) if self.reverse else a * slopes
+        fade = min(n, self.taper.size)
+        heights[:fade] *= self.taper[:fade]
+        x_grid = self.start + self.dx * np.arange(n)
+        cell_slopes[: fade - 1] = np.diff(heights[:fade]) / np.diff(x_grid[:fade])
+        for key, arr in (("_x_grid", x_grid), ("_heights", heights), ("_cell_slopes", cell_slopes)):
+            arr.setflags(write=False)
+            object.__setattr__(self, key, arr)
+        return vars(self)[name]
+
+    @property
+    def x_end(self) -> float:
+        """Last covered position (m): ``start + dx * (points - 1)``."""
+        return float(self.start + self.dx * (self.points - 1))
+
+    def sample_moving(self, x0: float, speed: float, times: np.ndarray, offsets: np.ndarray, extra: np.ndarray,
+                      out: np.ndarray) -> bool:
+        """:meth:`GridRoad.sample_moving <suspension_env.roads.GridRoad.sample_moving>`, read from the bank."""
+        return window_moving(self.bank.heights[self.row], self.bank.slopes[self.row], self.offset, self.points,
+                             self.reverse, self.scale, self.taper, self.start, self.dx, x0, speed, times, offsets,
+                             extra, out) < 0
 
 
 def bank_roads(road_classes: Sequence[str], lengths: Sequence[float], rngs: Sequence[np.random.Generator], *,
-               gd_n0: float | None = None, start: float = 0.0) -> list[GridRoad]:
+               gd_n0: float | None = None, start: float = 0.0) -> list[BankWindow]:
     """Episode roads drawn from the bank (:func:`road_bank`): the arguments and checks of
     :func:`~suspension_env.roads.iso8608.iso8608_roads`, one draw from each generator instead of a synthesis.
 
-    Road ``j`` is a :class:`~suspension_env.roads.GridRoad` from ``start`` covering ``lengths[j]`` m, the
-    window of the bank that one integer drawn from ``rngs[j]`` picks (row, offset, direction), scaled to
-    ``gd_n0`` or the class mean of ``road_classes[j]`` and faded in over its first 10 m as
-    :class:`~suspension_env.roads.ISO8608` is; see the module docstring for its distribution.
+    Road ``j`` is a :class:`BankWindow` from ``start`` covering ``lengths[j]`` m, the window of the bank that one
+    integer drawn from ``rngs[j]`` picks (row, offset, direction), scaled to ``gd_n0`` or the class mean of
+    ``road_classes[j]`` and faded in over its first 10 m as :class:`~suspension_env.roads.ISO8608` is; see the
+    module docstring for its distribution.
 
     Raises
     ------
@@ -169,11 +236,7 @@ def bank_roads(road_classes: Sequence[str], lengths: Sequence[float], rngs: Sequ
         the bank's period (naming the length: use road.synthesis ``fft``).
     """
     _check_batch(road_classes, rngs, {"lengths": lengths})
-    bank = road_bank()
-    heights, slopes, points = _windows(bank, road_classes, lengths, rngs, gd_n0, start)
-    roads = [_grid_road(bank.dx, start) for _ in rngs]
-    _UniformGridRoad._store_grids(roads, start, bank.dx, heights, points.tolist(), slopes)
-    return roads
+    return _windows(road_bank(), road_classes, lengths, rngs, gd_n0, start)[0]
 
 
 def bank_pairs(road_classes: Sequence[str], lengths: Sequence[float], track_widths: Sequence[float],
@@ -200,38 +263,27 @@ def bank_pairs(road_classes: Sequence[str], lengths: Sequence[float], track_widt
     pairs: list[RoadPair] = [None] * len(rngs)  # type: ignore[list-item]
     for width in dict.fromkeys(widths):
         rows = [j for j, b in enumerate(widths) if b == width]
-        bank = road_bank(track_width=width, coherence=model)
-        heights, slopes, points = _windows(bank, [road_classes[j] for j in rows], [lengths[j] for j in rows],
-                                           [rngs[j] for j in rows], gd_n0, start)
-        tracks = [_grid_road(bank.dx, start) for _ in range(2 * len(rows))]
-        _UniformGridRoad._store_grids(tracks, start, bank.dx, heights, np.repeat(points, 2).tolist(), slopes)
-        for r, j in enumerate(rows):
-            pairs[j] = RoadPair(tracks[2 * r], tracks[2 * r + 1])
+        left, right = _windows(road_bank(track_width=width, coherence=model), [road_classes[j] for j in rows],
+                               [lengths[j] for j in rows], [rngs[j] for j in rows], gd_n0, start)
+        for j, a, b in zip(rows, left, right, strict=True):
+            pairs[j] = RoadPair(a, b)
     return pairs
 
 
-def _grid_road(dx: float, start: float) -> GridRoad:
-    """A :class:`GridRoad` whose grid is set afterwards (by ``_store_grids``)."""
-    road = object.__new__(GridRoad)
-    vars(road).update(dx=dx, start=start)
-    return road
-
-
 def _windows(bank: RoadBank, road_classes: Sequence[str], lengths: Sequence[float],
-             rngs: Sequence[np.random.Generator], gd_n0: float | None, start: float
-             ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """The episodes' windows of ``bank``: heights ``(n * tracks, n_max)`` (m), their cell slopes
-    ``(n * tracks, n_max - 1)`` and each episode's grid points (its rows are zero beyond them)."""
-    as_real("start", start)
+             rngs: Sequence[np.random.Generator], gd_n0: float | None, start: float) -> list[list[BankWindow]]:
+    """The episodes' windows of ``bank``, one list per track: episode ``j`` draws one double ``u`` from
+    ``rngs[j]``; ``floor(u * rows * (period - points + 1) * 2)`` picks its row, offset and direction (uniform to
+    within 2^-53 of the count), and its tracks share them."""
+    start_m = as_real("start", start)
     gd_fixed = None if gd_n0 is None else as_positive("gd_n0", gd_n0, "m^3")
-    dx, period, tracks = bank.dx, bank.period, bank.tracks
+    dx, period, tracks, n_rows = bank.dx, bank.period, bank.tracks, bank.rows
+    taper = _taper(period, dx, FADE_IN_DEFAULT)  # the fade-in's values up to its first 1
     scale_of: dict[str, float] = {}
     points_of: dict[object, int] = {}
-    n = len(rngs)
-    points = np.empty(n, dtype=np.int64)
-    scale = np.empty(n)
-    choice = np.empty(n, dtype=np.int64)
-    for j, (road_class, length, rng) in enumerate(zip(road_classes, lengths, rngs, strict=True)):
+    out: list[list[BankWindow]] = [[] for _ in range(tracks)]
+    new = object.__new__
+    for road_class, length, rng in zip(road_classes, lengths, rngs, strict=True):
         if road_class not in scale_of:
             gd = gd_fixed if gd_fixed is not None else gd_n0_for_class(_normalize_class(road_class))
             scale_of[road_class] = math.sqrt(gd / GD_UNIT)
@@ -243,40 +295,13 @@ def _windows(bank: RoadBank, road_classes: Sequence[str], lengths: Sequence[floa
                 raise ValueError(f"length {length_m:g} m is longer than the road bank's period {(period - 1) * dx:g} m "
                                  "(a window would repeat the road); use road.synthesis 'fft'")
             points_of[length] = count
-        points[j], scale[j] = points_of[length], scale_of[road_class]
-        # one draw: the row, the offset (the window inside one period) and the direction
-        choice[j] = rng.integers(0, bank.rows * (period - points[j] + 1) * 2)
-    reverse, rest = choice % 2, choice // 2
-    offsets, rows = rest % (period - points + 1), rest // (period - points + 1)
-    n_max = int(points.max())
-    x_grid = start + dx * np.arange(n_max)  # as _store_grids makes it, for the same slopes
-    heights = np.empty((n * tracks, n_max))
-    slopes = np.empty((n * tracks, n_max - 1))
-    src = (rows[:, None] * tracks + np.arange(tracks)).reshape(-1)
-    each = np.repeat
-    _fill_windows(bank.heights, src, each(offsets, tracks), each(reverse, tracks), each(points, tracks),
-                  each(scale, tracks), _taper(n_max, dx, FADE_IN_DEFAULT), np.diff(x_grid), heights, slopes)
-    return heights, slopes, points
-
-
-@_jit()
-def _fill_windows(bank: np.ndarray, src: np.ndarray, offsets: np.ndarray, reverse: np.ndarray, points: np.ndarray,
-                  scale: np.ndarray, taper: np.ndarray, steps: np.ndarray, heights: np.ndarray, slopes: np.ndarray
-                  ) -> None:  # pragma: no cover - compiled
-    """``heights[j, i]`` = ``scale[j] * bank[src[j], offsets[j] + i]`` (``+ points[j] - 1 - i`` if ``reverse[j]``)
-    times the fade-in ``taper[i]`` (1 beyond it) for ``i < points[j]``, 0 beyond; ``slopes[j, i]`` = the cell
-    slope ``(heights[j, i + 1] - heights[j, i]) / steps[i]``."""
-    for j in range(src.size):
-        row, o, n, a, out = bank[src[j]], offsets[j], points[j], scale[j], heights[j]
-        if reverse[j]:
-            for i in range(n):
-                out[i] = a * row[o + n - 1 - i]
-        else:
-            for i in range(n):
-                out[i] = a * row[o + i]
-        for i in range(min(n, taper.size)):
-            out[i] *= taper[i]
-        for i in range(n, out.size):
-            out[i] = 0.0
-        for i in range(out.size - 1):
-            slopes[j, i] = (out[i + 1] - out[i]) / steps[i]
+        points = points_of[length]
+        choice = int(rng.random() * (n_rows * (period - points + 1) * 2))  # one draw: row, offset, direction
+        row, offset = divmod(choice // 2, period - points + 1)
+        fields = {"bank": bank, "offset": offset, "points": points, "reverse": bool(choice % 2),
+                  "scale": scale_of[road_class], "dx": dx, "start": start_m, "taper": taper}
+        for t in range(tracks):  # BankWindow(**fields, row=...) without the frozen __init__'s setattr per field
+            window = new(BankWindow)
+            vars(window).update(fields, row=row * tracks + t)
+            out[t].append(window)
+    return out

@@ -56,26 +56,82 @@ def heights_moving(h: np.ndarray, slopes: np.ndarray, start: float, dx: float, x
     the range check (a loop the compiler vectorizes: most of the time of the one-pass loop was its division),
     then the heights."""
     end = start + dx * (h.size - 1)
-    n = times.size
-    base = np.empty(n)
-    cells = np.empty(n)
-    for s in range(n):
-        base[s] = x0 + speed * times[s]
+    base, cells = _moving(x0, speed, times)
     for c in range(offsets.size):
         for e in range(extra.size):
-            oc, ex = offsets[c], extra[e]
-            inside = True
-            for s in range(n):
-                x = base[s] + oc + ex
-                inside &= (x >= start) & (x <= end)  # False for NaN too
-                cells[s] = (x - start) / dx
-            if not inside:  # the first time of any offset and extra distance
-                for s in range(n):
-                    for c2 in range(offsets.size):
-                        for e2 in range(extra.size):
-                            x = base[s] + offsets[c2] + extra[e2]
-                            if not (start <= x <= end):
-                                return s
-            for s in range(n):
+            if not _in_range(base, offsets[c], extra[e], start, end, dx, cells):
+                return _first_outside(base, offsets, extra, start, end)
+            for s in range(times.size):
                 out[s, c, e] = _in_cells(h, slopes, dx, cells[s])
     return -1
+
+
+@_jit()
+def window_moving(row: np.ndarray, row_slopes: np.ndarray, offset: int, points: int, reverse: bool, scale: float,
+                  taper: np.ndarray, start: float, dx: float, x0: float, speed: float, times: np.ndarray,
+                  offsets: np.ndarray, extra: np.ndarray, out: np.ndarray) -> int:  # pragma: no cover - compiled
+    """:func:`heights_moving` of a window of a road bank's row without making the window's arrays: the grid road
+    ``x[i] = start + dx * i``, ``i < points``, with the heights ``h[i] = (scale * row[offset + i]) * taper[i]``
+    (``row[offset + points - 1 - i]`` if ``reverse``; ``taper`` is 1 beyond its values) and the cell slopes
+    ``(h[i + 1] - h[i]) / (x[i + 1] - x[i])`` in the fade-in's cells (``i < taper.size - 1``), beyond them
+    ``scale * row_slopes[offset + i]``, or ``-(scale * row_slopes[offset + points - 2 - i])`` backwards
+    (:class:`~suspension_env.roads.bank.BankWindow` makes its arrays by these formulas, so its ``height`` gives
+    the same values)."""
+    end = start + dx * (points - 1)
+    base, cells = _moving(x0, speed, times)
+    n_fade = taper.size - 1
+    # height i is row[first + step * i], slope i sign * row_slopes[first_slope + step * i] (sign: an exact negation)
+    step, sign = (-1, -1.0) if reverse else (1, 1.0)
+    first = offset + points - 1 if reverse else offset
+    first_slope = first - 1 if reverse else first
+    for c in range(offsets.size):
+        for e in range(extra.size):
+            if not _in_range(base, offsets[c], extra[e], start, end, dx, cells):
+                return _first_outside(base, offsets, extra, start, end)
+            for s in range(times.size):
+                t = cells[s]
+                k = min(max(int(t), 0), points - 2)
+                h = scale * row[first + step * k]
+                if k < n_fade:
+                    h *= taper[k]
+                    h1 = scale * row[first + step * (k + 1)] * taper[k + 1]
+                    slope = (h1 - h) / ((start + dx * (k + 1)) - (start + dx * k))
+                else:
+                    slope = sign * (scale * row_slopes[first_slope + step * k])
+                out[s, c, e] = slope * (t - k) * dx + h
+    return -1
+
+
+@_jit()
+def _moving(x0: float, speed: float, times: np.ndarray) -> tuple[np.ndarray, np.ndarray]:  # pragma: no cover
+    """The positions ``x0 + speed * times`` (m) and a buffer of as many positions in cells."""
+    base = np.empty(times.size)
+    for s in range(times.size):
+        base[s] = x0 + speed * times[s]
+    return base, np.empty(times.size)
+
+
+@_jit()
+def _in_range(base: np.ndarray, oc: float, ex: float, start: float, end: float, dx: float,
+              cells: np.ndarray) -> bool:  # pragma: no cover - compiled
+    """``cells[s]`` = the position ``base[s] + oc + ex`` in cells from ``start``; whether every position lies in
+    ``[start, end]`` (False for NaN too)."""
+    inside = True
+    for s in range(base.size):
+        x = base[s] + oc + ex
+        inside &= (x >= start) & (x <= end)
+        cells[s] = (x - start) / dx
+    return inside
+
+
+@_jit()
+def _first_outside(base: np.ndarray, offsets: np.ndarray, extra: np.ndarray, start: float,
+                   end: float) -> int:  # pragma: no cover - compiled
+    """The first time ``s`` at which a position ``base[s] + offsets[c] + extra[e]`` lies outside ``[start, end]``."""
+    for s in range(base.size):
+        for c in range(offsets.size):
+            for e in range(extra.size):
+                x = base[s] + offsets[c] + extra[e]
+                if not (start <= x <= end):
+                    return s
+    return base.size

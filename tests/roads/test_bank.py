@@ -20,6 +20,7 @@ from suspension_env.envs.config import RoadConfig, env_config
 from suspension_env.roads import GridRoad, RoadPair, iso8608_profiles, iso8608_track_pair
 from suspension_env.roads.bank import (
     BANK_PAIRS,
+    BankWindow,
     BANK_ROWS,
     BANK_SEED,
     GD_UNIT,
@@ -70,7 +71,7 @@ def gens(seeds):
 
 def drawn(seed, points, rows, period):
     """The (row, offset, reverse) that ``seed``'s generator picks: its first draw, decoded as the bank decodes it."""
-    choice = int(np.random.default_rng(seed).integers(0, rows * (period - points + 1) * 2))
+    choice = int(np.random.default_rng(seed).random() * (rows * (period - points + 1) * 2))
     rest = choice // 2
     return rest // (period - points + 1), rest % (period - points + 1), bool(choice % 2)
 
@@ -109,7 +110,7 @@ def test_an_episode_is_the_drawn_window_scaled_and_faded_in(seed):
     bank = road_bank()
     length = 245.0
     (road,) = bank_roads(["E"], [length], gens([seed]))
-    assert isinstance(road, GridRoad) and road.start == 0.0 and road.dx == DX
+    assert isinstance(road, BankWindow) and road.start == 0.0 and road.dx == DX
     points = math.ceil(length / DX) + 1
     assert road.heights.size == points and road.x_end == pytest.approx(length)
     row, offset, reverse = drawn(seed, points, bank.rows, bank.period)
@@ -118,8 +119,35 @@ def test_an_episode_is_the_drawn_window_scaled_and_faded_in(seed):
     taper = _taper(points, DX, 10.0)
     expected[: taper.size] *= taper
     np.testing.assert_allclose(road.heights, expected, rtol=1e-15, atol=0.0)
-    np.testing.assert_array_equal(road.slope(road.x_grid[:-1]), np.diff(road.heights) / np.diff(road.x_grid))
+    slopes = road.slope(road.x_grid[:-1])  # the fade-in's from its heights, then the bank's, scaled
+    diff = np.diff(road.heights) / np.diff(road.x_grid)
+    np.testing.assert_array_equal(slopes[:200], diff[:200])
+    np.testing.assert_allclose(slopes, diff, rtol=1e-9, atol=1e-12 * np.abs(diff).max())
+    grid = GridRoad(road.heights, DX)
+    np.testing.assert_array_equal(grid.x_grid, road.x_grid)
+    assert road.x_end == grid.x_end
     assert road.height(0.0) == 0.0 and abs(road.slope(0.0)) < 1e-3  # starts at zero height and slope, as ISO8608
+
+
+@pytest.mark.parametrize("reverse_seed", [0, 1])
+def test_sampled_from_the_bank_as_the_grid_road_of_its_heights(reverse_seed):
+    # the reset reads a window under the wheels straight from the bank: the same float64 values as the window's own
+    # height() (its arrays made when first read), the grid road of its heights to rounding, the same end
+    seeds = [s for s in range(20) if drawn(s, 4901, BANK_ROWS, road_bank().period)[2] == bool(reverse_seed)]
+    (road,) = bank_roads(["D"], [245.0], gens(seeds[:1]))
+    times = np.arange(12001) * 1e-3  # s
+    offsets, extra = np.array([0.0, -2.7]), np.array([0.0, 0.5, 1.0])
+    a, b = np.empty((times.size, 2, 3)), np.empty((times.size, 2, 3))
+    assert road.sample_moving(3.7, 19.0, times, offsets, extra, a)
+    grid = GridRoad(road.heights, DX)
+    assert grid.sample_moving(3.7, 19.0, times, offsets, extra, b)
+    np.testing.assert_allclose(a, b, rtol=0.0, atol=1e-12)  # m: the bank's slopes are of its own grid
+    np.testing.assert_array_equal(a[:, 0, 0], road.height(3.7 + 19.0 * times))
+    np.testing.assert_array_equal(a[:, 1, 2], road.height(3.7 + 19.0 * times - 2.7 + 1.0))
+    assert not road.sample_moving(3.7, 21.0, times, offsets, extra, a)  # beyond its end, as the grid road
+    assert not grid.sample_moving(3.7, 21.0, times, offsets, extra, b)
+    with pytest.raises(ValueError, match=r"outside the ISO 8608 road of the road bank, which covers \[0.0, 245.0\] m"):
+        road.height(245.1)
 
 
 def test_both_directions_and_many_rows_are_drawn():
@@ -237,11 +265,10 @@ def test_same_seed_same_road_different_seeds_different_roads():
 
 
 def test_one_draw_per_episode_and_the_generator_advanced():
-    bank = road_bank()
     rng = np.random.default_rng(4)
     bank_roads(["C"], [245.0], [rng])
     ref = np.random.default_rng(4)
-    ref.integers(0, bank.rows * (bank.period - 4901 + 1) * 2)
+    ref.random()
     assert rng.random() == ref.random()
 
 
@@ -312,7 +339,7 @@ def test_env_with_the_bank_is_seeded(env_id):
     env.reset(seed=11)
     np.testing.assert_array_equal(env.unwrapped.core.zr[0], first)
     road = env.unwrapped.core.roads[0]
-    assert isinstance(road, RoadPair if "Full" in env_id else GridRoad)
+    assert isinstance(road, RoadPair if "Full" in env_id else BankWindow)
 
 
 def test_vector_env_with_the_bank_matches_single_envs():
