@@ -19,10 +19,11 @@ from ..roads import ISO8608
 from ..validation import check_int, check_memory, check_overrides
 from . import kernels
 from .config import STRUCTURED_FIELDS, EnvConfig
+from .kernel_buffers import KernelBuffers
 from .metrics import EpisodeRecorder
 from .observation import ObservationBuilder
 from .outputs import OutputLayout, actuator_samples, fast_matrix, sample_outputs
-from .reward import REWARD_TERMS, weight_vector
+from .reward import weight_vector
 from .scenario import check_road_size, iso_road_length, iso_road_tracks, realize
 from .signals import InfoReader
 
@@ -120,96 +121,43 @@ class SuspensionCore:
         self._setup_kernels()
 
     def _setup_kernels(self) -> None:
-        """The integer and float parameters of the compiled kernels, and the per-parameter-set tables."""
-        L, cfg, nc, K = self.layout, self.config, self.nc, self.K
-        ip = np.zeros(kernels.N_IP, dtype=np.int64)
+        """The compiled kernels' buffers (:class:`.kernel_buffers.KernelBuffers`): the core's per-env arrays become
+        views of them; the per-parameter-set tables."""
+        cfg, nc, K = self.config, self.nc, self.K
         act = cfg.actuator
-        ip[kernels.Ip.MODE] = kernels.MODE_SEMI if self.semi_active else (
-            kernels.MODE_RATE if act.rate_limit is not None else kernels.MODE_ACTIVE)
-        nch = len(self.vehicle.comfort)
-        values = {
-            kernels.Ip.K: K, kernels.Ip.NS: L.n_state, kernels.Ip.NC: nc, kernels.Ip.NWARM: self.n_warm,
-            kernels.Ip.STOPS: int(self._stops), kernels.Ip.FAST: 1, kernels.Ip.NCTRL: self.n_ctrl,
-            kernels.Ip.Z: L.z.start, kernels.Ip.FEND: L.force_end.start, kernels.Ip.OBS: L.obs.start,
-            kernels.Ip.NOBS: L.n_obs, kernels.Ip.ACC: L.acc.start, kernels.Ip.AW: L.aw.start,
-            kernels.Ip.SQ0: L.squared.start, kernels.Ip.MAX: L.maxima.start,
-            kernels.Ip.CHK0: L.check.start, kernels.Ip.CHK1: L.check.stop, kernels.Ip.TRAVEL: L.travel.start,
-            kernels.Ip.RATIO: L.ratio.start, kernels.Ip.RATE: L.rate.start, kernels.Ip.FORCE: L.force.start,
-            kernels.Ip.AIR: L.air.start, kernels.Ip.WACC: L.wheel_acc.start, kernels.Ip.SIZE: L.size,
-            kernels.Ip.NCH: nch, kernels.Ip.NT: len(REWARD_TERMS), kernels.Ip.NPREV: len(cfg.observation.preview),
-        }
-        for key, val in values.items():
-            ip[key] = val
-        N, rec = self.num_envs, self.recorder
-        sq_row, sq_col, sq_val = kernels.sparse_table(np.ascontiguousarray(self._avg))
-        # the lean columns of a warm-up period before its last (kernels.run): what the next period and the records
-        # read, and what decides the path (the contact checks; the travel where there are bump stops)
-        blocks = [L.z, L.force_end, L.check, L.seat] + ([L.travel] if self._stops else [])
-        lcols = np.unique(np.concatenate([np.arange(b.start, b.stop) for b in blocks]))
-        self._I, iv, io = kernels.pack([("ip", ip), ("k", self.k), ("pattern", self.pattern),
-                                        ("group", np.zeros(N, dtype=np.int64)), ("steps", rec.steps),
-                                        ("cols", np.stack([np.arange(L.size), np.zeros(L.size, dtype=np.int64)])),
-                                        ("sq_row", sq_row), ("sq_col", sq_col),
-                                        ("lean", np.stack([lcols, np.zeros_like(lcols)]))], np.int64)
-        self._ip, self.k, self.pattern, self._group, rec.steps = iv["ip"], iv["k"], iv["pattern"], iv["group"], iv["steps"]
-        self._src, self._lean = iv["cols"][1], iv["lean"]  # the independent column of each output column, lean ones
-        ip = self._ip
-        for key, name in ((kernels.Ip.O_K, "k"), (kernels.Ip.O_PATTERN, "pattern"), (kernels.Ip.O_GROUP, "group"),
-                          (kernels.Ip.O_STEPS, "steps"), (kernels.Ip.O_COLS, "cols"), (kernels.Ip.O_SQROW, "sq_row"),
-                          (kernels.Ip.O_SQCOL, "sq_col")):
-            ip[key] = io[name]
-        ip[kernels.Ip.O_LEAN], ip[kernels.Ip.NLEAN] = io["lean"], len(lcols)
-        ip[kernels.Ip.NNZ] = len(sq_row)
-        self._F, fv, fo = kernels.pack([("z", self.z), ("force", self.force), ("command", self.command),
-                                        ("last", self.last_action), ("zr", self.zr), ("preview", self.preview),
-                                        ("seat", rec.seat), ("means", rec.means), ("maxima", rec.maxima),
-                                        ("power", rec.power)])
-        self.z, self.force, self.command, self.last_action = fv["z"], fv["force"], fv["command"], fv["last"]
-        self.zr, self.preview = fv["zr"], fv["preview"]
-        rec.seat, rec.means, rec.maxima, rec.power = fv["seat"], fv["means"], fv["maxima"], fv["power"]
-        for key, name in ((kernels.Ip.O_Z, "z"), (kernels.Ip.O_FORCE, "force"), (kernels.Ip.O_COMMAND, "command"),
-                          (kernels.Ip.O_LAST, "last"), (kernels.Ip.O_ZR, "zr"), (kernels.Ip.O_PREVIEW, "preview"),
-                          (kernels.Ip.O_SEAT, "seat"), (kernels.Ip.O_RMEANS, "means"), (kernels.Ip.O_RMAX, "maxima"),
-                          (kernels.Ip.O_RPOWER, "power")):
-            ip[key] = fo[name]
-        ip[kernels.Ip.N], ip[kernels.Ip.NZR], ip[kernels.Ip.NSEAT] = N, self.zr.shape[1], rec.seat.shape[1]
-        ip[kernels.Ip.NPVS], ip[kernels.Ip.NM] = self.preview.shape[1], self._avg.shape[1]
-        ip[kernels.Ip.MIN] = L.n_state + 2 * nc + (K + 1) * nc + 1
-        fp = np.zeros(kernels.N_FP)
-        fp[kernels.Fp.MAX_FORCE] = act.max_force
-        fp[kernels.Fp.RATE_STEP] = act.rate_limit * cfg.control_period if act.rate_limit is not None else 0.0
-        if self.semi_active:
-            fp[kernels.Fp.C_MIN], fp[kernels.Fp.C_MAX] = act.c_min, act.c_max
         rot_keys = tuple(f"{ch.signal}_acceleration" for ch in self.vehicle.comfort[1:])
         self._info = InfoReader(K, nc, rot_keys)  # the compact info row's blocks and how to read them
-        info_at = self._info.blocks
-        for slot, block in ((kernels.Ip.INFO_BUMP, "bump_stop"), (kernels.Ip.INFO_ACC, "body_acceleration"),
-                            (kernels.Ip.INFO_SAMPLES, "body_acceleration_samples"),
-                            (kernels.Ip.INFO_AW, "weighted_acceleration"), (kernels.Ip.INFO_ROT, "rotational"),
-                            (kernels.Ip.INFO_CORNERS, "corners")):
-            ip[slot] = info_at[block].start
-        self._n_info = ip[kernels.Ip.NINFO] = info_at["end"].stop
         n_prev = nc * len(cfg.observation.preview)
-        prev_inv = self.obs._inv[len(self.obs._inv) - n_prev :].copy()
-        self._C, _, co = kernels.pack([("fp", fp), ("weights", self._weights), ("prev_inv", prev_inv),
-                                       ("sq_val", sq_val)])
-        ip[kernels.Ip.O_FP], ip[kernels.Ip.O_WEIGHTS] = co["fp"], co["weights"]
-        ip[kernels.Ip.O_PREVINV], ip[kernels.Ip.O_SQVAL] = co["prev_inv"], co["sq_val"]
+        rec = self.recorder
+        floats = {kernels.Fp.MAX_FORCE: act.max_force,
+                  kernels.Fp.RATE_STEP: act.rate_limit * cfg.control_period if act.rate_limit is not None else 0.0}
+        if self.semi_active:
+            floats.update({kernels.Fp.C_MIN: act.c_min, kernels.Fp.C_MAX: act.c_max})
+        mode = kernels.MODE_SEMI if self.semi_active else (
+            kernels.MODE_RATE if act.rate_limit is not None else kernels.MODE_ACTIVE)
+        kb = self._kb = KernelBuffers(
+            self.layout, mode=mode, n_warm=self.n_warm, n_ctrl=self.n_ctrl, stops=self._stops,
+            n_preview=len(cfg.observation.preview), averaging=self._avg, floats=floats, weights=self._weights,
+            prev_inv=self.obs._inv[len(self.obs._inv) - n_prev :].copy(), info_blocks=self._info.blocks,
+            arrays={"k": self.k, "pattern": self.pattern, "steps": rec.steps, "z": self.z, "force": self.force,
+                    "command": self.command, "last": self.last_action, "zr": self.zr, "preview": self.preview,
+                    "seat": rec.seat, "means": rec.means, "maxima": rec.maxima, "power": rec.power})
+        v = kb.views
+        self.k, self.pattern, rec.steps = v["k"], v["pattern"], v["steps"]
+        self.z, self.force, self.command, self.last_action = v["z"], v["force"], v["command"], v["last"]
+        self.zr, self.preview = v["zr"], v["preview"]
+        rec.seat, rec.means, rec.maxima, rec.power = v["seat"], v["means"], v["maxima"], v["power"]
+        self._ip = ip = kb.ip
         self._noise = cfg.observation.noise > 0
         self._ar = np.arange(K + 1)
-        self._widths = {"Y": L.size, "target": nc, "prev": nc, "clipped": nc, "ok": 1, "info": self._n_info,
-                        "means": self._avg.shape[1], "reward": 1, "prim": L.size}
-        self._offsets: dict[int, dict[str, tuple[int, int]]] = {}
         self._signal_dict: dict[str, Any] | None = None
         # the settings of an ordinary step (the warm-up and the exact path change them for their call only)
         self._flags = kernels.WRITE_STATE | kernels.INC_K | (0 if self._noise else kernels.WRITE_OBS)
-        ip[kernels.Ip.FAST], ip[kernels.Ip.CHECK], ip[kernels.Ip.REPEAT] = 1, 1, 1
         ip[kernels.Ip.FLAGS] = self._flags
-        self._gphys: list[Physics] = []
-        self._commit(np.zeros_like(self._new_out(self.num_envs)), self.num_envs)  # the last step's output
+        self._commit(np.zeros_like(kb.new_out(self.num_envs)), self.num_envs)  # the last step's output
         # a core of one (the single env): its action buffer, output size, the span of its info row to its
         # reward in the output buffer, its observation row and its step counter (k[0] as a Python int)
-        o1 = self._offsets[self.num_envs]
+        o1 = kb.offsets(self.num_envs)
         self._shape1, self._a1, self._size1 = (nc,), np.zeros((1, nc)), o1["end"][0]
         self._span1 = (o1["info"][0], o1["reward"][0] + 1) if self.num_envs == 1 else (0, 0)
         self._obs0 = self._obs[0]
@@ -221,56 +169,12 @@ class SuspensionCore:
 
     def _refresh_groups(self) -> None:
         """Index the distinct parameter sets of the batch and stack their kernel tables."""
-        pos: dict[int, int] = {}
-        uniq: list[Physics] = []
-        for ph in self.phys:
-            if id(ph) not in pos:
-                pos[id(ph)] = len(uniq)
-                uniq.append(ph)
-        if len(uniq) == 1:
-            self._group[:] = 0
-        else:
-            self._group[:] = [pos[id(ph)] for ph in self.phys]
-        if len(uniq) == len(self._gphys) and all(p is q for p, q in zip(uniq, self._gphys, strict=True)):
-            return
-        G, L, nc = len(uniq), self.layout, self.nc
-        ns = L.n_state
-        m_in = ns + 2 * nc + (self.K + 1) * nc + 1
-        Ms = np.zeros((G, m_in, L.size))
-        T = np.zeros((G, nc, ns))
-        lo, hi, statics = np.empty((G, nc)), np.empty((G, nc)), np.empty((G, nc))
-        full = np.empty(G, dtype=np.int64)
-        fastok = np.zeros(G, dtype=np.bool_)
-        for g, ph in enumerate(uniq):
-            tm = ph.model.car.travel_map
-            T[g, :, : tm.shape[1]] = tm
-            lo[g], hi[g] = ph.travel_lo[:nc], ph.travel_hi[:nc]
-            statics[g] = ph.model.static_loads
-            full[g] = ph.model.full_contact
-            if not (self.semi_active or ph.damper_curve):
-                fastok[g] = True
-                Ms[g] = self._fast_matrix(ph)
-        self._gphys = uniq
-        if fastok.any():
-            prim, src, alpha, beta = kernels.column_basis(Ms[fastok])
-        else:  # no parameter set takes the one-matrix path
-            prim, src, alpha, beta = np.zeros(0, dtype=np.int64), np.zeros(L.size, dtype=np.int64), \
-                np.zeros(L.size), np.zeros(L.size)
-        self._src[:] = src
-        Mp = Ms[:, :, prim]
-        # the independent columns the lean columns follow from (none without a one-matrix path)
-        lean_prim, self._lean[1] = np.unique(src[self._lean[0]], return_inverse=True) if len(prim) else (prim, 0)
-        self._G, _, go = kernels.pack([("Ms", np.ascontiguousarray(Mp)), ("T", T), ("lo", lo),
-                                        ("hi", hi), ("statics", statics), ("full", full), ("fastok", fastok),
-                                        ("alpha", alpha), ("beta", beta),
-                                        ("Ml", np.ascontiguousarray(Mp[:, :, lean_prim]))])
-        ip = self._ip
-        ip[kernels.Ip.G], ip[kernels.Ip.NPRIM], ip[kernels.Ip.NLPRIM] = G, len(prim), len(lean_prim)
-        ip[kernels.Ip.O_ML] = go["Ml"]
-        ip[kernels.Ip.O_ALPHA], ip[kernels.Ip.O_BETA] = go["alpha"], go["beta"]
-        for key, name in ((kernels.Ip.O_MS, "Ms"), (kernels.Ip.O_T, "T"), (kernels.Ip.O_LO, "lo"), (kernels.Ip.O_HI, "hi"),
-                          (kernels.Ip.O_STATICS, "statics"), (kernels.Ip.O_FULL, "full"), (kernels.Ip.O_FASTOK, "fastok")):
-            ip[key] = go[name]
+        self._kb.set_groups(self.phys, lambda ph: None if self.semi_active or ph.damper_curve else self._fast_matrix(ph))
+
+    @property
+    def _gphys(self) -> list[Physics]:
+        """The distinct parameter sets of the batch, in the order of the kernels' tables."""
+        return self._kb.physics
 
     # ---- set-up ---------------------------------------------------------------------------------
     def _check_sizes(self) -> None:
@@ -392,7 +296,7 @@ class SuspensionCore:
         ids = [id(ph) for ph in self.phys]
         for i, ph in zip(idx, physics, strict=True):
             ids[int(i)] = id(ph)
-        if len(set(ids)) > len(self._gphys):  # more parameter sets than the tables hold: their memory first
+        if len(set(ids)) > len(self._kb.physics):  # more parameter sets than the tables hold: their memory first
             self._check_tables(len(set(ids)))
         # realize checks the options before it writes a road: a refused reset leaves the envs as they were
         episodes = realize(self.config, [ph.vehicle for ph in physics], rngs, self.n_samples, self.n_warm,
@@ -424,7 +328,7 @@ class SuspensionCore:
     def _rest_signals(self, idx: np.ndarray) -> None:
         """Signals of vehicles at rest in static equilibrium (episode start without warm-up)."""
         L, n = self.layout, len(idx)
-        self._commit(self._new_out(n), n)
+        self._commit(self._kb.new_out(n), n)
         Y = self._view("Y")
         Y[:] = 0.0
         Y[:, L.z] = self.z[idx]
@@ -515,14 +419,6 @@ class SuspensionCore:
         """Env-periods taken by the compiled one-matrix path (the rest took the exact physics steps)."""
         return int(self._ip[kernels.Ip.KROWS])
 
-    def _new_out(self, n: int) -> np.ndarray:
-        """A fresh output buffer for a call on ``n`` envs (its blocks: :data:`.kernels.OUT_BLOCKS`); a new
-        one at every step, so that the info arrays handed out at a step stay as they were."""
-        offsets = self._offsets.get(n)
-        if offsets is None:
-            offsets = self._offsets[n] = kernels.out_offsets(n, self._widths)
-        return np.empty(offsets["end"][0])
-
     def _commit(self, out: np.ndarray, n: int) -> None:
         """Make ``out`` (a call on ``n`` envs) the last step's output: its info, signals and rows."""
         self._out, self._out_n, self._signal_dict = out, n, None
@@ -530,7 +426,7 @@ class SuspensionCore:
     def _view(self, name: str) -> np.ndarray:
         """Block ``name`` of the last step's output buffer: (n, width), or (n,) for ``ok`` and ``reward``."""
         n = self._out_n
-        start, width = self._offsets[n][name]
+        start, width = self._kb.offsets(n)[name]
         v = self._out[start : start + n * width]
         return v if name in ("ok", "reward") else v.reshape(n, width)
 
@@ -545,19 +441,19 @@ class SuspensionCore:
         output; ``lean`` (the warm-up's periods before its last): every period lean (:func:`.kernels.run`), no
         reward, info or observation.
         """
-        n = len(idx)
-        out = self._new_out(n)
+        n, kb = len(idx), self._kb
+        out = kb.new_out(n)
         if not a.flags.c_contiguous:
             a = np.ascontiguousarray(a)
         if action is None or repeat != 1:
             ip = self._ip
             ip[kernels.Ip.CHECK], ip[kernels.Ip.REPEAT], ip[kernels.Ip.LEAN] = action is not None, repeat, lean
             try:
-                code = kernels.run(idx, a, self._I, self._F, self._G, self._C, out, self._obs)
+                code = kernels.run(idx, a, kb.I, kb.F, kb.G, kb.C, out, self._obs)
             finally:
                 ip[kernels.Ip.CHECK], ip[kernels.Ip.REPEAT], ip[kernels.Ip.LEAN] = 1, 1, 0
         else:
-            code = kernels.run(idx, a, self._I, self._F, self._G, self._C, out, self._obs)
+            code = kernels.run(idx, a, kb.I, kb.F, kb.G, kb.C, out, self._obs)
         if code:
             self._after(code, idx, a, action, repeat, out, lean)
         else:
@@ -592,10 +488,10 @@ class SuspensionCore:
 
     def _finish(self, idx: np.ndarray, flags: int) -> None:
         """:func:`.kernels.finish` on the output rows of the last call (rewards, signals, records)."""
-        ip = self._ip
+        ip, kb = self._ip, self._kb
         ip[kernels.Ip.FLAGS] = flags
         try:
-            good = kernels.run_finish(idx, self._I, self._F, self._G, self._C, self._out, self._obs)
+            good = kernels.run_finish(idx, kb.I, kb.F, kb.G, kb.C, self._out, self._obs)
         finally:
             ip[kernels.Ip.FLAGS] = self._flags
         if not good:
@@ -660,7 +556,7 @@ class SuspensionCore:
         """The info dict of env ``row`` of the last step (floats; with ``info_signals`` also small arrays per
         corner), built from its compact info row without the intermediate arrays (the arrays are views of
         the step's output buffer, which is new at every step)."""
-        offsets, out = self._offsets[self._out_n], self._out
+        offsets, out = self._kb.offsets(self._out_n), self._out
         start, width = offsets["info"]
         start += row * width
         res = self._info.row(out[start : start + width], self.config.info_signals)
@@ -684,7 +580,8 @@ class SuspensionCore:
         # the info of a compact step holds floats only: its output buffer can be reused (core.signals, built
         # from it on demand, then lasts until the next step); with info_signals the arrays are views of it
         out = np.empty(self._size1) if self._info_signals else self._out1
-        code = kernels.run(self._all, a1, self._I, self._F, self._G, self._C, out, self._obs)
+        kb = self._kb
+        code = kernels.run(self._all, a1, kb.I, kb.F, kb.G, kb.C, out, self._obs)
         if code:
             self._after(code, self._all, a1, action, 1, out)
         else:

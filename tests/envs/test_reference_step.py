@@ -12,6 +12,8 @@ observations, road preview.
 
 from __future__ import annotations
 
+import subprocess
+import sys
 from typing import Any
 
 import gymnasium as gym
@@ -202,3 +204,11 @@ def test_vector_env_with_a_vehicle_per_env_equals_the_reference():
             np.testing.assert_array_max_ulp(obs[i], res.observation[0].astype(np.float32), maxulp=1)
             agree.add_state(core, states[i], np.array([i]))
     agree.check()
+
+
+def test_the_envs_do_not_import_the_reference():
+    """The reference is a test oracle: making, resetting and stepping an env leaves it unimported."""
+    code = ("import sys, gymnasium as gym, suspension_env; e = gym.make('suspension_env/HalfCar-v0'); e.reset(seed=0); "
+            "e.step(e.action_space.sample()); print('suspension_env.envs.reference_step' in sys.modules)")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
+    assert out.strip().splitlines()[-1] == "False"

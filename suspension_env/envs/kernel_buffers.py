@@ -1,0 +1,180 @@
+"""The packed buffers of the compiled kernels (:mod:`.kernels`) for N envs of one configuration.
+
+The kernels take four arenas instead of forty arrays (Numba's call overhead is per argument): the integer
+arena (the parameters :class:`~.kernels.Ip`, the per-env integers, the column tables), the state arena (every
+per-env array the kernels read and write), the parameter-set tables and the constants. :class:`KernelBuffers`
+builds them once, hands the per-env arrays back as views of the state arena (the core's arrays are those
+views), stacks the tables of the batch's parameter sets and sizes the output buffer of a call.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from . import kernels
+from .kernels import Ip
+from .outputs import OutputLayout
+from .reward import REWARD_TERMS
+
+if TYPE_CHECKING:
+    from ..models import Physics
+
+#: The per-env integers of the integer arena and the slots of their offsets.
+INT_ARRAYS = {"k": Ip.O_K, "pattern": Ip.O_PATTERN, "group": Ip.O_GROUP, "steps": Ip.O_STEPS}
+#: The per-env arrays of the state arena and the slots of their offsets.
+STATE_ARRAYS = {"z": Ip.O_Z, "force": Ip.O_FORCE, "command": Ip.O_COMMAND, "last": Ip.O_LAST, "zr": Ip.O_ZR,
+                "preview": Ip.O_PREVIEW, "seat": Ip.O_SEAT, "means": Ip.O_RMEANS, "maxima": Ip.O_RMAX,
+                "power": Ip.O_RPOWER}
+#: The blocks of the compact info row whose starts the kernels read, and their slots.
+INFO_SLOTS = {"bump_stop": Ip.INFO_BUMP, "body_acceleration": Ip.INFO_ACC, "body_acceleration_samples": Ip.INFO_SAMPLES,
+              "weighted_acceleration": Ip.INFO_AW, "rotational": Ip.INFO_ROT, "corners": Ip.INFO_CORNERS}
+
+
+class KernelBuffers:
+    """The kernels' arenas of N envs.
+
+    Parameters
+    ----------
+    layout : the output row's layout
+    mode : ``kernels.MODE_ACTIVE``, ``MODE_RATE`` or ``MODE_SEMI``
+    n_warm : warm-up samples;  n_ctrl : control steps of an episode
+    stops : some corner may have bump stops (the kernels check the travel)
+    n_preview : preview distances
+    averaging : the averaging table from the squared signals to the per-step means (:meth:`OutputLayout.averaging`)
+    floats : the float parameters by :class:`~.kernels.Fp` slot
+    weights : the reward weights;  prev_inv : the preview channels' inverse scales
+    info_blocks : the compact info row's blocks (:func:`.kernels.info_layout`)
+    arrays : the initial per-env arrays, by the names of :data:`INT_ARRAYS` (but ``group``) and :data:`STATE_ARRAYS`
+    """
+
+    def __init__(self, layout: OutputLayout, *, mode: int, n_warm: int, n_ctrl: int, stops: bool, n_preview: int,
+                 averaging: np.ndarray, floats: dict[kernels.Fp, float], weights: np.ndarray, prev_inv: np.ndarray,
+                 info_blocks: dict[str, slice], arrays: dict[str, np.ndarray]) -> None:
+        L, K, nc = layout, layout.K, layout.nc
+        self.layout = layout
+        N = arrays["z"].shape[0]
+        ip = np.zeros(kernels.N_IP, dtype=np.int64)
+        values = {
+            Ip.MODE: mode, Ip.K: K, Ip.NS: L.n_state, Ip.NC: nc, Ip.NWARM: n_warm, Ip.STOPS: int(stops), Ip.FAST: 1,
+            Ip.NCTRL: n_ctrl, Ip.Z: L.z.start, Ip.FEND: L.force_end.start, Ip.OBS: L.obs.start, Ip.NOBS: L.n_obs,
+            Ip.ACC: L.acc.start, Ip.AW: L.aw.start, Ip.SQ0: L.squared.start, Ip.MAX: L.maxima.start,
+            Ip.CHK0: L.check.start, Ip.CHK1: L.check.stop, Ip.TRAVEL: L.travel.start, Ip.RATIO: L.ratio.start,
+            Ip.RATE: L.rate.start, Ip.FORCE: L.force.start, Ip.AIR: L.air.start, Ip.WACC: L.wheel_acc.start,
+            Ip.SIZE: L.size, Ip.NCH: L.n_channels, Ip.NT: len(REWARD_TERMS), Ip.NPREV: n_preview,
+            Ip.N: N, Ip.NZR: arrays["zr"].shape[1], Ip.NSEAT: arrays["seat"].shape[1],
+            Ip.NPVS: arrays["preview"].shape[1], Ip.NM: averaging.shape[1], Ip.MIN: self.inputs,
+            Ip.NINFO: info_blocks["end"].stop, Ip.CHECK: 1, Ip.REPEAT: 1,
+            **{slot: info_blocks[name].start for name, slot in INFO_SLOTS.items()},
+        }
+        for slot, val in values.items():
+            ip[slot] = val
+        sq_row, sq_col, sq_val = kernels.sparse_table(np.ascontiguousarray(averaging))
+        # the lean columns of a warm-up period before its last (kernels.run): what the next period and the records
+        # read, and what decides the path (the contact checks; the travel where there are bump stops)
+        blocks = [L.z, L.force_end, L.check, L.seat] + ([L.travel] if stops else [])
+        lcols = np.unique(np.concatenate([np.arange(b.start, b.stop) for b in blocks]))
+        ints = {**{name: arrays[name] for name in INT_ARRAYS if name != "group"}, "group": np.zeros(N, dtype=np.int64)}
+        self.I, iv, io = kernels.pack([("ip", ip), *((name, ints[name]) for name in INT_ARRAYS),
+                                       ("cols", np.stack([np.arange(L.size), np.zeros(L.size, dtype=np.int64)])),
+                                       ("sq_row", sq_row), ("sq_col", sq_col),
+                                       ("lean", np.stack([lcols, np.zeros_like(lcols)]))], np.int64)
+        #: the integer parameters (a view of the integer arena)
+        self.ip = ip = iv["ip"]
+        self.group = iv["group"]  # the parameter set of each env
+        self._src, self._lean = iv["cols"][1], iv["lean"]  # the independent column of each output column, lean ones
+        for name, slot in INT_ARRAYS.items():
+            ip[slot] = io[name]
+        ip[Ip.O_COLS], ip[Ip.O_SQROW], ip[Ip.O_SQCOL] = io["cols"], io["sq_row"], io["sq_col"]
+        ip[Ip.O_LEAN], ip[Ip.NLEAN], ip[Ip.NNZ] = io["lean"], len(lcols), len(sq_row)
+        self.F, fv, fo = kernels.pack([(name, arrays[name]) for name in STATE_ARRAYS])
+        for name, slot in STATE_ARRAYS.items():
+            ip[slot] = fo[name]
+        #: the per-env arrays, views of the arenas (by the names of INT_ARRAYS and STATE_ARRAYS)
+        self.views: dict[str, np.ndarray] = {**{name: iv[name] for name in INT_ARRAYS}, **fv}
+        fp = np.zeros(kernels.N_FP)
+        for fslot, val in floats.items():
+            fp[fslot] = val
+        self.C, _, co = kernels.pack([("fp", fp), ("weights", weights), ("prev_inv", prev_inv), ("sq_val", sq_val)])
+        ip[Ip.O_FP], ip[Ip.O_WEIGHTS], ip[Ip.O_PREVINV], ip[Ip.O_SQVAL] = co["fp"], co["weights"], co["prev_inv"], \
+            co["sq_val"]
+        self.G = np.zeros(0)
+        #: the parameter sets whose tables ``G`` holds, in group order
+        self.physics: list[Physics] = []
+        self._widths = {"Y": L.size, "target": nc, "prev": nc, "clipped": nc, "ok": 1, "info": int(ip[Ip.NINFO]),
+                        "means": averaging.shape[1], "reward": 1, "prim": L.size}
+        self._offsets: dict[int, dict[str, tuple[int, int]]] = {}
+
+    @property
+    def inputs(self) -> int:
+        """The rows of the fast matrix: the state, the target and previous force, the road at the K + 1 samples, 1."""
+        L = self.layout
+        return L.n_state + 2 * L.nc + (L.K + 1) * L.nc + 1
+
+    def offsets(self, n: int) -> dict[str, tuple[int, int]]:
+        """(start, width) of each block of :data:`.kernels.OUT_BLOCKS` in the output buffer of a call on ``n``
+        envs (``"end"``: its size)."""
+        offsets = self._offsets.get(n)
+        if offsets is None:
+            offsets = self._offsets[n] = kernels.out_offsets(n, self._widths)
+        return offsets
+
+    def new_out(self, n: int) -> np.ndarray:
+        """A fresh output buffer for a call on ``n`` envs; a new one at every step, so that the info arrays
+        handed out at a step stay as they were."""
+        return np.empty(self.offsets(n)["end"][0])
+
+    def set_groups(self, physics: list[Physics], fast_matrix: Callable[[Physics], np.ndarray | None]) -> None:
+        """Index the distinct parameter sets of the batch's ``physics`` (one per env) and stack their tables;
+        ``fast_matrix`` gives a set's one-matrix map, or None where it never takes the one-matrix path."""
+        pos: dict[int, int] = {}
+        uniq: list[Physics] = []
+        for ph in physics:
+            if id(ph) not in pos:
+                pos[id(ph)] = len(uniq)
+                uniq.append(ph)
+        if len(uniq) == 1:
+            self.group[:] = 0
+        else:
+            self.group[:] = [pos[id(ph)] for ph in physics]
+        if len(uniq) == len(self.physics) and all(p is q for p, q in zip(uniq, self.physics, strict=True)):
+            return
+        G, L, nc = len(uniq), self.layout, self.layout.nc
+        ns = L.n_state
+        Ms = np.zeros((G, self.inputs, L.size))
+        T = np.zeros((G, nc, ns))
+        lo, hi, statics = np.empty((G, nc)), np.empty((G, nc)), np.empty((G, nc))
+        full = np.empty(G, dtype=np.int64)
+        fastok = np.zeros(G, dtype=np.bool_)
+        for g, ph in enumerate(uniq):
+            tm = ph.model.car.travel_map
+            T[g, :, : tm.shape[1]] = tm
+            lo[g], hi[g] = ph.travel_lo[:nc], ph.travel_hi[:nc]
+            statics[g] = ph.model.static_loads
+            full[g] = ph.model.full_contact
+            M = fast_matrix(ph)
+            if M is not None:
+                fastok[g] = True
+                Ms[g] = M
+        self.physics = uniq
+        if fastok.any():
+            prim, src, alpha, beta = kernels.column_basis(Ms[fastok])
+        else:  # no parameter set takes the one-matrix path
+            prim, src, alpha, beta = np.zeros(0, dtype=np.int64), np.zeros(L.size, dtype=np.int64), \
+                np.zeros(L.size), np.zeros(L.size)
+        self._src[:] = src
+        Mp = Ms[:, :, prim]
+        # the independent columns the lean columns follow from (none without a one-matrix path)
+        lean_prim, self._lean[1] = np.unique(src[self._lean[0]], return_inverse=True) if len(prim) else (prim, 0)
+        self.G, _, go = kernels.pack([("Ms", np.ascontiguousarray(Mp)), ("T", T), ("lo", lo),
+                                      ("hi", hi), ("statics", statics), ("full", full), ("fastok", fastok),
+                                      ("alpha", alpha), ("beta", beta),
+                                      ("Ml", np.ascontiguousarray(Mp[:, :, lean_prim]))])
+        ip = self.ip
+        ip[Ip.G], ip[Ip.NPRIM], ip[Ip.NLPRIM] = G, len(prim), len(lean_prim)
+        for slot, name in ((Ip.O_MS, "Ms"), (Ip.O_T, "T"), (Ip.O_LO, "lo"), (Ip.O_HI, "hi"),
+                           (Ip.O_STATICS, "statics"), (Ip.O_FULL, "full"), (Ip.O_FASTOK, "fastok"),
+                           (Ip.O_ALPHA, "alpha"), (Ip.O_BETA, "beta"), (Ip.O_ML, "Ml")):
+            ip[slot] = go[name]
