@@ -85,8 +85,10 @@ def main() -> None:
     t = time.perf_counter()
     road_bank(track_width=1.5)
     pair = time.perf_counter() - t
-    print(f"the bank, once per process: {1e3 * single:.0f} ms single-track ({road_bank().heights.nbytes / 1e6:.0f} "
-          f"MB), {1e3 * pair:.0f} ms a pair bank of one track width; load average {os.getloadavg()[0]:.1f}")
+    bank = road_bank()
+    size = (bank.heights.nbytes + bank.slopes.nbytes) / 1e6  # MB: heights and cell slopes
+    print(f"the bank, once per process: {1e3 * single:.0f} ms single-track ({size:.0f} MB), "
+          f"{1e3 * pair:.0f} ms a pair bank of one track width; load average {os.getloadavg()[0]:.1f}")
 
     print(f"\nreset(seed) of the native vector env, N = {args.cars}, median of {args.repeats} interleaved "
           f"(target {1e3 * TARGET:.0f} ms)")
