@@ -20,10 +20,10 @@ from suspension_env.envs.config import RoadConfig, env_config
 from suspension_env.roads import GridRoad, RoadPair, iso8608_profiles, iso8608_track_pair
 from suspension_env.roads.bank import (
     BANK_PAIRS,
-    BankWindow,
     BANK_ROWS,
     BANK_SEED,
     GD_UNIT,
+    BankWindow,
     bank_pairs,
     bank_roads,
     road_bank,
@@ -158,25 +158,25 @@ def test_both_directions_and_many_rows_are_drawn():
 
 
 # --------------------------------------------------------------------------- statistics
-def test_windows_have_the_iso_class_psd(long_roads):
-    # test_tracks' method: the band means of Welch's estimate against the class PSD, within 4 sigma of a
-    # Gaussian estimate (K_eff averages per window, M / 2 independent bins per band) plus 1.5 % for the window's
-    # smoothing of the n^-2 slope; here over the windows, after their fade-in.
-    n_points = long_roads[0].heights.size - FADE
-    k_eff = ((n_points - NPERSEG) // (NPERSEG // 2) + 1) * welch_dof_per_segment(NPERSEG)
+def check_psd(profiles):
+    """test_tracks' method: the band means of Welch's estimate of ``profiles`` (equal lengths, m) against the class
+    PSD, within 4 sigma of a Gaussian estimate (K_eff averages per profile, M / 2 independent bins per band) plus
+    1.5 % for the window's smoothing of the n^-2 slope; nothing above n_max."""
+    k_eff = ((len(profiles[0]) - NPERSEG) // (NPERSEG // 2) + 1) * welch_dof_per_segment(NPERSEG)
     bands = [(0.05, 0.1), (0.1, 0.2), (0.2, 0.4), (0.4, 0.8), (0.8, 1.6), (1.6, 2.6)]
-    ratios = {band: [] for band in bands}
-    for road in long_roads:
-        freq, psd = welch(road.heights[FADE:], fs=1.0 / DX, nperseg=NPERSEG)  # m^3
-        for lo, hi in bands:
-            sel = (freq >= lo) & (freq < hi)
-            ratios[(lo, hi)].append(np.mean(psd[sel] / iso_psd(freq[sel])))
+    spectra = [welch(h, fs=1.0 / DX, nperseg=NPERSEG) for h in profiles]  # (cycles/m, m^3)
+    freq = spectra[0][0]
     for lo, hi in bands:
-        m = np.count_nonzero((freq >= lo) & (freq < hi))
-        sigma = 1.0 / math.sqrt(k_eff * len(long_roads) * m / 2.0)
-        assert np.mean(ratios[(lo, hi)]) == pytest.approx(1.0, abs=4.0 * sigma + 0.015), (lo, hi)
-    above = (freq > 4.0) & (freq < 9.0)  # nothing above n_max = 2.83
-    assert np.all(psd[above] < 1e-3 * iso_psd(4.0))
+        sel = (freq >= lo) & (freq < hi)
+        ratio = np.mean([np.mean(psd[sel] / iso_psd(freq[sel])) for _, psd in spectra])
+        sigma = 1.0 / math.sqrt(k_eff * len(profiles) * np.count_nonzero(sel) / 2.0)
+        assert ratio == pytest.approx(1.0, abs=4.0 * sigma + 0.015), (lo, hi)
+    above = (freq > 4.0) & (freq < 9.0)  # nothing synthesised above n_max = 2.83
+    assert all(np.all(psd[above] < 1e-3 * iso_psd(4.0)) for _, psd in spectra)
+
+
+def test_windows_have_the_iso_class_psd(long_roads):
+    check_psd([road.heights[FADE:] for road in long_roads])  # the windows after their fade-in
 
 
 @pytest.mark.parametrize("road_class", ["C", "E"])
@@ -204,10 +204,7 @@ def test_pair_tracks_each_have_the_class_psd_and_variance(long_pairs):
     for side in ("left", "right"):
         tracks = [getattr(p, side).heights[FADE:] for p in long_pairs]
         assert np.mean([np.mean(t**2) for t in tracks]) == pytest.approx(expected, rel=0.05)
-        psd = np.mean([welch(t, fs=1.0 / DX, nperseg=NPERSEG)[1] for t in tracks], axis=0)
-        freq = welch(tracks[0], fs=1.0 / DX, nperseg=NPERSEG)[0]
-        sel = (freq >= 0.1) & (freq < 1.6)
-        assert np.mean(psd[sel] / iso_psd(freq[sel])) == pytest.approx(1.0, abs=0.05)
+        check_psd(tracks)
 
 
 def check_coherence(tracks):
