@@ -26,9 +26,10 @@ What differs from today is the joint distribution of episodes: two windows that 
 their road. A window of ``L`` m in a bank of ``rows`` periods of ``P`` m overlaps a given other window of
 the same direction with probability ``< 2 L / (rows (P - L))``, 0.0015 for a 245 m episode road (the quarter
 car at 20 m/s, warm-up included) in the default bank of 256 periods: among 1024 cars, each overlaps about 0.7
-others in the same direction and 0.7 more driven the other way (1.42 in all, counted over 1024 seeds). Windows that do not overlap are nearly uncorrelated: the height's autocorrelation at the default
-band falls to 0 at 13 m and to -0.35 at 28 m, and its ringing from the band's sharp low cut (91 m waves)
-stays below 0.06 of the variance at lags of 240 m to 730 m. The bank holds ``rows x P`` = 373 km of
+others in the same direction and 0.7 more driven the other way (1.42 in all, counted over 1024 seeds).
+Windows that do not overlap are nearly uncorrelated: the height's autocorrelation at the default band falls
+to 0 at 13 m and to -0.35 at 28 m, and its ringing from the band's sharp low cut (91 m waves) stays below
+0.06 of the variance at lags of 240 m to 730 m. The bank holds ``rows x P`` = 373 km of
 distinct road per track (the pair bank 187 km), each stretch driven both ways: about 3000 disjoint 245 m
 episodes (1500 for a pair). A policy trained for much longer than that many episodes (3 M steps of 10 ms)
 sees every stretch of the bank several times.
