@@ -23,7 +23,7 @@ import time
 import gymnasium as gym
 
 import suspension_env  # noqa: F401  (registers the envs)
-from suspension_env.roads.bank import road_bank
+from suspension_env.roads.bank import _bank, road_bank
 
 ENVS = {"quarter": "suspension_env/QuarterCar-v0", "half": "suspension_env/HalfCar-v0",
         "full": "suspension_env/FullCar-v0"}
@@ -78,7 +78,7 @@ def main() -> None:
     if args.repeats < 1 or args.cars < 1 or not set(kinds) <= set(ENVS):
         ap.error(f"--repeats and --cars must be >= 1, --kinds from {list(ENVS)}")
 
-    road_bank.cache_clear()
+    _bank.cache_clear()
     t = time.perf_counter()
     road_bank()
     single = time.perf_counter() - t

@@ -112,6 +112,12 @@ class RoadBank:
     slopes: np.ndarray
     tracks: int
     dx: float
+    key: tuple[Any, ...] = field(default=(), repr=False)  # the arguments of road_bank that made it
+
+    def __reduce__(self) -> tuple[Any, ...]:
+        """Pickled (and deep-copied) as the call of :func:`road_bank` that made it: the bank is seeded, so that
+        call makes it again (or returns the process's own)."""
+        return road_bank, self.key
 
     @property
     def rows(self) -> int:
@@ -124,13 +130,12 @@ class RoadBank:
         return self.heights.shape[1]
 
 
-@functools.lru_cache(maxsize=_KEPT)
 def road_bank(dx: float = 0.05, waviness: float = 2.0, n_min: float = N_MIN_DEFAULT, n_max: float = N_MAX_DEFAULT,
               track_width: float | None = None, coherence: str = "isotropic") -> RoadBank:
     """The bank of a grid and band (of pairs of tracks ``track_width`` m apart, if given), synthesised on first
     use by :func:`~suspension_env.roads.iso8608.iso8608_profiles` (pairs: by
     :func:`~suspension_env.roads.tracks.iso8608_track_pair`), row ``r`` from the ``r``-th generator spawned from
-    ``SeedSequence([BANK_SEED, tracks])``, and kept.
+    ``SeedSequence([BANK_SEED, tracks])``, and kept (the last :data:`_KEPT`, whichever way they were asked for).
 
     Raises
     ------
@@ -138,30 +143,36 @@ def road_bank(dx: float = 0.05, waviness: float = 2.0, n_min: float = N_MIN_DEFA
         For a grid or band outside the ranges of the synthesis (naming it), or a bank beyond
         ``validation.MAX_BYTES``.
     """
-    w = as_positive("waviness", waviness)
-    n_fft = _bins(2, as_positive("dx", dx, "m"), w, float(n_min), float(n_max))[0]
+    width = None if track_width is None else as_positive("track_width", track_width, "m")
+    return _bank(as_positive("dx", dx, "m"), as_positive("waviness", waviness), as_positive("n_min", n_min, "cycles/m"),
+                 as_positive("n_max", n_max, "cycles/m"), width, coherence if width is not None else "isotropic")
+
+
+@functools.lru_cache(maxsize=_KEPT)
+def _bank(dx: float, w: float, n_min: float, n_max: float, track_width: float | None, coherence: str) -> RoadBank:
+    """:func:`road_bank` of checked, normalised arguments (the cache's key)."""
+    _check_synthesis(2.0 * dx, dx, w, n_min, n_max, 0.0)  # the band and the grid's Nyquist frequency
+    n_fft = _bins(2, dx, w, n_min, n_max)[0]
     length = (n_fft - 1) * dx  # m: n_fft grid points, one whole period
     tracks, rows = (1, BANK_ROWS) if track_width is None else (2, BANK_PAIRS)
-    _check_synthesis(length, dx, w, n_min, n_max, 0.0, tracks * min(rows, _CHUNK))
+    _check_synthesis(length, dx, w, n_min, n_max, 0.0, tracks * min(rows, _CHUNK))  # a chunk's temporaries
     check_memory([(f"road bank: {rows} x {tracks} track(s) of {n_fft} points (dx {dx:g} m)", rows * tracks * n_fft,
                    "road grid points", 2.0)], "raise dx or n_min, or use road.synthesis 'fft'")  # heights, slopes
     seeds = np.random.SeedSequence([BANK_SEED, tracks]).spawn(rows)
     heights = np.empty((rows * tracks, n_fft))
-    if tracks == 1:
+    if track_width is None:
         for c in range(0, rows, _CHUNK):
             gens = [np.random.default_rng(s) for s in seeds[c : c + _CHUNK]]
             heights[c : c + len(gens)] = iso8608_profiles(gens, len(gens), length, dx, GD_UNIT, w, n_min, n_max, 0.0)
     else:
-        model, width = _check_coherence(coherence), as_positive("track_width", track_width, "m")
+        model = _check_coherence(coherence)
         for r, s in enumerate(seeds):
-            heights[2 * r : 2 * r + 2] = iso8608_track_pair(np.random.default_rng(s), length, width, dx, GD_UNIT, w,
-                                                            n_min, n_max, 0.0, model)
-    if heights.shape[1] != n_fft:  # pragma: no cover - the synthesis makes n_fft points of an n_fft-point grid
-        raise AssertionError(f"the bank's rows have {heights.shape[1]} points, not one period of {n_fft}")
+            heights[2 * r : 2 * r + 2] = iso8608_track_pair(np.random.default_rng(s), length, track_width, dx, GD_UNIT,
+                                                            w, n_min, n_max, 0.0, model)
     slopes = np.diff(heights, axis=1) / np.diff(dx * np.arange(n_fft))
     for arr in (heights, slopes):
         arr.setflags(write=False)
-    return RoadBank(heights, slopes, tracks, float(dx))
+    return RoadBank(heights, slopes, tracks, dx, (dx, w, n_min, n_max, track_width, coherence))
 
 
 @dataclass(frozen=True, eq=False)

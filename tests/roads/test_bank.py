@@ -7,8 +7,10 @@ test_tracks (Welch's and Carter, Knapp & Nuttall's statistics), today's synthesi
 rows, and, for the tasks, the roads of their first held-out episodes hashed before the bank existed.
 """
 
+import copy
 import hashlib
 import math
+import pickle
 
 import gymnasium as gym
 import numpy as np
@@ -148,6 +150,25 @@ def test_sampled_from_the_bank_as_the_grid_road_of_its_heights(reverse_seed):
     assert not grid.sample_moving(3.7, 21.0, times, offsets, extra, b)
     with pytest.raises(ValueError, match=r"outside the ISO 8608 road of the road bank, which covers \[0.0, 245.0\] m"):
         road.height(245.1)
+
+
+def test_a_bank_is_made_once_and_pickles_as_its_call():
+    assert road_bank() is road_bank(0.05, 2.0, 0.011, 2.83)
+    assert road_bank(track_width=B) is road_bank(track_width=1.5, coherence="isotropic")
+    (road,) = bank_roads(["C"], [245.0], gens([1]))
+    again = pickle.loads(pickle.dumps(road))
+    assert again.bank is road.bank and len(pickle.dumps(road)) < 10_000  # not the bank's 120 MB
+    np.testing.assert_array_equal(again.heights, road.heights)
+    assert copy.deepcopy(road).bank is road.bank
+
+
+def test_a_bank_refuses_a_bad_grid_by_name():
+    with pytest.raises(ValueError, match=r"n_max must not exceed the grid's Nyquist frequency"):
+        road_bank(dx=0.5)
+    with pytest.raises(ValueError, match=r"n_max must be greater than n_min"):
+        road_bank(n_min=3.0)
+    with pytest.raises(ValueError, match=r"track_width must be positive"):
+        road_bank(track_width=-1.0)
 
 
 def test_both_directions_and_many_rows_are_drawn():
@@ -325,7 +346,8 @@ def test_env_with_a_road_beyond_the_bank_names_the_remedy():
 
 
 # --------------------------------------------------------------------------- the envs
-@pytest.mark.parametrize("env_id", ["suspension_env/QuarterCar-v0", "suspension_env/FullCar-v0"])
+@pytest.mark.parametrize("env_id", ["suspension_env/QuarterCar-v0", "suspension_env/HalfCar-v0",
+                                    "suspension_env/FullCar-v0"])
 def test_env_with_the_bank_is_seeded(env_id):
     cfg = {"road": {"synthesis": "bank", "classes": ["C", "D"], "speed_range": [15.0, 25.0]}}
     env = gym.make(env_id, config=cfg)
@@ -337,6 +359,20 @@ def test_env_with_the_bank_is_seeded(env_id):
     np.testing.assert_array_equal(env.unwrapped.core.zr[0], first)
     road = env.unwrapped.core.roads[0]
     assert isinstance(road, RoadPair if "Full" in env_id else BankWindow)
+
+
+def test_events_on_a_bank_road():
+    # an event course on top of the random road: the window's own height() (its arrays made when first read)
+    bump = {"type": "half_sine_bump", "height": 0.05, "length": 1.0, "start": 30.0}
+    cfg = {"road": {"synthesis": "bank", "events": [bump]}}
+    env = gym.make("suspension_env/QuarterCar-v0", config=cfg)
+    env.reset(seed=5)
+    with_bump = env.unwrapped.core.zr[0, :, 0].copy()
+    plain = gym.make("suspension_env/QuarterCar-v0", config={"road": {"synthesis": "bank"}})
+    plain.reset(seed=5)
+    added = with_bump - plain.unwrapped.core.zr[0, :, 0]
+    assert added.max() == pytest.approx(0.05, abs=1e-3) and abs(added.min()) < 1e-12
+    assert np.count_nonzero(np.abs(added) > 1e-12) == pytest.approx(1.0 / 20.0 / 1e-3, abs=2)  # 1 m at 20 m/s
 
 
 def test_vector_env_with_the_bank_matches_single_envs():
