@@ -79,27 +79,35 @@ def window_moving(row: np.ndarray, row_slopes: np.ndarray, offset: int, points: 
     the same values)."""
     end = start + dx * (points - 1)
     base, cells = _moving(x0, speed, times)
-    n_fade = taper.size - 1
-    # height i is row[first + step * i], slope i sign * row_slopes[first_slope + step * i] (sign: an exact negation)
-    step, sign = (-1, -1.0) if reverse else (1, 1.0)
-    first = offset + points - 1 if reverse else offset
-    first_slope = first - 1 if reverse else first
+    heights, slopes = row[offset : offset + points], row_slopes[offset : offset + points - 1]
     for c in range(offsets.size):
         for e in range(extra.size):
             if not _in_range(base, offsets[c], extra[e], start, end, dx, cells):
                 return _first_outside(base, offsets, extra, start, end)
-            for s in range(times.size):
-                t = cells[s]
-                k = min(max(int(t), 0), points - 2)
-                h = scale * row[first + step * k]
-                if k < n_fade:
-                    h *= taper[k]
-                    h1 = scale * row[first + step * (k + 1)] * taper[k + 1]
-                    slope = (h1 - h) / ((start + dx * (k + 1)) - (start + dx * k))
-                else:
-                    slope = sign * (scale * row_slopes[first_slope + step * k])
-                out[s, c, e] = slope * (t - k) * dx + h
+            if reverse:  # height k is row[offset + points - 1 - k], slope k -(scale * row_slopes[offset + points - 2 - k])
+                _window_pass(heights[::-1], slopes[::-1], -1.0, scale, taper, start, dx, cells, out[:, c, e])
+            else:
+                _window_pass(heights, slopes, 1.0, scale, taper, start, dx, cells, out[:, c, e])
     return -1
+
+
+@_jit()
+def _window_pass(heights: np.ndarray, slopes: np.ndarray, sign: float, scale: float, taper: np.ndarray, start: float,
+                 dx: float, cells: np.ndarray, out: np.ndarray) -> None:  # pragma: no cover - compiled
+    """``out[s]`` = the window's height at ``cells[s]`` cells from its start (:func:`window_moving`'s formulas;
+    ``heights``, ``slopes`` the bank's, in the window's direction, ``sign`` -1 backwards). Compiled once for the
+    forward and once for the backward stride."""
+    n_fade, last = taper.size - 1, heights.size - 2
+    for s in range(cells.size):
+        t = cells[s]
+        k = min(max(int(t), 0), last)
+        h = scale * heights[k]
+        if k < n_fade:
+            h *= taper[k]
+            slope = (scale * heights[k + 1] * taper[k + 1] - h) / ((start + dx * (k + 1)) - (start + dx * k))
+        else:
+            slope = sign * (scale * slopes[k])
+        out[s] = slope * (t - k) * dx + h
 
 
 @_jit()
