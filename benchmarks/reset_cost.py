@@ -1,12 +1,13 @@
 """The cost of a vector env's reset, today's road synthesis against the road bank, side by side.
 
-For the quarter, half and full car at N cars (default 1024): the wall time of ``reset(seed=s)`` of the native
-vector env with ``road.synthesis: fft`` (today's, every task's) and ``road.synthesis: bank``
-(:mod:`suspension_env.roads.bank`), interleaved, medians over ``--repeats``, their ratio and the 20 ms target
-(issue 25); then one cProfile'd reset of each, split into the road making (the synthesis function), the heights
-under the wheels (``sample_moving``), the 2 s warm-up (``SuspensionCore._warm_up``), the generators made from
-the seeds (Gymnasium's ``np_random``) and the rest; and the bank's one-time synthesis per process. The machine
-is shared: the load average is printed with the figures.
+For the quarter, half and full car at N cars (default 1024): the wall time of ``reset(seed=s)`` (and of
+``reset()``, whose generators go on as an autoreset's: "no seed") of the native vector env with
+``road.synthesis: fft`` (today's, every task's) and ``road.synthesis: bank`` (:mod:`suspension_env.roads.bank`),
+interleaved, medians over ``--repeats``, their ratio and the 20 ms target (issue 25); then one cProfile'd reset
+of each, split into the road making (the synthesis function), the heights under the wheels
+(``sample_moving``), the 2 s warm-up (``SuspensionCore._warm_up``), the generators made from the seeds
+(Gymnasium's ``np_random``) and the rest; and the bank's one-time synthesis per process. The machine is
+shared: the load average is printed with the figures.
 
 Run: ``.venv/bin/python benchmarks/reset_cost.py [--repeats 5] [--cars 1024]``.
 """
@@ -46,7 +47,8 @@ def make(kind: str, synthesis: str, cars: int) -> gym.vector.VectorEnv:
     return env
 
 
-def timed_reset(env: gym.vector.VectorEnv, seed: int) -> float:
+def timed_reset(env: gym.vector.VectorEnv, seed: int | None) -> float:
+    """Seconds of one ``reset(seed=seed)`` (``None``: the generators go on, as an autoreset's)."""
     t = time.perf_counter()
     env.reset(seed=seed)
     return time.perf_counter() - t
@@ -92,21 +94,23 @@ def main() -> None:
 
     print(f"\nreset(seed) of the native vector env, N = {args.cars}, median of {args.repeats} interleaved "
           f"(target {1e3 * TARGET:.0f} ms)")
-    print(f"{'vehicle':<8s} {'synthesis':<9s} {'reset':>9s} {'a car':>9s} {'speed-up':>8s}   "
+    print(f"{'vehicle':<8s} {'synthesis':<9s} {'reset':>9s} {'a car':>9s} {'speed-up':>8s} {'no seed':>9s}   "
           + " ".join(f"{p:>8s}" for p in (*PARTS, "rest")) + "   load   (the parts: ms of one cProfile'd reset)")
     for kind in kinds:
         envs = {s: make(kind, s, args.cars) for s in SYNTHESES}
         runs: dict[str, list[float]] = {s: [] for s in SYNTHESES}
+        unseeded: dict[str, list[float]] = {s: [] for s in SYNTHESES}
         for r in range(args.repeats):
             for s in SYNTHESES:
                 runs[s].append(timed_reset(envs[s], 1 + r))
+                unseeded[s].append(timed_reset(envs[s], None))
         base = statistics.median(runs["fft"])
         for s in SYNTHESES:
             med = statistics.median(runs[s])
             parts = profile(envs[s], 1000)
             split = " ".join(f"{1e3 * parts[p]:8.0f}" for p in (*PARTS, "rest"))
-            print(f"{kind:<8s} {s:<9s} {1e3 * med:7.0f} ms {1e6 * med / args.cars:6.0f} us {base / med:7.1f}x   "
-                  f"{split}   {os.getloadavg()[0]:4.1f}")
+            print(f"{kind:<8s} {s:<9s} {1e3 * med:7.0f} ms {1e6 * med / args.cars:6.0f} us {base / med:7.1f}x "
+                  f"{1e3 * statistics.median(unseeded[s]):6.0f} ms   {split}   {os.getloadavg()[0]:4.1f}")
         del envs
 
 
