@@ -94,14 +94,15 @@ def test_relative_weights_become_the_envs_weights_times_the_factor_and_neighbour
 
 def test_the_polish_ends_where_no_coordinate_step_does_better_on_the_tuning_episodes():
     # after the search no design a factor 1.25 away in one weight (the variants of benchmarks/reference_variants.py)
-    # may do better on the very episodes it was tuned on: the tuned point is a local optimum, not a stopped search
-    r = tune("quarter_class_c", "lqr", trials=3, episodes=4)
-    env = reference_env(get_task("quarter_class_c"), "lqr", num_envs=4, info_signals=True)
+    # may do better on the very episodes it was tuned on: the tuned point is a local optimum, not a stopped search.
+    # Two episodes (the fewest tune takes): the cost is the polish's walk, some 170 designs from the textbook point
+    r = tune("quarter_class_c", "lqr", trials=3, episodes=2)
+    env = reference_env(get_task("quarter_class_c"), "lqr", num_envs=2, info_signals=True)
     try:
         for term in ("tire_load", "travel", "effort"):
             for factor in (1.25, 1 / 1.25):
                 kw = {"reward": {**r.kwargs["reward"], term: r.kwargs["reward"][term] * factor}}
-                other = rollout(env, LQR(env, **kw), 4, TUNING_SEED, record=0).returns.mean()
+                other = rollout(env, LQR(env, **kw), 2, TUNING_SEED, record=0).returns.mean()
                 assert other <= r.tuned_return + 1e-9, (term, factor, other, r.tuned_return)
     finally:
         env.close()
