@@ -64,22 +64,30 @@ references:
     kwargs:
       lqr_reward:
         tire_load: 18.9636
-        travel: 59.6541
-        effort: 0.0
-    tuning_return: -49470.058
-    textbook_return: -52115.279
+        travel: 71.5849
+        effort: 0.00333333
+      horizon: 5
+      samples: 8
+      noise: 0.3
+      noise_correlation: 0.8
+      temperature: 0.1
+      terminal: 1.2
+      terminal_cost: design
+    tuning_return: -43364.296
+    textbook_return: -47067.251
     tuning_episodes:
       first_seed: 1000000
-      episodes: 16
+      episodes: 32
     sampler:
       name: optuna.samplers.TPESampler
       seed: 0
       multivariate: true
-    trials: 0
-    inherited: the base lqr's tuned design weights; the other parameters are the defaults,
-      not searched
-    command: suspension-env tune --task quarter_severe-v1 --controller mpc_rt --inherit
-      --episodes 16 --tuning-seed 1000000 --ship
+    trials: 12
+    polish:
+      rounds: 3
+      converged: false
+    command: suspension-env tune --task quarter_severe-v1 --controller mpc_rt --trials
+      12 --episodes 32 --tuning-seed 1000000 --seed 0 --polish 3 --ship
     date: '2026-12-24'
   skyhook:
     kwargs:
