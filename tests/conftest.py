@@ -49,28 +49,35 @@ SHARED_FIXTURE = (
 
 #: The work units that take longest (an xdist group or a test's node id prefix), longest first: the suite starts
 #: them first (``make test`` runs xdist with ``--no-loadscope-reorder``, which keeps this order), so no long one is
-#: left to the end to run alone on one worker while the other is idle. The seconds are a fresh clone's, on this
-#: machine (2 cores) under a load average of 4-10; a unit not listed runs after these in collection order.
+#: left to the end to run alone on one worker while the other is idle. The seconds were measured on this machine
+#: (2 cores) under a load average of 9 unless said (tests/agents: 4-6); a unit not listed runs after these in
+#: collection order.
 LONGEST_FIRST = (
-    "@ray",  # about 800 s: RAY_MODULES, one after another
-    "tests/app/test_browser.py",  # 170 s
-    "tests/agents/test_zoo.py",  # 130 s
-    "tests/reliability/test_app_load.py",  # 145 s
-    "tests/agents/test_batched_ars.py::test_each_candidates_return_is_sb3s_evaluation_of_it_on_the_car_that_ran_it",
-    "tests/reliability/test_training.py",  # 115 s
+    "@ray",  # RAY_MODULES, one after another: the sweeps (260 s, 153 s), RLlib (131 s set-up), the two-node sweep
+    "tests/app/test_browser.py",  # 4 tests on one app and browser: 510 s under load 9
+    "tests/envs/test_kernel_cache.py",  # 261 s (a cold compile)
+    "tests/reliability/test_training.py",  # 200 s
     "tests/benchmark/test_tune.py::test_the_polish_ends_where_no_coordinate_step_does_better_on_the_tuning_episodes",
-    "tests/reliability/test_interrupts.py::test_a_signal_during_dagger_checkpoints_the_imitation_and_the_resume_continues_it",
-    "tests/reliability/test_run_folder.py",
-    "tests/envs/test_kernel_cache.py",  # 63 s
-    "tests/agents/test_train.py",
-    "tests/agents/test_imitation.py::test_short_dagger_run_tracks_the_teacher",  # 56 s
-    "tests/reliability/test_interrupts.py",
-    "tests/reproduction/",
-    "tests/analysis/test_reference.py",
-    "tests/models/test_stepper.py::test_matches_solve_ivp_reference_on_the_report_bump",
-    "tests/models/test_full_car.py::test_one_sided_bump_agrees_with_solve_ivp",
-    "tests/models/test_no_nan.py",
-    "tests/models/test_exact.py::test_nonlinear_quarter_car_matches_an_independent_ode",
+    "tests/agents/test_batched_ars.py::test_each_candidates_return_is_sb3s_evaluation_of_it_on_the_car_that_ran_it",
+    "tests/agents/test_zoo.py",  # 130 s at load 4-6
+    "tests/reproduction/",  # 120 s
+    "tests/analysis/test_reference.py::test_full_car_reference_steady_roll_matches_the_frequency_response",  # 120 s
+    "tests/reliability/test_interrupts.py",  # 8 tests of 60-117 s
+    "tests/app/test_server.py::test_every_tab_answers_over_http_with_its_own_form",  # 55-102 s
+    "tests/benchmark/test_leaderboard.py",  # 100 s, 39 s
+    "tests/app/test_full_car.py::test_the_rear_view_rolls_with_the_body_and_puts_each_wheel_on_its_track",  # 96 s
+    "tests/reliability/test_app_load.py",  # 90 s set-up
+    "tests/benchmark/test_run.py",  # 81 s, 46 s
+    "tests/models/test_exact.py::test_nonlinear_quarter_car_matches_an_independent_ode",  # 80 s, 72 s
+    "tests/reliability/test_run_folder.py",  # 79 s
+    "tests/benchmark/test_tune.py",  # 51-80 s each
+    "tests/analysis/test_reference.py",  # 72 s
+    "tests/models/test_full_car.py::test_one_sided_bump_agrees_with_solve_ivp",  # 70 s
+    "tests/evaluation/test_evaluate.py::test_the_mpc_reports_its_solve_times_in_the_table_and_the_json",  # 65 s
+    "tests/reliability/test_cli_inputs.py::test_train_config_yaml_errors_name_the_file",  # 55-63 s
+    "tests/agents/test_imitation.py::test_short_dagger_run_tracks_the_teacher",  # 56 s at load 4-6
+    "tests/agents/test_train.py",  # 51 s, 52 s at load 4-6
+    "tests/evaluation/test_video.py",  # 56 s, 51 s
 )
 
 
