@@ -94,6 +94,15 @@ quarter_course (10 s, the same seeds) the short horizon is enough: ``mpc_rt`` -8
 ``lqr`` and +248 [+158, +337] over ``lqr_t40``; around the travel-40 LQR -8870, +314 [+206, +422] over it. The
 best horizon is the task's: a parameter for the tuner.
 
+Tuned (``suspension-env tune --controller mpc_rt``; its space in :mod:`suspension_env.benchmark.spaces`): around
+quarter_severe's tuned LQR, with the default ``terminal_cost="reward"`` every perturbation cost return on the 32
+training episodes from seed 1 000 000 (``mpc_rt`` -575 [-1069, -81] below the tuned LQR; H 8 x 16 samples -361
+[-803, +81]): the short horizon, priced by the env's weights, pulled the action back toward the untuned LQR.
+Priced by the base's design weights (``"design"``) the same sizes gave +61 [-190, +311] and +228 [-12, +468]. The
+tuned design (12 TPE trials and 3 polish rounds, 69 designs: ``"design"``, terminal 1.2, travel weight x1.2 over
+the LQR's, H 5 x 8) returns +401.7 [+213.2, +590.1] over the tuned LQR on the task's 32 held-out episodes
+(``benchmarks/mpc_heldout.py``); on quarter_course the inherited ``mpc_rt`` +226.2 [+153.5, +298.9].
+
 Time per env-step, the single env, on this machine's 2 cores shared with other work (load 4.5 while
 measured; ``benchmarks/mpc_timing.py --episodes 1``), median / p95 / max in ms, beside the LQR's 0.13-0.21
 and the env's 0.08-0.24 (medians):
