@@ -30,6 +30,10 @@ from suspension_env.roads import HalfSineBump
 
 from .test_compute import body_mode_damping
 
+#: how long a wait for the page may take, against a hang only: on a machine loaded to 4x its cores the app's first
+#: analysis (it loads every shipped pretrained policy) took over 90 s, a full-page screenshot over 30 s
+WAIT_S = 300
+
 CHROMIUM_ARGS = ["--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run", "--disable-background-networking",
                  "--disable-component-update", "--disable-sync"]
 
@@ -61,7 +65,7 @@ def app_url() -> Iterator[str]:
                             stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
     url = f"http://127.0.0.1:{port}/"
     try:
-        deadline = time.monotonic() + 180  # against a hang only
+        deadline = time.monotonic() + WAIT_S
         while True:
             try:
                 with urllib.request.urlopen(url, timeout=2) as r:
@@ -71,7 +75,7 @@ def app_url() -> Iterator[str]:
                 if proc.poll() is not None:
                     raise RuntimeError(f"the app exited: {proc.stdout.read() if proc.stdout else ''}") from None
                 if time.monotonic() > deadline:
-                    raise RuntimeError("the app did not answer within 180 s") from None
+                    raise RuntimeError(f"the app did not answer within {WAIT_S} s") from None
                 time.sleep(0.3)
         yield url
     finally:
@@ -95,6 +99,7 @@ def chromium_page(url: str | None = None) -> Iterator[object]:
         browser = p.chromium.launch(executable_path=exe, args=CHROMIUM_ARGS)
         try:
             pg = browser.new_page(viewport={"width": 1400, "height": 1000})
+            pg.set_default_timeout(WAIT_S * 1000)  # every wait, the screenshot's too (Playwright's default is 30 s)
             if url is not None:
                 pg.goto(url)
             yield pg
@@ -108,11 +113,11 @@ def page(app_url: str) -> Iterator[object]:
         yield pg
 
 
-def _text_when(pg: object, element_id: str, predicate: str, timeout_ms: float = 90_000) -> str:
+def _text_when(pg: object, element_id: str, predicate: str) -> str:
     """The text of ``#element_id`` once the JavaScript ``predicate`` of its text ``t`` holds."""
     pg.wait_for_function(  # type: ignore[attr-defined]
         f"(e => e !== null && (t => {predicate})(e.textContent))(document.getElementById('{element_id}'))",
-        timeout=timeout_ms)
+        timeout=WAIT_S * 1000)
     return str(pg.inner_text(f"#{element_id}"))  # type: ignore[attr-defined]
 
 
@@ -138,7 +143,7 @@ def test_changing_the_damping_updates_the_panel(page: object, tmp_path: Path) ->
     # the bump animation plays by itself after a redraw: its slider leaves t = 0
     pg.wait_for_function(  # type: ignore[attr-defined]
         "(e => e !== null && e.textContent.startsWith('t = ') && e.textContent !== 't = 0.00 s')"
-        "(document.querySelector('#quarter-animation g.slider-container text'))", timeout=120_000)
+        "(document.querySelector('#quarter-animation g.slider-container text'))", timeout=WAIT_S * 1000)
     shot = tmp_path / "app.png"
     pg.screenshot(path=str(shot), full_page=True)  # type: ignore[attr-defined]
     assert shot.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and shot.stat().st_size > 50_000
@@ -152,16 +157,16 @@ def test_negative_mass_shows_a_message_and_keeps_the_plots(page: object) -> None
     _text_when(pg, "quarter-value-damping_ratio", "t !== '…'")
     pg.fill("#quarter-ms", "-350")  # type: ignore[attr-defined]
     pg.press("#quarter-ms", "Enter")  # type: ignore[attr-defined]
-    msg = _text_when(pg, "quarter-error", "t.length > 0", 120_000)
+    msg = _text_when(pg, "quarter-error", "t.length > 0")
     assert msg == "Sprung mass ms (kg): must be > 0, got -350"
     # the last valid plots stay: the response figure still has its curves
     assert pg.locator("#quarter-response .scatterlayer .trace").count() > 0  # type: ignore[attr-defined]
     pg.fill("#quarter-ms", "")  # type: ignore[attr-defined]
     pg.press("#quarter-ms", "Enter")  # type: ignore[attr-defined]
-    assert _text_when(pg, "quarter-error", "t.includes('enter a number')", 120_000) == "Sprung mass ms (kg): enter a number"
+    assert _text_when(pg, "quarter-error", "t.includes('enter a number')") == "Sprung mass ms (kg): enter a number"
     pg.fill("#quarter-ms", "350")  # type: ignore[attr-defined]
     pg.press("#quarter-ms", "Enter")  # type: ignore[attr-defined]
-    assert _text_when(pg, "quarter-error", "t.length === 0", 60_000) == ""
+    assert _text_when(pg, "quarter-error", "t.length === 0") == ""
 
 
 def test_half_car_tab(page: object) -> None:
@@ -196,6 +201,6 @@ def test_full_car_tab(page: object) -> None:
     # a seat outside the footprint: the package's message, the results stay
     pg.fill("#full-point_y", "2")  # type: ignore[attr-defined]
     pg.press("#full-point_y", "Enter")  # type: ignore[attr-defined]
-    msg = _text_when(pg, "full-error", "t.length > 0", 120_000)
+    msg = _text_when(pg, "full-error", "t.length > 0")
     assert msg.startswith("Seat position (m): seat must lie within the full car's corners")
     assert pg.inner_text("#full-value-max_roll") == roll  # type: ignore[attr-defined]
