@@ -58,7 +58,6 @@ LONGEST_FIRST = (
     "tests/envs/test_kernel_cache.py",  # 261 s (a cold compile)
     "tests/reliability/test_training.py",  # 200 s
     "tests/benchmark/test_tune.py::test_the_polish_ends_where_no_coordinate_step_does_better_on_the_tuning_episodes",
-    "tests/agents/test_batched_ars.py::test_each_candidates_return_is_sb3s_evaluation_of_it_on_the_car_that_ran_it",
     "tests/agents/test_zoo.py",  # 130 s at load 4-6
     "tests/reproduction/",  # 120 s
     "tests/analysis/test_reference.py::test_full_car_reference_steady_roll_matches_the_frequency_response",  # 120 s
