@@ -68,9 +68,11 @@ _SKY = Param("zeta_sky", 0.02, 5.0, log=True, help="skyhook damping ratio of the
 # on these tasks the tuned ground damping is often none at all (off, below the log range)
 _GROUND = Param("zeta_ground", 1e-4, 2.0, log=True, zero=True, help="groundhook damping ratio of the unsprung mass")
 
-# the real-time MPC: its base LQR's design weights and its own sampling parameters, inside the real-time budget
-# (horizon <= 8 periods and <= 16 samples with the mean road future keep its p95 step time inside the 10 ms control
-# period of the single env on this machine: benchmarks/mpc_timing.py); its cost is the env's reward, not searched
+# the real-time MPC: its base LQR's design weights and its own sampling parameters, sized for the real-time budget
+# (horizon <= 8 periods, <= 16 samples, the mean road future). benchmarks/mpc_timing.py times the costliest corner
+# (rt_max) beside the defaults and the shipped tuned design: under a load of 5-8, p95 16.2 ms for 8 x 16 against
+# 10.5 ms for the defaults (4.2 ms at load 4.5) and 9.95 ms for quarter_severe's tuned 5 x 8; check a tuned design's
+# p95 there. Its cost is the env's reward, not searched
 _MPC_RT = (*_weights("tire_load", "travel", "effort", key="lqr_reward"),
            Param("horizon", 2, 8, integer=True, help="prediction horizon, control periods"),
            Param("samples", 4, 16, integer=True, help="candidate plans per step"),
