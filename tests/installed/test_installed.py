@@ -63,15 +63,21 @@ def test_the_wheel_claims_no_top_level_agents():
     """The training pipeline is installed as suspension_env.agents (pyproject's package-dir), never as a top-level
     ``agents`` (the import name of other distributions, such as openai-agents): not in the wheel's RECORD, not in
     its top_level.txt, not importable."""
+    import importlib.machinery
     import importlib.metadata
-    import importlib.util
 
-    dist = importlib.metadata.distribution("suspension-env")
-    roots = {Path(str(f)).parts[0] for f in dist.files or ()}
+    # the installed wheel's own metadata, read from its site-packages (a checkout on sys.path, which pytest may put
+    # there, holds the editable install's suspension_env.egg-info under the same name)
+    dists = [d for d in importlib.metadata.distributions(path=[str(INSTALLED.parent)])
+             if d.metadata["Name"] == "suspension-env"]
+    assert len(dists) == 1, [str(getattr(d, "_path", d)) for d in dists]
+    dist = dists[0]
+    # the files under site-packages (the console script's ../../../bin/suspension-env lies outside it)
+    roots = {Path(str(f)).parts[0] for f in dist.files or () if not str(f).startswith("..")}
     assert "agents" not in roots and "agents.py" not in roots, sorted(roots)
     assert {r for r in roots if not r.endswith((".dist-info", ".pth"))} == {"suspension_env"}, sorted(roots)
     assert (dist.read_text("top_level.txt") or "suspension_env").split() == ["suspension_env"]
-    assert importlib.util.find_spec("agents") is None
+    assert importlib.machinery.PathFinder.find_spec("agents", [str(INSTALLED.parent)]) is None
     recorded = {str(f) for f in dist.files or ()}
     for module in ("__init__", "algorithms", "config", "run", "run_folder", "sb3", "rllib"):
         assert f"suspension_env/agents/{module}.py" in recorded, f"the wheel lacks suspension_env/agents/{module}.py"
@@ -140,7 +146,7 @@ def test_a_command_without_its_extra_names_the_extra(tmp_path, args, extra):
 @pytest.mark.train_extra
 def test_train_extra_imports_suspension_env_agents():
     """With the train extra the training pipeline imports from the installed package, each module once."""
-    import importlib.util
+    import importlib.machinery
 
     import suspension_env.agents
     from suspension_env.agents.algorithms import ALGORITHMS
@@ -151,7 +157,7 @@ def test_train_extra_imports_suspension_env_agents():
     assert callable(train) and {"PPO", "SAC", "TD3", "ARS", "FastPPO", "rllib_ppo"} <= set(ALGORITHMS)
     assert algorithm_class("ARS").__module__ == "suspension_env.agents.batched_ars"
     assert not [m for m in sys.modules if m == "agents" or m.startswith("agents.")]
-    assert importlib.util.find_spec("agents") is None
+    assert importlib.machinery.PathFinder.find_spec("agents", [str(INSTALLED.parent)]) is None
 
 
 @pytest.mark.train_extra
