@@ -250,11 +250,12 @@ def test_a_sweep_whose_trials_errored_does_not_exit_0(monkeypatch, tmp_path, cap
 
 
 def test_a_killed_worker_is_retried_and_an_interrupted_sweep_resumes_without_rerunning_finished_trials(tmp_path):
-    """One sweep of 3 trials, one at a time: the first trial's worker is killed (SIGKILL) after its third
+    """One sweep of 2 trials, one at a time: the first trial's worker is killed (SIGKILL) after its third
     checkpoint, and retried from it; once a trial has finished the sweep gets SIGTERM; ``--resume`` then
-    runs the rest without running the finished trials again."""
+    runs the rest without running the finished trials again (2 trials are enough: the killed one finishes, the
+    other is left to the resume)."""
     out = tmp_path / "out"
-    path = write_sweep(tmp_path, timesteps=1536, num_samples=3, max_concurrent=1)
+    path = write_sweep(tmp_path, timesteps=768, num_samples=2, max_concurrent=1)
     proc = subprocess.Popen(sweep_cmd("--config", str(path), "--out", str(out)), cwd=ROOT, stdout=subprocess.PIPE,
                             stderr=subprocess.STDOUT, text=True)
 
@@ -283,18 +284,18 @@ def test_a_killed_worker_is_retried_and_an_interrupted_sweep_resumes_without_rer
     res = run_sweep("--config", str(path), "--resume", str(out))
     assert res.returncode == 0, res.stderr[-3000:]
     trials = {t["trial_id"]: t for t in json.loads((out / "results.json").read_text())["trials"]}
-    assert len(trials) == 3 and all(t["status"] == "completed" and t["timesteps"] >= 1536 for t in trials.values())
+    assert len(trials) == 2 and all(t["status"] == "completed" and t["timesteps"] >= 768 for t in trials.values())
     # the killed trial was retried from its own verified checkpoint, not started over
     resumes = json.loads((out / "runs" / killed / "resumes.json").read_text())
     assert resumes[0]["timesteps"] > 0 and resumes[0]["verified"] and trials[killed]["resumes"] >= 1
     # no gap in its records: an evaluation at every 128 steps (the one at the retried step too), all of them
     # counted in the table, and ASHA's clock (Tune's records of the trial) going on across the retry
-    assert evaluation_steps(out / "runs" / killed) == list(range(128, 1537, 128))
+    assert evaluation_steps(out / "runs" / killed) == list(range(128, 769, 128))
     for t in trials.values():
         assert t["evaluations"] == len(evaluation_steps(Path(t["run"]))), t
     records = [json.loads(line) for line in (out / "tune" / f"trial_{killed}" / "result.json").read_text().splitlines()]
     clock = [r["evaluations"] for r in records]
-    assert clock == sorted(clock) and clock[-1] == 12, clock  # Tune's training_iteration restarts at 1 on a retry
+    assert clock == sorted(clock) and clock[-1] == 6, clock  # Tune's training_iteration restarts at 1 on a retry
     for p in done:  # the trials finished before the interruption were not run again
         assert (p / "status.json").stat().st_mtime_ns == stamps[p.name]
         assert (p / "command.txt").read_text() == commands[p.name]
