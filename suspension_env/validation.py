@@ -76,6 +76,15 @@ def check_int(name: str, value: Any, minimum: int | None = None, maximum: int | 
     return out
 
 
+def check_choice(name: str, value: Any, allowed: Sequence[str]) -> str:
+    """``value``, a string that is one of ``allowed`` (``TypeError`` for another type, ``ValueError`` otherwise)."""
+    if not isinstance(value, str):
+        raise TypeError(f"{name} must be a string, one of {list(allowed)}, got {type(value).__name__} {value!r}")
+    if value not in allowed:
+        raise ValueError(f"{name} must be one of {list(allowed)}, got {value!r}")
+    return value
+
+
 def check_speed(name: str, value: Any, unit: str = "m/s") -> float:
     """A speed > 0 and at most :data:`MAX_SPEED`; ``unit`` is ``"m/s"`` (the API) or ``"km/h"`` (the CLI flags),
     the unit ``value`` is in and the message speaks."""

@@ -6,7 +6,8 @@ numbers, so the objective is deterministic and two designs differ by their own m
 The tuning seeds must stay out of every task's held-out episodes (:func:`~suspension_env.tasks.check_not_heldout`);
 the default block starts at :data:`TUNING_SEED`. The sampler is Optuna's TPE, seeded, multivariate; the first
 trial is the textbook design (the constructor's defaults), so the tuned design is never worse than it on the
-tuning episodes. The space of each controller is :data:`~.spaces.TUNING_SPACES`.
+tuning episodes; a controller built around a base LQR (:data:`INHERITS`) tries next its textbook design around
+the task's shipped tuned base. The space of each controller is :data:`~.spaces.TUNING_SPACES`.
 
 Why Optuna: the field's standard for hyperparameter search (RL Zoo and Ray Tune use it), seeded and
 reproducible, with categorical and log-scale parameters in one space; TPE needs no gradient and tolerates the
@@ -277,23 +278,30 @@ INHERITS: dict[str, tuple[str, str]] = {"mpc": ("lqr", "lqr_reward"), "mpc_rt": 
                                          "mpc_preview": ("lqr_preview", "lqr_reward")}
 
 
+def _tuned_base(spec: TaskSpec, controller: str) -> tuple[str, dict[str, float] | None]:
+    """The keyword argument that takes the base LQR's design weights (:data:`INHERITS`), and the weights of the
+    task's shipped tuned base (None when it is not shipped)."""
+    from ..tasks.references import tuned_kwargs  # noqa: PLC0415
+
+    base, key = INHERITS[controller]
+    tuned = tuned_kwargs(spec, base)
+    return key, (dict(tuned["reward"]) if tuned is not None and "reward" in tuned else None)
+
+
 def _inherited_point(spec: TaskSpec, controller: str, space: tuple[Param, ...], env_weights: Any) -> dict | None:
     """The textbook point of a controller built around a base LQR (:data:`INHERITS`) with the base's shipped tuned
     design weights, relative to the env's (a weight of 0, off, enters at its range's lower bound: a log-scale trial
     cannot hold 0; the polish may step to 0 again); None without a shipped tuned base."""
-    from ..tasks.references import tuned_kwargs  # noqa: PLC0415
-
     if controller not in INHERITS:
         return None
-    base, key = INHERITS[controller]
-    tuned = tuned_kwargs(spec, base)
-    if tuned is None or "reward" not in tuned:
+    key, weights = _tuned_base(spec, controller)
+    if weights is None:
         return None
     point = textbook_point(space, _defaults(controller))
     for p in space:
         head, _, term = p.name.partition(".")
-        if head == key and p.relative and term in tuned["reward"]:
-            rel = float(tuned["reward"][term]) / float(getattr(env_weights, term))
+        if head == key and p.relative and term in weights:
+            rel = float(weights[term]) / float(getattr(env_weights, term))
             point[p.name] = min(max(rel, float(p.low)), float(p.high))  # type: ignore[arg-type]
     return point
 
@@ -303,20 +311,18 @@ def inherit(task: str | TaskSpec, controller: str, episodes: int = 16, first_see
     shipped tuned LQR's, its other parameters (horizon, samples, noise, temperature) the defaults. Nothing is
     searched (a trial of ``mpc_rt`` on 48 episodes takes minutes, of ``mpc`` most of an hour); the record says so
     (``trials: 0``, ``inherited``) and gives both designs' mean return on ``episodes`` tuning episodes."""
-    from ..tasks.references import tuned_kwargs  # noqa: PLC0415
-
     spec = task if isinstance(task, TaskSpec) else get_task(task)
     if controller not in INHERITS:
         raise ValueError(f"--inherit: {controller!r} has no base to inherit from; inheriting: {sorted(INHERITS)}")
-    base, key = INHERITS[controller]
-    base_kwargs = tuned_kwargs(spec, base)
-    if base_kwargs is None or "reward" not in base_kwargs:
+    base = INHERITS[controller][0]
+    key, weights = _tuned_base(spec, controller)
+    if weights is None:
         raise ValueError(f"--inherit: {controller} on {spec.id} inherits the tuned {base}, which is not shipped yet "
                          f"(suspension-env tune --task {spec.name} --controller {base} --ship)")
     episodes = check_int("--episodes", episodes, 2, 10_000)
     check_not_heldout("--tuning-seed", first_seed, episodes)
     venv, returns_of = _episodes(spec, controller, episodes, first_seed)
-    kwargs = {key: dict(base_kwargs["reward"])}
+    kwargs = {key: weights}
     try:
         tuned = returns_of(kwargs)
         textbook = returns_of({})

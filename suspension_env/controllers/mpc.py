@@ -133,7 +133,7 @@ import scipy.linalg
 
 from ..envs.config import RewardConfig
 from ..envs.core import SuspensionCore
-from ..validation import FLOAT_BYTES, MAX_BYTES, check_int
+from ..validation import FLOAT_BYTES, MAX_BYTES, check_choice, check_int
 from .base import Controller
 from .lqr import LQR, LQRDesign, PreviewLQR, lqr_design
 from .mpc_qp import FORMULATIONS, LinearMPC, PreviewLinearMPC, prediction, qp_template, qp_values
@@ -356,12 +356,7 @@ class MPC(Controller):
         self.road_samples = _int_in("road_samples", kw["road_samples"], 1, MAX_ROAD_SAMPLES)
         self.road_memory = _real_in("road_memory", kw["road_memory"], 0.0, 3600.0, open_low=True)
         self.terminal = _real_in("terminal", kw["terminal"], 0.0, 100.0)
-        if not isinstance(kw["terminal_cost"], str):
-            raise TypeError(f"terminal_cost must be a string, one of {list(TERMINAL_COSTS)}, got "
-                            f"{type(kw['terminal_cost']).__name__} {kw['terminal_cost']!r}")
-        if kw["terminal_cost"] not in TERMINAL_COSTS:
-            raise ValueError(f"terminal_cost must be one of {list(TERMINAL_COSTS)}, got {kw['terminal_cost']!r}")
-        self.terminal_cost = kw["terminal_cost"]
+        self.terminal_cost = check_choice("terminal_cost", kw["terminal_cost"], TERMINAL_COSTS)
         self.seed = _int_in("seed", kw["seed"], 0)
         L = self.layout
         act = L.actuator
