@@ -63,7 +63,7 @@ def cmd_tune(args: argparse.Namespace) -> int:
                 print(f"  shipped to {ship(r)}")
             continue
         r = tune(task, name, args.trials, args.episodes, args.tuning_seed, args.seed, out / name,
-                 progress=not args.no_progress, polish=args.polish)
+                 progress=not args.no_progress, polish=args.polish, polish_moves=args.polish_moves)
         results.append(r)
         gain = r.tuned_return - r.textbook_return
         print(f"{task.id} {name}: tuning return {r.tuned_return:.1f} (textbook {r.textbook_return:.1f}, "
@@ -79,7 +79,7 @@ def cmd_tune(args: argparse.Namespace) -> int:
 def add_tune_parser(subparsers: Any) -> None:
     """Add the ``tune`` subcommand to the ``suspension-env`` sub-parsers."""
     from .spaces import tunable_names
-    from .tune import POLISH_ROUNDS, TUNING_EPISODES, TUNING_SEED, TUNING_TRIALS
+    from .tune import POLISH_MOVES, POLISH_ROUNDS, TUNING_EPISODES, TUNING_SEED, TUNING_TRIALS
 
     p = subparsers.add_parser(
         "tune", help="tune a classical controller for a task's own return on training episodes (Optuna TPE)",
@@ -100,6 +100,10 @@ def add_tune_parser(subparsers: Any) -> None:
     p.add_argument("--polish", type=int_at_least(0, 100), default=POLISH_ROUNDS,
                    help="the most rounds of coordinate steps after the trials (default %(default)s; the polish ends "
                         "earlier where a round at its smallest step finds nothing better: converged)")
+    p.add_argument("--polish-moves", choices=POLISH_MOVES, default="best",
+                   help="what a polish round keeps: 'best', the best single coordinate step from the round's start "
+                        "(default); 'every', each parameter's best step in turn, the next stepping from there (a "
+                        "coordinate sweep, fewer rounds when several parameters still gain)")
     p.add_argument("--out", default=None, metavar="DIR", help="output folder (default runs/tune/<task>)")
     p.add_argument("--inherit", action="store_true",
                    help="for mpc, mpc_rt, mpc_preview: take the tuned base LQR's design weights (searching nothing; "

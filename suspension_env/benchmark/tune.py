@@ -35,7 +35,7 @@ from ..evaluation.rollout import rollout
 from ..extras import require_extra
 from ..tasks import TaskSpec, check_not_heldout, get_task
 from ..tasks.references import reference_env, reference_file
-from ..validation import check_int
+from ..validation import check_choice, check_int
 from .spaces import Param, space_for, textbook_point, to_kwargs
 
 #: the first seed of the default tuning episodes (training seeds: far from every held-out block, 9 000 000 on)
@@ -49,6 +49,8 @@ POLISH_ROUNDS = 80
 #: the first and the smallest polish step (a factor 1.2 and 1.025 on a log scale; 5 % and 0.6 % of a linear range)
 POLISH_STEP = 0.2
 POLISH_MIN_STEP = 0.025
+#: what a polish round keeps (:func:`tune`'s ``polish_moves``): the round's best step, or every parameter's in turn
+POLISH_MOVES = ("best", "every")
 
 
 @dataclass
@@ -75,6 +77,8 @@ class TuneResult:
     polish: int = POLISH_ROUNDS
     polish_rounds: int = 0
     converged: bool = False
+    #: what each polish round kept (:data:`POLISH_MOVES`)
+    polish_moves: str = "best"
 
     @property
     def best_so_far(self) -> list[float]:
@@ -89,6 +93,7 @@ class TuneResult:
             return (f"suspension-env tune --task {self.task.id} --controller {self.controller} --inherit "
                     f"--episodes {self.episodes} --tuning-seed {self.first_seed} --ship")
         polish = f" --polish {self.polish}" if self.polish != POLISH_ROUNDS else ""
+        polish += f" --polish-moves {self.polish_moves}" if self.polish_moves != "best" else ""
         return (f"suspension-env tune --task {self.task.id} --controller {self.controller} --trials {self.trials} "
                 f"--episodes {self.episodes} --tuning-seed {self.first_seed} --seed {self.seed}{polish} --ship")
 
@@ -101,7 +106,8 @@ class TuneResult:
             "tuning_episodes": {"first_seed": self.first_seed, "episodes": self.episodes},
             "sampler": {"name": "optuna.samplers.TPESampler", "seed": self.seed, "multivariate": True},
             "trials": self.trials,
-            **({} if self.inherited else {"polish": {"rounds": self.polish_rounds, "converged": self.converged}}),
+            **({} if self.inherited else {"polish": {"rounds": self.polish_rounds, "converged": self.converged,
+                                                    "moves": self.polish_moves}}),
             **({"inherited": f"the base {self.inherited}'s tuned design weights; the other parameters are the "
                              "defaults, not searched"} if self.inherited else {}),
             "command": self.command(),
@@ -188,15 +194,19 @@ def _neighbours(point: dict[str, Any], space: tuple[Param, ...], step: float) ->
 
 def tune(task: str | TaskSpec, controller: str, trials: int = TUNING_TRIALS, episodes: int = TUNING_EPISODES,
          first_seed: int = TUNING_SEED, seed: int = 0, out: str | Path | None = None,
-         progress: bool = False, polish: int = POLISH_ROUNDS) -> TuneResult:
+         progress: bool = False, polish: int = POLISH_ROUNDS, polish_moves: str = "best") -> TuneResult:
     """Tune ``controller`` for ``task`` (see the module docstring); with ``out``, write ``tuning.csv``,
     ``convergence.png`` and ``reference.yaml`` there. After the TPE trials, at most ``polish`` rounds of
     coordinate steps around the best point (each parameter up and down by ``step``, stopping at its bounds: 20 %
     of a log-scale value, 5 % of a linear range, the next integer; the step halves when a round finds nothing
     better and doubles, up to its first size, when one does; the polish ends when a round at
-    :data:`POLISH_MIN_STEP` finds nothing) settle it where no coordinate step does better on the tuning episodes."""
+    :data:`POLISH_MIN_STEP` finds nothing) settle it where no coordinate step does better on the tuning episodes.
+    ``polish_moves`` says what a round keeps: ``"best"``, the best of the steps from the round's start (one move a
+    round); ``"every"``, each parameter's best step in turn, the next parameter stepping from there (a coordinate
+    sweep: as many moves a round as parameters, so fewer rounds where several parameters still gain)."""
     step = POLISH_STEP
     polish = check_int("polish", polish, 0, 100)
+    polish_moves = check_choice("polish_moves", polish_moves, POLISH_MOVES)
     spec = task if isinstance(task, TaskSpec) else get_task(task)
     if controller not in CONTROLLERS:
         raise ValueError(f"--controller: unknown controller {controller!r}; the controllers are {sorted(CONTROLLERS)}")
@@ -239,20 +249,24 @@ def tune(task: str | TaskSpec, controller: str, trials: int = TUNING_TRIALS, epi
         best_params, best_value = dict(study.best_trial.params), float(study.best_value)
         rounds, converged = 0, False
         for _ in range(polish):  # coordinate steps around the best point (see the docstring)
-            variants = _neighbours(best_params, space, step)
-            if not variants:
+            if not _neighbours(best_params, space, step):
                 converged = True
                 break
             rounds += 1
             before = best_value
-            for v in variants:
-                try:
-                    value = value_of(v)
-                except catch:
-                    value = math.nan
-                history.append((v, value))
-                if value > best_value:
-                    best_params, best_value = v, value
+            # "best": every variant is a step from the round's start, the best one is kept; "every": the parameters
+            # in turn, each step from the point the previous parameters' kept moves reached (a coordinate sweep)
+            groups = [space] if polish_moves == "best" else [(p,) for p in space]
+            for group in groups:
+                start = best_params
+                for v in _neighbours(start, group, step):
+                    try:
+                        value = value_of(v)
+                    except catch:
+                        value = math.nan
+                    history.append((v, value))
+                    if value > best_value:
+                        best_params, best_value = v, value
             if best_value > before:  # a step that pays is tried again, and up to twice as far
                 step = min(2 * step, POLISH_STEP)
             elif step <= POLISH_MIN_STEP:
@@ -267,7 +281,7 @@ def tune(task: str | TaskSpec, controller: str, trials: int = TUNING_TRIALS, epi
         venv.close()
     result = TuneResult(spec, controller, kwargs, float(tuned.mean()), float(textbook.mean()), [v for _, v in history],
                         [p for p, _ in history], episodes, first_seed, seed, trials, tuned, textbook,
-                        polish=polish, polish_rounds=rounds, converged=converged)
+                        polish=polish, polish_rounds=rounds, converged=converged, polish_moves=polish_moves)
     if out is not None:
         result.files = write_tuning(result, Path(out))
     return result

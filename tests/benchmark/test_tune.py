@@ -108,6 +108,39 @@ def test_the_polish_ends_where_no_coordinate_step_does_better_on_the_tuning_epis
         env.close()
 
 
+def test_either_polish_ends_at_a_known_optimum_and_the_coordinate_sweep_needs_fewer_designs(monkeypatch):
+    # A separable objective with a hand-known optimum in place of the rollouts: minus the squared log distance of
+    # each LQR design weight (relative to the reward's) from its target. From the textbook point (all 1), a polish
+    # converged at the smallest step (a factor 1.025) has no coordinate step left that gains, so each weight is
+    # within a factor sqrt(1.025) of its target. On a separable objective a sweep moves every weight each round and
+    # a best-step round moves one, so the sweep needs fewer designs.
+    target = {"tire_load": 2.0, "travel": 0.5, "effort": 4.0}
+    real, seen = tune_module._episodes, {}
+
+    def episodes(spec, controller, n, first_seed):
+        venv, _ = real(spec, controller, n, first_seed)
+        weights = seen["weights"] = venv.unwrapped.config.reward
+
+        def returns_of(kwargs):
+            rel = {t: kwargs.get("reward", {}).get(t, getattr(weights, t)) / getattr(weights, t) for t in target}
+            return np.full(n, -sum(np.log(rel[t] / target[t]) ** 2 for t in target))
+
+        return venv, returns_of
+
+    monkeypatch.setattr(tune_module, "_episodes", episodes)
+    runs = {m: tune("quarter_class_c", "lqr", trials=1, episodes=2, polish=100, polish_moves=m)
+            for m in ("best", "every")}
+    weights = seen["weights"]
+    for moves, r in runs.items():
+        assert r.converged and r.record()["polish"]["moves"] == moves
+        for t, want in target.items():
+            assert abs(np.log(r.kwargs["reward"][t] / getattr(weights, t) / want)) <= np.log(1.025) / 2 + 1e-9, (moves, t)
+        assert ("--polish-moves every" in r.command()) == (moves == "every")
+    assert len(runs["every"].values) < len(runs["best"].values)
+    with pytest.raises(ValueError, match="polish_moves"):
+        tune("quarter_class_c", "lqr", trials=1, episodes=2, polish_moves="all")
+
+
 def test_a_shipped_reference_builds_the_tuned_controller_and_evaluate_uses_it(refs_dir, capsys):
     r = tune("quarter_severe", "skyhook", trials=2, episodes=2, polish=0)
     r.kwargs = {"zeta_sky": 2.5, "passive_share": 0.2}  # a design far from the textbook one, to tell them apart
