@@ -36,7 +36,7 @@ from .inputs import (
     text_fields,
 )
 from .layout import page
-from .service import AnalysisService
+from .service import TIMEOUT, AnalysisService
 
 _HIDDEN, _SHOWN = {"display": "none"}, {"display": "block"}
 SPARE_THREADS = 4  # server threads beyond the admitted analysis requests: the page, its assets, cached answers
@@ -156,22 +156,23 @@ def _stop_on_sigterm() -> None:
 
 
 def serve(host: str = "127.0.0.1", port: int = 8050, debug: bool = False, workers: int | None = None,
-          waiting: int | None = None, following: int | None = None) -> None:
+          waiting: int | None = None, following: int | None = None, timeout: float = TIMEOUT) -> None:
     """Serve the page on ``http://host:port/`` until interrupted (Ctrl+C or SIGTERM).
 
     The server is waitress with a thread for each request the analyses may hold plus ``SPARE_THREADS``; the
     analyses run in ``workers`` processes (default: one per CPU) at a lower priority, at most ``waiting`` more
     wait for a worker (default ``2 * workers``) and ``following`` requests for an identical request's analysis
     (default ``8 * workers``); further ones are answered "busy, try again in a few seconds" at once, and answers
-    are cached by scenario (:mod:`.service`). So the page and cached answers never wait behind analyses.
-    Request bodies are bounded (:data:`~.callbacks.MAX_BODY`, HTTP 413). A ``host`` other than a loopback
-    address prints a warning first: the page has no authentication. ``debug`` runs Dash's development server
-    instead (reloader, error pop-ups; one request at a time).
+    are cached by scenario (:mod:`.service`). So the page and cached answers never wait behind analyses. A
+    request waits at most ``timeout`` seconds for its analysis (default 120 s). Request bodies are bounded
+    (:data:`~.callbacks.MAX_BODY`, HTTP 413). A ``host`` other than a loopback address prints a warning first: the
+    page has no authentication. ``debug`` runs Dash's development server instead (reloader, error pop-ups; one
+    request at a time).
     """
     warning = exposure_warning(host, port)
     if warning:
         print(warning, file=sys.stderr, flush=True)
-    service = AnalysisService(workers, waiting, following, processes=True)
+    service = AnalysisService(workers, waiting, following, processes=True, timeout=timeout)
     app = create_app(service)
     try:
         if debug:

@@ -38,6 +38,7 @@ from concurrent.futures import TimeoutError as FutureTimeout
 from concurrent.futures.process import BrokenProcessPool
 from typing import Any
 
+from ..validation import check_real
 from .admission import Admission, Busy
 from .answer import Answer, compute_answer, message_answer
 from .cache import ResultCache
@@ -46,7 +47,8 @@ from .inputs import InputError, Scenario, parse_scenario
 log = logging.getLogger(__name__)
 
 CACHE_SIZE = 64  # scenarios kept; an answer is about 1 MB of JSON
-TIMEOUT = 120.0  # s a request waits for its analysis before it is told so
+TIMEOUT = 120.0  # s a request waits for its analysis before it is told so (default)
+TIMEOUT_ENV = "SUSPENSION_ENV_APP_TIMEOUT"  # the environment variable that sets it for `suspension-env app`
 WORKER_NICENESS = 5  # the workers' priority below the server's (os.nice increment)
 
 
@@ -76,6 +78,29 @@ def _start_worker() -> None:
         pass
 
 
+def timeout_from_env() -> float:
+    """The analysis timeout in seconds that ``SUSPENSION_ENV_APP_TIMEOUT`` sets (unset or empty: 120 s,
+    ``TIMEOUT``); ``ValueError`` naming the variable for anything but a finite number of seconds > 0."""
+    raw = os.environ.get(TIMEOUT_ENV, "").strip()
+    if not raw:
+        return TIMEOUT
+    try:
+        return check_timeout(TIMEOUT_ENV, float(raw))
+    except ValueError:
+        raise ValueError(f"{TIMEOUT_ENV} must be a number of seconds > 0, got {raw!r}") from None
+
+
+def check_timeout(name: str, value: Any) -> float:
+    """``value`` as a finite float of seconds > 0 (``TypeError`` for a wrong type, ``ValueError`` otherwise)."""
+    try:
+        seconds = check_real(name, value)
+    except TypeError:
+        raise TypeError(f"{name} must be a number of seconds, got {type(value).__name__} {value!r}") from None
+    if not seconds > 0:
+        raise ValueError(f"{name} must be a number of seconds > 0, got {value!r}")
+    return seconds
+
+
 def _ready() -> bool:
     return True
 
@@ -101,7 +126,8 @@ class AnalysisService:
     cache_size : int
         Scenarios whose answers are kept.
     timeout : float
-        Seconds a request waits for its analysis.
+        Seconds a request waits for its analysis (a finite number > 0; default ``TIMEOUT``, 120 s; ``suspension-env
+        app`` sets it with ``--analysis-timeout`` or ``SUSPENSION_ENV_APP_TIMEOUT``).
     """
 
     def __init__(self, workers: int | None = None, waiting: int | None = None, following: int | None = None,
@@ -114,13 +140,9 @@ class AnalysisService:
         self.admission = Admission(workers, waiting, following)  # checks the values
         if not isinstance(processes, bool):
             raise TypeError(f"processes must be a bool, got {type(processes).__name__} {processes!r}")
-        if isinstance(timeout, bool) or not isinstance(timeout, (int, float)):
-            raise TypeError(f"timeout must be a number of seconds, got {type(timeout).__name__} {timeout!r}")
-        if not timeout > 0:
-            raise ValueError(f"timeout must be > 0 s, got {timeout}")
+        self.timeout = check_timeout("timeout", timeout)
         self.workers = workers
         self.processes = processes
-        self.timeout = float(timeout)
         self.cache: ResultCache[Answer] = ResultCache(cache_size)
         self._executor: Executor | None = None
         self._lock = threading.Lock()

@@ -61,8 +61,11 @@ def _free_port() -> int:
 def app_url() -> Iterator[str]:
     pytest.importorskip("dash", reason="the app extra (dash, plotly) is not installed")
     port = _free_port()
-    proc = subprocess.Popen([sys.executable, "-m", "suspension_env.cli", "app", "--port", str(port)],
-                            stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    # the app's own wait for an analysis as long as the test's (its 120 s default is near what the first analysis
+    # took under load 9)
+    proc = subprocess.Popen([sys.executable, "-m", "suspension_env.cli", "app", "--port", str(port),
+                             "--analysis-timeout", str(WAIT_S)], stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                            text=True)
     url = f"http://127.0.0.1:{port}/"
     try:
         deadline = time.monotonic() + WAIT_S
