@@ -202,6 +202,9 @@ class TrainConfig:
 
     env_id: str = "suspension_env/QuarterCar-v0"
     env: dict[str, Any] = field(default_factory=dict)  # env config keys (see suspension_env.envs.EnvConfig)
+    #: env config keys merged over ``env`` for the training envs only (a section key by key): the periodic and
+    #: final evaluations keep ``env`` (e.g. ``{"road": {"synthesis": "bank"}}``, cheap training resets)
+    train_env: dict[str, Any] = field(default_factory=dict)
     algorithm: str = "PPO"
     policy: str = "MlpPolicy"
     hyperparameters: dict[str, Any] = field(default_factory=dict)  # passed to the algorithm's constructor
@@ -243,6 +246,7 @@ class TrainConfig:
             raise ValueError(f"env must be a mapping of env config keys, got {self.env!r}")
         if not isinstance(self.hyperparameters, dict):
             raise ValueError(f"hyperparameters must be a mapping, got {self.hyperparameters!r}")
+        check_train_env(self.env, self.train_env)
         if self.activation not in ACTIVATIONS:
             raise ValueError(f"activation must be one of {ACTIVATIONS}, got {self.activation!r}")
         object.__setattr__(self, "net_arch", check_net_arch(self.net_arch))
@@ -294,6 +298,7 @@ class TrainConfig:
                              f"observation; frame_stack must be 1 with a policy_base, got {self.frame_stack}")
         if registered.engine == "rllib":
             unsupported = [k for k, v in (("policy_base", self.policy_base), ("log_std_init", self.log_std_init),
+                                          ("train_env", self.train_env or None),
                                           ("critic_warmup", self.critic_warmup or None),
                                           ("frame_stack", self.frame_stack if self.frame_stack > 1 else None))
                            if v is not None]
@@ -326,6 +331,52 @@ class TrainConfig:
         out["net_arch"] = list(self.net_arch)
         out["eval"]["final_policies"] = list(self.eval.final_policies)
         return out
+
+
+#: the env keys (``gym.make``'s) that are not env config keys
+_ENV_ARGUMENTS = ("config", "max_episode_steps")
+#: env config keys a ``train_env`` may not set, and why
+_TRAIN_ENV_FIXED = {"observation": "the policy observes in training what the evaluations show it (set it in env:)"}
+
+
+def merged_env(env: dict[str, Any], train_env: dict[str, Any]) -> dict[str, Any]:
+    """The training envs' keyword arguments: ``env`` with ``train_env`` merged over it (a section given as a
+    mapping on both sides, such as ``road``, key by key; anything else replaced)."""
+    out = dict(env)
+    for key, value in train_env.items():
+        base = out.get(key)
+        out[key] = {**base, **value} if isinstance(base, dict) and isinstance(value, dict) else value
+    return out
+
+
+def check_train_env(env: dict[str, Any], train_env: Any) -> dict[str, Any]:
+    """``train_env``: a mapping of env config keys (not ``observation``) whose merge over ``env``
+    (:func:`merged_env`) is a valid env config. ``TypeError`` / ``ValueError`` naming ``train_env`` and the key;
+    an error of ``env`` itself names ``env``."""
+    from suspension_env.envs.config import EnvConfig, env_config
+    from suspension_env.validation import check_choice
+
+    if not isinstance(train_env, dict):
+        raise TypeError(f"train_env must be a mapping of env config keys merged over env: for the training envs "
+                        f"only, e.g. {{road: {{synthesis: bank}}}}, got {type(train_env).__name__} {train_env!r}")
+    if not train_env:
+        return train_env
+    allowed = [f.name for f in dataclasses.fields(EnvConfig) if f.name not in _TRAIN_ENV_FIXED]
+    for key in train_env:
+        if key in _TRAIN_ENV_FIXED:
+            raise ValueError(f"train_env.{key}: a training-only {key} is refused: {_TRAIN_ENV_FIXED[key]}")
+        check_choice(f"train_env: the key {key!r}", key, allowed)
+
+    def build(kwargs: dict[str, Any], name: str) -> None:
+        rest = {k: v for k, v in kwargs.items() if k not in _ENV_ARGUMENTS}
+        try:
+            env_config(kwargs.get("config"), **rest)
+        except (TypeError, ValueError) as exc:
+            raise type(exc)(f"{name}: {exc}") from None
+
+    build(env, "env")
+    build(merged_env(env, train_env), "train_env (merged over env)")
+    return train_env
 
 
 def check_hyperparameters(name: str, hyper: dict[str, Any]) -> None:

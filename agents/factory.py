@@ -9,7 +9,7 @@ from stable_baselines3.common.base_class import BaseAlgorithm
 from stable_baselines3.common.vec_env import VecEnv, VecNormalize
 
 from .algorithms import algorithm
-from .config import TrainConfig, check_network_memory
+from .config import TrainConfig, check_network_memory, merged_env
 
 _ACTIVATION = {"tanh": "Tanh", "relu": "ReLU", "elu": "ELU", "leaky_relu": "LeakyReLU"}
 
@@ -29,7 +29,9 @@ def make_env(config: TrainConfig, num_envs: int, seed: int, training: bool,
 
     A training env's envs draw independent streams from ``seed`` (children of ``SeedSequence(seed)``,
     :mod:`suspension_env.agents.seeding`); an evaluation env's env ``i`` is seeded ``seed + i``, so its episodes are the
-    evaluation tool's. Evaluation envs do not update the statistics and report raw rewards. With ``policy_base`` the
+    evaluation tool's. A training env is ``env`` with the config's ``train_env`` merged over it
+    (:func:`env_kwargs`); an evaluation env is ``env``. Evaluation envs do not update the statistics and report
+    raw rewards. With ``policy_base`` the
     actions are residuals on that controller (:class:`suspension_env.agents.residual.ResidualVecEnv`, under the
     normalization, which sees the raw observations). With ``frame_stack > 1`` the policy observes the last
     ``frame_stack`` observations (SB3's ``VecFrameStack``, under the normalization, which normalizes each
@@ -41,13 +43,12 @@ def make_env(config: TrainConfig, num_envs: int, seed: int, training: bool,
     # ARS's batched evaluator and FastPPO's rollout read no per-car info: their training cars build none (a dict
     # per car and step)
     keys: dict[str, Any] = {"info_keys": ()} if training and config.algorithm in ("ARS", "FastPPO") else {}
-    venv: VecEnv = make_vec_env(config.env_id, num_envs, seed=seed, env_kwargs=dict(config.env), seeding=seeding,
-                                **keys)
+    kwargs = env_kwargs(config, training)
+    venv: VecEnv = make_vec_env(config.env_id, num_envs, seed=seed, env_kwargs=kwargs, seeding=seeding, **keys)
     if config.policy_base is not None:
         from .residual import ResidualVecEnv
 
-        shadow = (make_vec_env(config.env_id, num_envs, seed=seed, env_kwargs=dict(config.env), seeding=seeding,
-                               **keys)
+        shadow = (make_vec_env(config.env_id, num_envs, seed=seed, env_kwargs=kwargs, seeding=seeding, **keys)
                   if training and config.reward_over_base else None)
         venv = ResidualVecEnv(venv, config.policy_base, shadow=shadow,  # type: ignore[arg-type]
                               base_kwargs=base_kwargs(config))
@@ -67,6 +68,12 @@ def make_env(config: TrainConfig, num_envs: int, seed: int, training: bool,
     if not training:
         vn.norm_reward = False
     return vn
+
+
+def env_kwargs(config: TrainConfig, training: bool) -> dict[str, Any]:
+    """The env constructor's keyword arguments of the training envs (``env`` with ``train_env`` merged over it)
+    or of the evaluation envs (``env``)."""
+    return merged_env(config.env, config.train_env) if training else dict(config.env)
 
 
 def base_kwargs(config: TrainConfig) -> dict[str, Any]:

@@ -63,6 +63,7 @@ def package(run_dir: str | Path, name: str, config_name: str | None = None) -> P
         "name": name,
         "env_id": cfg["env_id"],
         "env": cfg["env"],
+        "train_env": cfg.get("train_env") or None,  # merged over env for the training envs only (cheap resets, say)
         "algorithm": cfg["algorithm"],
         "policy_base": cfg.get("policy_base"),
         "policy_base_kwargs": (load_base(model) or (None, None))[1] or None,  # its design; none: the textbook one

@@ -39,7 +39,7 @@ from typing import Any
 from suspension_env.config_files import load_mapping
 from suspension_env.resources import data_dir
 
-from .config import CONFIG_DIR, TrainConfig, _check_int, train_config
+from .config import CONFIG_DIR, TrainConfig, _check_int, merged_env, train_config
 
 SWEEP_DIR = data_dir("configs", "sweeps")
 DISTRIBUTIONS: tuple[str, ...] = ("choice", "uniform", "loguniform", "randint", "grid")
@@ -247,13 +247,16 @@ def _env_checker() -> Any:
 
         import gymnasium as gym
 
-        key = json.dumps([cfg.env_id, cfg.env], sort_keys=True, default=str)
+        key = json.dumps([cfg.env_id, cfg.env, cfg.train_env], sort_keys=True, default=str)
         if key in seen:
             return
-        try:
-            gym.make(cfg.env_id, **cfg.env).close()
-        except TypeError as exc:  # a wrong type the env config's checks did not name
-            raise ValueError(f"env: {exc}") from None
+        for name, kwargs in (("env", cfg.env), ("train_env", merged_env(cfg.env, cfg.train_env) if cfg.train_env else None)):
+            if kwargs is None:
+                continue
+            try:
+                gym.make(cfg.env_id, **kwargs).close()
+            except TypeError as exc:  # a wrong type the env config's checks did not name
+                raise ValueError(f"{name}: {exc}") from None
         seen.add(key)
 
     return check

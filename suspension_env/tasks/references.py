@@ -103,6 +103,18 @@ _TASK_FIELDS = ("vehicle", "vehicle_overrides", "road", "actuator", "reward", "c
                 "episode_duration", "warmup", "seat", "travel_limit", "contact", "randomization")
 
 
+def _task_field(config: Any, name: str, want: Any) -> Any:
+    """Field ``name`` of an env config as a task sees it: the road without its ``synthesis`` (how the ISO 8608
+    episode roads are made, set to ``want``'s: a road bank's episodes have the distribution of the FFT's,
+    :mod:`suspension_env.roads.bank`, so an env or a policy trained on one is of the same task)."""
+    import dataclasses  # noqa: PLC0415
+
+    value = getattr(config, name, None)
+    if name == "road" and dataclasses.is_dataclass(value) and not isinstance(value, type) and hasattr(value, "synthesis"):
+        value = dataclasses.replace(value, synthesis=want.road.synthesis)
+    return value
+
+
 def check_task_env(task: str | TaskSpec, env: Any) -> TaskSpec:
     """``ValueError`` unless ``env`` (single or native vector) is an env of ``task``: the same vehicle, road,
     actuator, reward, timing and contact as the task's env config."""
@@ -111,7 +123,7 @@ def check_task_env(task: str | TaskSpec, env: Any) -> TaskSpec:
 
     have = EnvLayout.from_env(env).config
     want = _task_config(spec)
-    differ = [f for f in _TASK_FIELDS if hasattr(want, f) and getattr(have, f, None) != getattr(want, f)]
+    differ = [f for f in _TASK_FIELDS if hasattr(want, f) and _task_field(have, f, want) != getattr(want, f)]
     if differ:
         raise ValueError(f"env: not an env of task {spec.id} (config {spec.env_config!r}): it differs in "
                          f"{', '.join(differ)}; make it with reference_env({spec.name!r}, name)")
@@ -119,16 +131,16 @@ def check_task_env(task: str | TaskSpec, env: Any) -> TaskSpec:
 
 
 def task_of_config(config: Any) -> TaskSpec | None:
-    """The task whose env an env config (an EnvConfig) is, or ``None``: the same vehicle, road, actuator, reward,
-    timing and contact. Tasks that differ only in what is observed (``quarter_class_c`` and ``quarter_preview``)
-    are told apart by the observation: the same one first, then the one that does (or does not) observe a preview
-    as the config does; among versions, the newest."""
+    """The task whose env an env config (an EnvConfig) is, or ``None``: the same vehicle, road (however its ISO 8608
+    roads are made: ``road.synthesis``), actuator, reward, timing and contact. Tasks that differ only in what is
+    observed (``quarter_class_c`` and ``quarter_preview``) are told apart by the observation: the same one first,
+    then the one that does (or does not) observe a preview as the config does; among versions, the newest."""
     from .registry import TASKS  # noqa: PLC0415
 
     best: tuple[tuple[bool, bool, int], TaskSpec] | None = None
     for spec in TASKS.values():
         want = _task_config(spec)
-        if not all(getattr(config, f, None) == getattr(want, f) for f in _TASK_FIELDS if hasattr(want, f)):
+        if not all(_task_field(config, f, want) == getattr(want, f) for f in _TASK_FIELDS if hasattr(want, f)):
             continue
         obs = getattr(config, "observation", None)
         rank = (obs == want.observation, bool(getattr(obs, "preview", ())) == bool(want.observation.preview),
