@@ -14,7 +14,7 @@ import numpy as np
 
 from .. import roads
 from ..models import Vehicle
-from ..roads.iso8608 import _UniformGridRoad
+from ..roads.grid import _UniformGridRoad
 from ..roads.registry import events_pair, synthesis
 from ..roads.tracks import RoadPair, track_road, wheel_heights
 from ..validation import check_int, check_speed

@@ -12,6 +12,7 @@ from suspension_env.roads.events import (
     SweptSine,
 )
 from suspension_env.roads.flat import Flat
+from suspension_env.roads.grid import GridRoad
 from suspension_env.roads.iso8608 import (
     FADE_IN_DEFAULT,
     ISO8608,
@@ -19,7 +20,6 @@ from suspension_env.roads.iso8608 import (
     N_MAX_DEFAULT,
     N_MIN_DEFAULT,
     ROAD_CLASSES,
-    GridRoad,
     check_synthesis_size,
     class_bounds,
     gd_n0_for_class,

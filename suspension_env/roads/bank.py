@@ -54,6 +54,7 @@ from typing import Any, ClassVar
 import numpy as np
 
 from suspension_env.roads._validation import as_positive, as_real
+from suspension_env.roads.grid import _UniformGridRoad
 from suspension_env.roads.interpolation import window_moving
 from suspension_env.roads.iso8608 import (
     FADE_IN_DEFAULT,
@@ -66,7 +67,6 @@ from suspension_env.roads.iso8608 import (
     _grid_intervals,
     _normalize_class,
     _taper,
-    _UniformGridRoad,
     gd_n0_for_class,
     iso8608_profiles,
 )

@@ -28,11 +28,11 @@ from numpy.typing import ArrayLike
 
 from suspension_env.roads._validation import as_positive, as_real
 from suspension_env.roads.base import Road
+from suspension_env.roads.grid import GridRoad, _UniformGridRoad
 from suspension_env.roads.iso8608 import (
     FADE_IN_DEFAULT,
     N_MAX_DEFAULT,
     N_MIN_DEFAULT,
-    GridRoad,
     _batch_of,
     _check_synthesis,
     _chunks,
@@ -41,7 +41,6 @@ from suspension_env.roads.iso8608 import (
     _harmonics,
     _normalize_class,
     _synthesise,
-    _UniformGridRoad,
     gd_n0_for_class,
     iso8608_variance,
 )
