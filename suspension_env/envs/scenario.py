@@ -15,8 +15,8 @@ import numpy as np
 from .. import roads
 from ..models import Vehicle
 from ..roads.grid import _UniformGridRoad
+from ..roads.pair import RoadPair, track_road, wheel_heights
 from ..roads.registry import events_pair, synthesis
-from ..roads.tracks import RoadPair, track_road, wheel_heights
 from ..validation import check_int, check_speed
 from .config import EnvConfig
 
@@ -90,7 +90,7 @@ def realize(
     (:data:`~suspension_env.roads.registry.SYNTHESES`: by default :func:`~suspension_env.roads.iso8608.iso8608_roads`,
     and :func:`~suspension_env.roads.tracks.iso8608_pairs` for two-track cars) and sampled by the grid road's compiled
     interpolation (``sample_moving``, for each wheel its track: an ISO 8608 pair too); a road with events is
-    sampled through :func:`~suspension_env.roads.tracks.wheel_heights`. The
+    sampled through :func:`~suspension_env.roads.pair.wheel_heights`. The
     roads are the same to the bit as one episode at a time makes them.
 
     ``options`` (evaluation): ``road_class`` (A-H), ``road_seed`` (int), ``speed`` (m/s), for every episode.

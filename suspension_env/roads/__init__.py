@@ -41,6 +41,15 @@ from suspension_env.roads.layouts import (
     check_layout_fits,
     layout_names,
 )
+from suspension_env.roads.pair import (
+    TRACKS,
+    RoadPair,
+    track_height,
+    track_road,
+    track_slope,
+    wheel_heights,
+    wheel_slopes,
+)
 from suspension_env.roads.registry import (
     ALIASES,
     ROADS,
@@ -55,18 +64,11 @@ from suspension_env.roads.registry import (
 )
 from suspension_env.roads.tracks import (
     COHERENCE_MODELS,
-    TRACKS,
     ISO8608Pair,
-    RoadPair,
     iso8608_pairs,
     iso8608_track_pair,
     isotropic_coherence,
     isotropic_rho,
-    track_height,
-    track_road,
-    track_slope,
-    wheel_heights,
-    wheel_slopes,
 )
 
 __all__ = [

@@ -70,7 +70,8 @@ from suspension_env.roads.iso8608 import (
     gd_n0_for_class,
     iso8608_profiles,
 )
-from suspension_env.roads.tracks import RoadPair, _check_coherence, iso8608_track_pair
+from suspension_env.roads.pair import RoadPair
+from suspension_env.roads.tracks import _check_coherence, iso8608_track_pair
 from suspension_env.validation import check_memory
 
 #: Periods in a single-track bank and in a pair bank (each about 60 MB at the default grid: 29 160 points).

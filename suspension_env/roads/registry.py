@@ -30,7 +30,8 @@ from suspension_env.roads.composite import CompositeRoad
 from suspension_env.roads.events import CosineBump, HalfSineBump, Pothole, Sine, Step
 from suspension_env.roads.flat import Flat
 from suspension_env.roads.iso8608 import ISO8608, iso8608_roads
-from suspension_env.roads.tracks import RoadPair, iso8608_pairs
+from suspension_env.roads.pair import RoadPair
+from suspension_env.roads.tracks import iso8608_pairs
 
 #: Canonical road names and their classes.
 ROADS: dict[str, type[Road]] = {
