@@ -25,22 +25,20 @@ import numpy as np
 import scipy.special
 from numpy.typing import ArrayLike
 
-from suspension_env.roads._validation import as_positive, as_real
+from suspension_env.roads._validation import as_positive
 from suspension_env.roads.grid import GridRoad, _UniformGridRoad
 from suspension_env.roads.iso8608 import (
     FADE_IN_DEFAULT,
     N_MAX_DEFAULT,
     N_MIN_DEFAULT,
+    ISO8608Spectrum,
     _batch_of,
     _check_synthesis,
     _chunks,
     _generator,
     _grid_intervals,
     _harmonics,
-    _normalize_class,
     _synthesise,
-    gd_n0_for_class,
-    iso8608_variance,
 )
 from suspension_env.roads.pair import (
     TRACKS,
@@ -298,7 +296,7 @@ def _pair_phases(rng: np.random.Generator, model: str, n_fft: int, dx: float, wi
 
 
 @dataclass(frozen=True, eq=False)
-class ISO8608Pair(RoadPair):
+class ISO8608Pair(ISO8608Spectrum, RoadPair):
     """Left and right tracks of a random ISO 8608 road, synthesised once at construction.
 
     The heights come from :func:`iso8608_track_pair` (see there for the cross-track
@@ -313,88 +311,31 @@ class ISO8608Pair(RoadPair):
 
     Parameters
     ----------
-    road_class : str, default "C"
-        ISO 8608 class ``"A"`` ... ``"H"`` (lower case accepted, stored upper case).
-    length : float, default 1000.0
-        Minimum length of the synthesised road (m), > 0.
+    road_class, length, seed, rng, dx, gd_n0, waviness, n_min, n_max, start, fade_in
+        The spectrum, grid and randomness of both tracks: see :class:`~suspension_env.roads.iso8608.ISO8608Spectrum`.
     track_width : float
         Lateral distance between the wheel tracks (m), > 0; keyword only, required.
-    seed : int, optional
-        Seed for ``numpy.random.default_rng`` (>= 0). Ignored when ``rng`` is given.
-    rng : numpy.random.Generator, optional
-        Random generator; wins over ``seed`` and is advanced. With neither, a fresh
-        unseeded generator is used (non-reproducible).
-    dx : float, default 0.05
-        Grid spacing (m), > 0.
-    gd_n0 : float, optional
-        Explicit degree of roughness Gd(n0) (m^3), > 0; overrides the class mean.
-    waviness : float, default 2.0
-        PSD exponent w (-), > 0.
-    n_min, n_max : float, default 0.011, 2.83
-        Synthesis band (cycles/m), 0 < n_min < n_max <= 1 / (2 dx).
-    start : float, default 0.0
-        Position of the first grid point (m).
-    fade_in : float, default 10.0
-        Raised-cosine fade-in (m), 0 <= fade_in <= length; 0 disables it.
     coherence : {"isotropic", "identical", "independent"}, default "isotropic"
         Cross-track model.
     """
 
     left: GridRoad = field(init=False, repr=False)
     right: GridRoad = field(init=False, repr=False)
-    road_class: str = "C"
-    length: float = 1000.0  # m
     _: KW_ONLY
     track_width: float  # m
-    seed: int | None = None
-    rng: np.random.Generator | None = field(default=None, repr=False)
-    dx: float = 0.05  # m
-    gd_n0: float | None = None  # m^3
-    waviness: float = 2.0  # -
-    n_min: float = N_MIN_DEFAULT  # cycles/m
-    n_max: float = N_MAX_DEFAULT  # cycles/m
-    start: float = 0.0  # m
-    fade_in: float = FADE_IN_DEFAULT  # m
     coherence: str = "isotropic"
 
     def __post_init__(self) -> None:
         self._normalise()
-        left, right = iso8608_track_pair(
-            _generator(self.seed, self.rng),
-            self.length,
-            self.track_width,
-            dx=self.dx,
-            gd_n0=self.effective_gd_n0,
-            waviness=self.waviness,
-            n_min=self.n_min,
-            n_max=self.n_max,
-            fade_in=self.fade_in,
-            coherence=self.coherence,
-        )
+        left, right = iso8608_track_pair(_generator(self.seed, self.rng), self.length, self.track_width,
+                                         coherence=self.coherence, **self._synthesis_args())
         object.__setattr__(self, "left", GridRoad(left, self.dx, self.start))
         object.__setattr__(self, "right", GridRoad(right, self.dx, self.start))
 
     def _normalise(self) -> None:
         """Check the fields and store them normalised (the class upper case, numbers as floats)."""
-        setattr_ = object.__setattr__
-        setattr_(self, "road_class", _normalize_class(self.road_class))
-        setattr_(self, "length", as_positive("length", self.length, "m"))
-        setattr_(self, "track_width", as_positive("track_width", self.track_width, "m"))
-        setattr_(self, "dx", as_positive("dx", self.dx, "m"))
-        if self.gd_n0 is not None:
-            setattr_(self, "gd_n0", as_positive("gd_n0", self.gd_n0, "m^3"))
-        setattr_(self, "waviness", as_positive("waviness", self.waviness))
-        setattr_(self, "start", as_real("start", self.start))
-
-    @property
-    def effective_gd_n0(self) -> float:
-        """Gd(n0) used (m^3): the explicit ``gd_n0`` or the class geometric mean."""
-        return self.gd_n0 if self.gd_n0 is not None else gd_n0_for_class(self.road_class)
-
-    @property
-    def variance(self) -> float:
-        """Analytic height variance of each track (m^2): the integral of Gd over [n_min, n_max]."""
-        return iso8608_variance(self.effective_gd_n0, self.waviness, self.n_min, self.n_max)
+        super()._normalise()
+        object.__setattr__(self, "track_width", as_positive("track_width", self.track_width, "m"))
 
     @property
     def x_end(self) -> float:
