@@ -6,7 +6,7 @@ drives the task's held-out episodes beside the tuned design; the table gives the
 (variant - tuned, 95 % CI). The references were tuned on training episodes only: this is the check the issue
 asks for ("no simple variant beats its shipped tuned version significantly"), made after the fact.
 
-    .venv/bin/python benchmarks/reference_variants.py [--tasks quarter_severe,...]
+    .venv/bin/python benchmarks/reference_variants.py [--tasks quarter_severe,...] [--only mpc_rt | --skip mpc_rt]
 """
 
 from __future__ import annotations
@@ -56,15 +56,17 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--tasks", default=None)
     ap.add_argument("--skip", default="", help="comma-separated references to leave out (mpc_rt: minutes per variant)")
+    ap.add_argument("--only", default="", help="comma-separated references to check, the others left out")
     args = ap.parse_args()
     skip = {s.strip() for s in args.skip.split(",") if s.strip()}
+    only = {s.strip() for s in args.only.split(",") if s.strip()}
     names = [t.strip() for t in args.tasks.split(",")] if args.tasks else task_names()
     print("| task | reference | tuned return | variants | best variant | best - tuned [95 % CI] | significant |")
     print("|---|---|---|---|---|---|---|")
     for name in names:
         task = get_task(name)
         for ref, rec in shipped_references(task).items():
-            if ref in skip:
+            if ref in skip or (only and ref not in only):
                 continue
             env = reference_env(task, ref, num_envs=task.episodes, info_signals=True)
             cfg = env.unwrapped.config
