@@ -89,6 +89,7 @@ READINGS: tuple[Reading, ...] = (
     Reading("D", "one-minus-cosine bump 50 mm, 0.5 s (one 2 Hz period)", "cosine bump", HEIGHT, 1.0 / ROAD_FREQUENCY),
 )
 READING = {r.key: r for r in READINGS}
+_KEYS = tuple(READING)  # the readings' keys, in their order
 
 
 def vehicle() -> QuarterCarParams:
@@ -341,12 +342,30 @@ def _labels(m: list[str]) -> str:
     return ", ".join(m) if m else "none"
 
 
+def _mode(n: dict[str, Any], name: str) -> dict[str, Any]:
+    return next(m for m in n["modes"] if m["name"] == name)
+
+
+def _one_sided(n: dict[str, Any]) -> dict[str, dict[str, Any]]:
+    """Each reading's metrics with the one-sided tire contact."""
+    return {k: n["readings"][k]["one_sided"] for k in _KEYS}
+
+
 def _claims(n: dict[str, Any]) -> list[dict[str, Any]]:
-    v, rd, ap, pn = n["vehicle"], n["readings"], n["approximations"], n["notes"]
-    body = next(m for m in n["modes"] if m["name"] == "body bounce")
-    hop = next(m for m in n["modes"] if m["name"] == "wheel hop")
-    keys = [r.key for r in READINGS]
-    one = {k: rd[k]["one_sided"] for k in keys}
+    """Every claim of the page in its order: the worked example, the results panel and its formulas, "How to
+    Use", the practical notes, the dialogue and the misconceptions."""
+    groups = (_worked_example_claims, _panel_claims, _how_to_use_claims, _practical_note_claims, _dialogue_claims)
+    return [claim for group in groups for claim in group(n)]
+
+
+def _worked_example_claims(n: dict[str, Any]) -> list[dict[str, Any]]:
+    """The worked example's numbers (WE1-WE9) against each reading of its road input."""
+    v = n["vehicle"]
+    rd = n["readings"]
+    ap = n["approximations"]
+    body = _mode(n, "body bounce")
+    hop = _mode(n, "wheel hop")
+    keys, one = _KEYS, _one_sided(n)
     claims = []
     w_needed = (2 * math.pi * QUOTED["body_frequency_hz"]) ** 2
     claims.append(numeric_claim(
@@ -411,7 +430,15 @@ def _claims(n: dict[str, Any]) -> list[dict[str, Any]]:
         f"Lowest minimum: {one[lowest]['min_contact_force_kN']:.2f} kN (reading {lowest}); no reading lifts the wheel.",
         "The minimum stays above 1.5 kN under every reading; the 1.5 kN threshold itself is a rule of thumb the "
         "model cannot derive."))
-    # results panel text and formulas
+    return claims
+
+
+def _panel_claims(n: dict[str, Any]) -> list[dict[str, Any]]:
+    """The results panel's text (RP1-RP5) and its formulas (F1-F3)."""
+    ap = n["approximations"]
+    body = _mode(n, "body bounce")
+    hop = _mode(n, "wheel hop")
+    claims = []
     zs = n["zeta_sweep"]
     under = [r for r in zs if r["zeta_page"] < 1]
     fastest = min(zs, key=lambda r: r["settling_time_s"])
@@ -463,7 +490,16 @@ def _claims(n: dict[str, Any]) -> list[dict[str, Any]]:
         "; ".join(f"{a}: page {ex[a]['page']}, Annex C {', '.join(ex[a]['annex_c'])}" for a in ex) + ".",
         "The two boundaries are Annex C's; its labels are \"not uncomfortable\" and \"a little uncomfortable\", "
         "and above 0.5 m/s² its bands overlap, so the three-step scale is a simplification."))
-    # how to use
+    return claims
+
+
+def _how_to_use_claims(n: dict[str, Any]) -> list[dict[str, Any]]:
+    """"How to Use": the typical ranges and what to observe (H1-5 to H7)."""
+    v = n["vehicle"]
+    pn = n["notes"]
+    body = _mode(n, "body bounce")
+    hop = _mode(n, "wheel hop")
+    claims = []
     rg = n["ranges"]
     claims.append(qualitative_claim(
         "H1-5", "\"How to Use\" typical ranges (ms 300–400 kg, mu 40–60 kg, ks 15–25 N/mm, kt 150–200 N/mm, "
@@ -495,7 +531,16 @@ def _claims(n: dict[str, Any]) -> list[dict[str, Any]]:
         f"|Wk| over 4–8 Hz: {rg['wk_4_8_hz'][0]:.3f}–{rg['wk_4_8_hz'][1]:.3f} (the most sensitive band, that part holds). "
         f"Annex C: 1.0 → {', '.join(pn['aw_targets']['1.0'])}; 2.0 → {', '.join(pn['aw_targets']['2.0'])}.",
         "ISO 2631-1:1997 gives no 1.0–2.0 m/s² comfort limit; on the page's own scale both values are \"uncomfortable\"."))
-    # practical notes
+    return claims
+
+
+def _practical_note_claims(n: dict[str, Any]) -> list[dict[str, Any]]:
+    """The practical notes (PN1a-PN5)."""
+    v = n["vehicle"]
+    pn = n["notes"]
+    hop = _mode(n, "wheel hop")
+    keys, one = _KEYS, _one_sided(n)
+    claims = []
     d = pn["damping_0p25_to_0p40"]
     lo_, hi_ = d["cases"]["0.25"], d["cases"]["0.40"]
     claims.append(qualitative_claim(
@@ -564,7 +609,14 @@ def _claims(n: dict[str, Any]) -> list[dict[str, Any]]:
         f"{min(one[k]['min_contact_force_kN'] for k in keys):.2f}–"
         f"{max(one[k]['min_contact_force_kN'] for k in keys):.2f} kN "
         "over the readings.", "Braking, load transfer and brake chatter are outside a vertical quarter car."))
-    # dialogue and misconceptions
+    return claims
+
+
+def _dialogue_claims(n: dict[str, Any]) -> list[dict[str, Any]]:
+    """The dialogue and the misconceptions (DL1, DL2, ML1-ML3)."""
+    v = n["vehicle"]
+    pn = n["notes"]
+    claims = []
     um = pn["unsprung_mass"]
     claims.append(qualitative_claim(
         "DL1", "\"set the unsprung mass very high and hit the Bump ... the wheel ... loses contact longer\"",
