@@ -7,10 +7,11 @@ or raises :class:`InputError` naming the field and what is allowed. Nothing is c
 Nothing here asks a vehicle's kind. A tab (:data:`TABS`) is a vehicle given by its default preset;
 its vehicle fields are the scalar fields of the preset's parameter class
 (``dataclasses.fields`` of a class registered in :data:`~suspension_env.models.VEHICLE_BUILDERS`),
-each typed in the units of :data:`FIELD_UNITS`; its seat coordinates, its road side selector and
-its controllers are read from the vehicle's description (:func:`~suspension_env.models.describe`)
-and from the env that drives it. A new vehicle needs its preset, a line in :data:`TABS` and the
-units of any new field name. Road names come from the road registry
+each typed in the unit its field metadata names (:func:`~suspension_env.models.quantity`;
+:data:`FIELD_UNITS` is derived from them); its seat coordinates, its road side selector and its
+controllers are read from the vehicle's description (:func:`~suspension_env.models.describe`) and
+from the env that drives it. A new vehicle needs its preset and a line in :data:`TABS`; a new field
+declares its unit and label where it is declared. Road names come from the road registry
 (:mod:`suspension_env.roads.registry`); its aliases keep older names working (``bump``).
 """
 
@@ -30,7 +31,17 @@ from ..analysis.modes import modes
 from ..config_files import safe_load
 from ..envs.config import EnvConfig, ObservationConfig, env_config
 from ..envs.registration import ENV_CLASSES, MAX_EPISODE_STEPS, env_id_for
-from ..models import Vehicle, VehicleParams, describe, load_vehicle, preset_names, vehicle_kind
+from ..models import (
+    VEHICLE_BUILDERS,
+    Quantity,
+    Vehicle,
+    VehicleParams,
+    describe,
+    load_vehicle,
+    preset_names,
+    quantities,
+    vehicle_kind,
+)
 from ..roads import ROAD_CLASSES, ROADS, SIDES, canonical, event_names
 from ..validation import MAX_EVENT_LENGTH, MAX_ROAD_HEIGHT, MAX_SPEED
 
@@ -111,64 +122,59 @@ class InputError(ValueError):
 
 # ---- vehicle fields ---------------------------------------------------------------------------------
 #: typed unit -> factor to SI
-UNITS: dict[str, float] = {"kg": 1.0, "kg·m²": 1.0, "N/mm": 1e3, "N·s/mm": 1e3, "N·s/m": 1.0, "m": 1.0}
+UNITS: dict[str, float] = {"kg": 1.0, "kg·m²": 1.0, "N/mm": 1e3, "N·s/mm": 1e3, "N·s/m": 1.0, "N/m": 1.0, "m": 1.0,
+                           "m/s²": 1.0}
 
 
-def _unit_field(key: str, label: str, unit: str, maximum: float, zero_allowed: bool = False) -> Field:
-    """A vehicle field: > 0 (or >= 0 when ``zero_allowed``) and at most ``maximum``, typed in ``unit``."""
-    return Field(key, label, unit, UNITS[unit], 0.0, inclusive=zero_allowed, maximum=maximum)
+def quantity_field(key: str, q: Quantity) -> Field:
+    """The page's field of a parameter declared with :func:`~suspension_env.models.quantity`: its label, typed
+    in its ``typed`` unit (the SI unit when none), with its bounds converted to that unit."""
+    unit = q.typed or q.unit
+    to_si = UNITS[unit]
+    maximum = None if q.maximum is None else q.maximum / to_si
+    return Field(key, q.label, unit, to_si, q.minimum / to_si, inclusive=q.inclusive, maximum=maximum)
 
 
-#: every scalar vehicle parameter the page edits, by field name: label, typed unit, upper bound
-#: (a number typed far beyond it is a typo, not a vehicle). The parameter classes' docstrings give
-#: the meanings; per-corner values for the full car, per axle for the half car.
-FIELD_UNITS: dict[str, Field] = {f.key: f for f in (
-    _unit_field("ms", "Sprung mass ms", "kg", 1e5),
-    _unit_field("mu", "Unsprung mass mu", "kg", 1e4),
-    _unit_field("ks", "Spring stiffness ks", "N/mm", 1e4),
-    _unit_field("kt", "Tire stiffness kt", "N/mm", 1e5),
-    _unit_field("cs", "Damping coefficient c", "N·s/mm", 1e3, zero_allowed=True),
-    _unit_field("ct", "Tire damping ct", "N·s/m", 1e5, zero_allowed=True),
-    _unit_field("ix", "Roll inertia Ix", "kg·m²", 1e6),
-    _unit_field("iy", "Pitch inertia Iy", "kg·m²", 1e6),
-    _unit_field("muf", "Front unsprung mass", "kg", 1e4),
-    _unit_field("mur", "Rear unsprung mass", "kg", 1e4),
-    _unit_field("kf", "Front spring rate", "N/mm", 1e4),
-    _unit_field("kr", "Rear spring rate", "N/mm", 1e4),
-    _unit_field("cf", "Front damping", "N·s/mm", 1e3, zero_allowed=True),
-    _unit_field("cr", "Rear damping", "N·s/mm", 1e3, zero_allowed=True),
-    _unit_field("ktf", "Front tire stiffness", "N/mm", 1e5),
-    _unit_field("ktr", "Rear tire stiffness", "N/mm", 1e5),
-    _unit_field("ctf", "Front tire damping", "N·s/m", 1e5, zero_allowed=True),
-    _unit_field("ctr", "Rear tire damping", "N·s/m", 1e5, zero_allowed=True),
-    _unit_field("lf", "CG to front axle lf", "m", 10.0),
-    _unit_field("lr", "CG to rear axle lr", "m", 10.0),
-    _unit_field("tf", "Front track tf", "m", 10.0),
-    _unit_field("tr", "Rear track tr", "m", 10.0),
-    _unit_field("karb_f", "Front anti-roll bar (at the wheel)", "N/mm", 1e4, zero_allowed=True),
-    _unit_field("karb_r", "Rear anti-roll bar (at the wheel)", "N/mm", 1e4, zero_allowed=True),
-)}
 #: scalar parameters the page leaves at the preset's value (gravity is not a vehicle property)
 NOT_EDITED: frozenset[str] = frozenset({"g"})
 
 
+def _field_units() -> dict[str, Field]:
+    out: dict[str, Field] = {}
+    for cls in VEHICLE_BUILDERS:
+        for key, q in quantities(cls).items():
+            f = quantity_field(key, q)
+            if key not in NOT_EDITED and out.setdefault(key, f) != f:
+                raise ValueError(f"vehicle field {key!r} is declared with different units or labels: "
+                                 f"{out[key]} and {f} ({cls.__name__})")
+    return out
+
+
+#: every scalar vehicle parameter the page edits, by field name: label, typed unit, bounds (a number typed
+#: far beyond the upper one is a typo, not a vehicle). Derived from the parameter classes' field metadata
+#: (:func:`~suspension_env.models.quantity`), where each field is declared; the classes' docstrings give the
+#: meanings; per-corner values for the full car, per axle for the half car.
+FIELD_UNITS: dict[str, Field] = _field_units()
+
+
 def vehicle_fields(params_class: type) -> tuple[Field, ...]:
-    """The page's fields of a parameter class: its scalar (float) fields, in declaration order.
+    """The page's fields of a parameter class: its scalar (float) quantity fields, in declaration order.
 
     Raises
     ------
     KeyError
-        If a scalar field has no entry in :data:`FIELD_UNITS` (the message names it).
+        If a scalar field is not declared as a quantity (no unit and label; the message names it).
     """
     hints = typing.get_type_hints(params_class)
+    declared = quantities(params_class)
     out = []
     for f in dataclasses.fields(params_class):
         if hints[f.name] is not float or f.name in NOT_EDITED:
             continue
-        if f.name not in FIELD_UNITS:
-            raise KeyError(f"{params_class.__name__}.{f.name} has no label and unit in "
-                           "suspension_env.app.inputs.FIELD_UNITS: add one")
-        out.append(FIELD_UNITS[f.name])
+        if f.name not in declared:
+            raise KeyError(f"{params_class.__name__}.{f.name} has no label and unit: declare it with "
+                           "suspension_env.models.quantity(unit, label, ...)")
+        out.append(quantity_field(f.name, declared[f.name]))
     return tuple(out)
 
 

@@ -2,16 +2,24 @@
 
 from .build import VEHICLE_BUILDERS, build_model, describe, vehicle_kind
 from .linear import BODY_DOFS, Corner, LinearModel, patterns_from_contact, point_row
-from .params import BumpStops, DamperCurve, FullCarParams, G, HalfCarParams, QuarterCarParams, VehicleParams
+from .params import BumpStops, DamperCurve, FullCarParams, G, HalfCarParams, QuarterCarParams
+from .parts import Axle, AxleVehicle, Body, VehicleParams
 from .physics import Physics, augmented_model, physics_for
 from .presets import load_vehicle, params_from_dict, preset_names
 from .stepper import CONTACT_MODES, ContactMode, Stepper, discrete_tables
+from .units import Quantity, quantities, quantity
 from .vehicle import ComfortChannel, Point, Vehicle, seat_point
 
 __all__ = [
     "BODY_DOFS",
     "CONTACT_MODES",
     "VEHICLE_BUILDERS",
+    "Axle",
+    "AxleVehicle",
+    "Body",
+    "Quantity",
+    "quantities",
+    "quantity",
     "ComfortChannel",
     "FullCarParams",
     "Physics",

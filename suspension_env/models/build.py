@@ -1,7 +1,9 @@
 """Build a vehicle from its parameters: the :class:`LinearModel` and the :class:`Vehicle` description.
 
-One builder per parameter class, registered in :data:`VEHICLE_BUILDERS`; everything above this module
-reads the description. Corners are assembled from the same :class:`Corner` pieces for every vehicle.
+Every vehicle is a body plus axles (:class:`~.parts.AxleVehicle`); the flat parameter classes convert to one
+(``to_axles``), registered in :data:`VEHICLE_BUILDERS`; everything above this module reads the description.
+Corners are assembled from the same :class:`~.linear.Corner` pieces for every vehicle, and the static loads are
+solved from the assembled stiffness.
 
 * Quarter car: dofs ``[heave, wheel]``, one corner at the CG.
 * Half car: dofs ``[heave, pitch, front wheel, rear wheel]``, pitch positive nose-down, corners at
@@ -19,48 +21,27 @@ from typing import Any
 
 import numpy as np
 
-from .linear import Corner, LinearModel
-from .params import FullCarParams, HalfCarParams, QuarterCarParams, VehicleParams
+from .linear import LinearModel
+from .params import FullCarParams, HalfCarParams, QuarterCarParams
+from .parts import AxleVehicle, VehicleParams
 from .vehicle import Vehicle, comfort_channels, seat_point
 
 
-def _quarter(p: QuarterCarParams) -> LinearModel:
-    corner = Corner("corner", 0.0, 0.0, "center", "corner", p.mu, p.ks, p.cs, p.kt, p.ct,
-                    p.static_tire_load, p.damper, p.bump_stops)
-    return LinearModel(body_dofs=("heave",), body_mass=(p.ms,), corners=(corner,), g=p.g)
+def _from_axles(p: AxleVehicle) -> LinearModel:
+    return p.linear_model()
 
 
-def _half(p: HalfCarParams) -> LinearModel:
-    wf, wr = p.static_tire_loads
-    front = Corner("front", p.lf, 0.0, "center", "front", p.muf, p.kf, p.cf, p.ktf, p.ctf, wf,
-                   p.damper_front, p.bump_stops_front)
-    rear = Corner("rear", -p.lr, 0.0, "center", "rear", p.mur, p.kr, p.cr, p.ktr, p.ctr, wr,
-                  p.damper_rear, p.bump_stops_rear)
-    return LinearModel(body_dofs=("heave", "pitch"), body_mass=(p.ms, p.iy), corners=(front, rear), g=p.g)
+def _converted(p: Any) -> LinearModel:
+    return p.to_axles().linear_model()
 
 
-def _full(p: FullCarParams) -> LinearModel:
-    loads = p.static_tire_loads
-    corners = []
-    for i, (axle, side) in enumerate((("front", "left"), ("front", "right"), ("rear", "left"), ("rear", "right"))):
-        front = axle == "front"
-        half_track = 0.5 * (p.tf if front else p.tr)
-        corners.append(Corner(
-            f"{axle}_{side}", p.lf if front else -p.lr, half_track if side == "left" else -half_track, side, axle,
-            p.muf if front else p.mur, p.kf if front else p.kr, p.cf if front else p.cr,
-            p.ktf if front else p.ktr, p.ctf if front else p.ctr, loads[i],
-            p.damper_front if front else p.damper_rear, p.bump_stops_front if front else p.bump_stops_rear,
-        ))
-    bars = tuple((i, i + 1, rate) for i, rate in ((0, p.karb_f), (2, p.karb_r)) if rate > 0)
-    return LinearModel(body_dofs=("heave", "pitch", "roll"), body_mass=(p.ms, p.iy, p.ix), corners=tuple(corners),
-                       g=p.g, couplings=bars)
-
-
-#: parameter class -> (vehicle name, builder of its linear model)
+#: parameter class -> (vehicle name, builder of its linear model): every builder goes through the vehicle's
+#: body and axles (:class:`~.parts.AxleVehicle`); an axle vehicle's name is its own ``name``
 VEHICLE_BUILDERS: dict[type, tuple[str, Callable[[Any], LinearModel]]] = {
-    QuarterCarParams: ("quarter_car", _quarter),
-    HalfCarParams: ("half_car", _half),
-    FullCarParams: ("full_car", _full),
+    QuarterCarParams: ("quarter_car", _converted),
+    HalfCarParams: ("half_car", _converted),
+    FullCarParams: ("full_car", _converted),
+    AxleVehicle: ("axle_vehicle", _from_axles),
 }
 
 
@@ -70,7 +51,7 @@ def vehicle_kind(params: Any) -> str:
     if entry is None:
         names = ", ".join(c.__name__ for c in VEHICLE_BUILDERS)
         raise TypeError(f"vehicle parameters must be one of {names}, got {type(params).__name__}")
-    return entry[0]
+    return params.name if isinstance(params, AxleVehicle) else entry[0]
 
 
 @lru_cache(maxsize=256)

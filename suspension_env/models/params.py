@@ -22,12 +22,16 @@ Sign conventions (used everywhere in the package)
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field, fields
-from typing import Any
+from dataclasses import dataclass, fields
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from .exact import bump_stop_forces, damper_forces
+from .units import check_quantities, quantity
+
+if TYPE_CHECKING:
+    from .parts import AxleVehicle
 
 G = 9.80665  # standard gravity, m/s^2
 
@@ -149,13 +153,11 @@ class BumpStops:
         return out.reshape(s.shape)
 
 
-def _validate(obj: Any, positive: tuple[str, ...], non_negative: tuple[str, ...]) -> None:
-    """The checks of a vehicle parameter class: numbers, and the damper curves and bump stops of every
-    ``damper*`` / ``bump_stops*`` field coerced from mappings."""
-    for name in positive:
-        _check_positive(name, getattr(obj, name))
-    for name in non_negative:
-        _check_non_negative(name, getattr(obj, name))
+def _validate(obj: Any) -> None:
+    """The checks of a vehicle parameter class: its quantity fields against their metadata
+    (:func:`~.units.check_quantities`), and the damper curves and bump stops of every ``damper*`` /
+    ``bump_stops*`` field coerced from mappings."""
+    check_quantities(obj)
     for f in fields(obj):
         if f.name.startswith("damper"):
             object.__setattr__(obj, f.name, _coerce_damper(getattr(obj, f.name), f.name))
@@ -194,7 +196,7 @@ def _coerce_stops(value: Any, name: str) -> BumpStops | None:
 
 @dataclass(frozen=True)
 class QuarterCarParams:
-    """Quarter-car (2-DOF) parameters: one corner of the vehicle.
+    """Quarter-car (2-DOF) parameters: one corner of the vehicle (a body with one single-wheel axle).
 
     Attributes
     ----------
@@ -209,18 +211,18 @@ class QuarterCarParams:
     g : gravitational acceleration, m/s^2 (sets the static tire load)
     """
 
-    ms: float  # kg
-    mu: float  # kg
-    ks: float  # N/m
-    kt: float  # N/m
-    cs: float  # N*s/m
-    ct: float = 0.0  # N*s/m
+    ms: float = quantity("kg", "Sprung mass ms", maximum=1e5)
+    mu: float = quantity("kg", "Unsprung mass mu", maximum=1e4)
+    ks: float = quantity("N/m", "Spring stiffness ks", maximum=1e7, typed="N/mm")
+    kt: float = quantity("N/m", "Tire stiffness kt", maximum=1e8, typed="N/mm")
+    cs: float = quantity("N·s/m", "Damping coefficient c", inclusive=True, maximum=1e6, typed="N·s/mm")
+    ct: float = quantity("N·s/m", "Tire damping ct", default=0.0, inclusive=True, maximum=1e5)
     damper: DamperCurve | None = None
     bump_stops: BumpStops | None = None
-    g: float = G  # m/s^2
+    g: float = quantity("m/s²", "Gravity g", default=G)
 
     def __post_init__(self) -> None:
-        _validate(self, ("ms", "mu", "ks", "kt", "g"), ("cs", "ct"))
+        _validate(self)
 
     @classmethod
     def from_damping_ratio(cls, ms: float, mu: float, ks: float, kt: float, zeta: float, **kw: Any) -> QuarterCarParams:
@@ -230,10 +232,18 @@ class QuarterCarParams:
         _check_non_negative("zeta", zeta)
         return cls(ms=ms, mu=mu, ks=ks, kt=kt, cs=2.0 * zeta * math.sqrt(ks * ms), **kw)
 
+    def to_axles(self) -> AxleVehicle:
+        """The same vehicle as a body (heave) and one single-wheel axle named ``corner`` at the CG."""
+        from .parts import Axle, AxleVehicle, Body
+
+        axle = Axle("corner", 0.0, self.mu, self.ks, self.cs, self.kt, self.ct, damper=self.damper,
+                    bump_stops=self.bump_stops)
+        return AxleVehicle(Body(self.ms), (axle,), self.g, "quarter_car")
+
     @property
     def static_tire_load(self) -> float:
-        """Static tire force, N: the full weight of sprung plus unsprung mass."""
-        return (self.ms + self.mu) * self.g
+        """Static tire force, N: the full weight of sprung plus unsprung mass (from the assembled stiffness)."""
+        return float(self.to_axles().static_loads()[0])
 
     @property
     def static_tire_deflection(self) -> float:
@@ -243,7 +253,8 @@ class QuarterCarParams:
 
 @dataclass(frozen=True)
 class HalfCarParams:
-    """Pitch-plane half-car (4-DOF: bounce, pitch, front and rear wheel hop) parameters.
+    """Pitch-plane half-car (4-DOF: bounce, pitch, front and rear wheel hop) parameters: a body (heave, pitch)
+    with a single-wheel front axle at ``x = lf`` and rear axle at ``x = -lr``.
 
     Attributes
     ----------
@@ -260,28 +271,28 @@ class HalfCarParams:
     g : gravitational acceleration, m/s^2
     """
 
-    ms: float  # kg
-    iy: float  # kg*m^2
-    muf: float  # kg
-    mur: float  # kg
-    kf: float  # N/m
-    kr: float  # N/m
-    cf: float  # N*s/m
-    cr: float  # N*s/m
-    ktf: float  # N/m
-    ktr: float  # N/m
-    ctf: float = 0.0  # N*s/m
-    ctr: float = 0.0  # N*s/m
-    lf: float = field(default=1.25)  # m
-    lr: float = field(default=1.25)  # m
+    ms: float = quantity("kg", "Sprung mass ms", maximum=1e5)
+    iy: float = quantity("kg·m²", "Pitch inertia Iy", maximum=1e6)
+    muf: float = quantity("kg", "Front unsprung mass", maximum=1e4)
+    mur: float = quantity("kg", "Rear unsprung mass", maximum=1e4)
+    kf: float = quantity("N/m", "Front spring rate", maximum=1e7, typed="N/mm")
+    kr: float = quantity("N/m", "Rear spring rate", maximum=1e7, typed="N/mm")
+    cf: float = quantity("N·s/m", "Front damping", inclusive=True, maximum=1e6, typed="N·s/mm")
+    cr: float = quantity("N·s/m", "Rear damping", inclusive=True, maximum=1e6, typed="N·s/mm")
+    ktf: float = quantity("N/m", "Front tire stiffness", maximum=1e8, typed="N/mm")
+    ktr: float = quantity("N/m", "Rear tire stiffness", maximum=1e8, typed="N/mm")
+    ctf: float = quantity("N·s/m", "Front tire damping", default=0.0, inclusive=True, maximum=1e5)
+    ctr: float = quantity("N·s/m", "Rear tire damping", default=0.0, inclusive=True, maximum=1e5)
+    lf: float = quantity("m", "CG to front axle lf", default=1.25, maximum=10.0)
+    lr: float = quantity("m", "CG to rear axle lr", default=1.25, maximum=10.0)
     damper_front: DamperCurve | None = None
     damper_rear: DamperCurve | None = None
     bump_stops_front: BumpStops | None = None
     bump_stops_rear: BumpStops | None = None
-    g: float = G  # m/s^2
+    g: float = quantity("m/s²", "Gravity g", default=G)
 
     def __post_init__(self) -> None:
-        _validate(self, ("ms", "iy", "muf", "mur", "kf", "kr", "ktf", "ktr", "lf", "lr", "g"), ("cf", "cr", "ctf", "ctr"))
+        _validate(self)
 
     @classmethod
     def from_radius_of_gyration(cls, ms: float, radius_of_gyration: float, **kw: Any) -> HalfCarParams:
@@ -290,6 +301,16 @@ class HalfCarParams:
         _check_positive("radius_of_gyration", radius_of_gyration)
         return cls(ms=ms, iy=ms * radius_of_gyration**2, **kw)
 
+    def to_axles(self) -> AxleVehicle:
+        """The same vehicle as a body (heave, pitch) and single-wheel axles ``front`` and ``rear``."""
+        from .parts import Axle, AxleVehicle, Body
+
+        front = Axle("front", self.lf, self.muf, self.kf, self.cf, self.ktf, self.ctf, damper=self.damper_front,
+                     bump_stops=self.bump_stops_front)
+        rear = Axle("rear", -self.lr, self.mur, self.kr, self.cr, self.ktr, self.ctr, damper=self.damper_rear,
+                    bump_stops=self.bump_stops_rear)
+        return AxleVehicle(Body(self.ms, iy=self.iy, dofs=("heave", "pitch")), (front, rear), self.g, "half_car")
+
     @property
     def wheelbase(self) -> float:
         """Axle distance ``lf + lr``, m."""
@@ -297,17 +318,16 @@ class HalfCarParams:
 
     @property
     def static_tire_loads(self) -> tuple[float, float]:
-        """Static front and rear tire forces, N (sprung weight split by the CG position plus wheel weight)."""
-        wb = self.wheelbase
-        return (
-            (self.ms * self.lr / wb + self.muf) * self.g,
-            (self.ms * self.lf / wb + self.mur) * self.g,
-        )
+        """Static front and rear tire forces, N (from the assembled stiffness: the sprung weight split by the CG
+        position plus the wheel weight)."""
+        front, rear = self.to_axles().static_loads()
+        return (float(front), float(rear))
 
 
 @dataclass(frozen=True)
 class FullCarParams:
-    """Full-car (7-DOF: heave, pitch, roll and four wheel hops) parameters, left-right symmetric.
+    """Full-car (7-DOF: heave, pitch, roll and four wheel hops) parameters, left-right symmetric: a body (heave,
+    pitch, roll) with a two-wheel front axle at ``x = lf`` (track ``tf``) and rear axle at ``x = -lr`` (``tr``).
 
     Attributes
     ----------
@@ -330,34 +350,46 @@ class FullCarParams:
     is on the centre line, so the static loads are equal left and right.
     """
 
-    ms: float  # kg
-    ix: float  # kg*m^2
-    iy: float  # kg*m^2
-    muf: float  # kg
-    mur: float  # kg
-    kf: float  # N/m
-    kr: float  # N/m
-    cf: float  # N*s/m
-    cr: float  # N*s/m
-    ktf: float  # N/m
-    ktr: float  # N/m
-    ctf: float = 0.0  # N*s/m
-    ctr: float = 0.0  # N*s/m
-    lf: float = 1.25  # m
-    lr: float = 1.45  # m
-    tf: float = 1.55  # m
-    tr: float = 1.55  # m
-    karb_f: float = 0.0  # N/m
-    karb_r: float = 0.0  # N/m
+    ms: float = quantity("kg", "Sprung mass ms", maximum=1e5)
+    ix: float = quantity("kg·m²", "Roll inertia Ix", maximum=1e6)
+    iy: float = quantity("kg·m²", "Pitch inertia Iy", maximum=1e6)
+    muf: float = quantity("kg", "Front unsprung mass", maximum=1e4)
+    mur: float = quantity("kg", "Rear unsprung mass", maximum=1e4)
+    kf: float = quantity("N/m", "Front spring rate", maximum=1e7, typed="N/mm")
+    kr: float = quantity("N/m", "Rear spring rate", maximum=1e7, typed="N/mm")
+    cf: float = quantity("N·s/m", "Front damping", inclusive=True, maximum=1e6, typed="N·s/mm")
+    cr: float = quantity("N·s/m", "Rear damping", inclusive=True, maximum=1e6, typed="N·s/mm")
+    ktf: float = quantity("N/m", "Front tire stiffness", maximum=1e8, typed="N/mm")
+    ktr: float = quantity("N/m", "Rear tire stiffness", maximum=1e8, typed="N/mm")
+    ctf: float = quantity("N·s/m", "Front tire damping", default=0.0, inclusive=True, maximum=1e5)
+    ctr: float = quantity("N·s/m", "Rear tire damping", default=0.0, inclusive=True, maximum=1e5)
+    lf: float = quantity("m", "CG to front axle lf", default=1.25, maximum=10.0)
+    lr: float = quantity("m", "CG to rear axle lr", default=1.45, maximum=10.0)
+    tf: float = quantity("m", "Front track tf", default=1.55, maximum=10.0)
+    tr: float = quantity("m", "Rear track tr", default=1.55, maximum=10.0)
+    karb_f: float = quantity("N/m", "Front anti-roll bar (at the wheel)", default=0.0, inclusive=True, maximum=1e7,
+                             typed="N/mm")
+    karb_r: float = quantity("N/m", "Rear anti-roll bar (at the wheel)", default=0.0, inclusive=True, maximum=1e7,
+                             typed="N/mm")
     damper_front: DamperCurve | None = None
     damper_rear: DamperCurve | None = None
     bump_stops_front: BumpStops | None = None
     bump_stops_rear: BumpStops | None = None
-    g: float = G  # m/s^2
+    g: float = quantity("m/s²", "Gravity g", default=G)
 
     def __post_init__(self) -> None:
-        _validate(self, ("ms", "ix", "iy", "muf", "mur", "kf", "kr", "ktf", "ktr", "lf", "lr", "tf", "tr", "g"),
-                  ("cf", "cr", "ctf", "ctr", "karb_f", "karb_r"))
+        _validate(self)
+
+    def to_axles(self) -> AxleVehicle:
+        """The same vehicle as a body (heave, pitch, roll) and two-wheel axles ``front`` and ``rear``."""
+        from .parts import Axle, AxleVehicle, Body
+
+        front = Axle("front", self.lf, self.muf, self.kf, self.cf, self.ktf, self.ctf, track=self.tf,
+                     karb=self.karb_f, damper=self.damper_front, bump_stops=self.bump_stops_front)
+        rear = Axle("rear", -self.lr, self.mur, self.kr, self.cr, self.ktr, self.ctr, track=self.tr,
+                    karb=self.karb_r, damper=self.damper_rear, bump_stops=self.bump_stops_rear)
+        body = Body(self.ms, iy=self.iy, ix=self.ix, dofs=("heave", "pitch", "roll"))
+        return AxleVehicle(body, (front, rear), self.g, "full_car")
 
     @property
     def wheelbase(self) -> float:
@@ -366,11 +398,10 @@ class FullCarParams:
 
     @property
     def static_tire_loads(self) -> tuple[float, float, float, float]:
-        """Static tire forces (front_left, front_right, rear_left, rear_right), N."""
-        wb = self.wheelbase
-        front = (0.5 * self.ms * self.lr / wb + self.muf) * self.g
-        rear = (0.5 * self.ms * self.lf / wb + self.mur) * self.g
-        return (front, front, rear, rear)
+        """Static tire forces (front_left, front_right, rear_left, rear_right), N, from the assembled stiffness."""
+        return tuple(float(w) for w in self.to_axles().static_loads())  # type: ignore[return-value]
 
 
-VehicleParams = QuarterCarParams | HalfCarParams | FullCarParams
+FlatParams = QuarterCarParams | HalfCarParams | FullCarParams
+"""The flat parameter classes (one per classic vehicle); each converts to an :class:`~.parts.AxleVehicle`
+(``to_axles``), and :data:`~.parts.VehicleParams` is either."""

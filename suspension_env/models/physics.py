@@ -15,7 +15,7 @@ import numpy as np
 from .augmented import AugmentedModel
 from .build import describe
 from .control import ControlPeriodMap
-from .params import VehicleParams
+from .parts import VehicleParams
 from .stepper import Stepper
 from .vehicle import Vehicle
 

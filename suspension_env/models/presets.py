@@ -1,7 +1,9 @@
 """Vehicle presets and YAML vehicle files (``configs/vehicles/*.yaml``: ``yaml.safe_load``, duplicate keys refused).
 
 A vehicle file is a mapping with ``type: quarter_car``, ``half_car`` or ``full_car`` and the fields
-of :class:`QuarterCarParams` / :class:`HalfCarParams` / :class:`FullCarParams` in SI units. Conveniences: ``damping_ratio``
+of :class:`QuarterCarParams` / :class:`HalfCarParams` / :class:`FullCarParams` in SI units, or ``type: axles``
+with a ``body`` mapping and a list of ``axles`` (:class:`~.parts.AxleVehicle`: any number of axles, one or two
+wheels each; ``configs/vehicles/truck_3axle.yaml``). Conveniences: ``damping_ratio``
 instead of ``cs`` (quarter car, ``cs = 2*zeta*sqrt(ks*ms)``) and ``radius_of_gyration`` instead of
 ``iy`` (half car, ``iy = ms*r^2``). Unknown keys are errors that name the key and list the valid ones.
 """
@@ -18,11 +20,16 @@ import yaml
 from ..config_files import safe_load
 from ..resources import data_dir
 from .build import VEHICLE_BUILDERS
-from .params import VehicleParams
+from .parts import AxleVehicle, VehicleParams, axle_vehicle_from_dict
+
+AXLES = "axles"  # the type of a vehicle file given as a body and axles
 
 PRESET_DIR = data_dir("configs", "vehicles")
-_TYPES: dict[str, type] = {name: cls for cls, (name, _) in VEHICLE_BUILDERS.items()}
-_ALIASES = {"quarter_car": {"damping_ratio"}, "half_car": {"radius_of_gyration"}, "full_car": set()}
+#: the ``type`` of a vehicle file -> its parameter class (``axles``: a body and a list of axles)
+_TYPES: dict[str, type] = {name: cls for cls, (name, _) in VEHICLE_BUILDERS.items() if cls is not AxleVehicle}
+_TYPES[AXLES] = AxleVehicle
+#: the conveniences a type accepts beside its fields
+_ALIASES: dict[str, set[str]] = {"quarter_car": {"damping_ratio"}, "half_car": {"radius_of_gyration"}}
 
 
 def preset_names() -> tuple[str, ...]:
@@ -31,8 +38,11 @@ def preset_names() -> tuple[str, ...]:
 
 
 def valid_fields(kind: str) -> tuple[str, ...]:
+    """The keys a vehicle file of ``type: kind`` may hold (ValueError for an unknown type)."""
+    if kind not in _TYPES:
+        raise ValueError(f"vehicle type must be one of {sorted(_TYPES)}, got {kind!r}")
     cls = _TYPES[kind]
-    return tuple(f.name for f in dataclasses.fields(cls)) + tuple(sorted(_ALIASES[kind]))
+    return tuple(f.name for f in dataclasses.fields(cls)) + tuple(sorted(_ALIASES.get(kind, set())))
 
 
 def params_from_dict(data: dict[str, Any], source: str = "vehicle") -> VehicleParams:
@@ -43,6 +53,8 @@ def params_from_dict(data: dict[str, Any], source: str = "vehicle") -> VehiclePa
     kind = data.pop("type", None)
     if kind not in _TYPES:
         raise ValueError(f"{source}: 'type' must be one of {sorted(_TYPES)}, got {kind!r}")
+    if kind == AXLES:
+        return axle_vehicle_from_dict(data, source)
     allowed = set(valid_fields(kind))
     unknown = sorted(set(data) - allowed)
     if unknown:
@@ -148,4 +160,6 @@ def load_vehicle(vehicle: str | Path | VehicleParams, overrides: dict[str, Any] 
             if "radius_of_gyration" in overrides:
                 data.pop("iy", None)
         data.update(overrides)
+    if isinstance(data, dict) and data.get("type") == AXLES and "name" not in data and source.startswith("preset "):
+        data = {**data, "name": str(vehicle)}  # an axle vehicle is named after its preset
     return params_from_dict(data, source)

@@ -31,7 +31,7 @@ from . import exact
 from .augmented import AugmentedModel
 from .build import build_model
 from .linear import LinearModel, patterns_from_contact
-from .params import VehicleParams
+from .parts import VehicleParams
 
 System = LinearModel | AugmentedModel
 
