@@ -1,4 +1,4 @@
-"""Gymnasium environments: quarter car, half car and full car, single and native vector versions.
+"""Gymnasium environments: quarter car, half car, full car and any vehicle, single and native vector versions.
 
 The names below load on first use (``suspension_env._lazy.attach`` reads these imports): ``import
 suspension_env`` imports :mod:`.registration` through this package, and the env classes (with SciPy's signal
@@ -10,6 +10,7 @@ from typing import TYPE_CHECKING
 from .._lazy import attach
 
 if TYPE_CHECKING:
+    from .any_vehicle import VehicleEnv, VehicleVectorEnv
     from .base import SuspensionEnv
     from .config import ActuatorConfig, EnvConfig, ObservationConfig, RewardConfig, RoadConfig, env_config
     from .core import SuspensionCore
@@ -38,6 +39,8 @@ __all__ = [
     "SuspensionCore",
     "SuspensionEnv",
     "SuspensionVectorEnv",
+    "VehicleEnv",
+    "VehicleVectorEnv",
     "env_config",
     "register_envs",
 ]

@@ -46,7 +46,7 @@ class SuspensionEnv(ObservationLayout, gym.Env[np.ndarray, np.ndarray]):
 
     metadata = {"render_modes": ["human", "rgb_array"], "render_fps": 100}
     default_vehicle = "sedan_quarter"
-    vehicle_kind = "quarter_car"
+    vehicle_kind: str | None = "quarter_car"  # None: any vehicle
     default_config: dict[str, Any] = {}  # top-level config defaults of this env (where a config does not set them)
 
     def __init__(self, config: EnvConfig | str | dict[str, Any] | None = None, render_mode: str | None = None,
@@ -58,7 +58,7 @@ class SuspensionEnv(ObservationLayout, gym.Env[np.ndarray, np.ndarray]):
         self.core = SuspensionCore(self.config, 1)
         # one rendered frame per control step plays in real time
         self.metadata = {**type(self).metadata, "render_fps": 1.0 / self.config.control_period}
-        if self.core.vehicle.kind != self.vehicle_kind:
+        if self.vehicle_kind is not None and self.core.vehicle.kind != self.vehicle_kind:
             raise ValueError(f"{type(self).__name__} needs a {self.vehicle_kind.replace('_', ' ')} vehicle, "
                              f"got a {self.core.vehicle.kind.replace('_', ' ')} ({type(self.core.base_params).__name__})")
         nc = self.core.nc

@@ -21,8 +21,15 @@ ENV_CLASSES: dict[str, tuple[str, str]] = {
     "suspension_env/QuarterCar-v0": ("QuarterCarEnv", "QuarterCarVectorEnv"),
     "suspension_env/HalfCar-v0": ("HalfCarEnv", "HalfCarVectorEnv"),
     "suspension_env/FullCar-v0": ("FullCarEnv", "FullCarVectorEnv"),
+    # any vehicle as data: gym.make("suspension_env/Vehicle-v0", vehicle="truck_3axle")
+    "suspension_env/Vehicle-v0": ("VehicleEnv", "VehicleVectorEnv"),
 }
-ENV_IDS: tuple[str, ...] = tuple(ENV_CLASSES)
+#: the env of a vehicle no kind-specific env drives
+GENERIC_ENV_ID = "suspension_env/Vehicle-v0"
+#: the envs of the three classic vehicles, each with its own default vehicle and reward weights
+ENV_IDS: tuple[str, ...] = tuple(e for e in ENV_CLASSES if e != GENERIC_ENV_ID)
+#: every registered id (:data:`ENV_IDS` and :data:`GENERIC_ENV_ID`)
+ALL_ENV_IDS: tuple[str, ...] = tuple(ENV_CLASSES)
 MAX_EPISODE_STEPS: int  # computed on first use (__getattr__): the config module is not imported to register
 
 
@@ -52,9 +59,10 @@ def register_envs() -> None:
 
 
 def env_id_for(vehicle_kind: str) -> str:
-    """The registered env id whose env drives vehicles of ``vehicle_kind`` ("quarter_car", ...)."""
+    """The registered env id whose env drives vehicles of ``vehicle_kind`` ("quarter_car", ...); for any other
+    vehicle (an axle vehicle such as ``truck_3axle``), :data:`GENERIC_ENV_ID`."""
     envs = importlib.import_module("suspension_env.envs")  # the env classes
     for env_id, (single, _) in ENV_CLASSES.items():
         if getattr(getattr(envs, single), "vehicle_kind", None) == vehicle_kind:
             return env_id
-    raise ValueError(f"no registered env drives a {vehicle_kind!r} vehicle; registered: {', '.join(ENV_IDS)}")
+    return GENERIC_ENV_ID

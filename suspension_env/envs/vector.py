@@ -29,7 +29,7 @@ class SuspensionVectorEnv(ObservationLayout, VectorEnv):
 
     metadata = {"render_modes": [], "autoreset_mode": AutoresetMode.NEXT_STEP}
     default_vehicle = "sedan_quarter"
-    vehicle_kind = "quarter_car"
+    vehicle_kind: str | None = "quarter_car"  # None: any vehicle
     default_config: dict[str, Any] = {}  # top-level config defaults of this env (where a config does not set them)
 
     def __init__(self, num_envs: int = 1, config: EnvConfig | str | dict[str, Any] | None = None,
@@ -39,7 +39,7 @@ class SuspensionVectorEnv(ObservationLayout, VectorEnv):
         num_envs = check_int("num_envs", num_envs, minimum=1)
         self.config = env_config(config, defaults={"vehicle": self.default_vehicle, **self.default_config}, **kwargs)
         self.core = SuspensionCore(self.config, num_envs)
-        if self.core.vehicle.kind != self.vehicle_kind:
+        if self.vehicle_kind is not None and self.core.vehicle.kind != self.vehicle_kind:
             raise ValueError(f"{type(self).__name__} needs a {self.vehicle_kind.replace('_', ' ')} vehicle, "
                              f"got a {self.core.vehicle.kind.replace('_', ' ')}")
         self.num_envs = self.core.num_envs
