@@ -15,7 +15,8 @@ def test_every_preset_builds_a_description_whose_loads_carry_the_weight():
         v = describe(p)
         assert type(p) in VEHICLE_BUILDERS
         unsprung = sum(c.mass for c in v.corners)
-        assert v.static_loads.sum() == pytest.approx((p.ms + unsprung) * p.g, rel=1e-12)
+        sprung = p.body.mass if hasattr(p, "body") else p.ms  # an axle vehicle's body, or a flat class's ms
+        assert v.static_loads.sum() == pytest.approx((sprung + unsprung) * p.g, rel=1e-12)
         assert v.dofs[0] == "heave" and len(v.corners) == len(v.tracks) == len(v.suffixes)
 
 
