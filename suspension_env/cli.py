@@ -21,7 +21,7 @@ from .cli_types import check_output_dir, check_output_file
 from .extras import MissingExtra, require_extra
 from .iso2631 import MIN_FS
 from .roads.registry import ALIASES, ROADS
-from .validation import MAX_EVENT_LENGTH, MAX_REACH, MAX_ROAD_HEIGHT, MAX_SPEED, check_int, check_speed
+from .validation import MAX_EVENT_LENGTH, MAX_REACH, MAX_ROAD_HEIGHT, MAX_SPEED, check_int, check_real, check_speed
 
 #: The ``--road`` choices: the road registry's aliases (today's CLI spellings) and canonical names.
 ROAD_KINDS: tuple[str, ...] = tuple(dict.fromkeys([*ALIASES, *ROADS]))
@@ -47,9 +47,7 @@ DEFAULT_DEMO_OUT = Path("runs/demo")
 
 
 def _positive(name: str, value: float, unit: str) -> float:
-    if not math.isfinite(value) or value <= 0:
-        raise ValueError(f"{name} must be a finite number > 0 ({unit}), got {value!r}")
-    return value
+    return check_real(name, value, 0.0, open_min=True, allowed=f"a finite number > 0 ({unit})")
 
 
 def _event_arguments(name: str, args: argparse.Namespace) -> dict[str, Any]:

@@ -25,14 +25,33 @@ MAX_ROAD_HEIGHT = 0.5  # m
 MAX_EVENT_LENGTH = 100.0  # m
 
 
-def check_real(name: str, value: Any) -> float:
-    """``value`` as a finite float (bools are refused)."""
+def check_real(name: str, value: Any, minimum: float | None = None, maximum: float | None = None, *,
+               open_min: bool = False, open_max: bool = False, allowed: str | None = None) -> float:
+    """``value`` as a finite float (bools are refused), ``>= minimum`` and ``<= maximum`` when given (``>`` with
+    ``open_min``, ``<`` with ``open_max``): the package's one check of a real number.
+
+    ``TypeError`` if ``value`` is not a real number, ``ValueError`` if it is NaN, infinite or out of bounds; both
+    name ``name`` and say what is allowed: ``allowed`` (a phrase such as ``"a finite positive real number in Hz"``)
+    or, by default, the bounds (``"a finite number > 0"``; ``"finite"`` without bounds).
+    """
+    if allowed is None and (minimum is not None or maximum is not None):
+        allowed = "a finite number " + _bounds(minimum, maximum, open_min, open_max)
     if isinstance(value, bool) or not isinstance(value, (Real, np.floating, np.integer)):
-        raise TypeError(f"{name} must be a real number, got {type(value).__name__} {value!r}")
+        raise TypeError(f"{name} must be {allowed or 'a real number'}, got {type(value).__name__} {value!r}")
     out = float(value)
-    if not math.isfinite(out):
-        raise ValueError(f"{name} must be finite, got {value!r}")
+    if not (math.isfinite(out) and (minimum is None or (out > minimum if open_min else out >= minimum))
+            and (maximum is None or (out < maximum if open_max else out <= maximum))):
+        raise ValueError(f"{name} must be {allowed or 'finite'}, got {value!r}")
     return out
+
+
+def _bounds(minimum: float | None, maximum: float | None, open_min: bool, open_max: bool) -> str:
+    """``"> 0"``, ``"<= 1"`` or ``"in (0, 1]"``: the bounds of :func:`check_real` in words."""
+    if minimum is not None and maximum is not None:
+        return f"in {'(' if open_min else '['}{minimum:g}, {maximum:g}{')' if open_max else ']'}"
+    if minimum is not None:
+        return f"{'>' if open_min else '>='} {minimum:g}"
+    return f"{'<' if open_max else '<='} {maximum:g}"
 
 
 def check_sequence(name: str, value: Any, length: tuple[int, int]) -> Sequence[Any]:

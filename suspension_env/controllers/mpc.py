@@ -133,7 +133,7 @@ import scipy.linalg
 
 from ..envs.config import RewardConfig
 from ..envs.core import SuspensionCore
-from ..validation import FLOAT_BYTES, MAX_BYTES, check_choice, check_int
+from ..validation import FLOAT_BYTES, MAX_BYTES, check_choice, check_int, check_real
 from .base import Controller
 from .lqr import LQR, LQRDesign, PreviewLQR, lqr_design
 from .mpc_qp import FORMULATIONS, LinearMPC, PreviewLinearMPC, prediction, qp_template, qp_values
@@ -160,15 +160,8 @@ def _int_in(name: str, value: Any, low: int, high: int | None = None) -> int:
 
 def _real_in(name: str, value: Any, low: float, high: float, *, open_low: bool = False,
              open_high: bool = False) -> float:
-    if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
-        raise TypeError(f"{name} must be a real number in {'(' if open_low else '['}{low:g}, {high:g}"
-                        f"{')' if open_high else ']'}, got {type(value).__name__} {value!r}")
-    x = float(value)
-    ok = np.isfinite(x) and (x > low if open_low else x >= low) and (x < high if open_high else x <= high)
-    if not ok:
-        raise ValueError(f"{name} must be a real number in {'(' if open_low else '['}{low:g}, {high:g}"
-                         f"{')' if open_high else ']'}, got {value!r}")
-    return x
+    return check_real(name, value, low, high, open_min=open_low, open_max=open_high,
+                      allowed=f"a real number in {'(' if open_low else '['}{low:g}, {high:g}{')' if open_high else ']'}")
 
 
 # ---- the base policy's cost-to-go under the env's reward -------------------------------------------------------

@@ -113,7 +113,7 @@ import scipy.sparse as sp
 import scipy.sparse.linalg
 
 from ..envs.config import RewardConfig
-from ..validation import FLOAT_BYTES, MAX_BYTES
+from ..validation import FLOAT_BYTES, MAX_BYTES, check_real
 from .base import Controller
 from .lqr import LQR, LQRDesign, PreviewLQR
 
@@ -486,12 +486,9 @@ def _integer(name: str, value: Any, low: int) -> int:
 def _number(name: str, value: Any, low: float, high: float = np.inf, what: str = "") -> float:
     allowed = f"a number in [{low:g}, {high:g})" if np.isfinite(high) else f"a number > {low:g}"
     allowed += what
-    if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
-        raise TypeError(f"{name} must be {allowed}, got {value!r}")
-    ok = np.isfinite(value) and (low <= value < high if np.isfinite(high) else value > low)
-    if not ok:
-        raise ValueError(f"{name} must be {allowed}, got {value!r}")
-    return float(value)
+    if np.isfinite(high):
+        return check_real(name, value, low, high, open_max=True, allowed=allowed)
+    return check_real(name, value, low, open_min=True, allowed=allowed)
 
 
 def _flag(name: str, value: Any) -> bool:

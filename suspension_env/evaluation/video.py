@@ -29,6 +29,7 @@ import numpy as np
 
 from ..envs.config import EnvConfig
 from ..extras import require_extra
+from ..validation import check_real
 from .evaluate import resolve_env
 from .policies import check_spec, fixed_speed, make_policy, observation_for, policy_names
 
@@ -56,10 +57,7 @@ def check_seconds(seconds: float | None) -> float | None:
     """``seconds`` of driving to record: ``None`` (the whole episode) or a finite number > 0."""
     if seconds is None:
         return None
-    if isinstance(seconds, bool) or not isinstance(seconds, (int, float, np.integer, np.floating)) \
-            or not math.isfinite(seconds) or seconds <= 0:
-        raise ValueError(f"--video-seconds must be a number of seconds > 0, got {seconds!r}")
-    return float(seconds)
+    return check_real("--video-seconds", seconds, 0.0, open_min=True, allowed="a number of seconds > 0")
 
 
 def file_prefix(name: str) -> str:

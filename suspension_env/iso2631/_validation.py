@@ -2,23 +2,18 @@
 
 from __future__ import annotations
 
-import math
-from numbers import Real
-
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
+
+from suspension_env.validation import check_real
 
 __all__ = ["check_positive", "as_signal"]
 
 
 def check_positive(value: float, name: str, unit: str = "") -> float:
-    """Return ``value`` as a float, requiring a finite real number > 0."""
-    if isinstance(value, bool) or not isinstance(value, (Real, np.floating, np.integer)):
-        raise ValueError(f"{name} must be a finite positive real number{unit}; got {value!r}")
-    v = float(value)
-    if not (math.isfinite(v) and v > 0.0):
-        raise ValueError(f"{name} must be a finite positive real number{unit}; got {value!r}")
-    return v
+    """Return ``value`` as a float, requiring a finite real number > 0 (:func:`~suspension_env.validation.check_real`:
+    ``TypeError`` for a non-number, ``ValueError`` for a bad value)."""
+    return check_real(name, value, 0.0, open_min=True, allowed=f"a finite positive real number{unit}")
 
 
 def as_signal(signal: ArrayLike, axis: int = -1, name: str = "signal") -> NDArray[np.float64]:

@@ -21,9 +21,8 @@ The ranges "x to y" are taken as closed, ``x <= a_w <= y``; "less than" and
 from __future__ import annotations
 
 import math
-from numbers import Real
 
-import numpy as np
+from suspension_env.validation import check_real
 
 __all__ = ["COMFORT_BANDS", "comfort_reactions"]
 
@@ -60,11 +59,7 @@ def comfort_reactions(aw: float) -> tuple[str, ...]:
     >>> comfort_reactions(0.55)
     ('a little uncomfortable', 'fairly uncomfortable')
     """
-    if isinstance(aw, bool) or not isinstance(aw, (Real, np.floating, np.integer)):
-        raise ValueError(f"aw must be a finite real number >= 0 in m/s^2; got {aw!r}")
-    a = float(aw)
-    if not (math.isfinite(a) and a >= 0.0):
-        raise ValueError(f"aw must be a finite real number >= 0 in m/s^2; got {aw!r}")
+    a = check_real("aw", aw, 0.0, allowed="a finite real number >= 0 in m/s^2")
     labels = []
     for label, lo, hi in COMFORT_BANDS:
         if lo == 0.0:  # "less than 0.315"

@@ -1,50 +1,40 @@
 """Private argument-checking helpers shared by the road modules.
 
-Every helper raises :class:`ValueError` with a message that names the offending
-parameter and states what is allowed.
+Every helper raises :class:`TypeError` for a wrong type and :class:`ValueError` for a bad value (the numbers
+through :func:`suspension_env.validation.check_real`), with a message that names the offending parameter and
+states what is allowed.
 """
 
 from __future__ import annotations
 
-import math
-from numbers import Real
-
 import numpy as np
 from numpy.typing import ArrayLike
 
-from suspension_env.validation import MAX_EVENT_LENGTH, MAX_ROAD_HEIGHT
+from suspension_env.validation import MAX_EVENT_LENGTH, MAX_ROAD_HEIGHT, check_real
 
 
 def as_real(name: str, value: object) -> float:
-    """Return ``value`` as a finite float, or raise ``ValueError`` naming ``name``."""
-    if isinstance(value, bool) or not isinstance(value, (Real, np.floating, np.integer)):
-        raise ValueError(f"{name} must be a finite real number, got {value!r}")
-    out = float(value)
-    if not math.isfinite(out):
-        raise ValueError(f"{name} must be a finite real number, got {value!r}")
-    return out
+    """``value`` as a finite float: ``TypeError`` for a non-number, ``ValueError`` for NaN or an infinity (naming
+    ``name``)."""
+    return check_real(name, value, allowed="a finite real number")
+
+
+def _unit(unit: str) -> str:
+    return f" {unit}" if unit else ""
 
 
 def as_positive(name: str, value: object, unit: str = "") -> float:
-    """Return ``value`` as a finite float > 0, or raise ``ValueError`` naming ``name``."""
-    out = as_real(name, value)
-    if out <= 0.0:
-        suffix = f" {unit}" if unit else ""
-        raise ValueError(f"{name} must be positive (> 0{suffix}), got {value!r}")
-    return out
+    """``value`` as a finite float > 0 (``TypeError`` / ``ValueError`` naming ``name``)."""
+    return check_real(name, value, 0.0, open_min=True, allowed=f"positive (> 0{_unit(unit)})")
 
 
 def as_nonnegative(name: str, value: object, unit: str = "") -> float:
-    """Return ``value`` as a finite float >= 0, or raise ``ValueError`` naming ``name``."""
-    out = as_real(name, value)
-    if out < 0.0:
-        suffix = f" {unit}" if unit else ""
-        raise ValueError(f"{name} must be non-negative (>= 0{suffix}), got {value!r}")
-    return out
+    """``value`` as a finite float >= 0 (``TypeError`` / ``ValueError`` naming ``name``)."""
+    return check_real(name, value, 0.0, allowed=f"non-negative (>= 0{_unit(unit)})")
 
 
 def as_nonzero(name: str, value: object) -> float:
-    """Return ``value`` as a finite, non-zero float, or raise ``ValueError`` naming ``name``."""
+    """``value`` as a finite, non-zero float (``TypeError`` / ``ValueError`` naming ``name``)."""
     out = as_real(name, value)
     if out == 0.0:
         raise ValueError(f"{name} must be non-zero (positive or negative), got {value!r}")

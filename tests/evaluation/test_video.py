@@ -128,7 +128,7 @@ def test_bad_video_seconds_is_an_argparse_error_naming_the_flag(value, tmp_path,
 
 @pytest.mark.parametrize("seconds", [0, -0.5, float("inf"), True])
 def test_bad_seconds_in_the_api(seconds, tmp_path):
-    with pytest.raises(ValueError, match="--video-seconds"):
+    with pytest.raises(TypeError if seconds is True else ValueError, match="--video-seconds"):
         record_videos(QC, ["passive"], tmp_path, seconds=seconds, env_kwargs=SHORT)
 
 

@@ -64,5 +64,6 @@ def test_one_or_two_labels_in_standard_order(aw: float) -> None:
 
 @pytest.mark.parametrize("aw", [-0.1, math.nan, math.inf, -math.inf, "0.5", None, [0.5], True])
 def test_invalid_aw(aw: object) -> None:
-    with pytest.raises(ValueError, match="aw must be a finite real number >= 0"):
+    wrong_type = isinstance(aw, (str, list, bool)) or aw is None
+    with pytest.raises(TypeError if wrong_type else ValueError, match="aw must be a finite real number >= 0"):
         comfort_reactions(aw)  # type: ignore[arg-type]

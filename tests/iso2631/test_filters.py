@@ -214,7 +214,8 @@ def test_fs_too_low_names_fs_and_minimum() -> None:
 
 @pytest.mark.parametrize("fs", [0.0, -1000.0, math.nan, math.inf, "1000", True])
 def test_bad_fs(fs: object) -> None:
-    with pytest.raises(ValueError, match="fs must be a finite positive real number"):
+    wrong_type = isinstance(fs, (str, bool))
+    with pytest.raises(TypeError if wrong_type else ValueError, match="fs must be a finite positive real number"):
         design_sos("Wk", fs)  # type: ignore[arg-type]
 
 

@@ -82,7 +82,8 @@ class TestHalfSineBump:
         ],
     )
     def test_validation(self, kwargs, name):
-        with pytest.raises(ValueError, match=name):
+        wrong_type = any(isinstance(v, (str, bool)) for v in kwargs.values())  # TypeError, as validation.check_real
+        with pytest.raises(TypeError if wrong_type else ValueError, match=name):
             HalfSineBump(**kwargs)
 
 
