@@ -71,18 +71,23 @@ XDIST ?= -n 2 --dist loadgroup --no-loadscope-reorder
 
 # pytest exits 5 when it collects no test: report it and do not fail on it. The wheel test and the site's strict
 # build with its browser test run beside the main suite (each log is printed when it ends), and any of them
-# failing fails make test. Before the main suite, tests/warm_kernels.py compiles the Numba kernels once into their
-# cache (on a fresh clone each worker, and each process a test starts, would compile them at the same time). The main suite includes the doctests: the docstrings' examples and the >>> examples
-# of README.md and docs/*.md (pyproject's testpaths and --doctest-modules --doctest-glob).
+# failing fails make test. Beside the main suite's start and collection, tests/warm_kernels.py compiles the Numba
+# kernels once into their cache (on a fresh clone each worker, and each process a test starts, would compile them at
+# the same time); each worker waits for it before its first test (SUSPENSION_ENV_WARMING_KERNELS: the warm-up's
+# process id and the file it writes when it ends; tests/conftest.py). The main suite includes the doctests: the
+# docstrings' examples and the >>> examples of README.md and docs/*.md (pyproject's testpaths and --doctest-modules
+# --doctest-glob).
 WHEEL_LOG := $(or $(TMPDIR),/tmp)/suspension-env-wheel-test.log
 SITE_LOG  := $(or $(TMPDIR),/tmp)/suspension-env-site-test.log
+WARM_DONE := $(or $(TMPDIR),/tmp)/suspension-env-kernels-warmed
 test: venvs
 	@$(BIN)/python -c "import gymnasium, ray; print('full suite: gymnasium', gymnasium.__version__, '(ray', ray.__version__ + ')')"
 	@echo "the wheel test and the site's build run in the background: $(WHEEL_LOG), $(SITE_LOG)"; \
 	$(MAKE) --no-print-directory test-wheel > $(WHEEL_LOG) 2>&1 & wheel=$$!; \
 	$(MAKE) --no-print-directory site-test > $(SITE_LOG) 2>&1 & site=$$!; \
-	$(BIN)/python tests/warm_kernels.py; \
-	$(BIN)/python -m pytest -q $(XDIST) -m "not slow"; rc=$$?; \
+	warmed=$(WARM_DONE).$$$$; rm -f $$warmed; $(BIN)/python tests/warm_kernels.py --done $$warmed & warm=$$!; \
+	SUSPENSION_ENV_WARMING_KERNELS="$$warm $$warmed" $(BIN)/python -m pytest -q $(XDIST) -m "not slow"; rc=$$?; \
+	wait $$warm; rm -f $$warmed; \
 	if [ $$rc -eq 5 ]; then echo "pytest collected no tests"; rc=0; fi; \
 	if [ $$rc -eq 0 ]; then \
 		$(NEWEST)/bin/python -c "import gymnasium; print('newest gymnasium', gymnasium.__version__)"; \

@@ -3,6 +3,10 @@ order the suite runs in (the longest work units first)."""
 
 from __future__ import annotations
 
+import os
+import time
+from pathlib import Path
+
 import pytest
 
 from suspension_env.models import HalfCarParams, QuarterCarParams
@@ -148,3 +152,47 @@ def pytest_collection_modifyitems(config, items):
     # the longest units first; otherwise (and within a unit) the collection's order, so a module stays together
     order = sorted(range(len(items)), key=lambda i: (rank[units[i]], i))
     items[:] = [items[i] for i in order]
+
+
+#: set by ``make test`` while ``tests/warm_kernels.py`` compiles the Numba kernels beside pytest's start: "<its process
+#: id> <the file it writes when it ends>"
+WARMING = "SUSPENSION_ENV_WARMING_KERNELS"
+WARM_WAIT_S = 1800  # against a hang only: the warm-up took 112 s on a fresh clone at load 2-3.5
+
+
+def _running(pid: int) -> bool:
+    """Whether process ``pid`` is alive (a zombie, exited but not yet reaped, is not)."""
+    try:
+        state = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()[0]
+    except (OSError, IndexError):
+        try:
+            os.kill(pid, 0)
+        except OSError:
+            return False
+        return True
+    return state != "Z"
+
+
+def wait_for_warm_kernels(value: str | None, timeout: float = WARM_WAIT_S) -> float:
+    """Wait until the kernels' warm-up that ``value`` (``WARMING``'s) names has ended: its file written, or its
+    process gone; at most ``timeout`` s. Returns the seconds waited (0 without a warm-up)."""
+    if not value:
+        return 0.0
+    pid, done = value.split(" ", 1)
+    t0 = time.monotonic()
+    while not Path(done).exists() and _running(int(pid)) and time.monotonic() - t0 < timeout:
+        time.sleep(0.2)
+    return time.monotonic() - t0
+
+
+@pytest.hookimpl(tryfirst=True)
+def pytest_runtestloop(session):
+    """Before a process's first test (an xdist worker's, or a run without xdist; after its collection, which
+    runs beside the warm-up): wait for ``make test``'s warm-up of the kernels, so no two processes compile one."""
+    if session.config.getoption("collectonly") or (session.config.pluginmanager.hasplugin("dsession")
+                                                   and not hasattr(session.config, "workerinput")):
+        return  # nothing runs here, or the xdist controller (it runs no test)
+    waited = wait_for_warm_kernels(os.environ.get(WARMING))
+    if waited >= 1.0:
+        worker = getattr(session.config, "workerinput", {}).get("workerid", "pytest")
+        print(f"\n{worker}: waited {waited:.0f} s for the kernels' warm-up", flush=True)

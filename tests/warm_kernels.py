@@ -1,16 +1,28 @@
-"""Compile the package's Numba kernels once, into their on-disk cache, before ``make test`` starts its workers.
+"""Compile the package's Numba kernels once, into their on-disk cache, while ``make test`` starts its workers.
 
-``python tests/warm_kernels.py``: on a fresh clone the kernels (``suspension_env.envs.kernels``, ``.envs.outputs``,
-``.models.exact``) are not cached yet, and each of the suite's two workers, and every process a test starts before
-the cache is written (``train.py``, the app, Ray's workers), would compile the same kernels at once (about a
-minute of CPU each). Compiled here once, they all load them from the package's ``__pycache__`` (``cache=True``,
-:mod:`suspension_env.jit`). Nothing is asserted: the tests check what the kernels compute (and
+``python tests/warm_kernels.py [--done FILE]``: on a fresh clone the kernels (``suspension_env.envs.kernels``,
+``.envs.outputs``, ``.models.exact``) are not cached yet, and each of the suite's two workers, and every process a
+test starts before the cache is written (``train.py``, the app, Ray's workers), would compile the same kernels at
+once (about a minute of CPU each). Compiled here once, they all load them from the package's ``__pycache__``
+(``cache=True``, :mod:`suspension_env.jit`). Nothing is asserted: the tests check what the kernels compute (and
 ``tests/envs/test_kernel_cache.py`` the cache itself, in a copy of the package with a cold cache of its own).
+
+``make test`` runs this beside pytest's start and collection: it sets ``SUSPENSION_ENV_WARMING_KERNELS`` to this
+process's id and the ``--done`` file, which is written when the warm-up ends (however it ends), and each worker
+waits for it before its first test (``tests/conftest.py``), so no two processes compile a kernel into the cache at
+the same time. Numba writes each cache file whole (a temporary file, then a rename), so a process that loads a
+kernel while it is being written reads the old file or the new one, never a torn one; the wait saves the second
+compilation's CPU, and the index entry lost when two processes add a compiled signature to one function's index at
+once (each rewrites the index it read).
 """
 
 from __future__ import annotations
 
+import argparse
+import sys
 import time
+import traceback
+from pathlib import Path
 
 
 def warm() -> float:
@@ -39,5 +51,23 @@ def warm() -> float:
     return time.perf_counter() - t0
 
 
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description="compile the package's Numba kernels into their on-disk cache")
+    parser.add_argument("--done", type=Path, metavar="FILE",
+                        help="write FILE when the warm-up ends, however it ends (what the test workers wait for)")
+    args = parser.parse_args(argv)
+    status = 1
+    try:
+        print(f"compiled the kernels into their cache in {warm():.1f} s", flush=True)
+        status = 0
+    except Exception:  # noqa: BLE001 - reported; the tests then compile what is missing themselves
+        print("the kernels' warm-up failed (the tests compile the kernels themselves):", file=sys.stderr)
+        traceback.print_exc()
+    finally:  # also when interrupted
+        if args.done is not None:
+            args.done.write_text("ok\n" if status == 0 else "failed\n")
+    return status
+
+
 if __name__ == "__main__":
-    print(f"compiled the kernels into their cache in {warm():.1f} s")
+    raise SystemExit(main())
