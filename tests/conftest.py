@@ -112,6 +112,7 @@ HEAVY = RAY_MODULES + (
     "tests/evaluation/test_evaluate.py::test_sb3_model_zip_is_evaluated_like_a_baseline",
     "tests/models/test_exact.py::test_nonlinear_quarter_car_matches_an_independent_ode",
     "tests/models/test_full_car.py::test_one_sided_bump_agrees_with_solve_ivp",
+    "tests/models/test_dofs.py::test_a_new_dof_is_one_entry_of_the_table",  # a fresh interpreter drives an env
     "tests/models/test_no_nan.py", "tests/models/test_stepper.py::test_matches_solve_ivp_reference_on_the_report_bump",
     "tests/models/test_stepper.py::test_undamped_free_vibration_conserves_energy",
     "tests/reproduction/test_drift.py", "tests/reproduction/test_physics_facts.py",  # both recompute the documents

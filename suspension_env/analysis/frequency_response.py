@@ -13,8 +13,12 @@ from typing import Any
 
 import numpy as np
 
-from ..models import VehicleParams
+from ..models import BODY_DOF_TABLE, VehicleParams
 from ._common import positive, vehicle_at
+
+#: the body dofs with outputs of their own (every dof but heave, which the body point's outputs report):
+#: ``<dof>`` and ``<dof>_acceleration``
+DOF_OUTPUTS: tuple[str, ...] = tuple(d.name for d in BODY_DOF_TABLE[1:])
 
 OUTPUTS: tuple[str, ...] = (
     "body_displacement",
@@ -22,10 +26,8 @@ OUTPUTS: tuple[str, ...] = (
     "suspension_travel",
     "tire_force",
     "wheel_displacement",
-    "pitch",
-    "roll",
-    "pitch_acceleration",
-    "roll_acceleration",
+    *DOF_OUTPUTS,
+    *(f"{d}_acceleration" for d in DOF_OUTPUTS),
 )
 
 #: Road inputs: the sign of the road amplitude on each track.
@@ -52,8 +54,8 @@ def frequency_response(
     output : one of :data:`OUTPUTS`. ``body_displacement`` is the transmissibility ``xs/xr`` of the
         body point (its modulus), ``body_acceleration`` in (m/s^2)/m, ``suspension_travel`` in m/m
         (extension positive), ``tire_force`` the dynamic tire force in N/m, ``wheel_displacement``
-        in m/m, ``pitch`` / ``roll`` the body angle in rad/m and ``pitch_acceleration`` /
-        ``roll_acceleration`` in (rad/s^2)/m (for a vehicle with that dof)
+        in m/m, ``pitch`` / ``roll`` (each dof of :data:`DOF_OUTPUTS`) the body angle in rad/m and
+        ``pitch_acceleration`` / ``roll_acceleration`` in (rad/s^2)/m (for a vehicle with that dof)
     speed : forward speed, m/s (required when the wheelbase is not zero: sets the trailing wheels'
         delay)
     point : the body point of the body outputs, ``x`` or ``(x, y)`` m from the CG, within the wheels'
@@ -87,7 +89,7 @@ def frequency_response(
                          f"{vehicle.kind.replace('_', ' ')} runs on the {', '.join(missing)} track")
     nb = len(vehicle.dofs)
     dof = output.removesuffix("_acceleration")
-    if dof in ("pitch", "roll") and dof not in vehicle.dofs:
+    if dof in DOF_OUTPUTS and dof not in vehicle.dofs:
         raise ValueError(f"output {output!r}: this {vehicle.kind.replace('_', ' ')} has no {dof!r} dof; "
                          f"its dofs are {vehicle.dofs}")
     if vehicle.wheelbase > 0:
@@ -108,7 +110,7 @@ def frequency_response(
     eye = np.eye(n)
     x = np.stack([np.linalg.solve(1j * wk * eye - A, B @ uk) for wk, uk in zip(w, u, strict=True)])
     q = x[:, :nd]
-    if dof in ("pitch", "roll"):
+    if dof in DOF_OUTPUTS:
         angle = q[:, vehicle.dof_index(dof)]
         return -(w**2) * angle if output.endswith("_acceleration") else angle
     body = q[:, :nb] @ vehicle.point_row(vehicle.seat.x, vehicle.seat.y)

@@ -3,7 +3,8 @@
 Each mode is named by the modal coordinate that holds most of its kinetic energy; the coordinates,
 and so the names, come from the vehicle's description (:func:`mode_names`):
 
-* one coordinate per body dof: heave "bounce", pitch "pitch", roll "roll";
+* one coordinate per body dof, named by the dof's ``mode`` (:data:`BODY_MODE_NAMES`): heave "bounce", pitch
+  "pitch", roll "roll";
 * per axle (front to rear): an axle with one wheel has "<axle> hop"; an axle with a left and a right
   wheel has "<axle> axle hop" (the two wheels in phase) and "<axle> axle tramp" (in antiphase);
 * a vehicle with a single corner (the quarter car) keeps the quarter-car names "body bounce" and
@@ -24,12 +25,12 @@ from functools import lru_cache
 import numpy as np
 from scipy.optimize import linear_sum_assignment
 
-from ..models import Vehicle, VehicleParams, describe
+from ..models import BODY_DOF_TABLE, Vehicle, VehicleParams, describe
 
 TWO_PI = 2.0 * math.pi
 
-#: Name of the mode of each body dof.
-BODY_MODE_NAMES: dict[str, str] = {"heave": "bounce", "pitch": "pitch", "roll": "roll"}
+#: Name of the mode of each body dof (each dof's ``mode``, :data:`~suspension_env.models.dofs.BODY_DOF_TABLE`).
+BODY_MODE_NAMES: dict[str, str] = {d.name: d.mode for d in BODY_DOF_TABLE}
 
 
 @dataclass(frozen=True)

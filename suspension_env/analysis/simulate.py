@@ -18,11 +18,22 @@ from typing import Any
 import numpy as np
 
 from .. import iso2631
-from ..models import ContactMode, Point, Stepper, Vehicle, VehicleParams, build_model
+from ..models import BODY_DOF_TABLE, ContactMode, Point, Stepper, Vehicle, VehicleParams, build_model
 from ..roads import Road, RoadPair, wheel_heights
 from ..validation import check_memory, check_real, check_speed
 from ._common import check_road, positive, vehicle_at
 from .step_response import step_response
+
+#: the body dofs as attributes of :class:`SimulationResult`: name -> (dof, reader): ``heave`` (m),
+#: ``heave_velocity``, ``heave_acceleration``, ``pitch`` (rad, positive nose-down), ``pitch_rate``,
+#: ``pitch_acceleration``, ``roll`` (rad, positive right side down), ``roll_rate``, ``roll_acceleration``; one set
+#: per dof of :data:`~suspension_env.models.dofs.BODY_DOF_TABLE`
+DOF_ATTRIBUTES: dict[str, tuple[str, str]] = {
+    name: (d.name, reader)
+    for d in BODY_DOF_TABLE
+    for name, reader in ((d.name, "dof"), (f"{d.name}_{d.rate_word}", "dof_rate"),
+                         (f"{d.name}_acceleration", "dof_acceleration"))
+}
 
 
 @dataclass(frozen=True, eq=False)
@@ -33,8 +44,9 @@ class SimulationResult:
     the quarter car, ``front, rear`` for the half car, ``front_left, front_right, rear_left,
     rear_right`` for the full car). The body point reported as "body" is ``vehicle.seat``
     (:attr:`point`), at ``x`` m ahead of and ``y`` m left of the centre of gravity. Body dofs are
-    read by name (:meth:`dof`) or as the attributes ``heave``, ``pitch``, ``roll`` and their
-    ``_rate`` / ``_acceleration``; a dof the vehicle does not have raises an error saying so.
+    read by name (:meth:`dof`) or as attributes (:data:`DOF_ATTRIBUTES`, one set per dof of the dof table:
+    ``heave``, ``heave_velocity``, ``heave_acceleration``, ``pitch``, ``pitch_rate``, ``pitch_acceleration``, ...,
+    in m, rad and their rates); a dof the vehicle does not have raises an AttributeError saying so.
 
     Attributes
     ----------
@@ -116,48 +128,18 @@ class SimulationResult:
         except ValueError as exc:  # an attribute the vehicle does not have
             raise AttributeError(str(exc)) from None
 
-    @property
-    def heave(self) -> np.ndarray:
-        """Heave of the centre of gravity, m (up positive)."""
-        return self._named("heave", "dof")
+    def __getattr__(self, name: str) -> np.ndarray:
+        """A body dof as an attribute, for each dof of the dof table (:data:`DOF_ATTRIBUTES`): ``<dof>``,
+        its rate (``<dof>_rate`` for an angle, ``<dof>_velocity`` for a displacement) and ``<dof>_acceleration``;
+        an AttributeError saying so for a dof the vehicle does not have."""
+        read = DOF_ATTRIBUTES.get(name)
+        if read is None:
+            raise AttributeError(f"{type(self).__name__!r} object has no attribute {name!r}")
+        return self._named(*read)
 
-    @property
-    def heave_velocity(self) -> np.ndarray:
-        return self._named("heave", "dof_rate")
-
-    @property
-    def heave_acceleration(self) -> np.ndarray:
-        return self._named("heave", "dof_acceleration")
-
-    @property
-    def pitch(self) -> np.ndarray:
-        """Pitch angle, rad, positive nose-down (AttributeError for a vehicle without pitch)."""
-        return self._named("pitch", "dof")
-
-    @property
-    def pitch_rate(self) -> np.ndarray:
-        """Pitch rate, rad/s."""
-        return self._named("pitch", "dof_rate")
-
-    @property
-    def pitch_acceleration(self) -> np.ndarray:
-        """Pitch acceleration, rad/s^2."""
-        return self._named("pitch", "dof_acceleration")
-
-    @property
-    def roll(self) -> np.ndarray:
-        """Roll angle, rad, positive right side down (AttributeError for a vehicle without roll)."""
-        return self._named("roll", "dof")
-
-    @property
-    def roll_rate(self) -> np.ndarray:
-        """Roll rate, rad/s."""
-        return self._named("roll", "dof_rate")
-
-    @property
-    def roll_acceleration(self) -> np.ndarray:
-        """Roll acceleration, rad/s^2."""
-        return self._named("roll", "dof_acceleration")
+    def __dir__(self) -> list[str]:
+        dofs = self.vehicle.dofs
+        return sorted({*super().__dir__(), *(name for name, (d, _) in DOF_ATTRIBUTES.items() if d in dofs)})
 
     # ---- the body point ---------------------------------------------------------------------------
     @cached_property

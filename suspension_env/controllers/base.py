@@ -135,7 +135,7 @@ class SignalReader:
         if L.mode == "sensors":
             self._sensor_idx = {key: [L.index(key + s) for s in L.suffixes] for key in ("body_velocity", "travel_rate")}
         else:
-            dofs = [BODY_DOFS[d][1] for d in L.vehicle.dofs] + ["z_wheel" + s for s in L.suffixes]
+            dofs = [BODY_DOFS[d].symbol for d in L.vehicle.dofs] + ["z_wheel" + s for s in L.suffixes]
             car = [L.index(d) for d in dofs] + [L.index("d_" + d) for d in dofs]
             if len(car) != 2 * nd:
                 raise ValueError(f"unexpected state layout: {L.names}")

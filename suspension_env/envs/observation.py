@@ -29,7 +29,9 @@ import numpy as np
 from ..models import BODY_DOFS, Vehicle
 from .config import EnvConfig
 
-SCALES = {"acc": 5.0, "vel": 0.5, "travel": 0.05, "rate": 0.5, "wheel_acc": 50.0, "pitch_rate": 0.5,
+#: the scales of the per-corner and state channels; a rotational dof's rate has its own (its ``rate_scale``,
+#: :data:`~suspension_env.models.dofs.BODY_DOF_TABLE`)
+SCALES = {"acc": 5.0, "vel": 0.5, "travel": 0.05, "rate": 0.5, "wheel_acc": 50.0,
           "disp": 0.05, "road": 0.05, "filter": 1.0, "action": 1.0}
 
 
@@ -60,9 +62,9 @@ class ObservationBuilder:
                 for s in sfx:
                     add(label + s, SCALES[key])
             for dof in vehicle.rotational_dofs:
-                add(f"{dof}_rate", SCALES["pitch_rate"])
+                add(f"{dof}_rate", BODY_DOFS[dof].rate_scale)  # a gyro: each rotational dof's own scale
         else:
-            dofs = [BODY_DOFS[d][1] for d in vehicle.dofs] + ["z_wheel" + s for s in sfx]
+            dofs = [BODY_DOFS[d].symbol for d in vehicle.dofs] + ["z_wheel" + s for s in sfx]
             for d in dofs:
                 add(d, SCALES["disp"])
             for d in dofs:

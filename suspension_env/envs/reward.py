@@ -14,6 +14,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..models.dofs import BODY_DOF_TABLE
+
 
 @dataclass(frozen=True)
 class RewardTerm:
@@ -39,9 +41,10 @@ class RewardTerm:
 
 REWARD_TABLE: tuple[RewardTerm, ...] = (
     RewardTerm("comfort", "Wk-weighted vertical seat acceleration, squared", "(m/s^2)^2", 1.0, comfort=True),
-    # ISO 2631-1 seat factors squared: pitch 0.40^2, roll 0.63^2 (m/rad)^2
-    RewardTerm("pitch", "We-weighted pitch acceleration, squared", "(rad/s^2)^2", 0.16, comfort=True),
-    RewardTerm("roll", "We-weighted roll acceleration, squared", "(rad/s^2)^2", 0.3969, comfort=True),
+    # one term per body dof with an ISO 2631-1 seat channel (pitch, roll), weighted by default with the seat
+    # factor squared (pitch 0.40^2, roll 0.63^2 (m/rad)^2): the dof table's ``comfort`` and ``reward_weight``
+    *(RewardTerm(d.name, f"{d.comfort.weighting}-weighted {d.name} acceleration, squared", f"({d.unit}/s^2)^2",
+                 d.reward_weight, comfort=True) for d in BODY_DOF_TABLE if d.comfort is not None),
     RewardTerm("tire_load", "(dynamic tire load / static load)^2, summed over corners", "-", 40.0),
     RewardTerm("travel", "(suspension travel / travel_limit)^2, summed over corners", "-", 8.0),
     RewardTerm("effort", "(actuator force / max_force)^2, summed over corners (active actuator)", "-", 0.1),

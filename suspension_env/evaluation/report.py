@@ -34,12 +34,16 @@ from typing import Any
 
 import numpy as np
 
+from ..models.dofs import BODY_DOF_TABLE
+
 #: (key, label, unit, per-episode extractor from (metrics, return))
 METRICS: tuple[tuple[str, str, str, Callable[[dict[str, Any], float], float]], ...] = (
     ("weighted_rms", "a_w RMS", "m/s^2", lambda m, r: m["weighted_rms"]),
-    # the rotational comfort channels, where the vehicle has them (the episode metrics carry them)
-    ("pitch_weighted_rms", "We pitch RMS", "rad/s^2", lambda m, r: m.get("weighted_rms_pitch", math.nan)),
-    ("roll_weighted_rms", "We roll RMS", "rad/s^2", lambda m, r: m.get("weighted_rms_roll", math.nan)),
+    # the comfort channel of each body dof that has one (pitch, roll: the dof table's), NaN where the vehicle has
+    # not that dof (the episode metrics carry the vehicle's)
+    *((f"{d.name}_weighted_rms", f"{d.comfort.weighting} {d.name} RMS", f"{d.unit}/s^2",
+       lambda m, r, key=f"weighted_rms_{d.name}": m.get(key, math.nan))
+      for d in BODY_DOF_TABLE if d.comfort is not None),
     ("mtvv", "MTVV", "m/s^2", lambda m, r: m["mtvv"]),
     ("vdv", "VDV", "m/s^1.75", lambda m, r: m["vdv"]),
     ("tire_load", "RMS tire load", "-", lambda m, r: float(np.max(m["rms_dynamic_tire_load_ratio"]))),

@@ -1,7 +1,8 @@
 """Vehicle models: parameters, the linear state-space core and the batch stepper."""
 
 from .build import VEHICLE_BUILDERS, build_model, describe, vehicle_kind
-from .linear import BODY_DOFS, Corner, LinearModel, patterns_from_contact, point_row
+from .dofs import BODY_DOF_TABLE, BODY_DOFS, BodyDof
+from .linear import Corner, LinearModel, patterns_from_contact, point_row
 from .params import BumpStops, DamperCurve, FullCarParams, G, HalfCarParams, QuarterCarParams
 from .parts import Axle, AxleVehicle, Body, VehicleParams
 from .physics import Physics, augmented_model, physics_for
@@ -12,6 +13,8 @@ from .vehicle import ComfortChannel, Point, Vehicle, seat_point
 
 __all__ = [
     "BODY_DOFS",
+    "BODY_DOF_TABLE",
+    "BodyDof",
     "CONTACT_MODES",
     "VEHICLE_BUILDERS",
     "Axle",

@@ -25,25 +25,17 @@ from functools import cached_property
 
 import numpy as np
 
+from .dofs import BODY_DOFS
 from .params import BumpStops, DamperCurve
-
-#: Body degrees of freedom a vehicle may have, with the coefficient that maps each to the vertical
-#: displacement of the body point at ``(x, y)`` (x forward of the CG, y to its left, m): heave moves
-#: every point, pitch (positive nose-down) by ``-x``, roll (positive right side down) by ``+y``.
-BODY_DOFS: dict[str, tuple[str, str]] = {
-    "heave": ("m", "zs"),  # unit, state symbol
-    "pitch": ("rad", "theta"),
-    "roll": ("rad", "phi"),
-}
 
 
 def point_row(body_dofs: tuple[str, ...], x: float, y: float = 0.0) -> np.ndarray:
-    """Coefficients ``r`` with ``z(x, y) = r @ q_body``: the vertical displacement of a body point."""
-    coeff = {"heave": 1.0, "pitch": -float(x), "roll": float(y)}
-    unknown = [d for d in body_dofs if d not in coeff]
+    """Coefficients ``r`` with ``z(x, y) = r @ q_body``: the vertical displacement of a body point (each dof's
+    ``lever``, :data:`~.dofs.BODY_DOFS`; x forward of the CG, y to its left, m)."""
+    unknown = [d for d in body_dofs if d not in BODY_DOFS]
     if unknown:
         raise ValueError(f"body dofs must be among {tuple(BODY_DOFS)}, got {unknown}")
-    return np.array([coeff[d] for d in body_dofs])
+    return np.array([BODY_DOFS[d].lever(x, y) for d in body_dofs])
 
 
 @dataclass(frozen=True, eq=False)
@@ -87,7 +79,7 @@ class LinearModel:
 
     Attributes
     ----------
-    body_dofs : names of the body degrees of freedom, among :data:`BODY_DOFS`
+    body_dofs : names of the body degrees of freedom, among :data:`~.dofs.BODY_DOFS`
     body_mass : body mass matrix (diagonal: mass, pitch inertia, roll inertia), in body dof units
     corners : the corners, one wheel dof each, in order
     g : gravity, m/s^2
@@ -120,7 +112,7 @@ class LinearModel:
 
     @cached_property
     def dof_names(self) -> tuple[str, ...]:
-        return tuple(BODY_DOFS[d][1] for d in self.body_dofs) + tuple(f"z_wheel_{c.name}" for c in self.corners)
+        return tuple(BODY_DOFS[d].symbol for d in self.body_dofs) + tuple(f"z_wheel_{c.name}" for c in self.corners)
 
     @cached_property
     def state_names(self) -> tuple[str, ...]:

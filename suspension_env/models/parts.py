@@ -5,7 +5,7 @@ car's flat parameter classes convert to it, :meth:`~.params.QuarterCarParams.to_
 data: a body, its axles and a YAML file (``type: axles``), no new class.
 
 * :class:`Body`: sprung mass, the inertias of its rotational dofs and the dof list (``heave`` first, then any of
-  ``pitch``, ``roll``; see :data:`~.linear.BODY_DOFS`). The body's centre of gravity is the origin of the corner
+  ``pitch``, ``roll``; see :data:`~.dofs.BODY_DOF_TABLE`). The body's centre of gravity is the origin of the corner
   positions.
 * :class:`Axle`: its position ``x`` (m ahead of the CG) and track width (0: one wheel on the centre line, a
   single-track vehicle; > 0: a left and a right wheel at ``y = +-track/2`` on the left and right road tracks),
@@ -23,31 +23,26 @@ distribution depends on the springs (a statically indeterminate support).
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass, replace
 from functools import cached_property
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from .linear import BODY_DOFS, Corner, LinearModel
+from .dofs import BODY_DOF_TABLE, BODY_DOFS
+from .linear import Corner, LinearModel, point_row
 from .params import BumpStops, DamperCurve, FlatParams, G, _coerce_damper, _coerce_stops
 from .units import check_quantities, quantity
 
-#: the inertia field of :class:`Body` that each body dof needs
-DOF_INERTIA: dict[str, str] = {"heave": "mass", "pitch": "iy", "roll": "ix"}
+#: the inertia field of :class:`Body` that each body dof needs (each dof's ``inertia``, :data:`~.dofs.BODY_DOFS`)
+DOF_INERTIA: dict[str, str] = {d.name: d.inertia.field for d in BODY_DOF_TABLE}
 
 
-@dataclass(frozen=True)
-class Body:
-    """The sprung body: its mass, inertias about its centre of gravity and its degrees of freedom.
+class _BodyMethods:
+    """The checks and the derived values of :class:`Body` (its fields come from the dof table)."""
 
-    ``iy`` (pitch) and ``ix`` (roll) are needed when the dof list has that dof (0 = not used).
-    """
-
-    mass: float = quantity("kg", "Sprung mass", maximum=1e5)
-    iy: float = quantity("kg·m²", "Pitch inertia Iy", default=0.0, inclusive=True, maximum=1e7)
-    ix: float = quantity("kg·m²", "Roll inertia Ix", default=0.0, inclusive=True, maximum=1e7)
-    dofs: tuple[str, ...] = ("heave",)
+    dofs: tuple[str, ...]
 
     def __post_init__(self) -> None:
         check_quantities(self, "body.")
@@ -66,6 +61,44 @@ class Body:
     def inertias(self) -> tuple[float, ...]:
         """The body's mass matrix diagonal, in dof order (kg, kg*m^2)."""
         return tuple(float(getattr(self, DOF_INERTIA[d])) for d in self.dofs)
+
+
+def _inertia_field(i: int) -> tuple[str, type, Any]:
+    d = BODY_DOF_TABLE[i]
+    extra: dict[str, Any] = {} if i == 0 else {"default": 0.0, "inclusive": True}  # heave's, the mass, is required
+    return (d.inertia.field, float, quantity(d.inertia.unit, d.inertia.label, maximum=d.inertia.maximum, **extra))
+
+
+if TYPE_CHECKING:
+    @dataclass(frozen=True)
+    class Body(_BodyMethods):
+        """The generated dataclass below, as type checkers see it: the mass, one inertia per dof, the dof list."""
+
+        mass: float
+        dofs: tuple[str, ...] = ("heave",)
+
+        def __init__(self, mass: float, *args: float, dofs: tuple[str, ...] = ("heave",), **inertias: float) -> None:
+            ...
+
+        def __getattr__(self, name: str) -> float: ...
+else:
+    Body = dataclasses.make_dataclass(
+        "Body",
+        [_inertia_field(i) for i in range(len(BODY_DOF_TABLE))] + [("dofs", tuple[str, ...], ("heave",))],
+        bases=(_BodyMethods,), frozen=True,
+    )
+    Body.__module__ = __name__  # make_dataclass's module= needs Python 3.12
+
+Body.__doc__ = """The sprung body: its mass, inertias about its centre of gravity and its degrees of freedom.
+
+Its fields are ``mass`` (kg) and one inertia per rotational dof of :data:`~.dofs.BODY_DOF_TABLE` (each dof's
+``inertia``), then ``dofs``, the body's dof list (``heave`` first):
+
+""" + "\n".join(f"* ``{d.inertia.field}`` ({d.inertia.unit}): {d.inertia.label}, for the ``{d.name}`` dof"
+                + ("" if i == 0 else " (0 = not used)") for i, d in enumerate(BODY_DOF_TABLE)) + """
+
+An inertia is needed (> 0) when the dof list has its dof.
+"""
 
 
 @dataclass(frozen=True)
@@ -134,10 +167,12 @@ class AxleVehicle:
         if not isinstance(self.name, str) or not self.name:
             raise ValueError(f"name must be a non-empty string, got {self.name!r}")
         dofs = self.body.dofs
-        if "pitch" in dofs and len({a.x for a in axles}) < 2:
-            raise ValueError("a body with a pitch dof needs axles at two positions at least")
-        if "roll" in dofs and not any(a.track > 0 for a in axles):
-            raise ValueError("a body with a roll dof needs an axle with two wheels (track > 0)")
+        # the wheels carry each dof when the corners' levers over the dofs are independent: dof by dof, each adds a
+        # rank to the corner rows (else the stiffness is singular in it)
+        rows = np.array([point_row(dofs, c.x, c.y) for c in self.corners()])
+        for j, dof in enumerate(dofs):
+            if np.linalg.matrix_rank(rows[:, : j + 1]) < j + 1:
+                raise ValueError(f"a body with a {dof} dof needs {BODY_DOFS[dof].support}")
         if "roll" not in dofs and any(a.track > 0 for a in axles):
             raise ValueError("an axle with two wheels (track > 0) needs a body with a roll dof")
 
@@ -174,7 +209,8 @@ class AxleVehicle:
         K, _ = model.stiffness_damping(model.full_contact)
         nb = len(self.body.dofs)
         weights = -self.g * np.diag(model.mass_matrix)
-        weights[1:nb] = 0.0  # the weight acts at the CG: no moment about it
+        # the weight acts at the CG: its generalized force on a body dof is -m g times the dof's lever at (0, 0)
+        weights[:nb] = -self.g * self.body.mass * point_row(self.body.dofs, 0.0, 0.0)
         try:
             q = np.linalg.solve(K, weights)
         except np.linalg.LinAlgError:
@@ -213,7 +249,7 @@ def axle_vehicle_from_dict(data: dict[str, Any], source: str = "vehicle") -> Axl
     body = data["body"]
     if not isinstance(body, dict):
         raise ValueError(f"{source}: body must be a mapping, got {body!r}")
-    body_keys = {"mass", "iy", "ix", "dofs"}
+    body_keys = {d.inertia.field for d in BODY_DOF_TABLE} | {"dofs"}
     unknown = sorted(set(body) - body_keys)
     if unknown:
         raise ValueError(f"{source}: unknown body key(s) {unknown}; valid keys: {sorted(body_keys)}")

@@ -22,10 +22,14 @@ from typing import Any
 
 import numpy as np
 
-from .linear import BODY_DOFS, Corner, LinearModel, point_row
+from .dofs import BODY_DOF_TABLE, BODY_DOFS
+from .linear import Corner, LinearModel, point_row
 
-#: ISO 2631-1 Table 1 (seat surface) for the rotational channels: dof -> (axis, factor in m/rad).
-ROTATIONAL_CHANNELS: dict[str, tuple[str, float]] = {"pitch": ("ry", 0.40), "roll": ("rx", 0.63)}
+#: ISO 2631-1 Table 1 (seat surface) for the rotational channels: dof -> (axis, factor in m/rad), from each
+#: dof's ``comfort`` (:data:`~.dofs.BODY_DOF_TABLE`).
+ROTATIONAL_CHANNELS: dict[str, tuple[str, float]] = {
+    d.name: (d.comfort.axis, d.comfort.factor) for d in BODY_DOF_TABLE if d.comfort is not None
+}
 
 
 @dataclass(frozen=True)
@@ -89,7 +93,7 @@ class Vehicle:
     @property
     def rotational_dofs(self) -> tuple[str, ...]:
         """Body dofs in radians (pitch, roll)."""
-        return tuple(d for d in self.dofs if BODY_DOFS[d][0] == "rad")
+        return tuple(d for d in self.dofs if BODY_DOFS[d].rotational)
 
     def dof_index(self, dof: str) -> int:
         """Position of a body dof in the state (ValueError when the vehicle has no such dof)."""
@@ -178,12 +182,13 @@ class Vehicle:
 
 
 def comfort_channels(body_dofs: tuple[str, ...]) -> tuple[ComfortChannel, ...]:
-    """The vertical seat channel (Wk, k = 1) plus one We channel per rotational body dof."""
+    """The vertical seat channel (Wk, k = 1) plus the seat channel of each body dof that has one (pitch, roll:
+    We, the dof's ``comfort``)."""
     out = [ComfortChannel("comfort", "vertical", "seat", "z", "Wk", 1.0)]
     for dof in body_dofs:
-        if dof in ROTATIONAL_CHANNELS:
-            axis, factor = ROTATIONAL_CHANNELS[dof]
-            out.append(ComfortChannel(dof, dof, None, axis, "We", factor))
+        seat = BODY_DOFS[dof].comfort
+        if seat is not None:
+            out.append(ComfortChannel(dof, dof, None, seat.axis, seat.weighting, seat.factor))
     return tuple(out)
 
 
