@@ -10,6 +10,7 @@ from gymnasium.utils.env_checker import check_env
 import suspension_env  # noqa: F401  (registers the envs)
 from suspension_env import iso2631
 from suspension_env.analysis import simulate
+from suspension_env.envs.registration import ALL_ENV_IDS
 from suspension_env.models import load_vehicle
 from suspension_env.roads import HalfSineBump
 
@@ -18,7 +19,7 @@ from suspension_env.roads import HalfSineBump
 FAR_POTHOLE = {"kind": "events", "events": [{"type": "pothole", "depth": 0.01, "length": 0.5, "start": 150.0}]}
 
 
-@pytest.mark.parametrize("env_id", suspension_env.ENV_IDS)
+@pytest.mark.parametrize("env_id", ALL_ENV_IDS)  # the generic id drives its default, the 3-axle truck
 @pytest.mark.parametrize("mode", ["active", "semi_active"])
 def test_gymnasium_and_sb3_check_env(env_id, mode):
     from stable_baselines3.common.env_checker import check_env as sb3_check_env
@@ -41,7 +42,7 @@ def test_seeded_runs_are_deterministic():
     assert not np.array_equal(run(3), run(4))
 
 
-@pytest.mark.parametrize("env_id", suspension_env.ENV_IDS)
+@pytest.mark.parametrize("env_id", ALL_ENV_IDS)  # the generic id drives its default, the 3-axle truck
 def test_vector_env_matches_single_envs_step_for_step(env_id):
     kw = dict(episode_duration=0.3, warmup=0.1, road={"classes": ["C", "D"], "speed_range": [10.0, 30.0]})
     n, seed = 3, 11
@@ -172,7 +173,7 @@ def test_reset_options_fix_the_scenario():
     np.testing.assert_array_equal(o1, o2)
 
 
-@pytest.mark.parametrize("env_id", suspension_env.ENV_IDS)
+@pytest.mark.parametrize("env_id", ALL_ENV_IDS)  # the generic id drives its default, the 3-axle truck
 def test_fast_path_equals_physics_steps(env_id):
     """The one-matrix control period (where the car is linear) equals K exact physics steps."""
     kw = dict(road={"classes": ["D"]}, actuator={"lag": 0.02}, observation={"mode": "state"})

@@ -7,7 +7,8 @@ import numpy as np
 import pytest
 from gymnasium.utils.env_checker import check_env
 
-import suspension_env
+import suspension_env  # noqa: F401  (registers the envs)
+from suspension_env.envs.registration import ALL_ENV_IDS
 from suspension_env.envs.rendering import rear_corners, road_for_drawing, side_corners
 
 FULL = "suspension_env/FullCar-v0"
@@ -44,7 +45,7 @@ def full_car(**kw):
     return env
 
 
-@pytest.mark.parametrize("env_id", suspension_env.ENV_IDS)
+@pytest.mark.parametrize("env_id", ALL_ENV_IDS)
 def test_rgb_array_frames(env_id):
     env = gym.make(env_id, render_mode="rgb_array", episode_duration=1.0, warmup=0.0)
     env.reset(seed=0)
@@ -88,7 +89,7 @@ def test_render_fps_is_one_frame_per_control_step() -> None:
 # ---- views from the vehicle's description ----------------------------------------------------------------
 def test_views_follow_the_corners():
     names = {}
-    for env_id in suspension_env.ENV_IDS:
+    for env_id in ALL_ENV_IDS:
         env = gym.make(env_id)
         v = env.unwrapped.core.vehicle
         names[env_id] = ([v.corner_names[i] for i in side_corners(v)], [v.corner_names[i] for i in rear_corners(v)])
@@ -97,6 +98,8 @@ def test_views_follow_the_corners():
     assert names["suspension_env/HalfCar-v0"] == (["front", "rear"], [])
     # seen from the left: the left wheels, leading first; from behind: the leading axle, the car's left on the left
     assert names[FULL] == (["front_left", "rear_left"], ["front_left", "front_right"])
+    assert names["suspension_env/Vehicle-v0"] == (["front_left", "drive_1_left", "drive_2_left"],  # the 3-axle truck
+                                                  ["front_left", "front_right"])
 
 
 def test_road_for_drawing_reads_the_track():

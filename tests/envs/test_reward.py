@@ -11,6 +11,7 @@ import pytest
 import suspension_env  # noqa: F401
 from suspension_env.controllers.lqr import cost_outputs, env_model
 from suspension_env.envs import RewardConfig, env_config
+from suspension_env.envs.registration import ALL_ENV_IDS
 from suspension_env.envs.reward import REWARD_TABLE, REWARD_TERMS
 from suspension_env.models import load_vehicle
 
@@ -30,7 +31,7 @@ def test_an_unknown_weight_is_refused_naming_the_terms():
         env_config(reward={"roll": -1.0})
 
 
-@pytest.mark.parametrize("env_id", suspension_env.ENV_IDS)
+@pytest.mark.parametrize("env_id", ALL_ENV_IDS)
 def test_every_env_reports_every_term(env_id):
     env = gym.make(env_id)
     env.reset(seed=0)
@@ -41,7 +42,7 @@ def test_every_env_reports_every_term(env_id):
 
 @pytest.mark.parametrize(("preset", "comfort_terms"), [
     ("sedan_quarter", {"comfort"}), ("service_vehicle_half", {"comfort", "pitch"}),
-    ("sedan_full", {"comfort", "pitch", "roll"}),
+    ("sedan_full", {"comfort", "pitch", "roll"}), ("truck_3axle", {"comfort", "pitch", "roll"}),
 ])
 def test_the_lqr_cost_has_one_row_per_comfort_channel(preset, comfort_terms):
     out = cost_outputs(env_model(load_vehicle(preset)), RewardConfig(), travel_limit=0.1, max_force=2500.0)

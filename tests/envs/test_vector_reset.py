@@ -2,7 +2,8 @@
 
 The single env ``gym.make(env_id)`` reset with seed ``s + i`` is the reference (the evaluation's env): env ``i`` of a
 native vector env reset with seed ``s`` gives the same observations and rewards over the first 50 steps, at the
-first reset and at an autoreset (``reset_now``), for the quarter, half and full car, with more envs than a block of
+first reset and at an autoreset (``reset_now``), for the quarter, half and full car and the generic env's 3-axle
+truck, with more envs than a block of
 the warm-up's lean periods (:data:`suspension_env.envs.core._WARM_BLOCK`). The lean warm-up leaves the state, the
 seat records and the observations of a warm-up that computes the whole output row at every period, to the bit.
 """
@@ -13,10 +14,12 @@ import gymnasium as gym
 import numpy as np
 import pytest
 
-import suspension_env
+import suspension_env  # noqa: F401  (registers the envs)
 from suspension_env.envs import core as core_module
+from suspension_env.envs.registration import ALL_ENV_IDS, GENERIC_ENV_ID
 
-Q, H, F = suspension_env.ENV_IDS
+#: the quarter and full car's ids, and the generic one (its default vehicle, the 3-axle truck: six corners)
+Q, F, V = "suspension_env/QuarterCar-v0", "suspension_env/FullCar-v0", GENERIC_ENV_ID
 #: a rough road with bump stops: some warm-up periods take the exact physics steps
 ROUGH = {"road": {"classes": ["G", "H"], "speed_range": [15.0, 30.0]}, "contact": "one_sided",
          "vehicle_overrides": {"bump_stops": {"compression": 0.03, "extension": 0.03, "stiffness": 200000.0}}}
@@ -48,7 +51,7 @@ def _steps(env: gym.Env | gym.vector.VectorEnv, obs: np.ndarray, actions: np.nda
     return np.stack(observations), np.asarray(rewards)
 
 
-@pytest.mark.parametrize("env_id", suspension_env.ENV_IDS)
+@pytest.mark.parametrize("env_id", ALL_ENV_IDS)
 @pytest.mark.parametrize("seed", [0, 1234])
 def test_vector_reset_starts_the_single_envs_episodes(env_id, seed):
     n = core_module._WARM_BLOCK + 3
@@ -67,7 +70,8 @@ def test_vector_reset_starts_the_single_envs_episodes(env_id, seed):
         np.testing.assert_allclose(again[i], single.reset()[0], rtol=1e-9, atol=0.0)
 
 
-@pytest.mark.parametrize(("env_id", "config"), [(Q, None), (F, None), (Q, ROUGH)], ids=["quarter", "full", "rough"])
+@pytest.mark.parametrize(("env_id", "config"), [(Q, None), (F, None), (Q, ROUGH), (V, None)],
+                         ids=["quarter", "full", "rough", "truck"])
 def test_the_lean_warm_up_leaves_what_the_whole_rows_leave(env_id, config, monkeypatch):
     """Warm-ups of the lean periods (in blocks of envs) and of whole output rows (all envs together, every period
     one call) give the same states, seat records, observations and first rewards, to the bit."""
