@@ -24,6 +24,7 @@ distribution depends on the springs (a statically indeterminate support).
 from __future__ import annotations
 
 import dataclasses
+from collections.abc import Mapping
 from dataclasses import dataclass, replace
 from functools import cached_property
 from typing import TYPE_CHECKING, Any
@@ -230,6 +231,80 @@ class AxleVehicle:
     def linear_model(self) -> LinearModel:
         """The :class:`~.linear.LinearModel` of the vehicle, with its static loads."""
         return self._model(self.corners(self.static_loads()))
+
+    def with_overrides(self, overrides: Mapping[str, Any], source: str = "vehicle overrides") -> AxleVehicle:
+        """A copy with fields replaced, by dotted key (SI units):
+
+        * ``"body.<field>"``: a field of the body (``body.mass``, ``body.iy``, ``body.dofs``);
+        * ``"axles.<axle>.<field>"``: a field of one axle, named (``axles.front.k``) or by its position from 0
+          (``axles.0.k``);
+        * ``"g"``, ``"name"``, and ``"body"`` or ``"axles"`` whole (a mapping / a list of mappings), applied first.
+
+        Errors are ValueErrors naming the key: an unknown key, axle or field (listing the valid ones), or a value
+        its field refuses.
+        """
+        whole = {k: v for k, v in overrides.items() if k in ("g", "name", "body", "axles")}
+        out = self
+        if whole:
+            try:
+                out = replace(self, **whole)
+            except (TypeError, ValueError) as exc:
+                raise ValueError(f"{source} {sorted(whole)}: {exc}") from exc
+        names = [a.name for a in out.axles]
+        body: dict[str, Any] = {}
+        axles: dict[int, dict[str, Any]] = {}
+        keys: dict[str, str] = {}  # field path -> the key that set it, for the value errors
+        for key, value in overrides.items():
+            if key in whole:
+                continue
+            parts = key.split(".") if isinstance(key, str) else []
+            if len(parts) == 2 and parts[0] == "body":
+                if parts[1] not in _BODY_FIELDS:
+                    raise ValueError(f"{source}: unknown body field {parts[1]!r} in {key!r}; valid fields: "
+                                     f"{list(_BODY_FIELDS)}")
+                body[parts[1]] = value
+                keys[f"body.{parts[1]}"] = key
+            elif len(parts) == 3 and parts[0] == "axles":
+                which, name = parts[1], parts[2]
+                if which in names:
+                    i = names.index(which)
+                elif which.isdigit() and int(which) < len(names):
+                    i = int(which)
+                else:
+                    raise ValueError(f"{source}: unknown axle {which!r} in {key!r}; the axles are {names} (or their "
+                                     f"positions 0 to {len(names) - 1})")
+                if name not in _AXLE_FIELDS:
+                    raise ValueError(f"{source}: unknown axle field {name!r} in {key!r}; valid fields: "
+                                     f"{list(_AXLE_FIELDS)}")
+                axles.setdefault(i, {})[name] = value
+                keys[f"axles[{names[i]}].{name}"] = key
+            else:
+                raise ValueError(f"{source}: unknown key {key!r} for an axle vehicle; valid keys: g, name, body, axles, "
+                                 f"body.<field> ({', '.join(_BODY_FIELDS)}) and axles.<axle>.<field> (axle: "
+                                 f"{', '.join(names)} or 0 to {len(names) - 1}; field: {', '.join(_AXLE_FIELDS)})")
+
+        def named(exc: Exception) -> str:  # the key whose value was refused, when the message names its field
+            hits = [k for path, k in keys.items() if path in str(exc)]
+            return f"{source} {hits[0]!r}" if len(hits) == 1 else source
+
+        try:
+            new_body = replace(out.body, **body) if body else out.body
+        except (TypeError, ValueError) as exc:
+            raise ValueError(f"{named(exc)}: {exc}") from exc
+        new_axles = list(out.axles)
+        for i, fields in axles.items():
+            try:
+                new_axles[i] = replace(new_axles[i], **fields)
+            except (TypeError, ValueError) as exc:
+                raise ValueError(f"{named(exc)}: {exc}") from exc
+        try:
+            return replace(out, body=new_body, axles=tuple(new_axles))
+        except (TypeError, ValueError) as exc:
+            raise ValueError(f"{source}: {exc}") from exc
+
+
+_BODY_FIELDS: tuple[str, ...] = tuple(f.name for f in dataclasses.fields(Body))
+_AXLE_FIELDS: tuple[str, ...] = tuple(f.name for f in dataclasses.fields(Axle) if f.name != "name")
 
 
 #: any vehicle's parameters: a flat parameter class or a body with axles

@@ -111,13 +111,17 @@ def params_from_dict(data: dict[str, Any], source: str = "vehicle") -> VehiclePa
 def load_vehicle(vehicle: str | Path | VehicleParams, overrides: dict[str, Any] | None = None) -> VehicleParams:
     """Load a preset by name (see :func:`preset_names`), a YAML file path, or pass parameters through.
 
-    ``overrides`` replaces fields (SI units), e.g. ``{"ks": 18000.0}``; unknown fields are errors.
+    ``overrides`` replaces fields (SI units), e.g. ``{"ks": 18000.0}``; an axle vehicle's by dotted key,
+    ``{"body.mass": 21000.0, "axles.front.k": 320000.0}`` (:meth:`~.parts.AxleVehicle.with_overrides`). Unknown
+    fields are errors naming the key.
     """
     if not isinstance(vehicle, (str, Path)):
         if type(vehicle) not in VEHICLE_BUILDERS:
             raise TypeError(f"vehicle must be a preset name, a YAML path or vehicle parameters "
                             f"({', '.join(c.__name__ for c in VEHICLE_BUILDERS)}), got {type(vehicle).__name__}")
         params: VehicleParams = vehicle
+        if overrides and isinstance(params, AxleVehicle):
+            return params.with_overrides(overrides)
         if overrides:
             fnames = {f.name for f in dataclasses.fields(params)}
             unknown = sorted(set(overrides) - fnames)
@@ -142,6 +146,12 @@ def load_vehicle(vehicle: str | Path | VehicleParams, overrides: dict[str, Any] 
             data = safe_load(fh)  # duplicate keys refused, naming the key and its line
     except yaml.YAMLError as exc:
         raise ValueError(f"vehicle file {str(path)!r} is not valid YAML: {exc}") from None
+    dotted: dict[str, Any] = {}
+    if isinstance(data, dict) and data.get("type") == AXLES and overrides:
+        # an axle vehicle: its top-level keys (body, axles, g, name) replace the file's, checked as the file's are;
+        # the dotted ones (body.mass, axles.front.k) replace one field, in the built vehicle
+        dotted = {k: v for k, v in overrides.items() if "." in k}
+        overrides = {k: v for k, v in overrides.items() if "." not in k}
     if isinstance(data, dict) and overrides:
         data = dict(data)
         kind = data.get("type")
@@ -149,7 +159,8 @@ def load_vehicle(vehicle: str | Path | VehicleParams, overrides: dict[str, Any] 
             allowed = set(valid_fields(kind))
             unknown = sorted(set(overrides) - allowed)
             if unknown:
-                raise ValueError(f"unknown vehicle field(s) {unknown}; valid fields: {sorted(allowed)}")
+                dots = " or a dotted key (body.<field>, axles.<axle>.<field>)" if kind == AXLES else ""
+                raise ValueError(f"unknown vehicle field(s) {unknown}; valid fields: {sorted(allowed)}{dots}")
             # an explicit cs overrides a damping ratio and vice versa
             if "cs" in overrides:
                 data.pop("damping_ratio", None)
@@ -162,4 +173,7 @@ def load_vehicle(vehicle: str | Path | VehicleParams, overrides: dict[str, Any] 
         data.update(overrides)
     if isinstance(data, dict) and data.get("type") == AXLES and "name" not in data and source.startswith("preset "):
         data = {**data, "name": str(vehicle)}  # an axle vehicle is named after its preset
-    return params_from_dict(data, source)
+    params = params_from_dict(data, source)
+    if dotted and isinstance(params, AxleVehicle):
+        return params.with_overrides(dotted, f"{source}: overrides")
+    return params

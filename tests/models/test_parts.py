@@ -117,3 +117,41 @@ def test_an_axle_vehicle_from_a_mapping_names_unknown_keys():
         params_from_dict({**data, "body": {"mass": 1.0, "inertia": 2.0}})
     with pytest.raises(ValueError, match=r"misses key\(s\) \['kt'\]"):
         params_from_dict({**data, "axles": [{k: v for k, v in data["axles"][0].items() if k != "kt"}]})
+
+
+def test_dotted_overrides_replace_one_field_of_the_body_or_an_axle():
+    truck = load_vehicle("truck_3axle", {"body.mass": 21000.0, "axles.front.k": 320000.0, "axles.2.c": 15000.0})
+    assert (truck.body.mass, truck.axles[0].k, truck.axles[2].c) == (21000.0, 320000.0, 15000.0)
+    assert truck.axles[1] == load_vehicle("truck_3axle").axles[1] and truck.name == "truck_3axle"
+    # the same on parameters, and through an env's vehicle_overrides (the static loads follow the heavier body)
+    assert load_vehicle(load_vehicle("truck_3axle"), {"body.mass": 21000.0, "axles.front.k": 320000.0,
+                                                      "axles.2.c": 15000.0}) == truck
+    import gymnasium as gym
+
+    env = gym.make("suspension_env/Vehicle-v0", vehicle_overrides={"body.mass": 21000.0})
+    assert env.unwrapped.core.base_params.body.mass == 21000.0
+    assert float(describe(env.unwrapped.core.base_params).static_loads.sum()) == pytest.approx(23900.0 * truck.g)
+
+
+@pytest.mark.parametrize(("overrides", "message"), [
+    ({"k": 1.0}, r"unknown vehicle field\(s\) \['k'\].*dotted key"),
+    ({"axles.rear.k": 1.0}, r"unknown axle 'rear' in 'axles.rear.k'; the axles are \['front', 'drive_1', 'drive_2'\]"),
+    ({"axles.3.k": 1.0}, r"unknown axle '3' in 'axles.3.k'.*positions 0 to 2"),
+    ({"axles.front.spring": 1.0}, r"unknown axle field 'spring' in 'axles.front.spring'; valid fields: \['x'"),
+    ({"body.inertia": 1.0}, r"unknown body field 'inertia' in 'body.inertia'"),
+    ({"axles.front.k": -1.0}, r"overrides 'axles.front.k': axles\[front\].k must be > 0"),
+    ({"body.mass": 0.0}, r"overrides 'body.mass': body.mass must be > 0"),
+    ({"axles.front.track": 0.0}, r"karb needs two wheels"),
+])
+def test_dotted_overrides_name_the_key(overrides, message):
+    with pytest.raises(ValueError, match=message):
+        load_vehicle("truck_3axle", overrides)
+    if "." in next(iter(overrides)):  # the same on parameters
+        with pytest.raises(ValueError, match=message):
+            load_vehicle(load_vehicle("truck_3axle"), overrides)
+
+
+def test_an_unknown_key_on_axle_parameters_lists_the_dotted_keys():
+    with pytest.raises(ValueError, match=r"unknown key 'k' for an axle vehicle.*axles.<axle>.<field> \(axle: front, "
+                                         r"drive_1, drive_2 or 0 to 2"):
+        load_vehicle(load_vehicle("truck_3axle"), {"k": 1.0})
