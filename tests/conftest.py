@@ -38,6 +38,7 @@ RAY_MODULES = (
 #: page, a trained or interrupted run, the recomputed documents, thousands of drawn layouts. Each is one xdist work
 #: unit (an xdist group of its own), so one worker sets the fixture up once; split over both workers, each would.
 SHARED_FIXTURE = (
+    "tests/agents/test_train.py",  # ppo_run, resumed: a PPO run through train.py and its resumed copy
     "tests/agents/test_zoo.py",  # trained: an RL Zoo training
     "tests/app/test_browser.py",  # app_url, page: the app's server and headless Chromium
     "tests/controllers/test_controllers.py",  # class_c: four controllers on class C roads

@@ -31,16 +31,29 @@ def tiny_config(tmp_path: Path, algorithm: str = "PPO", timesteps: int = 256, **
     return path
 
 
-def run_train(*args: str, timeout: float = 240) -> subprocess.CompletedProcess:
+def run_train(*args: str, timeout: float = 900) -> subprocess.CompletedProcess:  # against a hang only
     return subprocess.run([sys.executable, str(ROOT / "train.py"), *args, "--no-progress"], cwd=ROOT,
                           capture_output=True, text=True, timeout=timeout)
 
 
-@pytest.mark.parametrize("algorithm", ["PPO", "SAC"])
-def test_short_training_run_leaves_a_complete_run_folder(tmp_path, algorithm):
-    run = tmp_path / "run"
-    res = run_train("--config", str(tiny_config(tmp_path, algorithm)), "--run-dir", str(run))
+#: the periodic evaluations of the shared PPO run: every 192 steps, so that its end at 320 (its newest checkpoint)
+#: falls between two of them
+SHARED_EVAL = {"frequency": 192, "episodes": 1, "seed": 50, "final_policies": ["passive"], "final_episodes": 2,
+               "final_seed": 900}
+
+
+@pytest.fixture(scope="module")
+def ppo_run(tmp_path_factory) -> Path:
+    """One PPO run through train.py, 320 steps with its final evaluation, shared by the run-folder test and the
+    resume tests (each resumes a copy of it)."""
+    tmp = tmp_path_factory.mktemp("ppo")
+    run = tmp / "run"
+    res = run_train("--config", str(tiny_config(tmp, timesteps=320, eval=SHARED_EVAL)), "--run-dir", str(run))
     assert res.returncode == 0, res.stderr
+    return run
+
+
+def check_run_folder(run: Path, algorithm: str) -> None:
     for name in ("config.yaml", "command.txt", "versions.json", "status.json", "final/model.zip",
                  "final/model_normalization.npz", "logs/progress.csv", "evaluation/evaluation.csv"):
         assert (run / name).is_file(), name
@@ -58,6 +71,19 @@ def test_short_training_run_leaves_a_complete_run_folder(tmp_path, algorithm):
     assert len(ev.rows) == 2
 
 
+def test_short_ppo_run_leaves_a_complete_run_folder(ppo_run):
+    check_run_folder(ppo_run, "PPO")
+
+
+def test_short_sac_run_leaves_a_complete_run_folder(tmp_path):
+    """128 steps: past learning_starts (32), a checkpoint with its replay buffer (every 64) and an evaluation
+    (at 128, which writes the best model)."""
+    run = tmp_path / "run"
+    res = run_train("--config", str(tiny_config(tmp_path, "SAC", timesteps=128)), "--run-dir", str(run))
+    assert res.returncode == 0, res.stderr
+    check_run_folder(run, "SAC")
+
+
 def resume_to(run: Path, timesteps: int) -> None:
     """Raise the run's total to ``timesteps`` in its config.yaml and ``--resume`` it (which must succeed)."""
     data = yaml.safe_load((run / "config.yaml").read_text())
@@ -67,32 +93,36 @@ def resume_to(run: Path, timesteps: int) -> None:
     assert res.returncode == 0, res.stderr
 
 
-def test_resume_continues_the_step_count(tmp_path):
-    run = tmp_path / "run"
-    cfg = tiny_config(tmp_path, timesteps=128)
-    assert run_train("--config", str(cfg), "--run-dir", str(run), "--no-evaluation").returncode == 0
-    # raise the total and resume: training continues from the last checkpoint to the new total
-    resume_to(run, 320)
+@pytest.fixture(scope="module")
+def resumed(ppo_run, tmp_path_factory) -> tuple[Path, int]:
+    """A copy of the shared PPO run (320 steps) resumed to 768, and the lines its progress log had before."""
+    import shutil
+
+    run = tmp_path_factory.mktemp("resumed") / "run"
+    shutil.copytree(ppo_run, run)
+    lines = len((run / "logs" / "progress.csv").read_text().splitlines())
+    resume_to(run, 768)
+    return run, lines
+
+
+def test_resume_continues_the_step_count(resumed):
+    run, lines_before = resumed
+    # the total raised and resumed: training continues from the last checkpoint to the new total
     status = json.loads((run / "status.json").read_text())
-    assert status["timesteps"] >= 320
+    assert status["timesteps"] >= 768
     from stable_baselines3 import PPO
 
     assert PPO.load(run / "final" / "model.zip").num_timesteps == status["timesteps"]
     progress = (run / "logs" / "progress.csv").read_text().splitlines()
-    assert len(progress) > 2  # the log continues in the same file
+    assert len(progress) > lines_before  # the log continues in the same file
     assert len((run / "command.txt").read_text().splitlines()) == 2
 
 
-def test_a_resume_keeps_the_periodic_evaluations_on_their_timestep_grid(tmp_path):
-    """Evaluations every 192 steps; the run stops at 320 (its newest checkpoint, between two evaluations) and is
+def test_a_resume_keeps_the_periodic_evaluations_on_their_timestep_grid(resumed):
+    """Evaluations every 192 steps; the run stopped at 320 (its newest checkpoint, between two evaluations) and is
     resumed to 768: the evaluations fall at 192, 384, 576 and 768 (multiples of the frequency), not at 512 and 704
     (the frequency counted from the resume)."""
-    run = tmp_path / "run"
-    ev = {"frequency": 192, "episodes": 1, "seed": 50, "final_policies": ["passive"], "final_episodes": 1,
-          "final_seed": 900}
-    cfg = tiny_config(tmp_path, timesteps=320, eval=ev)
-    assert run_train("--config", str(cfg), "--run-dir", str(run), "--no-evaluation").returncode == 0
-    resume_to(run, 768)
+    run, _ = resumed
     assert json.loads((run / "resumes.json").read_text())[-1]["timesteps"] == 320
     import numpy as np
 
@@ -106,12 +136,14 @@ def test_sigint_saves_a_usable_checkpoint(tmp_path):
     proc = subprocess.Popen([sys.executable, str(ROOT / "train.py"), "--config", str(cfg), "--run-dir", str(run),
                              "--no-progress"], cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     try:
-        deadline = time.time() + 120
-        while time.time() < deadline and not list((run / "checkpoints").glob("model_*.zip")):
+        deadline = time.time() + 900  # against a hang only: at load 9 the first checkpoint took over 120 s
+        while time.time() < deadline and not list((run / "checkpoints").glob("model_*.zip")) and proc.poll() is None:
             time.sleep(0.2)
-        assert list((run / "checkpoints").glob("model_*.zip")), "no checkpoint appeared"
+        if not list((run / "checkpoints").glob("model_*.zip")):
+            proc.kill()
+            raise AssertionError(f"no checkpoint appeared:\n{proc.communicate()[1][-3000:]}")
         proc.send_signal(signal.SIGINT)
-        out, err = proc.communicate(timeout=60)
+        out, err = proc.communicate(timeout=300)
     finally:
         if proc.poll() is None:
             proc.kill()
