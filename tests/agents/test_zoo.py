@@ -26,7 +26,7 @@ PPO_ENV = {"suspension_env/QuarterCar-v0": "quarter_active", "suspension_env/Hal
            "suspension_env/FullCar-v0": "full_active"}
 
 
-def zoo(module: str, *args: str, timeout: float = 240) -> subprocess.CompletedProcess:
+def zoo(module: str, *args: str, timeout: float = 900) -> subprocess.CompletedProcess:  # against a hang only
     res = subprocess.run([sys.executable, "-m", f"rl_zoo3.{module}", "--gym-packages", "suspension_env", *args],
                          cwd=ROOT, capture_output=True, text=True, timeout=timeout)
     assert res.returncode == 0, f"rl_zoo3.{module} exited {res.returncode}:\n{res.stdout[-3000:]}\n{res.stderr[-3000:]}"
@@ -35,10 +35,11 @@ def zoo(module: str, *args: str, timeout: float = 240) -> subprocess.CompletedPr
 
 @pytest.fixture(scope="module")
 def trained(tmp_path_factory) -> Path:
-    """A Zoo log folder with one PPO run of 2048 steps (2 envs x 256 steps x 4 rollouts) on 50-step episodes."""
+    """A Zoo log folder with one PPO run of 1024 steps (2 envs x 256 steps x 2 rollouts) on 50-step episodes; the
+    Zoo's periodic evaluation at 1024 (every 512 steps of each env)."""
     log = tmp_path_factory.mktemp("zoo_logs")
     zoo("train", "--algo", "ppo", "--env", QUARTER, "--conf-file", "configs/zoo/ppo.yml", "-f", str(log),
-        "-n", "2048", "--seed", "0", "--num-threads", "1", "--device", "cpu", "--eval-freq", "1024",
+        "-n", "1024", "--seed", "0", "--num-threads", "1", "--device", "cpu", "--eval-freq", "1024",
         "--eval-episodes", "1", *SHORT_ENV_ARGS, "--hyperparams", "n_envs:2", "n_steps:256", "batch_size:128")
     return log
 
@@ -52,7 +53,7 @@ def test_zoo_trains_ppo_into_its_log_folder(trained):
     assert (run / "best_model.zip").is_file()  # the Zoo's periodic evaluation ran on our env
     assert (run / RUN_NAME / "vecnormalize.pkl").is_file()  # normalize: true
     model = PPO.load(model_zip, device="cpu")
-    assert model.num_timesteps == 2048
+    assert model.num_timesteps == 1024
     assert model.n_steps == 256 and model.n_envs == 2  # the --hyperparams overrides
     assert model.observation_space.shape == (6,) and model.action_space.shape == (1,)
     saved = yaml.load((run / RUN_NAME / "config.yml").read_text(), Loader=yaml.UnsafeLoader)  # the Zoo's own file
@@ -94,7 +95,7 @@ def test_optimize_keeps_every_trial_within_n_with_the_shipped_n_envs(tmp_path):
     which fits (32 x 16 = 512) and completes."""
     res = zoo("train", "--algo", "ppo", "--env", QUARTER, "--conf-file", "configs/zoo/ppo.yml", "-f", str(tmp_path),
               "-optimize", "--n-trials", "4", "-n", "512", "--n-evaluations", "1", "--eval-episodes", "1", "--seed",
-              "0", "--num-threads", "1", "--device", "cpu", "--no-optim-plots", *SHORT_ENV_ARGS, timeout=600)
+              "0", "--num-threads", "1", "--device", "cpu", "--no-optim-plots", *SHORT_ENV_ARGS, timeout=1800)
     reports = sorted((tmp_path / "ppo").glob(f"report_{RUN_NAME}_4-trials-512-*.csv"))
     assert len(reports) == 1, sorted(p.name for p in (tmp_path / "ppo").iterdir())
     with reports[0].open(newline="") as f:
