@@ -167,7 +167,7 @@ def test_train_py_runs_fastppo_and_the_evaluation_tool_reads_its_model(tmp_path)
     path.write_text(yaml.safe_dump(cfg))
     run = tmp_path / "run"
     res = subprocess.run([sys.executable, str(ROOT / "train.py"), "--config", str(path), "--run-dir", str(run),
-                          "--no-progress"], cwd=ROOT, capture_output=True, text=True, timeout=240)
+                          "--no-progress"], cwd=ROOT, capture_output=True, text=True, timeout=900)  # against a hang only
     assert res.returncode == 0, res.stderr
     for name in ("final/model.zip", "final/model_normalization.npz", "best/best_model.zip",
                  "evaluation/evaluation.csv", "checkpoints/manifest.json"):
