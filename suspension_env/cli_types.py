@@ -52,6 +52,21 @@ def float_in(unit: str, maximum: float, why: str) -> Callable[[str], float]:
     return parse
 
 
+def fraction_at_most(maximum: float, what: str) -> Callable[[str], float]:
+    """An ``argparse`` type accepting finite numbers in ``[0, maximum]`` (``what`` they are, in the message)."""
+
+    def parse(text: str) -> float:
+        try:
+            v = float(text)
+        except ValueError:
+            v = math.nan
+        if not math.isfinite(v) or not 0 <= v <= maximum:
+            raise argparse.ArgumentTypeError(f"must be a number in [0, {maximum:g}] ({what}), got {text!r}")
+        return v
+
+    return parse
+
+
 def speed_kmh(text: str) -> float:
     """An ``argparse`` type for a speed in km/h: > 0 and at most :data:`~suspension_env.validation.MAX_SPEED`."""
     from .validation import MAX_SPEED  # noqa: PLC0415

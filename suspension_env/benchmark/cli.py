@@ -7,7 +7,7 @@ import argparse
 from pathlib import Path
 from typing import Any
 
-from ..cli_types import check_output_dir, int_at_least
+from ..cli_types import check_output_dir, fraction_at_most, int_at_least
 from ..tasks import task_names
 
 
@@ -63,7 +63,8 @@ def cmd_tune(args: argparse.Namespace) -> int:
                 print(f"  shipped to {ship(r)}")
             continue
         r = tune(task, name, args.trials, args.episodes, args.tuning_seed, args.seed, out / name,
-                 progress=not args.no_progress, polish=args.polish, polish_moves=args.polish_moves)
+                 progress=not args.no_progress, polish=args.polish, polish_moves=args.polish_moves,
+                 polish_tol=args.polish_tol)
         results.append(r)
         gain = r.tuned_return - r.textbook_return
         print(f"{task.id} {name}: tuning return {r.tuned_return:.1f} (textbook {r.textbook_return:.1f}, "
@@ -104,6 +105,11 @@ def add_tune_parser(subparsers: Any) -> None:
                    help="what a polish round keeps: 'best', the best single coordinate step from the round's start "
                         "(default); 'every', each parameter's best step in turn, the next stepping from there (a "
                         "coordinate sweep, fewer rounds when several parameters still gain)")
+    p.add_argument("--polish-tol", type=fraction_at_most(0.01, "a gain relative to the return"), default=0.0,
+                   metavar="REL",
+                   help="the gain a polish round must exceed to pay, relative to the return's size (default 0: any "
+                        "gain; at most 0.01); a round gaining less halves the step, so the polish converges where the "
+                        "gains fall below it")
     p.add_argument("--out", default=None, metavar="DIR", help="output folder (default runs/tune/<task>)")
     p.add_argument("--inherit", action="store_true",
                    help="for mpc, mpc_rt, mpc_preview: take the tuned base LQR's design weights (searching nothing; "

@@ -35,7 +35,7 @@ from ..evaluation.rollout import rollout
 from ..extras import require_extra
 from ..tasks import TaskSpec, check_not_heldout, get_task
 from ..tasks.references import reference_env, reference_file
-from ..validation import check_choice, check_int
+from ..validation import check_choice, check_int, check_real
 from .spaces import Param, space_for, textbook_point, to_kwargs
 
 #: the first seed of the default tuning episodes (training seeds: far from every held-out block, 9 000 000 on)
@@ -77,8 +77,9 @@ class TuneResult:
     polish: int = POLISH_ROUNDS
     polish_rounds: int = 0
     converged: bool = False
-    #: what each polish round kept (:data:`POLISH_MOVES`)
+    #: what each polish round kept (:data:`POLISH_MOVES`), and the relative gain a round had to exceed to pay
     polish_moves: str = "best"
+    polish_tol: float = 0.0
 
     @property
     def best_so_far(self) -> list[float]:
@@ -94,6 +95,7 @@ class TuneResult:
                     f"--episodes {self.episodes} --tuning-seed {self.first_seed} --ship")
         polish = f" --polish {self.polish}" if self.polish != POLISH_ROUNDS else ""
         polish += f" --polish-moves {self.polish_moves}" if self.polish_moves != "best" else ""
+        polish += f" --polish-tol {self.polish_tol:g}" if self.polish_tol else ""
         return (f"suspension-env tune --task {self.task.id} --controller {self.controller} --trials {self.trials} "
                 f"--episodes {self.episodes} --tuning-seed {self.first_seed} --seed {self.seed}{polish} --ship")
 
@@ -107,7 +109,7 @@ class TuneResult:
             "sampler": {"name": "optuna.samplers.TPESampler", "seed": self.seed, "multivariate": True},
             "trials": self.trials,
             **({} if self.inherited else {"polish": {"rounds": self.polish_rounds, "converged": self.converged,
-                                                    "moves": self.polish_moves}}),
+                                                    "moves": self.polish_moves, "tol": self.polish_tol}}),
             **({"inherited": f"the base {self.inherited}'s tuned design weights; the other parameters are the "
                              "defaults, not searched"} if self.inherited else {}),
             "command": self.command(),
@@ -194,7 +196,8 @@ def _neighbours(point: dict[str, Any], space: tuple[Param, ...], step: float) ->
 
 def tune(task: str | TaskSpec, controller: str, trials: int = TUNING_TRIALS, episodes: int = TUNING_EPISODES,
          first_seed: int = TUNING_SEED, seed: int = 0, out: str | Path | None = None,
-         progress: bool = False, polish: int = POLISH_ROUNDS, polish_moves: str = "best") -> TuneResult:
+         progress: bool = False, polish: int = POLISH_ROUNDS, polish_moves: str = "best",
+         polish_tol: float = 0.0) -> TuneResult:
     """Tune ``controller`` for ``task`` (see the module docstring); with ``out``, write ``tuning.csv``,
     ``convergence.png`` and ``reference.yaml`` there. After the TPE trials, at most ``polish`` rounds of
     coordinate steps around the best point (each parameter up and down by ``step``, stopping at its bounds: 20 %
@@ -203,10 +206,14 @@ def tune(task: str | TaskSpec, controller: str, trials: int = TUNING_TRIALS, epi
     :data:`POLISH_MIN_STEP` finds nothing) settle it where no coordinate step does better on the tuning episodes.
     ``polish_moves`` says what a round keeps: ``"best"``, the best of the steps from the round's start (one move a
     round); ``"every"``, each parameter's best step in turn, the next parameter stepping from there (a coordinate
-    sweep: as many moves a round as parameters, so fewer rounds where several parameters still gain)."""
+    sweep: as many moves a round as parameters, so fewer rounds where several parameters still gain).
+    ``polish_tol`` is the gain a round must exceed, relative to the return's size, to count as paying (default 0:
+    any gain); a round gaining less keeps its moves but halves the step, so the polish ends where the gains are
+    below it rather than where they are zero (a sampling MPC's return keeps small gains at every step size)."""
     step = POLISH_STEP
     polish = check_int("polish", polish, 0, 100)
     polish_moves = check_choice("polish_moves", polish_moves, POLISH_MOVES)
+    polish_tol = check_real("polish_tol", polish_tol, minimum=0.0, maximum=0.01)
     spec = task if isinstance(task, TaskSpec) else get_task(task)
     if controller not in CONTROLLERS:
         raise ValueError(f"--controller: unknown controller {controller!r}; the controllers are {sorted(CONTROLLERS)}")
@@ -267,7 +274,7 @@ def tune(task: str | TaskSpec, controller: str, trials: int = TUNING_TRIALS, epi
                     history.append((v, value))
                     if value > best_value:
                         best_params, best_value = v, value
-            if best_value > before:  # a step that pays is tried again, and up to twice as far
+            if best_value - before > polish_tol * abs(before):  # a step that pays is tried again, up to twice as far
                 step = min(2 * step, POLISH_STEP)
             elif step <= POLISH_MIN_STEP:
                 converged = True
@@ -281,7 +288,8 @@ def tune(task: str | TaskSpec, controller: str, trials: int = TUNING_TRIALS, epi
         venv.close()
     result = TuneResult(spec, controller, kwargs, float(tuned.mean()), float(textbook.mean()), [v for _, v in history],
                         [p for p, _ in history], episodes, first_seed, seed, trials, tuned, textbook,
-                        polish=polish, polish_rounds=rounds, converged=converged, polish_moves=polish_moves)
+                        polish=polish, polish_rounds=rounds, converged=converged, polish_moves=polish_moves,
+                        polish_tol=polish_tol)
     if out is not None:
         result.files = write_tuning(result, Path(out))
     return result

@@ -108,13 +108,13 @@ def test_the_polish_ends_where_no_coordinate_step_does_better_on_the_tuning_epis
         env.close()
 
 
-def test_either_polish_ends_at_a_known_optimum_and_the_coordinate_sweep_needs_fewer_designs(monkeypatch):
-    # A separable objective with a hand-known optimum in place of the rollouts: minus the squared log distance of
-    # each LQR design weight (relative to the reward's) from its target. From the textbook point (all 1), a polish
-    # converged at the smallest step (a factor 1.025) has no coordinate step left that gains, so each weight is
-    # within a factor sqrt(1.025) of its target. On a separable objective a sweep moves every weight each round and
-    # a best-step round moves one, so the sweep needs fewer designs.
-    target = {"tire_load": 2.0, "travel": 0.5, "effort": 4.0}
+#: the targets of :func:`_known_optimum`: the LQR's design weights relative to the reward's
+TARGET = {"tire_load": 2.0, "travel": 0.5, "effort": 4.0}
+
+
+def _known_optimum(monkeypatch) -> dict:
+    """A separable objective with a hand-known optimum in place of the rollouts: -1 minus the squared log distance
+    of each LQR design weight (relative to the reward's) from :data:`TARGET`. Returns where the env's weights land."""
     real, seen = tune_module._episodes, {}
 
     def episodes(spec, controller, n, first_seed):
@@ -122,23 +122,59 @@ def test_either_polish_ends_at_a_known_optimum_and_the_coordinate_sweep_needs_fe
         weights = seen["weights"] = venv.unwrapped.config.reward
 
         def returns_of(kwargs):
-            rel = {t: kwargs.get("reward", {}).get(t, getattr(weights, t)) / getattr(weights, t) for t in target}
-            return np.full(n, -sum(np.log(rel[t] / target[t]) ** 2 for t in target))
+            rel = {t: kwargs.get("reward", {}).get(t, getattr(weights, t)) / getattr(weights, t) for t in TARGET}
+            return np.full(n, -1.0 - sum(np.log(rel[t] / TARGET[t]) ** 2 for t in TARGET))
 
         return venv, returns_of
 
     monkeypatch.setattr(tune_module, "_episodes", episodes)
+    return seen
+
+
+def _log_distance(r, weights) -> dict:
+    return {t: abs(np.log(r.kwargs["reward"][t] / getattr(weights, t) / want)) for t, want in TARGET.items()}
+
+
+def test_either_polish_ends_at_a_known_optimum_and_the_coordinate_sweep_needs_fewer_designs(monkeypatch):
+    # From the textbook point (all 1), a polish converged at the smallest step (a factor 1.025) has no coordinate
+    # step left that gains, so each weight is within a factor sqrt(1.025) of its target. On a separable objective a
+    # sweep moves every weight each round and a best-step round moves one, so the sweep needs fewer designs.
+    seen = _known_optimum(monkeypatch)
     runs = {m: tune("quarter_class_c", "lqr", trials=1, episodes=2, polish=100, polish_moves=m)
             for m in ("best", "every")}
-    weights = seen["weights"]
     for moves, r in runs.items():
         assert r.converged and r.record()["polish"]["moves"] == moves
-        for t, want in target.items():
-            assert abs(np.log(r.kwargs["reward"][t] / getattr(weights, t) / want)) <= np.log(1.025) / 2 + 1e-9, (moves, t)
+        for t, d in _log_distance(r, seen["weights"]).items():
+            assert d <= np.log(1.025) / 2 + 1e-9, (moves, t, d)
         assert ("--polish-moves every" in r.command()) == (moves == "every")
     assert len(runs["every"].values) < len(runs["best"].values)
     with pytest.raises(ValueError, match="polish_moves"):
         tune("quarter_class_c", "lqr", trials=1, episodes=2, polish_moves="all")
+
+
+def test_a_polish_tolerance_ends_the_polish_where_a_round_gains_less_than_it(monkeypatch):
+    # With polish_tol 0.01 and a return of size ~1, a round pays only if it gains more than 0.01. When the last
+    # round (at the smallest step, ln 1.025) gains less, so does each of its coordinate steps: 2 x d - d^2 < 0.01
+    # at a log distance x, so x < (0.01 + d^2) / (2 d) = 0.215 (a factor 1.24) from the target; far fewer designs
+    # than polishing to zero gain, and the record and the command say which tolerance ran.
+    seen = _known_optimum(monkeypatch)
+    loose = tune("quarter_class_c", "lqr", trials=1, episodes=2, polish=100, polish_moves="every", polish_tol=0.01)
+    exact = tune("quarter_class_c", "lqr", trials=1, episodes=2, polish=100, polish_moves="every")
+    assert loose.converged and loose.record()["polish"]["tol"] == 0.01
+    d = np.log(1.025)
+    for t, x in _log_distance(loose, seen["weights"]).items():
+        assert x < (0.01 + d**2) / (2 * d), (t, x)
+    assert len(loose.values) < len(exact.values)
+    assert "--polish-tol 0.01" in loose.command() and "--polish-tol" not in exact.command()
+    for bad, err in ((-0.1, ValueError), (0.5, ValueError), ("0.01", TypeError)):
+        with pytest.raises(err, match="polish_tol"):
+            tune("quarter_class_c", "lqr", trials=1, episodes=2, polish_tol=bad)
+
+
+def test_tune_cli_refuses_a_polish_tolerance_out_of_range_by_flag(capsys):
+    with pytest.raises(SystemExit):
+        main(["tune", "--task", "quarter_class_c", "--controller", "lqr", "--polish-tol", "0.5"])
+    assert "--polish-tol" in capsys.readouterr().err
 
 
 def test_a_shipped_reference_builds_the_tuned_controller_and_evaluate_uses_it(refs_dir, capsys):
