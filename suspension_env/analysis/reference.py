@@ -34,7 +34,7 @@ from typing import Any
 import numpy as np
 from scipy.integrate import solve_ivp
 
-from ..models import ContactMode, VehicleParams, describe
+from ..models import BODY_DOFS, ContactMode, VehicleParams, describe
 from ..roads import Road, RoadPair, wheel_heights, wheel_slopes
 from ._common import check_road, positive, track_breakpoints
 
@@ -60,9 +60,9 @@ class _Car:
         cs = v.corners
         self.nb, self.nc = len(v.dofs), len(cs)
         self.n = self.nb + self.nc
-        lever = {"heave": lambda c: 1.0, "pitch": lambda c: -c.x, "roll": lambda c: c.y}
-        # arm[i, j]: vertical motion of corner i's body point per unit of body dof j
-        self.arm = np.array([[lever[d](c) for d in v.dofs] for c in cs])
+        # arm[i, j]: vertical motion of corner i's body point per unit of body dof j (the dof's lever: heave 1,
+        # pitch -x, roll y; the sign conventions, not the assembly this reference checks)
+        self.arm = np.array([[BODY_DOFS[d].lever(c.x, c.y) for d in v.dofs] for c in cs])
         self.inertia = np.array(v.model.body_mass, dtype=float)
         self.mw = np.array([c.mass for c in cs])
         self.k = np.array([c.k for c in cs])

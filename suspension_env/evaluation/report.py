@@ -109,11 +109,12 @@ def _pct(v: float) -> str:
 def format_table(rows: list[dict[str, Any]], reference: str = "passive") -> str:
     """The printed table (travel in mm; changes in % against ``reference``); the rotational comfort
     columns appear where the vehicle has those dofs."""
-    rot = [k for k in ("pitch_weighted_rms", "roll_weighted_rms")
-           if any(math.isfinite(r.get(f"{k}_mean", math.nan)) for r in rows)]
+    dofs = [d for d in BODY_DOF_TABLE if d.comfort is not None
+            and any(math.isfinite(r.get(f"{d.name}_weighted_rms_mean", math.nan)) for r in rows)]
+    rot = [f"{d.name}_weighted_rms" for d in dofs]
     head = ["policy", "a_w RMS m/s^2 [95% CI]", "d%"]
-    for k in rot:
-        head += [f"{k.split('_')[0]} We rad/s^2", "d%"]
+    for d in dofs:
+        head += [f"{d.name} {d.comfort.weighting if d.comfort else ''} {d.unit}/s^2", "d%"]
     head += ["MTVV", "VDV", "tire load", "d%", "RMS travel mm", "d%",
              "max travel mm", "d%", "airborne %", "power W", "return [95% CI]", "d%"]
     body = []
