@@ -18,6 +18,14 @@ Cases (issue 25):
 
 (c) (the 12-trial sweep) is not measured here: its "after" trainer does not exist yet.
 
+**Choosing the after config** (``--variants FILE``, a case whose before and after are this tree's: (a)): a JSON
+mapping of variant names to config keys merged over the case's after config (a section such as
+``hyperparameters`` key by key), each trained for ``--variant-steps`` with no periodic evaluation, the variants
+alternating seed by seed; the time and steps to the target are read off the checkpoints on the **evaluation**
+episodes (``EVAL_EPISODES`` from seed ``EVAL_SEED``, the configs' ``eval.seed``, outside every task's held-out
+block), the target being the shipped model's return on those same episodes. Beside each run: its process's CPU
+seconds (on a loaded machine the steps to the target times the CPU per step say more than the wall clock).
+
 The runs of a case alternate, before then after, seed by seed, so that a change of the machine's load hits
 both; the load average is printed beside every run, and with several seeds the table ends with the medians.
 Every run is ``train.py --config C --seed S --run-dir R --no-progress --no-evaluation`` in its own process
@@ -31,7 +39,9 @@ Afterwards this process evaluates the checkpoints in order, each on the same hel
 nothing is selected, tuned or trained on them.
 
 Run: ``.venv/bin/python benchmarks/time_to_policy.py --cases a,b`` (about 20 minutes on 2 cores with the
-defaults: (b)'s before run takes most of its 600 s budget, (a)'s about 150 s).
+defaults: (b)'s before run takes most of its 600 s budget, (a)'s about 150 s). The variants tried for (a)'s
+after config: ``--cases a --variants benchmarks/time_to_policy_variants.json`` (about 15 minutes at load 3; 40 at
+load 8).
 """
 
 from __future__ import annotations
@@ -52,6 +62,8 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 from training_speed import worktrees  # noqa: E402  (benchmarks/ is a folder of scripts)
 
 ROOT = Path(__file__).resolve().parents[1]
+#: the episodes --variants selects on: the configs' evaluation seeds (eval.seed), outside every held-out block
+EVAL_SEED, EVAL_EPISODES = 10_000, 16
 
 
 @dataclass(frozen=True)
@@ -101,6 +113,12 @@ def run_training(tree: Path, config: str, seed: int, run_dir: Path, budget: floa
     return {"t0": t0, "wall": time.time() - t0, "rc": proc.returncode, "tail": out[-2000:]}
 
 
+def children_cpu() -> float:
+    """CPU seconds (user + system) of this process's waited-for children so far."""
+    usage = os.times()
+    return usage.children_user + usage.children_system
+
+
 def checkpoints(run_dir: Path, t0: float) -> list[tuple[int, float, Path]]:
     """(timesteps, seconds since launch, path) of every checkpoint in the run's manifest, by timesteps."""
     manifest = json.loads((run_dir / "checkpoints" / "manifest.json").read_text())
@@ -111,25 +129,28 @@ def checkpoints(run_dir: Path, t0: float) -> list[tuple[int, float, Path]]:
     return sorted(out)
 
 
-def heldout_returns(task_id: str, policies: list[str]) -> dict[str, float]:
-    """Mean held-out return of each policy on the task's episodes (one evaluation, the same episodes)."""
+def heldout_returns(task_id: str, policies: list[str], episodes: tuple[int, int] | None = None) -> dict[str, float]:
+    """Mean held-out return of each policy on the task's episodes (one evaluation, the same episodes);
+    ``episodes``: (first seed, count) instead of the held-out block (the evaluation episodes of --variants)."""
     from suspension_env.evaluation import evaluate
     from suspension_env.tasks import get_task
 
     task = get_task(task_id)
-    ev = evaluate(task.env_id, policies, episodes=task.episodes, seed=task.heldout_seed,
-                  env_kwargs={"config": task.env_config}, progress=False)
+    seed, count = episodes if episodes is not None else (task.heldout_seed, task.episodes)
+    ev = evaluate(task.env_id, policies, episodes=count, seed=seed, env_kwargs={"config": task.env_config},
+                  progress=False)
     rolled = list(ev.results.values())[-len(policies):]  # after passive, in order (labelled by file stem)
     return {name: float(statistics.fmean(res.returns)) for name, res in zip(policies, rolled, strict=True)}
 
 
-def first_reaching(task_id: str, points: list[tuple[int, float, Path]], target: float, chunk: int = 4) -> dict:
-    """The first checkpoint (in timesteps) whose held-out return reaches ``target``, and the best seen; the
-    checkpoints evaluated ``chunk`` at a time, in order (one evaluation call each: one env build)."""
+def first_reaching(task_id: str, points: list[tuple[int, float, Path]], target: float, chunk: int = 4,
+                   episodes: tuple[int, int] | None = None) -> dict:
+    """The first checkpoint (in timesteps) whose held-out return (or return on ``episodes``) reaches ``target``,
+    and the best seen; the checkpoints evaluated ``chunk`` at a time, in order (one evaluation call each)."""
     best = (-float("inf"), None)
     for start in range(0, len(points), chunk):
         part = points[start:start + chunk]
-        returns = heldout_returns(task_id, [str(path) for _, _, path in part])
+        returns = heldout_returns(task_id, [str(path) for _, _, path in part], episodes)
         for steps, seconds, path in part:
             ret = returns[str(path)]
             if ret > best[0]:
@@ -182,6 +203,62 @@ def median_row(rows: list[dict]) -> dict:
     return {**out, "seconds": mid["seconds"], "steps": mid["steps"], "wall": mid["wall"]}
 
 
+def variant_config(tree: Path, config: str, overrides: dict, steps: int, folder: Path, name: str) -> str:
+    """The after config with a variant's keys merged over it (a mapping key by key), ``timesteps: steps`` and no
+    periodic evaluation (the selection reads the checkpoints), written into ``folder``."""
+    import yaml
+
+    data = yaml.safe_load((tree / "configs" / "train" / f"{config}.yaml").read_text())
+    for key, value in overrides.items():
+        data[key] = {**data[key], **value} if isinstance(value, dict) and isinstance(data.get(key), dict) else value
+    data["timesteps"] = steps
+    data["eval"] = {**data.get("eval", {}), "frequency": 10**9}
+    out = folder / f"variant-{name}.yaml"
+    out.write_text(yaml.safe_dump(data, sort_keys=False))
+    return str(out)
+
+
+def run_variants(case: str, variants: dict[str, dict], seeds: list[int], timesteps: int, budget: float,
+                 tmp: Path) -> None:
+    """Each variant of the case's after config on each seed (alternating), timed to the before tree's shipped
+    model's return on the evaluation episodes; prints a row per run and the table."""
+    c = CASES[case]
+    episodes = (EVAL_SEED, EVAL_EPISODES)
+    target_policy = str(ROOT / c.target)
+    target = heldout_returns(c.task, [target_policy], episodes)[target_policy]
+    print(f"({case}) variants of {c.after}: target {target:.1f} (the return of {c.target} on the evaluation "
+          f"episodes {EVAL_SEED}.. x {EVAL_EPISODES}; not held out)", flush=True)
+    rows = []
+    for seed in seeds:
+        for name, overrides in variants.items():
+            config = variant_config(ROOT, c.after, overrides, timesteps, tmp, name)
+            load, cpu = os.getloadavg()[0], children_cpu()
+            run = run_training(ROOT, config, seed, tmp / f"variant-{name}-{seed}", budget)
+            cpu = children_cpu() - cpu
+            if run["rc"] not in (0, 130):
+                print(run["tail"], file=sys.stderr)
+                raise SystemExit(f"variant {name} failed (exit {run['rc']})")
+            points = checkpoints(tmp / f"variant-{name}-{seed}", run["t0"])
+            hit = first_reaching(c.task, points, target, episodes=episodes)
+            row = {"name": name, "seed": seed, **hit, "wall": run["wall"], "cpu": cpu,
+                   "cpu_per_step": cpu / max(points[-1][0], 1) if points else 0.0,
+                   "load": (load + os.getloadavg()[0]) / 2}
+            rows.append(row)
+            print(f"  seed {seed} {name}: {seconds(row)} s, {steps_of(row)} steps to target (best "
+                  f"{hit['best'][0]:.1f} at {hit['best'][1]}); {cpu:.0f} CPU s in {run['wall']:.0f} s; "
+                  f"{row['cpu_per_step'] * 1e6:.0f} CPU us a step; load average {row['load']:.1f}", flush=True)
+    print("\n| variant | seed | s to target | steps to target | best return (steps) | CPU s of the run | CPU us a step "
+          "| load average |")
+    print("|---|---|---|---|---|---|---|---|")
+    for r in rows:
+        print(f"| {r['name']} | {r['seed']} | {seconds(r)} | {steps_of(r)} | {r['best'][0]:.1f} ({r['best'][1]}) | "
+              f"{r['cpu']:.0f} | {r['cpu_per_step'] * 1e6:.0f} | {r['load']:.1f} |")
+
+
+def steps_of(row: dict) -> str:
+    return str(row["steps"]) if row["steps"] is not None else "-"
+
+
 def steps(row: dict) -> str:
     return str(row["steps"]) if row["steps"] is not None else "-"
 
@@ -192,8 +269,20 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--seeds", default="0", help="training seeds, comma separated (default 0)")
     p.add_argument("--before", default="bd681ee", help="the commit of the 'before' trainer of (b) (default bd681ee)")
     p.add_argument("--budget", type=float, default=600.0, help="wall seconds per run before SIGINT (default 600)")
+    p.add_argument("--variants", help="a JSON file of variants of the case's after config to choose among on the "
+                                      "evaluation episodes (see the module docstring); one case")
+    p.add_argument("--variant-steps", type=int, default=786_432, help="timesteps of each variant run (default 786432)")
     args = p.parse_args(argv)
     seeds = [int(s) for s in args.seeds.split(",")]
+    if args.variants is not None:
+        case = args.cases.strip()
+        if case not in CASES or CASES[case].before_tree:
+            own = sorted(k for k, c in CASES.items() if not c.before_tree)
+            p.error(f"--variants: one case of this tree's configs, {own}, got {args.cases!r}")
+        variants = json.loads(Path(args.variants).read_text())
+        with tempfile.TemporaryDirectory() as tmp:
+            run_variants(case, variants, seeds, args.variant_steps, args.budget, Path(tmp))
+        return 0
     cases = [c.strip() for c in args.cases.split(",")]
     unknown = [c for c in cases if c not in CASES]
     if unknown:
