@@ -16,6 +16,16 @@
 # steps and was within 0.5 % of it from there to 655 k, still rising: timesteps 1 M. The update is most of
 # the time (on 2 shared cores, load 3: rollout 33 k steps/s, update 23 k steps/s); benchmarks/time_to_policy.py
 # (a) measures the time to the shipped model's held-out return against the shipped config.
+# Tried against these settings for issue 25's 20 s (benchmarks/time_to_policy_variants.json: seed 0, 786 k steps
+# each, timed on the evaluation episodes 10000.. x 16 to the shipped model's -2646.7 there; load 7-10, so read
+# the CPU, not the wall clock). These settings reached it at 262 k steps, 76 CPU us a step (update 47, rollout 29:
+# the 64-car policy forward is 13 of it). 256 cars x 64 steps, 3 epochs of 4096 cost 26 CPU us a step but did not
+# reach it (best -2733.4; at learning rate 1e-3, -2655.4); 256 x 64, 4 epochs of 2048, learning rate 6e-4 reached
+# it at 491 k steps at 47 CPU us a step (the same CPU to the target); 1024 x 16, 3 epochs of 4096, learning rate
+# 1e-3 did not (-2673.4). The target is about where these settings level off: fewer updates a step cost more
+# steps than they save. Training on the road bank (train_env: {road: {synthesis: bank}}) saves one reset of 64
+# cars per 1000 steps, about 1 % of a step's CPU; its seed-0 run did not reach the target by 647 k steps (best
+# -2654.1): not set.
 env_id: suspension_env/QuarterCar-v0
 env: {config: quarter_class_c}   # configs/envs/quarter_class_c.yaml
 algorithm: FastPPO
