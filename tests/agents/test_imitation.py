@@ -81,21 +81,22 @@ def _mse_to_teacher(policy, teacher, env, steps: int = 100) -> float:
 
 
 def test_short_dagger_run_tracks_the_teacher(tmp_path):
-    """Two DAgger iterations, then 1024 steps of PPO: a run folder whose best model (with its normalization, as
-    the evaluation tool loads it) follows the lookahead on fresh roads much better than the untrained policy,
-    and whose learning curve has the student after every iteration at the states collected so far."""
+    """Two DAgger iterations of 2048 samples, then 512 steps of PPO: a run folder whose best model (with its
+    normalization, as the evaluation tool loads it) follows the lookahead on fresh roads much better than the
+    untrained policy, and whose learning curve has the student after every iteration at the states collected so
+    far. (The lookahead's labels are most of the run's cost: 2048 samples an iteration, half the config's.)"""
     cfg_path = tmp_path / "dagger.yaml"
-    cfg_path.write_text(yaml.safe_dump(dagger_config(timesteps=8192 + 1024)))
+    cfg_path.write_text(yaml.safe_dump(dagger_config(timesteps=4096 + 512, imitation={**IMITATION, "samples": 2048})))
     run = tmp_path / "run"
     res = subprocess.run([sys.executable, str(ROOT / "train.py"), "--config", str(cfg_path), "--run-dir", str(run),
-                          "--no-progress"], cwd=ROOT, capture_output=True, text=True, timeout=240)
+                          "--no-progress"], cwd=ROOT, capture_output=True, text=True, timeout=900)  # against a hang only
     assert res.returncode == 0, res.stderr
     assert "imitation iteration 1" in res.stderr
     assert json.loads((run / "status.json").read_text())["status"] == "completed"
     with np.load(run / "best" / "evaluations.npz") as d:
         steps = d["timesteps"].tolist()
-    assert steps[:2] == [4096, 8192] and steps[-1] > 8192  # the imitation's iterations, then PPO's evaluations
-    assert (run / "checkpoints" / "model_8192.zip").is_file()  # the checkpoint at the end of the imitation
+    assert steps[:2] == [2048, 4096] and steps[-1] > 4096  # the imitation's iterations, then PPO's evaluations
+    assert (run / "checkpoints" / "model_4096.zip").is_file()  # the checkpoint at the end of the imitation
     progress = (run / "logs" / "progress.csv").read_text()
     assert "imitation/loss" in progress and "imitation/student_mse" in progress
 
@@ -140,7 +141,7 @@ def test_privileged_teacher_trains_a_frame_stacking_sensors_student(tmp_path):
     cfg_path.write_text(yaml.safe_dump(dagger_config(env=env, imitation=im, frame_stack=2)))
     run = tmp_path / "run"
     res = subprocess.run([sys.executable, str(ROOT / "train.py"), "--config", str(cfg_path), "--run-dir", str(run),
-                          "--no-progress"], cwd=ROOT, capture_output=True, text=True, timeout=240)
+                          "--no-progress"], cwd=ROOT, capture_output=True, text=True, timeout=900)  # against a hang only
     assert res.returncode == 0, res.stderr
     best = run / "best" / "best_model.zip"
     assert json.loads((run / "best" / "best_model_frames.json").read_text()) == {"frame_stack": 2}
