@@ -263,14 +263,21 @@ def test_a_killed_worker_is_retried_and_an_interrupted_sweep_resumes_without_rer
         return [p.parent for p in out.glob("runs/*/status.json")
                 if json.loads(p.read_text())["status"] == "completed"]
 
+    def running(condition):  # the condition, but a sweep that ended early (Ray did not start?) fails at once
+        def check() -> bool:
+            if proc.poll() is not None:
+                raise AssertionError(f"the sweep exited {proc.returncode}:\n{proc.stdout.read()[-3000:]}")
+            return bool(condition())
+        return check
+
     try:
         # generous limits, against a hang only: starting Ray and the first trial takes minutes on a loaded machine
-        wait_for(lambda: len(list(out.glob("runs/*/checkpoints/model_*.zip"))) >= 3 and list(out.glob("runs/*.pid")),
-                 timeout=1800)
+        wait_for(running(lambda: len(list(out.glob("runs/*/checkpoints/model_*.zip"))) >= 3
+                         and list(out.glob("runs/*.pid"))), timeout=1800)
         (pid_file,) = out.glob("runs/*.pid")
         killed = pid_file.stem
         os.kill(int(pid_file.read_text()), signal.SIGKILL)
-        wait_for(lambda: len(finished()) >= 1, timeout=1800)
+        wait_for(running(lambda: len(finished()) >= 1), timeout=1800)
         proc.send_signal(signal.SIGTERM)
         log, _ = proc.communicate(timeout=900)
     finally:
