@@ -63,23 +63,34 @@ references:
   mpc_rt:
     kwargs:
       lqr_reward:
-        tire_load: 3.07326
-        travel: 84.7384
-        effort: 31.6442
-    tuning_return: -8708.248
-    textbook_return: -8935.967
+        tire_load: 3.22692
+        travel: 159.74
+        effort: 10.5976
+      horizon: 6
+      samples: 9
+      noise: 0.3
+      noise_correlation: 0.5625
+      temperature: 0.0631313
+      terminal: 0.578704
+      terminal_cost: reward
+    tuning_return: -9124.158
+    textbook_return: -9491.822
     tuning_episodes:
       first_seed: 1000000
-      episodes: 16
+      episodes: 32
     sampler:
       name: optuna.samplers.TPESampler
       seed: 0
       multivariate: true
-    trials: 0
-    inherited: the base lqr's tuned design weights; the other parameters are the defaults,
-      not searched
-    command: suspension-env tune --task quarter_course-v1 --controller mpc_rt --inherit
-      --episodes 16 --tuning-seed 1000000 --ship
+    trials: 12
+    polish:
+      rounds: 12
+      converged: true
+      moves: every
+      tol: 0.0001
+    command: suspension-env tune --task quarter_course-v1 --controller mpc_rt --trials
+      12 --episodes 32 --tuning-seed 1000000 --seed 0 --polish 30 --polish-moves every
+      --polish-tol 0.0001 --ship
     date: '2026-12-24'
   skyhook:
     kwargs:

@@ -63,17 +63,17 @@ references:
   mpc_rt:
     kwargs:
       lqr_reward:
-        tire_load: 18.9636
-        travel: 71.5849
-        effort: 0.00333333
-      horizon: 5
-      samples: 8
-      noise: 0.3
-      noise_correlation: 0.8
-      temperature: 0.1
-      terminal: 1.2
+        tire_load: 9.60252
+        travel: 85.9019
+        effort: 0.0070848
+      horizon: 4
+      samples: 12
+      noise: 0.917644
+      noise_correlation: 0.61
+      temperature: 0.273715
+      terminal: 1.44
       terminal_cost: design
-    tuning_return: -43364.296
+    tuning_return: -42994.992
     textbook_return: -47067.251
     tuning_episodes:
       first_seed: 1000000
@@ -84,10 +84,13 @@ references:
       multivariate: true
     trials: 12
     polish:
-      rounds: 3
-      converged: false
+      rounds: 13
+      converged: true
+      moves: every
+      tol: 0.0001
     command: suspension-env tune --task quarter_severe-v1 --controller mpc_rt --trials
-      12 --episodes 32 --tuning-seed 1000000 --seed 0 --polish 3 --ship
+      12 --episodes 32 --tuning-seed 1000000 --seed 0 --polish 30 --polish-moves every
+      --polish-tol 0.0001 --ship
     date: '2026-12-24'
   skyhook:
     kwargs:
