@@ -169,6 +169,8 @@ def main() -> None:
     ap.add_argument("--episodes", type=int, default=2, help="episodes per task and variant (default: %(default)s)")
     ap.add_argument("--seed", type=int, default=1_000_000, help="episode e is seeded seed + e (default: %(default)s)")
     ap.add_argument("--no-timing", action="store_true", help="skip the timing table")
+    ap.add_argument("--tasks", default=",".join(TASKS), help="comma-separated tasks of the timing table (default: "
+                    "%(default)s)")
     ap.add_argument("--returns", nargs="*", default=[], metavar="TASK",
                     help="paired returns on these env configs (quarter_severe, quarter_course, quarter_preview)")
     ap.add_argument("--returns-episodes", type=int, default=16, help="episodes of --returns (default: %(default)s)")
@@ -193,7 +195,7 @@ def main() -> None:
               "env-step in ms; control period 10 ms")
         print(f"{'task':16s} {'variant':8s} {'H':>3s} {'M':>3s} {'R':>3s} {'median':>7s} {'p95':>7s} {'max':>7s} "
               f"{'LQR':>6s} {'env':>6s} {'p95 fits':>8s} {'stop steps':>10s}")
-        for task in TASKS:
+        for task in [t.strip() for t in args.tasks.split(",") if t.strip()]:
             for label, variant, kw in variants(task):
                 r = run(task, args.episodes, args.seed, variant, **kw)
                 probe = variant(make_env(task), **kw)
