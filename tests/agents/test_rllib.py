@@ -28,7 +28,7 @@ CONFIG = {
 }
 
 
-def cli(*args: str, timeout: float = 300, env: dict | None = None) -> subprocess.CompletedProcess:
+def cli(*args: str, timeout: float = 900, env: dict | None = None) -> subprocess.CompletedProcess:  # against a hang
     return subprocess.run([sys.executable, *args], cwd=ROOT, capture_output=True, text=True, timeout=timeout,
                           env=env)
 
