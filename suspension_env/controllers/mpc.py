@@ -99,9 +99,10 @@ quarter_severe's tuned LQR, with the default ``terminal_cost="reward"`` every pe
 training episodes from seed 1 000 000 (``mpc_rt`` -575 [-1069, -81] below the tuned LQR; H 8 x 16 samples -361
 [-803, +81]): the short horizon, priced by the env's weights, pulled the action back toward the untuned LQR.
 Priced by the base's design weights (``"design"``) the same sizes gave +61 [-190, +311] and +228 [-12, +468]. The
-tuned design (12 TPE trials and 3 polish rounds, 69 designs: ``"design"``, terminal 1.2, travel weight x1.2 over
-the LQR's, H 5 x 8) returns +401.7 [+213.2, +590.1] over the tuned LQR on the task's 32 held-out episodes
-(``benchmarks/mpc_heldout.py``); on quarter_course the inherited ``mpc_rt`` +226.2 [+153.5, +298.9].
+shipped design (12 TPE trials, then coordinate sweeps to convergence with a 1e-4 gain tolerance, 13 rounds:
+``"design"``, terminal 1.44, H 4 x 12, noise 0.92) returns +648.3 [+324.2, +972.3] over the tuned LQR on the
+task's 32 held-out episodes (``benchmarks/mpc_heldout.py``); on quarter_course the tuned ``mpc_rt`` (H 6 x 9, its
+terminal cost priced by the reward) +311.2 [+220.4, +402.0].
 
 Time per env-step, the single env, on this machine's 2 cores shared with other work (load 4.5 while
 measured; ``benchmarks/mpc_timing.py --episodes 1``), median / p95 / max in ms, beside the LQR's 0.13-0.21
