@@ -70,9 +70,10 @@ _GROUND = Param("zeta_ground", 1e-4, 2.0, log=True, zero=True, help="groundhook 
 
 # the real-time MPC: its base LQR's design weights and its own sampling parameters, sized for the real-time budget
 # (horizon <= 8 periods, <= 16 samples, the mean road future). benchmarks/mpc_timing.py times the costliest corner
-# (rt_max) beside the defaults and the shipped tuned design: under a load of 5-8, p95 16.2 ms for 8 x 16 against
-# 10.5 ms for the defaults (4.2 ms at load 4.5) and 9.95 ms for quarter_severe's tuned 5 x 8; check a tuned design's
-# p95 there. Its cost is the env's reward, not searched
+# (rt_max) beside the defaults and the shipped tuned designs. At load 2.5-5, quarter_severe: p95 11.0 ms for 8 x 16,
+# 7.1 ms for the defaults, 6.6 ms for its tuned 4 x 12; quarter_course: 5.5, 4.1 and 5.7 ms (its tuned 6 x 9). Under
+# a load of 5-8 the 8 x 16 corner measured 16.2 ms on quarter_severe: check a tuned design's p95 there. Its cost is
+# the env's reward, not searched
 _MPC_RT = (*_weights("tire_load", "travel", "effort", key="lqr_reward"),
            Param("horizon", 2, 8, integer=True, help="prediction horizon, control periods"),
            Param("samples", 4, 16, integer=True, help="candidate plans per step"),
