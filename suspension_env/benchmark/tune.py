@@ -133,7 +133,7 @@ def _defaults(name: str) -> dict[str, Any]:
     out: dict[str, Any] = {}
     for c in reversed(cls.__mro__):
         if "__init__" in vars(c):
-            out |= {k: p.default for k, p in inspect.signature(c.__init__).parameters.items()
+            out |= {k: p.default for k, p in inspect.signature(vars(c)["__init__"]).parameters.items()
                     if p.default is not inspect.Parameter.empty}
     if "passive_share" in out and out["passive_share"] is None:
         out["passive_share"] = getattr(cls, "passive_share", None)

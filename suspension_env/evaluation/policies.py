@@ -487,5 +487,7 @@ def make_policy(spec: str, env: Any, speed: float | None = None, task: Any = Non
     policy = NormalizedPolicy(model, stats) if stats.is_file() else model
     if frames > 1:  # the stack of raw observations, then its normalization (as VecNormalize over VecFrameStack)
         policy = FrameStackPolicy(policy, frames, int(env.single_observation_space.shape[0]))
-    base = load_base(path)
-    return policy if base is None else ResidualPolicy(make_controller(base[0], env, **base[1]), policy)
+    residual_base = load_base(path)
+    if residual_base is None:
+        return policy
+    return ResidualPolicy(make_controller(residual_base[0], env, **residual_base[1]), policy)
