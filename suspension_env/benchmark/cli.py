@@ -80,7 +80,7 @@ def cmd_tune(args: argparse.Namespace) -> int:
 def add_tune_parser(subparsers: Any) -> None:
     """Add the ``tune`` subcommand to the ``suspension-env`` sub-parsers."""
     from .spaces import tunable_names
-    from .tune import POLISH_MOVES, POLISH_ROUNDS, TUNING_EPISODES, TUNING_SEED, TUNING_TRIALS
+    from .tune import POLISH_MOVES, POLISH_ROUNDS, POLISH_TOL_MAX, TUNING_EPISODES, TUNING_SEED, TUNING_TRIALS
 
     p = subparsers.add_parser(
         "tune", help="tune a classical controller for a task's own return on training episodes (Optuna TPE)",
@@ -105,11 +105,12 @@ def add_tune_parser(subparsers: Any) -> None:
                    help="what a polish round keeps: 'best', the best single coordinate step from the round's start "
                         "(default); 'every', each parameter's best step in turn, the next stepping from there (a "
                         "coordinate sweep, fewer rounds when several parameters still gain)")
-    p.add_argument("--polish-tol", type=fraction_at_most(0.01, "a gain relative to the return"), default=0.0,
+    p.add_argument("--polish-tol", type=fraction_at_most(POLISH_TOL_MAX, "a gain relative to the return"),
+                   default=0.0,
                    metavar="REL",
                    help="the gain a polish round must exceed to pay, relative to the return's size (default 0: any "
-                        "gain; at most 0.01); a round gaining less halves the step, so the polish converges where the "
-                        "gains fall below it")
+                        f"gain; at most {POLISH_TOL_MAX:g}); a round gaining less halves the step, so the polish "
+                        "converges where the gains fall below it")
     p.add_argument("--out", default=None, metavar="DIR", help="output folder (default runs/tune/<task>)")
     p.add_argument("--inherit", action="store_true",
                    help="for mpc, mpc_rt, mpc_preview: take the tuned base LQR's design weights (searching nothing; "

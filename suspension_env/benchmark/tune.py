@@ -51,6 +51,8 @@ POLISH_STEP = 0.2
 POLISH_MIN_STEP = 0.025
 #: what a polish round keeps (:func:`tune`'s ``polish_moves``): the round's best step, or every parameter's in turn
 POLISH_MOVES = ("best", "every")
+#: the largest gain tolerance of a polish round (:func:`tune`'s ``polish_tol``, relative to the return)
+POLISH_TOL_MAX = 0.01
 
 
 @dataclass
@@ -213,7 +215,7 @@ def tune(task: str | TaskSpec, controller: str, trials: int = TUNING_TRIALS, epi
     step = POLISH_STEP
     polish = check_int("polish", polish, 0, 100)
     polish_moves = check_choice("polish_moves", polish_moves, POLISH_MOVES)
-    polish_tol = check_real("polish_tol", polish_tol, minimum=0.0, maximum=0.01)
+    polish_tol = check_real("polish_tol", polish_tol, minimum=0.0, maximum=POLISH_TOL_MAX)
     spec = task if isinstance(task, TaskSpec) else get_task(task)
     if controller not in CONTROLLERS:
         raise ValueError(f"--controller: unknown controller {controller!r}; the controllers are {sorted(CONTROLLERS)}")
