@@ -82,37 +82,33 @@ def _check_event_flags(kind: str, args: argparse.Namespace) -> None:
     h_max = MAX_ROAD_HEIGHT * 1e3  # mm
     h = args.height
     if kind == "step":
-        if not (math.isfinite(h) and 0 < abs(h) <= h_max):
-            raise ValueError(f"--height (the step, mm; negative: a step down) must be non-zero and at most {h_max:g} "
-                             f"mm either way (validation.MAX_ROAD_HEIGHT), got {h!r}")
-    elif not (math.isfinite(h) and 0 < h <= h_max):
-        raise ValueError(f"--height must be > 0 and <= {h_max:g} mm (validation.MAX_ROAD_HEIGHT, above any kerb, hump "
-                         f"or pothole a road vehicle drives over), got {h!r}")
+        name, allowed = ("--height (the step, mm; negative: a step down)",
+                         f"non-zero and at most {h_max:g} mm either way (validation.MAX_ROAD_HEIGHT)")
+        if check_real(name, h, -h_max, h_max, allowed=allowed) == 0:
+            raise ValueError(f"{name} must be {allowed}, got {h!r}")
+    else:
+        check_real("--height", h, 0.0, h_max, open_min=True, allowed=f"> 0 and <= {h_max:g} mm (validation."
+                   f"MAX_ROAD_HEIGHT, above any kerb, hump or pothole a road vehicle drives over)")
     if kind in ("half_sine_bump", "cosine_bump", "pothole") and args.length > MAX_EVENT_LENGTH:
         raise ValueError(f"--length must be at most {MAX_EVENT_LENGTH:g} m (validation.MAX_EVENT_LENGTH: a longer "
                          f"undulation is the road's grade), got {args.length!r}")
     v = args.speed / 3.6
-    if not (math.isfinite(args.start) and 0.0 <= args.start <= MAX_REACH):
-        raise ValueError(f"--start must be from 0 (the front wheel at t = 0; the run starts at rest on a level road) "
-                         f"to {MAX_REACH:.3g} m (validation.MAX_REACH, farther than any run drives), got "
-                         f"{args.start!r}")
+    check_real("--start", args.start, 0.0, MAX_REACH, allowed=f"from 0 (the front wheel at t = 0; the run starts at "
+               f"rest on a level road) to {MAX_REACH:.3g} m (validation.MAX_REACH, farther than any run drives)")
     if kind == "sine":
         f_max = 1e3 / (SAMPLES_PER_PERIOD * args.dt)  # Hz
         if args.frequency is not None:
             f = args.frequency
             f_min = v / MAX_EVENT_LENGTH
-            if not (math.isfinite(f) and f_min <= f <= f_max):
-                raise ValueError(f"--frequency must be from {f_min:.4g} Hz (a {MAX_EVENT_LENGTH:g} m wavelength at "
-                                 f"--speed {args.speed:g} km/h, validation.MAX_EVENT_LENGTH) to {f_max:.4g} Hz "
-                                 f"({SAMPLES_PER_PERIOD} samples a period at --dt {args.dt:g} ms), got {f!r}")
+            check_real("--frequency", f, f_min, f_max, allowed=f"from {f_min:.4g} Hz (a {MAX_EVENT_LENGTH:g} m "
+                       f"wavelength at --speed {args.speed:g} km/h, validation.MAX_EVENT_LENGTH) to {f_max:.4g} Hz "
+                       f"({SAMPLES_PER_PERIOD} samples a period at --dt {args.dt:g} ms)")
         elif args.wavelength is not None:
             lam = args.wavelength
             lam_min = v / f_max
-            if not (math.isfinite(lam) and lam_min <= lam <= MAX_EVENT_LENGTH):
-                raise ValueError(f"--wavelength must be from {lam_min:.4g} m (at --speed {args.speed:g} km/h it "
-                                 f"excites {f_max:.4g} Hz, {SAMPLES_PER_PERIOD} samples a period at --dt "
-                                 f"{args.dt:g} ms) to {MAX_EVENT_LENGTH:g} m (validation.MAX_EVENT_LENGTH), got "
-                                 f"{lam!r}")
+            check_real("--wavelength", lam, lam_min, MAX_EVENT_LENGTH, allowed=f"from {lam_min:.4g} m (at --speed "
+                       f"{args.speed:g} km/h it excites {f_max:.4g} Hz, {SAMPLES_PER_PERIOD} samples a period at --dt "
+                       f"{args.dt:g} ms) to {MAX_EVENT_LENGTH:g} m (validation.MAX_EVENT_LENGTH)")
 
 
 def build_road(args: argparse.Namespace, vehicle: Any = None) -> Any:

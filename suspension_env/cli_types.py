@@ -3,9 +3,10 @@
 from __future__ import annotations
 
 import argparse
-import math
 from collections.abc import Callable
 from pathlib import Path
+
+from .validation import MAX_SPEED, check_real
 
 
 def int_at_least(minimum: int, maximum: int | None = None, what: str = "an integer") -> Callable[[str], int]:
@@ -24,17 +25,21 @@ def int_at_least(minimum: int, maximum: int | None = None, what: str = "an integ
     return parse
 
 
+def _real(text: str, allowed: str, minimum: float, maximum: float | None = None, open_min: bool = False) -> float:
+    """``text`` read as a number and checked by :func:`~suspension_env.validation.check_real`; text that is not a
+    number, NaN, an infinity or a number out of bounds is an ``argparse.ArgumentTypeError`` saying ``allowed``
+    (the validator's own phrase) and quoting the text as typed."""
+    try:
+        return check_real("the value", float(text), minimum, maximum, open_min=open_min, allowed=allowed)
+    except ValueError:  # float() of text that is not a number, or check_real of a bad number
+        raise argparse.ArgumentTypeError(f"must be {allowed}, got {text!r}") from None
+
+
 def positive_float(unit: str) -> Callable[[str], float]:
     """An ``argparse`` type accepting finite numbers > 0 (``unit`` in the message)."""
 
     def parse(text: str) -> float:
-        try:
-            v = float(text)
-        except ValueError:
-            raise argparse.ArgumentTypeError(f"must be a number > 0 ({unit}), got {text!r}") from None
-        if not math.isfinite(v) or v <= 0:
-            raise argparse.ArgumentTypeError(f"must be a number > 0 ({unit}), got {text!r}")
-        return v
+        return _real(text, f"a number > 0 ({unit})", 0.0, open_min=True)
 
     return parse
 
@@ -44,10 +49,8 @@ def float_in(unit: str, maximum: float, why: str) -> Callable[[str], float]:
     bound, ``why``, in the message)."""
 
     def parse(text: str) -> float:
-        v = positive_float(unit)(text)
-        if v > maximum * (1 + 1e-12):
-            raise argparse.ArgumentTypeError(f"must be a number > 0 and <= {maximum:.4g} {unit} ({why}), got {text!r}")
-        return v
+        return _real(text, f"a number > 0 and <= {maximum:.4g} {unit} ({why})", 0.0, maximum * (1 + 1e-12),
+                     open_min=True)
 
     return parse
 
@@ -56,21 +59,13 @@ def fraction_at_most(maximum: float, what: str) -> Callable[[str], float]:
     """An ``argparse`` type accepting finite numbers in ``[0, maximum]`` (``what`` they are, in the message)."""
 
     def parse(text: str) -> float:
-        try:
-            v = float(text)
-        except ValueError:
-            v = math.nan
-        if not math.isfinite(v) or not 0 <= v <= maximum:
-            raise argparse.ArgumentTypeError(f"must be a number in [0, {maximum:g}] ({what}), got {text!r}")
-        return v
+        return _real(text, f"a number in [0, {maximum:g}] ({what})", 0.0, maximum)
 
     return parse
 
 
 def speed_kmh(text: str) -> float:
     """An ``argparse`` type for a speed in km/h: > 0 and at most :data:`~suspension_env.validation.MAX_SPEED`."""
-    from .validation import MAX_SPEED  # noqa: PLC0415
-
     return float_in("km/h", MAX_SPEED * 3.6, "validation.MAX_SPEED, above any road vehicle")(text)
 
 

@@ -163,11 +163,15 @@ def check_overrides(name: str, value: Any, structured: Sequence[str] = ()) -> di
 
 
 def check_finite_array(name: str, value: np.ndarray) -> np.ndarray:
-    """``value`` unchanged if every entry is finite, else a ValueError naming ``name`` and the first bad entry."""
-    bad = ~np.isfinite(value)
-    if bad.any():
-        where = tuple(int(i) for i in np.argwhere(bad)[0])
-        index = where[0] if len(where) == 1 else where
-        raise ValueError(f"{name} must be finite: {int(bad.sum())} of its {value.size} entries are NaN or infinite "
-                         f"(the first at index {index}: {float(value[where])!r})")
-    return value
+    """``value`` unchanged if every entry is finite, else a ValueError naming ``name`` and the first bad entry (a
+    0-d array: its value)."""
+    finite = np.isfinite(value)
+    if finite.all():
+        return value
+    if value.ndim == 0:
+        raise ValueError(f"{name} must be finite, got {float(value)!r}")
+    bad = ~finite
+    where = tuple(int(i) for i in np.argwhere(bad)[0])
+    index = where[0] if len(where) == 1 else where
+    raise ValueError(f"{name} must be finite: {int(bad.sum())} of its {value.size} entries are NaN or infinite "
+                     f"(the first at index {index}: {float(value[where])!r})")

@@ -14,6 +14,7 @@ from typing import Any
 import numpy as np
 
 from ..models import BODY_DOF_TABLE, VehicleParams
+from ..validation import check_finite_array
 from ._common import positive, vehicle_at
 
 #: the body dofs with outputs of their own (every dof but heave, which the body point's outputs report):
@@ -78,7 +79,7 @@ def frequency_response(
     if road_input not in ROAD_INPUTS:
         raise ValueError(f"road_input must be one of {tuple(ROAD_INPUTS)}, got {road_input!r}")
     f = np.asarray(f_hz, dtype=float)
-    if f.ndim != 1 or not np.all(np.isfinite(f)) or np.any(f < 0):
+    if f.ndim != 1 or np.any(check_finite_array("f_hz", f) < 0):
         raise ValueError("f_hz must be a 1-D array of finite frequencies >= 0 Hz")
     vehicle = vehicle_at(params, point)
     model = vehicle.model

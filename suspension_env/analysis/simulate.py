@@ -10,7 +10,6 @@ trailing wheel is ``wheelbase`` behind the leading one.
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 from functools import cached_property
 from typing import Any
@@ -204,9 +203,8 @@ class SimulationResult:
         (overshoot, settling time, response type) describe the vehicle's body response to a road step
         under every wheel, computed with :func:`step_response`.
         """
-        if isinstance(settle, bool) or not isinstance(settle, (int, float)) or not math.isfinite(settle) \
-                or not 0 <= settle < self.t[-1]:
-            raise ValueError(f"settle must be a time in s within the run [0, {self.t[-1]:g}), got {settle!r}")
+        check_real("settle", settle, 0.0, float(self.t[-1]), open_max=True,
+                   allowed=f"a time in s within the run [0, {self.t[-1]:g})")
         fs = 1.0 / self.dt
         keep = self.t >= settle
         a = self.body_acceleration

@@ -316,9 +316,10 @@ def corner_values(value: Any, nc: int, name: str) -> np.ndarray:
         arr = np.asarray(value, dtype=float)
     except (TypeError, ValueError):
         raise ValueError(f"{name} must be a number >= 0 or {nc} numbers >= 0 (one per corner), got {value!r}") from None
+    check_finite_array(name, arr)
     if arr.ndim == 0:
         arr = np.full(nc, float(arr))
-    if arr.shape != (nc,) or not np.all(np.isfinite(arr)) or np.any(arr < 0):
+    if arr.shape != (nc,) or np.any(arr < 0):
         raise ValueError(f"{name} must be a number >= 0 or {nc} numbers >= 0 (one per corner), got {value!r}")
     return arr
 

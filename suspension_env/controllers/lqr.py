@@ -57,6 +57,7 @@ from ..config_files import check_keys
 from ..envs.config import RewardConfig
 from ..models import VehicleParams, augmented_model
 from ..models.augmented import AugmentedModel
+from ..validation import check_real
 from .base import Controller, MissingSignalError
 
 # ---- generic LQR tools ------------------------------------------------------------------------------
@@ -289,8 +290,7 @@ def lqr_design(
     semi_active : the env's actuator is semi-active (no effort term in its cost)
     """
     reward = RewardConfig() if reward is None else reward
-    if not isinstance(period, (int, float)) or not np.isfinite(period) or period <= 0:
-        raise ValueError(f"period must be a control period in s > 0, got {period!r}")
+    check_real("period", period, 0.0, open_min=True, allowed="a control period in s > 0")
     if not isinstance(preview_steps, (int, np.integer)) or preview_steps < 0:
         raise ValueError(f"preview_steps must be an integer >= 0, got {preview_steps!r}")
     if preview_steps and not discrete:
@@ -405,9 +405,7 @@ class LQR(Controller):
                                  f"{type(self).__name__} the speed (m/s) of the episodes it drives, e.g. "
                                  f"{type(self).__name__}(env, speed=20.0)")
             speed = lo
-        if isinstance(speed, bool) or not isinstance(speed, (int, float)) or not np.isfinite(speed) or speed <= 0:
-            raise ValueError(f"speed must be a speed in m/s > 0, got {speed!r}")
-        return float(speed)
+        return check_real("speed", speed, 0.0, open_min=True, allowed="a speed in m/s > 0")
 
     def _design(self, steps: int, discrete: bool = True) -> LQRDesign:
         L = self.layout

@@ -550,13 +550,7 @@ def check_solver_settings(settings: Any) -> dict[str, Any]:
             bracket, lo, hi = allowed
             text = (f"a number {'>' if bracket == '(' else '>='} {lo:g}" if hi is None
                     else f"a number strictly between {lo:g} and {hi:g}")
-            if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, float, np.integer, np.floating)):
-                raise TypeError(f"{name} must be {text}, got {type(value).__name__} {value!r}")
-            x = float(value)
-            ok = np.isfinite(x) and (x > lo if bracket == "(" else x >= lo) and (hi is None or x < hi)
-            if not ok:
-                raise ValueError(f"{name} must be {text}, got {value!r}")
-            value = x
+            value = check_real(name, value, lo, hi, open_min=bracket == "(", open_max=True, allowed=text)
         elif value not in allowed or isinstance(value, float):
             raise ValueError(f"{name} must be one of {allowed}, got {value!r}")
         out[key] = value

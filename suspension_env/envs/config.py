@@ -38,15 +38,6 @@ STRUCTURED_FIELDS = ("damper", "damper_front", "damper_rear", "bump_stops", "bum
 MAX_PHYSICS_DT = 1.0 / MIN_FS["Wk"]  # s
 
 
-def _finite(name: str, value: Any, positive: bool = False, non_negative: bool = False) -> float:
-    value = check_real(name, value)  # TypeError for a non-number, ValueError for NaN or inf
-    if positive and value <= 0:
-        raise ValueError(f"{name} must be > 0, got {value!r}")
-    if non_negative and value < 0:
-        raise ValueError(f"{name} must be >= 0, got {value!r}")
-    return float(value)
-
-
 @dataclass(frozen=True)
 class RoadConfig:
     """Road scenario sampled at every reset.
@@ -119,7 +110,7 @@ class RoadConfig:
             object.__setattr__(self, "events", tuple(dict(e) for e in self.events))
             object.__setattr__(self, "_layout", FixedLayout(self.events))
         if self.gd_n0 is not None:
-            _finite("road.gd_n0", self.gd_n0, positive=True)
+            check_real("road.gd_n0", self.gd_n0, 0.0, open_min=True)
         if self.tracks is not None and self.tracks not in COHERENCE_MODELS:
             raise ValueError(f"road.tracks must be one of {COHERENCE_MODELS} (or null: isotropic), got {self.tracks!r}")
         if self.tracks is not None and self.kind != "iso8608":
@@ -163,14 +154,14 @@ class ActuatorConfig:
     def __post_init__(self) -> None:
         if self.mode not in ACTUATOR_MODES:
             raise ValueError(f"actuator.mode must be one of {ACTUATOR_MODES}, got {self.mode!r}")
-        _finite("actuator.max_force", self.max_force, positive=True)
-        _finite("actuator.c_min", self.c_min, non_negative=True)
-        _finite("actuator.c_max", self.c_max, positive=True)
+        check_real("actuator.max_force", self.max_force, 0.0, open_min=True)
+        check_real("actuator.c_min", self.c_min, 0.0)
+        check_real("actuator.c_max", self.c_max, 0.0, open_min=True)
         if self.c_max <= self.c_min:
             raise ValueError(f"actuator.c_max must exceed c_min, got c_min={self.c_min}, c_max={self.c_max}")
-        _finite("actuator.lag", self.lag, non_negative=True)
+        check_real("actuator.lag", self.lag, 0.0)
         if self.rate_limit is not None:
-            _finite("actuator.rate_limit", self.rate_limit, positive=True)
+            check_real("actuator.rate_limit", self.rate_limit, 0.0, open_min=True)
 
 
 @dataclass(frozen=True)
@@ -193,14 +184,14 @@ class ObservationConfig:
         if isinstance(self.preview, (str, bytes, dict)) or not isinstance(self.preview, (list, tuple)):
             raise TypeError(f"observation.preview must be a list of distances in m, got {type(self.preview).__name__} "
                             f"{self.preview!r}")
-        prev = tuple(_finite(f"observation.preview[{i}]", d, non_negative=True) for i, d in enumerate(self.preview))
+        prev = tuple(check_real(f"observation.preview[{i}]", d, 0.0) for i, d in enumerate(self.preview))
         object.__setattr__(self, "preview", prev)
-        _finite("observation.noise", self.noise, non_negative=True)
+        check_real("observation.noise", self.noise, 0.0)
 
 
 def _check_weights(self: Any) -> None:
     for f in dataclasses.fields(self):
-        _finite(f"reward.{f.name}", getattr(self, f.name), non_negative=True)
+        check_real(f"reward.{f.name}", getattr(self, f.name), 0.0)
 
 
 if TYPE_CHECKING:
@@ -254,21 +245,21 @@ class EnvConfig:
     info_signals: bool = False
 
     def __post_init__(self) -> None:
-        dt = _finite("physics_dt", self.physics_dt, positive=True)
+        dt = check_real("physics_dt", self.physics_dt, 0.0, open_min=True)
         if dt > MAX_PHYSICS_DT * (1 + 1e-12):
             raise ValueError(
                 f"physics_dt must be > 0 and <= 1/{MIN_FS['Wk']:g} s = {1e3 * MAX_PHYSICS_DT:.4g} ms (the episode "
                 f"metrics' ISO 2631-1 Wk filter needs a sampling rate >= {MIN_FS['Wk']:g} Hz), got {self.physics_dt!r}"
             )
-        cp = _finite("control_period", self.control_period, positive=True)
+        cp = check_real("control_period", self.control_period, 0.0, open_min=True)
         ratio = cp / dt
         if abs(ratio - round(ratio)) > 1e-9 or round(ratio) < 1:
             raise ValueError(f"control_period must be a whole multiple of physics_dt, got {cp} and {dt}")
-        duration = _finite("episode_duration", self.episode_duration, positive=True)
+        duration = check_real("episode_duration", self.episode_duration, 0.0, open_min=True)
         if round(duration / cp) < 1:
             raise ValueError(f"episode_duration must be at least one control_period ({cp:g} s), "
                              f"got {self.episode_duration!r}")
-        _finite("warmup", self.warmup, non_negative=True)
+        check_real("warmup", self.warmup, 0.0)
         if not isinstance(self.randomization, dict):
             raise TypeError(f"randomization must be a mapping of vehicle field -> [low, high] (SI), e.g. "
                             f"{{'ks': [15000.0, 25000.0]}}, got {type(self.randomization).__name__} "
@@ -279,10 +270,10 @@ class EnvConfig:
             if len(self.seat) != 2:  # one item would be read as [x, 0]: on a two-track car a silent y
                 raise ValueError(f"seat must be x (a number, m ahead of the CG) or [x, y] (m ahead, m left of the "
                                  f"CG), got a list of {len(self.seat)}: {self.seat!r}")
-            object.__setattr__(self, "seat", tuple(_finite(f"seat[{i}]", v) for i, v in enumerate(self.seat)))
+            object.__setattr__(self, "seat", tuple(check_real(f"seat[{i}]", v) for i, v in enumerate(self.seat)))
         else:
-            _finite("seat", self.seat)
-        _finite("travel_limit", self.travel_limit, positive=True)
+            check_real("seat", self.seat)
+        check_real("travel_limit", self.travel_limit, 0.0, open_min=True)
         if not isinstance(self.info_signals, bool):
             raise TypeError(f"info_signals must be true or false, got {type(self.info_signals).__name__} "
                             f"{self.info_signals!r}")
@@ -292,7 +283,7 @@ class EnvConfig:
         for k, v in dict(self.randomization).items():
             if not isinstance(v, (list, tuple)) or len(v) != 2:
                 raise ValueError(f"randomization.{k} must be [low, high] in SI units, got {v!r}")
-            lo, hi = (_finite(f"randomization.{k}", x) for x in v)
+            lo, hi = (check_real(f"randomization.{k}", x) for x in v)
             if hi < lo:
                 raise ValueError(f"randomization.{k} must have low <= high, got {v!r}")
             rnd[k] = (lo, hi)

@@ -31,6 +31,7 @@ import numpy as np
 from ..controllers import CONTROLLERS, make_controller
 from ..controllers.residual import ResidualPolicy, load_base
 from ..resources import data_dir
+from ..validation import check_finite_array
 from .frames import FrameStackPolicy, frames_path, load_frame_stack
 
 #: baseline policy names (the controllers of :mod:`suspension_env.controllers`)
@@ -204,8 +205,7 @@ def load_normalization(path: str | Path, shape: tuple[int, ...]) -> tuple[np.nda
         a = arrays[key]
         if a.dtype.kind not in "fiu":
             raise ValueError(f"{name}: {key!r} must hold numbers, got dtype {a.dtype}")
-        if not np.all(np.isfinite(a)):
-            raise ValueError(f"{name}: {key!r} must be finite, got {int(np.sum(~np.isfinite(a)))} NaN or infinite value(s)")
+        check_finite_array(f"{name}: {key!r}", a)
     mean, var = arrays["mean"].astype(np.float64), arrays["var"].astype(np.float64)
     for key, a in (("mean", mean), ("var", var)):
         if a.shape != tuple(shape):

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from suspension_env.validation import check_real
+from suspension_env.validation import check_finite_array, check_real
 
 __all__ = ["check_positive", "as_signal"]
 
@@ -28,6 +28,4 @@ def as_signal(signal: ArrayLike, axis: int = -1, name: str = "signal") -> NDArra
         raise ValueError(f"axis must be an integer in [{-x.ndim}, {x.ndim - 1}] for a {x.ndim}-d {name}")
     if x.shape[axis] == 0:
         raise ValueError(f"{name} must contain at least one sample along axis {axis}")
-    if not np.all(np.isfinite(x)):
-        raise ValueError(f"{name} must contain only finite values (found NaN or inf)")
-    return x
+    return check_finite_array(name, x)

@@ -63,6 +63,8 @@ from types import MappingProxyType
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from suspension_env.validation import check_finite_array
+
 __all__ = [
     "WEIGHTINGS",
     "PARAMETERS",
@@ -391,8 +393,7 @@ def weighting_response(name: str, f_hz: ArrayLike) -> NDArray[np.complex128]:
     """
     stages = analog_stages(name)
     f = np.asarray(f_hz, dtype=float)
-    if not np.all(np.isfinite(f)):
-        raise ValueError("f_hz must contain only finite frequencies")
+    check_finite_array("f_hz", f)
     s = 2j * np.pi * f
     h = np.ones(f.shape, dtype=complex)
     for st in stages:

@@ -27,6 +27,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from ..validation import check_finite_array, check_real
 from .exact import bump_stop_forces, damper_forces
 from .units import check_quantities, quantity
 
@@ -34,25 +35,6 @@ if TYPE_CHECKING:
     from .parts import AxleVehicle
 
 G = 9.80665  # standard gravity, m/s^2
-
-
-def _check_finite(name: str, value: float) -> None:
-    if not isinstance(value, (int, float, np.floating, np.integer)) or isinstance(value, bool):
-        raise ValueError(f"{name} must be a real number, got {value!r}")
-    if not math.isfinite(float(value)):
-        raise ValueError(f"{name} must be finite, got {value!r}")
-
-
-def _check_positive(name: str, value: float) -> None:
-    _check_finite(name, value)
-    if value <= 0:
-        raise ValueError(f"{name} must be > 0, got {value!r}")
-
-
-def _check_non_negative(name: str, value: float) -> None:
-    _check_finite(name, value)
-    if value < 0:
-        raise ValueError(f"{name} must be >= 0, got {value!r}")
 
 
 @dataclass(frozen=True)
@@ -87,8 +69,7 @@ class DamperCurve:
                 raise ValueError(
                     f"damper.{branch_name} must be a non-empty list of (velocity, force) pairs, got {pts!r}"
                 )
-            if not np.all(np.isfinite(arr)):
-                raise ValueError(f"damper.{branch_name} must be finite, got {pts!r}")
+            check_finite_array(f"damper.{branch_name}", arr)
             if np.any(arr <= 0):
                 raise ValueError(
                     f"damper.{branch_name}: velocities and forces must be > 0 (magnitudes), got {pts!r}"
@@ -105,7 +86,7 @@ class DamperCurve:
     @classmethod
     def linear(cls, c: float) -> DamperCurve:
         """A linear damper ``F = c*v`` (N*s/m) written as a curve."""
-        _check_positive("c", c)
+        check_real("c", c, 0.0, open_min=True)
         return cls(bump=((1.0, float(c)),), rebound=((1.0, float(c)),))
 
     def force(self, v: np.ndarray) -> np.ndarray:
@@ -143,7 +124,7 @@ class BumpStops:
 
     def __post_init__(self) -> None:
         for f in fields(self):
-            _check_positive(f"bump_stops.{f.name}", getattr(self, f.name))
+            check_real(f"bump_stops.{f.name}", getattr(self, f.name), 0.0, open_min=True)
 
     def force(self, s: np.ndarray) -> np.ndarray:
         """Bump-stop force (N, positive = pushes body and wheel apart) at travel ``s`` (m)."""
@@ -227,9 +208,9 @@ class QuarterCarParams:
     @classmethod
     def from_damping_ratio(cls, ms: float, mu: float, ks: float, kt: float, zeta: float, **kw: Any) -> QuarterCarParams:
         """Build with ``cs = 2*zeta*sqrt(ks*ms)`` (the body-mode ratio of the 1-DOF approximation)."""
-        _check_positive("ms", ms)
-        _check_positive("ks", ks)
-        _check_non_negative("zeta", zeta)
+        check_real("ms", ms, 0.0, open_min=True)
+        check_real("ks", ks, 0.0, open_min=True)
+        check_real("zeta", zeta, 0.0)
         return cls(ms=ms, mu=mu, ks=ks, kt=kt, cs=2.0 * zeta * math.sqrt(ks * ms), **kw)
 
     def to_axles(self) -> AxleVehicle:
@@ -297,8 +278,8 @@ class HalfCarParams:
     @classmethod
     def from_radius_of_gyration(cls, ms: float, radius_of_gyration: float, **kw: Any) -> HalfCarParams:
         """Build with ``iy = ms * r^2`` from the pitch radius of gyration ``r`` (m)."""
-        _check_positive("ms", ms)
-        _check_positive("radius_of_gyration", radius_of_gyration)
+        check_real("ms", ms, 0.0, open_min=True)
+        check_real("radius_of_gyration", radius_of_gyration, 0.0, open_min=True)
         return cls(ms=ms, iy=ms * radius_of_gyration**2, **kw)
 
     def to_axles(self) -> AxleVehicle:

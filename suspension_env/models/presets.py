@@ -19,6 +19,7 @@ import yaml
 
 from ..config_files import safe_load
 from ..resources import data_dir
+from ..validation import check_real
 from .build import VEHICLE_BUILDERS
 from .parts import AxleVehicle, VehicleParams, axle_vehicle_from_dict
 
@@ -77,10 +78,8 @@ def params_from_dict(data: dict[str, Any], source: str = "vehicle") -> VehiclePa
             for need in ("ms", "ks"):
                 if need not in data:
                     raise ValueError(f"{source}: damping_ratio needs {need}")
-                if not math.isfinite(data[need]) or data[need] <= 0:
-                    raise ValueError(f"{source}: {need} must be > 0, got {data[need]!r}")
-            if not math.isfinite(zeta) or zeta < 0:
-                raise ValueError(f"{source}: damping_ratio must be finite and >= 0, got {zeta!r}")
+                check_real(f"{source}: {need}", data[need], 0.0, open_min=True)
+            check_real(f"{source}: damping_ratio", zeta, 0.0)
             data["cs"] = 2.0 * zeta * math.sqrt(data["ks"] * data["ms"])
     elif kind == "half_car":
         r = data.pop("radius_of_gyration", None)
@@ -89,10 +88,8 @@ def params_from_dict(data: dict[str, Any], source: str = "vehicle") -> VehiclePa
                 raise ValueError(f"{source}: give either iy or radius_of_gyration, not both")
             if "ms" not in data:
                 raise ValueError(f"{source}: radius_of_gyration needs ms")
-            if not math.isfinite(data["ms"]) or data["ms"] <= 0:
-                raise ValueError(f"{source}: ms must be > 0, got {data['ms']!r}")
-            if not math.isfinite(r) or r <= 0:
-                raise ValueError(f"{source}: radius_of_gyration must be finite and > 0, got {r!r}")
+            check_real(f"{source}: ms", data["ms"], 0.0, open_min=True)
+            check_real(f"{source}: radius_of_gyration", r, 0.0, open_min=True)
             data["iy"] = data["ms"] * r**2
     required = [
         f.name
@@ -104,7 +101,7 @@ def params_from_dict(data: dict[str, Any], source: str = "vehicle") -> VehiclePa
         raise ValueError(f"{source}: missing key(s) {missing} for {kind}")
     try:
         return _TYPES[kind](**{k: (float(v) if isinstance(v, int) else v) for k, v in data.items()})
-    except ValueError as exc:
+    except (TypeError, ValueError) as exc:  # a field's check (a bump stop's number given as a string: TypeError)
         raise ValueError(f"{source}: {exc}") from exc
 
 

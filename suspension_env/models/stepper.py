@@ -27,6 +27,7 @@ from typing import Literal
 import numpy as np
 from scipy.linalg import expm
 
+from ..validation import check_real
 from . import exact
 from .augmented import AugmentedModel
 from .build import build_model
@@ -110,8 +111,7 @@ class Stepper:
         contact: ContactMode = "one_sided",
         event_levels: int = 8,
     ) -> None:
-        if not isinstance(dt, (int, float)) or not np.isfinite(dt) or dt <= 0:
-            raise ValueError(f"dt must be a finite physics step > 0 in seconds, got {dt!r}")
+        check_real("dt", dt, 0.0, open_min=True, allowed="a finite physics step > 0 in seconds")
         if dt > 0.05:
             raise ValueError(f"dt must be <= 0.05 s to resolve wheel hop, got {dt!r}")
         if contact not in CONTACT_MODES:

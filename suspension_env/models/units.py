@@ -11,11 +11,10 @@ app refuses beyond it, the parameter classes do not.
 from __future__ import annotations
 
 import dataclasses
-import math
 from dataclasses import dataclass
 from typing import Any
 
-import numpy as np
+from ..validation import check_real
 
 #: the metadata key of a field's :class:`Quantity`
 QUANTITY = "quantity"
@@ -43,15 +42,9 @@ class Quantity:
     typed: str | None = None
 
     def check(self, name: str, value: Any) -> None:
-        """ValueError naming ``name`` unless ``value`` is a finite real number within the lower bound."""
-        if not isinstance(value, (int, float, np.floating, np.integer)) or isinstance(value, bool):
-            raise ValueError(f"{name} must be a real number, got {value!r}")
-        if not math.isfinite(float(value)):
-            raise ValueError(f"{name} must be finite, got {value!r}")
-        if self.inclusive and value < self.minimum:
-            raise ValueError(f"{name} must be >= {self.minimum:g}, got {value!r}")
-        if not self.inclusive and value <= self.minimum:
-            raise ValueError(f"{name} must be > {self.minimum:g}, got {value!r}")
+        """:func:`~suspension_env.validation.check_real` of ``value`` against the lower bound: ``TypeError`` naming
+        ``name`` unless it is a real number, ``ValueError`` unless it is finite and within the bound."""
+        check_real(name, value, self.minimum, open_min=not self.inclusive)
 
 
 def quantity(unit: str, label: str, *, default: Any = dataclasses.MISSING, minimum: float = 0.0,

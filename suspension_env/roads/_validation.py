@@ -10,7 +10,7 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import ArrayLike
 
-from suspension_env.validation import MAX_EVENT_LENGTH, MAX_ROAD_HEIGHT, check_real
+from suspension_env.validation import MAX_EVENT_LENGTH, MAX_ROAD_HEIGHT, check_finite_array, check_real
 
 
 def as_real(name: str, value: object) -> float:
@@ -47,9 +47,7 @@ def as_positions(x: ArrayLike, name: str = "x") -> np.ndarray:
         arr = np.asarray(x, dtype=np.float64)
     except (TypeError, ValueError) as exc:
         raise ValueError(f"{name} must be real positions in metres, got {x!r}") from exc
-    if not np.isfinite(arr).all():
-        raise ValueError(f"{name} must contain only finite positions (m); got NaN or infinity")
-    return arr
+    return check_finite_array(name, arr)
 
 
 def as_event_height(name: str, value: object, nonzero: bool = False) -> float:

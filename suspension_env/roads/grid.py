@@ -18,6 +18,7 @@ from numpy.typing import ArrayLike
 from suspension_env.roads._validation import as_positive, as_real
 from suspension_env.roads.base import Road
 from suspension_env.roads.interpolation import heights_at, heights_moving
+from suspension_env.validation import check_finite_array
 
 
 class _UniformGridRoad(Road):
@@ -168,8 +169,7 @@ class GridRoad(_UniformGridRoad):
             raise ValueError(f"heights must be real heights in metres, got {heights!r}") from exc
         if arr.ndim != 1 or arr.size < 2:
             raise ValueError(f"heights must be a 1-d array of at least 2 heights (m), got shape {arr.shape}")
-        if not np.isfinite(arr).all():
-            raise ValueError("heights must contain only finite heights (m); got NaN or infinity")
+        check_finite_array("heights", arr)
         dx_m = as_positive("dx", dx, "m")
         start_m = as_real("start", start)
         object.__setattr__(self, "dx", dx_m)

@@ -37,7 +37,7 @@ from suspension_env.jit import jit as _jit
 from suspension_env.roads._validation import as_nonnegative, as_positive, as_real
 from suspension_env.roads.grid import GridRoad as GridRoad  # re-exported: roads.iso8608.GridRoad as before
 from suspension_env.roads.grid import _UniformGridRoad
-from suspension_env.validation import check_memory
+from suspension_env.validation import check_finite_array, check_memory
 
 #: ISO 8608 road classes, smoothest first.
 ROAD_CLASSES: tuple[str, ...] = ("A", "B", "C", "D", "E", "F", "G", "H")
@@ -142,7 +142,7 @@ def iso8608_psd(n: ArrayLike, gd_n0: float, waviness: float = 2.0) -> np.ndarray
     gd = as_positive("gd_n0", gd_n0, "m^3")
     w = as_positive("waviness", waviness)
     n_arr = np.asarray(n, dtype=np.float64)
-    if not (np.isfinite(n_arr).all() and (n_arr > 0.0).all()):
+    if not (check_finite_array("n", n_arr) > 0.0).all():
         raise ValueError("n must contain only finite, positive spatial frequencies (cycles/m)")
     return gd * (n_arr / N0_REFERENCE) ** (-w)
 
@@ -292,7 +292,7 @@ def iso8608_profiles(
         gd = np.full(n_roads, float(gd))
     if gd.shape != (n_roads,):
         raise ValueError(f"gd_n0 must be a scalar or have shape ({n_roads},) (one per road), got {gd.shape}")
-    if not (np.isfinite(gd).all() and (gd > 0.0).all()):
+    if not (check_finite_array("gd_n0", gd) > 0.0).all():
         raise ValueError("gd_n0 must be finite and positive (m^3)")
 
     n_points = _grid_intervals(length_m, dx_m) + 1

@@ -49,6 +49,7 @@ from suspension_env.roads.pair import (
     wheel_heights,
     wheel_slopes,
 )
+from suspension_env.validation import check_finite_array
 
 # the pair of roads and its readers live in roads.pair; they import from here as before
 __all__ = [
@@ -130,7 +131,7 @@ def isotropic_rho(n: ArrayLike, track_width: float, waviness: float = 2.0) -> np
         n_arr = np.asarray(n, dtype=np.float64)
     except (TypeError, ValueError) as exc:
         raise ValueError(f"n must be spatial frequencies in cycles/m, got {n!r}") from exc
-    if not (np.isfinite(n_arr).all() and (n_arr >= 0.0).all()):
+    if not (check_finite_array("n", n_arr) >= 0.0).all():
         raise ValueError("n must contain only finite, non-negative spatial frequencies (cycles/m)")
     x = 2.0 * np.pi * width * n_arr
     # rho in logarithms with the scaled Bessel function kve(nu, x) = exp(x) K_nu(x):

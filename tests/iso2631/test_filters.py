@@ -220,7 +220,7 @@ def test_bad_fs(fs: object) -> None:
 
 
 def test_bad_signal_and_weighting() -> None:
-    with pytest.raises(ValueError, match="signal must contain only finite values"):
+    with pytest.raises(ValueError, match="signal must be finite: 1 of its 3 entries are NaN or infinite"):
         weight(np.array([0.0, np.nan, 1.0]), 1000.0)
     with pytest.raises(ValueError, match="signal must contain at least one sample"):
         weight(np.zeros(0), 1000.0)

@@ -115,7 +115,7 @@ def test_batched_axis() -> None:
 )
 def test_validation(func: Callable[..., object]) -> None:
     x = np.ones(100)
-    with pytest.raises(ValueError, match="signal must contain only finite values"):
+    with pytest.raises(ValueError, match="signal must be finite: 1 of its 2 entries are NaN or infinite"):
         func(np.array([1.0, np.nan]), FS, weighting=None)
     with pytest.raises(ValueError, match="signal must contain at least one sample"):
         func(np.zeros(0), FS, weighting=None)

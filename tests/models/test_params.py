@@ -29,9 +29,10 @@ def test_negative_damping_rejected_zero_allowed():
 
 
 def test_bool_and_string_rejected():
-    with pytest.raises(ValueError, match="ms"):
+    # a wrong type is a TypeError (validation.check_real, the package's rule), a bad value a ValueError
+    with pytest.raises(TypeError, match="ms must be a finite number > 0, got bool True"):
         QuarterCarParams(**{**QC, "ms": True})
-    with pytest.raises(ValueError, match="ks"):
+    with pytest.raises(TypeError, match="ks must be a finite number > 0, got str '20000'"):
         QuarterCarParams(**{**QC, "ks": "20000"})
 
 

@@ -68,7 +68,7 @@ def test_two_axle_loads_follow_the_lever_rule():
 
 
 def test_parts_are_validated_by_their_metadata():
-    with pytest.raises(ValueError, match=r"axles\[front\].k must be > 0"):
+    with pytest.raises(ValueError, match=r"axles\[front\].k must be a finite number > 0"):
         Axle("front", 1.0, 40.0, 0.0, 1e3, 2e5)
     with pytest.raises(ValueError, match="karb needs two wheels"):
         Axle("front", 1.0, 40.0, 2e4, 1e3, 2e5, karb=1e3)
@@ -80,9 +80,9 @@ def test_parts_are_validated_by_their_metadata():
         AxleVehicle(Body(1000.0, iy=1.0, dofs=("heave", "pitch")), (Axle("a", 0.0, 40.0, 2e4, 1e3, 2e5),))
     with pytest.raises(ValueError, match="needs a body with a roll dof"):
         AxleVehicle(Body(1000.0), (Axle("a", 0.0, 40.0, 2e4, 1e3, 2e5, track=1.5),))
-    with pytest.raises(ValueError, match="ms must be > 0"):
+    with pytest.raises(ValueError, match="ms must be a finite number > 0"):
         QuarterCarParams(ms=0.0, mu=50.0, ks=2e4, kt=2e5, cs=1e3)
-    with pytest.raises(ValueError, match="cs must be >= 0"):
+    with pytest.raises(ValueError, match="cs must be a finite number >= 0"):
         QuarterCarParams(ms=300.0, mu=50.0, ks=2e4, kt=2e5, cs=-1.0)
 
 
@@ -139,8 +139,8 @@ def test_dotted_overrides_replace_one_field_of_the_body_or_an_axle():
     ({"axles.3.k": 1.0}, r"unknown axle '3' in 'axles.3.k'.*positions 0 to 2"),
     ({"axles.front.spring": 1.0}, r"unknown axle field 'spring' in 'axles.front.spring'; valid fields: \['x'"),
     ({"body.inertia": 1.0}, r"unknown body field 'inertia' in 'body.inertia'"),
-    ({"axles.front.k": -1.0}, r"overrides 'axles.front.k': axles\[front\].k must be > 0"),
-    ({"body.mass": 0.0}, r"overrides 'body.mass': body.mass must be > 0"),
+    ({"axles.front.k": -1.0}, r"overrides 'axles.front.k': axles\[front\].k must be a finite number > 0"),
+    ({"body.mass": 0.0}, r"overrides 'body.mass': body.mass must be a finite number > 0"),
     ({"axles.front.track": 0.0}, r"karb needs two wheels"),
 ])
 def test_dotted_overrides_name_the_key(overrides, message):

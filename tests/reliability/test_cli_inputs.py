@@ -134,7 +134,8 @@ def test_yaml_that_is_not_a_mapping(capsys, tmp_path):
 def test_yaml_with_a_wrong_type_is_an_error_not_a_traceback(capsys, tmp_path):
     path = tmp_path / "typed.yaml"
     path.write_text("control_period: fast\n")
-    refused(["evaluate", "--env", str(path), "--no-progress"], capsys, "--env", "control_period", "real number")
+    refused(["evaluate", "--env", str(path), "--no-progress"], capsys, "--env", "control_period",
+            "finite number > 0, got str")
 
 
 @pytest.mark.parametrize("name", sorted(BAD_YAML))

@@ -317,6 +317,19 @@ def test_controllers_refuse_a_nan_observation(name):
         controller.predict(np.stack([obs, bad]))
 
 
+def test_a_non_finite_number_given_as_a_0d_array_is_named_with_its_value():
+    from suspension_env.roads.iso8608 import iso8608_psd as psd
+    from suspension_env.validation import check_finite_array
+
+    with pytest.raises(ValueError, match=r"^x must be finite, got nan$"):
+        check_finite_array("x", np.array(np.nan))
+    with pytest.raises(ValueError, match=r"^n must be finite, got inf$"):
+        psd(np.inf, 16e-6)
+    with pytest.raises(ValueError, match=r"^n must be finite: 1 of its 3 entries are NaN or infinite \(the first at "
+                                         r"index 1: nan\)$"):
+        psd([0.1, np.nan, 1.0], 16e-6)
+
+
 @pytest.mark.parametrize("cls", ["PreviewMPC", "PreviewLQR"])
 def test_a_preview_controller_refuses_an_env_at_another_speed(cls):
     import suspension_env.controllers as controllers
