@@ -8,7 +8,6 @@ functions and schedules are chosen by name).
 from __future__ import annotations
 
 import dataclasses
-import math
 import os
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -17,25 +16,12 @@ from typing import Any
 from suspension_env.config_files import build_section, load_mapping
 from suspension_env.resources import data_dir
 from suspension_env.tasks import check_not_heldout
+from suspension_env.validation import check_int, check_real
 
 from .algorithms import algorithm
 
 ACTIVATIONS: tuple[str, ...] = ("tanh", "relu", "elu", "leaky_relu")
 CONFIG_DIR = data_dir("configs", "train")
-
-
-def _check_int(name: str, value: Any, minimum: int = 1) -> int:
-    if isinstance(value, bool) or not isinstance(value, int) or value < minimum:
-        raise ValueError(f"{name} must be an integer >= {minimum}, got {value!r}")
-    return value
-
-
-def _check_float(name: str, value: Any, positive: bool = True) -> float:
-    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
-        raise ValueError(f"{name} must be a finite number, got {value!r}")
-    if positive and value <= 0:
-        raise ValueError(f"{name} must be > 0, got {value!r}")
-    return float(value)
 
 
 def usable_cpus() -> int:
@@ -118,8 +104,8 @@ class NormalizeConfig:
         for name in ("observation", "reward"):
             if not isinstance(getattr(self, name), bool):
                 raise ValueError(f"normalize.{name} must be true or false, got {getattr(self, name)!r}")
-        _check_float("normalize.clip_obs", self.clip_obs)
-        _check_float("normalize.clip_reward", self.clip_reward)
+        check_real("normalize.clip_obs", self.clip_obs, 0.0, open_min=True)
+        check_real("normalize.clip_reward", self.clip_reward, 0.0, open_min=True)
 
 
 @dataclass(frozen=True)
@@ -134,11 +120,11 @@ class EvalConfig:
     final_seed: int = 100_000
 
     def __post_init__(self) -> None:
-        _check_int("eval.frequency", self.frequency)
-        _check_int("eval.episodes", self.episodes)
-        _check_int("eval.seed", self.seed, 0)
-        _check_int("eval.final_episodes", self.final_episodes, 0)
-        _check_int("eval.final_seed", self.final_seed, 0)
+        check_int("eval.frequency", self.frequency, 1)
+        check_int("eval.episodes", self.episodes, 1)
+        check_int("eval.seed", self.seed, 0)
+        check_int("eval.final_episodes", self.final_episodes, 0)
+        check_int("eval.final_seed", self.final_seed, 0)
         # model selection never sees a task's held-out episodes
         check_not_heldout("eval.seed", self.seed, self.episodes)
         if self.final_episodes:
@@ -181,14 +167,12 @@ class ImitationConfig:
                             f"{type(self.teacher).__name__} {self.teacher!r}")
         if self.teacher not in CONTROLLERS:
             raise ValueError(f"imitation.teacher must be one of {sorted(CONTROLLERS)}, got {self.teacher!r}")
-        _check_int("imitation.iterations", self.iterations)
-        _check_int("imitation.samples", self.samples)
-        _check_int("imitation.epochs", self.epochs)
-        _check_int("imitation.batch_size", self.batch_size)
-        _check_float("imitation.learning_rate", self.learning_rate)
-        beta = _check_float("imitation.beta", self.beta, positive=False)
-        if not 0.0 <= beta <= 1.0:
-            raise ValueError(f"imitation.beta must be in [0, 1], got {self.beta!r}")
+        check_int("imitation.iterations", self.iterations, 1)
+        check_int("imitation.samples", self.samples, 1)
+        check_int("imitation.epochs", self.epochs, 1)
+        check_int("imitation.batch_size", self.batch_size, 1)
+        check_real("imitation.learning_rate", self.learning_rate, 0.0, open_min=True)
+        check_real("imitation.beta", self.beta, 0.0, 1.0)
 
     @property
     def total_samples(self) -> int:
@@ -251,15 +235,15 @@ class TrainConfig:
             raise ValueError(f"activation must be one of {ACTIVATIONS}, got {self.activation!r}")
         object.__setattr__(self, "net_arch", check_net_arch(self.net_arch))
         if self.log_std_init is not None:
-            _check_float("log_std_init", self.log_std_init, positive=False)
+            check_real("log_std_init", self.log_std_init, allowed="a finite number")
             if self.algorithm in ("TD3", "ARS"):
                 raise ValueError(f"log_std_init applies to the stochastic policies of PPO and SAC, not {self.algorithm}")
-        _check_int("num_envs", self.num_envs)
-        _check_int("timesteps", self.timesteps)
-        _check_int("seed", self.seed, 0)
-        _check_int("checkpoint_frequency", self.checkpoint_frequency)
-        _check_float("checkpoint_minutes", self.checkpoint_minutes)
-        _check_int("torch_threads", self.torch_threads)
+        check_int("num_envs", self.num_envs, 1)
+        check_int("timesteps", self.timesteps, 1)
+        check_int("seed", self.seed, 0)
+        check_int("checkpoint_frequency", self.checkpoint_frequency, 1)
+        check_real("checkpoint_minutes", self.checkpoint_minutes, 0.0, open_min=True)
+        check_int("torch_threads", self.torch_threads, 1)
         cpus = usable_cpus()
         if self.torch_threads > cpus:
             raise ValueError(f"torch_threads must be an integer from 1 to the {cpus} CPUs this process may use "
@@ -284,12 +268,12 @@ class TrainConfig:
                                  f"'tuned' (the env's benchmark task's tuned design), got {kw!r}")
         if not isinstance(self.reward_over_base, bool):
             raise ValueError(f"reward_over_base must be true or false, got {self.reward_over_base!r}")
-        _check_int("critic_warmup", self.critic_warmup, 0)
+        check_int("critic_warmup", self.critic_warmup, 0)
         if self.action_noise is not None:
-            _check_float("action_noise", self.action_noise)
+            check_real("action_noise", self.action_noise, 0.0, open_min=True)
             if self.algorithm != "TD3":
                 raise ValueError(f"action_noise (Gaussian exploration std) applies to TD3, not {self.algorithm}")
-        _check_int("num_env_runners", self.num_env_runners, 0)
+        check_int("num_env_runners", self.num_env_runners, 0)
         from suspension_env.evaluation.frames import check_frame_stack
 
         check_frame_stack(self.frame_stack)
@@ -390,24 +374,22 @@ def check_hyperparameters(name: str, hyper: dict[str, Any]) -> None:
         if isinstance(v, str) and k not in ("target_policy_noise", "train_freq"):
             raise ValueError(f"hyperparameters.{k} must be a number, list or bool (no strings are evaluated), got {v!r}")
         if k in _INTEGERS:
-            _check_int(f"hyperparameters.{k}", v, _INTEGERS[k])
+            check_int(f"hyperparameters.{k}", v, _INTEGERS[k])
         elif k in _REALS and not (v is None and k in ("target_kl", "clip_range_vf")):
             lo, hi, closed_low = _REALS[k]
-            x = _check_float(f"hyperparameters.{k}", v, positive=False)
-            if not ((x >= lo if closed_low else x > lo) and x <= hi):
-                raise ValueError(f"hyperparameters.{k} must be in {'[' if closed_low else '('}{lo}, {hi}], got {v!r}")
+            check_real(f"hyperparameters.{k}", v, lo, hi, open_min=not closed_low)
 
 
 #: integer hyperparameters and their least value (SB3 asserts these deep inside the constructor otherwise)
 _INTEGERS: dict[str, int] = {"n_steps": 2, "batch_size": 2, "n_epochs": 1, "buffer_size": 1, "learning_starts": 0,
                              "policy_delay": 1, "target_update_interval": 1, "n_delta": 1, "n_top": 1,
                              "n_eval_episodes": 1, "stats_window_size": 1}
-#: real hyperparameters: (low, high, low included)
-_REALS: dict[str, tuple[float, float, bool]] = {
-    "learning_rate": (0.0, math.inf, False), "gamma": (0.0, 1.0, False), "gae_lambda": (0.0, 1.0, True),
-    "clip_range": (0.0, math.inf, False), "clip_range_vf": (0.0, math.inf, False), "vf_coef": (0.0, math.inf, True),
-    "max_grad_norm": (0.0, math.inf, False), "target_kl": (0.0, math.inf, False), "tau": (0.0, 1.0, False),
-    "delta_std": (0.0, math.inf, False), "target_noise_clip": (0.0, math.inf, True),
+#: real hyperparameters: (low, high (None: unbounded), low included)
+_REALS: dict[str, tuple[float, float | None, bool]] = {
+    "learning_rate": (0.0, None, False), "gamma": (0.0, 1.0, False), "gae_lambda": (0.0, 1.0, True),
+    "clip_range": (0.0, None, False), "clip_range_vf": (0.0, None, False), "vf_coef": (0.0, None, True),
+    "max_grad_norm": (0.0, None, False), "target_kl": (0.0, None, False), "tau": (0.0, 1.0, False),
+    "delta_std": (0.0, None, False), "target_noise_clip": (0.0, None, True),
 }
 
 

@@ -13,6 +13,8 @@ import sys
 from pathlib import Path
 from typing import Any
 
+from suspension_env.validation import check_real
+
 #: seconds to wait for the local Ray's processes to come up (a loaded machine needs more than Ray's 30 s)
 TIMEOUT_ENV = "SUSPENSION_ENV_RAY_TIMEOUT"
 STATE_DUMP_INTERVAL_MS = 86_400_000
@@ -31,12 +33,9 @@ def start_timeout() -> float:
     if raw is None or raw == "":
         return DEFAULT_TIMEOUT
     try:
-        value = float(raw)
-    except ValueError:
-        value = math.nan
-    if not math.isfinite(value) or value <= 0:
-        raise RayStartError(f"{TIMEOUT_ENV} must be a number of seconds > 0, got {raw!r}")
-    return value
+        return check_real(TIMEOUT_ENV, float(raw), 0.0, open_min=True)
+    except ValueError:  # not a number (float()), or NaN, an infinity or <= 0 (check_real)
+        raise RayStartError(f"{TIMEOUT_ENV} must be a number of seconds > 0, got {raw!r}") from None
 
 
 def prepare_environment(dedup_logs: bool = True) -> None:

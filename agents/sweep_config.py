@@ -38,8 +38,9 @@ from typing import Any
 
 from suspension_env.config_files import load_mapping
 from suspension_env.resources import data_dir
+from suspension_env.validation import check_int, check_real
 
-from .config import CONFIG_DIR, TrainConfig, _check_int, merged_env, train_config
+from .config import CONFIG_DIR, TrainConfig, merged_env, train_config
 
 SWEEP_DIR = data_dir("configs", "sweeps")
 DISTRIBUTIONS: tuple[str, ...] = ("choice", "uniform", "loguniform", "randint", "grid")
@@ -127,10 +128,6 @@ def set_dotted(data: dict[str, Any], key: str, value: Any) -> None:
     node[last] = list(value) if isinstance(value, tuple) else value
 
 
-def _number(value: Any) -> bool:
-    return not isinstance(value, bool) and isinstance(value, (int, float)) and math.isfinite(value)
-
-
 def dimension(key: str, spec: Any) -> Dimension:
     """A search-space entry ``{kind: args}``, checked."""
     name = f"search_space.{key}"
@@ -150,8 +147,13 @@ def dimension(key: str, spec: Any) -> Dimension:
     if not isinstance(args, list) or not args:
         raise ValueError(f"{name}.{kind} must be a non-empty list, got {args!r}")
     if kind in ("uniform", "loguniform", "randint"):
-        if len(args) != 2 or not all(_number(a) for a in args) or not args[0] < args[1]:
-            raise ValueError(f"{name}.{kind} must be [low, high] with low < high, got {args!r}")
+        shape = f"{name}.{kind} must be [low, high] with low < high, got {args!r}"
+        if len(args) != 2:
+            raise ValueError(shape)
+        for i, end in enumerate(("low", "high")):
+            check_real(f"{name}.{kind}[{i}]", args[i], allowed=f"a finite number (the {end} bound)")
+        if not args[0] < args[1]:
+            raise ValueError(shape)
         if kind == "loguniform" and args[0] <= 0:
             raise ValueError(f"{name}.loguniform needs low > 0, got {args!r}")
         if kind == "randint" and not all(isinstance(a, int) for a in args):
@@ -205,21 +207,20 @@ def sweep_config(source: str | Path | dict[str, Any], timesteps: int | None = No
             raise ValueError(f"unknown key(s) {['scheduler.asha.' + b for b in bad]}; valid: grace_period, "
                              "reduction_factor, max_t")
         scheduler = Scheduler(**args)
-        _check_int("scheduler.asha.grace_period", scheduler.grace_period, 1)
-        _check_int("scheduler.asha.max_t", scheduler.max_t, scheduler.grace_period)
-        if not _number(scheduler.reduction_factor) or scheduler.reduction_factor <= 1:
-            raise ValueError(f"scheduler.asha.reduction_factor must be > 1, got {scheduler.reduction_factor!r}")
+        check_int("scheduler.asha.grace_period", scheduler.grace_period, 1)
+        check_int("scheduler.asha.max_t", scheduler.max_t, scheduler.grace_period)
+        check_real("scheduler.asha.reduction_factor", scheduler.reduction_factor, 1.0, open_min=True)
     given = {"timesteps": timesteps, "num_samples": num_samples, "max_concurrent": max_concurrent}
     merged = {k: (given[k] if given.get(k) is not None else data.get(k)) for k in given}
     cfg = SweepConfig(
         base=base, base_name=base_name, dimensions=dims, metric=metric, mode=mode, search=search,
         scheduler=scheduler,
-        num_samples=_check_int("num_samples", merged["num_samples"] if merged["num_samples"] is not None else 1, 1),
-        max_concurrent=_check_int("max_concurrent", merged["max_concurrent"] if merged["max_concurrent"] is not None
+        num_samples=check_int("num_samples", merged["num_samples"] if merged["num_samples"] is not None else 1, 1),
+        max_concurrent=check_int("max_concurrent", merged["max_concurrent"] if merged["max_concurrent"] is not None
                             else 1, 1),
-        cpus_per_trial=_check_int("cpus_per_trial", data.get("cpus_per_trial", 1), 1),
-        max_failures=_check_int("max_failures", data.get("max_failures", 2), 0),
-        timesteps=None if merged["timesteps"] is None else _check_int("timesteps", merged["timesteps"], 1),
+        cpus_per_trial=check_int("cpus_per_trial", data.get("cpus_per_trial", 1), 1),
+        max_failures=check_int("max_failures", data.get("max_failures", 2), 0),
+        timesteps=None if merged["timesteps"] is None else check_int("timesteps", merged["timesteps"], 1),
     )
     trial = check_space(cfg)
     notes = []
