@@ -7,7 +7,7 @@ STAMP  := $(VENV)/.installed
 TORCH  := torch==2.13.0
 OUT    ?= runs/demo
 
-.PHONY: install venvs browser test test-fast test-wheel test-slow site-test app demo bench lint docs clean
+.PHONY: install venvs browser test test-fast wheel test-wheel test-slow site-test app demo bench lint docs clean
 
 install: $(STAMP)
 
@@ -19,16 +19,6 @@ $(STAMP): pyproject.toml
 	$(BIN)/python -m pip install --quiet -e ".[train,app,video,ray,zoo,dev,docs]" "$(TORCH)"
 	touch $(STAMP)
 
-# The newest Gymnasium beside it: the full install resolves to gymnasium 1.2.2 (Ray's RLlib pins it), so the
-# envs, models and the SB3 adapter are also tested on a venv without Ray, which takes the newest release.
-NEWEST := .venv-newest
-$(NEWEST)/.installed: pyproject.toml
-	test -x $(NEWEST)/bin/python || $(PYTHON) -m venv $(NEWEST)
-	$(NEWEST)/bin/python -m pip install --quiet --upgrade pip
-	$(NEWEST)/bin/python -m pip install --quiet "$(TORCH)"
-	$(NEWEST)/bin/python -m pip install --quiet --upgrade -e ".[train,dev]" "$(TORCH)" gymnasium
-	touch $(NEWEST)/.installed
-
 # The app's end-to-end test drives Debian's Chromium (Playwright, installed with the dev extra, uses
 # the system browser, never a download of its own). As root with apt-get (CI), install it when missing;
 # elsewhere say that the browser test will skip.
@@ -39,17 +29,24 @@ browser:
 		apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq chromium >/dev/null; \
 	else echo "note: chromium is not installed (Debian: apt-get install chromium): the app's browser test will skip"; fi
 
-# The package as users install it: the wheel built from this checkout, installed with its core dependencies
-# only into a fresh venv outside the checkout, tested from a folder outside it (tests/installed); then the
-# train extra is added (torch first) and the tests that need it run.
+# The package as users install it: the wheel built from this checkout (with the system Python's pip, in pip's isolated
+# build environment: no venv of the checkout is needed, so make test starts it beside the venv's install), installed
+# with its core dependencies only into a fresh venv outside the checkout, tested from a folder outside it
+# (tests/installed); then the train extra is added (torch first) and the tests that need it run. Last, the newest
+# Gymnasium: this venv has no Ray, so it resolves the newest release (the full install resolves to gymnasium 1.2.2,
+# which Ray's RLlib pins), and the tests that touch Gymnasium's API (NEWEST_TESTS) run there, from a copy of tests/
+# outside the checkout, on the installed wheel.
 WHEEL_TMP ?= $(or $(TMPDIR),/tmp)/suspension-env-wheel-test
 WHEEL_PY  := $(WHEEL_TMP)/venv/bin/python
 WHEEL_RUN := cd $(WHEEL_TMP)/run && SUSPENSION_ENV_CHECKOUT=$(CURDIR) $(WHEEL_PY) -m pytest -q -p no:cacheprovider \
              --noconftest --rootdir=$(WHEEL_TMP)/run -c $(CURDIR)/pyproject.toml --strict-markers $(CURDIR)/tests/installed
-test-wheel: install
-	rm -rf $(WHEEL_TMP) && mkdir -p $(WHEEL_TMP)/dist $(WHEEL_TMP)/run
+# (make test builds the wheel before the venv's editable install starts, which would share build/ with it, and passes
+# WHEEL_BUILT=1)
+wheel:
+	rm -rf $(WHEEL_TMP) && mkdir -p $(WHEEL_TMP)/dist $(WHEEL_TMP)/run $(WHEEL_TMP)/suite
 	rm -rf build  # setuptools puts whatever an older build left in build/lib into the wheel (a stale top-level agents)
-	$(BIN)/python -m pip wheel --quiet --no-deps -w $(WHEEL_TMP)/dist .
+	$(PYTHON) -m pip wheel --quiet --no-deps -w $(WHEEL_TMP)/dist .
+test-wheel: $(if $(WHEEL_BUILT),,wheel)
 	$(PYTHON) -m venv $(WHEEL_TMP)/venv
 	$(WHEEL_PY) -m pip install --quiet --upgrade pip
 	$(WHEEL_PY) -m pip install --quiet $(WHEEL_TMP)/dist/suspension_env-*.whl pytest
@@ -59,50 +56,54 @@ test-wheel: install
 	$(WHEEL_PY) -m pip install --quiet "suspension-env[train] @ file://$$(ls $(WHEEL_TMP)/dist/suspension_env-*.whl)" "$(TORCH)"
 	@echo "installed wheel with the train extra"
 	$(WHEEL_RUN) -m train_extra
+	$(WHEEL_PY) -m pip install --quiet pytest-xdist
+	cp -r tests $(WHEEL_TMP)/suite/ && find $(WHEEL_TMP)/suite -name __pycache__ -prune -exec rm -rf {} +
+	@cd $(WHEEL_TMP)/suite && $(WHEEL_PY) -c "import gymnasium, suspension_env; print('newest gymnasium', gymnasium.__version__, 'on the wheel:', suspension_env.__file__)"
+	cd $(WHEEL_TMP)/suite && $(WHEEL_PY) -m pytest -q -p no:cacheprovider -c $(CURDIR)/pyproject.toml \
+		--rootdir=$(WHEEL_TMP)/suite $(XDIST) $(NEWEST_TESTS) $(NEWEST_SKIP)
 
-# The two venvs and the browser are set up side by side (their downloads overlap).
+# The venv and the browser are set up side by side (their downloads overlap).
 venvs:
-	@$(MAKE) --no-print-directory -j3 install $(NEWEST)/.installed browser
+	@$(MAKE) --no-print-directory -j2 install browser
 
 # The suite runs on both cores (pytest-xdist): the modules that start Ray share one worker, so does each module whose
 # tests share an expensive fixture, and the longest of these work units start first (tests/conftest.py: its order is
 # kept with --no-loadscope-reorder, which would otherwise sort the units by their number of tests).
 XDIST ?= -n 2 --dist loadgroup --no-loadscope-reorder
 
-# pytest exits 5 when it collects no test: report it and do not fail on it. The wheel test and the site's strict
-# build with its browser test run beside the main suite (each log is printed when it ends), and any of them
-# failing fails make test. Beside the main suite's start and collection, tests/warm_kernels.py compiles the Numba
-# kernels once into their cache (on a fresh clone each worker, and each process a test starts, would compile them at
-# the same time); each worker waits for it before its first test (SUSPENSION_ENV_WARMING_KERNELS: the warm-up's
-# process id and the file it writes when it ends; tests/conftest.py). The main suite includes the doctests: the
-# docstrings' examples and the >>> examples of README.md and docs/*.md (pyproject's testpaths and --doctest-modules
-# --doctest-glob).
+# pytest exits 5 when it collects no test: report it and do not fail on it. The wheel test needs no venv of the
+# checkout, so it starts first, beside the venv's install (pip installs on one core; the wheel test fills the other);
+# the site's strict build with its browser test starts once the venv is there, beside the main suite (each log is
+# printed when it ends), and any of them failing fails make test. Beside the main suite's start and collection,
+# tests/warm_kernels.py compiles the Numba kernels once into their cache (on a fresh clone each worker, and each
+# process a test starts, would compile them at the same time); each worker waits for it before its first test
+# (SUSPENSION_ENV_WARMING_KERNELS: the warm-up's process id and the file it writes when it ends; tests/conftest.py).
+# The main suite includes the doctests: the docstrings' examples and the >>> examples of README.md and docs/*.md
+# (pyproject's testpaths and --doctest-modules --doctest-glob).
 WHEEL_LOG := $(or $(TMPDIR),/tmp)/suspension-env-wheel-test.log
 SITE_LOG  := $(or $(TMPDIR),/tmp)/suspension-env-site-test.log
 WARM_DONE := $(or $(TMPDIR),/tmp)/suspension-env-kernels-warmed
-test: venvs
-	@$(BIN)/python -c "import gymnasium, ray; print('full suite: gymnasium', gymnasium.__version__, '(ray', ray.__version__ + ')')"
-	@echo "the wheel test and the site's build run in the background: $(WHEEL_LOG), $(SITE_LOG)"; \
-	$(MAKE) --no-print-directory test-wheel > $(WHEEL_LOG) 2>&1 & wheel=$$!; \
+test:
+	@echo "the wheel test runs in the background: $(WHEEL_LOG)"; \
+	$(MAKE) --no-print-directory wheel > $(WHEEL_LOG) 2>&1 || { cat $(WHEEL_LOG); exit 1; }; \
+	$(MAKE) --no-print-directory test-wheel WHEEL_BUILT=1 >> $(WHEEL_LOG) 2>&1 & wheel=$$!; \
+	$(MAKE) --no-print-directory venvs || { wait $$wheel; exit 1; }; \
+	$(BIN)/python -c "import gymnasium, ray; print('full suite: gymnasium', gymnasium.__version__, '(ray', ray.__version__ + ')')"; \
+	echo "the site's build runs in the background: $(SITE_LOG)"; \
 	$(MAKE) --no-print-directory site-test > $(SITE_LOG) 2>&1 & site=$$!; \
 	warmed=$(WARM_DONE).$$$$; rm -f $$warmed; $(BIN)/python tests/warm_kernels.py --done $$warmed & warm=$$!; \
 	SUSPENSION_ENV_WARMING_KERNELS="$$warm $$warmed" $(BIN)/python -m pytest -q $(XDIST) -m "not slow"; rc=$$?; \
 	wait $$warm; rm -f $$warmed; \
 	if [ $$rc -eq 5 ]; then echo "pytest collected no tests"; rc=0; fi; \
-	if [ $$rc -eq 0 ]; then \
-		$(NEWEST)/bin/python -c "import gymnasium; print('newest gymnasium', gymnasium.__version__)"; \
-		skip=; [ "$$($(BIN)/python -c "$(NUMBA_VERSION)")" = "$$($(NEWEST)/bin/python -c "$(NUMBA_VERSION)")" ] && skip="$(NEWEST_SKIP)"; \
-		$(NEWEST)/bin/python -m pytest -q $(XDIST) -p no:cacheprovider $(NEWEST_TESTS) $$skip; rc=$$?; \
-	fi; \
-	wait $$wheel; wrc=$$?; echo "=== the wheel test (make test-wheel), exit $$wrc:"; \
-	grep -v "^WARNING: Location" $(WHEEL_LOG) | tail -40; \
+	wait $$wheel; wrc=$$?; echo "=== the wheel test and the newest Gymnasium (make test-wheel), exit $$wrc:"; \
+	grep -v "^WARNING: Location" $(WHEEL_LOG) | tail -60; \
 	wait $$site; src=$$?; echo "=== the site's build and browser test (make site-test), exit $$src:"; \
 	tail -40 $(SITE_LOG); \
 	[ $$rc -eq 0 ] && [ $$wrc -eq 0 ] && [ $$src -eq 0 ]
 
 # The development loop (under 2 minutes on 2 cores): the suite without the slow tests and without the heavy ones,
 # the modules that start processes, servers or Ray, or train a policy (tests/conftest.py's HEAVY_MODULES; make test
-# runs them); nor does it run the wheel test, the newest-Gymnasium venv or the site's build.
+# runs them); nor does it run the wheel test (with the newest Gymnasium) or the site's build.
 test-fast: install
 	$(BIN)/python -m pytest -q $(XDIST) -m "not slow and not heavy"
 
@@ -121,12 +122,11 @@ site-test: install browser
 	$(SPHINX) -q -d $(SITE_TMP)/doctrees docs $(SITE_TMP)/html
 	SUSPENSION_ENV_SITE=$(SITE_TMP)/html $(BIN)/python -m pytest -q -p no:cacheprovider -m slow tests/docs
 
-# what the newest-Gymnasium venv runs: everything that touches Gymnasium's API without Ray; not the kernel cache's
-# test when both venvs have the same Numba (it checks Numba's on-disk cache with a cold compile, about a minute of CPU,
-# and the main run has run it with that Numba)
-NEWEST_TESTS  := tests/envs tests/agents/test_vec_env.py tests/agents/test_callbacks.py tests/reliability/test_env_inputs.py
-NEWEST_SKIP   := --deselect tests/envs/test_kernel_cache.py::test_read_only_install_caches_the_kernels_in_the_user_cache
-NUMBA_VERSION := import numba; print(numba.__version__)
+# what the newest Gymnasium runs (make test-wheel, on the installed wheel): everything that touches Gymnasium's API
+# without Ray; not the kernel cache's test, which copies the package and the configs/ beside it as the checkout lays
+# them out (the main suite runs it; the wheel's own tests compile the kernels in a fresh install)
+NEWEST_TESTS := tests/envs tests/agents/test_vec_env.py tests/agents/test_callbacks.py tests/reliability/test_env_inputs.py
+NEWEST_SKIP  := --deselect tests/envs/test_kernel_cache.py::test_read_only_install_caches_the_kernels_in_the_user_cache
 
 app: install
 	$(BIN)/suspension-env app
@@ -148,4 +148,4 @@ docs: install
 	$(SPHINX) docs docs/_build/html
 
 clean:
-	rm -rf $(VENV) $(NEWEST) runs sweeps .pytest_cache
+	rm -rf $(VENV) .venv-newest runs sweeps .pytest_cache
