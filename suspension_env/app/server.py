@@ -101,14 +101,21 @@ def _register(app: dash.Dash, model: str, service: AnalysisService) -> None:
     outs = [Output(cid, prop) for cid, prop in outputs(model)]
     inputs = [Input(f"{model}-{k}", "value") for k in keys]
 
-    # play the bump animation once whenever it is redrawn (playback of the frames computed above)
+    # play the bump animation once whenever it is redrawn (playback of the frames computed above), unless the
+    # browser asks for reduced motion (the CSS media feature prefers-reduced-motion, WCAG 2.3.3): then it waits for
+    # its Play button, and the redraw is recorded in window._suspensionStill instead
     frame_ms = round(1000 / ANIMATION_FPS)
     app.clientside_callback(
         """function(fig, id) {
             // play a new animation once (the graph also reports the frames' layout changes as figure updates)
             var run = fig && fig.layout && fig.layout.meta ? fig.layout.meta.run : null;
             window._suspensionPlayed = window._suspensionPlayed || {};
+            window._suspensionStill = window._suspensionStill || {};
             if (run === null || window._suspensionPlayed[id] === run) {
+                return window.dash_clientside.no_update;
+            }
+            if (window.matchMedia && window.matchMedia('(prefers-reduced-motion: reduce)').matches) {
+                window._suspensionStill[id] = run;
                 return window.dash_clientside.no_update;
             }
             window._suspensionPlayed[id] = run;

@@ -124,8 +124,16 @@ def _text_when(pg: object, element_id: str, predicate: str) -> str:
     return str(pg.inner_text(f"#{element_id}"))  # type: ignore[attr-defined]
 
 
+def _motion(pg: object, reduced: bool) -> None:
+    """The page's CSS media feature prefers-reduced-motion: the bump animation plays by itself only without it.
+    The first test checks the playback without it; the tests after it ask for reduced motion, and the negative-mass
+    test checks that a redrawn animation then waits for its Play button."""
+    pg.emulate_media(reduced_motion="reduce" if reduced else "no-preference")  # type: ignore[attr-defined]
+
+
 def test_changing_the_damping_updates_the_panel(page: object, tmp_path: Path) -> None:
     pg = page
+    _motion(pg, reduced=False)
     first = _text_when(pg, "quarter-value-damping_ratio", "t !== '…'")
     # the page opens on the sedan (zeta 0.35 by the 1-DOF formula; its body mode has 0.303)
     assert first == f"{body_mode_damping(350, 50, 20_000, 180_000, 2 * 0.35 * (20_000 * 350) ** 0.5)[1]:.3f}"
@@ -157,6 +165,7 @@ def test_changing_the_damping_updates_the_panel(page: object, tmp_path: Path) ->
 
 def test_negative_mass_shows_a_message_and_keeps_the_plots(page: object) -> None:
     pg = page
+    _motion(pg, reduced=True)
     _text_when(pg, "quarter-value-damping_ratio", "t !== '…'")
     pg.fill("#quarter-ms", "-350")  # type: ignore[attr-defined]
     pg.press("#quarter-ms", "Enter")  # type: ignore[attr-defined]
@@ -170,10 +179,19 @@ def test_negative_mass_shows_a_message_and_keeps_the_plots(page: object) -> None
     pg.fill("#quarter-ms", "350")  # type: ignore[attr-defined]
     pg.press("#quarter-ms", "Enter")  # type: ignore[attr-defined]
     assert _text_when(pg, "quarter-error", "t.length === 0") == ""
+    # with reduced motion asked for, a redrawn animation (a new mass: a new analysis) waits for its Play button: its
+    # drawing is recorded as still, and the one played stays the earlier one
+    pg.fill("#quarter-ms", "360")  # type: ignore[attr-defined]
+    pg.press("#quarter-ms", "Enter")  # type: ignore[attr-defined]
+    still = "window._suspensionStill && window._suspensionStill['quarter-animation'] !== undefined"
+    pg.wait_for_function(still, timeout=WAIT_S * 1000)  # type: ignore[attr-defined]
+    runs = pg.evaluate("[window._suspensionPlayed['quarter-animation'], window._suspensionStill['quarter-animation']]")  # type: ignore[attr-defined]
+    assert runs[1] > runs[0], runs
 
 
 def test_half_car_tab(page: object) -> None:
     pg = page
+    _motion(pg, reduced=True)
     pg.click("text=Half car (4-DOF pitch plane)")  # type: ignore[attr-defined]
     # the student report's vehicle: bounce 1.124 Hz (shown by the package; cf. the reproduction report)
     hz = _text_when(pg, "half-value-body_frequency_hz", "t !== '…'")
@@ -186,6 +204,7 @@ def test_full_car_tab(page: object) -> None:
     from suspension_env.app.layout import DEFAULT_CONTROLLERS
 
     pg = page
+    _motion(pg, reduced=True)
     pg.click("text=Full car (7-DOF)")  # type: ignore[attr-defined]
     # the sedan on a bump under its left wheels only: the panel shows the roll it causes
     hz = _text_when(pg, "full-value-body_frequency_hz", "t !== '…'")
