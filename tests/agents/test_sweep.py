@@ -1,7 +1,7 @@
-"""Sweeps on Ray Tune (embedded, 2 CPUs): the config is validated before Ray starts, a 2-trial sweep writes
-its table and a best.yaml that train.py runs, a trial whose worker is killed is retried from its last
-checkpoint, and an interrupted sweep resumes without rerunning its finished trials (one sweep for both
-faults, to keep the suite short)."""
+"""Sweeps on Ray Tune (embedded, 2 CPUs): the config is validated before Ray starts, a trial whose worker is
+killed is retried from its last checkpoint, an interrupted sweep resumes without rerunning its finished trials,
+and the finished sweep writes its table and a best.yaml that train.py runs (one 2-trial sweep for both faults and
+the results, to keep the suite short)."""
 
 from __future__ import annotations
 
@@ -160,38 +160,6 @@ def test_the_shipped_sweep_config_is_valid():
                                                 "net_arch"}
 
 
-def test_a_two_trial_sweep_writes_its_table_and_a_best_config_that_trains(tmp_path):
-    out = tmp_path / "out"
-    path = write_sweep(tmp_path, search_space={"hyperparameters.learning_rate": {"loguniform": [1e-4, 1e-3]},
-                                               "seed": {"grid": [0, 1]}})
-    res = run_sweep("--config", str(path), "--out", str(out))
-    assert res.returncode == 0, res.stderr[-3000:]
-    assert "ConcurrencyLimiter" not in res.stdout + res.stderr  # Tune's warning that one limit is ignored
-    data = json.loads((out / "results.json").read_text())
-    trials = data["trials"]
-    assert len(trials) == 2 and sorted(t["seed"] for t in trials) == [0, 1]
-    # one configuration drawn, trained on both seeds: the same learning rate twice
-    assert trials[0]["hyperparameters.learning_rate"] == trials[1]["hyperparameters.learning_rate"]
-    for t in trials:
-        # the metric Tune saw is the run folder's own last periodic evaluation (SB3's evaluations.npz)
-        evals = np.load(Path(t["run"]) / "best" / "evaluations.npz")
-        assert t["eval_return"] == pytest.approx(float(np.mean(evals["results"][-1])))
-        assert t["status"] == "completed" and t["timesteps"] >= 512
-    (config,) = data["configurations"]
-    assert config["n"] == 2 and config["mean"] == pytest.approx(np.mean([t["eval_return"] for t in trials]))
-    assert config["std"] == pytest.approx(np.std([t["eval_return"] for t in trials], ddof=1))
-    for name in ("results.csv", "summary.txt", "metric.png", "best.yaml"):
-        assert (out / name).is_file(), name
-    best = yaml.safe_load((out / "best.yaml").read_text())
-    assert best["hyperparameters"]["learning_rate"] == trials[0]["hyperparameters.learning_rate"]
-    run = tmp_path / "best_run"
-    trained = subprocess.run([sys.executable, str(ROOT / "train.py"), "--config", str(out / "best.yaml"), "--run-dir",
-                              str(run), "--no-progress", "--no-evaluation"], cwd=ROOT, capture_output=True, text=True,
-                             timeout=900)
-    assert trained.returncode == 0, trained.stderr
-    assert json.loads((run / "status.json").read_text())["status"] == "completed"
-
-
 @pytest.mark.slow  # the SIGINT races the trial's first evaluation: it failed once here (make test-slow runs it)
 def test_a_sweep_interrupted_before_any_trial_reported_exits_130_and_resumes(tmp_path):
     """SIGINT while the first trial trains towards its first evaluation (at its last step, 2048): exit 130
@@ -249,13 +217,18 @@ def test_a_sweep_whose_trials_errored_does_not_exit_0(monkeypatch, tmp_path, cap
     assert "1 of 2 trial(s) ended in an error after their retries (b)" in capsys.readouterr().err
 
 
-def test_a_killed_worker_is_retried_and_an_interrupted_sweep_resumes_without_rerunning_finished_trials(tmp_path):
-    """One sweep of 2 trials, one at a time: the first trial's worker is killed (SIGKILL) after its third
-    checkpoint, and retried from it; once a trial has finished the sweep gets SIGTERM; ``--resume`` then
-    runs the rest without running the finished trials again (2 trials are enough: the killed one finishes, the
-    other is left to the resume)."""
+def test_a_sweep_survives_a_killed_worker_and_an_interruption_and_writes_its_table_and_a_best_config_that_trains(
+        tmp_path):
+    """One sweep of 2 trials, one at a time: one configuration drawn and trained on the grid's 2 seeds. The first
+    trial's worker is killed (SIGKILL) after its third checkpoint, and retried from it; once a trial has finished
+    the sweep gets SIGTERM; ``--resume`` then runs the rest without running the finished trials again (2 trials are
+    enough: the killed one finishes, the other is left to the resume). Then the finished sweep's table, its
+    per-configuration summary and its files, and its best.yaml, which train.py runs. One sweep for all of it: its
+    start (Ray's and each trial's) is most of its cost."""
     out = tmp_path / "out"
-    path = write_sweep(tmp_path, timesteps=768, num_samples=2, max_concurrent=1)
+    path = write_sweep(tmp_path, timesteps=768, max_concurrent=1,
+                       search_space={"hyperparameters.learning_rate": {"loguniform": [1e-4, 1e-3]},
+                                     "seed": {"grid": [0, 1]}})
     proc = subprocess.Popen(sweep_cmd("--config", str(path), "--out", str(out)), cwd=ROOT, stdout=subprocess.PIPE,
                             stderr=subprocess.STDOUT, text=True)
 
@@ -285,12 +258,15 @@ def test_a_killed_worker_is_retried_and_an_interrupted_sweep_resumes_without_rer
             proc.kill()
     assert proc.returncode == 130, log[-3000:]
     assert "--resume" in log
+    assert "ConcurrencyLimiter" not in log  # Tune's warning that one limit is ignored
     done = finished()
     stamps = {p.name: (p / "status.json").stat().st_mtime_ns for p in done}
     commands = {p.name: (p / "command.txt").read_text() for p in done}
     res = run_sweep("--config", str(path), "--resume", str(out))
     assert res.returncode == 0, res.stderr[-3000:]
-    trials = {t["trial_id"]: t for t in json.loads((out / "results.json").read_text())["trials"]}
+    assert "ConcurrencyLimiter" not in res.stdout + res.stderr
+    data = json.loads((out / "results.json").read_text())
+    trials = {t["trial_id"]: t for t in data["trials"]}
     assert len(trials) == 2 and all(t["status"] == "completed" and t["timesteps"] >= 768 for t in trials.values())
     # the killed trial was retried from its own verified checkpoint, not started over
     resumes = json.loads((out / "runs" / killed / "resumes.json").read_text())
@@ -306,6 +282,27 @@ def test_a_killed_worker_is_retried_and_an_interrupted_sweep_resumes_without_rer
     for p in done:  # the trials finished before the interruption were not run again
         assert (p / "status.json").stat().st_mtime_ns == stamps[p.name]
         assert (p / "command.txt").read_text() == commands[p.name]
+    # the table: one configuration drawn, trained on both seeds (the same learning rate twice), and the metric Tune
+    # saw for each trial is its run folder's own last periodic evaluation (SB3's evaluations.npz)
+    rows = list(trials.values())
+    assert sorted(t["seed"] for t in rows) == [0, 1]
+    assert rows[0]["hyperparameters.learning_rate"] == rows[1]["hyperparameters.learning_rate"]
+    for t in rows:
+        with np.load(Path(t["run"]) / "best" / "evaluations.npz") as evals:
+            assert t["eval_return"] == pytest.approx(float(np.mean(evals["results"][-1])))
+    (config,) = data["configurations"]
+    assert config["n"] == 2 and config["mean"] == pytest.approx(np.mean([t["eval_return"] for t in rows]))
+    assert config["std"] == pytest.approx(np.std([t["eval_return"] for t in rows], ddof=1))
+    for name in ("results.csv", "summary.txt", "metric.png", "best.yaml"):
+        assert (out / name).is_file(), name
+    best = yaml.safe_load((out / "best.yaml").read_text())
+    assert best["hyperparameters"]["learning_rate"] == rows[0]["hyperparameters.learning_rate"]
+    run = tmp_path / "best_run"
+    trained = subprocess.run([sys.executable, str(ROOT / "train.py"), "--config", str(out / "best.yaml"), "--run-dir",
+                              str(run), "--timesteps", "128", "--no-progress", "--no-evaluation"], cwd=ROOT,
+                             capture_output=True, text=True, timeout=900)  # against a hang only
+    assert trained.returncode == 0, trained.stderr
+    assert json.loads((run / "status.json").read_text())["status"] == "completed"
 
 
 @pytest.fixture(scope="module")

@@ -126,8 +126,10 @@ def imitation_iterations(run: Path) -> list[int]:
         return [int(float(r["imitation/iteration"])) for r in csv.DictReader(fh) if r.get("imitation/iteration")]
 
 
-@pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM], ids=["SIGINT", "SIGTERM"])
-def test_a_signal_during_dagger_checkpoints_the_imitation_and_the_resume_continues_it(tmp_path, sig):
+def test_a_signal_during_dagger_checkpoints_the_imitation_and_the_resume_continues_it(tmp_path):
+    # SIGTERM (what a scheduler sends); both signals reach the one handler, which the algorithms' test drives with
+    # each of them
+    sig = signal.SIGTERM
     run = tmp_path / "run"
     proc = start("--config", str(write(tmp_path, DAGGER)), "--run-dir", str(run))
     # the first iteration is logged: the signal comes during a later one
