@@ -54,7 +54,8 @@ def steps(run: Path) -> list[int]:
         return [int(r["time/total_timesteps"]) for r in csv.DictReader(fh)]
 
 
-def test_one_iteration_trains_checkpoints_and_is_evaluated_by_the_evaluation_tool(run):
+@pytest.mark.filterwarnings("ignore:loading .* runs pickled code:UserWarning")  # our own model
+def test_one_iteration_trains_checkpoints_and_is_evaluated_by_the_evaluation_tool(run, capsys):
     status = json.loads((run / "status.json").read_text())
     # one iteration: n_steps (16) x num_envs (4) environment steps
     assert status == {**status, "status": "completed", "timesteps": 64, "engine": "rllib"}
@@ -63,9 +64,11 @@ def test_one_iteration_trains_checkpoints_and_is_evaluated_by_the_evaluation_too
     assert (run / "final" / "model.rllib" / "rllib_policy.json").is_file()
     evals = np.load(run / "best" / "evaluations.npz")
     assert evals["timesteps"].tolist() == [64] and evals["results"].shape == (1, 2)
-    res = cli("-m", "suspension_env.cli", "evaluate", "--env", "suspension_env/QuarterCar-v0", "--policy",
-              f"passive,{run / 'final' / 'model.rllib'}", "--episodes", "2", "--out", str(run / "evaluated"))
-    assert res.returncode == 0, res.stderr[-3000:]
+    from suspension_env.cli import main  # in this process: the command line's path without a second Ray import
+
+    code = main(["evaluate", "--env", "suspension_env/QuarterCar-v0", "--policy",
+                 f"passive,{run / 'final' / 'model.rllib'}", "--episodes", "2", "--out", str(run / "evaluated")])
+    assert code == 0, capsys.readouterr().err[-3000:]
     summary = json.loads((run / "evaluated" / "evaluation.json").read_text())["summary"]
     assert [r["policy"] for r in summary] == ["passive", "model"] and summary[1]["episodes"] == 2
 
