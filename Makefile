@@ -9,14 +9,19 @@ OUT    ?= runs/demo
 
 .PHONY: install venvs browser test test-fast wheel test-wheel test-slow site-test app demo bench lint docs clean
 
+# Python writes the bytecode of what it imports (__pycache__), whatever the shell says: the venv is installed without
+# compiling its 19 000 modules (pip's default, 125 CPU s of the full install's 250 on this machine), and the quarter
+# of them that the suite, the demo and the app import are compiled once, by the first import (35 CPU s).
+unexport PYTHONDONTWRITEBYTECODE
+
 install: $(STAMP)
 
 # torch is installed first and pinned: 2.13.0 is a CPU build; anything else pulls CUDA wheels.
 $(STAMP): pyproject.toml
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install --quiet --upgrade pip
-	$(BIN)/python -m pip install --quiet "$(TORCH)"
-	$(BIN)/python -m pip install --quiet -e ".[train,app,video,ray,zoo,dev,docs]" "$(TORCH)"
+	$(BIN)/python -m pip install --quiet --no-compile "$(TORCH)"
+	$(BIN)/python -m pip install --quiet --no-compile -e ".[train,app,video,ray,zoo,dev,docs]" "$(TORCH)"
 	touch $(STAMP)
 
 # The app's end-to-end test drives Debian's Chromium (Playwright, installed with the dev extra, uses
