@@ -45,7 +45,7 @@ class BatchedPolicy:
     def __init__(self, policy: nn.Module, weights: th.Tensor) -> None:
         if weights.ndim != 2:
             raise ValueError(f"weights must be (candidates, parameters), got shape {tuple(weights.shape)}")
-        layers = list(policy.action_net)  # type: ignore[attr-defined]
+        layers = list(policy.action_net)  # type: ignore[attr-defined, arg-type]
         self.steps: list[Any] = []
         offset = 0
         p = weights.shape[0]
@@ -84,7 +84,7 @@ class BatchedPolicy:
                     x = step(x)
         actions = x.reshape(obs.shape[0], -1).numpy()
         if self.squash:
-            return self.policy.unscale_action(actions)  # type: ignore[attr-defined,no-any-return]
+            return self.policy.unscale_action(actions)  # type: ignore[attr-defined, no-any-return, operator]
         return np.clip(actions, self.low, self.high)
 
 
@@ -103,7 +103,7 @@ class BatchedARS(ARS):
         jobs = self.pop_size * episodes
         returns = np.zeros(jobs)
         lengths = np.zeros(jobs, dtype=np.int64)
-        self.ep_info_buffer = []
+        self.ep_info_buffer = []  # type: ignore[assignment]  # SB3 declares deque | None; _mimic_monitor_wrapper appends
         callback.on_rollout_start()
         for start in range(0, jobs, n):
             owner = th.arange(start, start + n) // episodes  # jobs are candidate-major: car j runs job start + j
@@ -125,7 +125,7 @@ class BatchedARS(ARS):
             returns[start:start + n] = total
             lengths[start:start + n] = steps
             if np.all(steps == steps[0]):  # every car ended at the same step: the autoreset obs start the next
-                self._last_obs = obs
+                self._last_obs = obs  # type: ignore[assignment]  # VecEnv's obs: the tuple case never occurs (a Box)
         per_candidate = (returns + self.alive_bonus_offset * lengths).reshape(self.pop_size, episodes).sum(axis=1)
         self._mimic_monitor_wrapper(returns, lengths)
         callback.on_rollout_end()
