@@ -28,16 +28,32 @@ ROAD_KINDS: tuple[str, ...] = tuple(dict.fromkeys([*ALIASES, *ROADS]))
 SIDES = ("both", "left", "right")
 
 
-def _parse_set(items: list[str]) -> dict[str, float]:
-    out: dict[str, float] = {}
+def _parse_set(items: list[str]) -> dict[str, Any]:
+    """``--set FIELD=VALUE`` items: a number, or for a field that holds a structure (a damper curve, bump stops,
+    the body's dofs; also as the last part of a dotted key, ``axles.front.bump_stops``) a YAML value
+    (``{compression: 0.08, extension: 0.08, stiffness: 2000000}``, ``[heave, pitch]``, ``null``)."""
+    import yaml
+
+    from .config_files import safe_load
+    from .models import STRUCTURED_FIELDS
+
+    out: dict[str, Any] = {}
     for item in items:
         if "=" not in item:
             raise ValueError(f"--set expects field=value (SI units), got {item!r}")
-        key, value = item.split("=", 1)
+        key, value = (part.strip() for part in item.split("=", 1))
+        if key.rsplit(".", 1)[-1] in STRUCTURED_FIELDS:
+            try:
+                out[key] = safe_load(value)
+            except yaml.YAMLError as exc:
+                raise ValueError(f"--set {key}: the value must be YAML (a mapping, a list or null), got {value!r} "
+                                 f"({str(exc).splitlines()[0]})") from None
+            continue
         try:
-            out[key.strip()] = float(value)
+            out[key] = float(value)
         except ValueError:
-            raise ValueError(f"--set {key}: value must be a number, got {value!r}") from None
+            raise ValueError(f"--set {key}: value must be a number, got {value!r} (a structure is read as YAML only "
+                             f"for the fields {', '.join(STRUCTURED_FIELDS)})") from None
     return out
 
 
@@ -169,7 +185,10 @@ def _add_run_flags(p: argparse.ArgumentParser) -> None:
                    help=f"preset name or YAML vehicle file (presets: {', '.join(preset_names())}; "
                         "default: %(default)s)")
     p.add_argument("--set", action="append", default=[], metavar="FIELD=VALUE",
-                   help="override a vehicle field in SI units, e.g. --set ks=18000 (repeatable)")
+                   help="override a vehicle field in SI units, e.g. --set ks=18000, an axle vehicle's by dotted key "
+                        "(--set axles.front.k=320000); a damper, bump stops or dofs as YAML (--set "
+                        "'axles.front.bump_stops={compression: 0.08, extension: 0.08, stiffness: 2000000}') "
+                        "(repeatable)")
     p.add_argument("--road", default="bump", choices=ROAD_KINDS, metavar="ROAD",
                    help=f"road profile, one of {', '.join(ROAD_KINDS)} ({aliases}): half-sine bump, "
                         "one-minus-cosine bump, step, pothole, sine, ISO 8608 random road, flat "

@@ -144,7 +144,8 @@ def check_memory(terms: Sequence[tuple[str, float, str, float]], remedy: str = "
 def check_overrides(name: str, value: Any, structured: Sequence[str] = ()) -> dict[str, Any]:
     """A mapping of vehicle field overrides in SI units: every value a finite real number (strings and bools are
     refused, as in every other section), except the fields named in ``structured`` (a damper curve, bump stops:
-    a mapping, an object or ``None``, which the parameter classes check)."""
+    a mapping, an object or ``None``, which the parameter classes check). A dotted key (an axle vehicle's
+    ``axles.front.bump_stops``) is structured when its last part is."""
     if not isinstance(value, dict):
         raise TypeError(f"{name} must be a mapping of vehicle field -> value (SI), e.g. {{'ks': 18000.0}}, got "
                         f"{type(value).__name__} {value!r}")
@@ -152,7 +153,7 @@ def check_overrides(name: str, value: Any, structured: Sequence[str] = ()) -> di
     for key, v in value.items():
         if not isinstance(key, str):
             raise TypeError(f"{name} keys must be vehicle field names (strings), got {type(key).__name__} {key!r}")
-        if key in structured:
+        if key.rsplit(".", 1)[-1] in structured:
             out[key] = v
             continue
         if isinstance(v, str):

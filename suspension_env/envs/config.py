@@ -15,7 +15,7 @@ from typing import TYPE_CHECKING, Any
 
 from ..config_files import build_section, load_mapping
 from ..iso2631 import MIN_FS
-from ..models import VEHICLE_BUILDERS
+from ..models import STRUCTURED_FIELDS, VEHICLE_BUILDERS
 from ..resources import data_dir
 from ..roads import ROAD_CLASSES
 from ..roads.layouts import LAYOUTS, EventLayout, FixedLayout, build_layout, check_event_reach, check_layout_fits
@@ -29,8 +29,6 @@ ACTUATOR_MODES = ("active", "semi_active")
 OBSERVATION_MODES = ("sensors", "state")
 ROAD_KINDS = ("iso8608", "events")
 EVENT_TYPES = event_names()
-#: the vehicle fields that take a structure (a damper curve, bump stops), not a number
-STRUCTURED_FIELDS = ("damper", "damper_front", "damper_rear", "bump_stops", "bump_stops_front", "bump_stops_rear")
 
 
 #: The largest physics step: the episode metrics weight the seat acceleration with ISO 2631-1's Wk filter,

@@ -1,9 +1,11 @@
 """The batched simulation shell shared by the single and the vector environments.
 
 :class:`SuspensionCore` owns, for N vehicles of one configuration, the model state (car plus ISO 2631
-filter states), the episode roads, the actuator state, the reward terms and the episode records; it
-delegates the physics to :mod:`suspension_env.models`, the road to :mod:`.scenario`, the reward to
-:mod:`.reward` and the observation to :mod:`.observation`. The single env is a core with N = 1.
+filter states), the episode roads, the actuator state, the reward terms and the episode records. Its seams:
+the vehicles and their parameter sets (:class:`.fleet.Fleet`), the compiled kernels' buffers
+(:class:`.kernel_buffers.KernelBuffers`) and the step's info (:class:`.signals.InfoReader`); the road is
+:mod:`.scenario`'s, the reward :mod:`.reward`'s and the observation :mod:`.observation`'s. The single env is a
+core with N = 1.
 """
 
 from __future__ import annotations
@@ -13,12 +15,13 @@ from typing import Any
 
 import numpy as np
 
-from ..models import Physics, VehicleParams, augmented_model, build_model, describe, load_vehicle, physics_for
+from ..models import Physics, VehicleParams, augmented_model, build_model
 from ..models.physics import _physics as _physics_cache
 from ..roads import ISO8608
-from ..validation import check_int, check_memory, check_overrides
+from ..validation import check_int, check_memory
 from . import kernels
-from .config import STRUCTURED_FIELDS, EnvConfig
+from .config import EnvConfig
+from .fleet import Fleet
 from .kernel_buffers import KernelBuffers
 from .metrics import EpisodeRecorder
 from .observation import ObservationBuilder
@@ -48,14 +51,8 @@ class SuspensionCore:
         num_envs = check_int("num_envs", num_envs, minimum=1)
         self.config = config
         self.num_envs = int(num_envs)
-        vehicle = _from_mapping(config.vehicle) if isinstance(config.vehicle, dict) else config.vehicle
-        self.base_params = load_vehicle(vehicle, config.vehicle_overrides or None)
-        fields = {f.name for f in dataclasses.fields(self.base_params)}
-        bad = sorted(set(config.randomization) - fields)
-        if bad:
-            raise ValueError(f"randomization: unknown vehicle field(s) {bad}; valid fields: {sorted(fields)}")
-        self._check_randomization()
-        self.vehicle = describe(self.base_params, config.seat)  # checks the seat against the corners
+        self.fleet = fleet = Fleet(config, self.num_envs)  # the vehicles: checks randomization and the seat
+        self.vehicle = fleet.vehicle
         if config.road.tracks is not None and not any(t != "center" for t in self.vehicle.tracks):
             raise ValueError(f"road.tracks sets how the left and right ISO 8608 tracks of a two-track vehicle "
                              f"relate; this {self.vehicle.kind.replace('_', ' ')} runs on one track (remove "
@@ -80,8 +77,7 @@ class SuspensionCore:
                                    len(self.vehicle.rotational_dofs))
         self._check_tables(self.num_envs if config.randomization else 1)  # before the physics of the step is built
         N, nc = self.num_envs, self.nc
-        self.params: list[VehicleParams] = [self.base_params] * N
-        self.phys: list[Physics] = [self._physics(self.base_params)] * N
+        fleet.build()
         n = self.phys[0].model.n_states
         self.z = np.zeros((N, n))
         self.pattern = np.full(N, self.phys[0].model.full_contact, dtype=np.int64)
@@ -112,9 +108,7 @@ class SuspensionCore:
                           kw["travel_limit"], self.layout.n_state, self.layout.K, self.layout.nc, self.layout.n_obs,
                           self.layout.n_channels, self.layout.n_rot)
         self._weights = weight_vector(config.reward)
-        self._one_physics = True
-        self._stops = any(c.bump_stops is not None for c in build_model(self.base_params).corners) or any(
-            k.startswith("bump_stops") for k in config.randomization)
+        self._stops = fleet.stops
         self._all = np.arange(N, dtype=np.int64)
         self._obs = np.zeros((N, self.obs.size), dtype=np.float32)
         self._state_builder: ObservationBuilder | None = None  # state_observation's layout, built on first use
@@ -206,25 +200,6 @@ class SuspensionCore:
                                    "or preview distances")
         check_road_size(cfg, self.vehicle, v_max, self.n_samples, "road.speed_range[1]")
 
-    def _check_randomization(self) -> None:
-        """Every vehicle a reset may draw is a valid one, checked now rather than at a reset: each range's ends
-        with the other fields nominal, and all the lower and all the upper ends together."""
-        rnd = self.config.randomization
-        if not rnd:
-            return
-        trials = [({k: v[j]}, f"randomization.{k}: its {end} end {v[j]!r}") for k, v in rnd.items()
-                  for j, end in ((0, "lower"), (1, "upper"))]
-        if len(rnd) > 1:
-            trials += [({k: v[j] for k, v in rnd.items()}, f"randomization: every range at its {end} end")
-                       for j, end in ((0, "lower"), (1, "upper"))]
-        for changes, what in trials:
-            try:
-                p = dataclasses.replace(self.base_params, **changes)  # type: ignore[arg-type]
-                build_model(p)
-            except (TypeError, ValueError) as exc:
-                raise ValueError(f"{what} gives an invalid vehicle ({exc}); every value of a range must give a "
-                                 f"valid vehicle") from None
-
     def _check_tables(self, sets: int) -> None:
         """Refuse, before it is built, a one-matrix map of the control period (:func:`~.outputs.fast_matrix`:
         ``inputs x outputs`` per parameter set, both growing with ``control_period / physics_dt``) whose
@@ -249,30 +224,21 @@ class SuspensionCore:
         check_memory(terms, remedy=f"raise physics_dt (now {self.config.physics_dt:g} s) or lower control_period"
                                    + (", or drop randomization" if self.config.randomization else ""))
 
-    def _physics(self, params: VehicleParams) -> Physics:
-        return physics_for(params, self.dt, self.K, self.config.contact, self.config.seat)
+    # ---- the vehicles (:class:`.fleet.Fleet`) ----------------------------------------------------
+    @property
+    def base_params(self) -> VehicleParams:
+        """The configured vehicle (nominal: what the controllers design for)."""
+        return self.fleet.base_params
 
-    def _check_overrides(self, overrides: Any) -> dict[str, float]:
-        """The ``vehicle`` reset option: a mapping of vehicle fields to values in SI units."""
-        fields = sorted(f.name for f in dataclasses.fields(self.base_params))
-        if not isinstance(overrides, dict):
-            raise TypeError(f"options['vehicle'] must be a mapping of vehicle field overrides in SI units, e.g. "
-                            f"{{'ks': 18000.0}} (fields: {fields}), got {type(overrides).__name__} {overrides!r}")
-        bad = sorted(str(k) for k in set(overrides) - set(fields))
-        if bad:
-            raise ValueError(f"options['vehicle']: unknown field(s) {bad}; valid fields: {fields}")
-        return check_overrides("options['vehicle']", overrides, STRUCTURED_FIELDS)
+    @property
+    def params(self) -> list[VehicleParams]:
+        """Each env's parameter set of its episode."""
+        return self.fleet.params
 
-    def _draw_params(self, rng: np.random.Generator, overrides: dict[str, float] | None) -> VehicleParams:
-        p = self.base_params
-        changes = {k: float(rng.uniform(lo, hi)) for k, (lo, hi) in self.config.randomization.items()}
-        if overrides:
-            fields = {f.name for f in dataclasses.fields(p)}
-            bad = sorted(set(overrides) - fields)
-            if bad:
-                raise ValueError(f"options['vehicle']: unknown field(s) {bad}; valid fields: {sorted(fields)}")
-            changes.update(overrides)
-        return dataclasses.replace(p, **changes) if changes else p  # type: ignore[arg-type]
+    @property
+    def phys(self) -> list[Physics]:
+        """Each env's physics of its episode."""
+        return self.fleet.phys
 
     def reset(
         self, idx: np.ndarray, rngs: list[np.random.Generator], options: dict[str, Any] | None = None
@@ -285,31 +251,26 @@ class SuspensionCore:
         bad = sorted(str(k) for k in set(opts) - set(RESET_OPTIONS))
         if bad:
             raise ValueError(f"unknown reset option(s) {bad}; valid options: {list(RESET_OPTIONS)}")
+        fleet = self.fleet
         if opts.get("vehicle") is not None:
-            opts["vehicle"] = self._check_overrides(opts["vehicle"])
+            opts["vehicle"] = fleet.check_overrides(opts["vehicle"])
         idx = np.asarray(idx, dtype=np.int64)
-        if self.config.randomization or opts.get("vehicle"):
-            params = [self._draw_params(rng, opts.get("vehicle")) for rng in rngs]
-            physics = [self._physics(p) for p in params]
-        else:  # every env the configured vehicle (nothing is drawn)
-            params, physics = [self.base_params] * len(rngs), [self._physics(self.base_params)] * len(rngs)
-        ids = [id(ph) for ph in self.phys]
-        for i, ph in zip(idx, physics, strict=True):
-            ids[int(i)] = id(ph)
-        if len(set(ids)) > len(self._kb.physics):  # more parameter sets than the tables hold: their memory first
-            self._check_tables(len(set(ids)))
+        params, physics = fleet.draw(rngs, opts.get("vehicle"))
+        sets = fleet.distinct_with(idx, physics)
+        if sets > len(self._kb.physics):  # more parameter sets than the tables hold: their memory first
+            self._check_tables(sets)
         # realize checks the options before it writes a road: a refused reset leaves the envs as they were
         episodes = realize(self.config, [ph.vehicle for ph in physics], rngs, self.n_samples, self.n_warm,
                            {k: v for k, v in opts.items() if k != "vehicle"}, self.zr, self.preview, idx)
-        for i, rng, p, ph in zip(idx, rngs, params, physics, strict=True):
-            self.rngs[int(i)], self.params[i], self.phys[i] = rng, p, ph
+        for i, rng in zip(idx, rngs, strict=True):
+            self.rngs[int(i)] = rng
+        fleet.assign(idx, params, physics)
         for i, ep in zip(idx, episodes, strict=True):
             self.speed[i], self.road_class[i] = ep.speed, ep.road_class
             self.roads[i], self.x0[i], self.road_events[i] = ep.road, ep.x0, ep.events
             self.pattern[i] = self.phys[i].model.full_contact
-        self._one_physics = all(ph is self.phys[0] for ph in self.phys)
-        for phys, rows in self._groups(idx):  # at rest in static equilibrium on the road under the wheels
-            self.z[idx[rows]] = self.zr[idx[rows], 0] @ self._static_map(phys)
+        for phys, rows in fleet.groups(idx):  # at rest in static equilibrium on the road under the wheels
+            self.z[idx[rows]] = self.zr[idx[rows], 0] @ fleet.static_map(phys)
         self._refresh_groups()
         self.force[idx] = np.stack([self.phys[i].c_nominal for i in idx]) if self.semi_active else 0.0
         self.command[idx] = 0.0
@@ -389,15 +350,6 @@ class SuspensionCore:
         info = dict(self.signals)
         info["clipped_action"] = self._view("clipped")
         return self._obs, reward, info
-
-    @staticmethod
-    def _static_map(phys: Physics) -> np.ndarray:
-        """``(nc, n_states)``: the state at rest in static equilibrium per unit road height under each wheel
-        (the model's ``static_state``, which is linear in the heights; computed once per parameter set)."""
-        G = phys.fast_cache.get("static_map")
-        if G is None:
-            G = phys.fast_cache["static_map"] = phys.model.static_state(np.eye(phys.model.car.n_corners))
-        return G
 
     def _fast_matrix(self, phys: Physics) -> np.ndarray:
         M = phys.fast_cache.get(self._fast_key)
@@ -480,7 +432,7 @@ class SuspensionCore:
         ii = idx[bad]
         zr = self.zr[ii[:, None], (self.n_warm + self.k[ii] * K)[:, None] + self._ar]  # (n_bad, K+1, nc)
         tb, pb = target[bad], prev[bad]
-        for phys, rows in self._groups(ii):
+        for phys, rows in self.fleet.groups(ii):
             Y[bad[rows]] = self._slow(phys, ii[rows], rows, tb, pb, zr)
         self._finish(idx, (self._flags | kernels.LEAN) if lean else self._flags)
         if repeat > done + 1:
@@ -518,16 +470,6 @@ class SuspensionCore:
             Z, P = phys.stepper.steps_unchecked(self.z[ii], self.pattern[ii], zrr, act, None)
         self.pattern[ii] = P[:, -1]
         return sample_outputs(phys, Z, P, act, zrr, semi_active=self.semi_active, **self._out_kw)  # type: ignore[arg-type]
-
-    def _groups(self, idx: np.ndarray) -> list[tuple[Physics, np.ndarray]]:
-        """Envs of ``idx`` grouped by parameter set: (physics, positions in idx)."""
-        if self._one_physics:
-            return [(self.phys[0], np.arange(len(idx)))]
-        out: dict[int, tuple[Physics, list[int]]] = {}
-        for j, i in enumerate(idx):
-            ph = self.phys[int(i)]
-            out.setdefault(id(ph), (ph, []))[1].append(j)
-        return [(ph, np.asarray(js)) for ph, js in out.values()]
 
     @property
     def observations(self) -> np.ndarray:
@@ -632,12 +574,6 @@ class SuspensionCore:
 
     def episode_metrics(self, i: int) -> dict[str, Any]:
         return self.recorder.metrics(i, int(self.k[i]) * self.K, self.phys[i].model.static_loads)
-
-
-def _from_mapping(data: dict[str, Any]) -> VehicleParams:
-    from ..models import params_from_dict
-
-    return params_from_dict(data, "vehicle")
 
 
 def check_action_type(action: Any, name: str = "action") -> np.ndarray:

@@ -6,7 +6,7 @@ from .linear import Corner, LinearModel, patterns_from_contact, point_row
 from .params import BumpStops, DamperCurve, FullCarParams, G, HalfCarParams, QuarterCarParams
 from .parts import Axle, AxleVehicle, Body, VehicleParams
 from .physics import Physics, augmented_model, physics_for
-from .presets import load_vehicle, params_from_dict, preset_names
+from .presets import STRUCTURED_FIELDS, load_vehicle, override_keys, params_from_dict, preset_names
 from .stepper import CONTACT_MODES, ContactMode, Stepper, discrete_tables
 from .units import Quantity, quantities, quantity
 from .vehicle import ComfortChannel, Point, Vehicle, seat_point
@@ -47,6 +47,8 @@ __all__ = [
     "build_model",
     "discrete_tables",
     "load_vehicle",
+    "override_keys",
+    "STRUCTURED_FIELDS",
     "params_from_dict",
     "patterns_from_contact",
     "preset_names",

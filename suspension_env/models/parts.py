@@ -232,6 +232,12 @@ class AxleVehicle:
         """The :class:`~.linear.LinearModel` of the vehicle, with its static loads."""
         return self._model(self.corners(self.static_loads()))
 
+    def override_keys(self, positions: bool = False) -> tuple[str, ...]:
+        """The dotted keys of :meth:`with_overrides` that replace one field: ``g``, ``body.<field>`` and
+        ``axles.<axle>.<field>`` for every axle by name (``positions``: also by its position, ``axles.0.k``)."""
+        ids = [a.name for a in self.axles] + ([str(i) for i in range(len(self.axles))] if positions else [])
+        return ("g", *(f"body.{f}" for f in _BODY_FIELDS), *(f"axles.{a}.{f}" for a in ids for f in _AXLE_FIELDS))
+
     def with_overrides(self, overrides: Mapping[str, Any], source: str = "vehicle overrides") -> AxleVehicle:
         """A copy with fields replaced, by dotted key (SI units):
 

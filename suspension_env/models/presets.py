@@ -105,6 +105,22 @@ def params_from_dict(data: dict[str, Any], source: str = "vehicle") -> VehiclePa
         raise ValueError(f"{source}: {exc}") from exc
 
 
+#: the vehicle fields whose values are not numbers (a damper curve, bump stops, the body's dof list): an override
+#: of one of them (or of a dotted key ending in one, ``axles.front.bump_stops``) is a mapping, a list or None,
+#: which the parameter classes check
+STRUCTURED_FIELDS: tuple[str, ...] = ("damper", "damper_front", "damper_rear", "bump_stops", "bump_stops_front",
+                                      "bump_stops_rear", "dofs")
+
+
+def override_keys(params: VehicleParams, positions: bool = False) -> tuple[str, ...]:
+    """The keys that ``load_vehicle(params, overrides)`` replaces one field with: a flat parameter class's field
+    names; an axle vehicle's ``g``, ``body.<field>`` and ``axles.<axle>.<field>`` (axles by name; ``positions``:
+    also by position, ``axles.0.k``)."""
+    if isinstance(params, AxleVehicle):
+        return params.override_keys(positions)
+    return tuple(f.name for f in dataclasses.fields(params))
+
+
 def load_vehicle(vehicle: str | Path | VehicleParams, overrides: dict[str, Any] | None = None) -> VehicleParams:
     """Load a preset by name (see :func:`preset_names`), a YAML file path, or pass parameters through.
 
