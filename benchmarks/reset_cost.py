@@ -32,7 +32,7 @@ SYNTHESES = ("fft", "bank")
 TARGET = 0.020  # s, issue 25: 1024 quarter cars
 #: cProfile parts: name -> the functions (file suffix, function name) whose cumulative time it is
 PARTS = {
-    "roads": (("iso8608.py", "iso8608_roads"), ("tracks.py", "iso8608_pairs"), ("bank.py", "bank_roads"),
+    "roads": (("batch.py", "iso8608_roads"), ("batch.py", "iso8608_pairs"), ("bank.py", "bank_roads"),
               ("bank.py", "bank_pairs")),
     "wheels": (("iso8608.py", "sample_moving"), ("bank.py", "sample_moving")),
     "warm-up": (("core.py", "_warm_up"),),

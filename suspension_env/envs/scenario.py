@@ -87,8 +87,8 @@ def realize(
     gets ``vehicles[j]``; its road heights go to ``zr[rows[j]]`` (``(n_samples + 1, nc)``: at every physics
     sample) and ``preview[rows[j]]`` (``(n_control + 1, nc, n_preview)``: ahead of each wheel at every control
     step). The ISO 8608 roads are made together by the config's ``road.synthesis``
-    (:data:`~suspension_env.roads.registry.SYNTHESES`: by default :func:`~suspension_env.roads.iso8608.iso8608_roads`,
-    and :func:`~suspension_env.roads.tracks.iso8608_pairs` for two-track cars) and sampled by the grid road's compiled
+    (:data:`~suspension_env.roads.registry.SYNTHESES`: by default :func:`~suspension_env.roads.batch.iso8608_roads`,
+    and :func:`~suspension_env.roads.batch.iso8608_pairs` for two-track cars) and sampled by the grid road's compiled
     interpolation (``sample_moving``, for each wheel its track: an ISO 8608 pair too); a road with events is
     sampled through :func:`~suspension_env.roads.pair.wheel_heights`. The
     roads are the same to the bit as one episode at a time makes them.

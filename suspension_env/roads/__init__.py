@@ -1,6 +1,7 @@
 """Spatial road profiles h(x) for vehicle-suspension simulation."""
 
 from suspension_env.roads.base import Road
+from suspension_env.roads.batch import iso8608_pairs, iso8608_roads
 from suspension_env.roads.composite import CompositeRoad
 from suspension_env.roads.events import (
     POTHOLE_SHAPES,
@@ -25,7 +26,6 @@ from suspension_env.roads.iso8608 import (
     gd_n0_for_class,
     iso8608_profiles,
     iso8608_psd,
-    iso8608_roads,
     iso8608_variance,
     synthesis_values,
 )
@@ -65,7 +65,6 @@ from suspension_env.roads.registry import (
 from suspension_env.roads.tracks import (
     COHERENCE_MODELS,
     ISO8608Pair,
-    iso8608_pairs,
     iso8608_track_pair,
     isotropic_coherence,
     isotropic_rho,

@@ -1,6 +1,6 @@
 """A bank of ISO 8608 roads, synthesised once, from which episodes draw windows: resets without a synthesis.
 
-Today's episode road (:func:`~suspension_env.roads.iso8608.iso8608_roads`) is the first ``n_points`` samples
+Today's episode road (:func:`~suspension_env.roads.batch.iso8608_roads`) is the first ``n_points`` samples
 of one period of a random-phase harmonic sum, ``h(x) = sum_k a_k cos(2 pi k x / P + phi_k)``, on an FFT of
 ``n_fft`` points (``P = n_fft dx``, at least 16 periods of the longest wavelength: 1458 m at the defaults),
 faded in over its first 10 m. Synthesising it costs an inverse FFT of ``n_fft`` points per episode, about
@@ -54,6 +54,7 @@ from typing import Any, ClassVar
 import numpy as np
 
 from suspension_env.roads._validation import as_positive, as_real
+from suspension_env.roads.batch import check_batch
 from suspension_env.roads.grid import _UniformGridRoad
 from suspension_env.roads.interpolation import window_moving
 from suspension_env.roads.iso8608 import (
@@ -61,7 +62,6 @@ from suspension_env.roads.iso8608 import (
     N_MAX_DEFAULT,
     N_MIN_DEFAULT,
     _bins,
-    _check_batch,
     _check_length,
     _check_synthesis,
     _grid_intervals,
@@ -235,7 +235,7 @@ class BankWindow(_UniformGridRoad):
 def bank_roads(road_classes: Sequence[str], lengths: Sequence[float], rngs: Sequence[np.random.Generator], *,
                gd_n0: float | None = None, start: float = 0.0) -> list[BankWindow]:
     """Episode roads drawn from the bank (:func:`road_bank`): the arguments and checks of
-    :func:`~suspension_env.roads.iso8608.iso8608_roads`, one draw from each generator instead of a synthesis.
+    :func:`~suspension_env.roads.batch.iso8608_roads`, one draw from each generator instead of a synthesis.
 
     Road ``j`` is a :class:`BankWindow` from ``start`` covering ``lengths[j]`` m, the window of the bank that one
     integer drawn from ``rngs[j]`` picks (row, offset, direction), scaled to ``gd_n0`` or the class mean of
@@ -245,10 +245,10 @@ def bank_roads(road_classes: Sequence[str], lengths: Sequence[float], rngs: Sequ
     Raises
     ------
     TypeError, ValueError
-        As :func:`~suspension_env.roads.iso8608.iso8608_roads`; ``ValueError`` also for a road longer than
+        As :func:`~suspension_env.roads.batch.iso8608_roads`; ``ValueError`` also for a road longer than
         the bank's period (naming the length: use road.synthesis ``fft``).
     """
-    _check_batch(road_classes, rngs, {"lengths": lengths})
+    check_batch(road_classes, rngs, {"lengths": lengths})
     return _windows(road_bank(), road_classes, lengths, rngs, gd_n0, start)[0]
 
 
@@ -256,18 +256,18 @@ def bank_pairs(road_classes: Sequence[str], lengths: Sequence[float], track_widt
                rngs: Sequence[np.random.Generator], *, gd_n0: float | None = None, start: float = 0.0,
                coherence: str = "isotropic") -> list[RoadPair]:
     """Episode pairs of tracks drawn from the pair bank of their track width: the arguments and checks of
-    :func:`~suspension_env.roads.tracks.iso8608_pairs`, the windows of :func:`bank_roads` (both tracks of a pair
+    :func:`~suspension_env.roads.batch.iso8608_pairs`, the windows of :func:`bank_roads` (both tracks of a pair
     share theirs). One bank per track width (:data:`_KEPT` are kept): a vehicle randomization that varies the
     track width would synthesise a bank at nearly every reset, and is refused.
 
     Raises
     ------
     TypeError, ValueError
-        As :func:`~suspension_env.roads.tracks.iso8608_pairs` and :func:`bank_roads`; ``ValueError`` also for
+        As :func:`~suspension_env.roads.batch.iso8608_pairs` and :func:`bank_roads`; ``ValueError`` also for
         more than :data:`_KEPT` track widths in one call.
     """
     model = _check_coherence(coherence)
-    _check_batch(road_classes, rngs, {"lengths": lengths, "track_widths": track_widths})
+    check_batch(road_classes, rngs, {"lengths": lengths, "track_widths": track_widths})
     widths = [as_positive("track_width", b, "m") for b in track_widths]
     if len(set(widths)) > _KEPT:
         raise ValueError(f"road.synthesis 'bank' keeps a pair bank per track width, at most {_KEPT}; got "

@@ -24,15 +24,14 @@ from __future__ import annotations
 
 import functools
 import math
-from collections.abc import Iterator, Sequence
-from dataclasses import KW_ONLY, dataclass, field, fields
-from typing import Any, ClassVar, TypeVar
+from collections.abc import Sequence
+from dataclasses import KW_ONLY, dataclass, field
+from typing import ClassVar
 
 import numpy as np
 import scipy.fft
 from numpy.typing import ArrayLike
 
-from suspension_env import validation
 from suspension_env.jit import jit as _jit
 from suspension_env.roads._validation import as_nonnegative, as_positive, as_real
 from suspension_env.roads.grid import GridRoad as GridRoad  # re-exported: roads.iso8608.GridRoad as before
@@ -559,131 +558,3 @@ class ISO8608(ISO8608Spectrum, _UniformGridRoad):
     def x_end(self) -> float:
         """Last covered position (m), >= start + length."""
         return float(self._x_grid[-1])
-
-
-def iso8608_roads(road_classes: Sequence[str], lengths: Sequence[float], rngs: Sequence[np.random.Generator], *,
-                  gd_n0: float | None = None, start: float = 0.0) -> list[ISO8608]:
-    """A batch of :class:`ISO8608` roads, synthesised together: one inverse FFT call for up to 64 of them.
-
-    Road ``j`` is ``ISO8608(road_classes[j], length=lengths[j], rng=rngs[j], gd_n0=gd_n0, start=start)`` to
-    the bit (the same draws from ``rngs[j]``, the same FFT length and bins), made without a Python-level
-    synthesis per road: up to 64 roads of one FFT length (all of them unless some are longer than 16 periods
-    of the longest wavelength, 1455 m) share one inverse FFT call (as :func:`iso8608_profiles` makes it), and
-    each keeps the first grid points of its row of the result (its heights, grid and cell slopes are read-only
-    views of arrays made for the call).
-
-    Parameters
-    ----------
-    road_classes : sequence of str
-        ISO 8608 class of each road (``"A"`` ... ``"H"``).
-    lengths : sequence of float
-        Minimum length of each road (m), > 0.
-    rngs : sequence of numpy.random.Generator
-        The generator of each road (advanced by its synthesis).
-    gd_n0 : float, optional
-        Explicit degree of roughness Gd(n0) (m^3) for every road, overriding the class means.
-    start : float, default 0.0
-        Position of every road's first grid point (m).
-
-    Returns
-    -------
-    list of ISO8608
-        One road per class, length and generator, in their order.
-
-    Raises
-    ------
-    TypeError
-        If ``road_classes`` is not a list or tuple, or a generator is not a ``numpy.random.Generator``.
-    ValueError
-        If the three sequences differ in length, or a class, length or ``gd_n0`` is invalid (as for
-        :class:`ISO8608`).
-    """
-    roads: list[ISO8608] = _batch_of(ISO8608, {"gd_n0": gd_n0, "start": start}, road_classes=road_classes,
-                                     lengths=lengths, rngs=rngs)
-    for rows, n_points, spectrum in _chunks(roads, 1):
-        first = roads[rows[0]]
-        gd = np.array([roads[j].effective_gd_n0 for j in rows])
-        heights = _profiles([rngs[j] for j in rows], n_points, first.dx, gd, first.waviness, float(first.n_min),
-                            float(first.n_max), first.fade_in, spectrum)
-        _UniformGridRoad._store_grids([roads[j] for j in rows], first.start, first.dx, heights,
-                                      [_grid_intervals(roads[j].length, first.dx) + 1 for j in rows])
-    return roads
-
-
-#: Profiles per inverse-FFT call of a batch synthesis (the FFT's speed per profile is flat from about 16 on).
-_BATCH = 64
-
-_Made = TypeVar("_Made")
-
-
-def _batch_of(cls: type[_Made], common: dict[str, object], road_classes: Sequence[str],
-              rngs: Sequence[np.random.Generator], **varying: Sequence[object]) -> list[_Made]:
-    """The objects of a batch synthesis (:func:`iso8608_roads`, :func:`~suspension_env.roads.tracks.iso8608_pairs`),
-    heights not yet set: of the frozen dataclass ``cls``, made without ``__init__``, object ``j`` with the fields'
-    defaults, ``common``, ``road_class=road_classes[j]``, ``rng=rngs[j]`` and the ``j``-th value of each of
-    ``varying``; checked and normalised by ``cls._normalise``, its length checked against ``dx`` and ``fade_in`` as
-    its synthesis checks it. Objects whose values other than the generator are the same numbers and strings are
-    normalised once and share the result (a batch of one class and length: one normalisation). The arguments
-    are checked first (``TypeError``, ``ValueError`` naming them)."""
-    _check_batch(road_classes, rngs, varying)
-    defaults = [(f.name, f.default) for f in fields(cls) if f.init]  # type: ignore[arg-type]  # a dataclass
-    names = ("road_class", *(name[:-1] for name in varying))  # lengths -> length, track_widths -> track_width
-    done: dict[tuple[object, ...], dict[str, object]] = {}
-    out = []
-    for j, rng in enumerate(rngs):
-        obj: Any = object.__new__(cls)
-        key = (road_classes[j], *(v[j] for v in varying.values()))
-        cached = all(isinstance(v, (str, int, float)) for v in key)
-        fields_ = done.get(key) if cached else None
-        if fields_ is None:
-            for name, value in (*defaults, *common.items(), *zip(names, key, strict=True)):
-                object.__setattr__(obj, name, value)
-            obj._normalise()
-            _check_length(obj.length, obj.dx, obj.fade_in)
-            fields_ = dict(vars(obj))
-            if cached:
-                done[key] = fields_
-        vars(obj).update(fields_, rng=rng)
-        out.append(obj)
-    return out
-
-
-def _check_batch(road_classes: Sequence[str], rngs: Sequence[np.random.Generator],
-                 varying: dict[str, Sequence[object]]) -> None:
-    """The arguments of a batch of roads: ``road_classes`` a list or tuple, every sequence of ``varying`` (name ->
-    values) and ``rngs`` one entry per road, and the generators ``numpy.random.Generator`` (``TypeError``,
-    ``ValueError`` naming them)."""
-    if isinstance(road_classes, str) or not isinstance(road_classes, (list, tuple)):
-        raise TypeError(f"road_classes must be a list of ISO 8608 class letters (one per road), got {road_classes!r}")
-    sizes = {"road_classes": len(road_classes), **{name: len(v) for name, v in varying.items()}, "rngs": len(rngs)}
-    if len(set(sizes.values())) > 1:
-        raise ValueError(f"{', '.join(list(sizes)[:-1])} and rngs must have one entry per road, got "
-                         f"{', '.join(str(v) for v in list(sizes.values())[:-1])} and {len(rngs)}")
-    if not all(isinstance(g, np.random.Generator) for g in rngs):
-        raise TypeError(f"rngs must hold numpy.random.Generator objects, got {rngs!r}")
-
-
-def _chunks(roads: Sequence[Any], tracks: int) -> Iterator[tuple[list[int], int, np.ndarray]]:
-    """The inverse-FFT calls of a batch synthesis of ``roads`` (``tracks`` profiles each, the same grid and band;
-    their lengths checked first, as each road's synthesis checks its own): ``(rows, n_points, spectrum)``, the
-    roads of a call (indices), the grid points of the longest of them and a zeroed spectrum buffer of their
-    ``tracks * len(rows)`` profiles. The roads of one FFT length share the calls (a road longer than 16 periods of
-    the longest wavelength, 1455 m at the defaults, has a longer FFT) and the buffer (its bins are rewritten, the
-    rest stays zero); a call holds at most :data:`_BATCH` profiles and no more than ``validation.MAX_BYTES``
-    allows (1.2 MB a profile at 1455 m), so that a batch synthesises whatever one road of it can."""
-    if not roads:
-        return
-    first = roads[0]
-    dx, w, lo, hi = first.dx, first.waviness, float(first.n_min), float(first.n_max)
-    _check_synthesis(max(road.length for road in roads), dx, w, lo, hi, first.fade_in, tracks)
-    groups: dict[int, list[int]] = {}
-    points = [_grid_intervals(road.length, dx) + 1 for road in roads]
-    for j, n_points in enumerate(points):
-        groups.setdefault(_bins(n_points, dx, w, lo, hi)[0], []).append(j)
-    for n_fft, same_fft in groups.items():
-        per_road = 8.0 * synthesis_values(tracks) * max(max(points[j] for j in same_fft), _MIN_PERIODS / (lo * dx))
-        batch = max(1, min(_BATCH // tracks, int(validation.MAX_BYTES // per_road)))
-        spectrum = np.zeros((tracks * min(batch, len(same_fft)), n_fft // 2 + 1), dtype=np.complex128)
-        for c in range(0, len(same_fft), batch):
-            rows = same_fft[c : c + batch]
-            yield rows, max(points[j] for j in rows), spectrum[: tracks * len(rows)]

@@ -26,12 +26,12 @@ from typing import Any
 from suspension_env.roads._validation import as_event_height, as_event_length
 from suspension_env.roads.bank import bank_pairs, bank_roads
 from suspension_env.roads.base import Road
+from suspension_env.roads.batch import iso8608_pairs, iso8608_roads
 from suspension_env.roads.composite import CompositeRoad
 from suspension_env.roads.events import CosineBump, HalfSineBump, Pothole, Sine, Step
 from suspension_env.roads.flat import Flat
-from suspension_env.roads.iso8608 import ISO8608, iso8608_roads
+from suspension_env.roads.iso8608 import ISO8608
 from suspension_env.roads.pair import RoadPair
-from suspension_env.roads.tracks import iso8608_pairs
 
 #: Canonical road names and their classes.
 ROADS: dict[str, type[Road]] = {
@@ -60,8 +60,8 @@ SIDES: tuple[str, ...] = ("left", "right", "both")
 class Synthesis:
     """How an env makes its ISO 8608 episode roads: ``roads(road_classes, lengths, rngs, *, gd_n0, start)`` the
     single-track batch, ``pairs(road_classes, lengths, track_widths, rngs, *, gd_n0, start, coherence)`` the
-    left/right pairs (the signatures of :func:`~suspension_env.roads.iso8608.iso8608_roads` and
-    :func:`~suspension_env.roads.tracks.iso8608_pairs`)."""
+    left/right pairs (the signatures of :func:`~suspension_env.roads.batch.iso8608_roads` and
+    :func:`~suspension_env.roads.batch.iso8608_pairs`)."""
 
     roads: Callable[..., list[Any]]
     pairs: Callable[..., list[Any]]

@@ -18,7 +18,6 @@ modelling", Journal of Sound and Vibration 57(1), 89-100, 1978.
 from __future__ import annotations
 
 import functools
-from collections.abc import Sequence
 from dataclasses import KW_ONLY, dataclass, field
 
 import numpy as np
@@ -26,15 +25,13 @@ import scipy.special
 from numpy.typing import ArrayLike
 
 from suspension_env.roads._validation import as_positive
-from suspension_env.roads.grid import GridRoad, _UniformGridRoad
+from suspension_env.roads.grid import GridRoad
 from suspension_env.roads.iso8608 import (
     FADE_IN_DEFAULT,
     N_MAX_DEFAULT,
     N_MIN_DEFAULT,
     ISO8608Spectrum,
-    _batch_of,
     _check_synthesis,
-    _chunks,
     _generator,
     _grid_intervals,
     _harmonics,
@@ -53,7 +50,7 @@ from suspension_env.validation import check_finite_array
 
 # the pair of roads and its readers live in roads.pair; they import from here as before
 __all__ = [
-    "COHERENCE_MODELS", "ISO8608Pair", "iso8608_pairs", "iso8608_track_pair", "isotropic_coherence", "isotropic_rho",
+    "COHERENCE_MODELS", "ISO8608Pair", "iso8608_track_pair", "isotropic_coherence", "isotropic_rho",
     "TRACKS", "RoadPair", "track_height", "track_road", "track_slope", "wheel_heights", "wheel_slopes",
 ]
 
@@ -355,53 +352,3 @@ class ISO8608Pair(ISO8608Spectrum, RoadPair):
         if self.coherence == "independent":
             return np.zeros_like(gamma2)
         return gamma2
-
-
-def iso8608_pairs(road_classes: Sequence[str], lengths: Sequence[float], track_widths: Sequence[float],
-                  rngs: Sequence[np.random.Generator], *, gd_n0: float | None = None, start: float = 0.0,
-                  coherence: str = "isotropic") -> list[ISO8608Pair]:
-    """A batch of :class:`ISO8608Pair` roads, synthesised together: one inverse FFT call for up to 32 of them (64
-    profiles).
-
-    Pair ``j`` is ``ISO8608Pair(road_classes[j], length=lengths[j], track_width=track_widths[j], rng=rngs[j],
-    gd_n0=gd_n0, start=start, coherence=coherence)`` to the bit (the same draws from ``rngs[j]`` in the same
-    order, the same FFT length and bins), made as :func:`~suspension_env.roads.iso8608.iso8608_roads` makes single
-    tracks: the pairs of one FFT length share the inverse FFT calls, each track keeps the first grid points of
-    its row (read-only views), and the tracks' grids and cell slopes are made as one array each.
-
-    Raises
-    ------
-    TypeError
-        If ``road_classes`` is not a list or tuple, a generator is not a ``numpy.random.Generator`` or
-        ``coherence`` is not a str.
-    ValueError
-        If the sequences differ in length, or a class, length, track width, ``gd_n0`` or ``coherence`` is
-        invalid (as for :class:`ISO8608Pair`).
-    """
-    model = _check_coherence(coherence)
-    pairs: list[ISO8608Pair] = _batch_of(ISO8608Pair, {"gd_n0": gd_n0, "start": start, "coherence": model},
-                                         road_classes=road_classes, lengths=lengths, track_widths=track_widths,
-                                         rngs=rngs)
-    for rows, n_points, spectrum in _chunks(pairs, 2):
-        first = pairs[rows[0]]
-        dx, w = first.dx, first.waviness
-        gd = np.repeat([pairs[j].effective_gd_n0 for j in rows], 2)
-        n_fft, k, amplitude, amp_rows = _harmonics(n_points, dx, gd, w, float(first.n_min), float(first.n_max))
-        phase = np.empty((2 * len(rows), k.size))
-        for r, j in enumerate(rows):
-            _pair_phases(rngs[j], model, n_fft, dx, pairs[j].track_width, w, k, phase[2 * r : 2 * r + 2])
-        heights = _synthesise(n_fft, k, amplitude, phase, n_points, dx, first.fade_in, rows=amp_rows,
-                              spectrum=spectrum)
-        if not np.isfinite(heights).all():  # as GridRoad checks its heights
-            raise ValueError("heights must contain only finite heights (m); got NaN or infinity")
-        tracks = [object.__new__(GridRoad) for _ in range(2 * len(rows))]
-        for road in tracks:
-            vars(road).update(dx=dx, start=first.start)
-        _UniformGridRoad._store_grids(tracks, first.start, dx, heights,
-                                      [_grid_intervals(pairs[j].length, dx) + 1 for j in rows for _ in (0, 1)])
-        for r, j in enumerate(rows):
-            object.__setattr__(pairs[j], "left", tracks[2 * r])
-            object.__setattr__(pairs[j], "right", tracks[2 * r + 1])
-    return pairs
-
-
