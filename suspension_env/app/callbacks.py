@@ -24,7 +24,7 @@ from typing import Any
 import dash
 import flask
 
-from .inputs import shown
+from .inputs import input_key, shown
 from .service import AnalysisService
 
 MAX_BODY = 1 << 20  # bytes of a request body; the page's largest callback request is a few kB
@@ -154,7 +154,7 @@ def install(app: dash.Dash, service: AnalysisService, models: tuple[str, ...]) -
             if "gzip" in request.headers.get("Content-Encoding", ""):
                 return bad("gzip request bodies are accepted for the analysis callbacks only")
             return None  # Dash runs the callback (the payload is checked)
-        keys = [item["id"][len(model) + 1:] for item in body["inputs"]]
+        keys = [input_key(model, item["id"]) for item in body["inputs"]]
         values = dict(zip(keys, (item.get("value") for item in body["inputs"]), strict=True))
         preset = body["state"][0].get("value") if body["state"] else None
         answer = service.answer(model, preset, values)

@@ -5,23 +5,26 @@ and :func:`parse_scenario` turns the raw form values into a validated :class:`Sc
 or raises :class:`InputError` naming the field and what is allowed. Nothing is clipped.
 
 Nothing here asks a vehicle's kind. A tab (:data:`TABS`) is a vehicle given by its default preset;
-its vehicle fields are the scalar fields of the preset's parameter class
-(``dataclasses.fields`` of a class registered in :data:`~suspension_env.models.VEHICLE_BUILDERS`),
-each typed in the unit its field metadata names (:func:`~suspension_env.models.quantity`;
-:data:`FIELD_UNITS` is derived from them); its seat coordinates, its road side selector and its
-controllers are read from the vehicle's description (:func:`~suspension_env.models.describe`) and
-from the env that drives it. A new vehicle needs its preset and a line in :data:`TABS`; a new field
-declares its unit and label where it is declared. Road names come from the road registry
-(:mod:`suspension_env.roads.registry`); its aliases keep older names working (``bump``).
+its vehicle fields are the scalar quantities of the preset's parameters and of their parts
+(:mod:`.editable`: a flat parameter class's own fields, ``ks``; a vehicle built from a body and
+axles, the body's and each axle's, by the dotted keys of ``load_vehicle(params, overrides)``,
+``body.mass``, ``axles.front.k``), each typed in the unit its field metadata names
+(:func:`~suspension_env.models.quantity`; :data:`FIELD_UNITS` is derived from them); its seat
+coordinates, its road side selector and its controllers are read from the vehicle's description
+(:func:`~suspension_env.models.describe`) and from the env that drives it. A new vehicle needs its
+preset and a line in :data:`TABS` (a vehicle with more axles gets more fields, by the same rule); a
+new field declares its unit and label where it is declared. A field's component id on the page is
+``<model>-<key>`` with each "." of the key as "-" (:func:`component_id`, and back :func:`input_key`: Dash
+ids cannot hold ".").
+Road names come from the road registry (:mod:`suspension_env.roads.registry`); its aliases keep older
+names working (``bump``).
 """
 
 from __future__ import annotations
 
-import dataclasses
 import inspect
 import json
 import math
-import typing
 from dataclasses import dataclass, field
 from functools import cache
 from typing import Any
@@ -44,6 +47,7 @@ from ..models import (
 )
 from ..roads import ROAD_CLASSES, ROADS, SIDES, canonical, event_names
 from ..validation import MAX_EVENT_LENGTH, MAX_ROAD_HEIGHT, MAX_SPEED
+from .editable import KEY_SEPARATOR, NOT_EDITED, editable_quantities, parameter_value, scalar_quantities
 
 #: the longest text a typed field or a choice may hold (a number or a name is far shorter); a longer value is
 #: refused naming the field, and messages show at most :data:`SHOWN_CHARS` characters of what was sent
@@ -135,10 +139,6 @@ def quantity_field(key: str, q: Quantity) -> Field:
     return Field(key, q.label, unit, to_si, q.minimum / to_si, inclusive=q.inclusive, maximum=maximum)
 
 
-#: scalar parameters the page leaves at the preset's value (gravity is not a vehicle property)
-NOT_EDITED: frozenset[str] = frozenset({"g"})
-
-
 def _field_units() -> dict[str, Field]:
     out: dict[str, Field] = {}
     for cls in VEHICLE_BUILDERS:
@@ -150,10 +150,11 @@ def _field_units() -> dict[str, Field]:
     return out
 
 
-#: every scalar vehicle parameter the page edits, by field name: label, typed unit, bounds (a number typed
-#: far beyond the upper one is a typo, not a vehicle). Derived from the parameter classes' field metadata
-#: (:func:`~suspension_env.models.quantity`), where each field is declared; the classes' docstrings give the
-#: meanings; per-corner values for the full car, per axle for the half car.
+#: every scalar parameter of the registered parameter classes that the page edits, by field name: label, typed
+#: unit, bounds (a number typed far beyond the upper one is a typo, not a vehicle). Derived from the parameter
+#: classes' field metadata (:func:`~suspension_env.models.quantity`), where each field is declared; the classes'
+#: docstrings give the meanings; per-corner values for the full car, per axle for the half car. The fields of a
+#: vehicle's parts (``axles.front.k``) are its own (:func:`params_fields`).
 FIELD_UNITS: dict[str, Field] = _field_units()
 
 
@@ -165,17 +166,14 @@ def vehicle_fields(params_class: type) -> tuple[Field, ...]:
     KeyError
         If a scalar field is not declared as a quantity (no unit and label; the message names it).
     """
-    hints = typing.get_type_hints(params_class)
-    declared = quantities(params_class)
-    out = []
-    for f in dataclasses.fields(params_class):
-        if hints[f.name] is not float or f.name in NOT_EDITED:
-            continue
-        if f.name not in declared:
-            raise KeyError(f"{params_class.__name__}.{f.name} has no label and unit: declare it with "
-                           "suspension_env.models.quantity(unit, label, ...)")
-        out.append(quantity_field(f.name, declared[f.name]))
-    return tuple(out)
+    return tuple(quantity_field(key, q) for key, q in scalar_quantities(params_class).items())
+
+
+def params_fields(params: VehicleParams) -> tuple[Field, ...]:
+    """The page's fields of vehicle parameters: the scalar quantities of the parameters and of their parts
+    (:func:`~.editable.editable_quantities`: ``ks``; ``body.mass``, ``axles.front.k``), in the order of the
+    vehicle's override keys."""
+    return tuple(quantity_field(key, q) for key, q in editable_quantities(params).items())
 
 
 # ---- tabs -------------------------------------------------------------------------------------------
@@ -205,6 +203,11 @@ TABS: dict[str, Tab] = {t.key: t for t in (
     Tab("full", "Full car (7-DOF)", "sedan_full",
         {"road_type": "half_sine_bump", "height": 50.0, "length": 2.5, "speed": 36.0, "duration": 3.0,
          "side": "left"}, seat=(0.0, 0.35)),
+    # a laden truck at an urban speed over a bump under its left wheels; the driver's seat of a left-hand-drive cab
+    # over the front axle
+    Tab("truck", "Truck (3 axles)", "truck_3axle",
+        {"road_type": "half_sine_bump", "height": 50.0, "length": 2.5, "speed": 50.0, "duration": 3.0,
+         "side": "left"}, seat=(3.0, 0.5)),
 )}
 MODELS: tuple[str, ...] = tuple(TABS)
 
@@ -228,17 +231,18 @@ def tab_vehicle(model: str) -> Vehicle:
 
 @cache
 def tab_presets(model: str) -> tuple[str, ...]:
-    """The tab's presets: its default first, then the other shipped presets of the same vehicle kind."""
+    """The tab's presets: its default first, then the other shipped presets that fill the same form (the same
+    vehicle fields, :func:`params_fields`)."""
     tab = _tab(model)
-    kind = vehicle_kind(tab_params(model))
-    others = [p for p in preset_names() if p != tab.preset and vehicle_kind(load_vehicle(p)) == kind]
+    keys = [f.key for f in tab_fields(model)]
+    others = [p for p in preset_names() if p != tab.preset and [f.key for f in params_fields(_preset_params(p))] == keys]
     return (tab.preset, *others)
 
 
 @cache
 def tab_fields(model: str) -> tuple[Field, ...]:
-    """The vehicle fields of the tab (see :func:`vehicle_fields`; read once a process)."""
-    return vehicle_fields(type(tab_params(model)))
+    """The vehicle fields of the tab (see :func:`params_fields`; read once a process)."""
+    return params_fields(tab_params(model))
 
 
 # ---- the seat ---------------------------------------------------------------------------------------
@@ -414,6 +418,27 @@ def controller_choices(model: str) -> tuple[str, ...]:
 
 
 # ---- the form ---------------------------------------------------------------------------------------
+ID_SEPARATOR = "-"  # what stands for each "." of a dotted key in a component id (no key holds "-")
+
+
+def component_id(model: str, key: str, role: str = "") -> str:
+    """The id of the tab's component for the input ``key`` (``truck-axles-front-k`` for ``axles.front.k``), or of
+    its ``role`` element (``row``: ``truck-row-axles-front-k``). Dash ids cannot hold "."; :func:`input_key` is the
+    way back."""
+    if ID_SEPARATOR in key:
+        raise ValueError(f"an input key cannot hold {ID_SEPARATOR!r} (it stands for {KEY_SEPARATOR!r} in component "
+                         f"ids), got {key!r}")
+    return ID_SEPARATOR.join((model, *((role,) if role else ()), key.replace(KEY_SEPARATOR, ID_SEPARATOR)))
+
+
+def input_key(model: str, component_id: str) -> str:
+    """The input key of the tab's component ``component_id`` (the inverse of :func:`component_id` without a role)."""
+    prefix = f"{model}{ID_SEPARATOR}"
+    if not component_id.startswith(prefix):
+        raise ValueError(f"component id {component_id!r} is not of the tab {model!r}")
+    return component_id[len(prefix):].replace(ID_SEPARATOR, KEY_SEPARATOR)
+
+
 def text_fields(model: str) -> tuple[Field, ...]:
     """Every typed field of the tab, in page order: vehicle, seat, road, run, actuator."""
     return (*tab_fields(model), *seat_fields(tab_vehicle(model)), HEIGHT, LENGTH, SEED, SPEED, DURATION, MAX_FORCE)
@@ -464,7 +489,7 @@ def preset_values(model: str, preset: str) -> dict[str, float]:
     _tab(model)
     _check_preset(model, preset)
     params = _preset_params(preset)
-    return {f.key: f.display(getattr(params, f.key)) for f in tab_fields(model)}
+    return {f.key: f.display(parameter_value(params, f.key)) for f in tab_fields(model)}
 
 
 def parse_vehicle(model: str, preset: str, values: dict[str, Any]) -> VehicleParams:

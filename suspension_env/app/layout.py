@@ -2,10 +2,11 @@
 results on the right.
 
 Every element of a tab has the id ``"<model>-<name>"``: the inputs ``<model>-<field key>`` (e.g.
-``quarter-cs``, the damping coefficient), the results panel cells ``<model>-value-<row key>`` (e.g.
+``quarter-cs``, the damping coefficient; ``truck-axles-front-k`` for the dotted key ``axles.front.k``, see
+:func:`~.inputs.component_id`), the results panel cells ``<model>-value-<row key>`` (e.g.
 ``quarter-value-damping_ratio``), the error message ``<model>-error``. Which inputs and rows a tab has
-is read from its vehicle's description and parameter class (:mod:`.inputs`, :mod:`.results`), so the
-tabs share this code.
+is read from its vehicle's description and the fields of its parameters and their parts (:mod:`.inputs`,
+:mod:`.editable`, :mod:`.results`), so the tabs share this code.
 """
 
 from __future__ import annotations
@@ -28,6 +29,7 @@ from .inputs import (
     SPEED,
     TABS,
     Field,
+    component_id,
     controller_choices,
     preset_values,
     pretrained_metadata,
@@ -50,9 +52,9 @@ _INPUT = {"width": "100%", "boxSizing": "border-box"}
 
 def _field(model: str, f: Field, value: Any) -> html.Div:
     return html.Div([
-        html.Label(f.title, htmlFor=f"{model}-{f.key}", style=_LABEL),
-        dcc.Input(id=f"{model}-{f.key}", type="text", value=str(value), debounce=True, style=_INPUT),
-    ], id=f"{model}-row-{f.key}")
+        html.Label(f.title, htmlFor=component_id(model, f.key), style=_LABEL),
+        dcc.Input(id=component_id(model, f.key), type="text", value=str(value), debounce=True, style=_INPUT),
+    ], id=component_id(model, f.key, "row"))
 
 
 def _controller_options(model: str) -> list[dict[str, str]]:

@@ -29,6 +29,7 @@ from .inputs import (
     SEED,
     InputError,
     choice_keys,
+    component_id,
     preset_values,
     road_fields,
     road_name,
@@ -75,7 +76,7 @@ def _register(app: dash.Dash, model: str, service: AnalysisService) -> None:
     keys = _keys(model)
     fields = [f.key for f in tab_fields(model)]
 
-    @app.callback([Output(f"{model}-{k}", "value") for k in fields], Input(f"{model}-preset", "value"),
+    @app.callback([Output(component_id(model, k), "value") for k in fields], Input(f"{model}-preset", "value"),
                   prevent_initial_call=True)
     def _preset(preset: str) -> list[Any]:
         try:
@@ -87,7 +88,7 @@ def _register(app: dash.Dash, model: str, service: AnalysisService) -> None:
     # the rows that depend on the road type: its event arguments, or the random road's class and seed
     rows = [HEIGHT.key, LENGTH.key, "road_class", SEED.key, *(["side"] if "side" in keys else [])]
 
-    @app.callback([Output(f"{model}-row-{k}", "style") for k in rows], Input(f"{model}-road_type", "value"))
+    @app.callback([Output(component_id(model, k, "row"), "style") for k in rows], Input(f"{model}-road_type", "value"))
     def _visible(road_type: str) -> list[Any]:
         try:
             iso = road_name(road_type) == ISO_ROAD
@@ -99,7 +100,7 @@ def _register(app: dash.Dash, model: str, service: AnalysisService) -> None:
         return [_SHOWN if shown[k] else _HIDDEN for k in rows]
 
     outs = [Output(cid, prop) for cid, prop in outputs(model)]
-    inputs = [Input(f"{model}-{k}", "value") for k in keys]
+    inputs = [Input(component_id(model, k), "value") for k in keys]
 
     # play the bump animation once whenever it is redrawn (playback of the frames computed above), unless the
     # browser asks for reduced motion (the CSS media feature prefers-reduced-motion, WCAG 2.3.3): then it waits for

@@ -8,7 +8,7 @@ pytest.importorskip("dash", reason="the app extra (dash, plotly) is not installe
 
 from dash import no_update  # noqa: E402
 
-from suspension_env.app.inputs import MODELS, tab_fields, tab_vehicle, text_fields  # noqa: E402
+from suspension_env.app.inputs import MODELS, component_id, tab_fields, tab_vehicle, text_fields  # noqa: E402
 from suspension_env.app.results import PANEL_ROWS, panel_row_specs  # noqa: E402
 from suspension_env.app.server import create_app, update  # noqa: E402
 
@@ -22,10 +22,10 @@ VALUES = {"road_type": "bump", "road_class": "C", "controllers": [],
 def test_layout_has_an_input_per_field_and_a_cell_per_panel_row() -> None:
     app = create_app()
     text = str(app.layout)
-    assert MODELS == ("quarter", "half", "full")
+    assert MODELS == ("quarter", "half", "full", "truck")
     for model in MODELS:
         for f in text_fields(model):
-            assert f"'{model}-{f.key}'" in text
+            assert f"'{component_id(model, f.key)}'" in text
         for key, _ in panel_row_specs(tab_vehicle(model)):
             assert f"'{model}-value-{key}'" in text
     # the full car's form: every scalar field of FullCarParams but gravity, and the seat's x and y
