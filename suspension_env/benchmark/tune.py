@@ -31,11 +31,11 @@ import numpy as np
 
 from ..config_files import safe_load
 from ..controllers import CONTROLLERS
-from ..evaluation.rollout import rollout
 from ..extras import require_extra
 from ..tasks import TaskSpec, check_not_heldout, get_task
-from ..tasks.references import reference_env, reference_file
+from ..tasks.references import reference_file
 from ..validation import check_choice, check_int, check_real
+from .designs import DesignBatch
 from .spaces import Param, space_for, textbook_point, to_kwargs
 
 #: the first seed of the default tuning episodes (training seeds: far from every held-out block, 9 000 000 on)
@@ -142,20 +142,6 @@ def _defaults(name: str) -> dict[str, Any]:
     return out
 
 
-def _episodes(spec: TaskSpec, controller: str, episodes: int, first_seed: int) -> tuple[Any, Any]:
-    """The task's vector env observing what ``controller`` needs, and the function that rolls the controller built
-    with given arguments out over the tuning episodes (their returns): the same episodes for every design."""
-    venv = reference_env(spec, controller, num_envs=min(episodes, 64), info_signals=True)
-    cls = CONTROLLERS[controller]
-    lo, hi = venv.unwrapped.config.road.speed_range
-    extra = {"speed": lo} if cls.needs_speed and lo == hi else {}
-
-    def returns_of(kwargs: dict[str, Any]) -> np.ndarray:
-        return rollout(venv, cls(venv, **kwargs, **extra), episodes, first_seed, None, record=0).returns
-
-    return venv, returns_of
-
-
 def _suggest(trial: Any, p: Param) -> Any:
     if p.choices is not None:
         return trial.suggest_categorical(p.name, list(p.choices))
@@ -227,18 +213,26 @@ def tune(task: str | TaskSpec, controller: str, trials: int = TUNING_TRIALS, epi
     require_extra("tune", "tune")
     import optuna  # noqa: PLC0415
 
-    venv, returns_of = _episodes(spec, controller, episodes, first_seed)
-    cfg = venv.unwrapped.config
+    # the same episodes for every design; the designs of a polish round side by side in one env where the
+    # controller allows it (benchmark.designs: each design's returns are those of its own rollout)
+    batch = DesignBatch(spec, controller, episodes, first_seed)
+    cfg = batch.env.unwrapped.config
     space = space_for(controller, cfg.actuator.mode == "semi_active")
 
-    def value_of(values: dict[str, Any]) -> float:
-        value = float(np.mean(returns_of(to_kwargs(values, space, cfg.reward))))
-        if not math.isfinite(value):
-            raise ValueError(f"a non-finite return {value}")
-        return value
+    def values_of(points: list[dict[str, Any]]) -> list[float | Exception]:
+        """The mean tuning return of each design point, or what building or driving it raised."""
+        out: list[float | Exception] = []
+        for res in batch.returns([to_kwargs(v, space, cfg.reward) for v in points]):
+            value = res if isinstance(res, Exception) else float(np.mean(res))
+            out.append(value if isinstance(value, Exception) or math.isfinite(value)
+                       else ValueError(f"a non-finite return {value}"))
+        return out
 
     def objective(trial: Any) -> float:
-        return value_of({p.name: _suggest(trial, p) for p in space})
+        (value,) = values_of([{p.name: _suggest(trial, p) for p in space}])
+        if isinstance(value, Exception):
+            raise value
+        return value
 
     optuna.logging.set_verbosity(optuna.logging.WARNING)
     sampler = optuna.samplers.TPESampler(seed=seed, multivariate=True, n_startup_trials=min(10, trials))
@@ -267,12 +261,11 @@ def tune(task: str | TaskSpec, controller: str, trials: int = TUNING_TRIALS, epi
             # in turn, each step from the point the previous parameters' kept moves reached (a coordinate sweep)
             groups = [space] if polish_moves == "best" else [(p,) for p in space]
             for group in groups:
-                start = best_params
-                for v in _neighbours(start, group, step):
-                    try:
-                        value = value_of(v)
-                    except catch:
-                        value = math.nan
+                variants = _neighbours(best_params, group, step)
+                for v, res in zip(variants, values_of(variants), strict=True):  # in order, as one by one
+                    if isinstance(res, Exception) and not isinstance(res, catch):
+                        raise res
+                    value = math.nan if isinstance(res, Exception) else res
                     history.append((v, value))
                     if value > best_value:
                         best_params, best_value = v, value
@@ -284,10 +277,13 @@ def tune(task: str | TaskSpec, controller: str, trials: int = TUNING_TRIALS, epi
             else:
                 step /= 2
         kwargs = _plain(to_kwargs(best_params, space, cfg.reward))
-        tuned = returns_of(kwargs)
-        textbook = returns_of({})
+        pair = batch.returns([kwargs, {}])
+        for design in pair:
+            if isinstance(design, Exception):
+                raise design
+        tuned, textbook = (np.asarray(design) for design in pair)
     finally:
-        venv.close()
+        batch.close()
     result = TuneResult(spec, controller, kwargs, float(tuned.mean()), float(textbook.mean()), [v for _, v in history],
                         [p for p, _ in history], episodes, first_seed, seed, trials, tuned, textbook,
                         polish=polish, polish_rounds=rounds, converged=converged, polish_moves=polish_moves,
@@ -345,13 +341,12 @@ def inherit(task: str | TaskSpec, controller: str, episodes: int = 16, first_see
                          f"(suspension-env tune --task {spec.name} --controller {base} --ship)")
     episodes = check_int("--episodes", episodes, 2, 10_000)
     check_not_heldout("--tuning-seed", first_seed, episodes)
-    venv, returns_of = _episodes(spec, controller, episodes, first_seed)
+    batch = DesignBatch(spec, controller, episodes, first_seed)
     kwargs = {key: weights}
     try:
-        tuned = returns_of(kwargs)
-        textbook = returns_of({})
+        tuned, textbook = batch.one(kwargs), batch.one({})
     finally:
-        venv.close()
+        batch.close()
     return TuneResult(spec, controller, kwargs, float(tuned.mean()), float(textbook.mean()), [], [], episodes,
                       first_seed, 0, 0, tuned, textbook, inherited=base)
 

@@ -143,6 +143,8 @@ class SignalReader:
             filt = sorted((i for i, n in enumerate(L.names) if n.startswith("filter_state_")),
                           key=lambda i: int(L.names[i].rsplit("_", 1)[1]))
             self._state_idx = (car, road, filt)
+            # the columns as index arrays, made once: a list index is converted at every call (tens of us a step)
+            self._x_cols, self._road_cols = np.array(car + filt, dtype=np.intp), np.array(road, dtype=np.intp)
         self._preview_idx = [[L.index(f"preview{s}_{d:g}m") for d in L.preview] for s in L.suffixes] if L.preview else []
 
     @property
@@ -186,8 +188,7 @@ class SignalReader:
                 f"which observation mode 'state' provides; this env observes {self.layout.mode!r} "
                 "(make the env with observation={'mode': 'state'})"
             )
-        car, road, filt = self._state_idx
-        return np.concatenate([phys[:, car], phys[:, filt]], axis=1), phys[:, road]
+        return phys[:, self._x_cols], phys[:, self._road_cols]
 
     def preview(self, phys: np.ndarray, who: str) -> np.ndarray:
         """Road heights ahead of each wheel, m, (N, nc, n_preview) at ``layout.preview`` distances."""
@@ -215,6 +216,9 @@ class Controller:
     recurrent = False
     #: cheap and stateless enough to run under a residual policy at every training step
     residual_base = True
+    #: its action for a car depends on that car's observations and memory alone, deterministically, and costs
+    #: little: ``tune`` may drive many designs' episodes side by side in one env (:mod:`~suspension_env.benchmark.designs`)
+    design_batch = False
 
     def __init__(self, env: Any) -> None:
         self.layout = EnvLayout.from_env(env)

@@ -55,6 +55,8 @@ class Passive(Controller):
     """The passive car: zero force (active), or the vehicle's own damping coefficient (semi-active,
     clipped to ``[c_min, c_max]``)."""
 
+    design_batch = True  # tune may drive its designs side by side (benchmark.designs)
+
     name = "passive"
 
     def act(self, phys: np.ndarray) -> np.ndarray:
@@ -66,6 +68,8 @@ class Passive(Controller):
 
 class _VelocityFeedback(Controller):
     """A desired force from body and wheel velocities, realized by an active or a semi-active device."""
+
+    design_batch = True  # tune may drive its designs side by side (benchmark.designs)
 
     #: default c_passive as a share of the vehicle's damping (active actuator)
     passive_share = 1.0

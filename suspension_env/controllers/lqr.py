@@ -379,6 +379,8 @@ class LQR(Controller):
     discrete : discrete LQR at the control period (default) or the continuous LQR (needs effort > 0)
     """
 
+    design_batch = True  # tune may drive its designs side by side (benchmark.designs)
+
     name = "lqr"
     needs_state = True
 

@@ -10,6 +10,7 @@ from the travel at the end of every control period when the env's metrics do not
 from __future__ import annotations
 
 import sys
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -95,7 +96,7 @@ def rollout(
     env: Any,
     policy: Any,
     episodes: int,
-    seed: int = 0,
+    seed: int | Sequence[int] = 0,
     options: dict[str, Any] | None = None,
     record: int = 1,
     progress: Progress | None = None,
@@ -108,7 +109,8 @@ def rollout(
         ``info_signals=True`` (the rollout records the per-step signals)
     policy : ``predict(obs, state=None, episode_start=None, deterministic=True) -> (actions, state)``
     episodes : number of episodes (run in batches of ``env.num_envs``)
-    seed : episode ``e`` is seeded ``seed + e``
+    seed : episode ``e`` is seeded ``seed + e``; a sequence of ``episodes`` seeds: ``seed[e]`` (several policies'
+        episodes side by side in one env, :mod:`~suspension_env.benchmark.designs`)
     options : reset options (``road_class``, ``road_seed``, ``speed`` in m/s, ``vehicle``)
     record : number of episodes (from the first batch) whose time histories are kept
     progress : optional progress bar, advanced by one per control step of the batch
@@ -119,6 +121,9 @@ def rollout(
         raise ValueError("rollout records the per-step signals: make the env with info_signals=True, e.g. "
                          "gym.make_vec(env_id, num_envs, vectorization_mode='vector_entry_point', info_signals=True)")
     N = int(env.num_envs)
+    seeds = None if isinstance(seed, (int, np.integer)) else [int(s) for s in seed]
+    if seeds is not None and len(seeds) != int(episodes):
+        raise ValueError(f"seed must be an integer or one seed per episode ({episodes}), got {len(seeds)} seeds")
     steps = episode_steps(env)
     dt = float(env.unwrapped.config.control_period)
     metrics: list[dict[str, Any]] = []
@@ -128,7 +133,11 @@ def rollout(
     batch_acc: list[np.ndarray] = []
     for start in range(0, int(episodes), N):
         n_live = min(N, int(episodes) - start)
-        obs, _ = env.reset(seed=int(seed) + start, options=options)
+        if seeds is None:
+            obs, _ = env.reset(seed=int(seed) + start, options=options)  # type: ignore[arg-type]
+        else:  # the batch's seeds; the envs past the last episode (not counted) continue from its seed
+            batch = seeds[start : start + N]
+            obs, _ = env.reset(seed=batch + [batch[-1] + 1 + k for k in range(N - len(batch))], options=options)
         ret = np.zeros(N)
         done = np.zeros(N, dtype=bool)
         ep_metrics: list[dict[str, Any] | None] = [None] * N

@@ -115,19 +115,18 @@ TARGET = {"tire_load": 2.0, "travel": 0.5, "effort": 4.0}
 def _known_optimum(monkeypatch) -> dict:
     """A separable objective with a hand-known optimum in place of the rollouts: -1 minus the squared log distance
     of each LQR design weight (relative to the reward's) from :data:`TARGET`. Returns where the env's weights land."""
-    real, seen = tune_module._episodes, {}
+    seen = {}
 
-    def episodes(spec, controller, n, first_seed):
-        venv, _ = real(spec, controller, n, first_seed)
-        weights = seen["weights"] = venv.unwrapped.config.reward
+    class KnownOptimum(tune_module.DesignBatch):
+        def returns(self, designs):
+            weights = seen["weights"] = self.env.unwrapped.config.reward
+            out = []
+            for kwargs in designs:
+                rel = {t: kwargs.get("reward", {}).get(t, getattr(weights, t)) / getattr(weights, t) for t in TARGET}
+                out.append(np.full(self.E, -1.0 - sum(np.log(rel[t] / TARGET[t]) ** 2 for t in TARGET)))
+            return out
 
-        def returns_of(kwargs):
-            rel = {t: kwargs.get("reward", {}).get(t, getattr(weights, t)) / getattr(weights, t) for t in TARGET}
-            return np.full(n, -1.0 - sum(np.log(rel[t] / TARGET[t]) ** 2 for t in TARGET))
-
-        return venv, returns_of
-
-    monkeypatch.setattr(tune_module, "_episodes", episodes)
+    monkeypatch.setattr(tune_module, "DesignBatch", KnownOptimum)
     return seen
 
 
