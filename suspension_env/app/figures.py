@@ -74,11 +74,14 @@ def _spring(x: float, z0: float, z1: float, turns: int = 6, width: float = 0.07)
     return xs.tolist(), zs.tolist()
 
 
-def _line(x: list[float], y: list[float], axes: tuple[str, str], **kw: Any) -> go.Scatter:
-    return go.Scatter(x=x, y=y, mode="lines", xaxis=axes[0], yaxis=axes[1], hoverinfo="skip", **kw)
+def _line(x: list[float], y: list[float], axes: tuple[str, str], **kw: Any) -> dict[str, Any]:
+    """A line of the animation as a plain trace mapping: Plotly checks the frames once, when the figure takes them
+    (a ``go.Scatter`` per line was checked again by its frame and by the figure: most of a tab's analysis time)."""
+    return {"type": "scatter", "x": x, "y": y, "mode": "lines", "xaxis": axes[0], "yaxis": axes[1],
+            "hoverinfo": "skip", **kw}
 
 
-def _ground(x: list[float], z: list[float], bottom: float, axes: tuple[str, str]) -> go.Scatter:
+def _ground(x: list[float], z: list[float], bottom: float, axes: tuple[str, str]) -> dict[str, Any]:
     """The road surface through ``(x, z)`` and the ground below it down to ``bottom``."""
     return _line([*x, x[-1], x[0], x[0]], [*z, bottom, bottom, z[0]], axes, line={"color": "#555", "width": 3},
                  fill="toself", fillcolor="rgba(120,120,120,0.25)", name="road")
@@ -114,7 +117,8 @@ class _Geometry:
         return BODY_BOTTOM + float(self.vehicle.point_row(x, y) @ q)
 
 
-def _side_traces(a: Analysis, g: _Geometry, k: int, road_z: np.ndarray, bottom: float) -> tuple[list[go.Scatter], float]:
+def _side_traces(a: Analysis, g: _Geometry, k: int, road_z: np.ndarray, bottom: float) -> tuple[list[dict[str, Any]],
+                                                                                              float]:
     """The side view at sample ``k``: road, tires, springs, dampers, body; and the highest body point, m."""
     res, v = a.panel.result, g.vehicle
     axes = ("x", "y")
@@ -137,7 +141,8 @@ def _side_traces(a: Analysis, g: _Geometry, k: int, road_z: np.ndarray, bottom: 
     return traces, max(zb)
 
 
-def _rear_traces(a: Analysis, g: _Geometry, k: int, x_lead: float, bottom: float) -> tuple[list[go.Scatter], float]:
+def _rear_traces(a: Analysis, g: _Geometry, k: int, x_lead: float, bottom: float) -> tuple[list[dict[str, Any]],
+                                                                                           float]:
     """The rear view of the leading axle at sample ``k`` (seen from behind: drawing x = -y); the highest point."""
     res, v = a.panel.result, g.vehicle
     axes = ("x2", "y2")
@@ -164,9 +169,9 @@ def _rear_traces(a: Analysis, g: _Geometry, k: int, x_lead: float, bottom: float
     traces.append(_line([-y_l, -y_r], [mid, mid], axes, line={"color": "#333", "width": 1, "dash": "dash"},
                         name="level"))  # a level line through the body's centre makes the roll readable
     roll = (under[0] - under[1]) / (y_l - y_r)  # rad, right side down positive
-    traces.append(go.Scatter(x=[0.0], y=[max(zb) + 0.12], mode="text", text=[f"roll {math.degrees(roll):+.2f}°"],
-                             textposition="middle center", xaxis=axes[0], yaxis=axes[1], hoverinfo="skip",
-                             name="roll"))
+    traces.append({"type": "scatter", "x": [0.0], "y": [max(zb) + 0.12], "mode": "text",
+                   "text": [f"roll {math.degrees(roll):+.2f}°"], "textposition": "middle center", "xaxis": axes[0],
+                   "yaxis": axes[1], "hoverinfo": "skip", "name": "roll"})
     return traces, max(zb) + 0.2
 
 
@@ -197,23 +202,23 @@ def animation_figure(a: Analysis) -> go.Figure:
             traces, hi = traces + rear, max(hi, hi_rear)
         drawn.append((k, traces, lo, hi))
     span = max(hi - lo for _, _, lo, hi in drawn) + 0.4
-    frames = []
+    frames: list[dict[str, Any]] = []
     for k, traces, lo, _ in drawn:
         yr = [lo - 0.2, lo - 0.2 + span]
         layout = {"yaxis": {"range": yr}, **({"yaxis2": {"range": yr}} if g.rear else {})}
-        frames.append(go.Frame(data=traces, name=f"{res.t[k] - a.settle:.2f}", layout=layout))
+        frames.append({"data": traces, "name": f"{res.t[k] - a.settle:.2f}", "layout": layout})
     fig = make_subplots(rows=1, cols=2, column_widths=[0.72, 0.28], horizontal_spacing=0.03,
                         subplot_titles=("side view (from the left)",
                                         f"{g.vehicle.corners[g.rear[0]].axle} axle from behind")) \
         if g.rear else go.Figure()
-    fig.add_traces(list(frames[0].data))
-    fig.frames = frames
+    fig.add_traces(frames[0]["data"])
+    fig.frames = frames  # checked here, once
     ms = int(round(1000 / ANIMATION_FPS))
     fig.update_layout(
         meta={"run": next(_RUNS)},  # the page plays each new animation once (see server.py)
         showlegend=False, height=330, margin={"l": 40, "r": 10, "t": 24 if g.rear else 10, "b": 10},
         xaxis={"range": [float(g.xs_road[0]), float(g.xs_road[-1])], "zeroline": False},
-        yaxis={"range": frames[0].layout.yaxis.range, "scaleanchor": "x", "scaleratio": 1},
+        yaxis={"range": frames[0]["layout"]["yaxis"]["range"], "scaleanchor": "x", "scaleratio": 1},
         updatemenus=[{"type": "buttons", "x": 0.0, "y": -0.12, "xanchor": "left", "yanchor": "top",
                       "direction": "left", "pad": {"t": 0}, "buttons": [
             {"label": "▶ Play", "method": "animate",
@@ -223,12 +228,12 @@ def animation_figure(a: Analysis) -> go.Figure:
              "args": [[None], {"frame": {"duration": 0, "redraw": False}, "mode": "immediate"}]}]}],
         sliders=[{"currentvalue": {"prefix": "t = ", "suffix": " s"}, "x": 0.3, "len": 0.7, "y": -0.05,
                   "pad": {"t": 0}, "steps": [
-            {"label": f.name, "method": "animate",
-             "args": [[f.name], {"frame": {"duration": 0, "redraw": True}, "mode": "immediate"}]} for f in frames]}],
+            {"label": f["name"], "method": "animate",
+             "args": [[f["name"]], {"frame": {"duration": 0, "redraw": True}, "mode": "immediate"}]} for f in frames]}],
     )
     if g.rear:
         fig.update_layout(xaxis2={"range": [-g.rear_half, g.rear_half], "zeroline": False},
-                          yaxis2={"range": frames[0].layout.yaxis2.range, "scaleanchor": "x2", "scaleratio": 1})
+                          yaxis2={"range": frames[0]["layout"]["yaxis2"]["range"], "scaleanchor": "x2", "scaleratio": 1})
         fig.update_annotations(font_size=11)
     return fig
 
