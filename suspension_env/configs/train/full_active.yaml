@@ -1,6 +1,9 @@
 # Full car (sedan_full), active actuators at all four corners, sensors observation (body accelerations
 # and velocities over the corners, four height sensors, wheel accelerations, pitch and roll rate),
 # class C at 72 km/h on two coherent tracks; comfort at the seat over the CG plus We pitch and roll.
+# Wall clock: over issue 25's one minute on this 2-core machine (benchmarks/training_cost.py prints the shipped runs'
+# seconds): 3 M PPO steps on the 7-DOF car; SB3 PPO's minibatch updates on one core are most of it
+# (quarter_active_fast.yaml shows the faster FastPPO path on the quarter car).
 env_id: suspension_env/FullCar-v0
 env: {config: full_class_c}   # configs/envs/full_class_c.yaml
 algorithm: PPO

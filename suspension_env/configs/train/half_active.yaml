@@ -1,5 +1,7 @@
 # Half car (the report's service vehicle, CG assumed mid-wheelbase), active actuators at both axles,
 # sensors observation, class C at 72 km/h; comfort at the CG seat point plus We pitch.
+# Wall clock: over issue 25's one minute on this 2-core machine (benchmarks/training_cost.py prints the shipped runs'
+# seconds): 3 M PPO steps on the pitch-plane car; SB3 PPO's minibatch updates on one core are most of it.
 env_id: suspension_env/HalfCar-v0
 env: {config: half_class_c}   # configs/envs/half_class_c.yaml {}
 algorithm: PPO

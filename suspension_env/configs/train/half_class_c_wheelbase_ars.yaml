@@ -13,6 +13,9 @@
 # On a linear car over a random road with this cost the base is the optimal linear controller for its
 # information, so the residual can only gain where the model is not linear-quadratic (the per-step
 # comfort sampling, the actuator's clipping): expect a tie, not a margin.
+# Wall clock: over issue 25's one minute on this 2-core machine (benchmarks/training_cost.py prints the shipped runs'
+# seconds): 512 k ARS steps with the wheelbase LQR as base (a road memory per car) and a shadow car per car
+# (reward_over_base): two cars stepped per training step.
 env_id: suspension_env/HalfCar-v0
 env: {config: half_class_c, observation: {mode: state}}
 algorithm: ARS

@@ -1,5 +1,8 @@
 # The default agent: sedan quarter car, active actuator (+-2.5 kN), sensors observation, ISO 8608
 # class C roads at 72 km/h, PPO on 16 native vector envs. `make demo` trains this config.
+# Wall clock: over issue 25's one minute on this 2-core machine (benchmarks/training_cost.py prints the shipped runs'
+# seconds): 1 M PPO steps; SB3 PPO's minibatch updates on one core are most of it. quarter_active_fast.yaml (FastPPO)
+# trains the same task several times faster (docs/performance.md, time to a trained policy).
 env_id: suspension_env/QuarterCar-v0
 env: {config: quarter_class_c}   # configs/envs/quarter_class_c.yaml {}
 algorithm: PPO

@@ -3,6 +3,8 @@
 # acceleration): the best memoryless linear output feedback ARS finds, as a residual on passive (started at
 # zero force); 16 random directions per iteration, each tried + and - on one episode, the 8 best make the
 # step, each return measured against passive on the same road (reward_over_base).
+# Wall clock: no shipped run measures it (benchmarks/training_cost.py lists it without numbers); expect it over a
+# minute: 1 M ARS steps of the passive-based linear policy.
 env_id: suspension_env/QuarterCar-v0
 env: {config: quarter_class_c}
 algorithm: ARS

@@ -6,6 +6,9 @@
 # least-squares fit of the LQR's action on the last 1, 2 and 4 observations explains 82 %, 98 % and 99.9 %
 # of its variance (benchmarks/sensor_information.py). Iteration 0 drives the cars with the LQR; each later
 # one with the policy (the LQR's action applied instead with probability beta, halved every iteration).
+# Wall clock: over issue 25's one minute on this 2-core machine (benchmarks/training_cost.py prints the shipped runs'
+# seconds): each DAgger round queries the teacher (the LQR on the privileged state) for every visited observation and
+# refits the policy on the growing dataset before PPO's fine-tuning.
 env_id: suspension_env/QuarterCar-v0
 env: {config: quarter_class_c}
 algorithm: PPO

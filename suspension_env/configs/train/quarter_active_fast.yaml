@@ -26,6 +26,8 @@
 # steps than they save. Training on the road bank (train_env: {road: {synthesis: bank}}) saves one reset of 64
 # cars per 1000 steps, about 1 % of a step's CPU; its seed-0 run did not reach the target by 647 k steps (best
 # -2654.1): not set.
+# Wall clock: no shipped run measures it (benchmarks/training_cost.py lists it without numbers); expect it over a
+# minute: 1 M FastPPO steps (the time-to-target runs reach their target after about 80 s, docs/performance.md).
 env_id: suspension_env/QuarterCar-v0
 env: {config: quarter_class_c}   # configs/envs/quarter_class_c.yaml
 algorithm: FastPPO

@@ -1,4 +1,6 @@
 # SAC on the default quarter-car task (off-policy: replay buffer checkpointed with the model).
+# Wall clock: no shipped run measures it (benchmarks/training_cost.py lists it without numbers); expect it over a
+# minute: SAC's gradient step per environment step is far slower per step than PPO's batches.
 env_id: suspension_env/QuarterCar-v0
 env: {}
 algorithm: SAC

@@ -2,6 +2,8 @@
 # observation (configs/envs/quarter_class_c_state.yaml): the information the LQR has, so that the policy's
 # comfort and travel can be held against the LQR's on equal terms (issue 11's travel target). The sensors
 # policy of the default task lands on a comfort-travel front about 6.6 % above the LQR's travel.
+# Wall clock: over issue 25's one minute on this 2-core machine (benchmarks/training_cost.py prints the shipped runs'
+# seconds): 1 M PPO steps on the state observation; SB3 PPO's minibatch updates on one core are most of it.
 env_id: suspension_env/QuarterCar-v0
 env: {config: quarter_class_c_state}   # configs/envs/quarter_class_c_state.yaml
 algorithm: PPO

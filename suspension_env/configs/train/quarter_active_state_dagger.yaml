@@ -4,6 +4,9 @@
 # network that has its comfort and travel (issue 11's travel target). Iteration 0 drives the cars with the
 # LQR; each later one with the policy (the LQR's action applied instead with probability beta, halved every
 # iteration), every visited state labelled with the LQR's action.
+# Wall clock: over issue 25's one minute on this 2-core machine (benchmarks/training_cost.py prints the shipped runs'
+# seconds): each DAgger round queries the teacher (the LQR) for every visited observation and refits the policy on the
+# growing dataset before PPO's fine-tuning.
 env_id: suspension_env/QuarterCar-v0
 env: {config: quarter_class_c_state}
 algorithm: PPO

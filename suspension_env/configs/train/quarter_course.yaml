@@ -7,6 +7,8 @@
 # rate, large batches and a short discount (gamma 0.95, 0.2 s) against the road-driven noise of the
 # returns. The course is drawn per episode from the episode's seed (road.events.random in
 # configs/envs/quarter_course.yaml). See the README (hard tasks) for what was tried and what it reached.
+# Wall clock: no shipped run measures it (benchmarks/training_cost.py lists it without numbers); expect it over a
+# minute: 400 k PPO steps on the course, whose events take the exact physics sub-steps.
 env_id: suspension_env/QuarterCar-v0
 env: {config: quarter_course}
 algorithm: PPO

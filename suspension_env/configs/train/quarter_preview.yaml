@@ -1,5 +1,8 @@
 # Quarter car, active actuator, sensors plus road preview: the road height 0.2 .. 2.0 m ahead of the
 # wheel (10 points), class C at 72 km/h. Compare with the preview LQR (2 m).
+# Wall clock: over issue 25's one minute on this 2-core machine (benchmarks/training_cost.py prints the shipped runs'
+# seconds): 1 M PPO steps with the preview heights in the observation; SB3 PPO's minibatch updates on one core are
+# most of it.
 env_id: suspension_env/QuarterCar-v0
 env: {config: quarter_preview}   # configs/envs/quarter_preview.yaml
 algorithm: PPO

@@ -5,6 +5,9 @@
 # reward minus the LQR's on the same road (shadow cars; an action-independent term). Small learning
 # rate, large batches and a short discount (gamma 0.95, 0.2 s) against the road-driven noise of the
 # returns. See the README (hard tasks) for what was tried and what it reached.
+# Wall clock: no shipped run measures it (benchmarks/training_cost.py lists it without numbers); expect it over a
+# minute: 400 k PPO steps with the LQR-based residual and the semi-active car's exact physics sub-steps (its damping
+# changes every period).
 env_id: suspension_env/QuarterCar-v0
 env: {config: quarter_semi_active}
 algorithm: PPO

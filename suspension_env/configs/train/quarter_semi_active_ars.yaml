@@ -4,6 +4,8 @@
 # family the re-weighted clipped LQRs do not span; started at zero (exactly the clipped LQR), 8 random
 # directions of one episode each, the 4 best make the step, each return measured against the clipped LQR on
 # the same road (reward_over_base).
+# Wall clock: no shipped run measures it (benchmarks/training_cost.py lists it without numbers); expect it over a
+# minute: 1 M ARS steps of the semi-active car, which takes the exact physics sub-steps.
 env_id: suspension_env/QuarterCar-v0
 env: {config: quarter_semi_active}
 algorithm: ARS

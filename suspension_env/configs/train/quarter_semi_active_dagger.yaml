@@ -7,6 +7,9 @@
 # policy's mean is refitted (MSE) on all the data after every iteration and evaluated like PPO's periodic
 # evaluation (best model, learning curve at the states collected so far). The observation statistics
 # (VecNormalize) are those of iteration 0's states.
+# Wall clock: over issue 25's one minute on this 2-core machine (benchmarks/training_cost.py prints the shipped runs'
+# seconds): each DAgger round queries the teacher, the lookahead, which probes the model over its grid for every car
+# and step, and refits the policy on the growing dataset.
 env_id: suspension_env/QuarterCar-v0
 env: {config: quarter_semi_active}
 algorithm: PPO

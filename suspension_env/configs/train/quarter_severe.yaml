@@ -5,6 +5,8 @@
 # reward minus the LQR's on the same road (shadow cars; an action-independent term). Small learning
 # rate, large batches and a short discount (gamma 0.95, 0.2 s) against the road-driven noise of the
 # returns. See the README (hard tasks) for what was tried and what it reached.
+# Wall clock: no shipped run measures it (benchmarks/training_cost.py lists it without numbers); expect it over a
+# minute: 300 k PPO steps on the severe road, whose bump stops and lift-off take the exact physics sub-steps.
 env_id: suspension_env/QuarterCar-v0
 env: {config: quarter_severe}
 algorithm: PPO

@@ -9,6 +9,9 @@
 # too few directions for the episode-to-episode noise of classes D-E).
 # reward_over_base: each candidate's return is measured against the base on the same road (shadow car), which
 # cancels the road's share of the return.
+# Wall clock: over issue 25's one minute on this 2-core machine (benchmarks/training_cost.py prints the shipped runs'
+# seconds): 1 M ARS steps (the best checkpoint comes much earlier: the cards' best_model_timesteps); bump stops and
+# lift-off sub-step the exact physics, and a shadow car per car (reward_over_base) doubles the stepping.
 env_id: suspension_env/QuarterCar-v0
 env: {config: quarter_severe}
 algorithm: ARS
