@@ -59,6 +59,13 @@ def truck_form(**changes: object) -> dict[str, object]:
     return form
 
 
+def refusal(form: dict[str, object]) -> InputError:
+    """The :class:`InputError` that ``parse_scenario`` raises for ``form`` (the test fails if it accepts it)."""
+    with pytest.raises(InputError) as err:
+        parse_scenario(form)
+    return err.value
+
+
 def test_the_form_is_the_yaml_in_typed_units() -> None:
     data = truck_yaml()
     typed = preset_values("truck", "truck_3axle")
@@ -114,18 +121,14 @@ def test_the_tires_carry_the_whole_weight_at_rest() -> None:
     ("body.mass", "2,5", "body: Sprung mass (kg): '2,5' is not a number (use a decimal point)"),
 ])
 def test_bad_input_names_the_field(key: str, value: str, needle: str) -> None:
-    with pytest.raises(InputError) as err:
-        parse_scenario(truck_form(**{key: value}))
-    assert err.value.key == key
-    assert str(err.value) == needle
+    err = refusal(truck_form(**{key: value}))
+    assert (err.key, str(err)) == (key, needle)
 
 
 def test_a_vehicle_the_parts_refuse_gets_their_message() -> None:
     # a single front wheel (track 0) cannot hold the front anti-roll bar: the package's own check, as for the cars
-    with pytest.raises(InputError) as err:
-        parse_scenario(truck_form(**{"axles.front.track": "0"}))
-    assert err.value.key == "vehicle"
-    assert "axles[front].karb needs two wheels (track > 0)" in str(err.value)
+    err = refusal(truck_form(**{"axles.front.track": "0"}))
+    assert err.key == "vehicle" and "axles[front].karb needs two wheels (track > 0)" in str(err)
 
 
 def test_a_bump_under_the_left_track_rolls_the_truck_and_one_under_both_does_not() -> None:
@@ -141,11 +144,10 @@ def test_a_bump_under_the_left_track_rolls_the_truck_and_one_under_both_does_not
 
 def test_the_seat_is_chosen_in_length_and_width_inside_the_footprint() -> None:
     assert seat_fields(tab_vehicle("truck")) == (SEAT_X, SEAT_Y)
-    with pytest.raises(InputError) as err:
-        parse_scenario(truck_form(point_y="1.5"))
-    assert err.value.key == "point_y"
+    err = refusal(truck_form(point_y="1.5"))
+    assert err.key == "point_y"
     # the footprint: from the rear tandem axle to the front axle, between the front wheels
-    assert "x (m ahead of the CG) in [-2.55, 3.3] and y (m left of the CG) in [-1.025, 1.025]" in str(err.value)
+    assert "x (m ahead of the CG) in [-2.55, 3.3] and y (m left of the CG) in [-1.025, 1.025]" in str(err)
 
 
 def test_the_env_s_controllers_drive_the_truck_against_passive() -> None:
@@ -235,6 +237,5 @@ def test_a_four_axle_vehicle_is_a_tab_by_one_line(carrier_tab: str) -> None:
     out = update(carrier_tab, inputs.TABS[carrier_tab].preset, values)
     assert out[0] == ""
     assert any(isinstance(o, str) and o.endswith("(a1 / a2 / a3 / a4)") for o in out[1:])
-    with pytest.raises(InputError) as err:
-        parse_scenario({**values, "axles.a2.kt": "-1", "model": carrier_tab, "preset": inputs.TABS[carrier_tab].preset})
-    assert (err.value.key, str(err.value)) == ("axles.a2.kt", "a2: Tire stiffness per wheel (N/mm): must be > 0, got -1")
+    err = refusal({**values, "axles.a2.kt": "-1", "model": carrier_tab, "preset": inputs.TABS[carrier_tab].preset})
+    assert (err.key, str(err)) == ("axles.a2.kt", "a2: Tire stiffness per wheel (N/mm): must be > 0, got -1")
