@@ -380,7 +380,7 @@ def env_defaults(model: str) -> dict[str, Any]:
 
 def pretrained_models(model: str) -> tuple[str, ...]:
     """The shipped pretrained policies that can drive the tab's env as the page configures it (looked up, not
-    listed): trained on the env that drives the tab's vehicle, on that vehicle as shipped (no field overrides, no
+    listed): trained on the env that drives the tab's vehicle, on the tab's preset as shipped (no field overrides, no
     randomization: quarter_severe's bump stops are another car), with the page's actuator mode and observation
     (an observation with road preview, or a semi-active damper command, means another interface). A task shipped
     with several training seeds is offered once, by its first seed's model (``<task>``, not ``<task>_seed1``, ...)."""
@@ -407,7 +407,8 @@ def _drives(model: str, env_kwargs: str) -> bool:
         trained = env_config(kwargs.pop("config", None), defaults=env_defaults(model), **kwargs)
     except (TypeError, ValueError):
         return False
-    same_car = not trained.vehicle_overrides and not trained.randomization  # the preset the page starts from
+    # the preset the page starts from, as shipped (a vehicle named otherwise, overridden or randomized is another car)
+    same_car = trained.vehicle == _tab(model).preset and not trained.vehicle_overrides and not trained.randomization
     return same_car and trained.actuator.mode == ACTUATOR_MODE and (
         trained.observation.mode, trained.observation.preview) == (page.mode, page.preview)
 

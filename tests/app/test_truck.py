@@ -239,3 +239,15 @@ def test_a_four_axle_vehicle_is_a_tab_by_one_line(carrier_tab: str) -> None:
     assert any(isinstance(o, str) and o.endswith("(a1 / a2 / a3 / a4)") for o in out[1:])
     err = refusal({**values, "axles.a2.kt": "-1", "model": carrier_tab, "preset": inputs.TABS[carrier_tab].preset})
     assert (err.key, str(err)) == ("axles.a2.kt", "a2: Tire stiffness per wheel (N/mm): must be > 0, got -1")
+
+
+def test_a_policy_trained_on_another_vehicle_of_the_same_env_is_not_offered():
+    # Vehicle-v0 drives any preset: a policy of it trained on the truck may drive the truck tab, one trained on
+    # another vehicle, or on the truck with a field changed, may not (the env id alone does not say the car)
+    import json
+
+    assert inputs._drives("truck", json.dumps({}))  # the env's default vehicle is the tab's preset, truck_3axle
+    assert inputs._drives("truck", json.dumps({"vehicle": "truck_3axle"}))
+    assert not inputs._drives("truck", json.dumps({"vehicle": "sedan_full"}))
+    assert not inputs._drives("truck", json.dumps({"vehicle_overrides": {"body.mass": 21000.0}}))
+    assert not inputs._drives("quarter", json.dumps({"vehicle": "matlab_quarter"}))
