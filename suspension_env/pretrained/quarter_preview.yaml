@@ -1,22 +1,18 @@
 name: quarter_preview
 env_id: suspension_env/QuarterCar-v0
 env:
-  observation:
-    mode: sensors
-    preview:
-    - 0.2
-    - 0.4
-    - 0.6
-    - 0.8
-    - 1.0
-    - 1.2
-    - 1.4
-    - 1.6
-    - 1.8
-    - 2.0
+  config: quarter_preview
+train_env: null
 algorithm: PPO
+policy_base: null
+policy_base_kwargs: null
+imitation: null
+frame_stack: 1
 timesteps: 1003520
-training_seconds: 226.9
-seeding: offset
-retrain: python train.py --config configs/train/quarter_preview.yaml --run-dir runs/pretrain/quarter_preview
-  && python -m suspension_env.agents.pretrained runs/pretrain/quarter_preview quarter_preview
+status: completed
+best_model_timesteps: 983040
+training_seconds: 494.0
+seeding: independent
+retrain: python train.py --config configs/train/quarter_preview.yaml --seed 0 --run-dir
+  runs/pretrain/quarter_preview && python -m suspension_env.agents.pretrained runs/pretrain/quarter_preview
+  quarter_preview
