@@ -46,6 +46,7 @@ class Fleet:
         self.base_params: VehicleParams = load_vehicle(vehicle, config.vehicle_overrides or None)
         self._keys = override_keys(self.base_params)
         self._accepted = set(override_keys(self.base_params, positions=True))
+        self._layout = self._layout_of(self.base_params)
         bad = sorted(set(config.randomization) - self._accepted)
         if bad:
             raise ValueError(f"randomization: unknown vehicle field(s) {bad}; valid fields: {sorted(self._keys)}")
@@ -94,13 +95,16 @@ class Fleet:
     def _check_layout(self, params: VehicleParams) -> None:
         """A drawn vehicle is valid and has the configured one's layout: the batch's state, actions and
         observations are sized by its body dofs and wheels (their names, positions' sides and road tracks)."""
-        model = build_model(params)
-        base = build_model(self.base_params)
-        layout = [(c.name, c.track) for c in model.corners], tuple(model.body_dofs)
-        want = [(c.name, c.track) for c in base.corners], tuple(base.body_dofs)
+        layout, want = self._layout_of(params), self._layout
         if layout != want:
             raise ValueError(f"it changes the vehicle's layout (body dofs and wheels {want} to {layout}): a drawn or "
                              f"overridden vehicle keeps the configured one's dofs and wheels")
+
+    @staticmethod
+    def _layout_of(params: VehicleParams) -> tuple[tuple[str, ...], tuple[tuple[str, str], ...]]:
+        """The body dofs and the wheels (corner name, road track) of the vehicle ``params`` builds."""
+        model = build_model(params)
+        return tuple(model.body_dofs), tuple((c.name, c.track) for c in model.corners)
 
     def check_overrides(self, overrides: Any) -> dict[str, Any]:
         """The ``vehicle`` reset option: a mapping of the vehicle's override keys to values in SI units."""
