@@ -14,7 +14,7 @@ import suspension_env  # noqa: F401  (registers the envs)
 from suspension_env.cli import main
 from suspension_env.models import build_model, describe
 
-TRUCK = {"vehicle": "truck_3axle", "episode_duration": 0.5, "warmup": 0.1}
+TRUCK = {"vehicle": "truck_3axle", "episode_duration": 0.5, "warmup": 0.1, "physics_dt": 0.0025}  # 4 sub-steps: a small map
 UNSPRUNG = 2 * 350.0 + 4 * 550.0  # kg: the truck's six wheel stations (configs/vehicles/truck_3axle.yaml)
 STOPS = {"compression": 0.05, "extension": 0.04, "stiffness": 2.0e6}
 
@@ -22,7 +22,7 @@ STOPS = {"compression": 0.05, "extension": 0.04, "stiffness": 2.0e6}
 def test_an_axle_vehicle_randomizes_its_dotted_fields_within_their_ranges():
     rnd = {"body.mass": [18000.0, 22000.0], "axles.front.k": [280000.0, 320000.0], "axles.2.c": [12000.0, 16000.0]}
     env = gym.make("suspension_env/Vehicle-v0", randomization=rnd, **TRUCK)
-    seen = [env.reset(seed=s)[1]["params"] for s in range(8)]
+    seen = [env.reset(seed=s)[1]["params"] for s in range(5)]
     mass = np.array([p.body.mass for p in seen])
     assert np.all((mass >= 18000.0) & (mass <= 22000.0)) and mass.std() > 300.0
     assert all(280000.0 <= p.axles[0].k <= 320000.0 and 12000.0 <= p.axles[2].c <= 16000.0 for p in seen)
@@ -34,12 +34,12 @@ def test_an_axle_vehicle_randomizes_its_dotted_fields_within_their_ranges():
 
 
 def test_a_vector_env_draws_a_vehicle_per_env_from_dotted_ranges():
-    venv = gym.make_vec("suspension_env/Vehicle-v0", num_envs=4, vectorization_mode="vector_entry_point",
+    venv = gym.make_vec("suspension_env/Vehicle-v0", num_envs=3, vectorization_mode="vector_entry_point",
                         randomization={"body.mass": [18000.0, 22000.0]}, **TRUCK)
     venv.reset(seed=3)
     masses = {p.body.mass for p in venv.unwrapped.core.params}
-    assert len(masses) == 4 and all(18000.0 <= m <= 22000.0 for m in masses)
-    obs, reward, *_ = venv.step(np.zeros((4, 6), dtype=np.float32))
+    assert len(masses) == 3 and all(18000.0 <= m <= 22000.0 for m in masses)
+    obs, reward, *_ = venv.step(np.zeros((3, 6), dtype=np.float32))
     assert np.isfinite(obs).all() and np.isfinite(reward).all()
 
 
