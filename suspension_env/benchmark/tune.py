@@ -263,9 +263,7 @@ def tune(task: str | TaskSpec, controller: str, trials: int = TUNING_TRIALS, epi
             for group in groups:
                 variants = _neighbours(best_params, group, step)
                 for v, res in zip(variants, values_of(variants), strict=True):  # in order, as one by one
-                    if isinstance(res, Exception) and not isinstance(res, catch):
-                        raise res
-                    value = math.nan if isinstance(res, Exception) else res
+                    value = math.nan if isinstance(res, Exception) else res  # a failed design (catch's errors)
                     history.append((v, value))
                     if value > best_value:
                         best_params, best_value = v, value
