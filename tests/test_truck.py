@@ -147,7 +147,7 @@ def test_the_generic_env_single_and_vector_pass_both_checkers(vehicle, carrier_f
     vo, vr, *_ = venv.step(a)
     so, sr, *_ = env.step(a[0])
     np.testing.assert_array_equal(vo[0], so)
-    assert vr[0] == sr
+    assert vr[0] == pytest.approx(sr, rel=1e-9, abs=1e-12)  # the sums of its reward terms may round apart (SIMD)
     venv.close()
     env.close()
 

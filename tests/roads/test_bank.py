@@ -4,11 +4,11 @@ The references come from outside the code under test, as in test_roads_iso8608 a
 class PSD Gd(n0) (n / n0)^-w and its integral by hand, the isotropic coherence (x K1(x))^2 from
 scipy.special.k1, spectra measured with scipy.signal.welch / coherence with the tolerances of
 test_tracks (Welch's and Carter, Knapp & Nuttall's statistics), today's synthesis function for the bank's
-rows, and, for the tasks, the roads of their first held-out episodes hashed before the bank existed.
+rows, and, for the tasks, the roads of their first held-out episodes pinned before the bank existed
+(:mod:`tests.roads.pinned`).
 """
 
 import copy
-import hashlib
 import math
 import pickle
 
@@ -33,6 +33,8 @@ from suspension_env.roads.bank import (
 from suspension_env.roads.iso8608 import _taper
 from suspension_env.roads.registry import SYNTHESES, synthesis
 from suspension_env.tasks import get_task
+
+from .pinned import HELDOUT_PINS, assert_same, heldout_road_fingerprints, load
 
 N0 = 0.1  # cycles/m, ISO 8608 reference spatial frequency
 GD = {"C": 256e-6, "E": 4096e-6}  # m^3, ISO 8608 class geometric means
@@ -386,25 +388,9 @@ def test_vector_env_with_the_bank_matches_single_envs():
         np.testing.assert_array_equal(single.unwrapped.core.zr[0], vec.unwrapped.core.zr[i])
 
 
-def _sha(a):
-    return hashlib.sha256(np.ascontiguousarray(a).tobytes()).hexdigest()[:16]
-
-
-# hashed at 91161e4^ (before road.synthesis existed): each task's first held-out road and the road under its wheels
-HELDOUT_ROADS = {
-    "quarter_severe": (["95b2e6bd93fbf1c9"], "95b69a4f5d679437"),
-    "half_class_c": (["71e149428446c13c"], "e133d2b6ab37c482"),
-    "full_class_c": (["73a90916a7550728", "820301a1d979ccae"], "ffc58090c6d0fe6c"),
-}
-
-
-@pytest.mark.parametrize("name", list(HELDOUT_ROADS))
+# pinned at 91161e4^ (before road.synthesis existed): each task's first held-out road and the road under its wheels
+@pytest.mark.parametrize("name", HELDOUT_PINS)
 def test_task_envs_keep_todays_roads(name):
     task = get_task(name)
-    env = gym.make(task.env_id, config=task.env_config)
-    assert env.unwrapped.config.road.synthesis == "fft"
-    env.reset(seed=task.heldout_seed)
-    core = env.unwrapped.core
-    road = core.roads[0]
-    tracks = [road] if hasattr(road, "heights") else [road.left, road.right]
-    assert ([_sha(t.heights) for t in tracks], _sha(core.zr[0])) == HELDOUT_ROADS[name]
+    assert gym.make(task.env_id, config=task.env_config).unwrapped.config.road.synthesis == "fft"
+    assert_same(heldout_road_fingerprints(name), load("heldout/" + name))

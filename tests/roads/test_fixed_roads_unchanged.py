@@ -1,18 +1,16 @@
 """Fixed roads are unchanged by the per-episode event layouts: every frozen task config, the report's bump
 and the fixed event course that ``quarter_course`` drove before its layout was drawn give the same episodes to
-the bit (road under the wheels, observations, rewards), in the single and in the vector env.
+rounding (road under the wheels, observations, rewards), in the single and in the vector env.
 
-The digests were recorded on the code before the layouts existed (commit e48da3b)."""
+The pins (``pinned_episodes.json``, :mod:`tests.roads.pinned`) were written by the code before the layouts existed
+(commit e48da3b); they are numbers compared within rounding, not digests of the bytes, which depend on the CPU's SIMD
+kernels that NumPy picks."""
 
 from __future__ import annotations
 
-import hashlib
-
-import gymnasium as gym
-import numpy as np
 import pytest
 
-import suspension_env  # noqa: F401
+from .pinned import VECTOR_PINS, assert_same, episode_fingerprints, load
 
 Q, H, F = "suspension_env/QuarterCar-v0", "suspension_env/HalfCar-v0", "suspension_env/FullCar-v0"
 #: quarter_course as it was: a fixed course on a class B road
@@ -32,57 +30,27 @@ FIXED_COURSE = {
     ]},
 }
 PINNED = [
-    (Q, "quarter_class_c", "10cf24f93b8939ca"),
-    (Q, "quarter_preview", "5fd4786692dd0d4f"),
-    (Q, "quarter_semi_active", "f6f6ac049c331aa6"),
-    (Q, "quarter_severe", "2352cb31813c92bb"),
-    (H, "half_class_c", "c70688ce6a139e36"),
-    (F, "full_class_c", "a562236dc732adfc"),
-    (H, "report_bump", "fec64c8fa0c84094"),
-    (Q, FIXED_COURSE, "714f80b8eaeec1e9"),
+    (Q, "quarter_class_c"),
+    (Q, "quarter_preview"),
+    (Q, "quarter_semi_active"),
+    (Q, "quarter_severe"),
+    (H, "half_class_c"),
+    (F, "full_class_c"),
+    (H, "report_bump"),
+    (Q, FIXED_COURSE),
 ]
 
 
-def _action(k: int, shape: tuple[int, ...]) -> np.ndarray:
-    return np.full(shape, 0.3 * np.sin(k), dtype=np.float32)
+def pin_name(config) -> str:
+    return config if isinstance(config, str) else "fixed_course"
 
 
-def digest(env_id, config, seed=5, steps=40) -> str:
-    env = gym.make(env_id, config=config)
-    h = hashlib.sha256()
-    obs, _ = env.reset(seed=seed)
-    h.update(np.ascontiguousarray(env.unwrapped.core.zr).tobytes())
-    h.update(obs.tobytes())
-    for k in range(steps):
-        obs, reward, *_ = env.step(_action(k, env.action_space.shape))
-        h.update(obs.tobytes())
-        h.update(np.float64(reward).tobytes())
-    env.close()
-    return h.hexdigest()[:16]
+@pytest.mark.parametrize(("env_id", "config"), PINNED, ids=[pin_name(c) for _, c in PINNED])
+def test_fixed_roads_give_the_episodes_they_gave_before(env_id, config):
+    assert_same(episode_fingerprints(env_id, config), load(pin_name(config)))
 
 
-def vector_digest(env_id, config, row, seed=5, steps=40, n=3) -> str:
-    """Env ``row`` of a native vector env seeded ``seed`` (env i is the single env seeded seed + i)."""
-    venv = gym.make_vec(env_id, num_envs=n, vectorization_mode="vector_entry_point", config=config)
-    h = hashlib.sha256()
-    obs, _ = venv.reset(seed=seed - row)
-    h.update(np.ascontiguousarray(venv.unwrapped.core.zr[row : row + 1]).tobytes())
-    h.update(obs[row].tobytes())
-    for k in range(steps):
-        obs, reward, *_ = venv.step(np.stack([_action(k, venv.single_action_space.shape)] * n))
-        h.update(obs[row].tobytes())
-        h.update(np.float64(reward[row]).tobytes())
-    venv.close()
-    return h.hexdigest()[:16]
-
-
-@pytest.mark.parametrize(("env_id", "config", "expected"), PINNED,
-                         ids=[c if isinstance(c, str) else "fixed_course" for _, c, _ in PINNED])
-def test_fixed_roads_give_the_episodes_they_gave_before(env_id, config, expected):
-    assert digest(env_id, config) == expected
-
-
-@pytest.mark.parametrize(("env_id", "config", "expected"), [PINNED[3], PINNED[6], PINNED[7]],
-                         ids=["quarter_severe", "report_bump", "fixed_course"])
-def test_the_vector_env_gives_the_same_pinned_episodes(env_id, config, expected):
-    assert vector_digest(env_id, config, row=2) == expected
+@pytest.mark.parametrize(("env_id", "config"), [p for p in PINNED if pin_name(p[1]) in VECTOR_PINS],
+                         ids=list(VECTOR_PINS))
+def test_the_vector_env_gives_the_same_pinned_episodes(env_id, config):
+    assert_same(episode_fingerprints(env_id, config, row=2), load(pin_name(config) + "/vector"))
