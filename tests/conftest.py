@@ -98,7 +98,8 @@ HEAVY = RAY_MODULES + (
     "tests/envs/test_kernel_cache.py", "tests/evaluation/test_frames.py", "tests/evaluation/test_video.py",
     "tests/reliability/test_app_load.py", "tests/reliability/test_cli_inputs.py", "tests/reliability/test_interrupts.py",
     "tests/reliability/test_run_folder.py", "tests/reliability/test_training.py",
-    "tests/reliability/test_training_seeds.py", "tests/reproduction/test_cli.py", "tests/test_import.py",
+    "tests/reliability/test_training_seeds.py", "tests/reproduction/test_cli.py",
+    "tests/test_blas.py", "tests/test_import.py",
     "tests/agents/test_vec_env.py::test_ppo_learns_on_it",
     "tests/reliability/test_untrusted_files.py::test_the_algorithm_is_read_from_the_zip_metadata",
     # 10 s or more

@@ -53,6 +53,7 @@ from typing import Any
 import numpy as np
 import scipy.linalg
 
+from ..blas import one_blas_thread
 from ..config_files import check_keys
 from ..envs.config import RewardConfig
 from ..models import VehicleParams, augmented_model
@@ -70,6 +71,7 @@ def van_loan(F: np.ndarray, Qc: np.ndarray, T: float) -> tuple[np.ndarray, np.nd
     M[:n, :n] = -F.T
     M[:n, n:] = Qc
     M[n:, n:] = F
+    one_blas_thread()
     E = scipy.linalg.expm(M * T)
     phi = E[n:, n:]
     Qd = phi.T @ E[:n, n:]
@@ -98,6 +100,7 @@ def lqr_continuous(
     R = np.atleast_2d(R)
     if np.min(np.linalg.eigvalsh(0.5 * (R + R.T))) <= 0:
         raise ValueError("the continuous LQR needs a positive definite control weight R")
+    one_blas_thread()
     P = scipy.linalg.solve_continuous_are(A, B, Q, R, s=N)
     BN = B.T @ P + (N.T if N is not None else 0.0)
     return np.linalg.solve(R, BN), P
@@ -108,6 +111,7 @@ def lqr_discrete(
 ) -> tuple[np.ndarray, np.ndarray]:
     """``(K, P)`` of the discrete LQR: ``u_k = -K x_k`` minimizes ``sum x'Qx + 2x'Nu + u'Ru``."""
     R = np.atleast_2d(R)
+    one_blas_thread()
     P = scipy.linalg.solve_discrete_are(A, B, Q, R, s=N)
     BN = B.T @ P @ A + (N.T if N is not None else 0.0)
     return np.linalg.solve(R + B.T @ P @ B, BN), P
@@ -240,6 +244,7 @@ class LQRDesign:
         F[:n, :n] = self.A
         F[:n, n : n + nc] = self.Bf
         F[:n, n + nc :] = self.Bw / T
+        one_blas_thread()
         phi = scipy.linalg.expm(F * T)
         return phi[:n, :n], phi[:n, n : n + nc], phi[:n, n + nc :]
 

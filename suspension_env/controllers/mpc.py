@@ -132,6 +132,7 @@ from typing import Any
 import numpy as np
 import scipy.linalg
 
+from ..blas import one_blas_thread
 from ..envs.config import RewardConfig
 from ..envs.core import SuspensionCore
 from ..validation import FLOAT_BYTES, MAX_BYTES, check_choice, check_int, check_real
@@ -192,6 +193,7 @@ def closed_loop_value(base: LQRDesign, priced: LQRDesign) -> np.ndarray:
     Qcl = Q - N @ K - K.T @ N.T + K.T @ pc.Qff @ K
     if np.max(np.abs(np.linalg.eigvals(Acl))) >= 1.0:
         raise ValueError("the base LQR (lqr_reward) does not stabilize the linear model; its cost-to-go is infinite")
+    one_blas_thread()
     P = scipy.linalg.solve_discrete_lyapunov(Acl.T, 0.5 * (Qcl + Qcl.T))
     return 0.5 * (P + P.T)
 

@@ -27,6 +27,7 @@ from typing import Literal
 import numpy as np
 from scipy.linalg import expm
 
+from ..blas import one_blas_thread
 from ..validation import check_real
 from . import exact
 from .augmented import AugmentedModel
@@ -77,6 +78,7 @@ def _discretize(A: np.ndarray, B: np.ndarray, h: float, nc: int) -> tuple[np.nda
 def discrete_tables(model: System, dt: float, levels: int) -> DiscreteTables:
     """Precompute the transition tables of ``model`` at ``dt`` and its binary sub-steps."""
     P, L, n, nc = model.n_patterns, levels + 1, model.n_states, model.n_corners
+    one_blas_thread()  # small matrices: a second OpenBLAS thread only waits (suspension_env.blas)
     arrays = [np.zeros((P, L, n, n))] + [np.zeros((P, L, n, nc)) for _ in range(4)] + [np.zeros((P, L, n))]
     for p in range(P):
         A, B = model.continuous(p)
