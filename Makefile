@@ -7,7 +7,7 @@ STAMP  := $(VENV)/.installed
 TORCH  := torch==2.13.0
 OUT    ?= runs/demo
 
-.PHONY: install venvs browser test test-fast wheel test-wheel test-slow site-test app demo bench lint docs clean
+.PHONY: install venvs browser test test-fast wheel test-wheel test-extended site-test app demo bench lint docs clean
 
 # Python writes the bytecode of what it imports (__pycache__), whatever the shell says: the venv is installed without
 # compiling its 19 000 modules (pip's default, 125 CPU s of the full install's 250 on this machine), and the quarter
@@ -97,7 +97,7 @@ test:
 	echo "the site's build runs in the background: $(SITE_LOG)"; \
 	$(MAKE) --no-print-directory site-test > $(SITE_LOG) 2>&1 & site=$$!; \
 	warmed=$(WARM_DONE).$$$$; rm -f $$warmed; $(BIN)/python tests/warm_kernels.py --done $$warmed & warm=$$!; \
-	SUSPENSION_ENV_WARMING_KERNELS="$$warm $$warmed" $(BIN)/python -m pytest -q $(XDIST) -m "not slow"; rc=$$?; \
+	SUSPENSION_ENV_WARMING_KERNELS="$$warm $$warmed" $(BIN)/python -m pytest -q $(XDIST) -m "not extended"; rc=$$?; \
 	wait $$warm; rm -f $$warmed; \
 	if [ $$rc -eq 5 ]; then echo "pytest collected no tests"; rc=0; fi; \
 	wait $$wheel; wrc=$$?; echo "=== the wheel test and the newest Gymnasium (make test-wheel), exit $$wrc:"; \
@@ -106,17 +106,17 @@ test:
 	tail -40 $(SITE_LOG); \
 	[ $$rc -eq 0 ] && [ $$wrc -eq 0 ] && [ $$src -eq 0 ]
 
-# The development loop (under 2 minutes on 2 cores): the suite without the slow tests and without the heavy ones,
-# the modules that start processes, servers or Ray, or train a policy (tests/conftest.py's HEAVY_MODULES; make test
+# The development loop (under 2 minutes on 2 cores): the suite without the slow tests (marked slow by tests/conftest.py's
+# SLOW: the modules that start processes, servers or Ray, or train a policy, and the tests of 10 s or more; make test
 # runs them); nor does it run the wheel test (with the newest Gymnasium) or the site's build.
 test-fast: install
-	$(BIN)/python -m pytest -q $(XDIST) -m "not slow and not heavy"
+	$(BIN)/python -m pytest -q $(XDIST) -m "not slow and not extended"
 
-# the tests marked slow (a sweep's SIGINT that races its first evaluation, a ray start cluster on the machine, the
+# the tests marked extended (a sweep's SIGINT that races its first evaluation, a ray start cluster on the machine, the
 # docs site's build and its browser test, each building the site): not in make test's main run, whose budget on CI
 # is 20 minutes
-test-slow: install
-	$(BIN)/python -m pytest -q $(XDIST) -m slow
+test-extended: install
+	$(BIN)/python -m pytest -q $(XDIST) -m extended
 
 # The site as make docs builds it (strict), into a temporary folder, then the tests of the built site on that build
 # (tests/docs: its pages, and in headless Chromium the search, the env tables, the pictures); make test runs this
@@ -125,7 +125,7 @@ SITE_TMP ?= $(or $(TMPDIR),/tmp)/suspension-env-site-test
 site-test: install browser
 	rm -rf $(SITE_TMP)
 	$(SPHINX) -q -d $(SITE_TMP)/doctrees docs $(SITE_TMP)/html
-	SUSPENSION_ENV_SITE=$(SITE_TMP)/html $(BIN)/python -m pytest -q -p no:cacheprovider -m slow tests/docs
+	SUSPENSION_ENV_SITE=$(SITE_TMP)/html $(BIN)/python -m pytest -q -p no:cacheprovider -m extended tests/docs
 
 # what the newest Gymnasium runs (make test-wheel, on the installed wheel): everything that touches Gymnasium's API
 # without Ray; not the kernel cache's test, which copies the package and the configs/ beside it as the checkout lays

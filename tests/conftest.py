@@ -85,11 +85,11 @@ LONGEST_FIRST = (
 )
 
 
-#: What ``make test-fast`` (``-m "not slow and not heavy"``) leaves out, marked ``heavy`` here (node id prefixes):
+#: What ``make test-fast`` (``-m "not slow and not extended"``) leaves out, marked ``slow`` here (node id prefixes):
 #: the modules that start processes, servers or Ray, or train a policy; and the tests that took 10 s or more on
 #: this machine (2 cores, load average 6-8): references integrated with solve_ivp, whole-episode videos, tuning and
 #: benchmark runs. ``make test`` runs them all.
-HEAVY = RAY_MODULES + (
+SLOW = RAY_MODULES + (
     # processes, servers, training
     "tests/agents/test_batched_ars.py", "tests/agents/test_callbacks.py", "tests/agents/test_fast_ppo.py",
     "tests/agents/test_imitation.py", "tests/agents/test_pretrained.py", "tests/agents/test_residual.py",
@@ -145,8 +145,8 @@ def pytest_collection_modifyitems(config, items):
         group = _group(item.nodeid)
         if group is not None:
             item.add_marker(pytest.mark.xdist_group(group))
-        if any(_matches(item.nodeid, prefix) for prefix in HEAVY):
-            item.add_marker(pytest.mark.heavy)
+        if any(_matches(item.nodeid, prefix) for prefix in SLOW):
+            item.add_marker(pytest.mark.slow)
         unit = "@" + group if group is not None else item.nodeid
         place = next((k for k, prefix in enumerate(LONGEST_FIRST)
                       if prefix == unit or _matches(item.nodeid, prefix)), len(LONGEST_FIRST))

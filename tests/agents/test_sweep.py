@@ -160,7 +160,7 @@ def test_the_shipped_sweep_config_is_valid():
                                                 "net_arch"}
 
 
-@pytest.mark.slow  # the SIGINT races the trial's first evaluation: it failed once here (make test-slow runs it)
+@pytest.mark.extended  # the SIGINT races the trial's first evaluation: it failed once here (make test-extended runs it)
 def test_a_sweep_interrupted_before_any_trial_reported_exits_130_and_resumes(tmp_path):
     """SIGINT while the first trial trains towards its first evaluation (at its last step, 2048): exit 130
     with the resume command, and the resume runs the sweep to its end."""

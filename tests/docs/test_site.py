@@ -104,12 +104,12 @@ def test_absolute_value_bars_are_text_not_substitutions():
                      "| a | b |", "``|x|`` stays"]
 
 
-@pytest.mark.slow
+@pytest.mark.extended
 def test_the_site_builds_without_a_warning(built_site):
     """``make docs``'s build (``sphinx-build -W --keep-going -n -b html docs ...``, tests/docs/conftest.py): every
     warning and every broken cross-reference fails it. A clean build took 54-105 s on this machine (2 cores shared
-    with other work; some 11 s of it import the modules autodoc documents), hence slow: ``make test`` builds the
-    site beside the main suite and runs this test on that build (``make site-test``); ``make test-slow`` builds it
+    with other work; some 11 s of it import the modules autodoc documents), hence extended: ``make test`` builds the
+    site beside the main suite and runs this test on that build (``make site-test``); ``make test-extended`` builds it
     here."""
     out = built_site
     index, envs = out / "index.html", out / "envs.html"

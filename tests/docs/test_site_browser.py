@@ -5,7 +5,7 @@ page finds the env, each env's section shows its observation table, whose sensor
 the env's own observation space, and every picture of the pages that have them loads. The site comes from the
 ``built_site`` fixture (tests/docs/conftest.py): ``make test`` builds it beside the main suite and runs this
 module on that build (``make site-test``, a few seconds); alone it builds the site first (about 1-2 minutes on
-this machine), hence ``slow``. Without Chromium or Playwright it skips, saying why (a failure under CI).
+this machine), hence ``extended``. Without Chromium or Playwright it skips, saying why (a failure under CI).
 """
 
 from __future__ import annotations
@@ -23,7 +23,7 @@ import suspension_env  # noqa: F401  (registers the env ids)
 
 from ..app.test_browser import chromium_page
 
-pytestmark = pytest.mark.slow
+pytestmark = pytest.mark.extended
 
 #: env class (its section's id on envs.html) -> registered id
 ENVS = {

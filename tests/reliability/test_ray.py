@@ -1,5 +1,5 @@
 """Ray beyond the embedded default (each test starts Ray nodes with ``ray start``, as docs/ray_cluster.md does;
-about 2 minutes each; the first is marked slow): a ``ray start`` cluster on the machine does not capture the
+about 2 minutes each; the first is marked extended): a ``ray start`` cluster on the machine does not capture the
 default embedded mode, ``--address`` joins it, and a sweep over two nodes (head 127.0.0.1, worker 127.0.0.2,
 token authentication on) survives the death of the worker node: its trial is retried from its checkpoint on the
 head, and no finished trial is lost.
@@ -134,7 +134,7 @@ def run(args: list[str], env: dict[str, str], timeout: float = 900) -> subproces
     return subprocess.run([sys.executable, *args], cwd=ROOT, env=env, capture_output=True, text=True, timeout=timeout)
 
 
-@pytest.mark.slow  # 100-160 s: make test-slow (make test keeps its 20-minute budget with the two-node sweep below)
+@pytest.mark.extended  # 100-160 s: make test-extended (make test keeps its 20-minute budget with the two-node sweep below)
 def test_a_ray_start_cluster_on_the_machine_leaves_the_default_embedded_and_address_joins_it(head, tmp_path):
     """With a `ray start` cluster recorded on this machine (what a bare ray.init() would join), the default
     starts a Ray of its own (it passes num_cpus, which joining refuses) and --address joins the cluster."""
