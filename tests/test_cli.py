@@ -105,3 +105,17 @@ def test_help_names_the_units(capsys):
 def test_side_and_point_errors(argv, needle, capsys):
     assert main(argv) == 2
     assert needle in capsys.readouterr().err
+
+
+def test_every_subcommands_help_prints_its_percent_signs_once():
+    """argparse formats only help strings with ``%``; a description's ``%%`` would print as ``%%``."""
+    import argparse
+
+    from suspension_env.cli import build_parser
+
+    parser = build_parser()
+    (sub,) = [a for a in parser._actions if isinstance(a, argparse._SubParsersAction)]
+    assert len(sub.choices) >= 8
+    for name, p in sub.choices.items():
+        assert "%%" not in p.format_help(), name
+    assert "paired 95 % intervals" in " ".join(sub.choices["benchmark"].format_help().split())

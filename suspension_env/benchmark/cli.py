@@ -127,7 +127,7 @@ def add_benchmark_parser(subparsers: Any) -> None:
         "benchmark", help="score a policy on the task suite's held-out episodes (0 = passive, 100 = best reference)",
         description="Run the task suite's frozen protocol (each task's held-out episodes) for a policy and score it "
                     "per task against passive (0) and the best classical reference of its information class "
-                    f"(100), with paired 95 %% intervals and rliable-style aggregates. Tasks: {', '.join(task_names())}.")
+                    f"(100), with paired 95 % intervals and rliable-style aggregates. Tasks: {', '.join(task_names())}.")
     p.add_argument("--policy", default=None,
                    help="a baseline name, pretrained:<name>, a model file or a Python factory package.module:function; "
                         "several comma-separated are the training seeds of one policy; or task=P[+P2];task2=... per "
