@@ -6,8 +6,10 @@ Cases (issue 25):
 - **(a)** ``quarter_active``: PPO until the held-out return (``quarter_class_c-v1``: 32 episodes from seed
   9 000 000) of the shipped ``quarter_active`` policy (SB3's PPO, ``configs/train/quarter_active.yaml``, 1 M
   steps). **before** is that config, SB3's PPO on 16 cars; **after** is ``configs/train/quarter_active_fast.yaml``
-  (:class:`suspension_env.agents.fast_ppo.FastPPO`: the batched rollout on 64 cars, its settings in the config's header). The
-  two are configs of this tree (SB3's PPO path is today's trainer, unchanged).
+  (:class:`suspension_env.agents.fast_ppo.FastPPO`: the batched rollout on 64 cars, its settings in the config's header);
+  beside it, the batched ARS of ``configs/train/quarter_active_ars.yaml`` (a linear policy on the same
+  sensors, a residual on passive, 32 cars: :mod:`suspension_env.agents.batched_ars`). All are configs of this tree
+  (SB3's PPO path is today's trainer, unchanged).
 - **(b)** ``quarter_severe``: ``configs/train/quarter_severe_ars.yaml`` (ARS, a linear residual on the textbook
   LQR) until the held-out return (``quarter_severe-v1``: 32 episodes from seed 9 003 000) of the policy the
   before tree ships as ``quarter_severe`` (trained so, 1.02 M steps).
@@ -76,10 +78,11 @@ class Case:
     after: str  #: the after run's training config
     drop: tuple[str, ...] = ()  #: config keys the after run drops, to train what the before run trains
     before_tree: bool = True  #: the before run is ``--before REV``'s tree (False: this tree, a config of its own)
+    others: tuple[str, ...] = ()  #: more after configs of this tree, each run and reported beside ``after``
 
 
 CASES = {"a": Case("quarter_class_c-v1", "suspension_env/pretrained/quarter_active.zip", "quarter_active",
-                   "quarter_active_fast", before_tree=False),
+                   "quarter_active_ars", before_tree=False, others=("quarter_active_fast",)),
          "b": Case("quarter_severe-v1", "suspension_env/pretrained/quarter_severe.zip", "quarter_severe_ars",
                    "quarter_severe_ars", ("policy_base_kwargs",))}
 
@@ -169,7 +172,7 @@ def one_run(case: str, label: str, seed: int, tree: Path, config: str, target: f
             budget: float) -> dict:
     """One training run of a case and the first of its checkpoints that reaches the target (a result row)."""
     c = CASES[case]
-    run_dir = tmp / f"{case}-{label}-{seed}"
+    run_dir = tmp / f"{case}-{label}-{Path(config).stem}-{seed}"
     load = os.getloadavg()[0]
     run = run_training(tree, config_file(tree, config, c.drop if label == "after" else (), tmp), seed, run_dir,
                        budget)
@@ -178,7 +181,7 @@ def one_run(case: str, label: str, seed: int, tree: Path, config: str, target: f
         raise SystemExit(f"{label} run of {config} failed (exit {run['rc']})")
     points = checkpoints(run_dir, run["t0"])
     hit = first_reaching(c.task, points, target)
-    row = {"case": case, "variant": label, "seed": seed, **hit, "wall": run["wall"],
+    row = {"case": case, "variant": label, "config": config, "seed": seed, **hit, "wall": run["wall"],
            "steps_per_s": points[-1][0] / max(points[-1][1], 1e-9) if points else 0.0,
            "load": (load + os.getloadavg()[0]) / 2}
     reached = (f"reached at {hit['steps']} steps, {hit['seconds']:.0f} s ({hit['return']:.1f})"
@@ -298,22 +301,27 @@ def main(argv: list[str] | None = None) -> int:
             print(f"({case}) {c.before} -> {c.after} on {c.task}: target {target:.1f} (the held-out return of the "
                   f"before tree's {c.target})", flush=True)
             for seed in seeds:
-                for label, tree, config in (("before", before, c.before), ("after", ROOT, c.after)):
+                runs = [("before", before, c.before)] + [("after", ROOT, a) for a in (c.after, *c.others)]
+                for label, tree, config in runs:
                     rows.append(one_run(case, label, seed, tree, config, target, Path(tmp), args.budget))
-    print("\n| case | seed | before: s to target | after: s to target | before / after | steps to target before | "
-          "after | steps/s before | after | load average |")
-    print("|---|---|---|---|---|---|---|---|---|---|")
+    print("\n| case | after | seed | before: s to target | after: s to target | before / after | steps to target "
+          "before | after | steps/s before | after | load average |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|")
     for case in cases:
-        runs = {v: [r for r in rows if (r["case"], r["variant"]) == (case, v)] for v in ("before", "after")}
-        lines = [(str(seed), *(next(r for r in runs[v] if r["seed"] == seed) for v in ("before", "after")))
-                 for seed in seeds]
-        if len(seeds) > 1:
-            lines.append(("median", median_row(runs["before"]), median_row(runs["after"])))
-        for label, b, a in lines:
-            ratio = (f"{b['seconds'] / a['seconds']:.1f}x" if b["seconds"] is not None and a["seconds"] is not None
-                     else "n/a")
-            print(f"| ({case}) | {label} | {seconds(b)} | {seconds(a)} | {ratio} | {steps(b)} | {steps(a)} | "
-                  f"{b['steps_per_s']:.0f} | {a['steps_per_s']:.0f} | {b['load']:.1f} / {a['load']:.1f} |")
+        c = CASES[case]
+        before_rows = [r for r in rows if (r["case"], r["variant"]) == (case, "before")]
+        for after in (c.after, *c.others):
+            after_rows = [r for r in rows if (r["case"], r["variant"], r["config"]) == (case, "after", after)]
+            lines = [(str(seed), next(r for r in before_rows if r["seed"] == seed),
+                      next(r for r in after_rows if r["seed"] == seed)) for seed in seeds]
+            if len(seeds) > 1:
+                lines.append(("median", median_row(before_rows), median_row(after_rows)))
+            for label, b, a in lines:
+                ratio = (f"{b['seconds'] / a['seconds']:.1f}x" if b["seconds"] is not None and a["seconds"] is not None
+                         else "n/a")
+                print(f"| ({case}) | {after} | {label} | {seconds(b)} | {seconds(a)} | {ratio} | {steps(b)} | "
+                      f"{steps(a)} | {b['steps_per_s']:.0f} | {a['steps_per_s']:.0f} | {b['load']:.1f} / "
+                      f"{a['load']:.1f} |")
     return 0
 
 
