@@ -2,9 +2,17 @@ name: full_active
 env_id: suspension_env/FullCar-v0
 env:
   config: full_class_c
+train_env: null
 algorithm: PPO
+policy_base: null
+policy_base_kwargs: null
+imitation: null
+frame_stack: 1
 timesteps: 3002368
-training_seconds: 341.7
-seeding: offset
-retrain: python train.py --config configs/train/full_active.yaml --run-dir runs/pretrain/full_active
-  && python -m suspension_env.agents.pretrained runs/pretrain/full_active full_active
+status: completed
+best_model_timesteps: 983040
+training_seconds: 1184.7
+seeding: independent
+retrain: python train.py --config configs/train/full_active.yaml --seed 0 --run-dir
+  runs/pretrain/full_active && python -m suspension_env.agents.pretrained runs/pretrain/full_active
+  full_active

@@ -2,9 +2,17 @@ name: half_active
 env_id: suspension_env/HalfCar-v0
 env:
   config: half_class_c
+train_env: null
 algorithm: PPO
+policy_base: null
+policy_base_kwargs: null
+imitation: null
+frame_stack: 1
 timesteps: 3002368
-training_seconds: 578.2
-seeding: offset
-retrain: python train.py --config configs/train/half_active.yaml --run-dir runs/pretrain/half_active
-  && python -m suspension_env.agents.pretrained runs/pretrain/half_active half_active
+status: completed
+best_model_timesteps: 1146880
+training_seconds: 1159.5
+seeding: independent
+retrain: python train.py --config configs/train/half_active.yaml --seed 0 --run-dir
+  runs/pretrain/half_active && python -m suspension_env.agents.pretrained runs/pretrain/half_active
+  half_active

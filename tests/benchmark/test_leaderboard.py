@@ -21,10 +21,14 @@ def test_each_shipped_family_is_listed_under_the_task_its_card_trained_on():
     assert "quarter_preview" not in quarter
     # the half and the full car: their cards name the config, the env adds its own default weights; a state
     # observation (the wheelbase residuals') is the same task
-    assert families(get_task("half_class_c")) == {"half_active": ["pretrained:half_active"], "half_class_c_wheelbase": [
-        "pretrained:half_class_c_wheelbase", "pretrained:half_class_c_wheelbase_seed1",
-        "pretrained:half_class_c_wheelbase_seed2"]}
-    assert set(families(get_task("full_class_c"))) == {"full_active", "full_class_c_wheelbase"}
+    assert families(get_task("half_class_c")) == {
+        "half_active": ["pretrained:half_active", "pretrained:half_active_seed1", "pretrained:half_active_seed2"],
+        "half_class_c_wheelbase": ["pretrained:half_class_c_wheelbase", "pretrained:half_class_c_wheelbase_seed1",
+                                   "pretrained:half_class_c_wheelbase_seed2"]}
+    full = families(get_task("full_class_c"))
+    assert set(full) == {"full_active", "full_class_c_wheelbase"}
+    assert full["full_active"] == ["pretrained:full_active", "pretrained:full_active_seed1",
+                                   "pretrained:full_active_seed2"]
 
 
 def test_the_best_reference_of_a_class_scores_100_and_a_family_averages_its_runs(tmp_path, capsys):
