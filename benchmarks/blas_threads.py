@@ -9,16 +9,19 @@ NumPy's and SciPy's OpenBLAS start with (one thread per core); the one-thread ro
 machine is shared: the load average is printed with the figures (the cost of the second thread is its wait to
 be scheduled, so it grows with the load).
 
-Run: ``.venv/bin/python benchmarks/blas_threads.py [--repeats 5]``.
+Run: ``.venv/bin/python benchmarks/blas_threads.py [--repeats 5] [--out docs/measured/blas_threads.md]`` (``--out``: the
+table also written to a file, which ``docs/performance.md`` includes).
 """
 
 from __future__ import annotations
 
 import argparse
+import datetime
 import os
 import statistics
 import time
 from collections.abc import Callable
+from pathlib import Path
 
 import numpy as np
 import scipy.linalg
@@ -62,24 +65,32 @@ def timed(f: Callable[[], object]) -> float:
 def main(argv: list[str] | None = None) -> int:
     p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     p.add_argument("--repeats", type=int, default=5, help="interleaved rounds (default 5)")
+    p.add_argument("--out", type=Path, metavar="FILE", help="also write the table (Markdown) to FILE")
     args = p.parse_args(argv)
     if args.repeats < 1:
         p.error("--repeats must be >= 1")
     leave_blas_threads()  # this script sets the threads itself
     work = cases()
     blas = [(i["filepath"].rsplit("/", 1)[-1], i["num_threads"]) for i in threadpool_info() if i["user_api"] == "blas"]
-    print(f"BLAS libraries (default threads): {blas}; load average {os.getloadavg()[0]:.1f}")
+    load = os.getloadavg()[0]
+    print(f"BLAS libraries (default threads): {blas}; load average {load:.1f}")
     times: dict[str, dict[str, list[float]]] = {name: {"default": [], "one": []} for name in work}
     for _ in range(args.repeats):
         for name, f in work.items():
             times[name]["default"].append(timed(f))
             with threadpool_limits(limits=1, user_api="blas"):
                 times[name]["one"].append(timed(f))
-    print(f"\n| medians of {args.repeats} | default threads | one thread | default / one |\n|---|---|---|---|")
+    lines = [f"| medians of {args.repeats} | default threads | one thread | default / one |", "|---|---|---|---|"]
     for name, t in times.items():
         d, o = statistics.median(t["default"]), statistics.median(t["one"])
-        print(f"| {name} | {d * 1e3:.2f} ms | {o * 1e3:.2f} ms | {d / o:.1f} x |")
-    print(f"\nload average after: {os.getloadavg()[0]:.1f}")
+        lines.append(f"| {name} | {d * 1e3:.2f} ms | {o * 1e3:.2f} ms | {d / o:.1f} x |")
+    table = "\n".join(lines)
+    print("\n" + table + f"\n\nload average after: {os.getloadavg()[0]:.1f}")
+    if args.out:
+        threads = ", ".join(f"{name} {n}" for name, n in blas)
+        args.out.write_text(f"`benchmarks/blas_threads.py --repeats {args.repeats}`, {datetime.date.today()}, 2 cores, "
+                            f"load average {load:.1f} to {os.getloadavg()[0]:.1f}; default threads: {threads}\n\n"
+                            + table + "\n")
     return 0
 
 

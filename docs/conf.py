@@ -26,8 +26,9 @@ release = version = suspension_env.__version__
 extensions = ["myst_parser", "sphinx.ext.autodoc", "sphinx.ext.napoleon"]
 source_suffix = {".md": "markdown", ".rst": "restructuredtext"}
 root_doc = "index"
-# docs/leaderboard/*.md are generated (benchmarks/leaderboard.py) and included by benchmark.md, not pages
-exclude_patterns = ["_build", "leaderboard/*.md"]
+# docs/leaderboard/*.md are generated (benchmarks/leaderboard.py) and included by benchmark.md, and docs/measured/*.md
+# by the benchmarks that measure them (each names its script) and included by the pages: not pages of their own
+exclude_patterns = ["_build", "leaderboard/*.md", "measured/*.md"]
 
 myst_enable_extensions = ["colon_fence"]
 myst_heading_anchors = 3  # [text](page.md#a-heading) links, as GitHub renders them
