@@ -40,7 +40,8 @@ Afterwards this process evaluates the checkpoints in order, each on the same hel
 (``suspension_env.evaluation.evaluate``), until one reaches the target. Held-out episodes only measure here:
 nothing is selected, tuned or trained on them.
 
-Run: ``.venv/bin/python benchmarks/time_to_policy.py --cases a,b`` (about 20 minutes on 2 cores with the
+Run: ``.venv/bin/python benchmarks/time_to_policy.py --cases a,b [--out FILE]`` (``--out``: the table also written to
+FILE, as docs/measured/time_to_policy_a.md, which docs/performance.md includes; about 20 minutes on 2 cores with the
 defaults: (b)'s before run takes most of its 600 s budget, (a)'s about 150 s). The variants tried for (a)'s
 after config: ``--cases a --variants benchmarks/time_to_policy_variants.json`` (about 15 minutes at load 3; 40 at
 load 8).
@@ -275,6 +276,8 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--variants", help="a JSON file of variants of the case's after config to choose among on the "
                                       "evaluation episodes (see the module docstring); one case")
     p.add_argument("--variant-steps", type=int, default=786_432, help="timesteps of each variant run (default 786432)")
+    p.add_argument("--out", type=Path, metavar="FILE", help="also write the before/after table (Markdown) to FILE, "
+                                                            "with the command, the date and the targets")
     args = p.parse_args(argv)
     seeds = [int(s) for s in args.seeds.split(",")]
     if args.variants is not None:
@@ -291,6 +294,7 @@ def main(argv: list[str] | None = None) -> int:
     if unknown:
         p.error(f"--cases: unknown {unknown}; allowed: {sorted(CASES)}")
     rows = []
+    targets: dict[str, float] = {}
     revisions = {"before": args.before} if any(CASES[c].before_tree for c in cases) else {}
     with worktrees(revisions) as (_, made), tempfile.TemporaryDirectory() as tmp:
         for case in cases:
@@ -298,15 +302,15 @@ def main(argv: list[str] | None = None) -> int:
             before = made["before"] if c.before_tree else ROOT
             target_policy = str(before / c.target)
             target = heldout_returns(c.task, [target_policy])[target_policy]
+            targets[case] = target
             print(f"({case}) {c.before} -> {c.after} on {c.task}: target {target:.1f} (the held-out return of the "
                   f"before tree's {c.target})", flush=True)
             for seed in seeds:
                 runs = [("before", before, c.before)] + [("after", ROOT, a) for a in (c.after, *c.others)]
                 for label, tree, config in runs:
                     rows.append(one_run(case, label, seed, tree, config, target, Path(tmp), args.budget))
-    print("\n| case | after | seed | before: s to target | after: s to target | before / after | steps to target "
-          "before | after | steps/s before | after | load average |")
-    print("|---|---|---|---|---|---|---|---|---|---|---|")
+    table = ["| case | after | seed | before: s to target | after: s to target | before / after | steps to target "
+             "before | after | steps/s before | after | load average |", "|---|---|---|---|---|---|---|---|---|---|---|"]
     for case in cases:
         c = CASES[case]
         before_rows = [r for r in rows if (r["case"], r["variant"]) == (case, "before")]
@@ -319,9 +323,15 @@ def main(argv: list[str] | None = None) -> int:
             for label, b, a in lines:
                 ratio = (f"{b['seconds'] / a['seconds']:.1f}x" if b["seconds"] is not None and a["seconds"] is not None
                          else "n/a")
-                print(f"| ({case}) | {after} | {label} | {seconds(b)} | {seconds(a)} | {ratio} | {steps(b)} | "
-                      f"{steps(a)} | {b['steps_per_s']:.0f} | {a['steps_per_s']:.0f} | {b['load']:.1f} / "
-                      f"{a['load']:.1f} |")
+                table.append(f"| ({case}) | {after} | {label} | {seconds(b)} | {seconds(a)} | {ratio} | {steps(b)} | "
+                             f"{steps(a)} | {b['steps_per_s']:.0f} | {a['steps_per_s']:.0f} | {b['load']:.1f} / "
+                             f"{a['load']:.1f} |")
+    print("\n" + "\n".join(table))
+    if args.out:
+        command = " ".join(["benchmarks/time_to_policy.py", *(argv if argv is not None else sys.argv[1:])])
+        head = (f"`{command}`, {time.strftime('%Y-%m-%d')}, 2 cores; targets (the before tree's shipped model's "
+                f"held-out return): " + "; ".join(f"({c}) {v:.1f}" for c, v in targets.items()))
+        args.out.write_text(head + "\n\n" + "\n".join(table) + "\n")
     return 0
 
 

@@ -3,8 +3,9 @@
 # acceleration): the best memoryless linear output feedback ARS finds, as a residual on passive (started at
 # zero force); 16 random directions per iteration, each tried + and - on one episode, the 8 best make the
 # step, each return measured against passive on the same road (reward_over_base).
-# Wall clock: no shipped run measures it (benchmarks/training_cost.py lists it without numbers); expect it over a
-# minute: 1 M ARS steps of the passive-based linear policy.
+# Wall clock: within issue 25's minute on this 2-core machine: 1 M steps took 39 s at a load average of 13 (its
+# periodic evaluations included); it reaches the shipped PPO policy's held-out return after 96-160 k steps, 5-6 s
+# from launch on the quiet machine (benchmarks/time_to_policy.py, case (a); docs/performance.md).
 env_id: suspension_env/QuarterCar-v0
 env: {config: quarter_class_c}
 algorithm: ARS
