@@ -95,7 +95,7 @@ def task_board(task: TaskSpec, episodes: int | None = None, seed: int | None = N
                         "score": float(np.mean([x for x, _ in run_scores])), "score_ci": score_ci, "bar": b,
                         "run_scores": [x for x, _ in run_scores], "run_returns": run_means,
                         "seeding": sorted({str(pretrained_card(s.split(':', 1)[1]).get("seeding")) for s in specs})})
-    entries.sort(key=lambda e: -e["score"])
+    entries.sort(key=lambda e: (-e["score"], e["name"]))  # ties (each bar scores 100 exactly) by name
     frozen = n == task.episodes and first == task.heldout_seed
     return {"task": task.id, "tests": task.tests, "protocol": "frozen" if frozen else
             f"exploration: {n} episodes from seed {first}", "episodes": n, "seed": first,
