@@ -3,11 +3,12 @@
 The models' matrix exponentials (:mod:`suspension_env.models.stepper`, Van Loan's discretisation of the LQR
 costs) and the Riccati and Lyapunov solutions of the LQR and the MPC (:mod:`scipy.linalg`) work on matrices of a
 few dozen rows, on OpenBLAS, which NumPy and SciPy ship with one thread per core. A threaded call on such a
-matrix waits for a second thread to be scheduled, and on a busy machine that wait is most of its cost: measured
-here at a load average of 11 on 2 cores (``benchmarks/blas_threads.py``, one process, one thread then two), 72
-matrix exponentials of 12 x 12 took 1.1 ms with one OpenBLAS thread and 850 ms with two; a discrete Riccati
-solution of 12 states 1.2 ms against 24.6 ms. On a quiet machine one thread is as fast on these sizes: no
-product of the package's own is large enough to gain from a second (its batched physics runs in Numba).
+matrix waits for a second thread to be scheduled, and on a busy machine that wait is most of its cost:
+``benchmarks/blas_threads.py`` (one process, default threads and one thread interleaved; its tables are in
+``docs/performance.md``) measured at a load average of 12 on 2 cores ``quarter_severe``'s transition tables in 219 ms
+with OpenBLAS's two threads against 1.2 ms with one, 72 matrix exponentials of 12 x 12 in 883 ms against 9.7 ms. On
+a quiet machine one thread is as fast on these sizes (1.0-1.1 x): no product of the package's own is large enough to
+gain from a second (its batched physics runs in Numba).
 
 So the first design or discretisation of a process calls :func:`one_blas_thread`, which sets every OpenBLAS
 (and other BLAS) that threadpoolctl finds loaded to one thread for the rest of the process, once. A process

@@ -36,7 +36,7 @@ def fingerprint(a: Any) -> list[float]:
 
 
 def assert_same(measured: dict[str, list[float]], pinned: dict[str, list[float]]) -> None:
-    """Every pinned fingerprint equal within ``RTOL`` (an absolute 1e-12 m for sums that cancel to about zero)."""
+    """Every pinned fingerprint equal within ``RTOL`` (and an absolute 1e-12, for values that cancel to about zero)."""
     assert measured.keys() == pinned.keys()
     for key in pinned:
         np.testing.assert_allclose(measured[key], pinned[key], rtol=RTOL, atol=1e-12, err_msg=key)
@@ -92,7 +92,7 @@ def heldout_road_fingerprints(name: str) -> dict[str, list[float]]:
     return pins
 
 
-#: the pins' names, and the commit each was written on
+#: the fixed roads pinned in the vector env too, and the tasks whose first held-out road is pinned
 VECTOR_PINS = ("quarter_severe", "report_bump", "fixed_course")
 HELDOUT_PINS = ("quarter_severe", "half_class_c", "full_class_c")
 
