@@ -4,6 +4,7 @@ its keys, the metric, the search algorithm and scheduler, and the resources of a
 Example::
 
     base: quarter_active                  # a training config: a name in configs/train or a YAML path
+    set: {eval.frequency: 20000}          # optional: dotted keys fixed on the base for every trial
     timesteps: 200000                     # every trial's budget (optional: the base config's)
     search_space:                         # dotted training-config keys
       hyperparameters.learning_rate: {loguniform: [1.0e-4, 1.0e-3]}
@@ -99,6 +100,7 @@ class SweepConfig:
     cpus_per_trial: int = 1
     max_failures: int = 2
     timesteps: int | None = None
+    fixed: dict[str, Any] = field(default_factory=dict)  # the ``set`` keys, already applied to ``base``
     notes: tuple[str, ...] = field(default=())  # what the loader adjusted, said to the user
 
     @property
@@ -128,17 +130,23 @@ def set_dotted(data: dict[str, Any], key: str, value: Any) -> None:
     node[last] = list(value) if isinstance(value, tuple) else value
 
 
-def dimension(key: str, spec: Any) -> Dimension:
-    """A search-space entry ``{kind: args}``, checked."""
-    name = f"search_space.{key}"
+def check_key(name: str, key: str) -> None:
+    """A dotted training-config key of ``search_space`` or ``set`` (``name``: how the error names it): a field
+    of the training config, one key deep in a section (``hyperparameters.learning_rate``), else ``ValueError``."""
     top = key.split(".")[0]
     valid = [f.name for f in dataclasses.fields(TrainConfig)]
     if top not in valid:
         raise ValueError(f"{name}: {top!r} is not a training config key; valid keys: {valid}")
     if top in SECTIONS and "." not in key:
-        raise ValueError(f"{name}: {top!r} is a section; sweep one of its keys ({top}.<key>)")
+        raise ValueError(f"{name}: {top!r} is a section; give one of its keys ({top}.<key>)")
     if top not in SECTIONS and "." in key:
         raise ValueError(f"{name}: {top!r} has no sub-keys")
+
+
+def dimension(key: str, spec: Any) -> Dimension:
+    """A search-space entry ``{kind: args}``, checked."""
+    name = f"search_space.{key}"
+    check_key(name, key)
     if not isinstance(spec, dict) or len(spec) != 1:
         raise ValueError(f"{name} must be a mapping with one of {list(DISTRIBUTIONS)}, got {spec!r}")
     (kind, args), = spec.items()
@@ -162,7 +170,7 @@ def dimension(key: str, spec: Any) -> Dimension:
     return Dimension(key, kind, values)
 
 
-_KEYS = ("base", "timesteps", "search_space", "metric", "mode", "search", "scheduler", "num_samples",
+_KEYS = ("base", "set", "timesteps", "search_space", "metric", "mode", "search", "scheduler", "num_samples",
          "max_concurrent", "cpus_per_trial", "max_failures")
 
 
@@ -183,6 +191,16 @@ def sweep_config(source: str | Path | dict[str, Any], timesteps: int | None = No
     if not isinstance(space, dict) or not space:
         raise ValueError(f"search_space must be a mapping of training-config keys to distributions, got {space!r}")
     dims = tuple(dimension(str(k), v) for k, v in space.items())
+    fixed = data.get("set")
+    if fixed is not None:
+        if not isinstance(fixed, dict):
+            raise TypeError(f"set must be a mapping of dotted training-config keys to values, got "
+                            f"{type(fixed).__name__} {fixed!r}")
+        for key, value in fixed.items():
+            check_key(f"set.{key}", str(key))
+            if str(key) in space:
+                raise ValueError(f"set.{key}: the key is also in search_space; fix it or sweep it, not both")
+            set_dotted(base, str(key), value)
     grids = [d.key for d in dims if d.kind == "grid"]
     search = data.get("search", "random")
     if search not in SEARCHES:
@@ -213,7 +231,7 @@ def sweep_config(source: str | Path | dict[str, Any], timesteps: int | None = No
     given = {"timesteps": timesteps, "num_samples": num_samples, "max_concurrent": max_concurrent}
     merged = {k: (given[k] if given.get(k) is not None else data.get(k)) for k in given}
     cfg = SweepConfig(
-        base=base, base_name=base_name, dimensions=dims, metric=metric, mode=mode, search=search,
+        base=base, base_name=base_name, fixed=dict(fixed or {}), dimensions=dims, metric=metric, mode=mode, search=search,
         scheduler=scheduler,
         num_samples=check_int("num_samples", merged["num_samples"] if merged["num_samples"] is not None else 1, 1),
         max_concurrent=check_int("max_concurrent", merged["max_concurrent"] if merged["max_concurrent"] is not None
@@ -283,7 +301,7 @@ def check_space(cfg: SweepConfig) -> TrainConfig:
     try:
         _point(cfg, {}, check_env)
     except ValueError as exc:
-        raise ValueError(f"base ({cfg.base_name}): {exc}") from None
+        raise ValueError(f"base ({cfg.base_name}{f' with set {cfg.fixed}' if cfg.fixed else ''}): {exc}") from None
     for d in cfg.dimensions:
         for value in d.points():
             try:

@@ -220,7 +220,7 @@ def write_results(cfg: SweepConfig, rows: list[dict[str, Any]], out: Path, finis
     data = best_config(cfg, best)
     train_config(data)  # what best.yaml holds is a valid training config
     header = (f"# The best configuration of the sweep in {out} ({cfg.metric} {best['mean']:.2f} over {best['n']} "
-              f"trial(s)): {cfg.base_name} with the swept values below.\n")
+              f"trial(s)): {cfg.base_name}{f' with set {cfg.fixed}' if cfg.fixed else ''} with the swept values below.\n")
     (out / "best.yaml").write_text(header + yaml.safe_dump(data, sort_keys=False))
     return SweepResult(out, rows, {k: v for k, v in best.items() if k not in ("trials",)}, out / "best.yaml",
                        finished=finished)

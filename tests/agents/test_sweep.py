@@ -64,6 +64,26 @@ def test_a_bad_sweep_config_is_refused_by_name(tmp_path, change, needle):
         sweep_config(write_sweep(tmp_path, **change))
 
 
+@pytest.mark.parametrize("fixed, error, needle", [
+    ([1, 2], TypeError, r"set must be a mapping"),
+    ({"hyperparameters.n_stepz": 32}, ValueError, r"n_stepz"),
+    ({"learning_rate": 1e-3}, ValueError, r"set\.learning_rate: 'learning_rate' is not a training config key"),
+    ({"eval": {"frequency": 64}}, ValueError, r"set\.eval: 'eval' is a section"),
+    ({"hyperparameters.learning_rate": 1e-3}, ValueError, r"set\.hyperparameters\.learning_rate: .*also in search_space"),
+    ({"hyperparameters.n_steps": 0}, ValueError, r"base \(.*with set .*n_steps"),
+])
+def test_a_bad_set_is_refused_by_name(tmp_path, fixed, error, needle):
+    with pytest.raises(error, match=needle):
+        sweep_config(write_sweep(tmp_path, set=fixed))
+
+
+def test_set_fixes_base_keys_for_every_trial(tmp_path):
+    cfg = sweep_config(write_sweep(tmp_path, set={"hyperparameters.n_steps": 32, "eval.frequency": 256}))
+    trial = cfg.trial_config({"hyperparameters.learning_rate": 5e-4})
+    assert (trial.hyperparameters["n_steps"], trial.eval.frequency) == (32, 256)  # BASE: 16 and 128
+    assert trial.hyperparameters["batch_size"] == 32 and trial.eval.episodes == 2  # the rest of BASE kept
+
+
 @pytest.mark.parametrize("space, needle", [
     # a value past the first: every choice and grid value, both bounds of a range, and the type it draws
     ({"hyperparameters.n_steps": {"uniform": [16, 64]}}, r"search_space\.hyperparameters\.n_steps: uniform draws real"),
@@ -158,6 +178,9 @@ def test_the_shipped_sweep_config_is_valid():
     assert cfg.grid is not None and cfg.grid.key == "seed" and len(cfg.grid.values) == 3
     assert {d.key for d in cfg.dimensions} >= {"hyperparameters.learning_rate", "hyperparameters.ent_coef",
                                                 "net_arch"}
+    trial = cfg.trial_config({})
+    # its header's promise: 12 periodic evaluations a trial (ASHA's clock: rungs after the 4th and the 8th)
+    assert cfg.timesteps == 12 * trial.eval.frequency and cfg.scheduler.grace_period == 4
 
 
 @pytest.mark.extended  # the SIGINT races the trial's first evaluation: it failed once here (make test-extended runs it)
