@@ -295,6 +295,15 @@ def _run(folder: RunFolder, cfg: TrainConfig, resume: _Resume | None, changes: d
         finally:
             if bar is not None and getattr(bar, "pbar", None) is not None:
                 bar.pbar.close()
+    if not remaining and resume is not None and ckpt is not None and not checkpoint.interrupted:
+        # resumed at its last step from a checkpoint written before that step's evaluation (a stop between the two):
+        # the evaluation the schedule owes, once, so the run's record (and a sweep's report) has no gap
+        every = max(1, cfg.eval.frequency // cfg.num_envs) * cfg.num_envs
+        due = model.num_timesteps // every * every
+        done = list(evaluation_cb.evaluations_timesteps)
+        if due > 0 and (not done or done[-1] < due):
+            evaluation_cb.init_callback(model)
+            evaluation_cb.evaluate_now()
     interrupts.deferred = False  # nothing is left to checkpoint: a signal from here stops the run at once
     final = save_checkpoint(model, folder.final, "model", replay_buffer=False)
     close_envs()

@@ -107,6 +107,9 @@ def _tuner_parts(cfg: SweepConfig, config_path: str, out: Path) -> tuple[Any, di
     # the ConcurrencyLimiter above limits a searcher; max_concurrent_trials as well would only be ignored (warned)
     tune_config = tune.TuneConfig(metric=cfg.metric, mode=cfg.mode, search_alg=search_alg, scheduler=scheduler,
                                   num_samples=samples,
+                                  # a trial's worker goes on to the next trial: its imports (torch, SB3, the env,
+                                  # about 3 s) and Ray's start of an actor are paid once per worker, not per trial
+                                  reuse_actors=True,
                                   max_concurrent_trials=cfg.max_concurrent if search_alg is None else None,
                                   trial_dirname_creator=lambda trial: f"trial_{trial.trial_id}")
     run_config = tune.RunConfig(
@@ -178,8 +181,21 @@ def sweep(config: str | Path, out: str | Path, *, resume: bool = False, address:
         len(cfg.grid.values if cfg.grid is not None else ())
     # every trial the sweep asks for exists, ended (completed, stopped early or errored), and ran
     finished = (len(grid) >= expected and grid.num_terminated + grid.num_errors == len(grid)
-                and all(r["status"] != "no run" for r in rows))
+                and all(r["status"] != "no run" for r in rows) and _all_ended(out / EXPERIMENT))
     return write_results(cfg, rows, out, finished)
+
+
+def _all_ended(experiment: Path) -> bool:
+    """Whether every trial of the experiment's saved state ended (terminated or errored). With Ray's actors
+    reused from trial to trial, an interrupted sweep's ``ResultGrid`` counts the trial it interrupted as
+    terminated; the saved state, which ``--resume`` restores, has it still to run."""
+    from ray.tune import ExperimentAnalysis
+
+    try:
+        trials = ExperimentAnalysis(str(experiment)).trials
+    except (OSError, ValueError, RuntimeError):
+        return False  # no saved state to read: nothing says the sweep ended
+    return bool(trials) and all(t.status in ("TERMINATED", "ERROR") for t in trials)
 
 
 def _check_cpus(cfg: SweepConfig, address: str | None, num_cpus: int | None) -> None:

@@ -130,6 +130,26 @@ def test_a_resume_keeps_the_periodic_evaluations_on_their_timestep_grid(resumed)
         assert d["timesteps"].tolist() == [192, 384, 576, 768]
 
 
+def test_a_run_resumed_at_its_last_step_owes_the_evaluation_of_that_step(ppo_run, tmp_path):
+    """A stop between the last checkpoint and the evaluation of the same step (the shared run: 320 steps, its last
+    checkpoint at 320, evaluations at 192): here the evaluation grid is changed to every 160 steps, so the one at
+    320 is owed. ``--resume`` with no step left to train evaluates once at 320 (trains nothing)."""
+    import shutil
+
+    import numpy as np
+
+    run = tmp_path / "run"
+    shutil.copytree(ppo_run, run)
+    data = yaml.safe_load((run / "config.yaml").read_text())
+    data["eval"]["frequency"] = 160
+    (run / "config.yaml").write_text(yaml.safe_dump(data))
+    res = run_train("--resume", str(run), "--no-evaluation")
+    assert res.returncode == 0, res.stderr
+    with np.load(run / "best" / "evaluations.npz") as d:
+        assert d["timesteps"].tolist() == [192, 320]
+    assert json.loads((run / "status.json").read_text())["timesteps"] == 320
+
+
 def test_sigint_saves_a_usable_checkpoint(tmp_path):
     run = tmp_path / "run"
     cfg = tiny_config(tmp_path, timesteps=200_000)
