@@ -433,10 +433,30 @@ def _short(commit: str) -> str:
     return _git("rev-parse", "--short", commit).stdout.strip()
 
 
+def own_agents(tree: Path) -> None:
+    """Make ``suspension_env.agents`` of a process run with ``PYTHONPATH=tree`` the tree's own ``agents/``.
+
+    The checkout's top-level ``agents/`` installs as ``suspension_env.agents`` (``package-dir``), and the editable
+    install maps that name to *this* checkout's folder with a finder of its own: with ``PYTHONPATH`` at another
+    tree, ``suspension_env`` came from that tree and ``suspension_env.agents`` (the trainers) from this one.
+    A link ``suspension_env/agents -> ../agents`` in the tree is found first. Checked in a fresh interpreter:
+    a tree whose ``suspension_env.agents`` still resolves elsewhere is an error."""
+    link = tree / "suspension_env" / "agents"
+    if (tree / "agents").is_dir() and not link.exists():
+        link.symlink_to(Path("..") / "agents", target_is_directory=True)
+    done = subprocess.run([sys.executable, "-c", "import suspension_env.agents as a; print(a.__file__)"], cwd=tree,
+                          env={**os.environ, "PYTHONPATH": str(tree)}, capture_output=True, text=True, timeout=120)
+    where = Path(done.stdout.strip()).resolve() if done.returncode == 0 else None
+    if where is None or tree.resolve() not in where.parents:
+        raise BenchError(f"the worktree {tree} imports suspension_env.agents from {where or done.stderr.strip()}, "
+                         "not its own agents/")
+
+
 @contextmanager
 def worktrees(revisions: dict[str, str]) -> Iterator[tuple[Path, dict[str, Path]]]:
     """A temporary folder with a detached ``git worktree`` per revision ({label: commit}), removed on exit
-    (``git worktree remove --force``), also on an error, Ctrl-C or SIGTERM."""
+    (``git worktree remove --force``), also on an error, Ctrl-C or SIGTERM. Each tree's processes import its
+    own trainers (:func:`own_agents`)."""
     tmp = Path(tempfile.mkdtemp(prefix="training_speed-"))
     added: list[Path] = []
 
@@ -451,6 +471,7 @@ def worktrees(revisions: dict[str, str]) -> Iterator[tuple[Path, dict[str, Path]
             path = tmp / label
             added.append(path)
             _git("worktree", "add", "--detach", str(path), commit)
+            own_agents(path)
             trees[label] = path
         yield tmp, trees
     finally:
