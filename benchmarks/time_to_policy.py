@@ -18,7 +18,13 @@ Cases (issue 25):
   batched evaluator, ``num_envs: 32``), on its config without ``policy_base_kwargs`` (this tree's config puts the
   residual on the tuned LQR, which starts above the target: the same task as before is the textbook base).
 
-(c) (the 12-trial sweep) is not measured here: its "after" trainer does not exist yet.
+- **(c)** the 12-trial sweep ``configs/sweeps/quarter_active_ppo.yaml`` (``suspension-env sweep``, an embedded
+  Ray on the 2 cores, 2 trials at a time), from the command's start to its ``best.yaml``. **before** is
+  ``--before-sweep REV`` (default ``84d4f15``, the last commit whose sweep trained SB3's PPO on 16 cars, 491 520
+  steps a trial, a Ray actor per trial) in a ``git worktree``; **after** is this tree (FastPPO trials of 393 216
+  steps, Ray's actors reused from trial to trial). Beside the time: the steps the trials trained and the best
+  configuration with its mean return over the 3 seeds on the evaluation episodes (the sweep's own metric: what
+  each sweep found).
 
 **Choosing the after config** (``--variants FILE``, a case whose before and after are this tree's: (a)): a JSON
 mapping of variant names to config keys merged over the case's after config (a section such as
@@ -40,7 +46,8 @@ Afterwards this process evaluates the checkpoints in order, each on the same hel
 (``suspension_env.evaluation.evaluate``), until one reaches the target. Held-out episodes only measure here:
 nothing is selected, tuned or trained on them.
 
-Run: ``.venv/bin/python benchmarks/time_to_policy.py --cases a,b [--out FILE]`` (``--out``: the table also written to
+Run: ``.venv/bin/python benchmarks/time_to_policy.py --cases a,b [--out FILE]`` (``--cases c --out FILE`` for the
+sweep, about 6 minutes) (``--out``: the table also written to
 FILE, as docs/measured/time_to_policy_a.md, which docs/performance.md includes; about 20 minutes on 2 cores with the
 defaults: (b)'s before run takes most of its 600 s budget, (a)'s about 150 s). The variants tried for (a)'s
 after config: ``--cases a --variants benchmarks/time_to_policy_variants.json`` (about 15 minutes at load 3; 40 at
@@ -86,6 +93,58 @@ CASES = {"a": Case("quarter_class_c-v1", "suspension_env/pretrained/quarter_acti
                    "quarter_active_ars", before_tree=False, others=("quarter_active_fast",)),
          "b": Case("quarter_severe-v1", "suspension_env/pretrained/quarter_severe.zip", "quarter_severe_ars",
                    "quarter_severe_ars", ("policy_base_kwargs",))}
+
+
+#: (c): the sweep config both trees run
+SWEEP = "quarter_active_ppo"
+
+
+def run_sweep(tree: Path, out: Path, budget: float) -> dict:
+    """``suspension-env sweep --config SWEEP --out out`` in ``tree`` (its own code, ``PYTHONPATH``); the seconds
+    from launch to ``best.yaml``, the trials' steps and the best configuration, from its files."""
+    import csv
+
+    env = {**os.environ, "PYTHONPATH": str(tree)}
+    cmd = [sys.executable, "-m", "suspension_env.cli", "sweep", "--config", SWEEP, "--out", str(out)]
+    load = os.getloadavg()[0]
+    t0 = time.time()
+    proc = subprocess.Popen(cmd, cwd=tree, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    try:
+        text, _ = proc.communicate(timeout=budget)
+    except subprocess.TimeoutExpired:
+        proc.send_signal(signal.SIGINT)
+        text, _ = proc.communicate(timeout=600)
+    wall = time.time() - t0
+    best = out / "best.yaml"
+    if proc.returncode != 0 or not best.is_file():
+        print(text[-3000:], file=sys.stderr)
+        raise SystemExit(f"the sweep in {tree} failed (exit {proc.returncode}) or wrote no best.yaml")
+    with (out / "results.csv").open(newline="") as f:
+        rows = list(csv.DictReader(f))
+    summary = (out / "summary.txt").read_text().splitlines()
+    top = next(line for line in summary if line.strip().startswith("1."))
+    return {"seconds": best.stat().st_mtime - t0, "wall": wall, "trials": len(rows),
+            "steps": sum(int(r["timesteps"]) for r in rows), "best": " ".join(top.split()[1:]),
+            "load": (load + os.getloadavg()[0]) / 2}
+
+
+def sweep_case(before_rev: str, budget: float) -> list[str]:
+    """(c): the sweep before (``before_rev``'s tree) then after (this tree); prints and returns the table."""
+    print(f"(c) the sweep {SWEEP}: before {before_rev}, after this tree; to best.yaml", flush=True)
+    results = {}
+    with worktrees({"before": before_rev}) as (_, made), tempfile.TemporaryDirectory() as tmp:
+        for label, tree in (("before", made["before"]), ("after", ROOT)):
+            results[label] = run_sweep(tree, Path(tmp) / label, budget)
+            r = results[label]
+            print(f"  {label}: best.yaml after {r['seconds']:.0f} s ({r['trials']} trials, {r['steps']} steps); "
+                  f"best {r['best']}; load average {r['load']:.1f}", flush=True)
+    b, a = results["before"], results["after"]
+    return ["| case | before: s to best.yaml | after | before / after | trials | steps trained, before | after "
+            "| best configuration, before (mean return over 3 seeds, evaluation episodes) | after | load average |",
+            "|---|---|---|---|---|---|---|---|---|---|",
+            f"| (c) | {b['seconds']:.0f} | {a['seconds']:.0f} | {b['seconds'] / a['seconds']:.1f}x | {b['trials']} / "
+            f"{a['trials']} | {b['steps']} | {a['steps']} | {b['best']} | {a['best']} | {b['load']:.1f} / "
+            f"{a['load']:.1f} |"]
 
 
 def config_file(tree: Path, config: str, drop: tuple[str, ...], folder: Path) -> str:
@@ -272,6 +331,8 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--cases", default="a,b", help=f"cases to run, of {sorted(CASES)} (default a,b)")
     p.add_argument("--seeds", default="0", help="training seeds, comma separated (default 0)")
     p.add_argument("--before", default="bd681ee", help="the commit of the 'before' trainer of (b) (default bd681ee)")
+    p.add_argument("--before-sweep", default="84d4f15", help="the commit of the 'before' sweep of (c) (default "
+                                                              "84d4f15)")
     p.add_argument("--budget", type=float, default=600.0, help="wall seconds per run before SIGINT (default 600)")
     p.add_argument("--variants", help="a JSON file of variants of the case's after config to choose among on the "
                                       "evaluation episodes (see the module docstring); one case")
@@ -290,9 +351,11 @@ def main(argv: list[str] | None = None) -> int:
             run_variants(case, variants, seeds, args.variant_steps, args.budget, Path(tmp))
         return 0
     cases = [c.strip() for c in args.cases.split(",")]
-    unknown = [c for c in cases if c not in CASES]
+    unknown = [c for c in cases if c not in (*CASES, "c")]
     if unknown:
-        p.error(f"--cases: unknown {unknown}; allowed: {sorted(CASES)}")
+        p.error(f"--cases: unknown {unknown}; allowed: {[*sorted(CASES), 'c']}")
+    sweep_table = sweep_case(args.before_sweep, args.budget) if "c" in cases else []
+    cases = [c for c in cases if c != "c"]
     rows = []
     targets: dict[str, float] = {}
     revisions = {"before": args.before} if any(CASES[c].before_tree for c in cases) else {}
@@ -326,11 +389,19 @@ def main(argv: list[str] | None = None) -> int:
                 table.append(f"| ({case}) | {after} | {label} | {seconds(b)} | {seconds(a)} | {ratio} | {steps(b)} | "
                              f"{steps(a)} | {b['steps_per_s']:.0f} | {a['steps_per_s']:.0f} | {b['load']:.1f} / "
                              f"{a['load']:.1f} |")
+    if not cases:
+        table = []
+    if sweep_table:
+        table = [*table, *([""] if table else []), *sweep_table]
     print("\n" + "\n".join(table))
     if args.out:
         command = " ".join(["benchmarks/time_to_policy.py", *(argv if argv is not None else sys.argv[1:])])
-        head = (f"`{command}`, {time.strftime('%Y-%m-%d')}, 2 cores; targets (the before tree's shipped model's "
-                f"held-out return): " + "; ".join(f"({c}) {v:.1f}" for c, v in targets.items()))
+        head = f"`{command}`, {time.strftime('%Y-%m-%d')}, 2 cores"
+        if targets:
+            head += ("; targets (the before tree's shipped model's held-out return): "
+                     + "; ".join(f"({c}) {v:.1f}" for c, v in targets.items()))
+        if sweep_table:
+            head += f"; (c): from the start of `suspension-env sweep --config {SWEEP}` to its best.yaml"
         args.out.write_text(head + "\n\n" + "\n".join(table) + "\n")
     return 0
 

@@ -1,8 +1,14 @@
-# PPO on the default quarter-car task (configs/train/quarter_active.yaml): learning rate, entropy
-# coefficient and network width, each configuration trained on three seeds (the table gives the spread).
-# `suspension-env sweep --config quarter_active_ppo` runs it on an embedded Ray; the README has its results.
-base: quarter_active
-timesteps: 491520            # 12 periodic evaluations (every 40960 steps) per trial; the base trains 1e6
+# PPO on the default quarter-car task: learning rate, entropy coefficient and network width, each
+# configuration trained on three seeds (the table gives the spread). The trials train FastPPO
+# (configs/train/quarter_active_fast.yaml: SB3's PPO with its rollout one batch of 64 cars, issue 25);
+# before, they trained SB3's PPO on 16 cars (configs/train/quarter_active.yaml, 491 520 steps a trial, 12
+# evaluations every 40 960). `suspension-env sweep --config quarter_active_ppo` runs it on an embedded Ray;
+# docs/training.md has its results and benchmarks/time_to_policy.py (c) its wall clock against the SB3 sweep.
+base: quarter_active_fast
+set:
+  eval.frequency: 32768      # 12 periodic evaluations per trial: ASHA's clock
+  checkpoint_frequency: 32768
+timesteps: 393216            # 12 x 32768; the base trains 1 M (FastPPO matched the shipped PPO's return at 262 k)
 search_space:
   hyperparameters.learning_rate: {loguniform: [1.0e-4, 1.0e-3]}
   hyperparameters.ent_coef: {uniform: [0.0, 0.01]}
