@@ -220,6 +220,9 @@ def test_full_car_tab(page: object) -> None:
     runs = sum(len(pretrained_models("full")) if c == "pretrained" else 1 for c in DEFAULT_CONTROLLERS)
     _text_when(pg, "full-comparison-table", "t.length > 0")
     assert pg.locator("#full-comparison-table tr").count() == 1 + runs  # type: ignore[attr-defined]
+    out = os.environ.get("SUSPENSION_ENV_SCREENSHOT_FULL")  # docs/images/app_full.png, as app.png above
+    if out:
+        pg.screenshot(path=out, full_page=True)  # type: ignore[attr-defined]
     # a seat outside the footprint: the package's message, the results stay
     pg.fill("#full-point_y", "2")  # type: ignore[attr-defined]
     pg.press("#full-point_y", "Enter")  # type: ignore[attr-defined]
