@@ -1,0 +1,113 @@
+"""How close the wide batch is to this machine's arithmetic: the native vector env at N cars against the
+one-matrix product it computes, done by BLAS, and against CartPole's vector env, in one process.
+
+Per vehicle (the default env of each id, N = 1024 cars, zero actions): the wall time of one vector step; the
+one-matrix path's product per car (the inputs of a car times its independent output columns,
+``kernels.column_basis``: what the kernel multiplies), timed over the N cars with the kernel's own routine
+(``kernels._vecmat``, row by row in one compiled loop) and with NumPy's BLAS (one thread); the step's time with
+the product at BLAS speed and everything else as it is; and CartPoleVectorEnv's step at the same N.
+Printed: env-steps/s, the ratios to CartPole today and with a BLAS product, and issue 25's targets
+(0.3 / 0.15 / 0.08 x). Medians of ``--repeats`` interleaved rounds; the machine is shared.
+
+Run: ``.venv/bin/python benchmarks/arithmetic_limit.py [--cars 1024] [--repeats 7] [--out FILE]``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import statistics
+import sys
+import time
+
+import gymnasium as gym
+import numpy as np
+
+import suspension_env
+from suspension_env.blas import one_blas_thread
+from suspension_env.envs import kernels
+from suspension_env.jit import jit
+
+TARGETS = {"suspension_env/QuarterCar-v0": 0.3, "suspension_env/HalfCar-v0": 0.15, "suspension_env/FullCar-v0": 0.08}
+
+
+@jit()
+def _rows(V: np.ndarray, M: np.ndarray, Y: np.ndarray) -> None:  # pragma: no cover - compiled
+    """The kernel's product of every row: ``Y[r] = V[r] @ M`` by ``kernels._vecmat``."""
+    for r in range(V.shape[0]):
+        kernels._vecmat(Y[r], V[r], M)
+
+
+def step_seconds(env: gym.vector.VectorEnv, action: np.ndarray, steps: int) -> float:
+    t = time.perf_counter()
+    for _ in range(steps):
+        env.step(action)
+    return (time.perf_counter() - t) / steps
+
+
+def main(argv: list[str] | None = None) -> int:
+    p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    p.add_argument("--cars", type=int, default=1024, help="cars N (default 1024)")
+    p.add_argument("--repeats", type=int, default=7, help="interleaved rounds (default 7)")
+    p.add_argument("--out", metavar="FILE", help="also write the Markdown table to FILE")
+    args = p.parse_args(argv)
+    if args.cars < 1 or args.repeats < 1:
+        p.error("--cars and --repeats must be >= 1")
+    one_blas_thread()
+    n = args.cars
+    cart = gym.make_vec("CartPole-v1", num_envs=n, vectorization_mode="vector_entry_point")
+    cart.reset(seed=0)
+    cart_a = np.zeros(n, dtype=np.int64)
+    envs, products = {}, {}
+    for env_id in suspension_env.ENV_IDS:
+        env = gym.make_vec(env_id, num_envs=n, vectorization_mode="vector_entry_point")
+        env.reset(seed=0)
+        kb = env.core._kb  # the kernel's arenas: the independent columns it multiplies
+        width = int(kb.ip[kernels.Ip.NPRIM])  # the independent columns (the values do not matter to the time)
+        M = np.ascontiguousarray(env.core._fast_matrix(env.core.phys[0])[:, :width])
+        V = np.random.default_rng(0).standard_normal((n, M.shape[0]))
+        envs[env_id] = (env, np.zeros(env.action_space.shape, dtype=np.float32))
+        products[env_id] = (V, M, np.empty((n, M.shape[1])))
+    for V, M, Y in products.values():
+        _rows(V, M, Y)  # compiles
+    times: dict[str, list[float]] = {k: [] for k in ("cart", *(f"{e}:{w}" for e in envs
+                                                               for w in ("env", "blas", "loop")))}
+    for _ in range(args.repeats):
+        times["cart"].append(step_seconds(cart, cart_a, 200))
+        for env_id, (env, a) in envs.items():
+            times[f"{env_id}:env"].append(step_seconds(env, a, 30))
+            V, M, Y = products[env_id]
+            t = time.perf_counter()
+            for _ in range(100):
+                np.matmul(V, M, out=Y)
+            times[f"{env_id}:blas"].append((time.perf_counter() - t) / 100)
+            t = time.perf_counter()
+            for _ in range(20):
+                _rows(V, M, Y)
+            times[f"{env_id}:loop"].append((time.perf_counter() - t) / 20)
+    cart_s = statistics.median(times["cart"])
+    lines = ["| vehicle | one-matrix product a car (MAC) | step of N cars | the kernel's product of N cars (GMAC/s) | "
+             "BLAS's (GMAC/s) | x CartPoleVectorEnv | with the product at BLAS speed | target |",
+             "|---|---|---|---|---|---|---|---|"]
+    for env_id in envs:
+        V, M, _ = products[env_id]
+        mac = M.shape[0] * M.shape[1]
+        step = statistics.median(times[f"{env_id}:env"])
+        blas = statistics.median(times[f"{env_id}:blas"])
+        loop = statistics.median(times[f"{env_id}:loop"])
+        faster = max(step - loop + blas, blas)
+        lines.append(f"| {env_id.split('/')[-1]} | {M.shape[0]} x {M.shape[1]} = {mac} | {1e6 * step:.0f} us "
+                     f"({n / step / 1e6:.2f} M env-steps/s) | {1e6 * loop:.0f} us ({mac * n / loop / 1e9:.1f}) | "
+                     f"{1e6 * blas:.0f} us ({mac * n / blas / 1e9:.1f}) | "
+                     f"{cart_s / step:.3f} x | {cart_s / faster:.3f} x | {TARGETS[env_id]} x |")
+    head = (f"N = {n}; CartPoleVectorEnv {1e6 * cart_s:.0f} us a step ({n / cart_s / 1e6:.1f} M env-steps/s); medians of "
+            f"{args.repeats} interleaved rounds")
+    print(head + "\n\n" + "\n".join(lines))
+    if args.out:
+        command = " ".join(["benchmarks/arithmetic_limit.py", *(argv if argv is not None else sys.argv[1:])])
+        with open(args.out, "w", encoding="utf-8") as fh:
+            fh.write(f"`{command}`, {time.strftime('%Y-%m-%d')}; {head}\n\n" + "\n".join(lines) + "\n")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
