@@ -27,7 +27,8 @@ from .results import corner_label
 
 COLORS = {"passive": "#444444", "skyhook": "#1f77b4", "groundhook": "#8c564b", "hybrid": "#9467bd",
           "lqr": "#2ca02c", "lqr_wheelbase": "#17becf"}
-PRETRAINED_COLOR = "#d62728"
+#: the pretrained policies' colours, in the order they are drawn (none of COLORS'; repeats after the last)
+PRETRAINED_COLORS = ("#d62728", "#ff7f0e", "#e377c2", "#bcbd22", "#7f7f7f", "#aec7e8")
 CORNER_DASHES = ("solid", "dot", "dash", "dashdot", "longdash", "longdashdot")
 _RUNS = itertools.count()
 ANIMATION_FPS = 25.0
@@ -48,8 +49,17 @@ GROUND_DEPTH = 10.0  # m of ground drawn below the lowest road point (out of vie
 INPUT_WHEEL_MODES = {"heave": "hop", "roll": "tramp"}
 
 
-def _color(name: str) -> str:
-    return COLORS.get(name, PRETRAINED_COLOR)
+def series_colors(names: list[str]) -> dict[str, str]:
+    """Each drawn policy's colour: a baseline its own (:data:`COLORS`), the pretrained policies the colours of
+    :data:`PRETRAINED_COLORS` in their order, so that two pretrained policies are told apart."""
+    out, k = {}, 0
+    for name in names:
+        if name in COLORS:
+            out[name] = COLORS[name]
+        else:
+            out[name] = PRETRAINED_COLORS[k % len(PRETRAINED_COLORS)]
+            k += 1
+    return out
 
 
 def _every(n: int) -> int:
@@ -326,8 +336,10 @@ def comparison_figure(a: Analysis) -> go.Figure:
     v = a.vehicle
     fig = make_subplots(rows=2, cols=1, shared_xaxes=True, vertical_spacing=0.1,
                         subplot_titles=("Wk-weighted seat acceleration (m/s²)", "Actuator force (kN)"))
-    for name, s in comp.get("series", {}).items():
-        c = _color(name)
+    series = comp.get("series", {})
+    colors = series_colors(list(series))
+    for name, s in series.items():
+        c = colors[name]
         fig.add_trace(go.Scatter(x=comp["t"], y=s["weighted_acceleration"], name=name, line={"color": c}), 1, 1)
         for i, force in enumerate(s["actuator_force"]):
             fig.add_trace(go.Scatter(x=comp["t"], y=np.asarray(force) / 1e3, name=f"{name} force{_where(v, i)}",
