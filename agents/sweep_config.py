@@ -100,7 +100,7 @@ class SweepConfig:
     cpus_per_trial: int = 1
     max_failures: int = 2
     timesteps: int | None = None
-    fixed: dict[str, Any] = field(default_factory=dict)  # the ``set`` keys, already applied to ``base``
+    fixed: dict[str, Any] | None = None  # the ``set`` keys, already applied to ``base`` (None: no set)
     notes: tuple[str, ...] = field(default=())  # what the loader adjusted, said to the user
 
     @property
@@ -231,7 +231,8 @@ def sweep_config(source: str | Path | dict[str, Any], timesteps: int | None = No
     given = {"timesteps": timesteps, "num_samples": num_samples, "max_concurrent": max_concurrent}
     merged = {k: (given[k] if given.get(k) is not None else data.get(k)) for k in given}
     cfg = SweepConfig(
-        base=base, base_name=base_name, fixed=dict(fixed or {}), dimensions=dims, metric=metric, mode=mode, search=search,
+        base=base, base_name=base_name, fixed=dict(fixed) if fixed else None, dimensions=dims, metric=metric,
+        mode=mode, search=search,
         scheduler=scheduler,
         num_samples=check_int("num_samples", merged["num_samples"] if merged["num_samples"] is not None else 1, 1),
         max_concurrent=check_int("max_concurrent", merged["max_concurrent"] if merged["max_concurrent"] is not None
