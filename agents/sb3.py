@@ -300,8 +300,8 @@ def _run(folder: RunFolder, cfg: TrainConfig, resume: _Resume | None, changes: d
         # the evaluation the schedule owes, once, so the run's record (and a sweep's report) has no gap
         every = max(1, cfg.eval.frequency // cfg.num_envs) * cfg.num_envs
         due = model.num_timesteps // every * every
-        done = list(evaluation_cb.evaluations_timesteps)
-        if due > 0 and (not done or done[-1] < due):
+        evaluated = list(evaluation_cb.evaluations_timesteps)
+        if due > 0 and (not evaluated or evaluated[-1] < due):
             evaluation_cb.init_callback(model)
             evaluation_cb.evaluate_now()
     interrupts.deferred = False  # nothing is left to checkpoint: a signal from here stops the run at once
