@@ -69,7 +69,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from training_speed import worktrees  # noqa: E402  (benchmarks/ is a folder of scripts)
+from training_speed import _git, resolve_revision, worktrees  # noqa: E402  (benchmarks/ is a folder of scripts)
 
 ROOT = Path(__file__).resolve().parents[1]
 #: the episodes --variants selects on: the configs' evaluation seeds (eval.seed), outside every held-out block
@@ -354,6 +354,16 @@ def main(argv: list[str] | None = None) -> int:
     unknown = [c for c in cases if c not in (*CASES, "c")]
     if unknown:
         p.error(f"--cases: unknown {unknown}; allowed: {[*sorted(CASES), 'c']}")
+    try:  # a revision git does not know, or one without what its case runs, is refused by its flag
+        if any(CASES[c].before_tree for c in cases if c in CASES):
+            resolve_revision("--before", args.before)
+        if "c" in cases:
+            commit = resolve_revision("--before-sweep", args.before_sweep)
+            sweep_file = f"suspension_env/configs/sweeps/{SWEEP}.yaml"
+            if _git("cat-file", "-e", f"{commit}:{sweep_file}", check=False).returncode != 0:
+                raise ValueError(f"--before-sweep {args.before_sweep!r}: that revision has no {sweep_file}")
+    except ValueError as exc:
+        p.error(str(exc))
     sweep_table = sweep_case(args.before_sweep, args.budget) if "c" in cases else []
     cases = [c for c in cases if c != "c"]
     rows = []

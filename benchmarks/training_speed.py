@@ -423,10 +423,21 @@ def resolve_revision(flag: str, rev: str) -> str:
     if done.returncode != 0 or not done.stdout.strip():
         raise ValueError(f"{flag} {rev!r}: not a commit of the repository at {REPO}")
     commit = done.stdout.strip()
-    for path in ("train.py", TRAIN_CONFIG):
-        if _git("cat-file", "-e", f"{commit}:{path}", check=False).returncode != 0:
-            raise ValueError(f"{flag} {rev!r}: that revision has no {path}")
+    if _git("cat-file", "-e", f"{commit}:train.py", check=False).returncode != 0:
+        raise ValueError(f"{flag} {rev!r}: that revision has no train.py")
+    if committed_config(commit) is None:
+        raise ValueError(f"{flag} {rev!r}: that revision has no {TRAIN_CONFIG}")
     return commit
+
+
+def committed_config(commit: str) -> str | None:
+    """Where ``commit`` keeps :data:`TRAIN_CONFIG` in git: ``configs/`` itself, or, since the configs moved into the
+    package, ``suspension_env/configs/`` (``configs`` is then a symbolic link, which git's paths do not follow);
+    None if neither."""
+    for path in (TRAIN_CONFIG, f"suspension_env/{TRAIN_CONFIG}"):
+        if _git("cat-file", "-e", f"{commit}:{path}", check=False).returncode == 0:
+            return path
+    return None
 
 
 def _short(commit: str) -> str:
@@ -599,7 +610,8 @@ def kernel_mode(args: argparse.Namespace) -> None:
     if args.after_commit is None:
         where, text = str(REPO / TRAIN_CONFIG), (REPO / TRAIN_CONFIG).read_text()
     else:
-        where, text = f"{args.after}:{TRAIN_CONFIG}", _git("show", f"{args.after_commit}:{TRAIN_CONFIG}").stdout
+        path = committed_config(args.after_commit)
+        where, text = f"{args.after}:{path}", _git("show", f"{args.after_commit}:{path}").stdout
     spec = anchor_spec(text, where, args.timesteps)
     rollout = spec["num_envs"] * int(spec["hyperparameters"].get("n_steps", 2048))
     if args.timesteps <= rollout:
