@@ -104,21 +104,13 @@ def run_sweep(tree: Path, out: Path, budget: float) -> dict:
     from launch to ``best.yaml``, the trials' steps and the best configuration, from its files."""
     import csv
 
-    env = {**os.environ, "PYTHONPATH": str(tree)}
-    cmd = [sys.executable, "-m", "suspension_env.cli", "sweep", "--config", SWEEP, "--out", str(out)]
     load = os.getloadavg()[0]
-    t0 = time.time()
-    proc = subprocess.Popen(cmd, cwd=tree, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
-    try:
-        text, _ = proc.communicate(timeout=budget)
-    except subprocess.TimeoutExpired:
-        proc.send_signal(signal.SIGINT)
-        text, _ = proc.communicate(timeout=600)
-    wall = time.time() - t0
+    run = run_in_tree(tree, ["-m", "suspension_env.cli", "sweep", "--config", SWEEP, "--out", str(out)], budget)
+    t0, wall = run["t0"], run["wall"]
     best = out / "best.yaml"
-    if proc.returncode != 0 or not best.is_file():
-        print(text[-3000:], file=sys.stderr)
-        raise SystemExit(f"the sweep in {tree} failed (exit {proc.returncode}) or wrote no best.yaml")
+    if run["rc"] != 0 or not best.is_file():
+        print(run["tail"], file=sys.stderr)
+        raise SystemExit(f"the sweep in {tree} failed (exit {run['rc']}) or wrote no best.yaml")
     with (out / "results.csv").open(newline="") as f:
         rows = list(csv.DictReader(f))
     summary = (out / "summary.txt").read_text().splitlines()
@@ -161,19 +153,25 @@ def config_file(tree: Path, config: str, drop: tuple[str, ...], folder: Path) ->
     return str(out)
 
 
-def run_training(tree: Path, config: str, seed: int, run_dir: Path, budget: float) -> dict:
-    """One ``train.py`` run in ``tree``; returns its launch time, wall time and exit code."""
+def run_in_tree(tree: Path, args: list[str], budget: float) -> dict:
+    """``python ARGS`` in ``tree`` (``cwd`` and ``PYTHONPATH`` the tree: its own code), stopped by SIGINT after
+    ``budget`` seconds (it checkpoints and exits); returns its launch time, wall time, exit code and output's tail."""
     env = {**os.environ, "PYTHONPATH": str(tree)}
-    cmd = [sys.executable, str(tree / "train.py"), "--config", config, "--seed", str(seed), "--run-dir",
-           str(run_dir), "--no-progress", "--no-evaluation"]
     t0 = time.time()
-    proc = subprocess.Popen(cmd, cwd=tree, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    proc = subprocess.Popen([sys.executable, *args], cwd=tree, env=env, stdout=subprocess.PIPE,
+                            stderr=subprocess.STDOUT, text=True)
     try:
         out, _ = proc.communicate(timeout=budget)
     except subprocess.TimeoutExpired:
         proc.send_signal(signal.SIGINT)
         out, _ = proc.communicate(timeout=600)
-    return {"t0": t0, "wall": time.time() - t0, "rc": proc.returncode, "tail": out[-2000:]}
+    return {"t0": t0, "wall": time.time() - t0, "rc": proc.returncode, "tail": out[-3000:]}
+
+
+def run_training(tree: Path, config: str, seed: int, run_dir: Path, budget: float) -> dict:
+    """One ``train.py`` run in ``tree`` (:func:`run_in_tree`)."""
+    return run_in_tree(tree, [str(tree / "train.py"), "--config", config, "--seed", str(seed), "--run-dir",
+                              str(run_dir), "--no-progress", "--no-evaluation"], budget)
 
 
 def children_cpu() -> float:
