@@ -4,11 +4,17 @@
 from __future__ import annotations
 
 import argparse
+import sys
 from pathlib import Path
 from typing import Any
 
 from ..cli_types import check_output_dir, fraction_at_most, int_at_least
 from ..tasks import task_names
+
+
+def _progress(args: argparse.Namespace) -> bool:
+    """Progress bars on a terminal only (as ``evaluate``'s): redirected, their redraws would fill the log."""
+    return not args.no_progress and sys.stderr.isatty()
 
 
 def cmd_benchmark(args: argparse.Namespace) -> int:
@@ -23,12 +29,12 @@ def cmd_benchmark(args: argparse.Namespace) -> int:
     if args.leaderboard:
         from . import leaderboard as board
 
-        data = board.leaderboard(tasks, args.episodes, args.seed, args.out, progress=not args.no_progress)
+        data = board.leaderboard(tasks, args.episodes, args.seed, args.out, progress=_progress(args))
         print(board.markdown(data), end="")
         if args.out is not None:
             print(f"written to {args.out}: leaderboard.json, leaderboard.md, leaderboard.png")
         return 0
-    data = benchmark(args.policy, tasks, args.episodes, args.seed, args.out, progress=not args.no_progress)
+    data = benchmark(args.policy, tasks, args.episodes, args.seed, args.out, progress=_progress(args))
     if args.episodes is not None or args.seed is not None:
         print("note: --episodes/--seed take another sample than the frozen protocol (exploration); the scores "
               "are not the suite's")
@@ -63,7 +69,7 @@ def cmd_tune(args: argparse.Namespace) -> int:
                 print(f"  shipped to {ship(r)}")
             continue
         r = tune(task, name, args.trials, args.episodes, args.tuning_seed, args.seed, out / name,
-                 progress=not args.no_progress, polish=args.polish, polish_moves=args.polish_moves,
+                 progress=_progress(args), polish=args.polish, polish_moves=args.polish_moves,
                  polish_tol=args.polish_tol)
         results.append(r)
         gain = r.tuned_return - r.textbook_return

@@ -69,3 +69,11 @@ def test_a_residual_model_is_in_its_bases_information_class(tmp_path, base, task
     if base is not None:
         save_base(model, base)
     assert information_of(str(model), get_task(task)) == want
+
+
+def test_no_progress_bar_is_drawn_when_stderr_is_not_a_terminal(capsys):
+    # without --no-progress: pytest's captured stderr is not a terminal, as a redirected log is not
+    assert main(["benchmark", "--policy", "passive", "--tasks", "quarter_semi_active", "--episodes", "2", "--seed",
+                 "4000"]) == 0
+    err = capsys.readouterr().err
+    assert "\r" not in err and "step" not in err
