@@ -140,6 +140,13 @@ class EvalConfig:
                 raise ValueError(f"eval.final_policies: {str(exc).removeprefix('--policy: ')}") from None
 
 
+def check_controller_kwargs(key: str, name: str, kw: Any) -> None:
+    """A controller's constructor arguments under config key ``key``: ``None``, a mapping or ``"tuned"``."""
+    if kw is not None and not (isinstance(kw, dict) or kw == "tuned"):
+        raise ValueError(f"{key} must be a mapping of {name}'s arguments or 'tuned' (the env's benchmark task's "
+                         f"tuned design), got {kw!r}")
+
+
 @dataclass(frozen=True)
 class ImitationConfig:
     """Behaviour cloning of a controller with DAgger (Ross et al. 2011) before PPO's ``learn``
@@ -152,6 +159,9 @@ class ImitationConfig:
     """
 
     teacher: str = "lookahead"  # a controller name of suspension_env.controllers.CONTROLLERS
+    #: the teacher's constructor arguments: a mapping, or "tuned" (the design the env config's benchmark task
+    #: ships for it, suspension_env/configs/references/); None: its textbook design
+    teacher_kwargs: dict[str, Any] | str | None = None
     iterations: int = 5  # collect-and-fit rounds (the first one with the teacher driving)
     samples: int = 65_536  # states collected per iteration (a multiple of num_envs)
     epochs: int = 20  # passes over the aggregated data after each iteration
@@ -167,6 +177,7 @@ class ImitationConfig:
                             f"{type(self.teacher).__name__} {self.teacher!r}")
         if self.teacher not in CONTROLLERS:
             raise ValueError(f"imitation.teacher must be one of {sorted(CONTROLLERS)}, got {self.teacher!r}")
+        check_controller_kwargs("imitation.teacher_kwargs", self.teacher, self.teacher_kwargs)
         check_int("imitation.iterations", self.iterations, 1)
         check_int("imitation.samples", self.samples, 1)
         check_int("imitation.epochs", self.epochs, 1)
@@ -259,13 +270,10 @@ class TrainConfig:
             from suspension_env.controllers.residual import check_base
 
             check_base(self.policy_base)
-        kw = self.policy_base_kwargs
-        if kw is not None:
+        if self.policy_base_kwargs is not None:
             if self.policy_base is None:
                 raise ValueError("policy_base_kwargs needs a policy_base (the controller they build)")
-            if not (isinstance(kw, dict) or kw == "tuned"):
-                raise ValueError(f"policy_base_kwargs must be a mapping of {self.policy_base}'s arguments or "
-                                 f"'tuned' (the env's benchmark task's tuned design), got {kw!r}")
+            check_controller_kwargs("policy_base_kwargs", self.policy_base, self.policy_base_kwargs)
         if not isinstance(self.reward_over_base, bool):
             raise ValueError(f"reward_over_base must be true or false, got {self.reward_over_base!r}")
         check_int("critic_warmup", self.critic_warmup, 0)

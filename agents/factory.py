@@ -80,7 +80,21 @@ def base_kwargs(config: TrainConfig) -> dict[str, Any]:
     """The residual base's constructor arguments: the config's mapping, or with ``policy_base_kwargs: tuned``
     the design the env config's benchmark task ships for ``policy_base`` (a ValueError when the env is no
     task's or the task ships none); ``{}``: the textbook design."""
-    kw = config.policy_base_kwargs
+    return controller_kwargs(config, "policy_base_kwargs", str(config.policy_base), config.policy_base_kwargs)
+
+
+def teacher_kwargs(config: TrainConfig) -> dict[str, Any]:
+    """The imitation teacher's constructor arguments (``imitation.teacher_kwargs``), as :func:`base_kwargs`."""
+    if config.imitation is None:
+        raise ValueError("the config has no imitation section")
+    im = config.imitation
+    return controller_kwargs(config, "imitation.teacher_kwargs", im.teacher, im.teacher_kwargs)
+
+
+def controller_kwargs(config: TrainConfig, key: str, name: str, kw: dict[str, Any] | str | None) -> dict[str, Any]:
+    """Controller ``name``'s constructor arguments given under config key ``key``: ``None`` -> ``{}`` (its
+    textbook design), a mapping as it is, ``"tuned"`` -> the design the env config's benchmark task ships for
+    ``name`` (a ValueError naming ``key`` when the env is no task's or the task ships none)."""
     if kw is None:
         return {}
     if isinstance(kw, dict):
@@ -89,12 +103,12 @@ def base_kwargs(config: TrainConfig) -> dict[str, Any]:
 
     task = task_of_config(made_config(config.env_id, dict(config.env)))
     if task is None:
-        raise ValueError(f"policy_base_kwargs: tuned: the env ({config.env_id}, {dict(config.env)}) is no benchmark "
-                         "task's env; give the base's arguments as a mapping")
-    tuned = tuned_kwargs(task, str(config.policy_base))
+        raise ValueError(f"{key}: tuned: the env ({config.env_id}, {dict(config.env)}) is no benchmark "
+                         f"task's env; give {name}'s arguments as a mapping")
+    tuned = tuned_kwargs(task, name)
     if tuned is None:
-        raise ValueError(f"policy_base_kwargs: tuned: task {task.id} ships no tuned {config.policy_base!r} "
-                         f"(suspension-env tune --task {task.name} --controller {config.policy_base} --ship)")
+        raise ValueError(f"{key}: tuned: task {task.id} ships no tuned {name!r} "
+                         f"(suspension-env tune --task {task.name} --controller {name} --ship)")
     return tuned
 
 

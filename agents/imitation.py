@@ -122,8 +122,10 @@ def _unwrap(env: VecEnv) -> tuple[VecNormalize | None, VecEnv, SuspensionVecEnv]
     return norm, student, inner
 
 
-def teacher_input(name: str, venv: SuspensionVecEnv) -> tuple[Any, Callable[[np.ndarray], np.ndarray]]:
-    """The teacher controller ``name`` and the function giving its observations from the student's.
+def teacher_input(name: str, venv: SuspensionVecEnv, kwargs: dict[str, Any] | None = None
+                  ) -> tuple[Any, Callable[[np.ndarray], np.ndarray]]:
+    """The teacher controller ``name`` (built with the constructor arguments ``kwargs``; ``None``: its textbook
+    design) and the function giving its observations from the student's.
 
     A teacher that needs the model state the env does not observe (an LQR for a student on the sensors) is
     built for the env's config in observation mode ``"state"`` and reads the state from the simulator
@@ -138,23 +140,27 @@ def teacher_input(name: str, venv: SuspensionVecEnv) -> tuple[Any, Callable[[np.
             obs = dataclasses.replace(config.observation, mode="state", noise=0.0)
             twin = type(native)(num_envs=1, config=dataclasses.replace(config, observation=obs))
             try:
-                teacher = make_controller(name, twin)
+                teacher = make_controller(name, twin, **(kwargs or {}))
             finally:
                 twin.close()
             return teacher, lambda _: native.core.state_observation()
         n = int(venv.observation_space.shape[0])  # type: ignore[index]
-        return make_controller(name, native), lambda stacked: stacked[:, -n:]  # the newest observation is last
+        # the newest observation is last
+        return make_controller(name, native, **(kwargs or {})), lambda stacked: stacked[:, -n:]
     except MissingSignalError as exc:
         raise ValueError(f"imitation.teacher {name!r} cannot label this env: {exc}. The model state is read from "
                          "the simulator when the env does not observe it; a road preview must be in the env's own "
                          "observation (env: observation.preview)") from None
 
 
-def check_teacher(model: Any, cfg: ImitationConfig) -> None:
+def check_teacher(model: Any, cfg: ImitationConfig, kwargs: dict[str, Any] | None = None) -> None:
     """Refuse (``ValueError`` naming ``imitation.teacher``) a teacher that cannot label ``model``'s training env,
-    before a run writes anything."""
+    or (naming ``imitation.teacher_kwargs``) arguments its constructor refuses, before a run writes anything."""
     _, _, venv = _unwrap(model.get_env())
-    teacher_input(cfg.teacher, venv)
+    try:
+        teacher_input(cfg.teacher, venv, kwargs)
+    except TypeError as exc:  # a constructor's unknown argument
+        raise ValueError(f"imitation.teacher_kwargs: {cfg.teacher} refused {kwargs!r}: {exc}") from None
 
 
 def _adam_state(optimizer: Any, params: list[Any]) -> list[dict[str, np.ndarray]]:
@@ -190,18 +196,20 @@ def actor_mean(policy: Any, x: Any) -> Any:
 
 def imitate(model: Any, cfg: ImitationConfig, evaluate: Callable[[], Any] | None = None,
             say: Callable[[str], None] | None = None, seed: int = 0, stop: Callable[[], bool] | None = None,
-            progress: ImitationProgress | None = None) -> ImitationResult:
+            progress: ImitationProgress | None = None, teacher_kwargs: dict[str, Any] | None = None) -> ImitationResult:
     """Fit ``model``'s policy (SB3 PPO on the package's training env) to ``cfg.teacher`` by DAgger.
 
     ``evaluate`` is called after every iteration, with ``model.num_timesteps`` set to the states collected so
     far (the run's ``SeededEvalCallback.evaluate_now``); ``seed`` seeds the beta-mixture's draws and the
     minibatch order. ``stop`` is asked at every environment step: when true the phase ends there, the
     iteration under way discarded, and the result holds the ``progress`` of the completed ones (``interrupted``).
-    ``progress`` (a resume): continue from the iteration after those it holds, with their data and states."""
+    ``progress`` (a resume): continue from the iteration after those it holds, with their data and states.
+    ``teacher_kwargs``: the teacher's constructor arguments (:func:`suspension_env.agents.factory.teacher_kwargs`
+    resolves the config's ``imitation.teacher_kwargs``); ``None``: its textbook design."""
     import torch
 
     norm, stepped, venv = _unwrap(model.get_env())
-    teacher, teacher_obs = teacher_input(cfg.teacher, venv)
+    teacher, teacher_obs = teacher_input(cfg.teacher, venv, teacher_kwargs)
     policy = model.policy
     params = list(policy.mlp_extractor.policy_net.parameters()) + list(policy.action_net.parameters())
     optimizer = torch.optim.Adam(params, lr=cfg.learning_rate)

@@ -68,6 +68,8 @@ def package(run_dir: str | Path, name: str, config_name: str | None = None) -> P
         "policy_base": cfg.get("policy_base"),
         "policy_base_kwargs": (load_base(model) or (None, None))[1] or None,  # its design; none: the textbook one
         "imitation": (cfg.get("imitation") or {}).get("teacher"),  # the controller a DAgger policy imitates
+        # and its design: "tuned" (the task's shipped reference of that commit), a mapping, or none (textbook)
+        "imitation_teacher_kwargs": (cfg.get("imitation") or {}).get("teacher_kwargs"),
         "frame_stack": load_frame_stack(model),  # the observations the policy sees at once
         "timesteps": status["timesteps"],
         "status": status.get("status", "completed"),

@@ -205,9 +205,10 @@ def train_sb3(cfg: TrainConfig, folder: RunFolder, resumed: bool, changes: dict[
             raise ValueError(f"hyperparameters: {cfg.algorithm} refused this config: {exc or type(exc).__name__}") \
                 from None
     if cfg.imitation is not None and model.num_timesteps < cfg.imitation.total_samples:
+        from .factory import teacher_kwargs
         from .imitation import check_teacher
 
-        check_teacher(model, cfg.imitation)
+        check_teacher(model, cfg.imitation, teacher_kwargs(cfg))
     eval_env = make_env(cfg, min(cfg.eval.episodes, 16), cfg.eval.seed, training=False)
     envs.append(eval_env)
     learn_from = max(model.num_timesteps, cfg.imitation.total_samples if cfg.imitation is not None else 0)
@@ -261,11 +262,12 @@ def _run(folder: RunFolder, cfg: TrainConfig, resume: _Resume | None, changes: d
         folder.record_resume(entry)
     imitated = False
     if cfg.imitation is not None and model.num_timesteps < cfg.imitation.total_samples:
+        from .factory import teacher_kwargs
         from .imitation import imitate, save_progress
 
         evaluation_cb.init_callback(model)
         done = imitate(model, cfg.imitation, evaluate=evaluation_cb.evaluate_now, say=say, seed=cfg.seed,
-                       stop=interrupts.stop, progress=progress)
+                       stop=interrupts.stop, progress=progress, teacher_kwargs=teacher_kwargs(cfg))
         companions = {}
         if done.interrupted and done.progress is not None:
             kept = done.progress

@@ -90,7 +90,8 @@ def task_board(task: TaskSpec, episodes: int | None = None, seed: int | None = N
             score_ci = list(run_scores[0][1])
             return_ci = list(confidence_interval(returns[specs[0]])[1:])
         card = pretrained_card(specs[0].split(":", 1)[1])
-        entries.append({"name": family, "kind": f"learned ({card.get('algorithm', '?')})", "information": info,
+        how = str(card.get("algorithm", "?")) + (f", DAgger of {card['imitation']}" if card.get("imitation") else "")
+        entries.append({"name": family, "kind": f"learned ({how})", "information": info,
                         "runs": len(specs), "return_mean": float(np.mean(run_means)), "return_ci": return_ci,
                         "score": float(np.mean([x for x, _ in run_scores])), "score_ci": score_ci, "bar": b,
                         "run_scores": [x for x, _ in run_scores], "run_returns": run_means,

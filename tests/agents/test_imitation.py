@@ -40,6 +40,7 @@ def dagger_config(**extra) -> dict:
         ({"imitation": {"batch_size": True}}, r"imitation\.batch_size"),
         ({"imitation": {"learning_rate": -1e-3}}, r"imitation\.learning_rate"),
         ({"imitation": {"beta": 1.5}}, r"imitation\.beta"),
+        ({"imitation": {"teacher_kwargs": "best"}}, r"imitation\.teacher_kwargs must be a mapping of lookahead's"),
         ({"imitation": 5}, "imitation must be a mapping"),
         ({"timesteps": 4096}, r"timesteps .* at least imitation\.iterations x imitation\.samples = 8192"),
         ({"algorithm": "SAC", "hyperparameters": {}}, "algorithm must be PPO"),
@@ -220,3 +221,39 @@ def test_a_teacher_needing_a_preview_the_env_lacks_is_refused_naming_the_key():
     venv = make_vec_env("suspension_env/QuarterCar-v0", 2, seed=0, env_kwargs={"config": "quarter_class_c"})
     with pytest.raises(ValueError, match=r"imitation\.teacher 'lqr_preview' cannot label this env.*observation\.preview"):
         teacher_input("lqr_preview", venv)
+
+
+def test_a_tuned_teacher_is_the_design_its_task_ships():
+    """``imitation.teacher_kwargs: tuned`` labels with the controller the benchmark scores (the task's shipped
+    design), not the textbook one; a mapping goes to the constructor as it is; off a task it is refused by key."""
+    from suspension_env.agents.config import train_config
+    from suspension_env.agents.factory import teacher_kwargs
+    from suspension_env.agents.imitation import teacher_input
+    from suspension_env.agents.vec_env import make_vec_env
+
+    from suspension_env.controllers import make_controller
+    from suspension_env.resources import data_dir
+
+    shipped = yaml.safe_load((data_dir("configs", "references") / "quarter_severe-v1.yaml").read_text())
+    tuned = shipped["references"]["lqr"]["kwargs"]
+    data = {**dagger_config(), "env": {"config": "quarter_severe"},
+            "imitation": {**IMITATION, "teacher": "lqr", "teacher_kwargs": "tuned"}}
+    assert teacher_kwargs(train_config(data)) == tuned
+    own = {"reward": {"travel": 40.0}}
+    assert teacher_kwargs(train_config({**data, "imitation": {**data["imitation"], "teacher_kwargs": own}})) == own
+    assert teacher_kwargs(train_config({**data, "imitation": {**data["imitation"], "teacher_kwargs": None}})) == {}
+    off = {**data, "env": {"config": "quarter_severe", "episode_duration": 2.0}}
+    with pytest.raises(ValueError, match=r"imitation\.teacher_kwargs: tuned: the env .* is no benchmark task's env"):
+        teacher_kwargs(train_config(off))
+
+    venv = make_vec_env("suspension_env/QuarterCar-v0", 4, seed=0, env_kwargs={"config": "quarter_severe"})
+    obs = venv.reset()
+    teacher, read = teacher_input("lqr", venv, tuned)
+    native = venv.venv
+    a_tuned, _ = make_controller("lqr", native, **tuned).predict(read(obs))
+    a_textbook, _ = make_controller("lqr", native).predict(read(obs))
+    a_teacher, _ = teacher.predict(read(obs))
+    assert np.array_equal(a_teacher, a_tuned)
+    assert not np.allclose(a_tuned, a_textbook)  # the two designs differ (travel x7.3): the check can fail
+    with pytest.raises(TypeError):
+        teacher_input("lqr", venv, {"gain": 2.0})

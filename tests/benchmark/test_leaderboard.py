@@ -46,7 +46,7 @@ def test_the_best_reference_of_a_class_scores_100_and_a_family_averages_its_runs
     assert fam["runs"] == 3 and fam["score"] == pytest.approx(sum(fam["run_scores"]) / 3)
     assert "passive" not in entries
     printed = capsys.readouterr().out
-    assert "| quarter_semi_active | learned (PPO) |" in printed
+    assert "| quarter_semi_active | learned (PPO, DAgger of lookahead) |" in printed  # its card: imitation: lookahead
     cards = (out / "tasks.md").read_text()
     assert "### quarter_semi_active-v1" in cards and "held-out episodes | 32, seeds 9002000-9002031" in cards
     assert (out / "leaderboard.png").stat().st_size > 1000
