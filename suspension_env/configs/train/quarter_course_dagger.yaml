@@ -1,0 +1,43 @@
+# An amortised sampling MPC on the quarter_course task (configs/envs/quarter_course.yaml): the PPO policy's network
+# is trained by behaviour cloning of the task's tuned real-time MPC (mpc_rt with the design the benchmark ships,
+# suspension_env/configs/references/quarter_course-v1.yaml: imitation.teacher_kwargs: tuned) with DAgger
+# (agents/imitation.py), and needs no controller at run time. Iteration 0 drives the cars with the MPC; each later
+# one with the policy (the MPC's action applied instead with probability beta, halved every iteration), every
+# visited state labelled with the MPC's action; the policy's mean is refitted (MSE) on all the data after every
+# iteration and evaluated like PPO's periodic evaluation (best model, learning curve at the states collected so
+# far). The MPC samples its rollouts with noise of its own; the network fits their mean action per state.
+# No PPO steps follow (timesteps = iterations x samples).
+# Wall clock: over issue 25's one minute on this 2-core machine (benchmarks/training_cost.py prints the shipped runs'
+# seconds): each DAgger round queries the teacher, the sampling MPC, which rolls out its samples over its horizon on
+# the env's own step for every car and step, and refits the policy on the growing dataset.
+env_id: suspension_env/QuarterCar-v0
+env: {config: quarter_course}
+algorithm: PPO
+imitation:
+  teacher: mpc_rt
+  teacher_kwargs: tuned
+  iterations: 5
+  samples: 65536      # states per iteration (4096 control steps of the 16 envs, 4 episodes each)
+  epochs: 20          # passes over the aggregated data after every iteration
+  batch_size: 512
+  learning_rate: 0.001
+  beta: 0.5
+timesteps: 327680
+hyperparameters:
+  n_steps: 512
+  batch_size: 2048
+  n_epochs: 5
+  learning_rate: 0.0001
+  gamma: 0.95
+  gae_lambda: 0.9
+  ent_coef: 0.0
+  clip_range: 0.2
+net_arch: [64, 64]
+activation: tanh
+log_std_init: -3.0   # the stochastic policy's std (0.05 in action units): the imitation fits the mean only
+num_envs: 16
+seed: 0
+normalize: {observation: true, reward: true}
+eval: {frequency: 32768, episodes: 8, seed: 10000, final_policies: [passive, lqr, mpc_rt], final_episodes: 0, final_seed: 100000}
+checkpoint_frequency: 32768
+torch_threads: 1
