@@ -36,6 +36,11 @@ POLICIES: tuple[tuple[str, str], ...] = (
     *((f"pretrained:full_active{s}", "full_class_c-v1") for s in ("", "_seed1", "_seed2")),
     *((f"pretrained:full_class_c_wheelbase{s}", "full_class_c-v1") for s in ("", "_seed1", "_seed2")),
     ("lqr", "full_class_c-v1"), ("lqr_wheelbase", "full_class_c-v1"),
+    # the amortised MPCs of the tasks where constraints bind, and their teacher
+    *((f"pretrained:quarter_severe_dagger{s}", "quarter_severe-v1") for s in ("", "_seed1", "_seed2")),
+    ("mpc_rt", "quarter_severe-v1"), ("lqr", "quarter_severe-v1"),
+    *((f"pretrained:quarter_course_dagger{s}", "quarter_course-v1") for s in ("", "_seed1", "_seed2")),
+    ("mpc_rt", "quarter_course-v1"), ("lqr", "quarter_course-v1"),
 )
 FLAT = {"kind": "events", "tracks": None,
         "events": [{"type": "half_sine_bump", "height": 0.0005, "length": 1.0, "start": 1.0}]}
