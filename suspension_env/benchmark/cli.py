@@ -70,7 +70,7 @@ def cmd_tune(args: argparse.Namespace) -> int:
             continue
         r = tune(task, name, args.trials, args.episodes, args.tuning_seed, args.seed, out / name,
                  progress=_progress(args), polish=args.polish, polish_moves=args.polish_moves,
-                 polish_tol=args.polish_tol)
+                 polish_tol=args.polish_tol, from_shipped=args.from_shipped)
         results.append(r)
         gain = r.tuned_return - r.textbook_return
         print(f"{task.id} {name}: tuning return {r.tuned_return:.1f} (textbook {r.textbook_return:.1f}, "
@@ -118,6 +118,9 @@ def add_tune_parser(subparsers: Any) -> None:
                         f"gain; at most {POLISH_TOL_MAX:g}); a round gaining less halves the step, so the polish "
                         "converges where the gains fall below it")
     p.add_argument("--out", default=None, metavar="DIR", help="output folder (default runs/tune/<task>)")
+    p.add_argument("--from-shipped", action="store_true",
+                   help="also try the design the task ships for the controller as a trial (after the textbook and "
+                        "the inherited ones): with few --trials the polish goes on from where the shipped one ended")
     p.add_argument("--inherit", action="store_true",
                    help="for mpc, mpc_rt, mpc_preview: take the tuned base LQR's design weights (searching nothing; "
                         "the record says so) instead of an Optuna search")

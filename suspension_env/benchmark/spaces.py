@@ -76,7 +76,10 @@ _GROUND = Param("zeta_ground", 1e-4, 2.0, log=True, zero=True, help="groundhook 
 # the env's reward, not searched
 _MPC_RT = (*_weights("tire_load", "travel", "effort", key="lqr_reward"),
            Param("horizon", 2, 8, integer=True, help="prediction horizon, control periods"),
-           Param("samples", 4, 16, integer=True, help="candidate plans per step"),
+           # log: a sampling MPC gains a little from each sample more, too little for a polish step of one sample
+           # to see on the tuning episodes (quarter_course's shipped 9 converged there; 16 returned +29.8 [+11.7,
+           # +48.0] more on the held-out episodes); a step of 20 % (9 -> 11) sees more of it
+           Param("samples", 4, 16, integer=True, log=True, help="candidate plans per step"),
            Param("noise", 0.05, 1.0, log=True, help="standard deviation of the action perturbations"),
            Param("noise_correlation", 0.0, 0.95, help="correlation of a perturbation between periods"),
            Param("temperature", 0.01, 1.0, log=True, help="MPPI temperature, relative to the costs' spread"),

@@ -33,7 +33,7 @@ from ..config_files import safe_load
 from ..controllers import CONTROLLERS
 from ..extras import require_extra
 from ..tasks import TaskSpec, check_not_heldout, get_task
-from ..tasks.references import reference_file
+from ..tasks.references import reference_file, tuned_kwargs
 from ..validation import check_choice, check_int, check_real
 from .designs import DesignBatch
 from .spaces import Param, space_for, textbook_point, to_kwargs
@@ -82,6 +82,8 @@ class TuneResult:
     #: what each polish round kept (:data:`POLISH_MOVES`), and the relative gain a round had to exceed to pay
     polish_moves: str = "best"
     polish_tol: float = 0.0
+    #: ``--from-shipped``: the design shipped before, enqueued as a trial (the command regenerates this record from it)
+    started_from: dict[str, Any] | None = None
 
     @property
     def best_so_far(self) -> list[float]:
@@ -98,6 +100,7 @@ class TuneResult:
         polish = f" --polish {self.polish}" if self.polish != POLISH_ROUNDS else ""
         polish += f" --polish-moves {self.polish_moves}" if self.polish_moves != "best" else ""
         polish += f" --polish-tol {self.polish_tol:g}" if self.polish_tol else ""
+        polish += " --from-shipped" if self.started_from is not None else ""
         return (f"suspension-env tune --task {self.task.id} --controller {self.controller} --trials {self.trials} "
                 f"--episodes {self.episodes} --tuning-seed {self.first_seed} --seed {self.seed}{polish} --ship")
 
@@ -114,6 +117,7 @@ class TuneResult:
                                                     "moves": self.polish_moves, "tol": self.polish_tol}}),
             **({"inherited": f"the base {self.inherited}'s tuned design weights; the other parameters are the "
                              "defaults, not searched"} if self.inherited else {}),
+            **({"started_from": _plain(self.started_from)} if self.started_from is not None else {}),
             "command": self.command(),
             "date": _dt.date.today().isoformat(),
         }
@@ -152,7 +156,8 @@ def _suggest(trial: Any, p: Param) -> Any:
 
 def _neighbours(point: dict[str, Any], space: tuple[Param, ...], step: float) -> list[dict[str, Any]]:
     """The coordinate variants of ``point`` inside ``space``: each number up and down by ``step`` (a factor
-    ``1 + step`` on a log scale, ``step / 4`` of the range on a linear one, 1 for an integer), stopped at the
+    ``1 + step`` on a log scale, at least 1 for an integer there; ``step / 4`` of the range on a linear one, 1 for
+    an integer), stopped at the
     parameter's bounds (so a bound itself is tried; below the lower bound of a parameter that may be off,
     ``Param.zero``, zero), and each other choice."""
     out: list[dict[str, Any]] = []
@@ -162,6 +167,8 @@ def _neighbours(point: dict[str, Any], space: tuple[Param, ...], step: float) ->
         v = point[p.name]
         if p.choices is not None:
             cands = [c for c in p.choices if c != v]
+        elif p.integer and p.log:  # a factor 1 + step, at least one either way (samples: 9 -> 7, 11)
+            cands = [min(v - 1, round(v / (1 + step))), max(v + 1, round(v * (1 + step)))] if step >= 0.2 else []
         elif p.integer:
             cands = [v - 1, v + 1] if step >= 0.2 else []
         elif p.log and v == 0:  # off: back into the range at its lower bound
@@ -185,7 +192,7 @@ def _neighbours(point: dict[str, Any], space: tuple[Param, ...], step: float) ->
 def tune(task: str | TaskSpec, controller: str, trials: int = TUNING_TRIALS, episodes: int = TUNING_EPISODES,
          first_seed: int = TUNING_SEED, seed: int = 0, out: str | Path | None = None,
          progress: bool = False, polish: int = POLISH_ROUNDS, polish_moves: str = "best",
-         polish_tol: float = 0.0) -> TuneResult:
+         polish_tol: float = 0.0, from_shipped: bool = False) -> TuneResult:
     """Tune ``controller`` for ``task`` (see the module docstring); with ``out``, write ``tuning.csv``,
     ``convergence.png`` and ``reference.yaml`` there. After the TPE trials, at most ``polish`` rounds of
     coordinate steps around the best point (each parameter up and down by ``step``, stopping at its bounds: 20 %
@@ -197,7 +204,10 @@ def tune(task: str | TaskSpec, controller: str, trials: int = TUNING_TRIALS, epi
     sweep: as many moves a round as parameters, so fewer rounds where several parameters still gain).
     ``polish_tol`` is the gain a round must exceed, relative to the return's size, to count as paying (default 0:
     any gain); a round gaining less keeps its moves but halves the step, so the polish ends where the gains are
-    below it rather than where they are zero (a sampling MPC's return keeps small gains at every step size)."""
+    below it rather than where they are zero (a sampling MPC's return keeps small gains at every step size).
+    ``from_shipped``: the design the task ships for ``controller`` is an enqueued trial too (after the textbook
+    and the inherited ones), so that a search with few trials polishes on from where the shipped one ended (a
+    ValueError when none is shipped)."""
     step = POLISH_STEP
     polish = check_int("polish", polish, 0, 100)
     polish_moves = check_choice("polish_moves", polish_moves, POLISH_MOVES)
@@ -241,6 +251,10 @@ def tune(task: str | TaskSpec, controller: str, trials: int = TUNING_TRIALS, epi
     start = _inherited_point(spec, controller, space, cfg.reward)
     if start is not None:  # the second trial: around the task's tuned base (its design weights)
         study.enqueue_trial(start)
+    started_from = None
+    if from_shipped:
+        study.enqueue_trial(shipped_point(spec, controller, space, cfg.reward))
+        started_from = tuned_kwargs(spec, controller)
     catch = (ValueError, np.linalg.LinAlgError)
     try:
         study.optimize(objective, n_trials=trials, catch=catch, show_progress_bar=progress)
@@ -285,7 +299,7 @@ def tune(task: str | TaskSpec, controller: str, trials: int = TUNING_TRIALS, epi
     result = TuneResult(spec, controller, kwargs, float(tuned.mean()), float(textbook.mean()), [v for _, v in history],
                         [p for p, _ in history], episodes, first_seed, seed, trials, tuned, textbook,
                         polish=polish, polish_rounds=rounds, converged=converged, polish_moves=polish_moves,
-                        polish_tol=polish_tol)
+                        polish_tol=polish_tol, started_from=started_from)
     if out is not None:
         result.files = write_tuning(result, Path(out))
     return result
@@ -304,6 +318,31 @@ def _tuned_base(spec: TaskSpec, controller: str) -> tuple[str, dict[str, float] 
     base, key = INHERITS[controller]
     tuned = tuned_kwargs(spec, base)
     return key, (dict(tuned["reward"]) if tuned is not None and "reward" in tuned else None)
+
+
+def shipped_point(spec: TaskSpec, controller: str, space: tuple[Param, ...], env_weights: Any) -> dict[str, Any]:
+    """The design ``spec`` ships for ``controller`` as a point of ``space`` (the inverse of
+    :func:`~.spaces.to_kwargs`: absolute reward weights back to multiples of the env's own); a ValueError naming
+    ``--from-shipped`` when none is shipped or the design lies outside the space (a parameter it lacks, a value
+    out of range that is not a parameter's "off")."""
+    kwargs = tuned_kwargs(spec, controller)
+    if kwargs is None:
+        raise ValueError(f"--from-shipped: task {spec.id} ships no tuned {controller!r} to start from")
+    point: dict[str, Any] = {}
+    for p in space:
+        head, _, key = p.name.partition(".")
+        value = kwargs.get(head, {}).get(key) if key else kwargs.get(head)
+        if value is None:
+            raise ValueError(f"--from-shipped: the shipped {controller} of {spec.id} has no {p.name}")
+        if p.relative:
+            value = float(value) / float(getattr(env_weights, key))
+        inside = value in p.choices if p.choices is not None else (
+            (p.zero and value == 0) or float(p.low) <= value <= float(p.high))  # type: ignore[arg-type]
+        if not inside:
+            raise ValueError(f"--from-shipped: the shipped {controller} of {spec.id} has {p.name} = {value!r}, "
+                             f"outside its tuning space ({p.choices or (p.low, p.high)})")
+        point[p.name] = value
+    return point
 
 
 def _inherited_point(spec: TaskSpec, controller: str, space: tuple[Param, ...], env_weights: Any) -> dict | None:

@@ -284,3 +284,44 @@ def test_the_real_time_mpc_is_searched_from_its_textbook_design_and_then_around_
                            "terminal": 1.0, "terminal_cost": "reward"}
     assert m.params[1] == {**m.params[0], "lqr_reward.tire_load": pytest.approx(20.0 / env.tire_load),
                            "lqr_reward.travel": pytest.approx(40.0 / env.travel), "lqr_reward.effort": 1 / 30}
+
+
+def test_a_log_scale_integer_steps_by_the_factor_and_at_least_one():
+    samples = [p for p in spaces.space_for("mpc_rt", semi_active=False) if p.name == "samples"]
+    near = lambda v, step=0.2: [n["samples"] for n in tune_module._neighbours({"samples": v}, samples, step)]  # noqa: E731
+    assert near(9) == [8, 11]  # 9 / 1.2 = 7.5 -> 8, 9 x 1.2 = 10.8 -> 11
+    assert near(5) == [4, 6]  # at least one either way
+    assert near(4) == [5] and near(16) == [13]  # the bounds: 4 / 1.2 -> 3 and 16 x 1.2 -> 19 stop at 4 and 16
+    assert near(9, 0.1) == []  # below a step of 0.2 an integer does not move (as a linear one)
+    horizon = [p for p in spaces.space_for("mpc_rt", semi_active=False) if p.name == "horizon"]
+    assert [n["horizon"] for n in tune_module._neighbours({"horizon": 6}, horizon, 0.2)] == [5, 7]
+
+
+@pytest.mark.parametrize("task", ["quarter_course-v1", "quarter_severe-v1"])
+def test_the_shipped_design_as_a_point_builds_the_shipped_kwargs_again(task):
+    """``--from-shipped`` enqueues the shipped design: the point is ``to_kwargs``'s inverse (absolute weights back to
+    multiples of the env's), so the trial builds exactly the shipped controller; off the space it is refused."""
+    spec = get_task(task)
+    cfg = env_config(spec.env_config)
+    space = spaces.space_for("mpc_rt", semi_active=False)
+    shipped = references.tuned_kwargs(spec, "mpc_rt")
+    point = tune_module.shipped_point(spec, "mpc_rt", space, cfg.reward)
+    assert set(point) == {p.name for p in space}
+    back = spaces.to_kwargs(point, space, cfg.reward)
+    assert back.keys() == shipped.keys()
+    for key, value in shipped.items():
+        if isinstance(value, dict):
+            assert back[key] == pytest.approx(value)
+        else:
+            assert back[key] == value
+    tight = tuple(spaces.Param(p.name, p.low, min(p.high, 8), p.log, p.integer) if p.name == "samples" else p
+                  for p in space)
+    if shipped["samples"] > 8:  # a design outside a (narrower) space is refused by parameter, not clipped
+        with pytest.raises(ValueError, match=r"--from-shipped: .* samples = \d+, outside its tuning space"):
+            tune_module.shipped_point(spec, "mpc_rt", tight, cfg.reward)
+
+
+def test_from_shipped_is_refused_where_the_task_ships_no_design(refs_dir):
+    spec = get_task("quarter_course")
+    with pytest.raises(ValueError, match="--from-shipped: task quarter_course-v1 ships no tuned 'mpc_rt'"):
+        tune_module.shipped_point(spec, "mpc_rt", spaces.space_for("mpc_rt", False), env_config(spec.env_config).reward)
