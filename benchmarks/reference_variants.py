@@ -1,7 +1,8 @@
 """Is each shipped tuned reference a local optimum on the held-out episodes? Simple variants against it.
 
 For every task and every shipped tuned reference, each tunable parameter is moved up and down (a factor 1.25
-on a log scale, a tenth of the range on a linear one, the other choice of a categorical one) and the variant
+on a log scale, a tenth of the range on a linear one, 2 for an integer and for a log-scale one also a factor 1.5
+inside its space, the other choice of a categorical one) and the variant
 drives the task's held-out episodes beside the tuned design; the table gives the paired difference in return
 (variant - tuned, 95 % CI). The references were tuned on training episodes only: this is the check the issue
 asks for ("no simple variant beats its shipped tuned version significantly"), made after the fact.
@@ -37,6 +38,11 @@ def variants(kwargs: dict, space, weights) -> list[tuple[str, dict]]:
             moves = [(f"{p.name}={c}", c) for c in p.choices if c != value]
         elif p.integer:
             moves = [(f"{p.name}{d:+d}", value + d) for d in (-2, 2)]
+            if p.log:  # a count searched on a log scale (the MPC's samples): also x1.5 and /1.5, inside the space
+                for label, v in ((f"{p.name}x1.5", round(value * 1.5)), (f"{p.name}/1.5", round(value / 1.5))):
+                    v = min(max(v, int(p.low)), int(p.high))
+                    if v not in (value, value - 2, value + 2):
+                        moves.append((label, v))
         elif p.log:
             moves = [(f"{p.name}x1.25", value * 1.25), (f"{p.name}/1.25", value / 1.25)]
         else:

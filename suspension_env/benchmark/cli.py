@@ -12,6 +12,16 @@ from ..cli_types import check_output_dir, fraction_at_most, int_at_least
 from ..tasks import task_names
 
 
+def _fixed_value(text: str) -> tuple[str, Any]:
+    """``NAME=VALUE`` of ``--fix``: the value read as YAML's scalars read (16 an int, 0.5 a float, reward a string)."""
+    import yaml
+
+    name, sep, value = text.partition("=")
+    if not sep or not name.strip() or not value.strip():
+        raise argparse.ArgumentTypeError(f"must be NAME=VALUE (a tuning parameter and its value), got {text!r}")
+    return name.strip(), yaml.safe_load(value)
+
+
 def _progress(args: argparse.Namespace) -> bool:
     """Progress bars on a terminal only (as ``evaluate``'s): redirected, their redraws would fill the log."""
     return not args.no_progress and sys.stderr.isatty()
@@ -70,7 +80,7 @@ def cmd_tune(args: argparse.Namespace) -> int:
             continue
         r = tune(task, name, args.trials, args.episodes, args.tuning_seed, args.seed, out / name,
                  progress=_progress(args), polish=args.polish, polish_moves=args.polish_moves,
-                 polish_tol=args.polish_tol, from_shipped=args.from_shipped)
+                 polish_tol=args.polish_tol, from_shipped=args.from_shipped, fixed=dict(args.fix or []))
         results.append(r)
         gain = r.tuned_return - r.textbook_return
         print(f"{task.id} {name}: tuning return {r.tuned_return:.1f} (textbook {r.textbook_return:.1f}, "
@@ -118,6 +128,9 @@ def add_tune_parser(subparsers: Any) -> None:
                         f"gain; at most {POLISH_TOL_MAX:g}); a round gaining less halves the step, so the polish "
                         "converges where the gains fall below it")
     p.add_argument("--out", default=None, metavar="DIR", help="output folder (default runs/tune/<task>)")
+    p.add_argument("--fix", action="append", type=_fixed_value, metavar="NAME=VALUE",
+                   help="hold a tuning parameter at VALUE, neither searched nor polished (repeatable; e.g. "
+                        "samples=16, the sampling MPC's compute budget)")
     p.add_argument("--from-shipped", action="store_true",
                    help="also try the design the task ships for the controller as a trial (after the textbook and "
                         "the inherited ones): with few --trials the polish goes on from where the shipped one ended")

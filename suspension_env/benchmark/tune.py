@@ -84,6 +84,8 @@ class TuneResult:
     polish_tol: float = 0.0
     #: ``--from-shipped``: the design shipped before, enqueued as a trial (the command regenerates this record from it)
     started_from: dict[str, Any] | None = None
+    #: ``--fix``: parameters held at these values, not searched
+    fixed: dict[str, Any] = field(default_factory=dict)
 
     @property
     def best_so_far(self) -> list[float]:
@@ -101,6 +103,7 @@ class TuneResult:
         polish += f" --polish-moves {self.polish_moves}" if self.polish_moves != "best" else ""
         polish += f" --polish-tol {self.polish_tol:g}" if self.polish_tol else ""
         polish += " --from-shipped" if self.started_from is not None else ""
+        polish += "".join(f" --fix {k}={v}" for k, v in self.fixed.items())
         return (f"suspension-env tune --task {self.task.id} --controller {self.controller} --trials {self.trials} "
                 f"--episodes {self.episodes} --tuning-seed {self.first_seed} --seed {self.seed}{polish} --ship")
 
@@ -118,6 +121,7 @@ class TuneResult:
             **({"inherited": f"the base {self.inherited}'s tuned design weights; the other parameters are the "
                              "defaults, not searched"} if self.inherited else {}),
             **({"started_from": _plain(self.started_from)} if self.started_from is not None else {}),
+            **({"fixed": _plain(self.fixed)} if self.fixed else {}),
             "command": self.command(),
             "date": _dt.date.today().isoformat(),
         }
@@ -192,7 +196,7 @@ def _neighbours(point: dict[str, Any], space: tuple[Param, ...], step: float) ->
 def tune(task: str | TaskSpec, controller: str, trials: int = TUNING_TRIALS, episodes: int = TUNING_EPISODES,
          first_seed: int = TUNING_SEED, seed: int = 0, out: str | Path | None = None,
          progress: bool = False, polish: int = POLISH_ROUNDS, polish_moves: str = "best",
-         polish_tol: float = 0.0, from_shipped: bool = False) -> TuneResult:
+         polish_tol: float = 0.0, from_shipped: bool = False, fixed: dict[str, Any] | None = None) -> TuneResult:
     """Tune ``controller`` for ``task`` (see the module docstring); with ``out``, write ``tuning.csv``,
     ``convergence.png`` and ``reference.yaml`` there. After the TPE trials, at most ``polish`` rounds of
     coordinate steps around the best point (each parameter up and down by ``step``, stopping at its bounds: 20 %
@@ -207,7 +211,9 @@ def tune(task: str | TaskSpec, controller: str, trials: int = TUNING_TRIALS, epi
     below it rather than where they are zero (a sampling MPC's return keeps small gains at every step size).
     ``from_shipped``: the design the task ships for ``controller`` is an enqueued trial too (after the textbook
     and the inherited ones), so that a search with few trials polishes on from where the shipped one ended (a
-    ValueError when none is shipped)."""
+    ValueError when none is shipped). ``fixed``: parameters of the space held at the given values, neither
+    searched nor polished (a compute budget such as the sampling MPC's ``samples``: in expectation more is better,
+    and a search over its noise cannot see by how much)."""
     step = POLISH_STEP
     polish = check_int("polish", polish, 0, 100)
     polish_moves = check_choice("polish_moves", polish_moves, POLISH_MOVES)
@@ -227,12 +233,14 @@ def tune(task: str | TaskSpec, controller: str, trials: int = TUNING_TRIALS, epi
     # controller allows it (benchmark.designs: each design's returns are those of its own rollout)
     batch = DesignBatch(spec, controller, episodes, first_seed)
     cfg = batch.env.unwrapped.config
-    space = space_for(controller, cfg.actuator.mode == "semi_active")
+    full_space = space_for(controller, cfg.actuator.mode == "semi_active")
+    fixed = check_fixed(fixed or {}, full_space, controller)
+    space = tuple(p for p in full_space if p.name not in fixed)  # what is searched
 
     def values_of(points: list[dict[str, Any]]) -> list[float | Exception]:
         """The mean tuning return of each design point, or what building or driving it raised."""
         out: list[float | Exception] = []
-        for res in batch.returns([to_kwargs(v, space, cfg.reward) for v in points]):
+        for res in batch.returns([to_kwargs({**v, **fixed}, full_space, cfg.reward) for v in points]):
             value = res if isinstance(res, Exception) else float(np.mean(res))
             out.append(value if isinstance(value, Exception) or math.isfinite(value)
                        else ValueError(f"a non-finite return {value}"))
@@ -288,7 +296,7 @@ def tune(task: str | TaskSpec, controller: str, trials: int = TUNING_TRIALS, epi
                 break
             else:
                 step /= 2
-        kwargs = _plain(to_kwargs(best_params, space, cfg.reward))
+        kwargs = _plain(to_kwargs({**best_params, **fixed}, full_space, cfg.reward))
         pair = batch.returns([kwargs, {}])
         for design in pair:
             if isinstance(design, Exception):
@@ -299,7 +307,7 @@ def tune(task: str | TaskSpec, controller: str, trials: int = TUNING_TRIALS, epi
     result = TuneResult(spec, controller, kwargs, float(tuned.mean()), float(textbook.mean()), [v for _, v in history],
                         [p for p, _ in history], episodes, first_seed, seed, trials, tuned, textbook,
                         polish=polish, polish_rounds=rounds, converged=converged, polish_moves=polish_moves,
-                        polish_tol=polish_tol, started_from=started_from)
+                        polish_tol=polish_tol, started_from=started_from, fixed=dict(fixed))
     if out is not None:
         result.files = write_tuning(result, Path(out))
     return result
@@ -318,6 +326,31 @@ def _tuned_base(spec: TaskSpec, controller: str) -> tuple[str, dict[str, float] 
     base, key = INHERITS[controller]
     tuned = tuned_kwargs(spec, base)
     return key, (dict(tuned["reward"]) if tuned is not None and "reward" in tuned else None)
+
+
+def check_fixed(fixed: dict[str, Any], space: tuple[Param, ...], controller: str) -> dict[str, Any]:
+    """``--fix NAME=VALUE``: each name a parameter of ``controller``'s space, each value inside it (an integer
+    for an integer parameter, one of the choices of a categorical one), else a ValueError naming the flag; at least
+    one parameter must be left to search."""
+    params = {p.name: p for p in space}
+    out: dict[str, Any] = {}
+    for name, value in fixed.items():
+        p = params.get(name)
+        if p is None:
+            raise ValueError(f"--fix: {controller} has no tuning parameter {name!r}; its parameters: {sorted(params)}")
+        if p.choices is not None:
+            if value not in p.choices:
+                raise ValueError(f"--fix {name}: must be one of {list(p.choices)}, got {value!r}")
+        else:
+            if isinstance(value, bool) or not isinstance(value, (int, float)) or (p.integer and not isinstance(value, int)):
+                kind = "an integer" if p.integer else "a number"
+                raise ValueError(f"--fix {name}: must be {kind} in [{p.low:g}, {p.high:g}], got {value!r}")
+            if not float(p.low) <= value <= float(p.high):  # type: ignore[arg-type]
+                raise ValueError(f"--fix {name}: must be in [{p.low:g}, {p.high:g}] (its tuning space), got {value!r}")
+        out[name] = value
+    if len(out) == len(params):
+        raise ValueError(f"--fix: every parameter of {controller} is fixed; nothing is left to tune")
+    return out
 
 
 def shipped_point(spec: TaskSpec, controller: str, space: tuple[Param, ...], env_weights: Any) -> dict[str, Any]:

@@ -325,3 +325,29 @@ def test_from_shipped_is_refused_where_the_task_ships_no_design(refs_dir):
     spec = get_task("quarter_course")
     with pytest.raises(ValueError, match="--from-shipped: task quarter_course-v1 ships no tuned 'mpc_rt'"):
         tune_module.shipped_point(spec, "mpc_rt", spaces.space_for("mpc_rt", False), env_config(spec.env_config).reward)
+
+
+def test_a_fixed_parameter_is_held_neither_searched_nor_polished_and_the_record_says_so(refs_dir):
+    r = tune("quarter_class_c", "mpc_rt", trials=2, episodes=2, polish=1, fixed={"samples": 4})
+    assert r.kwargs["samples"] == 4
+    assert r.params and all("samples" not in p for p in r.params)  # no trial or polish step moved it
+    assert any(p.get("horizon") not in (None, r.params[0].get("horizon")) for p in r.params[1:])  # others moved
+    assert "--fix samples=4" in r.command() and r.record()["fixed"] == {"samples": 4}
+
+
+@pytest.mark.parametrize("fixed, match", [
+    ({"sample": 16}, r"--fix: mpc_rt has no tuning parameter 'sample'"),
+    ({"samples": 17}, r"--fix samples: must be in \[4, 16\]"),
+    ({"samples": 8.5}, r"--fix samples: must be an integer"),
+    ({"terminal_cost": "both"}, r"--fix terminal_cost: must be one of \['reward', 'design'\]"),
+])
+def test_a_bad_fixed_parameter_is_refused_by_flag(fixed, match):
+    with pytest.raises(ValueError, match=match):
+        tune_module.check_fixed(fixed, spaces.space_for("mpc_rt", False), "mpc_rt")
+
+
+def test_the_fix_flag_needs_name_equals_value(capsys):
+    with pytest.raises(SystemExit):
+        main(["tune", "--task", "quarter_class_c", "--controller", "mpc_rt", "--fix", "samples"])
+    err = capsys.readouterr().err
+    assert "--fix" in err and "must be NAME=VALUE" in err
