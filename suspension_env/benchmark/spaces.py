@@ -77,8 +77,9 @@ _GROUND = Param("zeta_ground", 1e-4, 2.0, log=True, zero=True, help="groundhook 
 _MPC_RT = (*_weights("tire_load", "travel", "effort", key="lqr_reward"),
            Param("horizon", 2, 8, integer=True, help="prediction horizon, control periods"),
            # log: a sampling MPC gains a little from each sample more, too little for a polish step of one sample
-           # to see on the tuning episodes (quarter_course's shipped 9 converged there; 16 returned +29.8 [+11.7,
-           # +48.0] more on the held-out episodes); a step of 20 % (9 -> 11) sees more of it
+           # to see on the tuning episodes (quarter_course's 9 converged there; 16 returned +29.8 [+11.7, +48.0]
+           # more on the held-out episodes). Samples are a compute budget: the shipped designs hold them at the
+           # top of this range (tune --fix samples=16), whose p95 at their horizons fits the 10 ms period
            Param("samples", 4, 16, integer=True, log=True, help="candidate plans per step"),
            Param("noise", 0.05, 1.0, log=True, help="standard deviation of the action perturbations"),
            Param("noise_correlation", 0.0, 0.95, help="correlation of a perturbation between periods"),

@@ -63,6 +63,33 @@ references:
   mpc_rt:
     kwargs:
       lqr_reward:
+        tire_load: 7.7929
+        travel: 175.714
+        effort: 2.53953
+      horizon: 6
+      samples: 16
+      noise: 0.3
+      noise_correlation: 0.687187
+      temperature: 0.0573921
+      terminal: 0.578704
+      terminal_cost: reward
+    tuning_return: -9091.289
+    textbook_return: -9491.822
+    tuning_episodes:
+      first_seed: 1000000
+      episodes: 32
+    sampler:
+      name: optuna.samplers.TPESampler
+      seed: 0
+      multivariate: true
+    trials: 3
+    polish:
+      rounds: 11
+      converged: true
+      moves: every
+      tol: 0.0001
+    started_from:
+      lqr_reward:
         tire_load: 3.22692
         travel: 159.74
         effort: 10.5976
@@ -73,25 +100,12 @@ references:
       temperature: 0.0631313
       terminal: 0.578704
       terminal_cost: reward
-    tuning_return: -9124.158
-    textbook_return: -9491.822
-    tuning_episodes:
-      first_seed: 1000000
-      episodes: 32
-    sampler:
-      name: optuna.samplers.TPESampler
-      seed: 0
-      multivariate: true
-    trials: 12
-    polish:
-      rounds: 12
-      converged: true
-      moves: every
-      tol: 0.0001
+    fixed:
+      samples: 16
     command: suspension-env tune --task quarter_course-v1 --controller mpc_rt --trials
-      12 --episodes 32 --tuning-seed 1000000 --seed 0 --polish 30 --polish-moves every
-      --polish-tol 0.0001 --ship
-    date: '2026-12-24'
+      3 --episodes 32 --tuning-seed 1000000 --seed 0 --polish 30 --polish-moves every
+      --polish-tol 0.0001 --from-shipped --fix samples=16 --ship
+    date: '2026-12-25'
   skyhook:
     kwargs:
       zeta_sky: 0.366169

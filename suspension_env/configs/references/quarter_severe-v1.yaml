@@ -63,6 +63,33 @@ references:
   mpc_rt:
     kwargs:
       lqr_reward:
+        tire_load: 8.72956
+        travel: 88.0494
+        effort: 0.00935194
+      horizon: 5
+      samples: 16
+      noise: 0.834222
+      noise_correlation: 0.449688
+      temperature: 0.260681
+      terminal: 1.44
+      terminal_cost: design
+    tuning_return: -42929.215
+    textbook_return: -47067.251
+    tuning_episodes:
+      first_seed: 1000000
+      episodes: 32
+    sampler:
+      name: optuna.samplers.TPESampler
+      seed: 0
+      multivariate: true
+    trials: 3
+    polish:
+      rounds: 8
+      converged: true
+      moves: every
+      tol: 0.0001
+    started_from:
+      lqr_reward:
         tire_load: 9.60252
         travel: 85.9019
         effort: 0.0070848
@@ -73,25 +100,12 @@ references:
       temperature: 0.273715
       terminal: 1.44
       terminal_cost: design
-    tuning_return: -42994.992
-    textbook_return: -47067.251
-    tuning_episodes:
-      first_seed: 1000000
-      episodes: 32
-    sampler:
-      name: optuna.samplers.TPESampler
-      seed: 0
-      multivariate: true
-    trials: 12
-    polish:
-      rounds: 13
-      converged: true
-      moves: every
-      tol: 0.0001
+    fixed:
+      samples: 16
     command: suspension-env tune --task quarter_severe-v1 --controller mpc_rt --trials
-      12 --episodes 32 --tuning-seed 1000000 --seed 0 --polish 30 --polish-moves every
-      --polish-tol 0.0001 --ship
-    date: '2026-12-24'
+      3 --episodes 32 --tuning-seed 1000000 --seed 0 --polish 30 --polish-moves every
+      --polish-tol 0.0001 --from-shipped --fix samples=16 --ship
+    date: '2026-12-25'
   skyhook:
     kwargs:
       zeta_sky: 0.573524
