@@ -12,7 +12,7 @@ frame_stack: 1
 timesteps: 327680
 status: completed
 best_model_timesteps: 196608
-training_seconds: 83.7
+training_seconds: 184.7
 seeding: independent
 retrain: python train.py --config configs/train/quarter_course_dagger.yaml --seed
   1 --run-dir runs/pretrain/quarter_course_dagger_seed1 && python -m suspension_env.agents.pretrained

@@ -11,8 +11,8 @@ imitation_teacher_kwargs: tuned
 frame_stack: 1
 timesteps: 327680
 status: completed
-best_model_timesteps: 131072
-training_seconds: 82.9
+best_model_timesteps: 327680
+training_seconds: 107.1
 seeding: independent
 retrain: python train.py --config configs/train/quarter_course_dagger.yaml --seed
   2 --run-dir runs/pretrain/quarter_course_dagger_seed2 && python -m suspension_env.agents.pretrained
