@@ -1,8 +1,9 @@
 """Is each shipped tuned reference a local optimum on the held-out episodes? Simple variants against it.
 
 For every task and every shipped tuned reference, each tunable parameter is moved up and down (a factor 1.25
-on a log scale, a tenth of the range on a linear one, 2 for an integer and for a log-scale one also a factor 1.5
-inside its space, the other choice of a categorical one) and the variant
+on a log scale, a tenth of the range on a linear one, 2 for an integer and for a log-scale one also a factor 1.5,
+an integer kept inside its tuning space: past the bounds it is another controller, as `mpc_rt`'s real-time budget
+bounds its horizon and samples; the other choice of a categorical one) and the variant
 drives the task's held-out episodes beside the tuned design; the table gives the paired difference in return
 (variant - tuned, 95 % CI). The references were tuned on training episodes only: this is the check the issue
 asks for ("no simple variant beats its shipped tuned version significantly"), made after the fact.
@@ -36,13 +37,16 @@ def variants(kwargs: dict, space, weights) -> list[tuple[str, dict]]:
             continue
         if p.choices is not None:
             moves = [(f"{p.name}={c}", c) for c in p.choices if c != value]
-        elif p.integer:
-            moves = [(f"{p.name}{d:+d}", value + d) for d in (-2, 2)]
-            if p.log:  # a count searched on a log scale (the MPC's samples): also x1.5 and /1.5, inside the space
-                for label, v in ((f"{p.name}x1.5", round(value * 1.5)), (f"{p.name}/1.5", round(value / 1.5))):
-                    v = min(max(v, int(p.low)), int(p.high))
-                    if v not in (value, value - 2, value + 2):
-                        moves.append((label, v))
+        elif p.integer:  # +-2, and for a count searched on a log scale (the MPC's samples) x1.5 and /1.5
+            steps = [(f"{p.name}{d:+d}", value + d) for d in (-2, 2)]
+            if p.log:
+                steps += [(f"{p.name}x1.5", round(value * 1.5)), (f"{p.name}/1.5", round(value / 1.5))]
+            moves, seen = [], {value}
+            for _label, v in steps:  # inside the space: past its bounds is another controller (mpc_rt's real-time
+                v = min(max(v, int(p.low)), int(p.high))  # budget caps its horizon and samples)
+                if v not in seen:
+                    seen.add(v)
+                    moves.append((f"{p.name}={v}", v))
         elif p.log:
             moves = [(f"{p.name}x1.25", value * 1.25), (f"{p.name}/1.25", value / 1.25)]
         else:

@@ -8,22 +8,22 @@ policy_base: null
 policy_base_kwargs: null
 imitation: mpc_rt
 imitation_teacher_kwargs:
-  horizon: 4
   lqr_reward:
-    effort: 0.0070848
-    tire_load: 9.60252
-    travel: 85.9019
-  noise: 0.917644
-  noise_correlation: 0.61
+    tire_load: 8.72956
+    travel: 88.0494
+    effort: 0.00935194
+  horizon: 5
   samples: 48
-  temperature: 0.273715
+  noise: 0.834222
+  noise_correlation: 0.449688
+  temperature: 0.260681
   terminal: 1.44
   terminal_cost: design
 frame_stack: 1
 timesteps: 327680
 status: completed
-best_model_timesteps: 327680
-training_seconds: 291.3
+best_model_timesteps: 196608
+training_seconds: 324.9
 seeding: independent
 retrain: python train.py --config configs/train/quarter_severe_dagger.yaml --seed
   2 --run-dir runs/pretrain/quarter_severe_dagger_seed2 && python -m suspension_env.agents.pretrained
