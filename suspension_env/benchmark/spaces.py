@@ -71,7 +71,9 @@ _GROUND = Param("zeta_ground", 1e-4, 2.0, log=True, zero=True, help="groundhook 
 # the real-time MPC: its base LQR's design weights and its own sampling parameters, sized for the real-time budget
 # (horizon <= 8 periods, <= 16 samples, the mean road future). benchmarks/mpc_timing.py times the costliest corner
 # (rt_max) beside the defaults and the shipped tuned designs. At load 2.5-5, quarter_severe: p95 11.0 ms for 8 x 16,
-# 7.1 ms for the defaults, 6.6 ms for its tuned 4 x 12; quarter_course: 5.5, 4.1 and 5.7 ms (its tuned 6 x 9). Under
+# 7.1 ms for the defaults, 6.6 ms for its tuned 4 x 12 then; quarter_course: 5.5, 4.1 and 5.7 ms (its tuned 6 x 9
+# then). The designs shipped now (samples held at 16): 5 x 16 and 6 x 16, p95 6.5 and 4.8 ms with three busy
+# processes on the two cores, 1.9 and 0.95 ms on the quiet machine. Under
 # a load of 5-8 the 8 x 16 corner measured 16.2 ms on quarter_severe: check a tuned design's p95 there. Its cost is
 # the env's reward, not searched
 _MPC_RT = (*_weights("tire_load", "travel", "effort", key="lqr_reward"),

@@ -100,9 +100,10 @@ training episodes from seed 1 000 000 (``mpc_rt`` -575 [-1069, -81] below the tu
 [-803, +81]): the short horizon, priced by the env's weights, pulled the action back toward the untuned LQR.
 Priced by the base's design weights (``"design"``) the same sizes gave +61 [-190, +311] and +228 [-12, +468]. The
 shipped design (12 TPE trials, then coordinate sweeps to convergence with a 1e-4 gain tolerance, 13 rounds:
-``"design"``, terminal 1.44, H 4 x 12, noise 0.92) returns +648.3 [+324.2, +972.3] over the tuned LQR on the
-task's 32 held-out episodes (``benchmarks/mpc_heldout.py``); on quarter_course the tuned ``mpc_rt`` (H 6 x 9, its
-terminal cost priced by the reward) +311.2 [+220.4, +402.0].
+``"design"``, terminal 1.44, H 4 x 12, noise 0.92; re-polished with its samples held at 16, ``tune --from-shipped
+--fix samples=16``: H 5 x 16, noise 0.83) returns +658.4 [+360.6, +956.1] over the tuned LQR on the task's 32
+held-out episodes (``benchmarks/mpc_heldout.py``); on quarter_course the tuned ``mpc_rt`` (H 6 x 16, its terminal
+cost priced by the reward) +345.0 [+248.4, +441.6].
 
 Time per env-step, the single env, on this machine's 2 cores shared with other work (load 4.5 while
 measured; ``benchmarks/mpc_timing.py --episodes 1``), median / p95 / max in ms, beside the LQR's 0.13-0.21
