@@ -12,8 +12,13 @@ from suspension_env.tasks import get_task
 
 
 def test_each_shipped_family_is_listed_under_the_task_its_card_trained_on():
-    assert families(get_task("quarter_severe")) == {"quarter_severe": [
-        "pretrained:quarter_severe", "pretrained:quarter_severe_seed1", "pretrained:quarter_severe_seed2"]}
+    # two families on one task: a name's seed suffix groups it, a name that only starts like another does not
+    assert families(get_task("quarter_severe")) == {
+        "quarter_severe": ["pretrained:quarter_severe", "pretrained:quarter_severe_seed1",
+                           "pretrained:quarter_severe_seed2"],
+        "quarter_severe_dagger": ["pretrained:quarter_severe_dagger", "pretrained:quarter_severe_dagger_seed1",
+                                  "pretrained:quarter_severe_dagger_seed2"]}
+    assert set(families(get_task("quarter_course"))) == {"quarter_course", "quarter_course_dagger"}
     quarter = families(get_task("quarter_class_c"))
     # the state-observation models are the class C task too: the observation is the policy's, the task its dynamics
     assert {"quarter_active", "quarter_active_state", "quarter_active_dagger", "quarter_active_state_dagger"} <= set(quarter)
