@@ -38,15 +38,11 @@ def variants(kwargs: dict, space, weights) -> list[tuple[str, dict]]:
         if p.choices is not None:
             moves = [(f"{p.name}={c}", c) for c in p.choices if c != value]
         elif p.integer:  # +-2, and for a count searched on a log scale (the MPC's samples) x1.5 and /1.5
-            steps = [(f"{p.name}{d:+d}", value + d) for d in (-2, 2)]
-            if p.log:
-                steps += [(f"{p.name}x1.5", round(value * 1.5)), (f"{p.name}/1.5", round(value / 1.5))]
-            moves, seen = [], {value}
-            for _label, v in steps:  # inside the space: past its bounds is another controller (mpc_rt's real-time
-                v = min(max(v, int(p.low)), int(p.high))  # budget caps its horizon and samples)
-                if v not in seen:
-                    seen.add(v)
-                    moves.append((f"{p.name}={v}", v))
+            steps = [value - 2, value + 2] + ([round(value * 1.5), round(value / 1.5)] if p.log else [])
+            # inside the space: past its bounds is another controller (mpc_rt's real-time budget caps its horizon
+            # and samples)
+            inside = dict.fromkeys(min(max(v, int(p.low)), int(p.high)) for v in steps)
+            moves = [(f"{p.name}={v}", v) for v in inside if v != value]
         elif p.log:
             moves = [(f"{p.name}x1.25", value * 1.25), (f"{p.name}/1.25", value / 1.25)]
         else:

@@ -161,9 +161,8 @@ def _suggest(trial: Any, p: Param) -> Any:
 def _neighbours(point: dict[str, Any], space: tuple[Param, ...], step: float) -> list[dict[str, Any]]:
     """The coordinate variants of ``point`` inside ``space``: each number up and down by ``step`` (a factor
     ``1 + step`` on a log scale, at least 1 for an integer there; ``step / 4`` of the range on a linear one, 1 for
-    an integer), stopped at the
-    parameter's bounds (so a bound itself is tried; below the lower bound of a parameter that may be off,
-    ``Param.zero``, zero), and each other choice."""
+    an integer), stopped at the parameter's bounds (so a bound itself is tried; below the lower bound of a
+    parameter that may be off, ``Param.zero``, zero), and each other choice."""
     out: list[dict[str, Any]] = []
     for p in space:
         if p.name not in point:
@@ -171,7 +170,7 @@ def _neighbours(point: dict[str, Any], space: tuple[Param, ...], step: float) ->
         v = point[p.name]
         if p.choices is not None:
             cands = [c for c in p.choices if c != v]
-        elif p.integer and p.log:  # a factor 1 + step, at least one either way (samples: 9 -> 7, 11)
+        elif p.integer and p.log:  # a factor 1 + step, at least one either way (samples: 9 -> 8, 11)
             cands = [min(v - 1, round(v / (1 + step))), max(v + 1, round(v * (1 + step)))] if step >= 0.2 else []
         elif p.integer:
             cands = [v - 1, v + 1] if step >= 0.2 else []
