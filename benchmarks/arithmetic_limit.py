@@ -4,8 +4,9 @@ one-matrix product it computes, done by BLAS, and against CartPole's vector env,
 Per vehicle (the default env of each id, N = 1024 cars, zero actions): the wall time of one vector step; the
 one-matrix path's product per car (the inputs of a car times its independent output columns,
 ``kernels.column_basis``: what the kernel multiplies), timed over the N cars with the kernel's own routine
-(``kernels._vecmat``, row by row in one compiled loop) and with NumPy's BLAS (one thread); the step's time with
-the product at BLAS speed and everything else as it is; and CartPoleVectorEnv's step at the same N.
+(``kernels._vecmat_lanes``, chunks of ``kernels.CHUNK`` cars, a car a lane of its loops) and with NumPy's BLAS
+(one thread); the step's time with the product at BLAS speed and everything else as it is; and
+CartPoleVectorEnv's step at the same N.
 Printed: env-steps/s, the ratios to CartPole today and with a BLAS product, and issue 25's targets
 (0.3 / 0.15 / 0.08 x). Medians of ``--repeats`` interleaved rounds; the machine is shared.
 
@@ -32,9 +33,10 @@ TARGETS = {"suspension_env/QuarterCar-v0": 0.3, "suspension_env/HalfCar-v0": 0.1
 
 @jit()
 def _rows(V: np.ndarray, M: np.ndarray, Y: np.ndarray) -> None:  # pragma: no cover - compiled
-    """The kernel's product of every row: ``Y[r] = V[r] @ M`` by ``kernels._vecmat``."""
-    for r in range(V.shape[0]):
-        kernels._vecmat(Y[r], V[r], M)
+    """The kernel's product of every chunk of rows, as the step computes it: ``Y[c] = (V[c].T @ M).T`` for the
+    chunks ``V (chunks, m_in, CHUNK)`` (a chunk's rows are the lanes) by ``kernels._vecmat_lanes``."""
+    for c in range(V.shape[0]):
+        kernels._vecmat_lanes(Y[c], V[c], M)
 
 
 def step_seconds(env: gym.vector.VectorEnv, action: np.ndarray, steps: int) -> float:
@@ -65,31 +67,35 @@ def main(argv: list[str] | None = None) -> int:
         width = int(kb.ip[kernels.Ip.NPRIM])  # the independent columns (the values do not matter to the time)
         M = np.ascontiguousarray(env.core._fast_matrix(env.core.phys[0])[:, :width])
         V = np.random.default_rng(0).standard_normal((n, M.shape[0]))
+        chunks = -(-n // kernels.CHUNK)  # the kernel's chunks of cars (the last one padded here)
+        Vc = np.zeros((chunks * kernels.CHUNK, M.shape[0]))
+        Vc[:n] = V
+        Vc = np.ascontiguousarray(Vc.reshape(chunks, kernels.CHUNK, M.shape[0]).transpose(0, 2, 1))
         envs[env_id] = (env, np.zeros(env.action_space.shape, dtype=np.float32))
-        products[env_id] = (V, M, np.empty((n, M.shape[1])))
-    for V, M, Y in products.values():
-        _rows(V, M, Y)  # compiles
+        products[env_id] = (V, M, np.empty((n, M.shape[1])), Vc, np.empty((chunks, M.shape[1], kernels.CHUNK)))
+    for _, M, _, Vc, Yc in products.values():
+        _rows(Vc, M, Yc)  # compiles
     times: dict[str, list[float]] = {k: [] for k in ("cart", *(f"{e}:{w}" for e in envs
                                                                for w in ("env", "blas", "loop")))}
     for _ in range(args.repeats):
         times["cart"].append(step_seconds(cart, cart_a, 200))
         for env_id, (env, a) in envs.items():
             times[f"{env_id}:env"].append(step_seconds(env, a, 30))
-            V, M, Y = products[env_id]
+            V, M, Y, Vc, Yc = products[env_id]
             t = time.perf_counter()
             for _ in range(100):
                 np.matmul(V, M, out=Y)
             times[f"{env_id}:blas"].append((time.perf_counter() - t) / 100)
             t = time.perf_counter()
             for _ in range(20):
-                _rows(V, M, Y)
+                _rows(Vc, M, Yc)
             times[f"{env_id}:loop"].append((time.perf_counter() - t) / 20)
     cart_s = statistics.median(times["cart"])
     lines = ["| vehicle | one-matrix product a car (MAC) | step of N cars | the kernel's product of N cars (GMAC/s) | "
              "BLAS's (GMAC/s) | x CartPoleVectorEnv | with the product at BLAS speed | target |",
              "|---|---|---|---|---|---|---|---|"]
     for env_id in envs:
-        V, M, _ = products[env_id]
+        M = products[env_id][1]
         mac = M.shape[0] * M.shape[1]
         step = statistics.median(times[f"{env_id}:env"])
         blas = statistics.median(times[f"{env_id}:blas"])

@@ -290,12 +290,12 @@ class SuspensionCore:
         """Signals of vehicles at rest in static equilibrium (episode start without warm-up)."""
         L, n = self.layout, len(idx)
         self._commit(self._kb.new_out(n), n)
-        Y = self._view("Y")
-        Y[:] = 0.0
+        Y = np.zeros((n, L.size))
         Y[:, L.z] = self.z[idx]
         Y[:, L.ratio] = 1.0
         if self.obs.mode == "state":
             Y[:, L.obs] = self._state_channels(idx, self.zr[idx, self.n_warm]) / self.obs.scales[: self.obs.n_noisy]
+        self._set_y(np.arange(n), Y)
         self._finish(idx, 0)
 
     def _warm_up(self, idx: np.ndarray) -> None:
@@ -375,8 +375,33 @@ class SuspensionCore:
         """Make ``out`` (a call on ``n`` envs) the last step's output: its info, signals and rows."""
         self._out, self._out_n, self._signal_dict = out, n, None
 
+    def _chunks(self) -> tuple[np.ndarray, np.ndarray]:
+        """The last step's output rows as the kernels hold them (:func:`.kernels.out_offsets`): the whole chunks
+        ``(chunks, size, CHUNK)``, row ``r`` at ``[r // CHUNK, :, r % CHUNK]``, and the rest ``(size, rows)``."""
+        n, C = self._out_n, kernels.CHUNK
+        start, size = self._kb.offsets(n)["Y"]
+        whole = n // C * C
+        buf = self._out[start : start + n * size]
+        return buf[: whole * size].reshape(n // C, size, C), buf[whole * size :].reshape(size, n - whole)
+
+    def _y(self, cols: slice = slice(None)) -> np.ndarray:
+        """The columns ``cols`` of the last step's output rows, ``(n, width)`` (a copy)."""
+        head, rest = self._chunks()
+        h = head[:, cols, :]
+        return np.concatenate([h.transpose(0, 2, 1).reshape(-1, h.shape[1]), rest[cols].T])
+
+    def _set_y(self, rows: np.ndarray, values: np.ndarray) -> None:
+        """Write the last step's output rows ``rows`` (``values (len(rows), size)``)."""
+        head, rest = self._chunks()
+        C = kernels.CHUNK
+        inside = rows < head.shape[0] * C
+        r = rows[inside]
+        head[r // C, :, r % C] = values[inside]
+        rest[:, rows[~inside] - head.shape[0] * C] = values[~inside].T
+
     def _view(self, name: str) -> np.ndarray:
-        """Block ``name`` of the last step's output buffer: (n, width), or (n,) for ``ok`` and ``reward``."""
+        """Block ``name`` of the last step's output buffer: (n, width), or (n,) for ``ok`` and ``reward`` (not
+        ``Y``, held in chunks: :meth:`_y`)."""
         n = self._out_n
         start, width = self._kb.offsets(n)[name]
         v = self._out[start : start + n * width]
@@ -427,13 +452,13 @@ class SuspensionCore:
             self._raise_non_finite(idx)
         done = int(self._ip[kernels.Ip.DONE])
         K = self.K
-        Y, ok, target, prev = self._view("Y"), self._view("ok"), self._view("target"), self._view("prev")
+        ok, target, prev = self._view("ok"), self._view("target"), self._view("prev")
         bad = np.flatnonzero(ok == 0.0)
         ii = idx[bad]
         zr = self.zr[ii[:, None], (self.n_warm + self.k[ii] * K)[:, None] + self._ar]  # (n_bad, K+1, nc)
         tb, pb = target[bad], prev[bad]
         for phys, rows in self.fleet.groups(ii):
-            Y[bad[rows]] = self._slow(phys, ii[rows], rows, tb, pb, zr)
+            self._set_y(bad[rows], self._slow(phys, ii[rows], rows, tb, pb, zr))
         self._finish(idx, (self._flags | kernels.LEAN) if lean else self._flags)
         if repeat > done + 1:
             self._advance(idx, a, action, repeat - done - 1, lean)
@@ -451,7 +476,7 @@ class SuspensionCore:
         self._signal_dict = None
 
     def _raise_non_finite(self, idx: np.ndarray) -> None:
-        bad = idx[~np.all(np.isfinite(self._view("Y")[:, self.layout.z]), axis=1)]
+        bad = idx[~np.all(np.isfinite(self._y(self.layout.z)), axis=1)]
         steps = self.k[bad].tolist()
         raise FloatingPointError(
             f"non-finite state at control step {steps[0] if len(set(steps)) == 1 else steps} of env(s) "
@@ -551,7 +576,7 @@ class SuspensionCore:
     def _update_observation(self, idx: np.ndarray) -> None:
         preview = self._preview_now(idx)
         rngs = [self.rngs[int(i)] for i in idx] if self.config.observation.noise > 0 else None
-        self._obs[idx] = self.obs.build(self._view("Y")[:, self.layout.obs], self.last_action[idx], preview, rngs)
+        self._obs[idx] = self.obs.build(self._y(self.layout.obs), self.last_action[idx], preview, rngs)
 
     def state_observation(self) -> np.ndarray:
         """What an env of this config observing mode ``"state"`` would observe now, ``(N, n)`` float32.

@@ -104,7 +104,8 @@ class KernelBuffers:
         #: the parameter sets whose tables ``G`` holds, in group order
         self.physics: list[Physics] = []
         self._widths = {"Y": L.size, "target": nc, "prev": nc, "clipped": nc, "ok": 1, "info": int(ip[Ip.NINFO]),
-                        "means": averaging.shape[1], "reward": 1, "prim": L.size}
+                        "means": averaging.shape[1], "reward": 1,
+                        "work": kernels.work_size(self.inputs, L.size, averaging.shape[1])}
         self._offsets: dict[int, dict[str, tuple[int, int]]] = {}
 
     @property

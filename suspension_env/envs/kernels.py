@@ -12,9 +12,14 @@ compiled too (:meth:`SuspensionCore._slow`: :meth:`Stepper.steps <suspension_env
 and :func:`~suspension_env.envs.outputs.sample_outputs`, one call each for all those rows), then :func:`finish`
 runs on all rows.
 
-Loops are batch-major (one env's row at a time, contiguous), compiled once per machine (``cache=True``;
-Numba falls back to a user cache directory on a read-only install) and release the GIL; they use no BLAS.
-With ``NUMBA_DISABLE_JIT=1`` they run as plain Python (slow, for debugging).
+The rows run in chunks of :data:`CHUNK` envs, column-major: a chunk's envs are the lanes of the innermost loops of
+the product, the columns from the independent ones and the sums over a row (the means, the reward, the
+records' power), which vectorize over the envs; every sum is the one a row computes alone, in the same order, so
+a chunk's rows are those of its envs stepped one by one, to the bit. A chunk of one row (the single env) or of
+rows of several parameter sets takes the row's own product (:func:`_vecmat`). The kernels are compiled once per
+machine (``cache=True``; Numba falls back to a user cache directory on a read-only install) and release the GIL;
+they use no BLAS (its sums are in another order). With ``NUMBA_DISABLE_JIT=1`` they run as plain Python (slow, for
+debugging).
 """
 
 from __future__ import annotations
@@ -47,13 +52,23 @@ def pack(arrays: list[tuple[str, np.ndarray]], dtype: type = np.float64) -> tupl
 
 
 def out_offsets(n: int, widths: dict[str, int]) -> dict[str, tuple[int, int]]:
-    """(start, width) of each block of :data:`OUT_BLOCKS` in the output buffer of a call on ``n`` envs."""
+    """(start, width) of each block of :data:`OUT_BLOCKS` in the output buffer of a call on ``n`` envs: ``n`` rows
+    of its width, row-major, but ``"Y"``, the output rows, in chunks of :data:`CHUNK` rows (the last one the rest),
+    each column-major (rows ``r0 .. r0 + m`` of a chunk are ``(width, m)`` at ``r0 * width``), and ``"work"``, the
+    call's work space (its width is its size: :func:`work_size`)."""
     out, o = {}, 0
     for name in OUT_BLOCKS:
         out[name] = (o, widths[name])
-        o += n * widths[name]
+        o += widths[name] * (1 if name == "work" else n)
     out["end"] = (o, 0)
     return out
+
+
+def work_size(m_in: int, size: int, n_means: int) -> int:
+    """The size of a call's work space for ``m_in`` inputs, ``size`` output columns and ``n_means`` per-step
+    means: one row's inputs and independent columns, then a chunk's (:func:`begin`), or a chunk's means, rewards
+    and power (:func:`finish`)."""
+    return max(m_in + size + (m_in + size) * CHUNK, (n_means + 2) * CHUNK)
 
 
 def column_basis(Ms: np.ndarray, rtol: float = 1e-13) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
@@ -247,7 +262,13 @@ N_IP = len(Ip)
 # the integer arena: ``ip``, then the arrays whose offsets ``ip`` holds (k, pattern, group, steps, cols, sq_row,
 # sq_col, lean)
 #: the blocks of a call's output buffer ``O`` (each ``n`` rows), in order; see :func:`out_offsets`
-OUT_BLOCKS = ("Y", "target", "prev", "clipped", "ok", "info", "means", "reward", "prim")
+OUT_BLOCKS = ("Y", "target", "prev", "clipped", "ok", "info", "means", "reward", "work")
+#: Rows of a chunk of the output rows (:func:`out_offsets`): the kernels run a chunk's rows together, each row a
+#: lane of the innermost loops (contiguous: vector operations over the rows; 64 rows of the quarter car's 171
+#: columns are 88 kB, in the core's L2 cache)
+CHUNK = 64
+#: The fewest rows of a chunk whose one-matrix product runs them as lanes (fewer: row by row, faster there)
+LANES_MIN = 16
 
 
 class Fp(IntEnum):
@@ -303,26 +324,53 @@ Arenas = namedtuple("Arenas", [
     # constants
     "fp", "weights", "prev_inv",
     # the call's output blocks (OUT_BLOCKS)
-    "Y", "target", "prev", "clipped", "ok", "info", "means", "reward", "P",
+    "Y", "target", "prev", "clipped", "ok", "info", "means", "reward", "work",
 ])
+
+
+@_jit(inline="always")
+def _m2(buf, start, a, b):  # pragma: no cover - compiled
+    """``buf[start : start + a * b]`` as an ``(a, b)`` row-major array: the view ``reshape`` makes, without its
+    checks (``reshape`` costs about 20 ns a call in compiled code, as much as a small step's arithmetic; this,
+    1 ns; measured). The caller sizes ``buf``."""
+    s = buf.itemsize
+    return np.lib.stride_tricks.as_strided(buf[start:], shape=(a, b), strides=(b * s, s))
+
+
+@_jit(inline="always")
+def _m3(buf, start, a, b, c):  # pragma: no cover - compiled
+    """``buf[start : start + a * b * c]`` as an ``(a, b, c)`` row-major array (see :func:`_m2`)."""
+    s = buf.itemsize
+    return np.lib.stride_tricks.as_strided(buf[start:], shape=(a, b, c), strides=(b * c * s, c * s, s))
+
+
+@_jit(inline="always")
+def _m4(buf, start, a, b, c, d):  # pragma: no cover - compiled
+    """``buf[start : start + a * b * c * d]`` as an ``(a, b, c, d)`` row-major array (see :func:`_m2`)."""
+    s = buf.itemsize
+    return np.lib.stride_tricks.as_strided(buf[start:], shape=(a, b, c, d),
+                                           strides=(b * c * d * s, c * d * s, d * s, s))
 
 
 @_jit(inline="always")
 def begin(idx, a, v, Mp, cols, check):  # pragma: no cover - compiled
     """Validate and clip the actions ``a (n, nc)`` of envs ``idx``, command the actuators and compute the
-    one-matrix output rows ``Y (n, size)`` with their ``ok`` flags (every tire in contact, no bump stop
-    touched). Returns the number of rows that need the exact physics steps, or ``BAD_ACTION`` (a
-    non-finite action; nothing changed) or ``PAST_ROAD`` (an env is at the end of its road).
+    one-matrix output rows ``Y`` (in chunks of :data:`CHUNK` rows, column-major: :func:`out_offsets`) with their
+    ``ok`` flags (every tire in contact, no bump stop touched). Returns the number of rows that need the exact
+    physics steps, or ``BAD_ACTION`` (a non-finite action; nothing changed) or ``PAST_ROAD`` (an env is at the end
+    of its road).
 
-    The row gets the columns ``cols[0]``, column ``cols[0, q]`` from the independent column ``cols[1, q]`` of
-    the tables ``Mp (G, m_in, n)``: the whole row from every independent column, or the lean columns of
-    :func:`run` from those they follow from (each the same sum in the same order as in the whole row); the other
-    arrays are the fields of ``v`` (:data:`Arenas`)."""
+    A chunk's rows are the lanes of its loops: its inputs ``V (m_in, lanes)``, their product with the independent
+    columns of the tables ``Mp (G, m_in, n)`` (:func:`_vecmat_lanes` where the chunk's rows share one parameter
+    set and are at least :data:`LANES_MIN`, else row by row, :func:`_vecmat`: the same sums either way) and the
+    row's columns ``cols[0]``, column ``cols[0, q]`` from the independent column ``cols[1, q]``: the whole row from
+    every independent column, or the lean columns of :func:`run` from those they follow from (each the same sum in
+    the same order as in the whole row). The other arrays are the fields of ``v`` (:data:`Arenas`)."""
     ip, fp, z, force, command, last_action, zr = v.ip, v.fp, v.z, v.force, v.command, v.last, v.zr
     k, pattern, group, T, lo, hi, full, fastok = v.k, v.pattern, v.group, v.T, v.lo, v.hi, v.full, v.fastok
-    Y, ok, target, prev, clipped, P, alpha, beta = v.Y, v.ok, v.target, v.prev, v.clipped, v.P, v.alpha, v.beta
+    Y, ok, target, prev, clipped, alpha, beta, work = v.Y, v.ok, v.target, v.prev, v.clipped, v.alpha, v.beta, v.work
     n = idx.shape[0]
-    K, ns, nc = ip[Ip.K], ip[Ip.NS], ip[Ip.NC]
+    K, ns, nc, size = ip[Ip.K], ip[Ip.NS], ip[Ip.NC], ip[Ip.SIZE]
     if check:
         for r in range(n):
             if k[idx[r]] >= ip[Ip.NCTRL]:
@@ -349,59 +397,96 @@ def begin(idx, a, v, Mp, cols, check):  # pragma: no cover - compiled
                 target[r, c] = t
     n_bad = 0
     stops = ip[Ip.STOPS] != 0
-    v = np.empty(Mp.shape[1])  # the inputs of a row: z, target, prev, the road at the K + 1 samples, 1
-    for r in range(n):
-        i = idx[r]
-        g = group[i]
-        if ip[Ip.FAST] == 0 or not fastok[g]:
-            ok[r] = False
-            n_bad += 1
-            continue
-        j = 0
-        for q in range(ns):
-            v[j] = z[i, q]
-            j += 1
-        for c in range(nc):
-            v[j] = target[r, c]
-            j += 1
-        for c in range(nc):
-            v[j] = prev[r, c]
-            j += 1
-        b = ip[Ip.NWARM] + k[i] * K
-        for s in range(K + 1):
-            for c in range(nc):
-                v[j] = zr[i, b + s, c]
+    fast = ip[Ip.FAST] != 0
+    m_in, w = Mp.shape[1], Mp.shape[2]
+    vrow, yp = work[:m_in], work[m_in : m_in + w]  # one row's inputs and independent columns (row by row)
+    o = m_in + size  # the work space: those, then a chunk's inputs V and independent columns P
+    for r0 in range(0, n, CHUNK):
+        nl = min(CHUNK, n - r0)
+        # the chunk's rows (size, nl), inputs V (m_in, nl) and independent columns P (w, nl); reshape's views where
+        # the lanes' loops run (they vectorize on them, not on _m2's; a reshape costs 20 ns: flat elsewhere)
+        Yc = Y[r0 * size : (r0 + nl) * size].reshape((size, nl))
+        Vf, Pf = work[o : o + m_in * nl], work[o + m_in * nl : o + (m_in + w) * nl]
+        g0 = group[idx[r0]]
+        same = True
+        for lane in range(nl):  # the inputs: z, target, prev, the road at the K + 1 samples, 1
+            r = r0 + lane
+            i = idx[r]
+            if group[i] != g0:
+                same = False
+            j = 0
+            for q in range(ns):
+                Vf[j * nl + lane] = z[i, q]
                 j += 1
-        v[j] = 1.0
-        M = Mp[g]  # the independent columns: yp = v @ Mp, then Y = alpha * yp[src] + beta
-        yp = P[r, : M.shape[1]]
-        _vecmat(yp, v, M)
-        yr = Y[r]
-        for q in range(cols.shape[1]):
-            s = cols[0, q]
-            yr[s] = alpha[s] * yp[cols[1, q]] + beta[s]
-        good = pattern[i] == full[g]
-        if good:
-            for s in range(ip[Ip.CHK0], ip[Ip.CHK1]):
-                if not yr[s] > 0.0:  # a NaN fails too
-                    good = False
-                    break
-        if good and stops:
             for c in range(nc):
-                s0 = 0.0
-                for q in range(ns):
-                    s0 += z[i, q] * T[g, c, q]
-                if not (s0 > lo[g, c] and s0 < hi[g, c]):
-                    good = False
-            t0 = ip[Ip.TRAVEL]
-            for s in range(K):
+                Vf[j * nl + lane] = target[r, c]
+                j += 1
+            for c in range(nc):
+                Vf[j * nl + lane] = prev[r, c]
+                j += 1
+            b = ip[Ip.NWARM] + k[i] * K
+            for s in range(K + 1):
                 for c in range(nc):
-                    t = yr[t0 + s * nc + c]
-                    if not (t > lo[g, c] and t < hi[g, c]):
+                    Vf[j * nl + lane] = zr[i, b + s, c]
+                    j += 1
+            Vf[j * nl + lane] = 1.0
+        if same and nl >= LANES_MIN and fast and fastok[g0]:
+            _vecmat_lanes(Pf.reshape((w, nl)), Vf.reshape((m_in, nl)), Mp[g0])
+        elif nl == 1 and fast and fastok[g0]:  # one row: V and P are its vectors
+            _vecmat(Pf, Vf, Mp[g0])
+        else:  # few rows, rows of several parameter sets, or some off the one-matrix path: row by row
+            for lane in range(nl):
+                g = group[idx[r0 + lane]]
+                if fast and fastok[g]:
+                    for j in range(m_in):
+                        vrow[j] = Vf[j * nl + lane]
+                    _vecmat(yp, vrow, Mp[g])
+                    for s in range(w):
+                        Pf[s * nl + lane] = yp[s]
+                else:
+                    for s in range(w):
+                        Pf[s * nl + lane] = 0.0
+        if nl == 1:
+            for q in range(cols.shape[1]):
+                s, p = cols[0, q], cols[1, q]
+                Yc[s, 0] = alpha[s] * Pf[p] + beta[s]
+        else:
+            P = Pf.reshape((w, nl))
+            for q in range(cols.shape[1]):
+                s, p = cols[0, q], cols[1, q]
+                al, be = alpha[s], beta[s]
+                for lane in range(nl):
+                    Yc[s, lane] = al * P[p, lane] + be
+        for lane in range(nl):
+            r = r0 + lane
+            i = idx[r]
+            g = group[i]
+            if not fast or not fastok[g]:
+                ok[r] = False
+                n_bad += 1
+                continue
+            good = pattern[i] == full[g]
+            if good:
+                for s in range(ip[Ip.CHK0], ip[Ip.CHK1]):
+                    if not Yc[s, lane] > 0.0:  # a NaN fails too
                         good = False
-        ok[r] = good
-        if not good:
-            n_bad += 1
+                        break
+            if good and stops:
+                for c in range(nc):
+                    s0 = 0.0
+                    for q in range(ns):
+                        s0 += z[i, q] * T[g, c, q]
+                    if not (s0 > lo[g, c] and s0 < hi[g, c]):
+                        good = False
+                t0 = ip[Ip.TRAVEL]
+                for s in range(K):
+                    for c in range(nc):
+                        t = Yc[t0 + s * nc + c, lane]
+                        if not (t > lo[g, c] and t < hi[g, c]):
+                            good = False
+            ok[r] = good
+            if not good:
+                n_bad += 1
     return n_bad
 
 
@@ -410,7 +495,7 @@ def _vecmat(y, v, M):  # pragma: no cover - compiled
     """``y = v @ M``: each ``y[s]`` summed from 0.0 over the rows of ``M`` in their order, four rows a pass over
     ``y`` (the same sums as one row a pass, in a third less time: fewer loads and stores of ``y``, measured);
     no test for ``v[j] == 0``: the branch costs more than the zeros (measured)."""
-    w, m = y.shape[0], M.shape[0]
+    w, m = M.shape[1], M.shape[0]
     for s in range(w):
         y[s] = 0.0
     j = 0
@@ -428,127 +513,185 @@ def _vecmat(y, v, M):  # pragma: no cover - compiled
 
 
 @_jit(inline="always")
+def _vecmat_lanes(P, V, M):  # pragma: no cover - compiled
+    """``P[:, l] = V[:, l] @ M`` for every lane ``l`` (row) of a chunk: the sums of :func:`_vecmat`, to the bit,
+    with the lanes the innermost loop (contiguous: vector operations over the rows)."""
+    w, m, nl = M.shape[1], M.shape[0], P.shape[1]
+    for s in range(w):
+        for lane in range(nl):
+            P[s, lane] = 0.0
+    j = 0
+    while j + 4 <= m:
+        for s in range(w):
+            m0, m1, m2, m3 = M[j, s], M[j + 1, s], M[j + 2, s], M[j + 3, s]
+            for lane in range(nl):
+                P[s, lane] = (((P[s, lane] + V[j, lane] * m0) + V[j + 1, lane] * m1) + V[j + 2, lane] * m2) \
+                    + V[j + 3, lane] * m3
+        j += 4
+    while j < m:
+        for s in range(w):
+            m0 = M[j, s]
+            for lane in range(nl):
+                P[s, lane] += V[j, lane] * m0
+        j += 1
+
+
+@_jit(inline="always")
 def finish(idx, v, obs, flags):  # pragma: no cover - compiled
     """From the output rows ``Y`` of envs ``idx``: the new state and actuator force, the per-step means,
     the rewards, the compact info rows, the episode records (the seat acceleration during the warm-up,
     ``k < 0``); with the ``flags`` ``WRITE_STATE`` the new state, ``INC_K`` the step counter ``k += 1``,
     ``WRITE_OBS`` the observations (without noise). ``LEAN`` (a lean warm-up period, whose rows hold only the
     lean columns): the state, the force and the seat acceleration only.
-    The arrays are the fields of ``v`` (:data:`Arenas`). Returns False where a state is not finite (nothing
-    changed then)."""
+    The sums over a row's columns (the means, the reward, the records' power) run a chunk's rows together; the
+    arrays are the fields of ``v`` (:data:`Arenas`). Returns False where a state is not finite (nothing changed
+    then)."""
     ip, Y, sq_row, sq_col, sq_val, weights, group, statics = v.ip, v.Y, v.sq_row, v.sq_col, v.sq_val, v.weights, \
         v.group, v.statics
     lo, hi, z, force, k, seat = v.lo, v.hi, v.z, v.force, v.k, v.seat
     rec_means, rec_max, rec_power, rec_steps = v.rmeans, v.rmax, v.rpower, v.steps
     info, means, reward, last_action, preview, prev_inv = v.info, v.means, v.reward, v.last, v.preview, v.prev_inv
+    work = v.work
     n = idx.shape[0]
-    K, ns, nc, nch, nt = ip[Ip.K], ip[Ip.NS], ip[Ip.NC], ip[Ip.NCH], ip[Ip.NT]
+    K, ns, nc, nch, nt, size = ip[Ip.K], ip[Ip.NS], ip[Ip.NC], ip[Ip.NCH], ip[Ip.NT], ip[Ip.SIZE]
     z0, fe = ip[Ip.Z], ip[Ip.FEND]
-    for r in range(n):
+    for r0 in range(0, n, CHUNK):
+        nl = min(CHUNK, n - r0)
         for q in range(ns):
-            if not np.isfinite(Y[r, z0 + q]):
-                return False
+            for lane in range(nl):
+                if not np.isfinite(Y[r0 * size + (z0 + q) * nl + lane]):
+                    return False
     sq0 = ip[Ip.SQ0]
     nm = ip[Ip.NM]
     acc, aw = ip[Ip.ACC], ip[Ip.AW]
     n_warm = ip[Ip.NWARM]
     stops = ip[Ip.STOPS] != 0
-    for r in range(n):
-        i = idx[r]
-        g = group[i]
-        yr = Y[r]
-        if flags & WRITE_STATE:
-            for q in range(ns):
-                z[i, q] = yr[z0 + q]
-            for c in range(nc):
-                force[i, c] = yr[fe + c]
-        kk = k[i]
-        if flags & LEAN:
-            c0 = n_warm + kk * K + 1
+    lean = (flags & LEAN) != 0
+    f0, q0 = ip[Ip.FORCE], ip[Ip.RATE]
+    for r0 in range(0, n, CHUNK):
+        nl = min(CHUNK, n - r0)
+        Yc = Y[r0 * size : (r0 + nl) * size].reshape((size, nl))
+        Mf = work[: nm * nl]  # the means (nm, nl)
+        rw, pw = work[nm * nl : (nm + 1) * nl], work[(nm + 1) * nl : (nm + 2) * nl]
+        if not lean and nl == 1:  # the sums of one row (those of the chunk below, row by row)
+            for m in range(nm):
+                Mf[m] = 0.0
+            for e in range(sq_row.shape[0]):  # the non-zeros of the averaging table, row by row
+                y = Yc[sq0 + sq_row[e], 0]
+                Mf[sq_col[e]] += y * y * sq_val[e]
+            x = 0.0
+            for m in range(nt):
+                x += Mf[m] * weights[m]
+            rw[0] = x
+            x = 0.0
+            for s in range(K * nc):
+                x += Yc[f0 + s, 0] * Yc[q0 + s, 0]
+            pw[0] = x
+        elif not lean:  # the chunk's sums, its rows together
+            Mn = Mf.reshape((nm, nl))
+            for m in range(nm):
+                for lane in range(nl):
+                    Mn[m, lane] = 0.0
+            for e in range(sq_row.shape[0]):
+                y0, mc, val = sq0 + sq_row[e], sq_col[e], sq_val[e]
+                for lane in range(nl):
+                    Mn[mc, lane] += Yc[y0, lane] * Yc[y0, lane] * val
+            for lane in range(nl):
+                rw[lane] = 0.0
+                pw[lane] = 0.0
+            for m in range(nt):
+                wm = weights[m]
+                for lane in range(nl):
+                    rw[lane] += Mn[m, lane] * wm
+            for s in range(K * nc):
+                for lane in range(nl):
+                    pw[lane] += Yc[f0 + s, lane] * Yc[q0 + s, lane]
+        for lane in range(nl):
+            r = r0 + lane
+            i = idx[r]
+            g = group[i]
+            if flags & WRITE_STATE:
+                for q in range(ns):
+                    z[i, q] = Yc[z0 + q, lane]
+                for c in range(nc):
+                    force[i, c] = Yc[fe + c, lane]
+            kk = k[i]
+            if lean:
+                c0 = n_warm + kk * K + 1
+                for s in range(K):
+                    seat[i, c0 + s] = Yc[acc + s, lane]
+                if flags & INC_K:
+                    k[i] = kk + 1
+                continue
+            for m in range(nm):
+                means[r, m] = Mf[m * nl + lane]
+            reward[r] = -rw[lane]
+            # the compact info row
+            inf = info[r]
+            for m in range(nt):
+                inf[m] = Mf[m * nl + lane]
+            bump = 0.0
+            if stops:
+                t0 = ip[Ip.TRAVEL]
+                for s in range(K):
+                    for c in range(nc):
+                        t = Yc[t0 + s * nc + c, lane]
+                        if t > hi[g, c] or t < lo[g, c]:
+                            bump += 1.0
+                            break
+                bump /= K
+            inf[ip[Ip.INFO_BUMP]] = bump
+            inf[ip[Ip.INFO_ACC]] = Yc[acc + K - 1, lane]
+            o = ip[Ip.INFO_SAMPLES]
             for s in range(K):
-                seat[i, c0 + s] = yr[acc + s]
+                inf[o + s] = Yc[acc + s, lane]
+            inf[ip[Ip.INFO_AW]] = Yc[aw + K - 1, lane]
+            o = ip[Ip.INFO_ROT]
+            for j in range(1, nch):
+                inf[o + j - 1] = Yc[acc + (j + 1) * K - 1, lane]
+            o = ip[Ip.INFO_CORNERS]
+            for c in range(nc):
+                inf[o + c] = Yc[ip[Ip.WACC] + c, lane]
+                inf[o + nc + c] = statics[g, c] * Yc[ip[Ip.RATIO] + (K - 1) * nc + c, lane]
+                inf[o + 2 * nc + c] = Yc[ip[Ip.TRAVEL] + (K - 1) * nc + c, lane]
+                inf[o + 3 * nc + c] = Yc[q0 + (K - 1) * nc + c, lane]
+                inf[o + 4 * nc + c] = Yc[f0 + (K - 1) * nc + c, lane]
+                inf[o + 5 * nc + c] = 1.0 if Yc[ip[Ip.AIR] + (K - 1) * nc + c, lane] < 0.5 else 0.0
+            # the episode records
+            if n_warm + kk * K >= 0:
+                c0 = n_warm + kk * K + 1
+                for s in range(K):
+                    seat[i, c0 + s] = Yc[acc + s, lane]
+            if kk >= 0:
+                for m in range(nm):
+                    rec_means[i, m] += Mf[m * nl + lane]
+                mx = ip[Ip.MAX]
+                for b3 in range(N_MAXIMA):
+                    for c in range(nc):
+                        base = mx + (b3 * nc + c) * K
+                        best = Yc[base, lane]
+                        for s in range(1, K):
+                            if Yc[base + s, lane] > best:
+                                best = Yc[base + s, lane]
+                        rec_max[i, b3, c] = max(rec_max[i, b3, c], best)
+                rec_power[i] += pw[lane]
+                rec_steps[i] += 1
             if flags & INC_K:
                 k[i] = kk + 1
-            continue
-        for m in range(nm):
-            means[r, m] = 0.0
-        for e in range(sq_row.shape[0]):  # the non-zeros of the averaging table, row by row
-            y = yr[sq0 + sq_row[e]]
-            means[r, sq_col[e]] += y * y * sq_val[e]
-        rw = 0.0
-        for m in range(nt):
-            rw += means[r, m] * weights[m]
-        reward[r] = -rw
-        # the compact info row
-        inf = info[r]
-        for m in range(nt):
-            inf[m] = means[r, m]
-        bump = 0.0
-        if stops:
-            t0 = ip[Ip.TRAVEL]
-            for s in range(K):
+            if flags & WRITE_OBS:
+                ob0 = ip[Ip.OBS]
+                for q in range(ip[Ip.NOBS]):
+                    obs[i, q] = Yc[ob0 + q, lane]
+                w = ip[Ip.NOBS]
                 for c in range(nc):
-                    t = yr[t0 + s * nc + c]
-                    if t > hi[g, c] or t < lo[g, c]:
-                        bump += 1.0
-                        break
-            bump /= K
-        inf[ip[Ip.INFO_BUMP]] = bump
-        inf[ip[Ip.INFO_ACC]] = yr[acc + K - 1]
-        o = ip[Ip.INFO_SAMPLES]
-        for s in range(K):
-            inf[o + s] = yr[acc + s]
-        inf[ip[Ip.INFO_AW]] = yr[aw + K - 1]
-        o = ip[Ip.INFO_ROT]
-        for j in range(1, nch):
-            inf[o + j - 1] = yr[acc + (j + 1) * K - 1]
-        o = ip[Ip.INFO_CORNERS]
-        for c in range(nc):
-            inf[o + c] = yr[ip[Ip.WACC] + c]
-            inf[o + nc + c] = statics[g, c] * yr[ip[Ip.RATIO] + (K - 1) * nc + c]
-            inf[o + 2 * nc + c] = yr[ip[Ip.TRAVEL] + (K - 1) * nc + c]
-            inf[o + 3 * nc + c] = yr[ip[Ip.RATE] + (K - 1) * nc + c]
-            inf[o + 4 * nc + c] = yr[ip[Ip.FORCE] + (K - 1) * nc + c]
-            inf[o + 5 * nc + c] = 1.0 if yr[ip[Ip.AIR] + (K - 1) * nc + c] < 0.5 else 0.0
-        # the episode records
-        if n_warm + kk * K >= 0:
-            c0 = n_warm + kk * K + 1
-            for s in range(K):
-                seat[i, c0 + s] = yr[acc + s]
-        if kk >= 0:
-            for m in range(nm):
-                rec_means[i, m] += means[r, m]
-            mx = ip[Ip.MAX]
-            for blk in range(N_MAXIMA):
-                for c in range(nc):
-                    v = rec_max[i, blk, c]
-                    base = mx + (blk * nc + c) * K
-                    best = yr[base]
-                    for s in range(1, K):
-                        if yr[base + s] > best:
-                            best = yr[base + s]
-                    rec_max[i, blk, c] = max(v, best)
-            p = 0.0
-            for s in range(K * nc):
-                p += yr[ip[Ip.FORCE] + s] * yr[ip[Ip.RATE] + s]
-            rec_power[i] += p
-            rec_steps[i] += 1
-        if flags & INC_K:
-            k[i] = kk + 1
-        if flags & WRITE_OBS:
-            ob0 = ip[Ip.OBS]
-            for q in range(ip[Ip.NOBS]):
-                obs[i, q] = yr[ob0 + q]
-            w = ip[Ip.NOBS]
-            for c in range(nc):
-                obs[i, w + c] = last_action[i, c]
-            npv = ip[Ip.NPREV]
-            if npv:
-                kp = min(kk + 1, preview.shape[1] - 1)
-                w += nc
-                for c in range(nc):
-                    for d in range(npv):
-                        obs[i, w + c * npv + d] = preview[i, kp, c, d] * prev_inv[c * npv + d]
+                    obs[i, w + c] = last_action[i, c]
+                npv = ip[Ip.NPREV]
+                if npv:
+                    kp = min(kk + 1, preview.shape[1] - 1)
+                    w += nc
+                    for c in range(nc):
+                        for d in range(npv):
+                            obs[i, w + c * npv + d] = preview[i, kp, c, d] * prev_inv[c * npv + d]
     return True
 
 
@@ -561,49 +704,50 @@ def _arenas(idx, ints, state, tables, consts, out):  # pragma: no cover - compil
     nzr, npv, nps, ng, m_in, nlp = ip[Ip.NZR], ip[Ip.NPREV], ip[Ip.NPVS], ip[Ip.G], ip[Ip.MIN], ip[Ip.NLPRIM]
     n, nnz, ninfo, nlean = idx.shape[0], ip[Ip.NNZ], ip[Ip.NINFO], ip[Ip.NLEAN]
     o = 0  # the blocks of OUT_BLOCKS, in order
-    Y = out[o : o + n * size].reshape((n, size))
+    Y = out[o : o + n * size]  # in chunks (see out_offsets)
     o += n * size
-    target = out[o : o + n * nc].reshape((n, nc))
+    target = _m2(out, o, n, nc)
     o += n * nc
-    prev = out[o : o + n * nc].reshape((n, nc))
+    prev = _m2(out, o, n, nc)
     o += n * nc
-    clipped = out[o : o + n * nc].reshape((n, nc))
+    clipped = _m2(out, o, n, nc)
     o += n * nc
     ok = out[o : o + n]
     o += n
-    info = out[o : o + n * ninfo].reshape((n, ninfo))
+    info = _m2(out, o, n, ninfo)
     o += n * ninfo
-    means = out[o : o + n * nm].reshape((n, nm))
+    means = _m2(out, o, n, nm)
     o += n * nm
     reward = out[o : o + n]
     o += n
-    P = out[o : o + n * npr].reshape((n, npr))
+    work = out[o:]  # the work space (work_size): the buffer ends with it
     return Arenas(
         ip=ip,
         k=ints[ip[Ip.O_K] : ip[Ip.O_K] + N],
         pattern=ints[ip[Ip.O_PATTERN] : ip[Ip.O_PATTERN] + N],
         group=ints[ip[Ip.O_GROUP] : ip[Ip.O_GROUP] + N],
         steps=ints[ip[Ip.O_STEPS] : ip[Ip.O_STEPS] + N],
-        z=state[ip[Ip.O_Z] : ip[Ip.O_Z] + N * ns].reshape((N, ns)),
-        force=state[ip[Ip.O_FORCE] : ip[Ip.O_FORCE] + N * nc].reshape((N, nc)),
-        command=state[ip[Ip.O_COMMAND] : ip[Ip.O_COMMAND] + N * nc].reshape((N, nc)),
-        last=state[ip[Ip.O_LAST] : ip[Ip.O_LAST] + N * nc].reshape((N, nc)),
-        zr=state[ip[Ip.O_ZR] : ip[Ip.O_ZR] + N * nzr * nc].reshape((N, nzr, nc)),
-        preview=state[ip[Ip.O_PREVIEW] : ip[Ip.O_PREVIEW] + N * nps * nc * npv].reshape((N, nps, nc, npv)),
-        seat=state[ip[Ip.O_SEAT] : ip[Ip.O_SEAT] + N * ip[Ip.NSEAT]].reshape((N, ip[Ip.NSEAT])),
-        rmeans=state[ip[Ip.O_RMEANS] : ip[Ip.O_RMEANS] + N * nm].reshape((N, nm)),
-        rmax=state[ip[Ip.O_RMAX] : ip[Ip.O_RMAX] + N * N_MAXIMA * nc].reshape((N, N_MAXIMA, nc)),
+        z=_m2(state, ip[Ip.O_Z], N, ns),
+        force=_m2(state, ip[Ip.O_FORCE], N, nc),
+        command=_m2(state, ip[Ip.O_COMMAND], N, nc),
+        last=_m2(state, ip[Ip.O_LAST], N, nc),
+        zr=_m3(state, ip[Ip.O_ZR], N, nzr, nc),
+        preview=_m4(state, ip[Ip.O_PREVIEW], N, nps, nc, npv),
+        seat=_m2(state, ip[Ip.O_SEAT], N, ip[Ip.NSEAT]),
+        rmeans=_m2(state, ip[Ip.O_RMEANS], N, nm),
+        rmax=_m3(state, ip[Ip.O_RMAX], N, N_MAXIMA, nc),
         rpower=state[ip[Ip.O_RPOWER] : ip[Ip.O_RPOWER] + N],
+        # the fast matrices keep reshape's contiguous type: the product's inner loops vectorize on it (measured)
         Mp=tables[ip[Ip.O_MS] : ip[Ip.O_MS] + ng * m_in * npr].reshape((ng, m_in, npr)),
         Ml=tables[ip[Ip.O_ML] : ip[Ip.O_ML] + ng * m_in * nlp].reshape((ng, m_in, nlp)),
-        T=tables[ip[Ip.O_T] : ip[Ip.O_T] + ng * nc * ns].reshape((ng, nc, ns)),
-        lo=tables[ip[Ip.O_LO] : ip[Ip.O_LO] + ng * nc].reshape((ng, nc)),
-        hi=tables[ip[Ip.O_HI] : ip[Ip.O_HI] + ng * nc].reshape((ng, nc)),
-        statics=tables[ip[Ip.O_STATICS] : ip[Ip.O_STATICS] + ng * nc].reshape((ng, nc)),
+        T=_m3(tables, ip[Ip.O_T], ng, nc, ns),
+        lo=_m2(tables, ip[Ip.O_LO], ng, nc),
+        hi=_m2(tables, ip[Ip.O_HI], ng, nc),
+        statics=_m2(tables, ip[Ip.O_STATICS], ng, nc),
         full=tables[ip[Ip.O_FULL] : ip[Ip.O_FULL] + ng],
         fastok=tables[ip[Ip.O_FASTOK] : ip[Ip.O_FASTOK] + ng],
-        cols=ints[ip[Ip.O_COLS] : ip[Ip.O_COLS] + 2 * size].reshape((2, size)),
-        lean_cols=ints[ip[Ip.O_LEAN] : ip[Ip.O_LEAN] + 2 * nlean].reshape((2, nlean)),
+        cols=_m2(ints, ip[Ip.O_COLS], 2, size),
+        lean_cols=_m2(ints, ip[Ip.O_LEAN], 2, nlean),
         alpha=tables[ip[Ip.O_ALPHA] : ip[Ip.O_ALPHA] + size],
         beta=tables[ip[Ip.O_BETA] : ip[Ip.O_BETA] + size],
         sq_row=ints[ip[Ip.O_SQROW] : ip[Ip.O_SQROW] + nnz],
@@ -612,7 +756,7 @@ def _arenas(idx, ints, state, tables, consts, out):  # pragma: no cover - compil
         fp=consts[ip[Ip.O_FP] : ip[Ip.O_FP] + N_FP],
         weights=consts[ip[Ip.O_WEIGHTS] : ip[Ip.O_WEIGHTS] + ip[Ip.NT]],
         prev_inv=consts[ip[Ip.O_PREVINV] : ip[Ip.O_PREVINV] + nc * npv],
-        Y=Y, target=target, prev=prev, clipped=clipped, ok=ok, info=info, means=means, reward=reward, P=P,
+        Y=Y, target=target, prev=prev, clipped=clipped, ok=ok, info=info, means=means, reward=reward, work=work,
     )
 
 
