@@ -153,12 +153,15 @@ class SuspensionCore:
         # reward in the output buffer, its observation row and its step counter (k[0] as a Python int)
         o1 = kb.offsets(self.num_envs)
         self._shape1, self._a1, self._size1 = (nc,), np.zeros((1, nc)), o1["end"][0]
-        self._span1 = (o1["info"][0], o1["reward"][0] + 1) if self.num_envs == 1 else (0, 0)
+        self._a1row = self._a1[0]
+        # the reward, then the head of the info row that holds the compact info (kernels.info_layout)
+        self._span1 = (o1["reward"][0], o1["info"][0] + self._info.compact_width) if self.num_envs == 1 else (0, 0)
+        self._run1: Any = None  # kernels.run's compiled function for the single env's arguments (kernels.entry_point)
         self._obs0 = self._obs[0]
         self._k1 = 0
         self._info_signals = self.config.info_signals
         self._out1 = np.zeros(self._size1)
-        self._compact_info = self._info.compact_row
+        self._compact_info = self._info.compact_row_after(1)
         self._refresh_groups()
 
     def _refresh_groups(self) -> None:
@@ -543,12 +546,17 @@ class SuspensionCore:
         if a.shape != self._shape1:
             raise ValueError(f"action must have shape {self._shape1}, got {a.shape}")
         a1 = self._a1
-        a1[0] = a  # float64 (1, nc); the kernel checks that it is finite
+        self._a1row[...] = a  # float64 (1, nc); the kernel checks that it is finite
         # the info of a compact step holds floats only: its output buffer can be reused (core.signals, built
         # from it on demand, then lasts until the next step); with info_signals the arrays are views of it
         out = np.empty(self._size1) if self._info_signals else self._out1
         kb = self._kb
-        code = kernels.run(self._all, a1, kb.I, kb.F, kb.G, kb.C, out, self._obs)
+        run = self._run1
+        if run is None:  # the first step: the dispatcher compiles or loads the kernel, then its function is kept
+            code = kernels.run(self._all, a1, kb.I, kb.F, kb.G, kb.C, out, self._obs)
+            self._run1 = kernels.entry_point(kernels.run, (self._all, a1, kb.I, kb.F, kb.G, kb.C, out, self._obs))
+        else:
+            code = run(self._all, a1, kb.I, kb.F, kb.G, kb.C, out, self._obs)
         if code:
             self._after(code, self._all, a1, action, 1, out)
         else:
@@ -557,9 +565,9 @@ class SuspensionCore:
             self._update_observation(self._all)
         self._k1 = k = self._k1 + 1
         if self._info_signals:
-            return self._obs0.copy(), float(out[self._span1[1] - 1]), k >= self.n_ctrl, self.scalar_info(0)
-        v = out[self._span1[0] : self._span1[1]].tolist()  # the info row, the means, the reward
-        return self._obs0.copy(), v[-1], k >= self.n_ctrl, self._compact_info(v)
+            return self._obs0.copy(), float(out[self._span1[0]]), k >= self.n_ctrl, self.scalar_info(0)
+        v = out[self._span1[0] : self._span1[1]].tolist()  # the reward, the head of the info row
+        return self._obs0.copy(), v[0], k >= self.n_ctrl, self._compact_info(v)
 
     def _state_channels(self, idx: np.ndarray, zr: np.ndarray) -> np.ndarray:
         """The state observation's measured channels of envs ``idx`` (SI, unscaled): car state, road height

@@ -26,6 +26,7 @@ from __future__ import annotations
 
 from collections import namedtuple
 from enum import IntEnum, auto
+from typing import Any
 
 import numpy as np
 
@@ -262,7 +263,7 @@ N_IP = len(Ip)
 # the integer arena: ``ip``, then the arrays whose offsets ``ip`` holds (k, pattern, group, steps, cols, sq_row,
 # sq_col, lean)
 #: the blocks of a call's output buffer ``O`` (each ``n`` rows), in order; see :func:`out_offsets`
-OUT_BLOCKS = ("Y", "target", "prev", "clipped", "ok", "info", "means", "reward", "work")
+OUT_BLOCKS = ("Y", "target", "prev", "clipped", "ok", "reward", "info", "means", "work")
 #: Rows of a chunk of the output rows (:func:`out_offsets`): the kernels run a chunk's rows together, each row a
 #: lane of the innermost loops (contiguous: vector operations over the rows; 64 rows of the quarter car's 171
 #: columns are 88 kB, in the core's L2 cache)
@@ -290,11 +291,12 @@ N_MAXIMA = 3
 
 def info_layout(n_terms: int, K: int, n_channels: int, nc: int) -> dict[str, slice]:
     """The blocks of an env's compact info row (written by :func:`finish`), in order: the reward terms, the
-    bump-stop fraction, the seat acceleration at the last sample, at every sample, its weighted value, the
-    other comfort channels' accelerations at the last sample, then per signal of :data:`CORNER_SIGNALS` its
-    value at each corner. ``"end"`` is the row's width."""
-    widths = {"terms": n_terms, "bump_stop": 1, "body_acceleration": 1, "body_acceleration_samples": K,
-              "weighted_acceleration": 1, "rotational": n_channels - 1, "corners": len(CORNER_SIGNALS) * nc}
+    bump-stop fraction, the seat acceleration at the last sample, its weighted value, the other comfort
+    channels' accelerations at the last sample (the step's compact info: the single env reads that head of the
+    row, after the reward, which precedes the row in :data:`OUT_BLOCKS`), the seat acceleration at every sample,
+    then per signal of :data:`CORNER_SIGNALS` its value at each corner. ``"end"`` is the row's width."""
+    widths = {"terms": n_terms, "bump_stop": 1, "body_acceleration": 1, "weighted_acceleration": 1,
+              "rotational": n_channels - 1, "body_acceleration_samples": K, "corners": len(CORNER_SIGNALS) * nc}
     out, o = {}, 0
     for name, w in widths.items():
         out[name] = slice(o, o + w)
@@ -714,12 +716,12 @@ def _arenas(idx, ints, state, tables, consts, out):  # pragma: no cover - compil
     o += n * nc
     ok = out[o : o + n]
     o += n
+    reward = out[o : o + n]
+    o += n
     info = _m2(out, o, n, ninfo)
     o += n * ninfo
     means = _m2(out, o, n, nm)
     o += n * nm
-    reward = out[o : o + n]
-    o += n
     work = out[o:]  # the work space (work_size): the buffer ends with it
     return Arenas(
         ip=ip,
@@ -797,3 +799,14 @@ def run_finish(idx, ints, state, tables, consts, out, obs):  # pragma: no cover 
     """:func:`finish` on the packed buffers, from the output rows ``Y`` already in ``out``."""
     v = _arenas(idx, ints, state, tables, consts, out)
     return finish(idx, v, obs, v.ip[Ip.FLAGS])
+
+
+def entry_point(dispatcher: Any, args: tuple[Any, ...]) -> Any:
+    """The compiled function of the Numba ``dispatcher`` (called before with arguments of ``args``' types) for
+    those types, called without the dispatcher's resolution of the types (0.35 us less a call of eight arrays,
+    measured; the single env calls :func:`run` once a step); the dispatcher itself where it has none
+    (``NUMBA_DISABLE_JIT``, or no such overload)."""
+    try:
+        return dispatcher.overloads[tuple(dispatcher.typeof_pyval(a) for a in args)].entry_point
+    except (AttributeError, KeyError):
+        return dispatcher

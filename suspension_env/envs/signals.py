@@ -33,6 +33,13 @@ class InfoReader:
         self._at = {k: b.start for k, b in self.blocks.items()}
         #: env's info row (a list of floats) -> its compact info dict
         self.compact_row = _row_builder(self._at, rotational_keys)
+        #: the width of the row's head that holds the compact info (:func:`.kernels.info_layout`)
+        self.compact_width = self.blocks["rotational"].stop
+
+    def compact_row_after(self, offset: int) -> Callable[[list[float]], dict[str, Any]]:
+        """:attr:`compact_row` of a list whose info row starts at ``offset`` (the single env's: its reward, then
+        the head of its row)."""
+        return _row_builder({k: v + offset for k, v in self._at.items()}, self.rotational_keys)
 
     def compact(self, info: np.ndarray) -> dict[str, Any]:
         """The info arrays of the rows ``info (n, width)`` without the per-step signals: the reward terms, the

@@ -9,6 +9,8 @@ sum.
   synthesis and, with randomization, its column basis over several parameter sets, round differently from the
   single env's; a row in the wrong lane or column differs in the leading digit), also where the parameter sets
   differ inside a chunk (randomization: row by row) and where the road is rough enough for exact steps.
+- The single env's calls of the compiled function itself (``kernels.entry_point``, past the dispatcher) step its
+  episode as the dispatcher's, to the bit.
 """
 
 from __future__ import annotations
@@ -70,3 +72,24 @@ def test_a_vector_env_in_chunks_steps_as_the_single_envs(env_id, kw):
             np.testing.assert_allclose(g[i], w, rtol=1e-12, atol=1e-15)
     if kw.get("config") is ROUGH:  # some periods took the exact steps
         assert vec.unwrapped.core.kernel_rows < n * STEPS
+
+
+def test_the_single_envs_compiled_entry_steps_as_the_dispatcher():
+    """The single env calls :func:`~suspension_env.envs.kernels.run` through its compiled function after the first
+    step (``kernels.entry_point``): its episode is the one of the same env stepped through the dispatcher."""
+    rng = np.random.default_rng(3)
+    actions = rng.uniform(-1.2, 1.2, (STEPS, 1))
+    runs = []
+    for entry in (True, False):
+        env = gym.make(Q)
+        env.reset(seed=5)
+        core = env.unwrapped.core
+        runs.append(_run(env, actions[:2]))  # the first step resolves the compiled function
+        if entry:
+            assert core._run1 is not kernels.run
+        else:
+            core._run1 = kernels.run
+        runs[-1] += _run(env, actions[2:])
+    for a, b in zip(*runs, strict=True):
+        np.testing.assert_array_equal(a, b)
+    assert kernels.entry_point(_run, (1, 2)) is _run  # not a Numba dispatcher: itself
