@@ -1,4 +1,5 @@
-"""The package's one way to compile a function with Numba: ``njit(nogil=True)`` with the on-disk cache.
+"""The package's one way to compile a function with Numba: ``njit(nogil=True)`` with the on-disk cache, and
+:func:`view`, the compiled code's cheap views of a packed buffer.
 
 Used by the compiled control period (:mod:`suspension_env.envs.kernels`) and the compiled exact physics
 steps (:mod:`suspension_env.models.exact`). With ``NUMBA_DISABLE_JIT=1`` the functions run as plain Python
@@ -11,7 +12,11 @@ import warnings
 from collections.abc import Callable
 from typing import Any
 
-from numba import njit
+import numba
+import numpy as np
+from numba import njit, types
+from numba.core import cgutils
+from numba.extending import intrinsic, overload
 
 _UNCACHED: list[str] = []  # the functions compiled without the cache (warned once)
 
@@ -32,3 +37,48 @@ def jit(**options: Any) -> Callable[[Callable[..., Any]], Any]:
                               "compile in every process: set NUMBA_CACHE_DIR to a writable folder", stacklevel=2)
             return njit(nogil=True, **options)(f)
     return wrap
+
+
+def view(buf: np.ndarray, start: int, shape: tuple[int, ...]) -> np.ndarray:
+    """``buf[start : start + prod(shape)]`` (``buf`` 1-D and contiguous) as a row-major array of ``shape``.
+
+    In compiled code, a contiguous array at the element's address (``numba.carray``): the view ``reshape``
+    makes, in 1 ns instead of ``reshape``'s 20 (its checks; measured: a step of one car makes about 40 such
+    views), typed contiguous, so loops over it vectorize (``as_strided``'s views, as cheap, are not); it holds
+    no reference to ``buf``, which the caller keeps alive. A view past the end of ``buf`` raises
+    ``IndexError`` (plain Python: ``reshape``'s ``ValueError``)."""
+    return buf[start : start + int(np.prod(shape))].reshape(shape)
+
+
+@intrinsic
+def _address(typingctx: Any, arr: Any, start: Any) -> Any:  # pragma: no cover - compiled
+    """The address of ``arr[start]`` (a 1-D array) as a void pointer."""
+    if not isinstance(arr, types.Array) or arr.ndim != 1 or not isinstance(start, types.Integer):
+        return None
+
+    def codegen(context: Any, builder: Any, signature: Any, args: Any) -> Any:
+        aryty = signature.args[0]
+        ary = context.make_array(aryty)(context, builder, args[0])
+        i = context.cast(builder, args[1], signature.args[1], types.intp)
+        return builder.bitcast(cgutils.get_item_pointer(context, builder, aryty, ary, [i], wraparound=False),
+                               cgutils.voidptr_t)
+
+    return types.voidptr(arr, start), codegen
+
+
+@overload(view, jit_options={"nogil": True})
+def _view_compiled(buf, start, shape):  # type: ignore[no-untyped-def]  # pragma: no cover - compiled
+    # (no annotations: Numba requires the implementation's parameters to match these, names and annotations)
+    if not isinstance(buf, types.Array) or buf.ndim != 1 or buf.layout != "C":
+        return None
+    dtype = numba.np.numpy_support.as_dtype(buf.dtype).type
+
+    def impl(buf, start, shape):  # type: ignore[no-untyped-def]
+        size = 1
+        for d in shape:
+            size *= d
+        if start < 0 or start + size > buf.shape[0]:
+            raise IndexError("view past the end of its buffer")
+        return numba.carray(_address(buf, start), shape, dtype)
+
+    return impl

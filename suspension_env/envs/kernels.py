@@ -31,6 +31,7 @@ from typing import Any
 import numpy as np
 
 from ..jit import jit as _jit
+from ..jit import view
 
 
 def pack(arrays: list[tuple[str, np.ndarray]], dtype: type = np.float64) -> tuple[np.ndarray, dict[str, np.ndarray],
@@ -331,30 +332,6 @@ Arenas = namedtuple("Arenas", [
 
 
 @_jit(inline="always")
-def _m2(buf, start, a, b):  # pragma: no cover - compiled
-    """``buf[start : start + a * b]`` as an ``(a, b)`` row-major array: the view ``reshape`` makes, without its
-    checks (``reshape`` costs about 20 ns a call in compiled code, as much as a small step's arithmetic; this,
-    1 ns; measured). The caller sizes ``buf``."""
-    s = buf.itemsize
-    return np.lib.stride_tricks.as_strided(buf[start:], shape=(a, b), strides=(b * s, s))
-
-
-@_jit(inline="always")
-def _m3(buf, start, a, b, c):  # pragma: no cover - compiled
-    """``buf[start : start + a * b * c]`` as an ``(a, b, c)`` row-major array (see :func:`_m2`)."""
-    s = buf.itemsize
-    return np.lib.stride_tricks.as_strided(buf[start:], shape=(a, b, c), strides=(b * c * s, c * s, s))
-
-
-@_jit(inline="always")
-def _m4(buf, start, a, b, c, d):  # pragma: no cover - compiled
-    """``buf[start : start + a * b * c * d]`` as an ``(a, b, c, d)`` row-major array (see :func:`_m2`)."""
-    s = buf.itemsize
-    return np.lib.stride_tricks.as_strided(buf[start:], shape=(a, b, c, d),
-                                           strides=(b * c * d * s, c * d * s, d * s, s))
-
-
-@_jit(inline="always")
 def begin(idx, a, v, Mp, cols, check):  # pragma: no cover - compiled
     """Validate and clip the actions ``a (n, nc)`` of envs ``idx``, command the actuators and compute the
     one-matrix output rows ``Y`` (in chunks of :data:`CHUNK` rows, column-major: :func:`out_offsets`) with their
@@ -405,10 +382,8 @@ def begin(idx, a, v, Mp, cols, check):  # pragma: no cover - compiled
     o = m_in + size  # the work space: those, then a chunk's inputs V and independent columns P
     for r0 in range(0, n, CHUNK):
         nl = min(CHUNK, n - r0)
-        # the chunk's rows (size, nl), inputs V (m_in, nl) and independent columns P (w, nl); reshape's views where
-        # the lanes' loops run (they vectorize on them, not on _m2's; a reshape costs 20 ns: flat elsewhere)
-        Yc = Y[r0 * size : (r0 + nl) * size].reshape((size, nl))
-        Vf, Pf = work[o : o + m_in * nl], work[o + m_in * nl : o + (m_in + w) * nl]
+        # the chunk's rows, inputs and independent columns
+        Yc, V, P = view(Y, r0 * size, (size, nl)), view(work, o, (m_in, nl)), view(work, o + m_in * nl, (w, nl))
         g0 = group[idx[r0]]
         same = True
         for lane in range(nl):  # the inputs: z, target, prev, the road at the K + 1 samples, 1
@@ -418,42 +393,41 @@ def begin(idx, a, v, Mp, cols, check):  # pragma: no cover - compiled
                 same = False
             j = 0
             for q in range(ns):
-                Vf[j * nl + lane] = z[i, q]
+                V[j, lane] = z[i, q]
                 j += 1
             for c in range(nc):
-                Vf[j * nl + lane] = target[r, c]
+                V[j, lane] = target[r, c]
                 j += 1
             for c in range(nc):
-                Vf[j * nl + lane] = prev[r, c]
+                V[j, lane] = prev[r, c]
                 j += 1
             b = ip[Ip.NWARM] + k[i] * K
             for s in range(K + 1):
                 for c in range(nc):
-                    Vf[j * nl + lane] = zr[i, b + s, c]
+                    V[j, lane] = zr[i, b + s, c]
                     j += 1
-            Vf[j * nl + lane] = 1.0
+            V[j, lane] = 1.0
         if same and nl >= LANES_MIN and fast and fastok[g0]:
-            _vecmat_lanes(Pf.reshape((w, nl)), Vf.reshape((m_in, nl)), Mp[g0])
+            _vecmat_lanes(P, V, Mp[g0])
         elif nl == 1 and fast and fastok[g0]:  # one row: V and P are its vectors
-            _vecmat(Pf, Vf, Mp[g0])
+            _vecmat(view(work, o + m_in, (w,)), view(work, o, (m_in,)), Mp[g0])
         else:  # few rows, rows of several parameter sets, or some off the one-matrix path: row by row
             for lane in range(nl):
                 g = group[idx[r0 + lane]]
                 if fast and fastok[g]:
                     for j in range(m_in):
-                        vrow[j] = Vf[j * nl + lane]
+                        vrow[j] = V[j, lane]
                     _vecmat(yp, vrow, Mp[g])
                     for s in range(w):
-                        Pf[s * nl + lane] = yp[s]
+                        P[s, lane] = yp[s]
                 else:
                     for s in range(w):
-                        Pf[s * nl + lane] = 0.0
+                        P[s, lane] = 0.0
         if nl == 1:
             for q in range(cols.shape[1]):
                 s, p = cols[0, q], cols[1, q]
-                Yc[s, 0] = alpha[s] * Pf[p] + beta[s]
+                Yc[s, 0] = alpha[s] * P[p, 0] + beta[s]
         else:
-            P = Pf.reshape((w, nl))
             for q in range(cols.shape[1]):
                 s, p = cols[0, q], cols[1, q]
                 al, be = alpha[s], beta[s]
@@ -572,25 +546,23 @@ def finish(idx, v, obs, flags):  # pragma: no cover - compiled
     f0, q0 = ip[Ip.FORCE], ip[Ip.RATE]
     for r0 in range(0, n, CHUNK):
         nl = min(CHUNK, n - r0)
-        Yc = Y[r0 * size : (r0 + nl) * size].reshape((size, nl))
-        Mf = work[: nm * nl]  # the means (nm, nl)
+        Yc, Mn = view(Y, r0 * size, (size, nl)), view(work, 0, (nm, nl))  # the chunk's rows and means
         rw, pw = work[nm * nl : (nm + 1) * nl], work[(nm + 1) * nl : (nm + 2) * nl]
         if not lean and nl == 1:  # the sums of one row (those of the chunk below, row by row)
             for m in range(nm):
-                Mf[m] = 0.0
+                Mn[m, 0] = 0.0
             for e in range(sq_row.shape[0]):  # the non-zeros of the averaging table, row by row
                 y = Yc[sq0 + sq_row[e], 0]
-                Mf[sq_col[e]] += y * y * sq_val[e]
+                Mn[sq_col[e], 0] += y * y * sq_val[e]
             x = 0.0
             for m in range(nt):
-                x += Mf[m] * weights[m]
+                x += Mn[m, 0] * weights[m]
             rw[0] = x
             x = 0.0
             for s in range(K * nc):
                 x += Yc[f0 + s, 0] * Yc[q0 + s, 0]
             pw[0] = x
         elif not lean:  # the chunk's sums, its rows together
-            Mn = Mf.reshape((nm, nl))
             for m in range(nm):
                 for lane in range(nl):
                     Mn[m, lane] = 0.0
@@ -626,12 +598,12 @@ def finish(idx, v, obs, flags):  # pragma: no cover - compiled
                     k[i] = kk + 1
                 continue
             for m in range(nm):
-                means[r, m] = Mf[m * nl + lane]
+                means[r, m] = Mn[m, lane]
             reward[r] = -rw[lane]
             # the compact info row
             inf = info[r]
             for m in range(nt):
-                inf[m] = Mf[m * nl + lane]
+                inf[m] = Mn[m, lane]
             bump = 0.0
             if stops:
                 t0 = ip[Ip.TRAVEL]
@@ -666,7 +638,7 @@ def finish(idx, v, obs, flags):  # pragma: no cover - compiled
                     seat[i, c0 + s] = Yc[acc + s, lane]
             if kk >= 0:
                 for m in range(nm):
-                    rec_means[i, m] += Mf[m * nl + lane]
+                    rec_means[i, m] += Mn[m, lane]
                 mx = ip[Ip.MAX]
                 for b3 in range(N_MAXIMA):
                     for c in range(nc):
@@ -708,19 +680,19 @@ def _arenas(idx, ints, state, tables, consts, out):  # pragma: no cover - compil
     o = 0  # the blocks of OUT_BLOCKS, in order
     Y = out[o : o + n * size]  # in chunks (see out_offsets)
     o += n * size
-    target = _m2(out, o, n, nc)
+    target = view(out, o, (n, nc))
     o += n * nc
-    prev = _m2(out, o, n, nc)
+    prev = view(out, o, (n, nc))
     o += n * nc
-    clipped = _m2(out, o, n, nc)
+    clipped = view(out, o, (n, nc))
     o += n * nc
     ok = out[o : o + n]
     o += n
     reward = out[o : o + n]
     o += n
-    info = _m2(out, o, n, ninfo)
+    info = view(out, o, (n, ninfo))
     o += n * ninfo
-    means = _m2(out, o, n, nm)
+    means = view(out, o, (n, nm))
     o += n * nm
     work = out[o:]  # the work space (work_size): the buffer ends with it
     return Arenas(
@@ -729,27 +701,26 @@ def _arenas(idx, ints, state, tables, consts, out):  # pragma: no cover - compil
         pattern=ints[ip[Ip.O_PATTERN] : ip[Ip.O_PATTERN] + N],
         group=ints[ip[Ip.O_GROUP] : ip[Ip.O_GROUP] + N],
         steps=ints[ip[Ip.O_STEPS] : ip[Ip.O_STEPS] + N],
-        z=_m2(state, ip[Ip.O_Z], N, ns),
-        force=_m2(state, ip[Ip.O_FORCE], N, nc),
-        command=_m2(state, ip[Ip.O_COMMAND], N, nc),
-        last=_m2(state, ip[Ip.O_LAST], N, nc),
-        zr=_m3(state, ip[Ip.O_ZR], N, nzr, nc),
-        preview=_m4(state, ip[Ip.O_PREVIEW], N, nps, nc, npv),
-        seat=_m2(state, ip[Ip.O_SEAT], N, ip[Ip.NSEAT]),
-        rmeans=_m2(state, ip[Ip.O_RMEANS], N, nm),
-        rmax=_m3(state, ip[Ip.O_RMAX], N, N_MAXIMA, nc),
+        z=view(state, ip[Ip.O_Z], (N, ns)),
+        force=view(state, ip[Ip.O_FORCE], (N, nc)),
+        command=view(state, ip[Ip.O_COMMAND], (N, nc)),
+        last=view(state, ip[Ip.O_LAST], (N, nc)),
+        zr=view(state, ip[Ip.O_ZR], (N, nzr, nc)),
+        preview=view(state, ip[Ip.O_PREVIEW], (N, nps, nc, npv)),
+        seat=view(state, ip[Ip.O_SEAT], (N, ip[Ip.NSEAT])),
+        rmeans=view(state, ip[Ip.O_RMEANS], (N, nm)),
+        rmax=view(state, ip[Ip.O_RMAX], (N, N_MAXIMA, nc)),
         rpower=state[ip[Ip.O_RPOWER] : ip[Ip.O_RPOWER] + N],
-        # the fast matrices keep reshape's contiguous type: the product's inner loops vectorize on it (measured)
-        Mp=tables[ip[Ip.O_MS] : ip[Ip.O_MS] + ng * m_in * npr].reshape((ng, m_in, npr)),
-        Ml=tables[ip[Ip.O_ML] : ip[Ip.O_ML] + ng * m_in * nlp].reshape((ng, m_in, nlp)),
-        T=_m3(tables, ip[Ip.O_T], ng, nc, ns),
-        lo=_m2(tables, ip[Ip.O_LO], ng, nc),
-        hi=_m2(tables, ip[Ip.O_HI], ng, nc),
-        statics=_m2(tables, ip[Ip.O_STATICS], ng, nc),
+        Mp=view(tables, ip[Ip.O_MS], (ng, m_in, npr)),
+        Ml=view(tables, ip[Ip.O_ML], (ng, m_in, nlp)),
+        T=view(tables, ip[Ip.O_T], (ng, nc, ns)),
+        lo=view(tables, ip[Ip.O_LO], (ng, nc)),
+        hi=view(tables, ip[Ip.O_HI], (ng, nc)),
+        statics=view(tables, ip[Ip.O_STATICS], (ng, nc)),
         full=tables[ip[Ip.O_FULL] : ip[Ip.O_FULL] + ng],
         fastok=tables[ip[Ip.O_FASTOK] : ip[Ip.O_FASTOK] + ng],
-        cols=_m2(ints, ip[Ip.O_COLS], 2, size),
-        lean_cols=_m2(ints, ip[Ip.O_LEAN], 2, nlean),
+        cols=view(ints, ip[Ip.O_COLS], (2, size)),
+        lean_cols=view(ints, ip[Ip.O_LEAN], (2, nlean)),
         alpha=tables[ip[Ip.O_ALPHA] : ip[Ip.O_ALPHA] + size],
         beta=tables[ip[Ip.O_BETA] : ip[Ip.O_BETA] + size],
         sq_row=ints[ip[Ip.O_SQROW] : ip[Ip.O_SQROW] + nnz],
