@@ -156,6 +156,7 @@ class SuspensionCore:
         self._a1row = self._a1[0]
         # the reward, then the head of the info row that holds the compact info (kernels.info_layout)
         self._span1 = (o1["reward"][0], o1["info"][0] + self._info.compact_width) if self.num_envs == 1 else (0, 0)
+        self._slice1 = slice(*self._span1)
         self._run1: Any = None  # kernels.run's compiled function for the single env's arguments (kernels.entry_point)
         self._obs0 = self._obs[0]
         self._k1 = 0
@@ -165,8 +166,11 @@ class SuspensionCore:
         self._refresh_groups()
 
     def _refresh_groups(self) -> None:
-        """Index the distinct parameter sets of the batch and stack their kernel tables."""
-        self._kb.set_groups(self.phys, lambda ph: None if self.semi_active or ph.damper_curve else self._fast_matrix(ph))
+        """Index the distinct parameter sets of the batch and stack their kernel tables (a new table buffer where
+        they change: the single env's kernel arguments are made again)."""
+        kb = self._kb
+        kb.set_groups(self.phys, lambda ph: None if self.semi_active or ph.damper_curve else self._fast_matrix(ph))
+        self._args1 = (self._all, self._a1, kb.I, kb.F, kb.G, kb.C, self._out1, self._obs)
 
     @property
     def _gphys(self) -> list[Physics]:
@@ -545,20 +549,21 @@ class SuspensionCore:
             check_action_type(action)  # raises, naming the type
         if a.shape != self._shape1:
             raise ValueError(f"action must have shape {self._shape1}, got {a.shape}")
-        a1 = self._a1
         self._a1row[...] = a  # float64 (1, nc); the kernel checks that it is finite
         # the info of a compact step holds floats only: its output buffer can be reused (core.signals, built
         # from it on demand, then lasts until the next step); with info_signals the arrays are views of it
-        out = np.empty(self._size1) if self._info_signals else self._out1
-        kb = self._kb
+        args = self._args1  # (idx, action, the arenas, the output buffer, the observations): _refresh_groups
+        if self._info_signals:
+            args = (*args[:6], np.empty(self._size1), args[7])
+        out = args[6]
         run = self._run1
         if run is None:  # the first step: the dispatcher compiles or loads the kernel, then its function is kept
-            code = kernels.run(self._all, a1, kb.I, kb.F, kb.G, kb.C, out, self._obs)
-            self._run1 = kernels.entry_point(kernels.run, (self._all, a1, kb.I, kb.F, kb.G, kb.C, out, self._obs))
+            code = kernels.run(*args)
+            self._run1 = kernels.entry_point(kernels.run, args)
         else:
-            code = run(self._all, a1, kb.I, kb.F, kb.G, kb.C, out, self._obs)
+            code = run(*args)
         if code:
-            self._after(code, self._all, a1, action, 1, out)
+            self._after(code, self._all, self._a1, action, 1, out)
         else:
             self._out, self._signal_dict = out, None
         if self._noise:
@@ -566,7 +571,7 @@ class SuspensionCore:
         self._k1 = k = self._k1 + 1
         if self._info_signals:
             return self._obs0.copy(), float(out[self._span1[0]]), k >= self.n_ctrl, self.scalar_info(0)
-        v = out[self._span1[0] : self._span1[1]].tolist()  # the reward, the head of the info row
+        v = out[self._slice1].tolist()  # the reward, the head of the info row
         return self._obs0.copy(), v[0], k >= self.n_ctrl, self._compact_info(v)
 
     def _state_channels(self, idx: np.ndarray, zr: np.ndarray) -> np.ndarray:
