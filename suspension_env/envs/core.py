@@ -149,14 +149,14 @@ class SuspensionCore:
         self._flags = kernels.WRITE_STATE | kernels.INC_K | (0 if self._noise else kernels.WRITE_OBS)
         ip[kernels.Ip.FLAGS] = self._flags
         self._commit(np.zeros_like(kb.new_out(self.num_envs)), self.num_envs)  # the last step's output
-        # a core of one (the single env): its action buffer, output size, the span of its info row to its
-        # reward in the output buffer, its observation row and its step counter (k[0] as a Python int)
+        # a core of one (the single env): its action buffer, output size, the span of its reward and the compact
+        # head of its info row in the output buffer, its observation row and its step counter (k[0] as a Python int)
         o1 = kb.offsets(self.num_envs)
         self._shape1, self._a1, self._size1 = (nc,), np.zeros((1, nc)), o1["end"][0]
         self._a1row = self._a1[0]
         # the reward, then the head of the info row that holds the compact info (kernels.info_layout)
-        self._span1 = (o1["reward"][0], o1["info"][0] + self._info.compact_width) if self.num_envs == 1 else (0, 0)
-        self._slice1 = slice(*self._span1)
+        self._slice1 = slice(o1["reward"][0], o1["info"][0] + self._info.compact_width) if self.num_envs == 1 \
+            else slice(0, 0)
         self._run1: Any = None  # kernels.run's compiled function for the single env's arguments (kernels.entry_point)
         self._obs0 = self._obs[0]
         self._k1 = 0
@@ -570,7 +570,7 @@ class SuspensionCore:
             self._update_observation(self._all)
         self._k1 = k = self._k1 + 1
         if self._info_signals:
-            return self._obs0.copy(), float(out[self._span1[0]]), k >= self.n_ctrl, self.scalar_info(0)
+            return self._obs0.copy(), float(out[self._slice1.start]), k >= self.n_ctrl, self.scalar_info(0)
         v = out[self._slice1].tolist()  # the reward, the head of the info row
         return self._obs0.copy(), v[0], k >= self.n_ctrl, self._compact_info(v)
 

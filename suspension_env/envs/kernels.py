@@ -263,7 +263,7 @@ class Ip(IntEnum):
 N_IP = len(Ip)
 # the integer arena: ``ip``, then the arrays whose offsets ``ip`` holds (k, pattern, group, steps, cols, sq_row,
 # sq_col, lean)
-#: the blocks of a call's output buffer ``O`` (each ``n`` rows), in order; see :func:`out_offsets`
+#: the blocks of a call's output buffer ``O``, in order; their layout: :func:`out_offsets`
 OUT_BLOCKS = ("Y", "target", "prev", "clipped", "ok", "reward", "info", "means", "work")
 #: Rows of a chunk of the output rows (:func:`out_offsets`): the kernels run a chunk's rows together, each row a
 #: lane of the innermost loops (contiguous: vector operations over the rows; 64 rows of the quarter car's 171
@@ -423,7 +423,7 @@ def begin(idx, a, v, Mp, cols, check):  # pragma: no cover - compiled
                 else:
                     for s in range(w):
                         P[s, lane] = 0.0
-        if nl == 1:
+        if nl == 1:  # one row: the same columns without the loops over one lane (see finish)
             for q in range(cols.shape[1]):
                 s, p = cols[0, q], cols[1, q]
                 Yc[s, 0] = alpha[s] * P[p, 0] + beta[s]
@@ -533,9 +533,10 @@ def finish(idx, v, obs, flags):  # pragma: no cover - compiled
     z0, fe = ip[Ip.Z], ip[Ip.FEND]
     for r0 in range(0, n, CHUNK):
         nl = min(CHUNK, n - r0)
+        Yc = view(Y, r0 * size, (size, nl))
         for q in range(ns):
             for lane in range(nl):
-                if not np.isfinite(Y[r0 * size + (z0 + q) * nl + lane]):
+                if not np.isfinite(Yc[z0 + q, lane]):
                     return False
     sq0 = ip[Ip.SQ0]
     nm = ip[Ip.NM]
@@ -548,7 +549,9 @@ def finish(idx, v, obs, flags):  # pragma: no cover - compiled
         nl = min(CHUNK, n - r0)
         Yc, Mn = view(Y, r0 * size, (size, nl)), view(work, 0, (nm, nl))  # the chunk's rows and means
         rw, pw = work[nm * nl : (nm + 1) * nl], work[(nm + 1) * nl : (nm + 2) * nl]
-        if not lean and nl == 1:  # the sums of one row (those of the chunk below, row by row)
+        # one row (the single env): the sums of the chunk below, row by row; loops over one lane cost a third of
+        # a period more (measured)
+        if not lean and nl == 1:
             for m in range(nm):
                 Mn[m, 0] = 0.0
             for e in range(sq_row.shape[0]):  # the non-zeros of the averaging table, row by row
