@@ -3,12 +3,13 @@ one-matrix product it computes, done by BLAS, and against CartPole's vector env,
 
 Per vehicle (the default env of each id, N = 1024 cars, zero actions): the wall time of one vector step; the
 one-matrix path's product per car (the inputs of a car times its independent output columns,
-``kernels.column_basis``: what the kernel multiplies), timed over the N cars with the kernel's own routine
-(``kernels._vecmat_lanes``, chunks of ``kernels.CHUNK`` cars, a car a lane of its loops) and with NumPy's BLAS
-(one thread); the step's time with the product at BLAS speed and everything else as it is; and
-CartPoleVectorEnv's step at the same N.
-Printed: env-steps/s, the ratios to CartPole today and with a BLAS product, and issue 25's targets
-(0.3 / 0.15 / 0.08 x). Medians of ``--repeats`` interleaved rounds; the machine is shared.
+``kernels.column_basis``), timed over the N cars with the kernel's own routine (``kernels._blocks_lanes`` on the
+tables' row blocks, ``kernels.row_blocks``: the entries zero by structure left out; chunks of ``kernels.CHUNK``
+cars, a car a lane of its loops) and with NumPy's BLAS on the whole table (one thread); the step's time without
+any product (the bound a faster product could reach); and CartPoleVectorEnv's step at the same N.
+Printed: env-steps/s, the multiply-adds a car (the whole table's, the row blocks'), the ratios to CartPole today and
+without the product, and issue 25's targets (0.3 / 0.15 / 0.08 x). Medians of ``--repeats`` interleaved rounds;
+the machine is shared.
 
 Run: ``.venv/bin/python benchmarks/arithmetic_limit.py [--cars 1024] [--repeats 7] [--out FILE]``.
 """
@@ -32,11 +33,13 @@ TARGETS = {"suspension_env/QuarterCar-v0": 0.3, "suspension_env/HalfCar-v0": 0.1
 
 
 @jit()
-def _rows(V: np.ndarray, M: np.ndarray, Y: np.ndarray) -> None:  # pragma: no cover - compiled
+def _rows(V: np.ndarray, blocks: np.ndarray, cols: np.ndarray, values: np.ndarray,
+          Y: np.ndarray) -> None:  # pragma: no cover - compiled
     """The kernel's product of every chunk of rows, as the step computes it: ``Y[c] = (V[c].T @ M).T`` for the
-    chunks ``V (chunks, m_in, CHUNK)`` (a chunk's rows are the lanes) by ``kernels._vecmat_lanes``."""
+    chunks ``V (chunks, m_in, CHUNK)`` (a chunk's rows are the lanes) by ``kernels._blocks_lanes`` on ``M``'s row
+    blocks."""
     for c in range(V.shape[0]):
-        kernels._vecmat_lanes(Y[c], V[c], M)
+        kernels._blocks_lanes(Y[c], V[c], blocks, cols, values)
 
 
 def step_seconds(env: gym.vector.VectorEnv, action: np.ndarray, steps: int) -> float:
@@ -71,40 +74,44 @@ def main(argv: list[str] | None = None) -> int:
         Vc = np.zeros((chunks * kernels.CHUNK, M.shape[0]))
         Vc[:n] = V
         Vc = np.ascontiguousarray(Vc.reshape(chunks, kernels.CHUNK, M.shape[0]).transpose(0, 2, 1))
+        blocks, cols, values = kernels.row_blocks(M[None])  # as the kernel's tables hold them
+        tables = (blocks.astype(float), cols.astype(float), np.ascontiguousarray(values[0]))
         envs[env_id] = (env, np.zeros(env.action_space.shape, dtype=np.float32))
-        products[env_id] = (V, M, np.empty((n, M.shape[1])), Vc, np.empty((chunks, M.shape[1], kernels.CHUNK)))
-    for _, M, _, Vc, Yc in products.values():
-        _rows(Vc, M, Yc)  # compiles
+        products[env_id] = (V, M, np.empty((n, M.shape[1])), Vc, np.empty((chunks, M.shape[1], kernels.CHUNK)),
+                            tables)
+    for _, _, _, Vc, Yc, tables in products.values():
+        _rows(Vc, *tables, Yc)  # compiles
     times: dict[str, list[float]] = {k: [] for k in ("cart", *(f"{e}:{w}" for e in envs
                                                                for w in ("env", "blas", "loop")))}
     for _ in range(args.repeats):
         times["cart"].append(step_seconds(cart, cart_a, 200))
         for env_id, (env, a) in envs.items():
             times[f"{env_id}:env"].append(step_seconds(env, a, 30))
-            V, M, Y, Vc, Yc = products[env_id]
+            V, M, Y, Vc, Yc, tables = products[env_id]
             t = time.perf_counter()
             for _ in range(100):
                 np.matmul(V, M, out=Y)
             times[f"{env_id}:blas"].append((time.perf_counter() - t) / 100)
             t = time.perf_counter()
             for _ in range(20):
-                _rows(Vc, M, Yc)
+                _rows(Vc, *tables, Yc)
             times[f"{env_id}:loop"].append((time.perf_counter() - t) / 20)
     cart_s = statistics.median(times["cart"])
-    lines = ["| vehicle | one-matrix product a car (MAC) | step of N cars | the kernel's product of N cars (GMAC/s) | "
-             "BLAS's (GMAC/s) | x CartPoleVectorEnv | with the product at BLAS speed | target |",
+    lines = ["| vehicle | product a car (MAC): whole table, row blocks | step of N cars | the kernel's product of N "
+             "cars (GMAC/s of its MAC) | BLAS's, whole table (GMAC/s) | x CartPoleVectorEnv | without the product | "
+             "target |",
              "|---|---|---|---|---|---|---|---|"]
     for env_id in envs:
-        M = products[env_id][1]
+        M, (blocks, _, _) = products[env_id][1], products[env_id][5]
         mac = M.shape[0] * M.shape[1]
+        mac_blocks = int(sum((c1 - c0) * nj for _, nj, c0, c1, _ in blocks.astype(int)))
         step = statistics.median(times[f"{env_id}:env"])
         blas = statistics.median(times[f"{env_id}:blas"])
         loop = statistics.median(times[f"{env_id}:loop"])
-        faster = max(step - loop + blas, blas)
-        lines.append(f"| {env_id.split('/')[-1]} | {M.shape[0]} x {M.shape[1]} = {mac} | {1e6 * step:.0f} us "
-                     f"({n / step / 1e6:.2f} M env-steps/s) | {1e6 * loop:.0f} us ({mac * n / loop / 1e9:.1f}) | "
-                     f"{1e6 * blas:.0f} us ({mac * n / blas / 1e9:.1f}) | "
-                     f"{cart_s / step:.3f} x | {cart_s / faster:.3f} x | {TARGETS[env_id]} x |")
+        lines.append(f"| {env_id.split('/')[-1]} | {M.shape[0]} x {M.shape[1]} = {mac}, {mac_blocks} | "
+                     f"{1e6 * step:.0f} us ({n / step / 1e6:.2f} M env-steps/s) | {1e6 * loop:.0f} us "
+                     f"({mac_blocks * n / loop / 1e9:.1f}) | {1e6 * blas:.0f} us ({mac * n / blas / 1e9:.1f}) | "
+                     f"{cart_s / step:.3f} x | {cart_s / max(step - loop, 1e-12):.3f} x | {TARGETS[env_id]} x |")
     head = (f"N = {n}; CartPoleVectorEnv {1e6 * cart_s:.0f} us a step ({n / cart_s / 1e6:.1f} M env-steps/s); medians of "
             f"{args.repeats} interleaved rounds")
     print(head + "\n\n" + "\n".join(lines))

@@ -169,13 +169,22 @@ class KernelBuffers:
         Mp = Ms[:, :, prim]
         # the independent columns the lean columns follow from (none without a one-matrix path)
         lean_prim, self._lean[1] = np.unique(src[self._lean[0]], return_inverse=True) if len(prim) else (prim, 0)
+        Ml = Mp[:, :, lean_prim]
+        # the products' row blocks (kernels.row_blocks), as floats of the tables (integers below 2**53: exact)
+        pblk, pcol, pval = kernels.row_blocks(Mp)
+        lblk, lcol, lval = kernels.row_blocks(Ml)
         self.G, _, go = kernels.pack([("Ms", np.ascontiguousarray(Mp)), ("T", T), ("lo", lo),
                                       ("hi", hi), ("statics", statics), ("full", full), ("fastok", fastok),
-                                      ("alpha", alpha), ("beta", beta),
-                                      ("Ml", np.ascontiguousarray(Mp[:, :, lean_prim]))])
+                                      ("alpha", alpha), ("beta", beta), ("Ml", np.ascontiguousarray(Ml)),
+                                      ("pblk", pblk), ("pcol", pcol), ("pval", pval),
+                                      ("lblk", lblk), ("lcol", lcol), ("lval", lval)])
         ip = self.ip
         ip[Ip.G], ip[Ip.NPRIM], ip[Ip.NLPRIM] = G, len(prim), len(lean_prim)
+        ip[Ip.NPBLK], ip[Ip.NPCOL], ip[Ip.NPVAL] = len(pblk), len(pcol), pval.shape[1]
+        ip[Ip.NLBLK], ip[Ip.NLCOL], ip[Ip.NLVAL] = len(lblk), len(lcol), lval.shape[1]
         for slot, name in ((Ip.O_MS, "Ms"), (Ip.O_T, "T"), (Ip.O_LO, "lo"), (Ip.O_HI, "hi"),
                            (Ip.O_STATICS, "statics"), (Ip.O_FULL, "full"), (Ip.O_FASTOK, "fastok"),
-                           (Ip.O_ALPHA, "alpha"), (Ip.O_BETA, "beta"), (Ip.O_ML, "Ml")):
+                           (Ip.O_ALPHA, "alpha"), (Ip.O_BETA, "beta"), (Ip.O_ML, "Ml"),
+                           (Ip.O_PBLK, "pblk"), (Ip.O_PCOL, "pcol"), (Ip.O_PVAL, "pval"),
+                           (Ip.O_LBLK, "lblk"), (Ip.O_LCOL, "lcol"), (Ip.O_LVAL, "lval")):
             ip[slot] = go[name]

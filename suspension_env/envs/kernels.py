@@ -153,6 +153,51 @@ def sparse_table(avg: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     rows, cols = np.nonzero(avg)
     return rows.astype(np.int64), cols.astype(np.int64), avg[rows, cols].astype(np.float64)
 
+
+#: The heights of a row block of :func:`row_blocks` (the products of :func:`_blocks_lanes` have one loop each)
+BLOCK_ROWS = (1, 2, 4, 8)
+
+
+def row_blocks(Ms: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The one-matrix products' tables ``Ms (G, m_in, w)`` as blocks of consecutive rows, for :func:`_blocks_lanes`.
+
+    About half the entries are zero in every parameter set, by structure: a sample's output does not read the road
+    at later samples, a comfort filter's state only its own channel, the previous force nothing without an
+    actuator lag. A block holds rows ``j .. j + nj - 1`` (``nj`` of :data:`BLOCK_ROWS`) and the columns where one
+    of them is not zero in some set; rows zero everywhere are in no block. The blocks are those of least cost,
+    ``(nj + 2)`` per column of a block (a lane's partial sum loaded and stored once, one load, one multiply and one
+    add per row), found by dynamic programming over the rows. Returns ``blocks (n, 5)``: per block its first row,
+    ``nj``, the span ``[c0, c1)`` of its columns in ``cols`` and the start of its values; ``cols``; ``values
+    (G, n_values)``: column ``cols[q]`` of a block has its ``nj`` entries at ``start + (q - c0) * nj``."""
+    G, m, w = Ms.shape
+    nz = (Ms != 0.0).any(axis=0)
+    best, arg = np.full(m + 1, np.inf), np.zeros(m + 1, dtype=np.int64)
+    best[0] = 0.0
+    for e in range(1, m + 1):
+        for nj in BLOCK_ROWS:
+            if nj <= e:
+                cost = best[e - nj] + float(nz[e - nj : e].any(axis=0).sum()) * (nj + 2)
+                if cost < best[e]:
+                    best[e], arg[e] = cost, nj
+    spans, e = [], m
+    while e > 0:
+        spans.append((e - int(arg[e]), int(arg[e])))
+        e -= int(arg[e])
+    blocks, cols, vals = [], [], []
+    c, v = 0, 0
+    for j, nj in reversed(spans):
+        q = np.flatnonzero(nz[j : j + nj].any(axis=0))
+        if q.size == 0:
+            continue
+        blocks.append((j, nj, c, c + q.size, v))
+        cols.append(q)
+        vals.append(Ms[:, j : j + nj, q].transpose(0, 2, 1).reshape(G, -1))  # (G, columns x rows)
+        c, v = c + q.size, v + q.size * nj
+    if not blocks:
+        return np.zeros((0, 5), dtype=np.int64), np.zeros(0, dtype=np.int64), np.zeros((G, 0))
+    return np.array(blocks, dtype=np.int64), np.concatenate(cols).astype(np.int64), np.concatenate(vals, axis=1)
+
+
 class Ip(IntEnum):
     """The slots of the kernels' integer parameters ``ip`` (the head of the integer arena), in order: the output
     row's layout, the sizes, the per-call settings and the offsets of the arrays packed in the arenas (see
@@ -258,6 +303,21 @@ class Ip(IntEnum):
     NLPRIM = auto()
     O_LEAN = auto()
     O_ML = auto()
+    # the row blocks of the products (row_blocks) of the independent columns (P) and of those of the lean columns
+    # (L), in the tables arena: the number of blocks, of their columns' entries and of values per parameter set,
+    # and the offsets of the blocks (n, 5), of the columns and of the values (G, n_values)
+    NPBLK = auto()
+    NPCOL = auto()
+    NPVAL = auto()
+    O_PBLK = auto()
+    O_PCOL = auto()
+    O_PVAL = auto()
+    NLBLK = auto()
+    NLCOL = auto()
+    NLVAL = auto()
+    O_LBLK = auto()
+    O_LCOL = auto()
+    O_LVAL = auto()
 
 
 N_IP = len(Ip)
@@ -321,6 +381,7 @@ Arenas = namedtuple("Arenas", [
     "seat", "rmeans", "rmax", "rpower",  # records: seat acceleration, sums of means, maxima (N, 3, nc), energy
     # per parameter set
     "Mp", "Ml",  # the independent columns of the fast matrices, and those the lean columns read (G, m_in, .)
+    "pblk", "pcol", "pval", "lblk", "lcol", "lval",  # their row blocks (row_blocks: blocks, columns, values)
     "T", "lo", "hi", "statics", "full", "fastok",  # travel map, bump-stop limits, static loads, full contact
     # the output columns from the independent ones, and the averaging table
     "cols", "lean_cols", "alpha", "beta", "sq_row", "sq_col", "sq_val",
@@ -332,7 +393,7 @@ Arenas = namedtuple("Arenas", [
 
 
 @_jit(inline="always")
-def begin(idx, a, v, Mp, cols, check):  # pragma: no cover - compiled
+def begin(idx, a, v, Mp, cols, blocks, bcols, values, check):  # pragma: no cover - compiled
     """Validate and clip the actions ``a (n, nc)`` of envs ``idx``, command the actuators and compute the
     one-matrix output rows ``Y`` (in chunks of :data:`CHUNK` rows, column-major: :func:`out_offsets`) with their
     ``ok`` flags (every tire in contact, no bump stop touched). Returns the number of rows that need the exact
@@ -340,8 +401,9 @@ def begin(idx, a, v, Mp, cols, check):  # pragma: no cover - compiled
     of its road).
 
     A chunk's rows are the lanes of its loops: its inputs ``V (m_in, lanes)``, their product with the independent
-    columns of the tables ``Mp (G, m_in, n)`` (:func:`_vecmat_lanes` where the chunk's rows share one parameter
-    set and are at least :data:`LANES_MIN`, else row by row, :func:`_vecmat`: the same sums either way) and the
+    columns of the tables ``Mp (G, m_in, n)`` (by their row blocks ``blocks``, ``bcols`` and ``values``,
+    :func:`_blocks_lanes`, where the chunk's rows share one parameter set and are at least :data:`LANES_MIN`, else
+    row by row, :func:`_vecmat`: the same sums either way) and the
     row's columns ``cols[0]``, column ``cols[0, q]`` from the independent column ``cols[1, q]``: the whole row from
     every independent column, or the lean columns of :func:`run` from those they follow from (each the same sum in
     the same order as in the whole row). The other arrays are the fields of ``v`` (:data:`Arenas`)."""
@@ -408,7 +470,7 @@ def begin(idx, a, v, Mp, cols, check):  # pragma: no cover - compiled
                     j += 1
             V[j, lane] = 1.0
         if same and nl >= LANES_MIN and fast and fastok[g0]:
-            _vecmat_lanes(P, V, Mp[g0])
+            _blocks_lanes(P, V, blocks, bcols, values[g0])
         elif nl == 1 and fast and fastok[g0]:  # one row: V and P are its vectors
             _vecmat(view(work, o + m_in, (w,)), view(work, o, (m_in,)), Mp[g0])
         else:  # few rows, rows of several parameter sets, or some off the one-matrix path: row by row
@@ -510,6 +572,55 @@ def _vecmat_lanes(P, V, M):  # pragma: no cover - compiled
             for lane in range(nl):
                 P[s, lane] += V[j, lane] * m0
         j += 1
+
+
+@_jit(inline="always")
+def _blocks_lanes(P, V, blocks, cols, values):  # pragma: no cover - compiled
+    """``P[:, l] = V[:, l] @ M`` for every lane ``l`` of a chunk, ``M`` given by its row blocks (:func:`row_blocks`:
+    ``blocks`` and ``cols`` as floats of the tables arena, ``values`` the set's): the sums of :func:`_vecmat_lanes`,
+    to the bit. The entries left out are zero in every set, and a zero term changes no sum: ``x * 0`` is a zero
+    for the finite inputs the kernels take (the state is checked finite, the actions too), ``p + 0 = p`` for every
+    partial sum ``p`` but ``-0``, and a sum started at ``0.0`` is never ``-0`` in round-to-nearest. Each block's
+    rows are added to a lane's partial sum in their order, as four rows a pass are there."""
+    w, nl = P.shape[0], P.shape[1]
+    for s in range(w):
+        for lane in range(nl):
+            P[s, lane] = 0.0
+    for b in range(blocks.shape[0]):
+        j, nj, c0, c1, o = int(blocks[b, 0]), int(blocks[b, 1]), int(blocks[b, 2]), int(blocks[b, 3]), \
+            int(blocks[b, 4])
+        if nj == 8:
+            for q in range(c0, c1):
+                s = int(cols[q])
+                m0, m1, m2, m3 = values[o], values[o + 1], values[o + 2], values[o + 3]
+                m4, m5, m6, m7 = values[o + 4], values[o + 5], values[o + 6], values[o + 7]
+                o += 8
+                for lane in range(nl):
+                    P[s, lane] = (((((((P[s, lane] + V[j, lane] * m0) + V[j + 1, lane] * m1) + V[j + 2, lane] * m2)
+                                     + V[j + 3, lane] * m3) + V[j + 4, lane] * m4) + V[j + 5, lane] * m5)
+                                  + V[j + 6, lane] * m6) + V[j + 7, lane] * m7
+        elif nj == 4:
+            for q in range(c0, c1):
+                s = int(cols[q])
+                m0, m1, m2, m3 = values[o], values[o + 1], values[o + 2], values[o + 3]
+                o += 4
+                for lane in range(nl):
+                    P[s, lane] = (((P[s, lane] + V[j, lane] * m0) + V[j + 1, lane] * m1) + V[j + 2, lane] * m2) \
+                        + V[j + 3, lane] * m3
+        elif nj == 2:
+            for q in range(c0, c1):
+                s = int(cols[q])
+                m0, m1 = values[o], values[o + 1]
+                o += 2
+                for lane in range(nl):
+                    P[s, lane] = (P[s, lane] + V[j, lane] * m0) + V[j + 1, lane] * m1
+        else:
+            for q in range(c0, c1):
+                s = int(cols[q])
+                m0 = values[o]
+                o += 1
+                for lane in range(nl):
+                    P[s, lane] += V[j, lane] * m0
 
 
 @_jit(inline="always")
@@ -716,6 +827,12 @@ def _arenas(idx, ints, state, tables, consts, out):  # pragma: no cover - compil
         rpower=state[ip[Ip.O_RPOWER] : ip[Ip.O_RPOWER] + N],
         Mp=view(tables, ip[Ip.O_MS], (ng, m_in, npr)),
         Ml=view(tables, ip[Ip.O_ML], (ng, m_in, nlp)),
+        pblk=view(tables, ip[Ip.O_PBLK], (ip[Ip.NPBLK], 5)),
+        pcol=tables[ip[Ip.O_PCOL] : ip[Ip.O_PCOL] + ip[Ip.NPCOL]],
+        pval=view(tables, ip[Ip.O_PVAL], (ng, ip[Ip.NPVAL])),
+        lblk=view(tables, ip[Ip.O_LBLK], (ip[Ip.NLBLK], 5)),
+        lcol=tables[ip[Ip.O_LCOL] : ip[Ip.O_LCOL] + ip[Ip.NLCOL]],
+        lval=view(tables, ip[Ip.O_LVAL], (ng, ip[Ip.NLVAL])),
         T=view(tables, ip[Ip.O_T], (ng, nc, ns)),
         lo=view(tables, ip[Ip.O_LO], (ng, nc)),
         hi=view(tables, ip[Ip.O_HI], (ng, nc)),
@@ -756,7 +873,8 @@ def run(idx, a, ints, state, tables, consts, out, obs):  # pragma: no cover - co
         flags |= LEAN
     for it in range(repeat):
         ip[Ip.DONE] = it
-        n_bad = begin(idx, a, v, v.Ml if thin else v.Mp, v.lean_cols if thin else v.cols, check)
+        n_bad = begin(idx, a, v, v.Ml if thin else v.Mp, v.lean_cols if thin else v.cols, v.lblk if thin else v.pblk,
+                      v.lcol if thin else v.pcol, v.lval if thin else v.pval, check)
         if n_bad != 0:
             if n_bad > 0:
                 ip[Ip.KROWS] += idx.shape[0] - n_bad
