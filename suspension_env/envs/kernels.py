@@ -551,37 +551,14 @@ def _vecmat(y, v, M):  # pragma: no cover - compiled
 
 
 @_jit(inline="always")
-def _vecmat_lanes(P, V, M):  # pragma: no cover - compiled
-    """``P[:, l] = V[:, l] @ M`` for every lane ``l`` (row) of a chunk: the sums of :func:`_vecmat`, to the bit,
-    with the lanes the innermost loop (contiguous: vector operations over the rows)."""
-    w, m, nl = M.shape[1], M.shape[0], P.shape[1]
-    for s in range(w):
-        for lane in range(nl):
-            P[s, lane] = 0.0
-    j = 0
-    while j + 4 <= m:
-        for s in range(w):
-            m0, m1, m2, m3 = M[j, s], M[j + 1, s], M[j + 2, s], M[j + 3, s]
-            for lane in range(nl):
-                P[s, lane] = (((P[s, lane] + V[j, lane] * m0) + V[j + 1, lane] * m1) + V[j + 2, lane] * m2) \
-                    + V[j + 3, lane] * m3
-        j += 4
-    while j < m:
-        for s in range(w):
-            m0 = M[j, s]
-            for lane in range(nl):
-                P[s, lane] += V[j, lane] * m0
-        j += 1
-
-
-@_jit(inline="always")
 def _blocks_lanes(P, V, blocks, cols, values):  # pragma: no cover - compiled
-    """``P[:, l] = V[:, l] @ M`` for every lane ``l`` of a chunk, ``M`` given by its row blocks (:func:`row_blocks`:
-    ``blocks`` and ``cols`` as floats of the tables arena, ``values`` the set's): the sums of :func:`_vecmat_lanes`,
-    to the bit. The entries left out are zero in every set, and a zero term changes no sum: ``x * 0`` is a zero
-    for the finite inputs the kernels take (the state is checked finite, the actions too), ``p + 0 = p`` for every
-    partial sum ``p`` but ``-0``, and a sum started at ``0.0`` is never ``-0`` in round-to-nearest. Each block's
-    rows are added to a lane's partial sum in their order, as four rows a pass are there."""
+    """``P[:, l] = V[:, l] @ M`` for every lane ``l`` of a chunk (its rows: the lanes are the innermost loop,
+    contiguous, vector operations over the rows), ``M`` given by its row blocks (:func:`row_blocks`: ``blocks``
+    and ``cols`` as floats of the tables arena, ``values`` the set's): the sums of :func:`_vecmat`, to the bit.
+    The entries left out are zero in every set, and a zero term changes no sum: ``x * 0`` is a zero for the
+    finite inputs the kernels take (the state is checked finite, the actions too), ``p + 0 = p`` for every partial
+    sum ``p`` but ``-0``, and a sum started at ``0.0`` is never ``-0`` in round-to-nearest. Each block's rows are
+    added to a lane's partial sum in their order, as :func:`_vecmat` adds four rows a pass."""
     w, nl = P.shape[0], P.shape[1]
     for s in range(w):
         for lane in range(nl):

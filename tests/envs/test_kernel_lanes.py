@@ -2,10 +2,9 @@
 (:data:`~suspension_env.envs.kernels.CHUNK` rows, column-major), which changes the order of the loops, not of any
 sum.
 
-- The lanes' product :func:`~suspension_env.envs.kernels._vecmat_lanes` is the row's product
-  :func:`~suspension_env.envs.kernels._vecmat` lane by lane, to the bit, and NumPy's ``V.T @ M`` to rounding; so
-  is the product by row blocks that leaves out the tables' structural zeros
-  (:func:`~suspension_env.envs.kernels._blocks_lanes`, :func:`~suspension_env.envs.kernels.row_blocks`).
+- The lanes' product :func:`~suspension_env.envs.kernels._blocks_lanes`, by the row blocks that leave out the
+  tables' structural zeros (:func:`~suspension_env.envs.kernels.row_blocks`), is the row's product
+  :func:`~suspension_env.envs.kernels._vecmat` lane by lane, to the bit, and NumPy's ``V.T @ M`` to rounding.
 - A vector env whose first chunk runs as lanes and whose last one row by row steps its envs as the single env
   seeded ``seed + i`` steps: observations, rewards and the per-step info, to rounding (the vector env's road
   synthesis and, with randomization, its column basis over several parameter sets, round differently from the
@@ -34,11 +33,13 @@ RANDOM = {"randomization": {"ms": [300.0, 400.0], "cs": [1000.0, 3000.0]}}
 
 @pytest.mark.parametrize(("m_in", "w", "lanes"), [(26, 64, 64), (49, 150, 17), (7, 5, 16), (3, 2, 40)])
 def test_the_lanes_product_is_the_rows_product(m_in, w, lanes):
+    """A table without zeros (one block a row span, every column): the row's sums, and NumPy's to rounding."""
     rng = np.random.default_rng(m_in)
     M = rng.standard_normal((m_in, w))
     V = rng.standard_normal((m_in, lanes))
     P = np.full((w, lanes), np.nan)
-    kernels._vecmat_lanes(P, V, M)
+    blocks, cols, values = kernels.row_blocks(M[None])
+    kernels._blocks_lanes(P, V, blocks.astype(float), cols.astype(float), np.ascontiguousarray(values[0]))
     y = np.empty(w)
     for lane in range(lanes):
         kernels._vecmat(y, np.ascontiguousarray(V[:, lane]), M)
