@@ -44,41 +44,6 @@ class EpisodeRecorder:
             arr[idx] = 0
         self.maxima[idx] = -np.inf
 
-    def record_all(self, k: int, Y: np.ndarray, L: Any, means: np.ndarray) -> None:
-        """:meth:`record` for the whole batch at a common step ``k`` (slices, no fancy indexing)."""
-        n = len(Y)
-        K = L.K
-        c0 = self.n_warm + k * K + 1
-        self.seat[:, c0 : c0 + K] = Y[:, L.seat]
-        self.means += means
-        np.maximum(self.maxima, Y[:, L.maxima].reshape(n, 3, self.nc, K).max(axis=3), out=self.maxima)
-        self.power += np.einsum("ij,ij->i", Y[:, L.force], Y[:, L.rate])
-        self.steps += 1
-
-    def record(self, idx, k, Y, L, means) -> None:  # type: ignore[no-untyped-def]
-        """Add one control period of output rows ``Y`` (layout ``L``) for envs ``idx`` at steps ``k``."""
-        n, K = len(idx), L.K
-        self.record_seat(idx, k, Y, L)
-        self.means[idx] += means
-        self.maxima[idx] = np.maximum(self.maxima[idx], Y[:, L.maxima].reshape(n, 3, self.nc, K).max(axis=3))
-        self.power[idx] += np.einsum("ij,ij->i", Y[:, L.force], Y[:, L.rate])
-        self.steps[idx] += 1
-
-    def record_seat(self, idx: np.ndarray, k: np.ndarray, Y: np.ndarray, L: Any) -> None:
-        """Keep the seat acceleration of one control period (warm-up steps, ``k < 0``, included)."""
-        seat = Y[:, L.seat]
-        K = seat.shape[1]
-        inside = self.n_warm + k * K >= 0  # (the rest state before an episode without warm-up is not a step)
-        if not inside.all():
-            idx, k, seat = idx[inside], k[inside], seat[inside]
-        if not len(idx):
-            return
-        if np.all(k == k[0]):
-            c0 = self.n_warm + int(k[0]) * K + 1
-            self.seat[idx, c0 : c0 + K] = seat
-        else:
-            self.seat[idx[:, None], (self.n_warm + k * K)[:, None] + 1 + np.arange(K)] = seat
-
     def metrics(self, i: int, n: int, statics: np.ndarray) -> dict[str, Any]:
         """Metrics of env ``i`` over its first ``n`` physics samples (SI units)."""
         steps = int(self.steps[i])
