@@ -66,16 +66,14 @@ def main(argv: list[str] | None = None) -> int:
     for env_id in suspension_env.ENV_IDS:
         env = gym.make_vec(env_id, num_envs=n, vectorization_mode="vector_entry_point")
         env.reset(seed=0)
-        kb = env.core._kb  # the kernel's arenas: the independent columns it multiplies
-        width = int(kb.ip[kernels.Ip.NPRIM])  # the independent columns (the values do not matter to the time)
-        M = np.ascontiguousarray(env.core._fast_matrix(env.core.phys[0])[:, :width])
+        tab = env.core._kb.tables  # the kernel's own tables: the independent columns it multiplies, their blocks
+        M = np.ascontiguousarray(tab["Ms"][0])
+        tables = (tab["pblk"], tab["pcol"], np.ascontiguousarray(tab["pval"][0]))
         V = np.random.default_rng(0).standard_normal((n, M.shape[0]))
         chunks = -(-n // kernels.CHUNK)  # the kernel's chunks of cars (the last one padded here)
         Vc = np.zeros((chunks * kernels.CHUNK, M.shape[0]))
         Vc[:n] = V
         Vc = np.ascontiguousarray(Vc.reshape(chunks, kernels.CHUNK, M.shape[0]).transpose(0, 2, 1))
-        blocks, cols, values = kernels.row_blocks(M[None])  # as the kernel's tables hold them
-        tables = (blocks.astype(float), cols.astype(float), np.ascontiguousarray(values[0]))
         envs[env_id] = (env, np.zeros(env.action_space.shape, dtype=np.float32))
         products[env_id] = (V, M, np.empty((n, M.shape[1])), Vc, np.empty((chunks, M.shape[1], kernels.CHUNK)),
                             tables)

@@ -101,6 +101,9 @@ class KernelBuffers:
         ip[Ip.O_FP], ip[Ip.O_WEIGHTS], ip[Ip.O_PREVINV], ip[Ip.O_SQVAL] = co["fp"], co["weights"], co["prev_inv"], \
             co["sq_val"]
         self.G = np.zeros(0)
+        #: the parameter-set tables, views of ``G`` by name (``"Ms"``: the independent columns of the fast matrices;
+        #: ``"pblk"``, ``"pcol"``, ``"pval"``: their row blocks, :func:`.kernels.row_blocks`; ...)
+        self.tables: dict[str, np.ndarray] = {}
         #: the parameter sets whose tables ``G`` holds, in group order
         self.physics: list[Physics] = []
         self._widths = {"Y": L.size, "target": nc, "prev": nc, "clipped": nc, "ok": 1, "info": int(ip[Ip.NINFO]),
@@ -173,7 +176,7 @@ class KernelBuffers:
         # the products' row blocks (kernels.row_blocks), as floats of the tables (integers below 2**53: exact)
         pblk, pcol, pval = kernels.row_blocks(Mp)
         lblk, lcol, lval = kernels.row_blocks(Ml)
-        self.G, _, go = kernels.pack([("Ms", np.ascontiguousarray(Mp)), ("T", T), ("lo", lo),
+        self.G, self.tables, go = kernels.pack([("Ms", np.ascontiguousarray(Mp)), ("T", T), ("lo", lo),
                                       ("hi", hi), ("statics", statics), ("full", full), ("fastok", fastok),
                                       ("alpha", alpha), ("beta", beta), ("Ml", np.ascontiguousarray(Ml)),
                                       ("pblk", pblk), ("pcol", pcol), ("pval", pval),

@@ -591,7 +591,7 @@ def _blocks_lanes(P, V, blocks, cols, values):  # pragma: no cover - compiled
                 o += 2
                 for lane in range(nl):
                     P[s, lane] = (P[s, lane] + V[j, lane] * m0) + V[j + 1, lane] * m1
-        else:
+        else:  # nj == 1 (BLOCK_ROWS)
             for q in range(c0, c1):
                 s = int(cols[q])
                 m0 = values[o]
