@@ -762,14 +762,17 @@ def finish(idx, v, obs, flags):  # pragma: no cover - compiled
 
 @_jit(inline="always")
 def _arenas(idx, ints, state, tables, consts, out):  # pragma: no cover - compiled
-    """The kernels' arrays (:data:`Arenas`) as views of the packed buffers (offsets and sizes in
-    ``ip = ints[:N_IP]``)."""
-    ip = ints[:N_IP]
+    """The kernels' arrays (:data:`Arenas`) as views of the packed buffers (offsets and sizes in the first
+    :data:`N_IP` integers, ``ip``). Every one is a :func:`~suspension_env.jit.view`, which holds no reference: a
+    slice (``ints[a:b]``) holds one, and each function its fields are handed to (inlined) takes and drops it, an
+    atomic count each way (a sixth of a single env's kernel call with the twenty slices this made before,
+    measured)."""
+    ip = view(ints, 0, (N_IP,))
     N, nc, ns, nm, size, npr = ip[Ip.N], ip[Ip.NC], ip[Ip.NS], ip[Ip.NM], ip[Ip.SIZE], ip[Ip.NPRIM]
     nzr, npv, nps, ng, m_in, nlp = ip[Ip.NZR], ip[Ip.NPREV], ip[Ip.NPVS], ip[Ip.G], ip[Ip.MIN], ip[Ip.NLPRIM]
     n, nnz, ninfo, nlean = idx.shape[0], ip[Ip.NNZ], ip[Ip.NINFO], ip[Ip.NLEAN]
     o = 0  # the blocks of OUT_BLOCKS, in order
-    Y = out[o : o + n * size]  # in chunks (see out_offsets)
+    Y = view(out, o, (n * size,))  # in chunks (see out_offsets)
     o += n * size
     target = view(out, o, (n, nc))
     o += n * nc
@@ -777,21 +780,21 @@ def _arenas(idx, ints, state, tables, consts, out):  # pragma: no cover - compil
     o += n * nc
     clipped = view(out, o, (n, nc))
     o += n * nc
-    ok = out[o : o + n]
+    ok = view(out, o, (n,))
     o += n
-    reward = out[o : o + n]
+    reward = view(out, o, (n,))
     o += n
     info = view(out, o, (n, ninfo))
     o += n * ninfo
     means = view(out, o, (n, nm))
     o += n * nm
-    work = out[o:]  # the work space (work_size): the buffer ends with it
+    work = view(out, o, (out.shape[0] - o,))  # the work space (work_size): the buffer ends with it
     return Arenas(
         ip=ip,
-        k=ints[ip[Ip.O_K] : ip[Ip.O_K] + N],
-        pattern=ints[ip[Ip.O_PATTERN] : ip[Ip.O_PATTERN] + N],
-        group=ints[ip[Ip.O_GROUP] : ip[Ip.O_GROUP] + N],
-        steps=ints[ip[Ip.O_STEPS] : ip[Ip.O_STEPS] + N],
+        k=view(ints, ip[Ip.O_K], (N,)),
+        pattern=view(ints, ip[Ip.O_PATTERN], (N,)),
+        group=view(ints, ip[Ip.O_GROUP], (N,)),
+        steps=view(ints, ip[Ip.O_STEPS], (N,)),
         z=view(state, ip[Ip.O_Z], (N, ns)),
         force=view(state, ip[Ip.O_FORCE], (N, nc)),
         command=view(state, ip[Ip.O_COMMAND], (N, nc)),
@@ -801,31 +804,31 @@ def _arenas(idx, ints, state, tables, consts, out):  # pragma: no cover - compil
         seat=view(state, ip[Ip.O_SEAT], (N, ip[Ip.NSEAT])),
         rmeans=view(state, ip[Ip.O_RMEANS], (N, nm)),
         rmax=view(state, ip[Ip.O_RMAX], (N, N_MAXIMA, nc)),
-        rpower=state[ip[Ip.O_RPOWER] : ip[Ip.O_RPOWER] + N],
+        rpower=view(state, ip[Ip.O_RPOWER], (N,)),
         Mp=view(tables, ip[Ip.O_MS], (ng, m_in, npr)),
         Ml=view(tables, ip[Ip.O_ML], (ng, m_in, nlp)),
         pblk=view(tables, ip[Ip.O_PBLK], (ip[Ip.NPBLK], 5)),
-        pcol=tables[ip[Ip.O_PCOL] : ip[Ip.O_PCOL] + ip[Ip.NPCOL]],
+        pcol=view(tables, ip[Ip.O_PCOL], (ip[Ip.NPCOL],)),
         pval=view(tables, ip[Ip.O_PVAL], (ng, ip[Ip.NPVAL])),
         lblk=view(tables, ip[Ip.O_LBLK], (ip[Ip.NLBLK], 5)),
-        lcol=tables[ip[Ip.O_LCOL] : ip[Ip.O_LCOL] + ip[Ip.NLCOL]],
+        lcol=view(tables, ip[Ip.O_LCOL], (ip[Ip.NLCOL],)),
         lval=view(tables, ip[Ip.O_LVAL], (ng, ip[Ip.NLVAL])),
         T=view(tables, ip[Ip.O_T], (ng, nc, ns)),
         lo=view(tables, ip[Ip.O_LO], (ng, nc)),
         hi=view(tables, ip[Ip.O_HI], (ng, nc)),
         statics=view(tables, ip[Ip.O_STATICS], (ng, nc)),
-        full=tables[ip[Ip.O_FULL] : ip[Ip.O_FULL] + ng],
-        fastok=tables[ip[Ip.O_FASTOK] : ip[Ip.O_FASTOK] + ng],
+        full=view(tables, ip[Ip.O_FULL], (ng,)),
+        fastok=view(tables, ip[Ip.O_FASTOK], (ng,)),
         cols=view(ints, ip[Ip.O_COLS], (2, size)),
         lean_cols=view(ints, ip[Ip.O_LEAN], (2, nlean)),
-        alpha=tables[ip[Ip.O_ALPHA] : ip[Ip.O_ALPHA] + size],
-        beta=tables[ip[Ip.O_BETA] : ip[Ip.O_BETA] + size],
-        sq_row=ints[ip[Ip.O_SQROW] : ip[Ip.O_SQROW] + nnz],
-        sq_col=ints[ip[Ip.O_SQCOL] : ip[Ip.O_SQCOL] + nnz],
-        sq_val=consts[ip[Ip.O_SQVAL] : ip[Ip.O_SQVAL] + nnz],
-        fp=consts[ip[Ip.O_FP] : ip[Ip.O_FP] + N_FP],
-        weights=consts[ip[Ip.O_WEIGHTS] : ip[Ip.O_WEIGHTS] + ip[Ip.NT]],
-        prev_inv=consts[ip[Ip.O_PREVINV] : ip[Ip.O_PREVINV] + nc * npv],
+        alpha=view(tables, ip[Ip.O_ALPHA], (size,)),
+        beta=view(tables, ip[Ip.O_BETA], (size,)),
+        sq_row=view(ints, ip[Ip.O_SQROW], (nnz,)),
+        sq_col=view(ints, ip[Ip.O_SQCOL], (nnz,)),
+        sq_val=view(consts, ip[Ip.O_SQVAL], (nnz,)),
+        fp=view(consts, ip[Ip.O_FP], (N_FP,)),
+        weights=view(consts, ip[Ip.O_WEIGHTS], (ip[Ip.NT],)),
+        prev_inv=view(consts, ip[Ip.O_PREVINV], (nc * npv,)),
         Y=Y, target=target, prev=prev, clipped=clipped, ok=ok, info=info, means=means, reward=reward, work=work,
     )
 
