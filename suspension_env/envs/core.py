@@ -149,10 +149,11 @@ class SuspensionCore:
         self._flags = kernels.WRITE_STATE | kernels.INC_K | (0 if self._noise else kernels.WRITE_OBS)
         ip[kernels.Ip.FLAGS] = self._flags
         self._commit(np.zeros_like(kb.new_out(self.num_envs)), self.num_envs)  # the last step's output
-        # a core of one (the single env): its action buffer, output size, the span of its reward and the compact
-        # head of its info row in the output buffer, its observation row and its step counter (k[0] as a Python int)
+        # a core of one (the single env): its action buffer (the kernels' own: every call of a core of one is on its
+        # one env, so a step writes only its action), output size, the span of its reward and the compact head of its
+        # info row in the output buffer, its observation row and its step counter (k[0] as a Python int)
         o1 = kb.offsets(self.num_envs)
-        self._shape1, self._a1, self._size1 = (nc,), np.zeros((1, nc)), o1["end"][0]
+        self._shape1, self._a1, self._size1 = (nc,), kb.actions[:1], o1["end"][0]
         self._a1row = self._a1[0]
         # the reward, then the head of the info row that holds the compact info (kernels.info_layout)
         self._slice1 = slice(o1["reward"][0], o1["info"][0] + self._info.compact_width) if self.num_envs == 1 \
@@ -170,7 +171,7 @@ class SuspensionCore:
         they change: the single env's kernel arguments are made again)."""
         kb = self._kb
         kb.set_groups(self.phys, lambda ph: None if self.semi_active or ph.damper_curve else self._fast_matrix(ph))
-        self._args1 = (self._all, self._a1, kb.I, kb.F, kb.G, kb.C, self._out1, self._obs)
+        self._args1 = (kb.I, kb.F, kb.G, self._out1, self._obs)
 
     @property
     def _gphys(self) -> list[Physics]:
@@ -427,17 +428,16 @@ class SuspensionCore:
         """
         n, kb = len(idx), self._kb
         out = kb.new_out(n)
-        if not a.flags.c_contiguous:
-            a = np.ascontiguousarray(a)
+        kb.call(idx, a)
         if action is None or repeat != 1:
             ip = self._ip
             ip[kernels.Ip.CHECK], ip[kernels.Ip.REPEAT], ip[kernels.Ip.LEAN] = action is not None, repeat, lean
             try:
-                code = kernels.run(idx, a, kb.I, kb.F, kb.G, kb.C, out, self._obs)
+                code = kernels.run(kb.I, kb.F, kb.G, out, self._obs)
             finally:
                 ip[kernels.Ip.CHECK], ip[kernels.Ip.REPEAT], ip[kernels.Ip.LEAN] = 1, 1, 0
         else:
-            code = kernels.run(idx, a, kb.I, kb.F, kb.G, kb.C, out, self._obs)
+            code = kernels.run(kb.I, kb.F, kb.G, out, self._obs)
         if code:
             self._after(code, idx, a, action, repeat, out, lean)
         else:
@@ -474,8 +474,9 @@ class SuspensionCore:
         """:func:`.kernels.finish` on the output rows of the last call (rewards, signals, records)."""
         ip, kb = self._ip, self._kb
         ip[kernels.Ip.FLAGS] = flags
+        kb.call(idx, None)
         try:
-            good = kernels.run_finish(idx, kb.I, kb.F, kb.G, kb.C, self._out, self._obs)
+            good = kernels.run_finish(kb.I, kb.F, kb.G, self._out, self._obs)
         finally:
             ip[kernels.Ip.FLAGS] = self._flags
         if not good:
@@ -552,10 +553,10 @@ class SuspensionCore:
         self._a1row[...] = a  # float64 (1, nc); the kernel checks that it is finite
         # the info of a compact step holds floats only: its output buffer can be reused (core.signals, built
         # from it on demand, then lasts until the next step); with info_signals the arrays are views of it
-        args = self._args1  # (idx, action, the arenas, the output buffer, the observations): _refresh_groups
+        args = self._args1  # (the arenas, the output buffer, the observations): _refresh_groups
         if self._info_signals:
-            args = (*args[:6], np.empty(self._size1), args[7])
-        out = args[6]
+            args = (*args[:3], np.empty(self._size1), args[4])
+        out = args[3]
         run = self._run1
         if run is None:  # the first step: the dispatcher compiles or loads the kernel, then its function is kept
             code = kernels.run(*args)

@@ -1,10 +1,11 @@
 """The packed buffers of the compiled kernels (:mod:`.kernels`) for N envs of one configuration.
 
-The kernels take four arenas instead of forty arrays (Numba's call overhead is per argument): the integer
-arena (the parameters :class:`~.kernels.Ip`, the per-env integers, the column tables), the state arena (every
-per-env array the kernels read and write), the parameter-set tables and the constants. :class:`KernelBuffers`
-builds them once, hands the per-env arrays back as views of the state arena (the core's arrays are those
-views), stacks the tables of the batch's parameter sets and sizes the output buffer of a call.
+The kernels take three arenas instead of forty arrays (Numba's call overhead is per argument): the integer
+arena (the parameters :class:`~.kernels.Ip`, the indices of a call's envs, the per-env integers, the column
+tables), the state arena (a call's actions, every per-env array the kernels read and write) and the tables (of
+the parameter sets, and the constants). :class:`KernelBuffers` builds them once, hands the per-env arrays back
+as views of the state arena (the core's arrays are those views), stacks the tables of the batch's parameter sets
+and sizes the output buffer of a call; :meth:`KernelBuffers.call` writes a call's envs and actions.
 """
 
 from __future__ import annotations
@@ -77,29 +78,33 @@ class KernelBuffers:
         blocks = [L.z, L.force_end, L.check, L.seat] + ([L.travel] if stops else [])
         lcols = np.unique(np.concatenate([np.arange(b.start, b.stop) for b in blocks]))
         ints = {**{name: arrays[name] for name in INT_ARRAYS if name != "group"}, "group": np.zeros(N, dtype=np.int64)}
-        self.I, iv, io = kernels.pack([("ip", ip), *((name, ints[name]) for name in INT_ARRAYS),
+        self.I, iv, io = kernels.pack([("ip", ip), ("idx", np.arange(N)), *((name, ints[name]) for name in INT_ARRAYS),
                                        ("cols", np.stack([np.arange(L.size), np.zeros(L.size, dtype=np.int64)])),
                                        ("sq_row", sq_row), ("sq_col", sq_col),
                                        ("lean", np.stack([lcols, np.zeros_like(lcols)]))], np.int64)
         #: the integer parameters (a view of the integer arena)
         self.ip = ip = iv["ip"]
         self.group = iv["group"]  # the parameter set of each env
+        self._idx = iv["idx"]  # the envs of a call (its first ip[NIDX]: call)
+        ip[Ip.O_IDX], ip[Ip.NIDX] = io["idx"], N
         self._src, self._lean = iv["cols"][1], iv["lean"]  # the independent column of each output column, lean ones
         for name, slot in INT_ARRAYS.items():
             ip[slot] = io[name]
         ip[Ip.O_COLS], ip[Ip.O_SQROW], ip[Ip.O_SQCOL] = io["cols"], io["sq_row"], io["sq_col"]
         ip[Ip.O_LEAN], ip[Ip.NLEAN], ip[Ip.NNZ] = io["lean"], len(lcols), len(sq_row)
-        self.F, fv, fo = kernels.pack([(name, arrays[name]) for name in STATE_ARRAYS])
+        self.F, fv, fo = kernels.pack([("action", np.zeros((N, nc))), *((name, arrays[name]) for name in STATE_ARRAYS)])
         for name, slot in STATE_ARRAYS.items():
             ip[slot] = fo[name]
+        ip[Ip.O_ACTION] = fo["action"]
+        #: the actions of a call's envs (N, nc), a view of the state arena (its first ip[NIDX] rows: call)
+        self.actions = fv.pop("action")
         #: the per-env arrays, views of the arenas (by the names of INT_ARRAYS and STATE_ARRAYS)
         self.views: dict[str, np.ndarray] = {**{name: iv[name] for name in INT_ARRAYS}, **fv}
         fp = np.zeros(kernels.N_FP)
         for fslot, val in floats.items():
             fp[fslot] = val
-        self.C, _, co = kernels.pack([("fp", fp), ("weights", weights), ("prev_inv", prev_inv), ("sq_val", sq_val)])
-        ip[Ip.O_FP], ip[Ip.O_WEIGHTS], ip[Ip.O_PREVINV], ip[Ip.O_SQVAL] = co["fp"], co["weights"], co["prev_inv"], \
-            co["sq_val"]
+        # the constants, packed with the parameter sets' tables (set_groups)
+        self._consts = [("fp", fp), ("weights", weights), ("prev_inv", prev_inv), ("sq_val", sq_val)]
         self.G = np.zeros(0)
         #: the parameter-set tables, views of ``G`` by name (``"Ms"``: the independent columns of the fast matrices;
         #: ``"pblk"``, ``"pcol"``, ``"pval"``: their row blocks, :func:`.kernels.row_blocks`; ...)
@@ -116,6 +121,15 @@ class KernelBuffers:
         """The rows of the fast matrix: the state, the target and previous force, the road at the K + 1 samples, 1."""
         L = self.layout
         return L.n_state + 2 * L.nc + (L.K + 1) * L.nc + 1
+
+    def call(self, idx: np.ndarray, a: np.ndarray | None) -> None:
+        """Make the envs ``idx`` (int64) and their actions ``a`` (``(len(idx), nc)`` float64; None: the actions
+        already written) those of the next kernel call (:func:`.kernels.run`, :func:`.kernels.run_finish`)."""
+        n = len(idx)
+        self._idx[:n] = idx
+        self.ip[Ip.NIDX] = n
+        if a is not None:
+            self.actions[:n] = a
 
     def offsets(self, n: int) -> dict[str, tuple[int, int]]:
         """(start, width) of each block of :data:`.kernels.OUT_BLOCKS` in the output buffer of a call on ``n``
@@ -180,7 +194,7 @@ class KernelBuffers:
                                       ("hi", hi), ("statics", statics), ("full", full), ("fastok", fastok),
                                       ("alpha", alpha), ("beta", beta), ("Ml", np.ascontiguousarray(Ml)),
                                       ("pblk", pblk), ("pcol", pcol), ("pval", pval),
-                                      ("lblk", lblk), ("lcol", lcol), ("lval", lval)])
+                                      ("lblk", lblk), ("lcol", lcol), ("lval", lval), *self._consts])
         ip = self.ip
         ip[Ip.G], ip[Ip.NPRIM], ip[Ip.NLPRIM] = G, len(prim), len(lean_prim)
         ip[Ip.NPBLK], ip[Ip.NPCOL], ip[Ip.NPVAL] = len(pblk), len(pcol), pval.shape[1]
@@ -189,5 +203,7 @@ class KernelBuffers:
                            (Ip.O_STATICS, "statics"), (Ip.O_FULL, "full"), (Ip.O_FASTOK, "fastok"),
                            (Ip.O_ALPHA, "alpha"), (Ip.O_BETA, "beta"), (Ip.O_ML, "Ml"),
                            (Ip.O_PBLK, "pblk"), (Ip.O_PCOL, "pcol"), (Ip.O_PVAL, "pval"),
-                           (Ip.O_LBLK, "lblk"), (Ip.O_LCOL, "lcol"), (Ip.O_LVAL, "lval")):
+                           (Ip.O_LBLK, "lblk"), (Ip.O_LCOL, "lcol"), (Ip.O_LVAL, "lval"),
+                           (Ip.O_FP, "fp"), (Ip.O_WEIGHTS, "weights"), (Ip.O_PREVINV, "prev_inv"),
+                           (Ip.O_SQVAL, "sq_val")):
             ip[slot] = go[name]

@@ -251,16 +251,20 @@ class Ip(IntEnum):
     NINFO = auto()
     MIN = auto()
     G = auto()
-    # per call: the action checks, the flags of finish, the number of periods
+    # per call: the action checks, the flags of finish, the number of periods, the number of envs (their indices:
+    # O_IDX, their actions: O_ACTION)
     CHECK = auto()
     FLAGS = auto()
     REPEAT = auto()
-    # offsets in the integer arena of the per-env integers (N each)
+    NIDX = auto()
+    # offsets in the integer arena: the indices of the call's envs (N), the per-env integers (N each)
+    O_IDX = auto()
     O_K = auto()  # the control step
     O_PATTERN = auto()  # the contact pattern
     O_GROUP = auto()  # the parameter set
     O_STEPS = auto()  # the episode's recorded steps
-    # offsets in the state arena
+    # offsets in the state arena: the actions of the call's envs (N, nc), the per-env arrays
+    O_ACTION = auto()
     O_Z = auto()
     O_FORCE = auto()
     O_COMMAND = auto()
@@ -279,7 +283,7 @@ class Ip(IntEnum):
     O_STATICS = auto()
     O_FULL = auto()
     O_FASTOK = auto()
-    # offsets in the constant arena
+    # offsets in the table arena of the constants
     O_FP = auto()
     O_WEIGHTS = auto()
     O_PREVINV = auto()
@@ -374,6 +378,7 @@ WRITE_STATE, INC_K, WRITE_OBS, LEAN = 1, 2, 4, 8
 #: handed to :func:`begin` and :func:`finish` (inlined: its fields are the views themselves, no copy).
 Arenas = namedtuple("Arenas", [
     "ip",  # the integer parameters (Ip)
+    "idx", "a",  # the call's envs (n,) and their actions (n, nc)
     # per env
     "k", "pattern", "group", "steps",  # control step, contact pattern, parameter set, recorded steps (N,)
     "z", "force", "command", "last",  # state (N, ns); actuator force, last command, last action (N, nc)
@@ -761,7 +766,7 @@ def finish(idx, v, obs, flags):  # pragma: no cover - compiled
 
 
 @_jit(inline="always")
-def _arenas(idx, ints, state, tables, consts, out):  # pragma: no cover - compiled
+def _arenas(ints, state, tables, out):  # pragma: no cover - compiled
     """The kernels' arrays (:data:`Arenas`) as views of the packed buffers (offsets and sizes in the first
     :data:`N_IP` integers, ``ip``). Every one is a :func:`~suspension_env.jit.view`, which holds no reference: a
     slice (``ints[a:b]``) holds one, and each function its fields are handed to (inlined) takes and drops it, an
@@ -770,7 +775,7 @@ def _arenas(idx, ints, state, tables, consts, out):  # pragma: no cover - compil
     ip = view(ints, 0, (N_IP,))
     N, nc, ns, nm, size, npr = ip[Ip.N], ip[Ip.NC], ip[Ip.NS], ip[Ip.NM], ip[Ip.SIZE], ip[Ip.NPRIM]
     nzr, npv, nps, ng, m_in, nlp = ip[Ip.NZR], ip[Ip.NPREV], ip[Ip.NPVS], ip[Ip.G], ip[Ip.MIN], ip[Ip.NLPRIM]
-    n, nnz, ninfo, nlean = idx.shape[0], ip[Ip.NNZ], ip[Ip.NINFO], ip[Ip.NLEAN]
+    n, nnz, ninfo, nlean = ip[Ip.NIDX], ip[Ip.NNZ], ip[Ip.NINFO], ip[Ip.NLEAN]
     o = 0  # the blocks of OUT_BLOCKS, in order
     Y = view(out, o, (n * size,))  # in chunks (see out_offsets)
     o += n * size
@@ -791,6 +796,8 @@ def _arenas(idx, ints, state, tables, consts, out):  # pragma: no cover - compil
     work = view(out, o, (out.shape[0] - o,))  # the work space (work_size): the buffer ends with it
     return Arenas(
         ip=ip,
+        idx=view(ints, ip[Ip.O_IDX], (n,)),
+        a=view(state, ip[Ip.O_ACTION], (n, nc)),
         k=view(ints, ip[Ip.O_K], (N,)),
         pattern=view(ints, ip[Ip.O_PATTERN], (N,)),
         group=view(ints, ip[Ip.O_GROUP], (N,)),
@@ -825,20 +832,22 @@ def _arenas(idx, ints, state, tables, consts, out):  # pragma: no cover - compil
         beta=view(tables, ip[Ip.O_BETA], (size,)),
         sq_row=view(ints, ip[Ip.O_SQROW], (nnz,)),
         sq_col=view(ints, ip[Ip.O_SQCOL], (nnz,)),
-        sq_val=view(consts, ip[Ip.O_SQVAL], (nnz,)),
-        fp=view(consts, ip[Ip.O_FP], (N_FP,)),
-        weights=view(consts, ip[Ip.O_WEIGHTS], (ip[Ip.NT],)),
-        prev_inv=view(consts, ip[Ip.O_PREVINV], (nc * npv,)),
+        sq_val=view(tables, ip[Ip.O_SQVAL], (nnz,)),
+        fp=view(tables, ip[Ip.O_FP], (N_FP,)),
+        weights=view(tables, ip[Ip.O_WEIGHTS], (ip[Ip.NT],)),
+        prev_inv=view(tables, ip[Ip.O_PREVINV], (nc * npv,)),
         Y=Y, target=target, prev=prev, clipped=clipped, ok=ok, info=info, means=means, reward=reward, work=work,
     )
 
 
 @_jit()
-def run(idx, a, ints, state, tables, consts, out, obs):  # pragma: no cover - compiled
-    """``ip[Ip.REPEAT]`` control periods of envs ``idx`` with the actions ``a``, on the packed buffers: the
-    integer arena ``ints`` (``ip`` and the per-env integers), the state arena ``state``, the parameter-set
-    tables ``tables``, the constants ``consts``, the call's output buffer ``out`` and the observations
-    (``ip[Ip.CHECK]`` and ``ip[Ip.FLAGS]`` are the call's other settings). Each period is :func:`begin`, then
+def run(ints, state, tables, out, obs):  # pragma: no cover - compiled
+    """``ip[Ip.REPEAT]`` control periods of the ``ip[Ip.NIDX]`` envs ``idx`` with the actions ``a``, on the packed
+    buffers: the integer arena ``ints`` (``ip``, the indices ``idx`` of the call's envs, the per-env integers), the
+    state arena ``state`` (the call's actions ``a``, the per-env arrays), the tables ``tables`` (of the parameter
+    sets, and the constants), the call's output buffer ``out`` and the observations (``ip[Ip.CHECK]`` and
+    ``ip[Ip.FLAGS]`` are the call's other settings). Five arrays: Numba's call costs about 55 ns an array (measured;
+    the single env calls this once a step). Each period is :func:`begin`, then
     :func:`finish` while every row takes the one-matrix path (one call per control period, or per warm-up, in
     the common case; both inlined here: a call between compiled functions costs about 20 ns per array).
     With ``ip[Ip.LEAN]`` (the warm-up's periods before its last) the periods are lean: they compute only what
@@ -846,8 +855,8 @@ def run(idx, a, ints, state, tables, consts, out, obs):  # pragma: no cover - co
     checks, the seat acceleration), to the bit as the whole row has them, and no reward, info or observation.
     Returns :func:`begin`'s code of the period that stopped (``ip[Ip.DONE]`` periods were completed before it),
     or ``NON_FINITE``."""
-    v = _arenas(idx, ints, state, tables, consts, out)
-    ip = v.ip
+    v = _arenas(ints, state, tables, out)
+    ip, idx, a = v.ip, v.idx, v.a
     check, flags, repeat, thin = ip[Ip.CHECK] != 0, ip[Ip.FLAGS], ip[Ip.REPEAT], ip[Ip.LEAN] != 0
     if thin:
         flags |= LEAN
@@ -867,17 +876,18 @@ def run(idx, a, ints, state, tables, consts, out, obs):  # pragma: no cover - co
 
 
 @_jit()
-def run_finish(idx, ints, state, tables, consts, out, obs):  # pragma: no cover - compiled
-    """:func:`finish` on the packed buffers, from the output rows ``Y`` already in ``out``."""
-    v = _arenas(idx, ints, state, tables, consts, out)
-    return finish(idx, v, obs, v.ip[Ip.FLAGS])
+def run_finish(ints, state, tables, out, obs):  # pragma: no cover - compiled
+    """:func:`finish` of the envs ``idx`` of :func:`run` on the packed buffers, from the output rows ``Y`` already
+    in ``out``."""
+    v = _arenas(ints, state, tables, out)
+    return finish(v.idx, v, obs, v.ip[Ip.FLAGS])
 
 
 def entry_point(dispatcher: Any, args: tuple[Any, ...]) -> Any:
     """The compiled function of the Numba ``dispatcher`` (called before with arguments of ``args``' types) for
-    those types, called without the dispatcher's resolution of the types (0.35 us less a call of eight arrays,
-    measured; the single env calls :func:`run` once a step); the dispatcher itself where it has none
-    (``NUMBA_DISABLE_JIT``, or no such overload)."""
+    those types, called without the dispatcher's resolution of the types (0.35 us less a call, measured with the
+    eight arrays :func:`run` took then; the single env calls :func:`run` once a step); the dispatcher itself where
+    it has none (``NUMBA_DISABLE_JIT``, or no such overload)."""
     try:
         return dispatcher.overloads[tuple(dispatcher.typeof_pyval(a) for a in args)].entry_point
     except (AttributeError, KeyError):
