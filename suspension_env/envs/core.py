@@ -291,7 +291,9 @@ class SuspensionCore:
             self._warm_up(idx)
         self.k[idx] = 0
         self._k1 = 0
-        self.recorder.reset(idx, self.signals["body_acceleration"])
+        # the seat acceleration at the episode's start: the last (warm-up or rest) call's info rows, without the
+        # info arrays of core.signals
+        self.recorder.reset(idx, self._view("info")[:, self._info.blocks["body_acceleration"].start])
         self._update_observation(idx)
 
     def _rest_signals(self, idx: np.ndarray) -> None:

@@ -7,6 +7,7 @@ once at every control step; stepping then only indexes these arrays.
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
 from typing import Any
 
@@ -56,6 +57,16 @@ def check_road_size(config: EnvConfig, vehicle: Vehicle, speed: float, n_samples
             f"{n_samples * config.physics_dt:g} s + max(observation.preview) + {vehicle.wheelbase + 2:g} m) / dx")
     roads.check_synthesis_size(length, n_roads=iso_road_tracks(config, vehicle), what=what,
                                remedy="shorten episode_duration, warmup or observation.preview, or lower the speed")
+
+
+@functools.lru_cache(maxsize=8)
+def _sample_times(n_samples: int, n_warm: int, n_sub: int, dt: float) -> tuple[np.ndarray, np.ndarray]:
+    """The times (s) of an episode's physics samples, ``n_samples + 1`` from 0, and of its control steps (the
+    warm-up's end, then every ``n_sub`` samples): the same at every reset, made once; not to be written (left
+    writable: the compiled samplers are typed for writable arrays, and a read-only one would compile them again)."""
+    t = np.arange(n_samples + 1) * dt
+    tc = (n_warm + np.arange((n_samples - n_warm) // n_sub + 1) * n_sub) * dt
+    return t, tc
 
 
 @dataclass(frozen=True)
@@ -148,9 +159,8 @@ def realize(
         episode_roads = [events_road(ev) for ev in events]
     else:
         episode_roads = [events_road(events[0])] * len(rngs)  # a fixed course: the same road in every episode
-    t = np.arange(n_samples + 1) * dt
+    t, tc = _sample_times(n_samples, n_warm, config.n_sub, dt)
     prev = np.asarray(config.observation.preview, dtype=np.float64)
-    tc = (n_warm + np.arange((n_samples - n_warm) // config.n_sub + 1) * config.n_sub) * dt
     no_extra = np.zeros(1)
     for i, road, vehicle, speed, x0 in zip(rows, episode_roads, vehicles, speeds, x0s, strict=True):
         offsets, zr_i, preview_i = vehicle.wheel_offsets, zr[i], preview[i]
