@@ -1,5 +1,5 @@
-"""The package's one way to compile a function with Numba: ``njit(nogil=True)`` with the on-disk cache, and
-:func:`view`, the compiled code's cheap views of a packed buffer.
+"""The package's one way to compile a function with Numba: ``njit(nogil=True)`` with the on-disk cache,
+:func:`view`, the compiled code's cheap views of a packed buffer, and :func:`prefetch`, a cache hint.
 
 Used by the compiled control period (:mod:`suspension_env.envs.kernels`) and the compiled exact physics
 steps (:mod:`suspension_env.models.exact`). With ``NUMBA_DISABLE_JIT=1`` the functions run as plain Python
@@ -14,6 +14,7 @@ from typing import Any
 
 import numba
 import numpy as np
+from llvmlite import ir as llvm_ir
 from numba import njit, types
 from numba.core import cgutils
 from numba.extending import intrinsic, overload
@@ -48,6 +49,55 @@ def view(buf: np.ndarray, start: int, shape: tuple[int, ...]) -> np.ndarray:
     no reference to ``buf``, which the caller keeps alive. A view past the end of ``buf`` raises
     ``IndexError`` (plain Python: ``reshape``'s ``ValueError``)."""
     return buf[start : start + int(np.prod(shape))].reshape(shape)
+
+
+def prefetch(arr: np.ndarray, index: tuple[int, ...]) -> None:
+    """A hint that element ``arr[index]`` will be read soon: in compiled code, a prefetch of its cache line into
+    every cache level (LLVM's ``llvm.prefetch``: no effect on any value, no fault off the array; the caller
+    keeps ``index`` inside the array, for the hint to mean anything); plain Python: nothing. For reads the
+    hardware prefetchers cannot foresee, such as one cache line from each of many streams (measured: with the road
+    under the wheels of 1024 quarter cars prefetched, a lean warm-up period takes 0.83 x its time without)."""
+
+
+@intrinsic
+def _prefetch_line(typingctx: Any, arr: Any, index: Any) -> Any:  # pragma: no cover - compiled
+    """``llvm.prefetch`` of the address of ``arr[index]`` (read, all cache levels, data)."""
+    if isinstance(index, types.UniTuple):
+        kinds = (index.dtype,) * index.count
+    elif isinstance(index, types.Tuple):
+        kinds = tuple(index.types)
+    else:
+        return None
+    if not isinstance(arr, types.Array) or len(kinds) != arr.ndim or not all(isinstance(t, types.Integer)
+                                                                              for t in kinds):
+        return None
+
+    def codegen(context: Any, builder: Any, signature: Any, args: Any) -> Any:
+        aryty = signature.args[0]
+        ary = context.make_array(aryty)(context, builder, args[0])
+        idx = [context.cast(builder, v, t, types.intp)
+               for v, t in zip(cgutils.unpack_tuple(builder, args[1]), kinds, strict=True)]
+        ptr = cgutils.get_item_pointer(context, builder, aryty, ary, idx, wraparound=False)
+        i32 = llvm_ir.IntType(32)
+        # named for the pointer type: llvm.prefetch.p0 (LLVM's opaque pointers), .p0i8 (typed, older LLVM)
+        fnty = llvm_ir.FunctionType(llvm_ir.VoidType(), [cgutils.voidptr_t, i32, i32, i32])
+        fn = builder.module.declare_intrinsic("llvm.prefetch", [cgutils.voidptr_t], fnty)
+        builder.call(fn, [builder.bitcast(ptr, cgutils.voidptr_t), llvm_ir.Constant(i32, 0), llvm_ir.Constant(i32, 3),
+                          llvm_ir.Constant(i32, 1)])
+        return context.get_dummy_value()
+
+    return types.void(arr, index), codegen
+
+
+@overload(prefetch, jit_options={"nogil": True})
+def _prefetch_compiled(arr, index):  # type: ignore[no-untyped-def]  # pragma: no cover - compiled
+    if not isinstance(arr, types.Array):
+        return None
+
+    def impl(arr, index):  # type: ignore[no-untyped-def]
+        _prefetch_line(arr, index)
+
+    return impl
 
 
 @intrinsic

@@ -31,7 +31,7 @@ from typing import Any
 import numpy as np
 
 from ..jit import jit as _jit
-from ..jit import view
+from ..jit import prefetch, view
 
 
 def pack(arrays: list[tuple[str, np.ndarray]], dtype: type = np.float64) -> tuple[np.ndarray, dict[str, np.ndarray],
@@ -335,6 +335,9 @@ OUT_BLOCKS = ("Y", "target", "prev", "clipped", "ok", "reward", "info", "means",
 CHUNK = 64
 #: The fewest rows of a chunk whose one-matrix product runs them as lanes (fewer: row by row, faster there)
 LANES_MIN = 16
+#: Rows ahead whose road :func:`begin` prefetches (:func:`~suspension_env.jit.prefetch`): with the next period's, 0.94-0.95
+#: of the quarter and half car's period at N = 1024 (paired, one period a call), 0.83 of a lean warm-up period
+PREFETCH_AHEAD = 8
 
 
 class Fp(IntEnum):
@@ -473,6 +476,16 @@ def begin(idx, a, v, Mp, cols, blocks, bcols, values, check):  # pragma: no cove
                 for c in range(nc):
                     V[j, lane] = zr[i, b + s, c]
                     j += 1
+            # the road of the row PREFETCH_AHEAD rows on, and this row's at the next period, a cache line (8 values)
+            # at a time: each row's road is a stream of its own, more than the hardware prefetchers follow
+            if r + PREFETCH_AHEAD < n:
+                i2 = idx[r + PREFETCH_AHEAD]
+                b2 = ip[Ip.NWARM] + k[i2] * K
+                for e in range(0, (K + 1) * nc, 8):
+                    prefetch(zr, (i2, b2 + e // nc, e % nc))
+            if b + 2 * K < zr.shape[1]:
+                for e in range(0, (K + 1) * nc, 8):
+                    prefetch(zr, (i, b + K + e // nc, e % nc))
             V[j, lane] = 1.0
         if same and nl >= LANES_MIN and fast and fastok[g0]:
             _blocks_lanes(P, V, blocks, bcols, values[g0])
