@@ -347,9 +347,7 @@ class SuspensionCore:
         a = check_action_type(action)
         if a.shape != (len(idx), self.nc):
             raise ValueError(f"action must have shape {(len(idx), self.nc)}, got {np.shape(action)}")
-        if a.dtype != np.float64:
-            a = a.astype(np.float64)
-        self._advance(idx, a, action)
+        self._advance(idx, a, action)  # the kernels' action buffer takes it as float64 (KernelBuffers.call)
         reward = self._view("reward")
         if self._noise:
             self._update_observation(idx)

@@ -335,8 +335,9 @@ OUT_BLOCKS = ("Y", "target", "prev", "clipped", "ok", "reward", "info", "means",
 CHUNK = 64
 #: The fewest rows of a chunk whose one-matrix product runs them as lanes (fewer: row by row, faster there)
 LANES_MIN = 16
-#: Rows ahead whose road :func:`begin` prefetches (:func:`~suspension_env.jit.prefetch`): with the next period's, 0.94-0.95
-#: of the quarter and half car's period at N = 1024 (paired, one period a call), 0.83 of a lean warm-up period
+#: Rows ahead whose road :func:`begin` prefetches (:func:`~suspension_env.jit.prefetch`; with each row's road at its
+#: next period): at N = 1024 a period takes 0.88 / 0.91 / 0.91 of its time without (quarter / half / full car; paired,
+#: one period a call, 41 rounds), a lean warm-up period 0.83 / 0.86 / 0.95; 4 or 16 rows ahead: the same
 PREFETCH_AHEAD = 8
 
 
