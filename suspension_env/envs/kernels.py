@@ -784,8 +784,8 @@ def _arenas(ints, state, tables, out):  # pragma: no cover - compiled
     """The kernels' arrays (:data:`Arenas`) as views of the packed buffers (offsets and sizes in the first
     :data:`N_IP` integers, ``ip``). Every one is a :func:`~suspension_env.jit.view`, which holds no reference: a
     slice (``ints[a:b]``) holds one, and each function its fields are handed to (inlined) takes and drops it, an
-    atomic count each way (a sixth of a single env's kernel call with the twenty slices this made before,
-    measured)."""
+    atomic count each way (with the 22 slices this made before, 14 % of a single quarter car's kernel call:
+    2023 -> 1738 ns, measured)."""
     ip = view(ints, 0, (N_IP,))
     N, nc, ns, nm, size, npr = ip[Ip.N], ip[Ip.NC], ip[Ip.NS], ip[Ip.NM], ip[Ip.SIZE], ip[Ip.NPRIM]
     nzr, npv, nps, ng, m_in, nlp = ip[Ip.NZR], ip[Ip.NPREV], ip[Ip.NPVS], ip[Ip.G], ip[Ip.MIN], ip[Ip.NLPRIM]
