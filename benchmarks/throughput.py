@@ -2,8 +2,9 @@
 
 Single env: steps per second through ``gym.make`` (wrappers included) of both suspension envs and of
 ``CartPole-v1``. Vector env: env-steps per second of the native vector envs at N = 1, 64, 1024
-against CartPole's native vector env at the same N. Each figure is the median of ``--repeats``
-interleaved runs; the ratios are what to read (the machine is shared and noisy).
+against CartPole's native vector env at the same N (which runs on one thread); at N >= 128 also with
+``num_threads=2`` (the call's cars in two parts on Numba's threads, ``--threads``). Each figure is the median of
+``--repeats`` interleaved runs; the ratios are what to read (the machine is shared and noisy).
 
 Run: ``.venv/bin/python benchmarks/throughput.py``.
 """
@@ -18,6 +19,7 @@ import gymnasium as gym
 import numpy as np
 
 import suspension_env
+from suspension_env.envs.core import PARTS_MIN
 
 CARTPOLE = "CartPole-v1"
 
@@ -38,8 +40,9 @@ def single_rate(env_id: str, steps: int, **kwargs: object) -> float:
     return steps / (time.perf_counter() - t)
 
 
-def vector_rate(env_id: str, n: int, steps: int) -> float:
-    env = gym.make_vec(env_id, num_envs=n, vectorization_mode="vector_entry_point")
+def vector_rate(env_id: str, n: int, steps: int, threads: int = 1) -> float:
+    kw = {} if env_id == CARTPOLE else {"num_threads": threads}
+    env = gym.make_vec(env_id, num_envs=n, vectorization_mode="vector_entry_point", **kw)
     env.reset(seed=0)
     if env_id == CARTPOLE:
         a = np.zeros(n, dtype=np.int64)
@@ -51,9 +54,9 @@ def vector_rate(env_id: str, n: int, steps: int) -> float:
     return n * steps / (time.perf_counter() - t)
 
 
-def reset_seconds(env_id: str, n: int) -> float:
+def reset_seconds(env_id: str, n: int, threads: int = 1) -> float:
     """Wall time of one ``reset(seed)`` of the native vector env of ``n`` cars (new roads, warm-up)."""
-    env = gym.make_vec(env_id, num_envs=n, vectorization_mode="vector_entry_point")
+    env = gym.make_vec(env_id, num_envs=n, vectorization_mode="vector_entry_point", num_threads=threads)
     env.reset(seed=0)
     t = time.perf_counter()
     env.reset(seed=1)
@@ -67,9 +70,12 @@ def main() -> None:
     ap.add_argument("--sizes", default="1,64,1024", help="vector env sizes N, comma-separated (default: %(default)s)")
     ap.add_argument("--reset-size", type=int, default=1024, help="cars of the timed vector reset; 0 skips it "
                     "(default: %(default)s)")
+    ap.add_argument("--threads", type=int, default=2, help="the native vector envs' num_threads of the second rows "
+                    "(N >= 128 and the reset); 1 leaves them out (default: %(default)s)")
     args = ap.parse_args()
-    if args.repeats < 1 or args.steps < 1 or args.reset_size < 0:
-        ap.error("--repeats and --steps must be >= 1 and --reset-size >= 0")
+    if args.repeats < 1 or args.steps < 1 or args.reset_size < 0 or args.threads < 1:
+        ap.error("--repeats, --steps and --threads must be >= 1 and --reset-size >= 0")
+    threads = [1] + ([args.threads] if args.threads > 1 else [])
     ids = (CARTPOLE, *suspension_env.ENV_IDS)
     runs: dict[str, list[float]] = {i: [] for i in ids}
     for _ in range(args.repeats):
@@ -93,19 +99,30 @@ def main() -> None:
     print(f"{'N':>5s} " + " ".join(f"{i:>30s}" for i in ids) + "   ratios to CartPole")
     for n in (int(x) for x in args.sizes.split(",")):
         steps = max(200, 20000 // n) if n > 1 else 1000
-        vr: dict[str, list[float]] = {i: [] for i in ids}
+        ths = threads if n >= PARTS_MIN else [1]
+        vr: dict[tuple[str, int], list[float]] = {(i, t): [] for i in ids for t in ths if i != CARTPOLE or t == 1}
         for _ in range(args.repeats):
-            for env_id in ids:
-                vr[env_id].append(vector_rate(env_id, n, steps))
-        meds = {i: statistics.median(v) for i, v in vr.items()}
-        ratios = " ".join(f"{meds[i] / meds[CARTPOLE]:.2f}" for i in ids[1:])
-        print(f"{n:5d} " + " ".join(f"{meds[i]:30.0f}" for i in ids) + f"   {ratios}")
+            for key in vr:
+                vr[key].append(vector_rate(key[0], n, steps, key[1]))
+        meds = {key: statistics.median(v) for key, v in vr.items()}
+        cp = meds[(CARTPOLE, 1)]
+        for t in ths:
+            row = [meds[(CARTPOLE, 1)]] + [meds[(i, t)] for i in ids[1:]]
+            ratios = " ".join(f"{meds[(i, t)] / cp:.2f}" for i in ids[1:])
+            label = f"{n:5d}" if t == 1 else f"{'':5s}"
+            print(f"{label} " + " ".join(f"{x:30.0f}" for x in row) + f"   {ratios}"
+                  + (f"   (num_threads={t}; CartPole's on one)" if t > 1 else ""))
     if args.reset_size:
         n = args.reset_size
         print(f"\nreset of the native vector env, N = {n} (new ISO 8608 roads, 2 s warm-up; median of {args.repeats})")
         for env_id in suspension_env.ENV_IDS:
-            sec = statistics.median(reset_seconds(env_id, n) for _ in range(args.repeats))
-            print(f"{env_id:<32s} {1e3 * sec:8.0f} ms   {1e6 * sec / n:6.0f} us a car")
+            secs: dict[int, list[float]] = {t: [] for t in threads}
+            for _ in range(args.repeats):
+                for t in threads:
+                    secs[t].append(reset_seconds(env_id, n, t))
+            for t in threads:
+                sec = statistics.median(secs[t])
+                print(f"{env_id:<32s} {1e3 * sec:8.0f} ms   {1e6 * sec / n:6.0f} us a car   num_threads={t}")
     print("\nNote: a suspension step is one 10 ms control period = 10 exact 1 ms physics steps with ISO 2631 "
           "filtering, reward terms and episode records; a CartPole step is one Euler step of 4 states.")
 

@@ -95,6 +95,18 @@ def check_int(name: str, value: Any, minimum: int | None = None, maximum: int | 
     return out
 
 
+def check_threads(num_threads: Any, name: str = "num_threads") -> int:
+    """``num_threads`` as an int from 1 to the threads of Numba's pool (``NUMBA_NUM_THREADS``, by default the
+    machine's cores), which run the compiled kernels' parts."""
+    import numba  # here: the validation module is imported where Numba is not needed
+
+    most = int(numba.config.NUMBA_NUM_THREADS)  # type: ignore[attr-defined]  # set at import from the environment
+    try:
+        return check_int(name, num_threads, minimum=1, maximum=most)
+    except ValueError as exc:
+        raise ValueError(f"{exc} (the threads of Numba's pool, NUMBA_NUM_THREADS = {most})") from None
+
+
 def check_choice(name: str, value: Any, allowed: Sequence[str]) -> str:
     """``value``, a string that is one of ``allowed`` (``TypeError`` for another type, ``ValueError`` otherwise)."""
     if not isinstance(value, str):

@@ -26,8 +26,9 @@ from pathlib import Path
 
 
 def warm() -> float:
-    """Step each car, actively and semi-actively, through a short episode with its signals; then the exact steps
-    of the models' stepper and an ISO 8608 road's heights. Returns the seconds it took."""
+    """Step each car, actively and semi-actively, through a short episode with its signals, and a wide batch in two
+    parts on two threads; then the exact steps of the models' stepper and an ISO 8608 road's heights. Returns the
+    seconds it took."""
     t0 = time.perf_counter()
     import gymnasium as gym
     import numpy as np
@@ -45,6 +46,16 @@ def warm() -> float:
             for _ in range(60):  # past the episode's end: its finish and the next reset
                 env.step(env.action_space.sample())
             env.close()
+    import numba
+
+    from suspension_env.envs.core import PARTS_MIN
+
+    if numba.config.NUMBA_NUM_THREADS >= 2:  # a wide call in parts (kernels.run_parts, run_at)
+        env = gym.make_vec("suspension_env/QuarterCar-v0", num_envs=PARTS_MIN, vectorization_mode="vector_entry_point",
+                           num_threads=2, episode_duration=0.2)
+        env.reset(seed=0)
+        env.step(env.action_space.sample())
+        env.close()
     ISO8608("C", 50.0, seed=0).height(np.linspace(0.0, 50.0, 11))
     for car in ("sedan_quarter", "sedan_full"):
         simulate(load_vehicle(car), HalfSineBump(0.05, 2.5, start=2.0), 10.0, 0.5)

@@ -18,7 +18,7 @@ import numpy as np
 from ..models import Physics, VehicleParams, augmented_model, build_model
 from ..models.physics import _physics as _physics_cache
 from ..roads import ISO8608
-from ..validation import check_int, check_memory
+from ..validation import check_int, check_memory, check_threads
 from . import kernels
 from .config import EnvConfig
 from .fleet import Fleet
@@ -36,6 +36,9 @@ RESET_OPTIONS = ("road_class", "road_seed", "speed", "vehicle")
 #: (200 kB an env at the defaults) are read and written a few samples a period, and a block's stay in cache from
 #: one period to the next (about 40 % less time than 1024 envs together, measured).
 _WARM_BLOCK = 128
+#: The fewest envs of a call split into parts (:func:`.kernels.run_parts`, with ``num_threads`` > 1): two whole
+#: chunks of rows (a part's rows start a chunk)
+PARTS_MIN = 2 * kernels.CHUNK
 
 
 class SuspensionCore:
@@ -45,12 +48,14 @@ class SuspensionCore:
     ----------
     config : validated environment configuration
     num_envs : batch size
+    num_threads : the threads of a wide call (:func:`.kernels.run_parts`, :data:`PARTS_MIN`); 1: one
     """
 
-    def __init__(self, config: EnvConfig, num_envs: int) -> None:
+    def __init__(self, config: EnvConfig, num_envs: int, num_threads: int = 1) -> None:
         num_envs = check_int("num_envs", num_envs, minimum=1)
         self.config = config
         self.num_envs = int(num_envs)
+        self.num_threads = check_threads(num_threads)
         self.fleet = fleet = Fleet(config, self.num_envs)  # the vehicles: checks randomization and the seat
         self.vehicle = fleet.vehicle
         if config.road.tracks is not None and not any(t != "center" for t in self.vehicle.tracks):
@@ -135,7 +140,8 @@ class SuspensionCore:
             prev_inv=self.obs._inv[len(self.obs._inv) - n_prev :].copy(), info_blocks=self._info.blocks,
             arrays={"k": self.k, "pattern": self.pattern, "steps": rec.steps, "z": self.z, "force": self.force,
                     "command": self.command, "last": self.last_action, "zr": self.zr, "preview": self.preview,
-                    "seat": rec.seat, "means": rec.means, "maxima": rec.maxima, "power": rec.power})
+                    "seat": rec.seat, "means": rec.means, "maxima": rec.maxima, "power": rec.power},
+            parts=self.num_threads if self.num_envs >= PARTS_MIN else 1)
         v = kb.views
         self.k, self.pattern, rec.steps = v["k"], v["pattern"], v["steps"]
         self.z, self.force, self.command, self.last_action = v["z"], v["force"], v["command"], v["last"]
@@ -429,23 +435,26 @@ class SuspensionCore:
         n, kb = len(idx), self._kb
         out = kb.new_out(n)
         kb.call(idx, a)
+        parts = kb.parts > 1 and n >= PARTS_MIN
+        run = kernels.run_parts if parts else kernels.run
         if action is None or repeat != 1:
             ip = self._ip
             ip[kernels.Ip.CHECK], ip[kernels.Ip.REPEAT], ip[kernels.Ip.LEAN] = action is not None, repeat, lean
             try:
-                code = kernels.run(kb.I, kb.F, kb.G, out, self._obs)
+                code = run(kb.I, kb.F, kb.G, out, self._obs)
             finally:
                 ip[kernels.Ip.CHECK], ip[kernels.Ip.REPEAT], ip[kernels.Ip.LEAN] = 1, 1, 0
         else:
-            code = kernels.run(kb.I, kb.F, kb.G, out, self._obs)
+            code = run(kb.I, kb.F, kb.G, out, self._obs)
         if code:
-            self._after(code, idx, a, action, repeat, out, lean)
+            self._after(code, idx, a, action, repeat, out, lean, parts)
         else:
             self._out, self._out_n, self._signal_dict = out, n, None
 
     def _after(self, code: int, idx: np.ndarray, a: np.ndarray, action: Any, repeat: int, out: np.ndarray,
-               lean: bool = False) -> None:
-        """A period that did not complete on the one-matrix path: an error, or rows for the exact steps."""
+               lean: bool = False, parts: bool = False) -> None:
+        """A period that did not complete on the one-matrix path: an error, or rows for the exact steps (of
+        the call, or of each part of :func:`.kernels.run_parts` that stopped; those that did not are done)."""
         if code == kernels.PAST_ROAD:
             raise RuntimeError(
                 f"env(s) {idx[self.k[idx] >= self.n_ctrl].tolist()} stepped past the episode's road "
@@ -455,26 +464,38 @@ class SuspensionCore:
         if code == kernels.BAD_ACTION:
             raise ValueError(f"action must be finite, got {action!r}")
         self._commit(out, len(idx))
-        if code == kernels.NON_FINITE:
+        n, ints = len(idx), self._kb.I
+        # (code, first row, rows, periods done) of the call, or of each part that stopped (its header)
+        stopped = [(code, 0, n, int(self._ip[kernels.Ip.DONE]))] if not parts else [
+            (int(ints[h + kernels.Ip.CODE]), int(ints[h + kernels.Ip.ROW0]), int(ints[h + kernels.Ip.NIDX]),
+             int(ints[h + kernels.Ip.DONE]))
+            for h in range(kernels.N_IP, kernels.N_IP * (self._kb.parts + 1), kernels.N_IP)
+            if ints[h + kernels.Ip.CODE] != kernels.OK_DONE]
+        if any(c == kernels.NON_FINITE for c, *_ in stopped):
             self._raise_non_finite(idx)
-        done = int(self._ip[kernels.Ip.DONE])
         K = self.K
         ok, target, prev = self._view("ok"), self._view("target"), self._view("prev")
-        bad = np.flatnonzero(ok == 0.0)
-        ii = idx[bad]
-        zr = self.zr[ii[:, None], (self.n_warm + self.k[ii] * K)[:, None] + self._ar]  # (n_bad, K+1, nc)
-        tb, pb = target[bad], prev[bad]
-        for phys, rows in self.fleet.groups(ii):
-            self._set_y(bad[rows], self._slow(phys, ii[rows], rows, tb, pb, zr))
-        self._finish(idx, (self._flags | kernels.LEAN) if lean else self._flags)
-        if repeat > done + 1:
-            self._advance(idx, a, action, repeat - done - 1, lean)
+        for _, lo, m, _ in stopped:
+            bad = lo + np.flatnonzero(ok[lo : lo + m] == 0.0)
+            ii = idx[bad]
+            zr = self.zr[ii[:, None], (self.n_warm + self.k[ii] * K)[:, None] + self._ar]  # (n_bad, K+1, nc)
+            tb, pb = target[bad], prev[bad]
+            for phys, rows in self.fleet.groups(ii):
+                self._set_y(bad[rows], self._slow(phys, ii[rows], rows, tb, pb, zr))
+            self._finish(idx, (self._flags | kernels.LEAN) if lean else self._flags, lo, m)
+        for _, lo, m, done in stopped:  # the periods left (the warm-up's), once every stopped row is finished
+            if repeat > done + 1:
+                self._advance(idx[lo : lo + m], a[lo : lo + m], action, repeat - done - 1, lean)
 
-    def _finish(self, idx: np.ndarray, flags: int) -> None:
-        """:func:`.kernels.finish` on the output rows of the last call (rewards, signals, records)."""
+    def _finish(self, idx: np.ndarray, flags: int, row0: int = 0, rows: int | None = None) -> None:
+        """:func:`.kernels.finish` on the output rows of the last call (rewards, signals, records) of envs ``idx``,
+        or on its ``rows`` rows from ``row0`` (a part of :func:`.kernels.run_parts`)."""
         ip, kb = self._ip, self._kb
         ip[kernels.Ip.FLAGS] = flags
-        kb.call(idx, None)
+        if rows is None:
+            kb.call(idx, None)
+        else:
+            kb.call(idx[row0 : row0 + rows], None, row0, len(idx))
         try:
             good = kernels.run_finish(kb.I, kb.F, kb.G, self._out, self._obs)
         finally:

@@ -49,15 +49,18 @@ class KernelBuffers:
     weights : the reward weights;  prev_inv : the preview channels' inverse scales
     info_blocks : the compact info row's blocks (:func:`.kernels.info_layout`)
     arrays : the initial per-env arrays, by the names of :data:`INT_ARRAYS` (but ``group``) and :data:`STATE_ARRAYS`
+    parts : the parts of a wide call (:func:`.kernels.run_parts`): the integer arena holds a header per part, and a
+        call's output buffer a work space per part
     """
 
     def __init__(self, layout: OutputLayout, *, mode: int, n_warm: int, n_ctrl: int, stops: bool, n_preview: int,
                  averaging: np.ndarray, floats: dict[kernels.Fp, float], weights: np.ndarray, prev_inv: np.ndarray,
-                 info_blocks: dict[str, slice], arrays: dict[str, np.ndarray]) -> None:
+                 info_blocks: dict[str, slice], arrays: dict[str, np.ndarray], parts: int = 1) -> None:
         L, K, nc = layout, layout.K, layout.nc
         self.layout = layout
         N = arrays["z"].shape[0]
         ip = np.zeros(kernels.N_IP, dtype=np.int64)
+        work = kernels.work_size(self.inputs, L.size, averaging.shape[1])
         values = {
             Ip.MODE: mode, Ip.K: K, Ip.NS: L.n_state, Ip.NC: nc, Ip.NWARM: n_warm, Ip.STOPS: int(stops), Ip.FAST: 1,
             Ip.NCTRL: n_ctrl, Ip.Z: L.z.start, Ip.FEND: L.force_end.start, Ip.OBS: L.obs.start, Ip.NOBS: L.n_obs,
@@ -67,7 +70,8 @@ class KernelBuffers:
             Ip.SIZE: L.size, Ip.NCH: L.n_channels, Ip.NT: len(REWARD_TERMS), Ip.NPREV: n_preview,
             Ip.N: N, Ip.NZR: arrays["zr"].shape[1], Ip.NSEAT: arrays["seat"].shape[1],
             Ip.NPVS: arrays["preview"].shape[1], Ip.NM: averaging.shape[1], Ip.MIN: self.inputs,
-            Ip.NINFO: info_blocks["end"].stop, Ip.CHECK: 1, Ip.REPEAT: 1,
+            Ip.NINFO: info_blocks["end"].stop, Ip.CHECK: 1, Ip.REPEAT: 1, Ip.NOUT: N, Ip.NPARTS: parts,
+            Ip.WORKSIZE: work,
             **{slot: info_blocks[name].start for name, slot in INFO_SLOTS.items()},
         }
         for slot, val in values.items():
@@ -78,12 +82,15 @@ class KernelBuffers:
         blocks = [L.z, L.force_end, L.check, L.seat] + ([L.travel] if stops else [])
         lcols = np.unique(np.concatenate([np.arange(b.start, b.stop) for b in blocks]))
         ints = {**{name: arrays[name] for name in INT_ARRAYS if name != "group"}, "group": np.zeros(N, dtype=np.int64)}
-        self.I, iv, io = kernels.pack([("ip", ip), ("idx", np.arange(N)), *((name, ints[name]) for name in INT_ARRAYS),
+        # the call's header, then one per part (kernels.run_parts: each part's is written by the call)
+        headers = np.concatenate([ip, np.zeros(kernels.N_IP * parts if parts > 1 else 0, dtype=np.int64)])
+        self.I, iv, io = kernels.pack([("ip", headers), ("idx", np.arange(N)), *((name, ints[name]) for name in INT_ARRAYS),
                                        ("cols", np.stack([np.arange(L.size), np.zeros(L.size, dtype=np.int64)])),
                                        ("sq_row", sq_row), ("sq_col", sq_col),
                                        ("lean", np.stack([lcols, np.zeros_like(lcols)]))], np.int64)
         #: the integer parameters (a view of the integer arena)
-        self.ip = ip = iv["ip"]
+        self.ip = ip = iv["ip"][: kernels.N_IP]
+        self.parts = parts
         self.group = iv["group"]  # the parameter set of each env
         self._idx = iv["idx"]  # the envs of a call (its first ip[NIDX]: call)
         ip[Ip.O_IDX], ip[Ip.NIDX] = io["idx"], N
@@ -113,7 +120,7 @@ class KernelBuffers:
         self.physics: list[Physics] = []
         self._widths = {"Y": L.size, "target": nc, "prev": nc, "clipped": nc, "ok": 1, "info": int(ip[Ip.NINFO]),
                         "means": averaging.shape[1], "reward": 1,
-                        "work": kernels.work_size(self.inputs, L.size, averaging.shape[1])}
+                        "work": work * parts}
         self._offsets: dict[int, dict[str, tuple[int, int]]] = {}
 
     @property
@@ -122,14 +129,17 @@ class KernelBuffers:
         L = self.layout
         return L.n_state + 2 * L.nc + (L.K + 1) * L.nc + 1
 
-    def call(self, idx: np.ndarray, a: np.ndarray | None) -> None:
+    def call(self, idx: np.ndarray, a: np.ndarray | None, row0: int = 0, n_out: int | None = None) -> None:
         """Make the envs ``idx`` (int64) and their actions ``a`` (``(len(idx), nc)`` float64; None: the actions
-        already written) those of the next kernel call (:func:`.kernels.run`, :func:`.kernels.run_finish`)."""
+        already written) those of the next kernel call (:func:`.kernels.run`, :func:`.kernels.run_parts`,
+        :func:`.kernels.run_finish`): rows ``row0 ..`` (a multiple of :data:`.kernels.CHUNK`) of an output buffer
+        of ``n_out`` rows (default: ``len(idx)``, the call's own buffer)."""
         n = len(idx)
-        self._idx[:n] = idx
-        self.ip[Ip.NIDX] = n
+        ip = self.ip
+        self._idx[row0 : row0 + n] = idx
+        ip[Ip.NIDX], ip[Ip.ROW0], ip[Ip.NOUT] = n, row0, n if n_out is None else n_out
         if a is not None:
-            self.actions[:n] = a
+            self.actions[row0 : row0 + n] = a
 
     def offsets(self, n: int) -> dict[str, tuple[int, int]]:
         """(start, width) of each block of :data:`.kernels.OUT_BLOCKS` in the output buffer of a call on ``n``

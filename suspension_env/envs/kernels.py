@@ -29,6 +29,7 @@ from enum import IntEnum, auto
 from typing import Any
 
 import numpy as np
+from numba import prange
 
 from ..jit import jit as _jit
 from ..jit import prefetch, view
@@ -257,6 +258,15 @@ class Ip(IntEnum):
     FLAGS = auto()
     REPEAT = auto()
     NIDX = auto()
+    # the call's rows among those of its output buffer: the first (a multiple of CHUNK) and the buffer's rows (its
+    # layout, out_offsets); the offset of the call's work space in the buffer's work block (run_parts: one per part)
+    ROW0 = auto()
+    NOUT = auto()
+    O_WORK = auto()
+    # run_parts: the number of parts, the size of a part's work space, and (in each part's header) the part's code
+    NPARTS = auto()
+    WORKSIZE = auto()
+    CODE = auto()
     # offsets in the integer arena: the indices of the call's envs (N), the per-env integers (N each)
     O_IDX = auto()
     O_K = auto()  # the control step
@@ -422,12 +432,9 @@ def begin(idx, a, v, Mp, cols, blocks, bcols, values, check):  # pragma: no cove
     n = idx.shape[0]
     K, ns, nc, size = ip[Ip.K], ip[Ip.NS], ip[Ip.NC], ip[Ip.SIZE]
     if check:
-        for r in range(n):
-            if k[idx[r]] >= ip[Ip.NCTRL]:
-                return PAST_ROAD
-            for c in range(nc):
-                if not np.isfinite(a[r, c]):
-                    return BAD_ACTION
+        code = _check(idx, a, k, ip[Ip.NCTRL])
+        if code != 0:
+            return code
     mode = ip[Ip.MODE]
     for r in range(n):
         i = idx[r]
@@ -545,6 +552,19 @@ def begin(idx, a, v, Mp, cols, blocks, bcols, values, check):  # pragma: no cove
             if not good:
                 n_bad += 1
     return n_bad
+
+
+@_jit(inline="always")
+def _check(idx, a, k, n_ctrl):  # pragma: no cover - compiled
+    """``PAST_ROAD`` where an env of ``idx`` is at the end of its road (``k >= n_ctrl``), ``BAD_ACTION`` where an
+    action of ``a`` is not finite, else 0."""
+    for r in range(idx.shape[0]):
+        if k[idx[r]] >= n_ctrl:
+            return PAST_ROAD
+        for c in range(a.shape[1]):
+            if not np.isfinite(a[r, c]):
+                return BAD_ACTION
+    return 0
 
 
 @_jit(inline="always")
@@ -780,38 +800,43 @@ def finish(idx, v, obs, flags):  # pragma: no cover - compiled
 
 
 @_jit(inline="always")
-def _arenas(ints, state, tables, out):  # pragma: no cover - compiled
-    """The kernels' arrays (:data:`Arenas`) as views of the packed buffers (offsets and sizes in the first
-    :data:`N_IP` integers, ``ip``). Every one is a :func:`~suspension_env.jit.view`, which holds no reference: a
-    slice (``ints[a:b]``) holds one, and each function its fields are handed to (inlined) takes and drops it, an
-    atomic count each way (with the 22 slices this made before, 14 % of a single quarter car's kernel call:
-    2023 -> 1738 ns, measured)."""
-    ip = view(ints, 0, (N_IP,))
+def _arenas(ints, state, tables, out, h, rows):  # pragma: no cover - compiled
+    """The kernels' arrays (:data:`Arenas`) as views of the packed buffers (offsets and sizes in the :data:`N_IP`
+    integers ``ip`` at ``ints[h]``: the call's header, 0, or a part's of :func:`run_parts`). The call's rows are rows
+    ``ROW0 .. ROW0 + NIDX`` of the ``NOUT`` rows of ``out`` where ``rows`` (a constant: without, the call's rows are
+    all of them, ``ROW0`` 0 and ``NOUT`` ``NIDX``, which saves 4-5 % of the single env's call, measured): its envs,
+    actions and output blocks are those rows'.
+    Every array is a :func:`~suspension_env.jit.view`, which holds no reference: a slice (``ints[a:b]``) holds one,
+    and each function its fields are handed to (inlined) takes and drops it, an atomic count each way (with the 22
+    slices this made before, 14 % of a single quarter car's kernel call: 2023 -> 1738 ns, measured)."""
+    ip = view(ints, h, (N_IP,))
     N, nc, ns, nm, size, npr = ip[Ip.N], ip[Ip.NC], ip[Ip.NS], ip[Ip.NM], ip[Ip.SIZE], ip[Ip.NPRIM]
     nzr, npv, nps, ng, m_in, nlp = ip[Ip.NZR], ip[Ip.NPREV], ip[Ip.NPVS], ip[Ip.G], ip[Ip.MIN], ip[Ip.NLPRIM]
     n, nnz, ninfo, nlean = ip[Ip.NIDX], ip[Ip.NNZ], ip[Ip.NINFO], ip[Ip.NLEAN]
-    o = 0  # the blocks of OUT_BLOCKS, in order
-    Y = view(out, o, (n * size,))  # in chunks (see out_offsets)
-    o += n * size
-    target = view(out, o, (n, nc))
-    o += n * nc
-    prev = view(out, o, (n, nc))
-    o += n * nc
-    clipped = view(out, o, (n, nc))
-    o += n * nc
-    ok = view(out, o, (n,))
-    o += n
-    reward = view(out, o, (n,))
-    o += n
-    info = view(out, o, (n, ninfo))
-    o += n * ninfo
-    means = view(out, o, (n, nm))
-    o += n * nm
-    work = view(out, o, (out.shape[0] - o,))  # the work space (work_size): the buffer ends with it
+    r0, nr, ow = (ip[Ip.ROW0], ip[Ip.NOUT], ip[Ip.O_WORK]) if rows else (0, n, 0)
+    o = 0  # the blocks of OUT_BLOCKS, in order, each of nr rows
+    Y = view(out, o + r0 * size, (n * size,))  # in chunks (see out_offsets; r0 is a chunk's first row)
+    o += nr * size
+    target = view(out, o + r0 * nc, (n, nc))
+    o += nr * nc
+    prev = view(out, o + r0 * nc, (n, nc))
+    o += nr * nc
+    clipped = view(out, o + r0 * nc, (n, nc))
+    o += nr * nc
+    ok = view(out, o + r0, (n,))
+    o += nr
+    reward = view(out, o + r0, (n,))
+    o += nr
+    info = view(out, o + r0 * ninfo, (n, ninfo))
+    o += nr * ninfo
+    means = view(out, o + r0 * nm, (n, nm))
+    o += nr * nm
+    o += ow
+    work = view(out, o, (out.shape[0] - o,))  # the work space (work_size): the buffer ends with its work block
     return Arenas(
         ip=ip,
-        idx=view(ints, ip[Ip.O_IDX], (n,)),
-        a=view(state, ip[Ip.O_ACTION], (n, nc)),
+        idx=view(ints, ip[Ip.O_IDX] + r0, (n,)),
+        a=view(state, ip[Ip.O_ACTION] + r0 * nc, (n, nc)),
         k=view(ints, ip[Ip.O_K], (N,)),
         pattern=view(ints, ip[Ip.O_PATTERN], (N,)),
         group=view(ints, ip[Ip.O_GROUP], (N,)),
@@ -854,22 +879,10 @@ def _arenas(ints, state, tables, out):  # pragma: no cover - compiled
     )
 
 
-@_jit()
-def run(ints, state, tables, out, obs):  # pragma: no cover - compiled
-    """``ip[Ip.REPEAT]`` control periods of the ``ip[Ip.NIDX]`` envs ``idx`` with the actions ``a``, on the packed
-    buffers: the integer arena ``ints`` (``ip``, the indices ``idx`` of the call's envs, the per-env integers), the
-    state arena ``state`` (the call's actions ``a``, the per-env arrays), the tables ``tables`` (of the parameter
-    sets, and the constants), the call's output buffer ``out`` and the observations (``ip[Ip.CHECK]`` and
-    ``ip[Ip.FLAGS]`` are the call's other settings). Five arrays: Numba's call costs about 55 ns an array (measured;
-    the single env calls this once a step). Each period is :func:`begin`, then
-    :func:`finish` while every row takes the one-matrix path (one call per control period, or per warm-up, in
-    the common case; both inlined here: a call between compiled functions costs about 20 ns per array).
-    With ``ip[Ip.LEAN]`` (the warm-up's periods before its last) the periods are lean: they compute only what
-    the next period and the records read (the lean columns: the state, the end force, the contact and bump-stop
-    checks, the seat acceleration), to the bit as the whole row has them, and no reward, info or observation.
-    Returns :func:`begin`'s code of the period that stopped (``ip[Ip.DONE]`` periods were completed before it),
-    or ``NON_FINITE``."""
-    v = _arenas(ints, state, tables, out)
+@_jit(inline="always")
+def _periods(ints, state, tables, out, obs, h, rows):  # pragma: no cover - compiled
+    """The body of :func:`run` on the call whose header is at ``ints[h]`` (:func:`_arenas`, with ``rows``)."""
+    v = _arenas(ints, state, tables, out, h, rows)
     ip, idx, a = v.ip, v.idx, v.a
     check, flags, repeat, thin = ip[Ip.CHECK] != 0, ip[Ip.FLAGS], ip[Ip.REPEAT], ip[Ip.LEAN] != 0
     if thin:
@@ -890,10 +903,79 @@ def run(ints, state, tables, out, obs):  # pragma: no cover - compiled
 
 
 @_jit()
+def run(ints, state, tables, out, obs):  # pragma: no cover - compiled
+    """``ip[Ip.REPEAT]`` control periods of the ``ip[Ip.NIDX]`` envs ``idx`` with the actions ``a``, on the packed
+    buffers: the integer arena ``ints`` (``ip``, the indices ``idx`` of the call's envs, the per-env integers), the
+    state arena ``state`` (the call's actions ``a``, the per-env arrays), the tables ``tables`` (of the parameter
+    sets, and the constants), the call's output buffer ``out`` and the observations (``ip[Ip.CHECK]`` and
+    ``ip[Ip.FLAGS]`` are the call's other settings). Five arrays: Numba's call costs about 55 ns an array (measured;
+    the single env calls this once a step). Each period is :func:`begin`, then
+    :func:`finish` while every row takes the one-matrix path (one call per control period, or per warm-up, in
+    the common case; both inlined here: a call between compiled functions costs about 20 ns per array).
+    With ``ip[Ip.LEAN]`` (the warm-up's periods before its last) the periods are lean: they compute only what
+    the next period and the records read (the lean columns: the state, the end force, the contact and bump-stop
+    checks, the seat acceleration), to the bit as the whole row has them, and no reward, info or observation.
+    Returns :func:`begin`'s code of the period that stopped (``ip[Ip.DONE]`` periods were completed before it),
+    or ``NON_FINITE``."""
+    return _periods(ints, state, tables, out, obs, 0, False)
+
+
+@_jit()
+def run_at(ints, state, tables, out, obs, h):  # pragma: no cover - compiled
+    """:func:`run` of the call whose header is at ``ints[h]`` (a part of :func:`run_parts`, which calls it: its
+    parallel loop's body stays small, and compiles in a fraction of the time with the periods inlined)."""
+    return _periods(ints, state, tables, out, obs, h, True)
+
+
+@_jit(parallel=True)
+def run_parts(ints, state, tables, out, obs):  # pragma: no cover - compiled
+    """:func:`run` of the call in ``ip`` (header 0) as ``ip[Ip.NPARTS]`` parts run at once on Numba's threads: part
+    ``t`` takes the call's rows ``t * m .. (t + 1) * m`` (``m`` the rows over the parts, rounded up to whole chunks,
+    so each part's rows are whole chunks of the call's output rows but the last), with a header of its own at
+    ``ints[(t + 1) * N_IP]`` (its rows, its work space in the buffer's work block of ``NPARTS`` work spaces of
+    ``WORKSIZE``, its counters) and its code in its ``CODE`` slot. Each car's period is the same whichever part runs
+    it: the parts share no row, no work space and no counter, only the tables they read. The action checks run on
+    every row before any part (an error leaves every env as it was). Returns ``BAD_ACTION`` or ``PAST_ROAD``, 1
+    where some part stopped (its code and its ``DONE``: its header), or ``OK_DONE``; the one-matrix rows of every
+    part are counted in header 0's ``KROWS``."""
+    ip = view(ints, 0, (N_IP,))
+    n, parts = ip[Ip.NIDX], ip[Ip.NPARTS]
+    if ip[Ip.CHECK] != 0:
+        v = _arenas(ints, state, tables, out, 0, False)
+        code = _check(v.idx, v.a, v.k, ip[Ip.NCTRL])
+        if code != 0:
+            return code
+    m = ((n + parts - 1) // parts + CHUNK - 1) // CHUNK * CHUNK
+    for t in range(parts):
+        h = (t + 1) * N_IP
+        for q in range(N_IP):
+            ints[h + q] = ip[q]
+        lo = min(t * m, n)
+        ints[h + Ip.ROW0] = ip[Ip.ROW0] + lo
+        ints[h + Ip.NIDX] = min(lo + m, n) - lo
+        ints[h + Ip.O_WORK] = t * ip[Ip.WORKSIZE]
+        ints[h + Ip.KROWS] = 0
+        ints[h + Ip.CHECK] = 0
+        ints[h + Ip.CODE] = OK_DONE
+        ints[h + Ip.DONE] = ip[Ip.REPEAT]
+    for t in prange(parts):
+        h = (t + 1) * N_IP
+        if ints[h + Ip.NIDX] > 0:
+            ints[h + Ip.CODE] = run_at(ints, state, tables, out, obs, h)
+    code = OK_DONE
+    for t in range(parts):
+        h = (t + 1) * N_IP
+        ip[Ip.KROWS] += ints[h + Ip.KROWS]
+        if ints[h + Ip.CODE] != OK_DONE:
+            code = 1
+    return code
+
+
+@_jit()
 def run_finish(ints, state, tables, out, obs):  # pragma: no cover - compiled
     """:func:`finish` of the envs ``idx`` of :func:`run` on the packed buffers, from the output rows ``Y`` already
     in ``out``."""
-    v = _arenas(ints, state, tables, out)
+    v = _arenas(ints, state, tables, out, 0, True)
     return finish(v.idx, v, obs, v.ip[Ip.FLAGS])
 
 

@@ -25,7 +25,13 @@ from .half_car import HALF_CAR_DEFAULTS
 
 
 class SuspensionVectorEnv(ObservationLayout, VectorEnv):
-    """Batched suspension env; see :class:`~suspension_env.envs.QuarterCarEnv` for spaces and reward."""
+    """Batched suspension env; see :class:`~suspension_env.envs.QuarterCarEnv` for spaces and reward.
+
+    ``num_threads`` (default 1, at most Numba's pool, ``NUMBA_NUM_THREADS``): the threads of a wide step. With 2 or
+    more, a call on :data:`~suspension_env.envs.core.PARTS_MIN` or more cars (a step, a reset's warm-up) runs in
+    that many parts at once (:func:`~suspension_env.envs.kernels.run_parts`); each car's results are the same to the
+    bit. On a machine whose other cores are busy a part waits for its thread: one thread is then faster.
+    """
 
     metadata = {"render_modes": [], "autoreset_mode": AutoresetMode.NEXT_STEP}
     default_vehicle = "sedan_quarter"
@@ -33,12 +39,13 @@ class SuspensionVectorEnv(ObservationLayout, VectorEnv):
     default_config: dict[str, Any] = {}  # top-level config defaults of this env (where a config does not set them)
 
     def __init__(self, num_envs: int = 1, config: EnvConfig | str | dict[str, Any] | None = None,
-                 max_episode_steps: int | None = None, render_mode: str | None = None, **kwargs: Any) -> None:
+                 max_episode_steps: int | None = None, render_mode: str | None = None, num_threads: int = 1,
+                 **kwargs: Any) -> None:
         if render_mode is not None:
             raise ValueError(f"render_mode must be None for the vector env, got {render_mode!r}")
         num_envs = check_int("num_envs", num_envs, minimum=1)
         self.config = env_config(config, defaults={"vehicle": self.default_vehicle, **self.default_config}, **kwargs)
-        self.core = SuspensionCore(self.config, num_envs)
+        self.core = SuspensionCore(self.config, num_envs, num_threads)
         if self.vehicle_kind is not None and self.core.vehicle.kind != self.vehicle_kind:
             raise ValueError(f"{type(self).__name__} needs a {self.vehicle_kind.replace('_', ' ')} vehicle, "
                              f"got a {self.core.vehicle.kind.replace('_', ' ')}")
