@@ -474,15 +474,21 @@ class SuspensionCore:
         if any(c == kernels.NON_FINITE for c, *_ in stopped):
             self._raise_non_finite(idx)
         K = self.K
+        flags = (self._flags | kernels.LEAN) if lean else self._flags
         ok, target, prev = self._view("ok"), self._view("target"), self._view("prev")
         for _, lo, m, _ in stopped:
             bad = lo + np.flatnonzero(ok[lo : lo + m] == 0.0)
             ii = idx[bad]
             zr = self.zr[ii[:, None], (self.n_warm + self.k[ii] * K)[:, None] + self._ar]  # (n_bad, K+1, nc)
             tb, pb = target[bad], prev[bad]
+            Y = np.empty((len(bad), self.layout.size))
             for phys, rows in self.fleet.groups(ii):
-                self._set_y(bad[rows], self._slow(phys, ii[rows], rows, tb, pb, zr))
-            self._finish(idx, (self._flags | kernels.LEAN) if lean else self._flags, lo, m)
+                Y[rows] = self._slow(phys, ii[rows], rows, tb, pb, zr)
+            self._set_y(bad, Y)
+            if len(bad) == m:  # no row of the call (or part) was finished: all of them here
+                self._finish(idx, flags, lo, m)
+            else:  # the kernel finished the others (kernels.SKIP_BAD)
+                self._finish_rows(idx, bad, Y, flags)
         for _, lo, m, done in stopped:  # the periods left (the warm-up's), once every stopped row is finished
             if repeat > done + 1:
                 self._advance(idx[lo : lo + m], a[lo : lo + m], action, repeat - done - 1, lean)
@@ -503,6 +509,19 @@ class SuspensionCore:
         if not good:
             self._raise_non_finite(idx)
         self._signal_dict = None
+
+    def _finish_rows(self, idx: np.ndarray, bad: np.ndarray, Y: np.ndarray, flags: int) -> None:
+        """:func:`.kernels.finish` of the rows ``bad`` of the last call (of envs ``idx``) alone, from their output
+        rows ``Y``: in an output buffer of their own (each row's results are those of the row in any chunk), whose
+        rewards, info rows and means are then those rows' of the call's buffer."""
+        out, n = self._out, self._out_n
+        self._commit(self._kb.new_out(len(bad)), len(bad))
+        self._set_y(np.arange(len(bad)), Y)
+        self._finish(idx[bad], flags)
+        rows = {name: self._view(name) for name in ("reward", "info", "means")}
+        self._commit(out, n)
+        for name, values in rows.items():
+            self._view(name)[bad] = values
 
     def _raise_non_finite(self, idx: np.ndarray) -> None:
         bad = idx[~np.all(np.isfinite(self._y(self.layout.z)), axis=1)]

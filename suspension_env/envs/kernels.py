@@ -386,7 +386,7 @@ MODE_ACTIVE, MODE_RATE, MODE_SEMI = 0, 1, 2
 # the codes of run and begin
 OK_DONE, BAD_ACTION, PAST_ROAD, NON_FINITE = 0, -1, -2, -3
 # flags of :func:`finish`
-WRITE_STATE, INC_K, WRITE_OBS, LEAN = 1, 2, 4, 8
+WRITE_STATE, INC_K, WRITE_OBS, LEAN, SKIP_BAD = 1, 2, 4, 8, 16
 
 #: The kernels' arrays, views of the packed buffers (built by :func:`_arenas` once per call): one structure
 #: handed to :func:`begin` and :func:`finish` (inlined: its fields are the views themselves, no copy).
@@ -645,12 +645,14 @@ def finish(idx, v, obs, flags):  # pragma: no cover - compiled
     the rewards, the compact info rows, the episode records (the seat acceleration during the warm-up,
     ``k < 0``); with the ``flags`` ``WRITE_STATE`` the new state, ``INC_K`` the step counter ``k += 1``,
     ``WRITE_OBS`` the observations (without noise). ``LEAN`` (a lean warm-up period, whose rows hold only the
-    lean columns): the state, the force and the seat acceleration only.
+    lean columns): the state, the force and the seat acceleration only. ``SKIP_BAD``: the rows whose ``ok`` is
+    False (those that take the exact steps, finished after them on their own rows) are left as they are.
     The sums over a row's columns (the means, the reward, the records' power) run a chunk's rows together; the
     arrays are the fields of ``v`` (:data:`Arenas`). Returns False where a state is not finite (nothing changed
     then)."""
     ip, Y, sq_row, sq_col, sq_val, weights, group, statics = v.ip, v.Y, v.sq_row, v.sq_col, v.sq_val, v.weights, \
         v.group, v.statics
+    ok, skip = v.ok, (flags & SKIP_BAD) != 0
     lo, hi, z, force, k, seat = v.lo, v.hi, v.z, v.force, v.k, v.seat
     rec_means, rec_max, rec_power, rec_steps = v.rmeans, v.rmax, v.rpower, v.steps
     info, means, reward, last_action, preview, prev_inv = v.info, v.means, v.reward, v.last, v.preview, v.prev_inv
@@ -663,7 +665,7 @@ def finish(idx, v, obs, flags):  # pragma: no cover - compiled
         Yc = view(Y, r0 * size, (size, nl))
         for q in range(ns):
             for lane in range(nl):
-                if not np.isfinite(Yc[z0 + q, lane]):
+                if not np.isfinite(Yc[z0 + q, lane]) and not (skip and not ok[r0 + lane]):
                     return False
     sq0 = ip[Ip.SQ0]
     nm = ip[Ip.NM]
@@ -712,6 +714,8 @@ def finish(idx, v, obs, flags):  # pragma: no cover - compiled
                     pw[lane] += Yc[f0 + s, lane] * Yc[q0 + s, lane]
         for lane in range(nl):
             r = r0 + lane
+            if skip and not ok[r]:
+                continue
             i = idx[r]
             g = group[i]
             if flags & WRITE_STATE:
@@ -892,8 +896,10 @@ def _periods(ints, state, tables, out, obs, h, rows):  # pragma: no cover - comp
         n_bad = begin(idx, a, v, v.Ml if thin else v.Mp, v.lean_cols if thin else v.cols, v.lblk if thin else v.pblk,
                       v.lcol if thin else v.pcol, v.lval if thin else v.pval, check)
         if n_bad != 0:
-            if n_bad > 0:
+            if n_bad > 0:  # the rows on the one-matrix path are finished; the others take the exact steps
                 ip[Ip.KROWS] += idx.shape[0] - n_bad
+                if n_bad < idx.shape[0] and not finish(idx, v, obs, flags | SKIP_BAD):
+                    return NON_FINITE
             return n_bad
         ip[Ip.KROWS] += idx.shape[0]
         if not finish(idx, v, obs, flags):
@@ -915,8 +921,9 @@ def run(ints, state, tables, out, obs):  # pragma: no cover - compiled
     With ``ip[Ip.LEAN]`` (the warm-up's periods before its last) the periods are lean: they compute only what
     the next period and the records read (the lean columns: the state, the end force, the contact and bump-stop
     checks, the seat acceleration), to the bit as the whole row has them, and no reward, info or observation.
-    Returns :func:`begin`'s code of the period that stopped (``ip[Ip.DONE]`` periods were completed before it),
-    or ``NON_FINITE``."""
+    Returns :func:`begin`'s code of the period that stopped (``ip[Ip.DONE]`` periods were completed before it; of
+    that period the rows on the one-matrix path are finished, unless none is: the others' rows are left for the
+    exact steps), or ``NON_FINITE``."""
     return _periods(ints, state, tables, out, obs, 0, False)
 
 
