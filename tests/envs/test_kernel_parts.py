@@ -5,7 +5,9 @@ share no row, no work space and no counter. So a vector env with ``num_threads=2
 lean periods run in parts too) and records its episodes as the same env with one thread, to the bit, also where
 some rows of a part take the exact physics steps (a rough road with bump stops), where the rows' parameter sets
 differ (randomization), and where a part is shorter than a chunk. Its rows at the parts' edges step as the single
-envs seeded ``seed + i`` (to rounding, as in ``test_kernel_lanes.py``), an independent check of the rows' places.
+envs seeded ``seed + i`` (to rounding, as in ``test_kernel_lanes.py``), an independent check of the rows' places;
+on the rough road, where a call's rows take both paths (the kernel finishes the one-matrix rows, the exact rows are
+finished alone afterwards), every row does, with one thread and with two.
 A bad action or a step past the road is refused before any part runs: no env changes. ``num_threads`` is checked.
 """
 
@@ -91,6 +93,34 @@ def test_the_rows_at_the_parts_edges_step_as_the_single_envs():
             o, r, *_ = single.step(a.astype(np.float32))
             np.testing.assert_allclose(obs[i], o, rtol=1e-6, atol=1e-7)  # float32 observations
             np.testing.assert_allclose(reward[i], r, rtol=1e-12, atol=1e-15)
+
+
+@pytest.mark.parametrize("threads", [1, pytest.param(2, marks=needs_two)])
+def test_rows_of_the_exact_steps_and_of_the_one_matrix_path_step_as_the_single_envs(threads):
+    """On the rough road, periods where some rows of a call (or part) take the exact steps: the kernel finishes the
+    others, the exact rows are finished alone afterwards; every row's observation, reward and info as the single
+    env's."""
+    vec = _vec(Q, threads, config=ROUGH)
+    vec.reset(seed=11)
+    core = vec.unwrapped.core
+    rng = np.random.default_rng(1)
+    actions = rng.uniform(-1.0, 1.0, (STEPS, *vec.action_space.shape))
+    rows0, got, mixed = core.kernel_rows, [], 0
+    for a in actions:
+        before = core.kernel_rows
+        obs, reward, _, _, info = vec.step(a.astype(np.float32))
+        mixed += 0 < core.kernel_rows - before < N
+        got.append((obs, reward, info["body_acceleration"], info["reward_terms"]["comfort"]))
+    assert mixed > 0 and core.kernel_rows - rows0 < N * STEPS  # some steps had rows of both kinds
+    for i in range(N):
+        single = gym.make(Q, config=ROUGH)
+        single.reset(seed=11 + i)
+        for (obs, reward, acc, comfort), a in zip(got, actions[:, i], strict=True):
+            o, r, _, _, inf = single.step(a.astype(np.float32))
+            np.testing.assert_allclose(obs[i], o, rtol=1e-6, atol=1e-7)
+            np.testing.assert_allclose([reward[i], acc[i], comfort[i]],
+                                       [r, inf["body_acceleration"], inf["reward_terms"]["comfort"]],
+                                       rtol=1e-9, atol=1e-12)
 
 
 @needs_two
