@@ -11,6 +11,8 @@ core with N = 1.
 from __future__ import annotations
 
 import dataclasses
+import functools
+import itertools
 from typing import Any
 
 import numpy as np
@@ -27,8 +29,9 @@ from .metrics import EpisodeRecorder
 from .observation import ObservationBuilder
 from .outputs import OutputLayout, actuator_samples, fast_matrix, sample_outputs
 from .reward import weight_vector
-from .scenario import check_road_size, iso_road_length, iso_road_tracks, realize
+from .scenario import check_options, check_road_size, iso_road_length, iso_road_tracks, realize
 from .signals import InfoReader
+from .threads import at_once
 
 #: The reset options: ISO 8608 class, road seed, speed (m/s) and vehicle field overrides (SI).
 RESET_OPTIONS = ("road_class", "road_seed", "speed", "vehicle")
@@ -39,6 +42,8 @@ _WARM_BLOCK = 128
 #: The fewest envs of a call split into parts (:func:`.kernels.run_parts`, with ``num_threads`` > 1): two whole
 #: chunks of rows (a part's rows start a chunk)
 PARTS_MIN = 2 * kernels.CHUNK
+#: The fewest episodes of a reset whose roads are made in parts on ``num_threads`` threads (:mod:`.threads`)
+REALIZE_PARTS_MIN = 16
 
 
 class SuspensionCore:
@@ -48,7 +53,8 @@ class SuspensionCore:
     ----------
     config : validated environment configuration
     num_envs : batch size
-    num_threads : the threads of a wide call (:func:`.kernels.run_parts`, :data:`PARTS_MIN`); 1: one
+    num_threads : the threads of a wide call (:func:`.kernels.run_parts`, :data:`PARTS_MIN` cars or more) and of a wide
+        reset's roads (:mod:`.threads`, :data:`REALIZE_PARTS_MIN` episodes or more); 1: one
     """
 
     def __init__(self, config: EnvConfig, num_envs: int, num_threads: int = 1) -> None:
@@ -274,8 +280,18 @@ class SuspensionCore:
         if sets > len(self._kb.physics):  # more parameter sets than the tables hold: their memory first
             self._check_tables(sets)
         # realize checks the options before it writes a road: a refused reset leaves the envs as they were
-        episodes = realize(self.config, [ph.vehicle for ph in physics], rngs, self.n_samples, self.n_warm,
-                           {k: v for k, v in opts.items() if k != "vehicle"}, self.zr, self.preview, idx)
+        vehicles, road_opts = [ph.vehicle for ph in physics], {k: v for k, v in opts.items() if k != "vehicle"}
+        parts = self.num_threads if len(idx) >= REALIZE_PARTS_MIN else 1
+        if parts == 1:
+            episodes = realize(self.config, vehicles, rngs, self.n_samples, self.n_warm, road_opts, self.zr,
+                               self.preview, idx)
+        else:  # the roads in parts on as many threads, the options checked for all of them first
+            check_options(self.config, vehicles, self.n_samples, road_opts)
+            cut = [len(idx) * t // parts for t in range(parts + 1)]
+            made = at_once([functools.partial(realize, self.config, vehicles[a:b], rngs[a:b], self.n_samples,
+                                              self.n_warm, road_opts, self.zr, self.preview, idx[a:b])
+                            for a, b in itertools.pairwise(cut)])
+            episodes = [ep for part in made for ep in part]
         for i, rng in zip(idx, rngs, strict=True):
             self.rngs[int(i)] = rng
         fleet.assign(idx, params, physics)

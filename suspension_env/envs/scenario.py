@@ -80,6 +80,35 @@ class Episode:
     events: tuple[dict[str, Any], ...] = ()  # the episode's event mappings (fixed, or drawn by the road's layout)
 
 
+def check_options(config: EnvConfig, vehicles: list[Vehicle], n_samples: int, options: dict[str, Any] | None
+                  ) -> tuple[float | None, str | None, int | None]:
+    """The reset ``options`` of :func:`realize` checked for the episodes of ``vehicles``: the speed (m/s; the road
+    it needs fits every episode), the ISO 8608 class and the road seed, each None where not given (``ValueError``,
+    ``TypeError`` naming the option)."""
+    opts = dict(options or {})
+    rc = config.road
+    speed_opt = opts.get("speed")
+    if speed_opt is not None:
+        speed_opt = check_speed("options['speed']", speed_opt)
+        longest = max(vehicles, key=lambda v: iso_road_length(config, v, speed_opt, n_samples))
+        check_road_size(config, longest, speed_opt, n_samples, "options['speed']")
+    class_opt, seed = None, None
+    if rc.kind == "iso8608":
+        class_opt = opts.get("road_class")
+        if class_opt is not None:
+            if not isinstance(class_opt, str) or class_opt.strip().upper() not in roads.ROAD_CLASSES:
+                raise ValueError(f"options['road_class'] must be an ISO 8608 class letter "
+                                 f"{', '.join(roads.ROAD_CLASSES)}, got {class_opt!r}")
+            class_opt = class_opt.strip().upper()
+        if opts.get("road_seed") is not None:
+            seed = check_int("options['road_seed']", opts["road_seed"], minimum=0)
+    else:
+        for key in ("road_class", "road_seed"):
+            if key in opts:
+                raise ValueError(f"options[{key!r}] applies to ISO 8608 roads; this env's road.kind is 'events'")
+    return speed_opt, class_opt, seed
+
+
 def realize(
     config: EnvConfig,
     vehicles: list[Vehicle],
@@ -106,27 +135,8 @@ def realize(
 
     ``options`` (evaluation): ``road_class`` (A-H), ``road_seed`` (int), ``speed`` (m/s), for every episode.
     """
-    opts = dict(options or {})
+    speed_opt, class_opt, seed = check_options(config, vehicles, n_samples, options)
     rc = config.road
-    speed_opt = opts.get("speed")
-    if speed_opt is not None:
-        speed_opt = check_speed("options['speed']", speed_opt)
-        longest = max(vehicles, key=lambda v: iso_road_length(config, v, speed_opt, n_samples))
-        check_road_size(config, longest, speed_opt, n_samples, "options['speed']")
-    class_opt, seed = None, None
-    if rc.kind == "iso8608":
-        class_opt = opts.get("road_class")
-        if class_opt is not None:
-            if not isinstance(class_opt, str) or class_opt.strip().upper() not in roads.ROAD_CLASSES:
-                raise ValueError(f"options['road_class'] must be an ISO 8608 class letter "
-                                 f"{', '.join(roads.ROAD_CLASSES)}, got {class_opt!r}")
-            class_opt = class_opt.strip().upper()
-        if opts.get("road_seed") is not None:
-            seed = check_int("options['road_seed']", opts["road_seed"], minimum=0)
-    else:
-        for key in ("road_class", "road_seed"):
-            if key in opts:
-                raise ValueError(f"options[{key!r}] applies to ISO 8608 roads; this env's road.kind is 'events'")
     dt = config.physics_dt
     lo, hi = rc.speed_range
     speeds, classes, road_rngs = [], [], []
@@ -179,5 +189,6 @@ def realize(
         if prev.size:
             pos = x0 + speed * tc[:, None, None] + offsets[None, :, None] + prev[None, None, :]
             preview_i[:] = wheel_heights(road, vehicle.tracks, pos, axis=1)
+    drawn: list[str | None] = [*classes] if classes else [None] * len(rngs)
     return [Episode(road=road, speed=speed, road_class=c, x0=x0, events=ev) for road, speed, c, x0, ev in
-            zip(episode_roads, speeds, classes or [None] * len(rngs), x0s, events, strict=True)]
+            zip(episode_roads, speeds, drawn, x0s, events, strict=True)]

@@ -47,6 +47,7 @@ from __future__ import annotations
 
 import functools
 import math
+import threading
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 from typing import Any, ClassVar
@@ -145,8 +146,12 @@ def road_bank(dx: float = 0.05, waviness: float = 2.0, n_min: float = N_MIN_DEFA
         ``validation.MAX_BYTES``.
     """
     width = None if track_width is None else as_positive("track_width", track_width, "m")
-    return _bank(as_positive("dx", dx, "m"), as_positive("waviness", waviness), as_positive("n_min", n_min, "cycles/m"),
-                 as_positive("n_max", n_max, "cycles/m"), width, coherence if width is not None else "isotropic")
+    with _MAKING:  # made once when several threads ask for it at once (a reset in parts, envs.threads)
+        return _bank(as_positive("dx", dx, "m"), as_positive("waviness", waviness), as_positive("n_min", n_min, "cycles/m"),
+                     as_positive("n_max", n_max, "cycles/m"), width, coherence if width is not None else "isotropic")
+
+
+_MAKING = threading.Lock()
 
 
 @functools.lru_cache(maxsize=_KEPT)
