@@ -7,9 +7,10 @@ interleaved, medians over ``--repeats``, their ratio and the 20 ms target (issue
 of each, split into the road making (the synthesis function), the heights under the wheels
 (``sample_moving``), the 2 s warm-up (``SuspensionCore._warm_up``), the generators made from the seeds
 (Gymnasium's ``np_random``) and the rest; and the bank's one-time synthesis per process. The machine is
-shared: the load average is printed with the figures.
+shared: the load average is printed with the figures. ``--threads 2``: the envs' ``num_threads`` (the roads and the
+warm-up in two parts at once; the profile's parts then count the calling thread's share only).
 
-Run: ``.venv/bin/python benchmarks/reset_cost.py [--repeats 5] [--cars 1024]``.
+Run: ``.venv/bin/python benchmarks/reset_cost.py [--repeats 5] [--cars 1024] [--threads 1]``.
 """
 
 from __future__ import annotations
@@ -40,8 +41,8 @@ PARTS = {
 }
 
 
-def make(kind: str, synthesis: str, cars: int) -> gym.vector.VectorEnv:
-    env = gym.make_vec(ENVS[kind], num_envs=cars, vectorization_mode="vector_entry_point",
+def make(kind: str, synthesis: str, cars: int, threads: int = 1) -> gym.vector.VectorEnv:
+    env = gym.make_vec(ENVS[kind], num_envs=cars, vectorization_mode="vector_entry_point", num_threads=threads,
                        config={"road": {"synthesis": synthesis}})
     env.reset(seed=0)  # compiles, allocates, builds the bank
     return env
@@ -75,10 +76,11 @@ def main() -> None:
     ap.add_argument("--repeats", type=int, default=5, help="timed resets per env (default: %(default)s)")
     ap.add_argument("--cars", type=int, default=1024, help="cars N of each vector env (default: %(default)s)")
     ap.add_argument("--kinds", default="quarter,half,full", help="vehicles, comma-separated (default: %(default)s)")
+    ap.add_argument("--threads", type=int, default=1, help="the vector envs' num_threads (default: %(default)s)")
     args = ap.parse_args()
     kinds = args.kinds.split(",")
-    if args.repeats < 1 or args.cars < 1 or not set(kinds) <= set(ENVS):
-        ap.error(f"--repeats and --cars must be >= 1, --kinds from {list(ENVS)}")
+    if args.repeats < 1 or args.cars < 1 or args.threads < 1 or not set(kinds) <= set(ENVS):
+        ap.error(f"--repeats, --cars and --threads must be >= 1, --kinds from {list(ENVS)}")
 
     _bank.cache_clear()
     t = time.perf_counter()
@@ -92,12 +94,12 @@ def main() -> None:
     print(f"the bank, once per process: {1e3 * single:.0f} ms single-track ({size:.0f} MB), "
           f"{1e3 * pair:.0f} ms a pair bank of one track width; load average {os.getloadavg()[0]:.1f}")
 
-    print(f"\nreset(seed) of the native vector env, N = {args.cars}, median of {args.repeats} interleaved "
-          f"(target {1e3 * TARGET:.0f} ms)")
+    print(f"\nreset(seed) of the native vector env, N = {args.cars}, num_threads = {args.threads}, median of "
+          f"{args.repeats} interleaved (target {1e3 * TARGET:.0f} ms)")
     print(f"{'vehicle':<8s} {'synthesis':<9s} {'reset':>9s} {'a car':>9s} {'speed-up':>8s} {'no seed':>9s}   "
           + " ".join(f"{p:>8s}" for p in (*PARTS, "rest")) + "   load   (the parts: ms of one cProfile'd reset)")
     for kind in kinds:
-        envs = {s: make(kind, s, args.cars) for s in SYNTHESES}
+        envs = {s: make(kind, s, args.cars, args.threads) for s in SYNTHESES}
         runs: dict[str, list[float]] = {s: [] for s in SYNTHESES}
         unseeded: dict[str, list[float]] = {s: [] for s in SYNTHESES}
         for r in range(args.repeats):
