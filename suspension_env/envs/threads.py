@@ -13,7 +13,7 @@ from collections.abc import Callable
 from concurrent.futures import Future, ThreadPoolExecutor
 from typing import TypeVar
 
-T = TypeVar("T")
+_T = TypeVar("_T")
 _POOL: ThreadPoolExecutor | None = None
 _POOL_LOCK = threading.Lock()
 
@@ -30,10 +30,10 @@ def _pool() -> ThreadPoolExecutor:
         return _POOL
 
 
-def at_once(calls: list[Callable[[], T]]) -> list[T]:
+def at_once(calls: list[Callable[[], _T]]) -> list[_T]:
     """The results of ``calls``, run at once: the first in this thread, the others on the pool. Every call has
     ended when this returns or raises (the first call's exception, else the first other one's)."""
-    futures: list[Future[T]] = [_pool().submit(c) for c in calls[1:]]
+    futures: list[Future[_T]] = [_pool().submit(c) for c in calls[1:]]
     try:
         first = calls[0]()
     finally:

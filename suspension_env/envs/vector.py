@@ -30,7 +30,9 @@ class SuspensionVectorEnv(ObservationLayout, VectorEnv):
     ``num_threads`` (default 1, at most Numba's pool, ``NUMBA_NUM_THREADS``): the threads of a wide step. With 2 or
     more, a call on :data:`~suspension_env.envs.core.PARTS_MIN` or more cars (a step, a reset's warm-up) runs in
     that many parts at once (:func:`~suspension_env.envs.kernels.run_parts`); each car's results are the same to the
-    bit. On a machine whose other cores are busy a part waits for its thread: one thread is then faster.
+    bit. On a machine whose other cores are busy a part waits for its thread: one thread is then faster. The parts
+    run on Numba's threading layer (OpenMP or TBB where available; with its built-in ``workqueue`` layer, which is
+    not thread-safe, two Python threads must not step such envs at the same time).
     """
 
     metadata = {"render_modes": [], "autoreset_mode": AutoresetMode.NEXT_STEP}
