@@ -27,12 +27,14 @@ from .half_car import HALF_CAR_DEFAULTS
 class SuspensionVectorEnv(ObservationLayout, VectorEnv):
     """Batched suspension env; see :class:`~suspension_env.envs.QuarterCarEnv` for spaces and reward.
 
-    ``num_threads`` (default 1, at most Numba's pool, ``NUMBA_NUM_THREADS``): the threads of a wide step. With 2 or
-    more, a call on :data:`~suspension_env.envs.core.PARTS_MIN` or more cars (a step, a reset's warm-up) runs in
-    that many parts at once (:func:`~suspension_env.envs.kernels.run_parts`); each car's results are the same to the
-    bit. On a machine whose other cores are busy a part waits for its thread: one thread is then faster. The parts
-    run on Numba's threading layer (OpenMP or TBB where available; with its built-in ``workqueue`` layer, which is
-    not thread-safe, two Python threads must not step such envs at the same time).
+    ``num_threads`` (default 1, at most Numba's pool, ``NUMBA_NUM_THREADS``): the threads of a wide step and reset.
+    With 2 or more, a call on :data:`~suspension_env.envs.core.PARTS_MIN` or more cars (a step, a reset's warm-up)
+    runs in that many parts at once (:func:`~suspension_env.envs.kernels.run_parts`), and a reset of
+    :data:`~suspension_env.envs.core.REALIZE_PARTS_MIN` or more episodes makes their roads in parts
+    (:mod:`~suspension_env.envs.threads`); each car's results are the same to the bit. On a machine whose other
+    cores are busy a part waits for its thread (measured with a busy loop on the other core of two: half the
+    one-thread rate). The parts run on Numba's threading layer (OpenMP or TBB where available; with its built-in
+    ``workqueue`` layer, which is not thread-safe, two Python threads must not step such envs at the same time).
     """
 
     metadata = {"render_modes": [], "autoreset_mode": AutoresetMode.NEXT_STEP}
