@@ -15,6 +15,7 @@ import functools
 import itertools
 from typing import Any
 
+import numba
 import numpy as np
 
 from ..models import Physics, VehicleParams, augmented_model, build_model
@@ -42,6 +43,9 @@ _WARM_BLOCK = 128
 #: The fewest envs of a call split into parts (:func:`.kernels.run_parts`, with ``num_threads`` > 1): two whole
 #: chunks of rows (a part's rows start a chunk)
 PARTS_MIN = 2 * kernels.CHUNK
+#: Parts of such a call per thread (each of whole chunks): a part that stops early for the exact steps leaves its
+#: thread to its next part, and the stopped parts go on together (:meth:`SuspensionCore._after`)
+PARTS_PER_THREAD = 8
 #: The fewest episodes of a reset whose roads are made in parts on ``num_threads`` threads (:mod:`.threads`)
 REALIZE_PARTS_MIN = 16
 
@@ -147,7 +151,8 @@ class SuspensionCore:
             arrays={"k": self.k, "pattern": self.pattern, "steps": rec.steps, "z": self.z, "force": self.force,
                     "command": self.command, "last": self.last_action, "zr": self.zr, "preview": self.preview,
                     "seat": rec.seat, "means": rec.means, "maxima": rec.maxima, "power": rec.power},
-            parts=self.num_threads if self.num_envs >= PARTS_MIN else 1)
+            parts=self.num_threads * PARTS_PER_THREAD if self.num_threads > 1 and self.num_envs >= PARTS_MIN else 1,
+            threads=self.num_threads)
         v = kb.views
         self.k, self.pattern, rec.steps = v["k"], v["pattern"], v["steps"]
         self.z, self.force, self.command, self.last_action = v["z"], v["force"], v["command"], v["last"]
@@ -340,11 +345,12 @@ class SuspensionCore:
         periods = self.n_warm // self.K
         n, b = len(idx), 0
         if periods > 1 and self.fast_path and not self.semi_active:
-            while b + _WARM_BLOCK < n:
+            block = _WARM_BLOCK if self._kb.parts == 1 else n  # in parts: all together (the parts are its blocks)
+            while b + block < n:
                 rows = self.kernel_rows
-                self._advance(idx[b : b + _WARM_BLOCK], passive[b : b + _WARM_BLOCK], repeat=periods - 1, lean=True)
-                b += _WARM_BLOCK
-                if self.kernel_rows - rows < _WARM_BLOCK * (periods - 1):
+                self._advance(idx[b : b + block], passive[b : b + block], repeat=periods - 1, lean=True)
+                b += block
+                if self.kernel_rows - rows < block * (periods - 1):
                     break
         if periods > 1 and b < n:
             self._advance(idx[b:], passive[b:], repeat=periods - 1, lean=True)
@@ -452,20 +458,29 @@ class SuspensionCore:
         out = kb.new_out(n)
         kb.call(idx, a)
         parts = kb.parts > 1 and n >= PARTS_MIN
-        run = kernels.run_parts if parts else kernels.run
         if action is None or repeat != 1:
             ip = self._ip
             ip[kernels.Ip.CHECK], ip[kernels.Ip.REPEAT], ip[kernels.Ip.LEAN] = action is not None, repeat, lean
             try:
-                code = run(kb.I, kb.F, kb.G, out, self._obs)
+                code = self._run_parts(out) if parts else kernels.run(kb.I, kb.F, kb.G, out, self._obs)
             finally:
                 ip[kernels.Ip.CHECK], ip[kernels.Ip.REPEAT], ip[kernels.Ip.LEAN] = 1, 1, 0
         else:
-            code = run(kb.I, kb.F, kb.G, out, self._obs)
+            code = self._run_parts(out) if parts else kernels.run(kb.I, kb.F, kb.G, out, self._obs)
         if code:
             self._after(code, idx, a, action, repeat, out, lean, parts)
         else:
             self._out, self._out_n, self._signal_dict = out, n, None
+
+    def _run_parts(self, out: np.ndarray) -> int:
+        """:func:`.kernels.run_parts` of the call in the kernels' buffers on ``num_threads`` of Numba's threads (the
+        calling thread's count of Numba's threads set for the call, then set back)."""
+        kb, threads = self._kb, numba.get_num_threads()
+        numba.set_num_threads(self.num_threads)
+        try:
+            return int(kernels.run_parts(kb.I, kb.F, kb.G, out, self._obs))
+        finally:
+            numba.set_num_threads(threads)
 
     def _after(self, code: int, idx: np.ndarray, a: np.ndarray, action: Any, repeat: int, out: np.ndarray,
                lean: bool = False, parts: bool = False) -> None:
@@ -492,32 +507,33 @@ class SuspensionCore:
         K = self.K
         flags = (self._flags | kernels.LEAN) if lean else self._flags
         ok, target, prev = self._view("ok"), self._view("target"), self._view("prev")
-        for _, lo, m, _ in stopped:
-            bad = lo + np.flatnonzero(ok[lo : lo + m] == 0.0)
-            ii = idx[bad]
-            zr = self.zr[ii[:, None], (self.n_warm + self.k[ii] * K)[:, None] + self._ar]  # (n_bad, K+1, nc)
-            tb, pb = target[bad], prev[bad]
-            Y = np.empty((len(bad), self.layout.size))
-            for phys, rows in self.fleet.groups(ii):
-                Y[rows] = self._slow(phys, ii[rows], rows, tb, pb, zr)
-            self._set_y(bad, Y)
-            if len(bad) == m:  # no row of the call (or part) was finished: all of them here
-                self._finish(idx, flags, lo, m)
-            else:  # the kernel finished the others (kernels.SKIP_BAD)
-                self._finish_rows(idx, bad, Y, flags)
-        for _, lo, m, done in stopped:  # the periods left (the warm-up's), once every stopped row is finished
-            if repeat > done + 1:
-                self._advance(idx[lo : lo + m], a[lo : lo + m], action, repeat - done - 1, lean)
+        # the rows of the exact steps, of every stopped part together (each row's steps and finish are its own)
+        bad = np.concatenate([lo + np.flatnonzero(ok[lo : lo + m] == 0.0) for _, lo, m, _ in stopped])
+        ii = idx[bad]
+        zr = self.zr[ii[:, None], (self.n_warm + self.k[ii] * K)[:, None] + self._ar]  # (n_bad, K+1, nc)
+        tb, pb = target[bad], prev[bad]
+        Y = np.empty((len(bad), self.layout.size))
+        for phys, rows in self.fleet.groups(ii):
+            Y[rows] = self._slow(phys, ii[rows], rows, tb, pb, zr)
+        self._set_y(bad, Y)
+        if len(bad) == n:  # no row of the call was finished: all of them here
+            self._finish(idx, flags)
+        else:  # the kernel finished the others (kernels.SKIP_BAD)
+            self._finish_rows(idx, bad, Y, flags)
+        # the periods left (the warm-up's), once every stopped row is finished: the rows of all the stopped parts
+        # together (in parts again where they are enough), as many periods as the fewest left, until none is left
+        left = [(lo, m, repeat - done - 1) for _, lo, m, done in stopped if repeat > done + 1]
+        while left:
+            most = min(r for *_, r in left)
+            rows = np.concatenate([np.arange(lo, lo + m) for lo, m, _ in left])
+            self._advance(idx[rows], a[rows], action, most, lean)
+            left = [(lo, m, r - most) for lo, m, r in left if r > most]
 
-    def _finish(self, idx: np.ndarray, flags: int, row0: int = 0, rows: int | None = None) -> None:
-        """:func:`.kernels.finish` on the output rows of the last call (rewards, signals, records) of envs ``idx``,
-        or on its ``rows`` rows from ``row0`` (a part of :func:`.kernels.run_parts`)."""
+    def _finish(self, idx: np.ndarray, flags: int) -> None:
+        """:func:`.kernels.finish` on the output rows of the last call (rewards, signals, records) of envs ``idx``."""
         ip, kb = self._ip, self._kb
         ip[kernels.Ip.FLAGS] = flags
-        if rows is None:
-            kb.call(idx, None)
-        else:
-            kb.call(idx[row0 : row0 + rows], None, row0, len(idx))
+        kb.call(idx, None)
         try:
             good = kernels.run_finish(kb.I, kb.F, kb.G, self._out, self._obs)
         finally:

@@ -49,13 +49,14 @@ class KernelBuffers:
     weights : the reward weights;  prev_inv : the preview channels' inverse scales
     info_blocks : the compact info row's blocks (:func:`.kernels.info_layout`)
     arrays : the initial per-env arrays, by the names of :data:`INT_ARRAYS` (but ``group``) and :data:`STATE_ARRAYS`
-    parts : the parts of a wide call (:func:`.kernels.run_parts`): the integer arena holds a header per part, and a
-        call's output buffer a work space per part
+    parts : the parts of a wide call (:func:`.kernels.run_parts`): the integer arena holds a header per part
+    threads : the threads that run them: a call's output buffer holds a work space per thread
     """
 
     def __init__(self, layout: OutputLayout, *, mode: int, n_warm: int, n_ctrl: int, stops: bool, n_preview: int,
                  averaging: np.ndarray, floats: dict[kernels.Fp, float], weights: np.ndarray, prev_inv: np.ndarray,
-                 info_blocks: dict[str, slice], arrays: dict[str, np.ndarray], parts: int = 1) -> None:
+                 info_blocks: dict[str, slice], arrays: dict[str, np.ndarray], parts: int = 1, threads: int = 1
+                 ) -> None:
         L, K, nc = layout, layout.K, layout.nc
         self.layout = layout
         N = arrays["z"].shape[0]
@@ -71,7 +72,7 @@ class KernelBuffers:
             Ip.N: N, Ip.NZR: arrays["zr"].shape[1], Ip.NSEAT: arrays["seat"].shape[1],
             Ip.NPVS: arrays["preview"].shape[1], Ip.NM: averaging.shape[1], Ip.MIN: self.inputs,
             Ip.NINFO: info_blocks["end"].stop, Ip.CHECK: 1, Ip.REPEAT: 1, Ip.NOUT: N, Ip.NPARTS: parts,
-            Ip.WORKSIZE: work,
+            Ip.NTHREADS: threads, Ip.WORKSIZE: work,
             **{slot: info_blocks[name].start for name, slot in INFO_SLOTS.items()},
         }
         for slot, val in values.items():
@@ -120,7 +121,7 @@ class KernelBuffers:
         self.physics: list[Physics] = []
         self._widths = {"Y": L.size, "target": nc, "prev": nc, "clipped": nc, "ok": 1, "info": int(ip[Ip.NINFO]),
                         "means": averaging.shape[1], "reward": 1,
-                        "work": work * parts}
+                        "work": work * threads}
         self._offsets: dict[int, dict[str, tuple[int, int]]] = {}
 
     @property
@@ -129,17 +130,17 @@ class KernelBuffers:
         L = self.layout
         return L.n_state + 2 * L.nc + (L.K + 1) * L.nc + 1
 
-    def call(self, idx: np.ndarray, a: np.ndarray | None, row0: int = 0, n_out: int | None = None) -> None:
+    def call(self, idx: np.ndarray, a: np.ndarray | None) -> None:
         """Make the envs ``idx`` (int64) and their actions ``a`` (``(len(idx), nc)`` float64; None: the actions
         already written) those of the next kernel call (:func:`.kernels.run`, :func:`.kernels.run_parts`,
-        :func:`.kernels.run_finish`): rows ``row0 ..`` (a multiple of :data:`.kernels.CHUNK`) of an output buffer
-        of ``n_out`` rows (default: ``len(idx)``, the call's own buffer)."""
+        :func:`.kernels.run_finish`), on an output buffer of their rows (``ROW0`` 0, ``NOUT`` their number: a part's
+        header of :func:`.kernels.run_parts` sets its own)."""
         n = len(idx)
         ip = self.ip
-        self._idx[row0 : row0 + n] = idx
-        ip[Ip.NIDX], ip[Ip.ROW0], ip[Ip.NOUT] = n, row0, n if n_out is None else n_out
+        self._idx[:n] = idx
+        ip[Ip.NIDX], ip[Ip.ROW0], ip[Ip.NOUT] = n, 0, n
         if a is not None:
-            self.actions[row0 : row0 + n] = a
+            self.actions[:n] = a
 
     def offsets(self, n: int) -> dict[str, tuple[int, int]]:
         """(start, width) of each block of :data:`.kernels.OUT_BLOCKS` in the output buffer of a call on ``n``

@@ -29,7 +29,7 @@ from enum import IntEnum, auto
 from typing import Any
 
 import numpy as np
-from numba import prange
+from numba import get_thread_id, prange
 
 from ..jit import jit as _jit
 from ..jit import prefetch, view
@@ -263,8 +263,10 @@ class Ip(IntEnum):
     ROW0 = auto()
     NOUT = auto()
     O_WORK = auto()
-    # run_parts: the number of parts, the size of a part's work space, and (in each part's header) the part's code
+    # run_parts: the number of parts, of threads, the size of a thread's work space, and (in each part's header) the
+    # part's code
     NPARTS = auto()
+    NTHREADS = auto()
     WORKSIZE = auto()
     CODE = auto()
     # offsets in the integer arena: the indices of the call's envs (N), the per-env integers (N each)
@@ -936,15 +938,18 @@ def run_at(ints, state, tables, out, obs, h):  # pragma: no cover - compiled
 
 @_jit(parallel=True)
 def run_parts(ints, state, tables, out, obs):  # pragma: no cover - compiled
-    """:func:`run` of the call in ``ip`` (header 0) as ``ip[Ip.NPARTS]`` parts run at once on Numba's threads: part
-    ``t`` takes the call's rows ``t * m .. (t + 1) * m`` (``m`` the rows over the parts, rounded up to whole chunks,
-    so each part's rows are whole chunks of the call's output rows but the last), with a header of its own at
-    ``ints[(t + 1) * N_IP]`` (its rows, its work space in the buffer's work block of ``NPARTS`` work spaces of
-    ``WORKSIZE``, its counters) and its code in its ``CODE`` slot. Each car's period is the same whichever part runs
-    it: the parts share no row, no work space and no counter, only the tables they read. The action checks run on
-    every row before any part (an error leaves every env as it was). Returns ``BAD_ACTION`` or ``PAST_ROAD``, 1
-    where some part stopped (its code and its ``DONE``: its header), or ``OK_DONE``; the one-matrix rows of every
-    part are counted in header 0's ``KROWS``."""
+    """:func:`run` of the call in ``ip`` (header 0) as ``ip[Ip.NPARTS]`` parts on ``ip[Ip.NTHREADS]`` of Numba's
+    threads (the caller sets Numba's thread count to it: ``numba.set_num_threads`` here would keep the function out of
+    the cache; each thread a contiguous run of the parts, one after the other: a part that stops early, for the exact
+    steps, leaves its thread to the next): part ``t`` takes the call's rows ``t * m .. (t + 1) * m`` (``m`` the rows
+    over the parts, rounded up to whole chunks, so each part's rows are whole chunks of the call's output rows but
+    the last; parts past the rows take none), with a header of its own at ``ints[(t + 1) * N_IP]`` (its rows, the
+    work space of its thread in the buffer's work block of ``NTHREADS`` work spaces of ``WORKSIZE``, its counters)
+    and its code in its ``CODE`` slot. Each car's period is the same whichever part runs it: the parts share no row
+    and no counter, the threads no work space, only the tables they read. The action checks run on every row before
+    any part (an error leaves every env as it was). Returns ``BAD_ACTION`` or ``PAST_ROAD``, 1 where some part
+    stopped (its code and its ``DONE``: its header), or ``OK_DONE``; the one-matrix rows of every part are counted in
+    header 0's ``KROWS``."""
     ip = view(ints, 0, (N_IP,))
     n, parts = ip[Ip.NIDX], ip[Ip.NPARTS]
     if ip[Ip.CHECK] != 0:
@@ -960,7 +965,6 @@ def run_parts(ints, state, tables, out, obs):  # pragma: no cover - compiled
         lo = min(t * m, n)
         ints[h + Ip.ROW0] = ip[Ip.ROW0] + lo
         ints[h + Ip.NIDX] = min(lo + m, n) - lo
-        ints[h + Ip.O_WORK] = t * ip[Ip.WORKSIZE]
         ints[h + Ip.KROWS] = 0
         ints[h + Ip.CHECK] = 0
         ints[h + Ip.CODE] = OK_DONE
@@ -968,6 +972,7 @@ def run_parts(ints, state, tables, out, obs):  # pragma: no cover - compiled
     for t in prange(parts):
         h = (t + 1) * N_IP
         if ints[h + Ip.NIDX] > 0:
+            ints[h + Ip.O_WORK] = get_thread_id() * ip[Ip.WORKSIZE]
             ints[h + Ip.CODE] = run_at(ints, state, tables, out, obs, h)
     code = OK_DONE
     for t in range(parts):

@@ -88,8 +88,8 @@ class QuarterCarEnv(SuspensionEnv):
     Unknown keys raise ``ValueError`` naming them. The native vector env,
     ``gym.make_vec("suspension_env/QuarterCar-v0", num_envs=N, vectorization_mode="vector_entry_point",
     num_threads=1, **kwargs)``, also takes ``num_threads``: with 2 or more (up to Numba's pool,
-    ``NUMBA_NUM_THREADS``), each call of 128 or more cars runs in that many parts at once on Numba's threads,
-    with the same results to the bit.
+    ``NUMBA_NUM_THREADS``), each call of 128 or more cars runs in parts on that many of Numba's threads, with the
+    same results to the bit.
 
     ## Rendering
 

@@ -29,7 +29,7 @@ class SuspensionVectorEnv(ObservationLayout, VectorEnv):
 
     ``num_threads`` (default 1, at most Numba's pool, ``NUMBA_NUM_THREADS``): the threads of a wide step and reset.
     With 2 or more, a call on :data:`~suspension_env.envs.core.PARTS_MIN` or more cars (a step, a reset's warm-up)
-    runs in that many parts at once (:func:`~suspension_env.envs.kernels.run_parts`), and a reset of
+    runs in parts on that many threads (:func:`~suspension_env.envs.kernels.run_parts`), and a reset of
     :data:`~suspension_env.envs.core.REALIZE_PARTS_MIN` or more episodes makes their roads in parts
     (:mod:`~suspension_env.envs.threads`); each car's results are the same to the bit. On a machine whose other
     cores are busy a part waits for its thread (measured with a busy loop on the other core of two: half the

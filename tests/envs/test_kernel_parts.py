@@ -71,9 +71,12 @@ def test_two_threads_step_and_reset_as_one(env_id, kw):
     for g, w in zip(got, want, strict=True):
         np.testing.assert_array_equal(g, w)
     core = two.unwrapped.core
-    # the last step ran in two parts: the second from row 2 * CHUNK (the rows over the parts, in whole chunks)
-    part2 = core._kb.I[2 * kernels.N_IP :][: kernels.N_IP]
-    assert (part2[kernels.Ip.ROW0], part2[kernels.Ip.NIDX]) == (2 * kernels.CHUNK, N - 2 * kernels.CHUNK)
+    # the last step ran in parts of a chunk each (the rows over the parts, rounded up to whole chunks): the third
+    # part from row 2 * CHUNK, its 7 rows; the parts after it took none
+    heads = [core._kb.I[(t + 1) * kernels.N_IP :][: kernels.N_IP] for t in range(core._kb.parts)]
+    assert [(h[kernels.Ip.ROW0], h[kernels.Ip.NIDX]) for h in heads[:3]] == [
+        (0, kernels.CHUNK), (kernels.CHUNK, kernels.CHUNK), (2 * kernels.CHUNK, N - 2 * kernels.CHUNK)]
+    assert all(h[kernels.Ip.NIDX] == 0 for h in heads[3:])
     assert core.kernel_rows == one.unwrapped.core.kernel_rows
     if kw.get("config") is ROUGH:  # some periods took the exact steps
         assert core.kernel_rows < N * (STEPS + core.n_warm // core.K)
