@@ -339,18 +339,17 @@ class SuspensionCore:
         """The warm-up of envs ``idx``: the passive car on its road for ``n_warm`` samples. The periods before the
         last are lean (:func:`.kernels.run`), in blocks of :data:`_WARM_BLOCK` envs while they take the one-matrix
         path (a block's road and records stay in cache from one period to the next), the envs left together
-        from the first block that takes an exact step (each such period is a call from Python); the last period
-        gives every env's whole output."""
+        from the first block that takes an exact step (each such period is a call from Python); in parts
+        (``num_threads`` > 1) one call, whose parts are its blocks; the last period gives every env's whole output."""
         passive = self._passive_action(idx)
         periods = self.n_warm // self.K
         n, b = len(idx), 0
-        if periods > 1 and self.fast_path and not self.semi_active:
-            block = _WARM_BLOCK if self._kb.parts == 1 else n  # in parts: all together (the parts are its blocks)
-            while b + block < n:
+        if periods > 1 and self.fast_path and not self.semi_active and self._kb.parts == 1:  # in parts: one call
+            while b + _WARM_BLOCK < n:
                 rows = self.kernel_rows
-                self._advance(idx[b : b + block], passive[b : b + block], repeat=periods - 1, lean=True)
-                b += block
-                if self.kernel_rows - rows < block * (periods - 1):
+                self._advance(idx[b : b + _WARM_BLOCK], passive[b : b + _WARM_BLOCK], repeat=periods - 1, lean=True)
+                b += _WARM_BLOCK
+                if self.kernel_rows - rows < _WARM_BLOCK * (periods - 1):
                     break
         if periods > 1 and b < n:
             self._advance(idx[b:], passive[b:], repeat=periods - 1, lean=True)

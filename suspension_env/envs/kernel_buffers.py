@@ -71,7 +71,7 @@ class KernelBuffers:
             Ip.SIZE: L.size, Ip.NCH: L.n_channels, Ip.NT: len(REWARD_TERMS), Ip.NPREV: n_preview,
             Ip.N: N, Ip.NZR: arrays["zr"].shape[1], Ip.NSEAT: arrays["seat"].shape[1],
             Ip.NPVS: arrays["preview"].shape[1], Ip.NM: averaging.shape[1], Ip.MIN: self.inputs,
-            Ip.NINFO: info_blocks["end"].stop, Ip.CHECK: 1, Ip.REPEAT: 1, Ip.NOUT: N, Ip.NPARTS: parts,
+            Ip.NINFO: info_blocks["end"].stop, Ip.CHECK: 1, Ip.REPEAT: 1, Ip.NPARTS: parts,
             Ip.NTHREADS: threads, Ip.WORKSIZE: work,
             **{slot: info_blocks[name].start for name, slot in INFO_SLOTS.items()},
         }
@@ -133,12 +133,10 @@ class KernelBuffers:
     def call(self, idx: np.ndarray, a: np.ndarray | None) -> None:
         """Make the envs ``idx`` (int64) and their actions ``a`` (``(len(idx), nc)`` float64; None: the actions
         already written) those of the next kernel call (:func:`.kernels.run`, :func:`.kernels.run_parts`,
-        :func:`.kernels.run_finish`), on an output buffer of their rows (``ROW0`` 0, ``NOUT`` their number: a part's
-        header of :func:`.kernels.run_parts` sets its own)."""
+        :func:`.kernels.run_finish`)."""
         n = len(idx)
-        ip = self.ip
         self._idx[:n] = idx
-        ip[Ip.NIDX], ip[Ip.ROW0], ip[Ip.NOUT] = n, 0, n
+        self.ip[Ip.NIDX] = n
         if a is not None:
             self.actions[:n] = a
 

@@ -258,8 +258,9 @@ class Ip(IntEnum):
     FLAGS = auto()
     REPEAT = auto()
     NIDX = auto()
-    # the call's rows among those of its output buffer: the first (a multiple of CHUNK) and the buffer's rows (its
-    # layout, out_offsets); the offset of the call's work space in the buffer's work block (run_parts: one per part)
+    # a part's rows among those of the call's output buffer (run_parts, which writes them in each part's header):
+    # the first (a multiple of CHUNK) and the buffer's rows (its layout, out_offsets); the offset of the work space
+    # of the part's thread in the buffer's work block
     ROW0 = auto()
     NOUT = auto()
     O_WORK = auto()
@@ -808,10 +809,10 @@ def finish(idx, v, obs, flags):  # pragma: no cover - compiled
 @_jit(inline="always")
 def _arenas(ints, state, tables, out, h, rows):  # pragma: no cover - compiled
     """The kernels' arrays (:data:`Arenas`) as views of the packed buffers (offsets and sizes in the :data:`N_IP`
-    integers ``ip`` at ``ints[h]``: the call's header, 0, or a part's of :func:`run_parts`). The call's rows are rows
-    ``ROW0 .. ROW0 + NIDX`` of the ``NOUT`` rows of ``out`` where ``rows`` (a constant: without, the call's rows are
-    all of them, ``ROW0`` 0 and ``NOUT`` ``NIDX``, which saves 4-5 % of the single env's call, measured): its envs,
-    actions and output blocks are those rows'.
+    integers ``ip`` at ``ints[h]``: the call's header, 0, or a part's of :func:`run_parts`). With ``rows`` (a
+    constant: a part's) the call's rows are rows ``ROW0 .. ROW0 + NIDX`` of the ``NOUT`` rows of ``out``, its envs,
+    actions and output blocks those rows', its work space at ``O_WORK`` in the work block; without (the call's own
+    header), all of them (compiled without the offsets, which cost the single env's call 4-11 %, measured).
     Every array is a :func:`~suspension_env.jit.view`, which holds no reference: a slice (``ints[a:b]``) holds one,
     and each function its fields are handed to (inlined) takes and drops it, an atomic count each way (with the 22
     slices this made before, 14 % of a single quarter car's kernel call: 2023 -> 1738 ns, measured)."""
@@ -963,8 +964,9 @@ def run_parts(ints, state, tables, out, obs):  # pragma: no cover - compiled
         for q in range(N_IP):
             ints[h + q] = ip[q]
         lo = min(t * m, n)
-        ints[h + Ip.ROW0] = ip[Ip.ROW0] + lo
+        ints[h + Ip.ROW0] = lo
         ints[h + Ip.NIDX] = min(lo + m, n) - lo
+        ints[h + Ip.NOUT] = n
         ints[h + Ip.KROWS] = 0
         ints[h + Ip.CHECK] = 0
         ints[h + Ip.CODE] = OK_DONE
@@ -987,7 +989,7 @@ def run_parts(ints, state, tables, out, obs):  # pragma: no cover - compiled
 def run_finish(ints, state, tables, out, obs):  # pragma: no cover - compiled
     """:func:`finish` of the envs ``idx`` of :func:`run` on the packed buffers, from the output rows ``Y`` already
     in ``out``."""
-    v = _arenas(ints, state, tables, out, 0, True)
+    v = _arenas(ints, state, tables, out, 0, False)
     return finish(v.idx, v, obs, v.ip[Ip.FLAGS])
 
 
