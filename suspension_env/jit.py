@@ -4,6 +4,13 @@
 Used by the compiled control period (:mod:`suspension_env.envs.kernels`) and the compiled exact physics
 steps (:mod:`suspension_env.models.exact`). With ``NUMBA_DISABLE_JIT=1`` the functions run as plain Python
 (slow, for debugging).
+
+Numba's on-disk cache knows a compiled function's own file only: its index is dropped when that file's time
+stamp or size changes, and otherwise holds whatever the function inlined from other files when it was
+compiled (this file's decorator and intrinsics, another module's compiled functions). So every module that
+compiles with :func:`jit` names those files in ``_COMPILED_WITH``, each with a digest of its text (the first 16
+hex digits of the SHA-256 of its bytes, line ends as ``\n``): a change there must change the module too, and
+``tests/test_jit.py`` fails, giving the new digests, until it does.
 """
 
 from __future__ import annotations

@@ -34,6 +34,9 @@ from numba import get_thread_id, prange
 from ..jit import jit as _jit
 from ..jit import prefetch, view
 
+#: The files this module's compiled code inlines, with their digests (Numba's cache: suspension_env.jit)
+_COMPILED_WITH = {"jit.py": "8e02e8a4bc298033"}
+
 
 def pack(arrays: list[tuple[str, np.ndarray]], dtype: type = np.float64) -> tuple[np.ndarray, dict[str, np.ndarray],
                                                                                     dict[str, int]]:

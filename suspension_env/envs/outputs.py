@@ -17,6 +17,9 @@ import numpy as np
 from ..jit import jit
 from ..models.exact import state_force, tire_force, tire_penetration
 
+#: The files this module's compiled code inlines, with their digests (Numba's cache: suspension_env.jit)
+_COMPILED_WITH = {"jit.py": "8e02e8a4bc298033", "models/exact.py": "98c6c419aa64ad54"}
+
 if TYPE_CHECKING:
     from ..models import Physics
 

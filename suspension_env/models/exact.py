@@ -16,6 +16,9 @@ import numpy as np
 
 from ..jit import jit
 
+#: The files this module's compiled code inlines, with their digests (Numba's cache: suspension_env.jit)
+_COMPILED_WITH = {"jit.py": "8e02e8a4bc298033"}
+
 #: The most contact switches located within one physics step; past them (chatter) the step is finished
 #: in the current pattern.
 MAX_SWITCHES_PER_STEP = 4

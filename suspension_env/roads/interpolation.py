@@ -16,6 +16,9 @@ import numpy as np
 
 from ..jit import jit as _jit
 
+#: The files this module's compiled code inlines, with their digests (Numba's cache: suspension_env.jit)
+_COMPILED_WITH = {"jit.py": "8e02e8a4bc298033"}
+
 
 @_jit()
 def _at(h: np.ndarray, slopes: np.ndarray, start: float, dx: float, x: float) -> float:  # pragma: no cover

@@ -38,6 +38,9 @@ from suspension_env.roads.grid import GridRoad as GridRoad  # re-exported: roads
 from suspension_env.roads.grid import _UniformGridRoad
 from suspension_env.validation import check_finite_array, check_memory
 
+#: The files this module's compiled code inlines, with their digests (Numba's cache: suspension_env.jit)
+_COMPILED_WITH = {"jit.py": "8e02e8a4bc298033"}
+
 #: ISO 8608 road classes, smoothest first.
 ROAD_CLASSES: tuple[str, ...] = ("A", "B", "C", "D", "E", "F", "G", "H")
 
