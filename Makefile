@@ -144,7 +144,7 @@ bench: install
 
 lint: install
 	$(BIN)/ruff check suspension_env agents tests benchmarks
-	$(BIN)/mypy suspension_env agents
+	$(BIN)/mypy suspension_env agents benchmarks
 
 # the documentation site (Sphinx, MyST, furo; the docs extra) into docs/_build/html: every warning and every broken
 # cross-reference fails the build (tests/docs/test_site.py runs the same build)

@@ -21,6 +21,7 @@ from __future__ import annotations
 
 import argparse
 import time
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -28,6 +29,10 @@ from suspension_env.analysis.reference import reference_solution
 from suspension_env.analysis.simulate import simulate
 from suspension_env.models import Stepper, describe, load_vehicle
 from suspension_env.roads import ISO8608, Flat, HalfSineBump, RoadPair
+
+if TYPE_CHECKING:  # for the type checker only: nothing more imported at run time
+    from suspension_env.models import VehicleParams
+    from suspension_env.roads import Road
 
 
 def zoh_peak_tire_force(params, zr, dt, contact) -> np.ndarray:  # type: ignore[no-untyped-def]
@@ -53,7 +58,7 @@ def main() -> None:
     sedan = load_vehicle("sedan_quarter")
     full = load_vehicle("sedan_full")
     v_iso = 72 / 3.6
-    scenarios = [
+    scenarios: list[tuple[str, VehicleParams, Road | RoadPair, float, float]] = [
         ("report bump, half car", half, HalfSineBump(height=0.15, length=1.2, start=10.0), 20 / 3.6, 4.0),
         ("ISO 8608 D, sedan", sedan, ISO8608("D", length=v_iso * args.iso_duration + 10, seed=0), v_iso,
          args.iso_duration),

@@ -20,6 +20,7 @@ import argparse
 import statistics
 import sys
 import time
+from typing import TYPE_CHECKING, cast
 
 import gymnasium as gym
 import numpy as np
@@ -28,6 +29,9 @@ import suspension_env
 from suspension_env.blas import one_blas_thread
 from suspension_env.envs import kernels
 from suspension_env.jit import jit
+
+if TYPE_CHECKING:  # for the type checker only: nothing more imported at run time
+    from suspension_env.envs.vector import SuspensionVectorEnv
 
 TARGETS = {"suspension_env/QuarterCar-v0": 0.3, "suspension_env/HalfCar-v0": 0.15, "suspension_env/FullCar-v0": 0.08}
 
@@ -64,7 +68,8 @@ def main(argv: list[str] | None = None) -> int:
     cart_a = np.zeros(n, dtype=np.int64)
     envs, products = {}, {}
     for env_id in suspension_env.ENV_IDS:
-        env = gym.make_vec(env_id, num_envs=n, vectorization_mode="vector_entry_point")
+        # the registered vector entry point of every id (suspension_env.envs.registration): a SuspensionVectorEnv
+        env = cast("SuspensionVectorEnv", gym.make_vec(env_id, num_envs=n, vectorization_mode="vector_entry_point"))
         env.reset(seed=0)
         tab = env.core._kb.tables  # the kernel's own tables: the independent columns it multiplies, their blocks
         M = np.ascontiguousarray(tab["Ms"][0])
@@ -74,7 +79,9 @@ def main(argv: list[str] | None = None) -> int:
         Vc = np.zeros((chunks * kernels.CHUNK, M.shape[0]))
         Vc[:n] = V
         Vc = np.ascontiguousarray(Vc.reshape(chunks, kernels.CHUNK, M.shape[0]).transpose(0, 2, 1))
-        envs[env_id] = (env, np.zeros(env.action_space.shape, dtype=np.float32))
+        shape = env.action_space.shape
+        assert shape is not None  # a Box
+        envs[env_id] = (env, np.zeros(shape, dtype=np.float32))
         products[env_id] = (V, M, np.empty((n, M.shape[1])), Vc, np.empty((chunks, M.shape[1], kernels.CHUNK)),
                             tables)
     for _, _, _, Vc, Yc, tables in products.values():

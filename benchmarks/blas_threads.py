@@ -22,12 +22,16 @@ import statistics
 import time
 from collections.abc import Callable
 from pathlib import Path
+from typing import TYPE_CHECKING, cast
 
 import numpy as np
 import scipy.linalg
 from threadpoolctl import threadpool_info, threadpool_limits
 
 from suspension_env.blas import leave_blas_threads
+
+if TYPE_CHECKING:  # for the type checker only: nothing more imported at run time
+    from suspension_env.envs import QuarterCarEnv
 
 
 def cases() -> dict[str, Callable[[], object]]:
@@ -40,7 +44,8 @@ def cases() -> dict[str, Callable[[], object]]:
     rng = np.random.default_rng(0)
     mats = rng.normal(size=(72, 12, 12)) * 0.05
     a, b = mats[0] * 0.5, np.eye(12)[:, :2]
-    severe = gym.make("suspension_env/QuarterCar-v0", config="quarter_severe").unwrapped.core.phys[0].stepper
+    severe = cast("QuarterCarEnv",
+                  gym.make("suspension_env/QuarterCar-v0", config="quarter_severe").unwrapped).core.phys[0].stepper
     full = gym.make("suspension_env/FullCar-v0", config="full_class_c", observation={"mode": "state"})
     full.reset(seed=0)
 

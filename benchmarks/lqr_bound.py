@@ -24,7 +24,7 @@ from __future__ import annotations
 import argparse
 import dataclasses
 import time
-from typing import Any
+from typing import Any, cast
 
 import gymnasium as gym
 import numpy as np
@@ -48,7 +48,7 @@ def env_kwargs(period: float, preview: bool) -> dict[str, Any]:
             "observation": obs, "road": {"classes": ["C"], "speed_range": [SPEED, SPEED]}}
 
 
-def measure(env_id: str, kwargs: dict[str, Any], factory: Any, episodes: int, n_envs: int) -> dict[str, float]:
+def measure(env_id: str, kwargs: dict[str, Any], factory: Any, episodes: int, n_envs: int) -> dict[str, Any]:
     env = gym.make_vec(env_id, num_envs=min(n_envs, episodes), vectorization_mode="vector_entry_point",
                        info_signals=True, **kwargs)
     try:
@@ -68,7 +68,9 @@ def tune(env_id: str, kwargs: dict[str, Any], passive: dict[str, Any], weights: 
     cls = PreviewLQR if preview else LQR
 
     def g(x: np.ndarray) -> tuple[np.ndarray, dict[str, Any], RewardConfig]:
-        w = dataclasses.replace(weights, tire_load=float(np.exp(x[0])), travel=float(np.exp(x[1])))
+        # RewardConfig is a dataclass at run time (make_dataclass); the class type checkers see is not one
+        w: RewardConfig = dataclasses.replace(cast(Any, weights), tire_load=float(np.exp(x[0])),
+                                              travel=float(np.exp(x[1])))
         r = measure(env_id, kwargs, lambda e: cls(e, reward=w), episodes, n_envs)
         return np.array([np.log(np.max(r["load"] / passive["load"])),
                          np.log(np.max(r["travel"] / passive["travel"]))]), r, w

@@ -12,8 +12,9 @@ from __future__ import annotations
 import argparse
 import json
 import time
+from collections.abc import Callable
 
-from suspension_env.controllers import LQR, MPC
+from suspension_env.controllers import LQR, MPC, Controller
 from suspension_env.evaluation.report import confidence_interval
 from suspension_env.evaluation.rollout import rollout
 from suspension_env.tasks import get_task
@@ -35,8 +36,10 @@ def main() -> None:
                              "--ship)")
         env = reference_env(task, "mpc", num_envs=task.episodes, info_signals=True)
         w = tuned["reward"]
-        makers = {"lqr_tuned": lambda env=env, w=w: LQR(env, reward=w), "lqr_textbook": lambda env=env: LQR(env),
-                  "mpc_rt": lambda env=env, task=task: reference(task, "mpc_rt", env)}
+        # each called with no arguments (the defaults bind this task's env and weights)
+        makers: dict[str, Callable[..., Controller]] = {
+            "lqr_tuned": lambda env=env, w=w: LQR(env, reward=w), "lqr_textbook": lambda env=env: LQR(env),
+            "mpc_rt": lambda env=env, task=task: reference(task, "mpc_rt", env)}
         if args.full:  # the full MPC around the tuned LQR, its terminal cost priced as the tuned mpc_rt's
             cost = (tuned_kwargs(task, "mpc_rt") or {}).get("terminal_cost", "reward")
             makers["mpc"] = lambda env=env, w=w, cost=cost: MPC(env, lqr_reward=w, terminal_cost=cost)

@@ -26,6 +26,7 @@ from __future__ import annotations
 
 import argparse
 import time
+from typing import Any
 
 import gymnasium as gym
 import numpy as np
@@ -79,7 +80,9 @@ def variants(task: str) -> list[tuple[str, type[MPC], dict]]:
     tuned = tuned_kwargs(get_task(task), "mpc_rt")
     if tuned is not None:
         out.append(("rt_tuned", RealTimeMPC, dict(tuned)))
-    out.append(("rt_max", RealTimeMPC, {"horizon": int(space["horizon"].high), "samples": int(space["samples"].high)}))
+    horizon, samples = space["horizon"].high, space["samples"].high
+    assert horizon is not None and samples is not None  # numbers: a Param without choices has both bounds
+    out.append(("rt_max", RealTimeMPC, {"horizon": int(horizon), "samples": int(samples)}))
     return out
 
 
@@ -96,9 +99,9 @@ def returns(task: str, episodes: int, seed: int) -> None:
     preview = bool(cfg.observation.preview)
     obs = observation_for("mpc_preview" if preview else "mpc", cfg.observation, cfg.road.speed_range[0],
                           cfg.control_period)
+    extra: dict[str, Any] = {"observation": obs} if obs else {}
     env = gym.make_vec("suspension_env/QuarterCar-v0", num_envs=min(16, episodes),
-                       vectorization_mode="vector_entry_point", config=task, info_signals=True,
-                       **({"observation": obs} if obs else {}))
+                       vectorization_mode="vector_entry_point", config=task, info_signals=True, **extra)
     travel = {"travel": 40.0}
     if preview:
         policies = {"lqr_preview": lambda: PreviewLQR(env), "lqr_preview_t40": lambda: PreviewLQR(env, reward=travel),
@@ -131,6 +134,7 @@ def compare(episodes: int, seed: int, horizon: int, formulations: list[str], **m
         env = make_env("quarter_severe")
         mpc, lqr = LinearMPC(env, horizon=horizon, formulation=form, screen=False, **mpc_kw), LQR(env)  # type: ignore[arg-type]
         qp = mpc.qp
+        assert mpc.max_force is not None  # quarter_severe's actuator is active
         ref = osqp.OSQP()
         ref.setup(qp.P, qp.q0, qp.A, np.maximum(qp.lo, -1e30), np.minimum(qp.hi, 1e30), verbose=False, eps_abs=1e-9,
                   eps_rel=1e-9, max_iter=200_000, polishing=True)
@@ -186,7 +190,7 @@ def main() -> None:
     args = ap.parse_args()
     if args.compare:
         for eps in args.eps:
-            kw: dict[str, object] = {} if eps is None else {"eps": eps}
+            kw: dict[str, Any] = {} if eps is None else {"eps": eps}
             if args.polish != "default":
                 kw["solver_settings"] = {"polishing": args.polish == "on"}
             compare(args.compare_episodes, args.seed, 50, args.formulations, **kw)

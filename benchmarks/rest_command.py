@@ -52,7 +52,7 @@ def rest(spec: str, task_id: str, cars: int) -> dict[str, Any]:
     task = get_task(task_id)
     config = made_config(task.env_id, {"config": task.env_config})
     obs_override = observation_for(spec, config.observation, None, config.control_period)
-    extra = {"observation": obs_override} if obs_override is not None else {}
+    extra: dict[str, Any] = {"observation": obs_override} if obs_override is not None else {}
     env = gym.make_vec(task.env_id, num_envs=cars, vectorization_mode="vector_entry_point",
                        config=task.env_config, road=FLAT, **extra)
     policy = make_policy(spec, env, task=task)

@@ -50,7 +50,8 @@ def family_rows(family: str, env: str, anchor: str, old: Path, episodes: int, se
            "new": evaluate(env, [anchor, *new_specs], episodes=episodes, seed=seed, progress=False, plots=False)}
     base = np.asarray(evs["new"].results[anchor].returns)
     assert np.array_equal(base, np.asarray(evs["old"].results[anchor].returns)), "the anchor must see the same episodes"
-    rows, means = [], {"old": [], "new": []}
+    rows: list[str] = []
+    means: dict[str, list[float]] = {"old": [], "new": []}
     for (which, sfx), spec in specs.items():
         name = Path(spec).stem if which == "old" else spec
         r = np.asarray(evs[which].results[name].returns)

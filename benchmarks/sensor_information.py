@@ -54,7 +54,9 @@ def lqr_driven(config: str, episodes: int, seed: int, frames: int, num_envs: int
                         observation={"mode": "state"})
     lqr = make_controller("lqr", twin)
     core = env.unwrapped.core
-    stacker = FrameStackPolicy(LinearPolicy(np.zeros((1, 1))), frames, env.single_observation_space.shape[0])
+    obs_shape = env.single_observation_space.shape
+    assert obs_shape is not None  # a Box
+    stacker = FrameStackPolicy(LinearPolicy(np.zeros((1, 1))), frames, obs_shape[0])
     X, Y = [], []
     for start in range(seed, seed + episodes, num_envs):
         obs, _ = env.reset(seed=start)

@@ -14,6 +14,7 @@ from __future__ import annotations
 import argparse
 import statistics
 import time
+from typing import Any
 
 import gymnasium as gym
 import numpy as np
@@ -24,14 +25,16 @@ from suspension_env.envs.core import PARTS_MIN
 CARTPOLE = "CartPole-v1"
 
 
-def single_rate(env_id: str, steps: int, **kwargs: object) -> float:
+def single_rate(env_id: str, steps: int, **kwargs: Any) -> float:
     env = gym.make(env_id, **kwargs)
     env.reset(seed=0)
     if env_id == CARTPOLE:
         actions = [0, 1] * (steps // 2 + 1)
     else:
         rng = np.random.default_rng(0)
-        actions = list(rng.uniform(-0.2, 0.2, (steps, *env.action_space.shape)).astype(np.float32))
+        shape = env.action_space.shape
+        assert shape is not None  # a Box
+        actions = list(rng.uniform(-0.2, 0.2, (steps, *shape)).astype(np.float32))
     t = time.perf_counter()
     for i in range(steps):
         _, _, term, trunc, _ = env.step(actions[i])
@@ -41,13 +44,16 @@ def single_rate(env_id: str, steps: int, **kwargs: object) -> float:
 
 
 def vector_rate(env_id: str, n: int, steps: int, threads: int = 1) -> float:
-    kw = {} if env_id == CARTPOLE else {"num_threads": threads}
+    kw: dict[str, Any] = {} if env_id == CARTPOLE else {"num_threads": threads}
     env = gym.make_vec(env_id, num_envs=n, vectorization_mode="vector_entry_point", **kw)
     env.reset(seed=0)
+    a: np.ndarray
     if env_id == CARTPOLE:
         a = np.zeros(n, dtype=np.int64)
     else:
-        a = np.zeros(env.action_space.shape, dtype=np.float32)
+        shape = env.action_space.shape
+        assert shape is not None  # a Box
+        a = np.zeros(shape, dtype=np.float32)
     t = time.perf_counter()
     for _ in range(steps):
         env.step(a)

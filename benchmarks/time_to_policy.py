@@ -208,7 +208,7 @@ def first_reaching(task_id: str, points: list[tuple[int, float, Path]], target: 
                    episodes: tuple[int, int] | None = None) -> dict:
     """The first checkpoint (in timesteps) whose held-out return (or return on ``episodes``) reaches ``target``,
     and the best seen; the checkpoints evaluated ``chunk`` at a time, in order (one evaluation call each)."""
-    best = (-float("inf"), None)
+    best: tuple[float, int | None] = (-float("inf"), None)
     for start in range(0, len(points), chunk):
         part = points[start:start + chunk]
         returns = heldout_returns(task_id, [str(path) for _, _, path in part], episodes)
