@@ -305,7 +305,7 @@ class SuspensionCore:
             self.roads[i], self.x0[i], self.road_events[i] = ep.road, ep.x0, ep.events
             self.pattern[i] = self.phys[i].model.full_contact
         for phys, rows in fleet.groups(idx):  # at rest in static equilibrium on the road under the wheels
-            self.z[idx[rows]] = self.zr[idx[rows], 0] @ fleet.static_map(phys)
+            self.z[idx[rows]] = fleet.static_states(phys, self.zr[idx[rows], 0])
         self._refresh_groups()
         self.force[idx] = np.stack([self.phys[i].c_nominal for i in idx]) if self.semi_active else 0.0
         self.command[idx] = 0.0

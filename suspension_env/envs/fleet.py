@@ -172,3 +172,15 @@ class Fleet:
         if G is None:
             G = phys.fast_cache["static_map"] = phys.model.static_state(np.eye(phys.model.car.n_corners))
         return G
+
+    @classmethod
+    def static_states(cls, phys: Physics, heights: np.ndarray) -> np.ndarray:
+        """``(N, n_states)``: the states at rest in static equilibrium on the road ``heights`` ``(N, nc)`` under
+        the wheels, ``heights @ static_map(phys)`` summed wheel by wheel in order, without fused multiply-adds:
+        the same values for any number of rows. (A BLAS product's rounding depends on how many rows it is given: a
+        vector env's rows then differed from their single envs by an ulp.)"""
+        G = cls.static_map(phys)
+        z = heights[:, :1] * G[0]
+        for k in range(1, G.shape[0]):
+            z += heights[:, k : k + 1] * G[k]
+        return z

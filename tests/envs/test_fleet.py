@@ -90,3 +90,29 @@ def test_the_cli_reads_a_structured_set_value_as_yaml(capsys):
                           "must be YAML"), ("axles.front.k=stiff", "--set axles.front.k: value must be a number")):
         assert main(["analyze", "--vehicle", "truck_3axle", "--set", bad]) == 2
         assert message in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("env_id", ["suspension_env/HalfCar-v0", "suspension_env/FullCar-v0"])
+def test_the_static_states_of_a_batch_are_its_rows_alone(env_id):
+    """The states at rest on given heights (``Fleet.static_states``) are the sum, wheel by wheel in order, of each
+    height times the state per unit height under that wheel (``static_map``): each row the same to the bit on its
+    own as in a batch of any size (a BLAS product rounds by how many rows it is given), and that sum to rounding.
+    The map itself: a unit height under every wheel lifts the car as a whole, so every position state rises by one
+    and nothing else changes (on a level road the springs are as loaded as on flat ground)."""
+    core = gym.make_vec(env_id, num_envs=2, vectorization_mode="vector_entry_point").unwrapped.core
+    phys, fleet = core.phys[0], core.fleet
+    G = fleet.static_map(phys)
+    heights = np.random.default_rng(3).normal(0.0, 0.01, (500, G.shape[0]))
+    batch = fleet.static_states(phys, heights)
+    for i in range(0, 500, 7):
+        np.testing.assert_array_equal(fleet.static_states(phys, heights[i : i + 1])[0], batch[i])
+    hand = sum(heights[:, k : k + 1] * G[k] for k in range(G.shape[0]))  # NumPy's products, summed in order
+    np.testing.assert_array_equal(batch, hand)
+    np.testing.assert_allclose(batch, heights @ G, rtol=0.0, atol=1e-14 * np.abs(heights).max())
+    flat = np.zeros((1, G.shape[0]))
+    level = fleet.static_states(phys, flat + 1.0)[0] - fleet.static_states(phys, flat)[0]
+    car = phys.model.car
+    want = np.zeros(G.shape[1])  # velocities and the comfort filters' states: 0 at rest
+    dofs = (*car.body_dofs, *car.dof_names[len(car.body_dofs) :])  # heave, pitch, roll, then the wheels
+    want[: car.n_dof] = [0.0 if dof in ("pitch", "roll") else 1.0 for dof in dofs]
+    np.testing.assert_allclose(level, want, rtol=0.0, atol=1e-12)

@@ -134,18 +134,20 @@ def _run(env: gym.Env | gym.vector.VectorEnv, actions: np.ndarray) -> list[np.nd
                          ids=["quarter", "half", "randomized", "rough"])
 def test_a_vector_env_in_chunks_steps_as_the_single_envs(env_id, kw):
     n = kernels.CHUNK + 5  # a whole chunk (lanes), and 5 rows (row by row)
-    rows = [0, kernels.CHUNK - 1, kernels.CHUNK, n - 1]
     vec = gym.make_vec(env_id, num_envs=n, vectorization_mode="vector_entry_point", **kw)
     vec.reset(seed=11)
     rng = np.random.default_rng(0)
     actions = rng.uniform(-1.2, 1.2, (STEPS, *vec.action_space.shape))
     got = _run(vec, actions)
-    for i in rows:
+    for i in range(n):
         single = gym.make(env_id, **kw)
         single.reset(seed=11 + i)
         want = _run(single, actions[:, i])
         for g, w in zip(got, want, strict=True):
-            np.testing.assert_allclose(g[i], w, rtol=1e-12, atol=1e-15)
+            if kw is RANDOM:  # the outputs that copy others are found over the batch's parameter sets: to rounding
+                np.testing.assert_allclose(g[i], w, rtol=1e-12, atol=1e-15)
+            else:  # to the bit
+                np.testing.assert_array_equal(g[i], w)
     if kw.get("config") is ROUGH:  # some periods took the exact steps
         assert vec.unwrapped.core.kernel_rows < n * STEPS
 

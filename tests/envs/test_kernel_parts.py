@@ -94,8 +94,8 @@ def test_the_rows_at_the_parts_edges_step_as_the_single_envs():
         single.reset(seed=11 + i)
         for (obs, reward), a in zip(got, actions[:, i], strict=True):
             o, r, *_ = single.step(a.astype(np.float32))
-            np.testing.assert_allclose(obs[i], o, rtol=1e-6, atol=1e-7)  # float32 observations
-            np.testing.assert_allclose(reward[i], r, rtol=1e-12, atol=1e-15)
+            np.testing.assert_array_equal(obs[i], o)  # to the bit
+            assert reward[i] == r
 
 
 @pytest.mark.parametrize("threads", [1, pytest.param(2, marks=needs_two)])
@@ -120,10 +120,8 @@ def test_rows_of_the_exact_steps_and_of_the_one_matrix_path_step_as_the_single_e
         single.reset(seed=11 + i)
         for (obs, reward, acc, comfort), a in zip(got, actions[:, i], strict=True):
             o, r, _, _, inf = single.step(a.astype(np.float32))
-            np.testing.assert_allclose(obs[i], o, rtol=1e-6, atol=1e-7)
-            np.testing.assert_allclose([reward[i], acc[i], comfort[i]],
-                                       [r, inf["body_acceleration"], inf["reward_terms"]["comfort"]],
-                                       rtol=1e-9, atol=1e-12)
+            np.testing.assert_array_equal(obs[i], o)  # to the bit
+            assert [reward[i], acc[i], comfort[i]] == [r, inf["body_acceleration"], inf["reward_terms"]["comfort"]]
 
 
 @needs_two

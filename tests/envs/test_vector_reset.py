@@ -65,9 +65,9 @@ def test_vector_reset_starts_the_single_envs_episodes(env_id, seed):
     again = vec.reset_now(np.array(rows))
     for i in rows:
         single, obs_i, rewards_i = _single_episode(env_id, seed + i, actions[:, i])
-        np.testing.assert_allclose(vec_obs[:, i], obs_i, rtol=1e-9, atol=0.0)
-        np.testing.assert_allclose(vec_rewards[:, i], rewards_i, rtol=1e-9, atol=0.0)
-        np.testing.assert_allclose(again[i], single.reset()[0], rtol=1e-9, atol=0.0)
+        np.testing.assert_array_equal(vec_obs[:, i], obs_i)  # to the bit: each row is computed as on its own
+        np.testing.assert_array_equal(vec_rewards[:, i], rewards_i)
+        np.testing.assert_array_equal(again[i], single.reset()[0])
 
 
 @pytest.mark.parametrize(("env_id", "config"), [(Q, None), (F, None), (Q, ROUGH), (V, None)],
