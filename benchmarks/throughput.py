@@ -6,6 +6,9 @@ against CartPole's native vector env at the same N (which runs on one thread); a
 ``num_threads=2`` (the call's cars in two parts on Numba's threads, ``--threads``). Each figure is the median of
 ``--repeats`` interleaved runs; the ratios are what to read (the machine is shared and noisy).
 
+The run ends with issue 25's targets beside what it measured (the single env, N = 1024, the 1024-car reset
+of the quarter car with every task's FFT roads and with the road bank).
+
 Run: ``.venv/bin/python benchmarks/throughput.py``.
 """
 
@@ -23,6 +26,11 @@ import suspension_env
 from suspension_env.envs.core import PARTS_MIN
 
 CARTPOLE = "CartPole-v1"
+QUARTER, HALF, FULL = suspension_env.ENV_IDS[:3]
+#: issue 25's targets: the single env (x CartPole), N = 1024 (x CartPoleVectorEnv), the 1024-car reset (s)
+SINGLE_TARGETS = {QUARTER: 1.0, HALF: 1.0}
+WIDE_N, WIDE_TARGETS = 1024, {QUARTER: 0.3, HALF: 0.15, FULL: 0.08}
+RESET_N, RESET_TARGET = 1024, 0.020
 
 
 def single_rate(env_id: str, steps: int, **kwargs: Any) -> float:
@@ -60,9 +68,11 @@ def vector_rate(env_id: str, n: int, steps: int, threads: int = 1) -> float:
     return n * steps / (time.perf_counter() - t)
 
 
-def reset_seconds(env_id: str, n: int, threads: int = 1) -> float:
-    """Wall time of one ``reset(seed)`` of the native vector env of ``n`` cars (new roads, warm-up)."""
-    env = gym.make_vec(env_id, num_envs=n, vectorization_mode="vector_entry_point", num_threads=threads)
+def reset_seconds(env_id: str, n: int, threads: int = 1, synthesis: str = "fft") -> float:
+    """Wall time of one ``reset(seed)`` of the native vector env of ``n`` cars (new roads, warm-up); ``synthesis``:
+    the config's ``road.synthesis`` (``fft``, every task's, or ``bank``)."""
+    env = gym.make_vec(env_id, num_envs=n, vectorization_mode="vector_entry_point", num_threads=threads,
+                       config={"road": {"synthesis": synthesis}})
     env.reset(seed=0)
     t = time.perf_counter()
     env.reset(seed=1)
@@ -93,6 +103,7 @@ def main() -> None:
         for env_id in full:
             full[env_id].append(single_rate(env_id, args.steps, info_signals=True))
     base = statistics.median(runs[CARTPOLE])
+    got: list[tuple[str, str, float, float]] = []  # (what, threads, measured, target) against issue 25's targets
     print(f"single env through gym.make (median steps/s of {len(runs[CARTPOLE])} runs; episodes of 1000 steps, "
           "resets included)")
     print(f"{'env':<32s} {'steps/s':>10s} {'x CartPole':>11s}   {'info_signals=True':>17s} {'x CartPole':>11s}")
@@ -101,6 +112,8 @@ def main() -> None:
         extra = f"   {statistics.median(full[env_id]):17.0f} {statistics.median(full[env_id]) / base:11.2f}" \
             if env_id in full else ""
         print(f"{env_id:<32s} {med:10.0f} {med / base:11.2f}{extra}")
+        if env_id in SINGLE_TARGETS:
+            got.append((f"single env {env_id.split('/')[1]} (x CartPole)", "-", med / base, SINGLE_TARGETS[env_id]))
     print("\nnative vector envs (median env-steps/s)")
     print(f"{'N':>5s} " + " ".join(f"{i:>30s}" for i in ids) + "   ratios to CartPole")
     for n in (int(x) for x in args.sizes.split(",")):
@@ -118,17 +131,31 @@ def main() -> None:
             label = f"{n:5d}" if t == 1 else f"{'':5s}"
             print(f"{label} " + " ".join(f"{x:30.0f}" for x in row) + f"   {ratios}"
                   + (f"   (num_threads={t}; CartPole's on one)" if t > 1 else ""))
+            if n == WIDE_N:
+                got += [(f"N = {n} {i.split('/')[1]} (x CartPoleVectorEnv)", str(t), meds[(i, t)] / cp, target)
+                        for i, target in WIDE_TARGETS.items()]
     if args.reset_size:
         n = args.reset_size
         print(f"\nreset of the native vector env, N = {n} (new ISO 8608 roads, 2 s warm-up; median of {args.repeats})")
-        for env_id in suspension_env.ENV_IDS:
+        cases = [(env_id, "fft") for env_id in suspension_env.ENV_IDS] + [(QUARTER, "bank")]
+        for env_id, synthesis in cases:
             secs: dict[int, list[float]] = {t: [] for t in threads}
             for _ in range(args.repeats):
                 for t in threads:
-                    secs[t].append(reset_seconds(env_id, n, t))
+                    secs[t].append(reset_seconds(env_id, n, t, synthesis))
             for t in threads:
                 sec = statistics.median(secs[t])
-                print(f"{env_id:<32s} {1e3 * sec:8.0f} ms   {1e6 * sec / n:6.0f} us a car   num_threads={t}")
+                print(f"{env_id:<32s} {1e3 * sec:8.0f} ms   {1e6 * sec / n:6.0f} us a car   num_threads={t}"
+                      f"   road.synthesis {synthesis}")
+                if env_id == QUARTER and n == RESET_N:
+                    got.append((f"reset of {n} {env_id.split('/')[1]}, road.synthesis {synthesis} (ms)", str(t),
+                                1e3 * sec, 1e3 * RESET_TARGET))
+    if got:
+        print("\nagainst issue 25's targets (this run; a ratio is met at or above its target, a reset at or below)")
+        print(f"{'':56s} {'num_threads':>11s} {'measured':>9s} {'target':>7s}")
+        for what, t, value, target in got:
+            met = value <= target if what.startswith("reset") else value >= target
+            print(f"{what:56s} {t:>11s} {value:9.2f} {target:7.2f}   {'met' if met else 'not met'}")
     print("\nNote: a suspension step is one 10 ms control period = 10 exact 1 ms physics steps with ISO 2631 "
           "filtering, reward terms and episode records; a CartPole step is one Euler step of 4 states.")
 
