@@ -186,11 +186,11 @@ class KernelBuffers:
                 fastok[g] = True
                 Ms[g] = M
         self.physics = uniq
+        alpha, beta = np.zeros((G, L.size)), np.zeros((G, L.size))  # per set (0 for a set off the one-matrix path)
         if fastok.any():
-            prim, src, alpha, beta = kernels.column_basis(Ms[fastok])
+            prim, src, alpha[fastok], beta[fastok] = kernels.column_basis(Ms[fastok])
         else:  # no parameter set takes the one-matrix path
-            prim, src, alpha, beta = np.zeros(0, dtype=np.int64), np.zeros(L.size, dtype=np.int64), \
-                np.zeros(L.size), np.zeros(L.size)
+            prim, src = np.zeros(0, dtype=np.int64), np.zeros(L.size, dtype=np.int64)
         self._src[:] = src
         Mp = Ms[:, :, prim]
         # the independent columns the lean columns follow from (none without a one-matrix path)

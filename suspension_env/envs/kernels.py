@@ -79,50 +79,55 @@ def work_size(m_in: int, size: int, n_means: int) -> int:
 
 def column_basis(Ms: np.ndarray, rtol: float = 1e-13) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """The independent columns of the fast matrices ``Ms (G, m_in, size)`` (the last input row is the
-    constant 1) and how every column follows from them: ``Y[:, c] = alpha[c] * Y[:, prim[src[c]]] + beta[c]``.
+    constant 1) and how every column follows from them in each parameter set ``g``:
+    ``Y[:, c] = alpha[g, c] * Y[:, prim[src[c]]] + beta[g, c]``.
 
     Many outputs are scaled copies of others (travel / travel_limit, -travel, the load ratio minus one, the
-    corner-major copies the records read) or constant where every tire is on the road (the airborne flags);
-    found from the matrices themselves, they are filled by one gather instead of a product. A column is a
-    copy only if it is one in every parameter set, with the same ``alpha`` and ``beta``, to ``rtol`` of its size;
-    of several independent columns it copies, the first one found. Returns (prim, src, alpha, beta).
+    corner-major copies the records read, a force over a mass) or constant where every tire is on the road (the
+    airborne flags); found from the matrices themselves, they are filled by one gather instead of a product. A
+    column is a copy only if it is one in every parameter set, each set with its own ``alpha`` and ``beta``,
+    found from that set's rows alone and within ``rtol`` of the column's size in that set: so a set's copies
+    have the values they have in a batch of that set alone (a vector env's rows are their single envs', to the
+    bit, whatever the other rows' parameters). Of several independent columns it copies, the first one found.
+    Returns (prim, src, alpha, beta), ``alpha`` and ``beta`` of shape ``(G, size)``.
 
-    Columns are taken in order; column ``d`` is tested (``alpha`` from the row where the candidate is largest,
-    the residual of every row and the spread of ``beta`` over the parameter sets within ``rtol`` of its size)
-    against the independent columns found before it that may be its copy: those whose scale-free signature
-    ``s = r . (a / |a|)^2`` (``a`` the column's non-constant rows, ``r`` fixed weights in [0, 1)) is within
-    ``w = 8 sqrt(m) tol / |a_d| + 1e-11`` of its own, where ``m`` is the number of rows and ``tol`` the
+    Columns are taken in order; column ``d`` is tested (in each set ``alpha`` from the row where the candidate
+    is largest in that set, and the residual of every row of the set) against the independent columns found
+    before it that may be its copy: those whose scale-free signature in the first set ``s = r . (a / |a|)^2``
+    (``a`` the column's non-constant rows there, ``r`` fixed weights in [0, 1)) is within
+    ``w = 8 sqrt(m) tol / |a_d| + 1e-11`` of its own, where ``m`` is the number of those rows and ``tol`` the
     allowed residual. A copy within ``tol`` has a signature within half of ``w`` of its source's
     (``|s_d - s_p| <= 2 |a_d/|a_d| - a_p/|a_p|| <= 4 |e| / |a_d| <= 4 sqrt(m) tol / |a_d|``), so no copy is missed,
     and the test on the few candidates is the full one: the cost grows as ``size x m``, not ``size x m x
     columns found``, which at fine physics steps (thousands of columns) was minutes."""
     G, m_in, size = Ms.shape
-    # the non-constant rows of every parameter set, column by column (one copy: contiguous columns)
-    At = np.ascontiguousarray(Ms[:, :-1, :].transpose(2, 0, 1)).reshape(size, G * (m_in - 1))
+    m = m_in - 1
+    # the non-constant rows of each parameter set, column by column (one copy: contiguous columns)
+    At = np.ascontiguousarray(Ms[:, :-1, :].transpose(2, 0, 1))  # (size, G, m)
     c = Ms[:, -1, :]  # (G, size) the constant row
-    m = At.shape[1]
-    absmax = np.abs(At).max(axis=1) if m else np.zeros(size)
-    scale = np.maximum(absmax, np.abs(c).max(axis=0))
-    tol = rtol * np.maximum(scale, 1e-300)
+    absmax = np.abs(At).max(axis=2) if m else np.zeros((size, G))  # (size, G)
+    tol = rtol * np.maximum(np.maximum(absmax, np.abs(c).T), 1e-300)  # (size, G): per set
+    first = At[:, 0, :]  # the first set's rows: the candidates' signatures
     weights = np.random.default_rng(0).random(m)
-    norm = np.sqrt(np.einsum("ij,ij->i", At, At))
+    norm = np.sqrt(np.einsum("ij,ij->i", first, first))
     with np.errstate(divide="ignore", invalid="ignore"):
-        sig = np.einsum("ij,ij,j->i", At, At, weights) / norm**2  # NaN for a zero column
-        window = 8.0 * np.sqrt(m) * tol / norm + 1e-11
+        sig = np.einsum("ij,ij,j->i", first, first, weights) / norm**2  # NaN for a zero column
+        window = 8.0 * np.sqrt(m) * tol[:, 0] / norm + 1e-11
     narrow = np.isfinite(sig) & (window < 1.0)  # else every independent column is a candidate
     key = np.where(np.isfinite(sig), sig, np.inf)
     order = np.argsort(key, kind="stable")
     ssorted = key[order]
     pos = np.full(size, -1, dtype=np.int64)  # a column's index in prim, -1 for a copy or a constant
     prim = np.zeros(size, dtype=np.int64)  # the independent columns (the first n_prim), their largest rows
-    pivot = np.zeros(size, dtype=np.int64)
+    pivot = np.zeros((size, G), dtype=np.int64)  # per set
     n_prim = 0
     src = np.zeros(size, dtype=np.int64)
-    alpha = np.ones(size)
-    beta = np.zeros(size)
+    alpha = np.ones((G, size))
+    beta = np.zeros((G, size))
+    sets = np.arange(G)
     for d in range(size):
-        if absmax[d] <= tol[d] and np.ptp(c[:, d]) <= tol[d]:  # a constant
-            src[d], alpha[d], beta[d] = 0, 0.0, float(c[0, d])
+        if (absmax[d] <= tol[d]).all():  # a constant in every set (its own in each)
+            src[d], alpha[:, d], beta[:, d] = 0, 0.0, c[:, d]
             continue
         found = False
         if n_prim:
@@ -134,20 +139,20 @@ def column_basis(Ms: np.ndarray, rtol: float = 1e-13) -> tuple[np.ndarray, np.nd
             else:
                 cand = np.arange(n_prim)
             if cand.size:
-                cols, piv = prim[cand], pivot[cand]
-                P = At[cols]
-                with np.errstate(divide="ignore", invalid="ignore"):  # a pivot of 0 (a constant per set): no match
-                    al = At[d, piv] / P[np.arange(len(cand)), piv]
-                    resid = np.abs(At[d] - P * al[:, None]).max(axis=1)
-                    be = c[:, d : d + 1] - c[:, cols] * al
-                    good = np.flatnonzero((resid <= tol[d]) & (np.ptp(be, axis=0) <= tol[d]))
+                cols, piv = prim[cand], pivot[cand]  # (n,), (n, G)
+                P = At[cols]  # (n, G, m)
+                with np.errstate(divide="ignore", invalid="ignore"):  # a pivot of 0 (a constant in a set): no match
+                    al = At[d][sets, piv] / P[np.arange(len(cand))[:, None], sets, piv]  # (n, G)
+                    resid = np.abs(At[d] - P * al[:, :, None]).max(axis=2) if m else np.zeros_like(al)
+                    be = c[:, d] - c[:, cols].T * al  # (n, G)
+                    good = np.flatnonzero((resid <= tol[d]).all(axis=1))
                 if good.size:
                     j = int(good[0])
-                    src[d], alpha[d], beta[d] = int(cand[j]), float(al[j]), float(be[0, j])
+                    src[d], alpha[:, d], beta[:, d] = int(cand[j]), al[j], be[j]
                     found = True
         if not found:
             src[d] = pos[d] = n_prim
-            prim[n_prim], pivot[n_prim] = d, int(np.argmax(np.abs(At[d])))
+            prim[n_prim], pivot[n_prim] = d, np.argmax(np.abs(At[d]), axis=1)
             n_prim += 1
     return prim[:n_prim].copy(), src, alpha, beta
 
@@ -517,16 +522,23 @@ def begin(idx, a, v, Mp, cols, blocks, bcols, values, check):  # pragma: no cove
                 else:
                     for s in range(w):
                         P[s, lane] = 0.0
+        # the copies, each row with its parameter set's alpha and beta
         if nl == 1:  # one row: the same columns without the loops over one lane (see finish)
             for q in range(cols.shape[1]):
                 s, p = cols[0, q], cols[1, q]
-                Yc[s, 0] = alpha[s] * P[p, 0] + beta[s]
-        else:
+                Yc[s, 0] = alpha[g0, s] * P[p, 0] + beta[g0, s]
+        elif same:
             for q in range(cols.shape[1]):
                 s, p = cols[0, q], cols[1, q]
-                al, be = alpha[s], beta[s]
+                al, be = alpha[g0, s], beta[g0, s]
                 for lane in range(nl):
                     Yc[s, lane] = al * P[p, lane] + be
+        else:  # rows of several parameter sets
+            for q in range(cols.shape[1]):
+                s, p = cols[0, q], cols[1, q]
+                for lane in range(nl):
+                    g = group[idx[r0 + lane]]
+                    Yc[s, lane] = alpha[g, s] * P[p, lane] + beta[g, s]
         for lane in range(nl):
             r = r0 + lane
             i = idx[r]
@@ -877,8 +889,8 @@ def _arenas(ints, state, tables, out, h, rows):  # pragma: no cover - compiled
         fastok=view(tables, ip[Ip.O_FASTOK], (ng,)),
         cols=view(ints, ip[Ip.O_COLS], (2, size)),
         lean_cols=view(ints, ip[Ip.O_LEAN], (2, nlean)),
-        alpha=view(tables, ip[Ip.O_ALPHA], (size,)),
-        beta=view(tables, ip[Ip.O_BETA], (size,)),
+        alpha=view(tables, ip[Ip.O_ALPHA], (ng, size)),
+        beta=view(tables, ip[Ip.O_BETA], (ng, size)),
         sq_row=view(ints, ip[Ip.O_SQROW], (nnz,)),
         sq_col=view(ints, ip[Ip.O_SQCOL], (nnz,)),
         sq_val=view(tables, ip[Ip.O_SQVAL], (nnz,)),

@@ -3,8 +3,8 @@
 Same physics, roads, reward and observations as the single envs (the single env is a core of one).
 Env ``i`` draws its randomness from its own generator seeded ``seed + i``, as
 :class:`gymnasium.vector.SyncVectorEnv` seeds its sub-envs, so a vector env matches N single envs
-step for step, to the bit (with a vehicle randomization to rounding: the outputs that are scaled copies of
-others, :func:`~suspension_env.envs.kernels.column_basis`, are found over the batch's parameter sets).
+step for step, to the bit, whatever the other cars' parameters (a vehicle randomization: each car's outputs
+are computed as in a batch of its parameter set alone, :func:`~suspension_env.envs.kernels.column_basis`).
 Episodes are truncated after ``max_episode_steps`` and reset on the next step (Gymnasium's next-step autoreset).
 """
 

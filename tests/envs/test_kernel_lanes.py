@@ -143,11 +143,8 @@ def test_a_vector_env_in_chunks_steps_as_the_single_envs(env_id, kw):
         single = gym.make(env_id, **kw)
         single.reset(seed=11 + i)
         want = _run(single, actions[:, i])
-        for g, w in zip(got, want, strict=True):
-            if kw is RANDOM:  # the outputs that copy others are found over the batch's parameter sets: to rounding
-                np.testing.assert_allclose(g[i], w, rtol=1e-12, atol=1e-15)
-            else:  # to the bit
-                np.testing.assert_array_equal(g[i], w)
+        for g, w in zip(got, want, strict=True):  # to the bit, with the randomized rows' parameter sets too
+            np.testing.assert_array_equal(g[i], w)
     if kw.get("config") is ROUGH:  # some periods took the exact steps
         assert vec.unwrapped.core.kernel_rows < n * STEPS
 

@@ -91,7 +91,7 @@ def test_column_basis_rebuilds_every_column_of_the_fast_matrix():
         core = env.unwrapped.core
         M = np.stack([core._fast_matrix(ph) for ph in core._gphys])
         prim, src, alpha, beta = kernels.column_basis(M)
-        rebuilt = alpha * M[:, :, prim[src]]
+        rebuilt = alpha[:, None, :] * M[:, :, prim[src]]
         rebuilt[:, -1, :] += beta
         scale = np.abs(M).max(axis=(0, 1))
         assert np.all(np.abs(rebuilt - M) <= 1e-12 * scale + 1e-300)
@@ -108,24 +108,38 @@ def test_column_basis_keeps_independent_columns():
     M[:, :-1, 6] = 0.0
     prim, src, alpha, beta = kernels.column_basis(M)
     assert prim.tolist() == [0, 1, 2, 3, 4]
-    assert src[5] == 1 and alpha[5] == pytest.approx(3.0) and beta[5] == pytest.approx(0.0, abs=1e-12)
-    assert alpha[6] == 0.0 and beta[6] == 2.5
+    assert src[5] == 1 and alpha[:, 5] == pytest.approx([3.0, 3.0]) and beta[:, 5] == pytest.approx(0.0, abs=1e-12)
+    assert (alpha[:, 6] == 0.0).all() and (beta[:, 6] == 2.5).all()
     M[1, 0, 5] += 1.0  # a copy in one parameter set only is not a copy
     assert 5 in kernels.column_basis(M)[0].tolist()
 
 
-def test_column_basis_keeps_a_constant_that_differs_between_parameter_sets():
+def test_column_basis_takes_each_parameter_sets_own_scale_and_constant():
+    """A column that is a copy in every set with another scale in each (a force over a randomized mass), and a
+    constant of another value in each set, follow from the independent columns with each set's own alpha and
+    beta; every set's coefficients are those of that set alone (the sets of a batch do not change a row's)."""
     from suspension_env.envs import kernels
 
     rng = np.random.default_rng(1)
     M = rng.normal(size=(2, 4, 3))
     M[:, :-1, 2] = 0.0  # column 2: the constant input only, another value in each parameter set
     M[:, -1, 2] = [1.0, 2.0]
-    M = np.concatenate([M, 2.0 * M[:, :, 2:3]], axis=2)  # column 3: twice column 2 in both sets
+    scaled = M[:, :, 1:2] * np.array([2.0, -0.5])[:, None, None]  # column 3: column 1 times 2, and times -0.5
+    M = np.concatenate([M, 2.0 * M[:, :, 2:3], scaled], axis=2)  # column 3: twice column 2 in both sets
     with warnings.catch_warnings():
         warnings.simplefilter("error")
         prim, src, alpha, beta = kernels.column_basis(M)
-    assert 2 in prim.tolist()
-    rebuilt = alpha * M[:, :, prim[src]]
+    assert prim.tolist() == [0, 1]
+    np.testing.assert_array_equal(alpha[:, [2, 3]], 0.0)
+    np.testing.assert_array_equal(beta[:, 2], [1.0, 2.0])
+    np.testing.assert_array_equal(beta[:, 3], [2.0, 4.0])
+    assert src[4] == 1
+    np.testing.assert_allclose(alpha[:, 4], [2.0, -0.5], rtol=1e-15)
+    rebuilt = alpha[:, None, :] * M[:, :, prim[src]]
     rebuilt[:, -1, :] += beta
     np.testing.assert_allclose(rebuilt, M, rtol=0, atol=1e-12)
+    for g in range(2):  # each set alone: the same coefficients, to the bit
+        one = kernels.column_basis(M[g : g + 1])
+        np.testing.assert_array_equal(one[0], prim)
+        np.testing.assert_array_equal(one[2][0], alpha[g])
+        np.testing.assert_array_equal(one[3][0], beta[g])

@@ -233,29 +233,36 @@ class _CountingNumpy:
 
 
 def _reference_column_basis(Ms, rtol=1e-13):
-    """The definition: each column tested against every independent column before it (the first match wins)."""
+    """The definition: each column tested against every independent column before it (the first match wins), in
+    every parameter set with that set's own alpha (from the row where the independent column is largest in the
+    set), beta and tolerance (rtol of the column's size in the set); a constant in every set is a constant."""
     G, m_in, size = Ms.shape
-    A = Ms[:, :-1, :].reshape(G * (m_in - 1), size)
-    c = Ms[:, -1, :]
-    scale = np.maximum(np.abs(A).max(axis=0), np.abs(c).max(axis=0))
-    prim, pivot = [], []
-    src, alpha, beta = np.zeros(size, dtype=np.int64), np.ones(size), np.zeros(size)
+    A, c = Ms[:, :-1, :], Ms[:, -1, :]
+    prim, pivots = [], []
+    src, alpha, beta = np.zeros(size, dtype=np.int64), np.ones((G, size)), np.zeros((G, size))
     for d in range(size):
-        tol = rtol * max(scale[d], 1e-300)
-        if np.abs(A[:, d]).max() <= tol and np.ptp(c[:, d]) <= tol:
-            src[d], alpha[d], beta[d] = 0, 0.0, c[0, d]
+        size_d = [max(np.abs(A[g, :, d]).max(initial=0.0), abs(c[g, d])) for g in range(G)]
+        tol = [rtol * max(x, 1e-300) for x in size_d]
+        if all(np.abs(A[g, :, d]).max(initial=0.0) <= tol[g] for g in range(G)):
+            src[d], alpha[:, d], beta[:, d] = 0, 0.0, c[:, d]
             continue
-        for j, (p, r) in enumerate(zip(prim, pivot, strict=True)):
-            if A[r, p] == 0:
-                continue
-            al = A[r, d] / A[r, p]
-            if np.abs(A[:, d] - A[:, p] * al).max() <= tol and np.ptp(c[:, d] - c[:, p] * al) <= tol:
-                src[d], alpha[d], beta[d] = j, al, (c[:, d] - c[:, p] * al)[0]
+        for j, (p, piv) in enumerate(zip(prim, pivots, strict=True)):
+            al = []
+            for g in range(G):
+                r = piv[g]
+                if A[g, r, p] == 0:
+                    break
+                a = A[g, r, d] / A[g, r, p]
+                if np.abs(A[g, :, d] - A[g, :, p] * a).max() > tol[g]:
+                    break
+                al.append(a)
+            else:
+                src[d], alpha[:, d], beta[:, d] = j, al, c[:, d] - c[:, p] * np.asarray(al)
                 break
         else:
             src[d] = len(prim)
             prim.append(d)
-            pivot.append(int(np.argmax(np.abs(A[:, d]))))
+            pivots.append([int(np.argmax(np.abs(A[g, :, d]))) for g in range(G)])
     return np.asarray(prim, dtype=np.int64), src, alpha, beta
 
 
@@ -265,8 +272,15 @@ def _fast_matrices(env):
     return np.stack([core._fast_matrix(ph) for ph in core._gphys])
 
 
+def _randomized_quarter_cars():  # 6 parameter sets in one core
+    env = gym.make_vec("suspension_env/QuarterCar-v0", num_envs=6, vectorization_mode="vector_entry_point",
+                       randomization={"ms": [300.0, 400.0], "cs": [1000.0, 3000.0]})
+    env.reset(seed=0)
+    return env
+
+
 @pytest.mark.parametrize("make", [lambda: QuarterCarEnv(physics_dt=2e-4), lambda: HalfCarEnv(physics_dt=5e-4),
-                                  lambda: FullCarEnv(observation=STATE)])
+                                  lambda: FullCarEnv(observation=STATE), _randomized_quarter_cars])
 def test_column_basis_matches_its_definition(make):
     from suspension_env.envs import kernels
 
