@@ -87,8 +87,10 @@ def column_basis(Ms: np.ndarray, rtol: float = 1e-13) -> tuple[np.ndarray, np.nd
     airborne flags); found from the matrices themselves, they are filled by one gather instead of a product. A
     column is a copy only if it is one in every parameter set, each set with its own ``alpha`` and ``beta``,
     found from that set's rows alone and within ``rtol`` of the column's size in that set: so a set's copies
-    have the values they have in a batch of that set alone (a vector env's rows are their single envs', to the
-    bit, whatever the other rows' parameters). Of several independent columns it copies, the first one found.
+    have the values they have in a batch of that set alone, where the sets share which columns are copies (a
+    vector env's rows are then their single envs', to the bit). A set with a parameter at a structural value
+    (a tire damping of 0 beside sets with damping) has copies the others lack: the batch computes those columns
+    by the product, to rounding of the gather. Of several independent columns it copies, the first one found.
     Returns (prim, src, alpha, beta), ``alpha`` and ``beta`` of shape ``(G, size)``.
 
     Columns are taken in order; column ``d`` is tested (in each set ``alpha`` from the row where the candidate

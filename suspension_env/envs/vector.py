@@ -3,8 +3,9 @@
 Same physics, roads, reward and observations as the single envs (the single env is a core of one).
 Env ``i`` draws its randomness from its own generator seeded ``seed + i``, as
 :class:`gymnasium.vector.SyncVectorEnv` seeds its sub-envs, so a vector env matches N single envs
-step for step, to the bit, whatever the other cars' parameters (a vehicle randomization: each car's outputs
-are computed as in a batch of its parameter set alone, :func:`~suspension_env.envs.kernels.column_basis`).
+step for step, to the bit, a vehicle randomization included (each car's outputs are computed as in a batch of
+its parameter set alone, :func:`~suspension_env.envs.kernels.column_basis`); only cars whose parameters mix a
+structural value, such as a tire damping of 0, with other values differ by rounding in some outputs.
 Episodes are truncated after ``max_episode_steps`` and reset on the next step (Gymnasium's next-step autoreset).
 """
 
