@@ -145,7 +145,7 @@ def column_basis(Ms: np.ndarray, rtol: float = 1e-13) -> tuple[np.ndarray, np.nd
                 P = At[cols]  # (n, G, m)
                 with np.errstate(divide="ignore", invalid="ignore"):  # a pivot of 0 (a constant in a set): no match
                     al = At[d][sets, piv] / P[np.arange(len(cand))[:, None], sets, piv]  # (n, G)
-                    resid = np.abs(At[d] - P * al[:, :, None]).max(axis=2) if m else np.zeros_like(al)
+                    resid = np.abs(At[d] - P * al[:, :, None]).max(axis=2)  # (m = 0: every column a constant)
                     be = c[:, d] - c[:, cols].T * al  # (n, G)
                     good = np.flatnonzero((resid <= tol[d]).all(axis=1))
                 if good.size:
